@@ -1,0 +1,133 @@
+//! The CPU reference renderer: rasterise, shade, then every post pass, in `f32` or `f64`.
+//!
+//! It is the oracle for every GPU test and the fallback when there is no adapter. Each
+//! step is a function of its inputs that returns its output; a pass whose parameters make
+//! it the identity is a plain `if` that returns its input (the GPU frame graph does the
+//! same, so the two are comparable pass by pass).
+
+use crate::common::clamp01_3;
+use crate::float::Float;
+use crate::geometry::{shade_gbuffer, ShadeParams};
+use crate::image::Image;
+use crate::params::Params;
+use crate::post::PostParams;
+use crate::raster::{rasterize, GBuffer, RasterParams, Triangles};
+use crate::texture::ProceduralTextures;
+
+/// The three effect textures converted to float, as the GPU's `textureLoad` of the
+/// `R8Unorm` / `Rgba8Unorm` uploads sees them: `byte / 255`.
+#[derive(Clone, Debug)]
+pub struct Textures<F> {
+    /// Grey paper grain (wobble and dispersion).
+    pub paper: Image<F>,
+    /// Grey Perlin turbulence.
+    pub turbulence: Image<F>,
+    /// Paper normal map, rgb in [0,1].
+    pub normals: Image<[F; 3]>,
+}
+
+/// `byte / 255` in `F`.
+#[inline]
+pub fn unorm8<F: Float>(b: u8) -> F {
+    F::from_f64(b as f64) / F::from_f64(255.0)
+}
+
+impl<F: Float> Textures<F> {
+    /// Converts texture bytes (procedural or user PNGs, as uploaded to the GPU).
+    /// Precondition: none of the images is empty.
+    pub fn from_bytes(paper: &Image<u8>, turbulence: &Image<u8>, normals: &Image<[u8; 4]>) -> Self {
+        Textures {
+            paper: paper.map(unorm8),
+            turbulence: turbulence.map(unorm8),
+            normals: normals.map(|n| [unorm8(n[0]), unorm8(n[1]), unorm8(n[2])]),
+        }
+    }
+
+    /// Converts a set of procedural textures.
+    pub fn from_procedural(t: &ProceduralTextures) -> Self {
+        Self::from_bytes(&t.paper, &t.turbulence, &t.normals)
+    }
+}
+
+/// The output of every post pass, in pass order. A skipped pass's image is its input's.
+#[derive(Clone, Debug)]
+pub struct PostImages<F> {
+    /// After wobble.
+    pub wobble: Image<[F; 3]>,
+    /// After edge darkening.
+    pub edge: Image<[F; 3]>,
+    /// After turbulence and dispersion.
+    pub pigment: Image<[F; 3]>,
+    /// After paper lighting, clamped to [0,1]: the final image.
+    pub paper: Image<[F; 3]>,
+    /// Names of the passes that were skipped because their parameters are the identity.
+    pub skipped: Vec<&'static str>,
+}
+
+/// Runs the post chain on a colour image (the geometry pass's output, or a `stylize` input):
+/// wobble → edge darkening (on the wobbled image) → turbulence → dispersion → paper
+/// lighting, then a final clamp to [0,1].
+pub fn post_process<F: Float>(input: &Image<[F; 3]>, tex: &Textures<F>, params: &Params) -> PostImages<F> {
+    let p = PostParams::<F>::new(params);
+    let mut skipped = Vec::new();
+    let wobbled = if p.wobble_is_identity() {
+        skipped.push("wobble");
+        input.clone()
+    } else {
+        crate::wobble::wobble(input, &tex.paper, &p)
+    };
+    let edged = if p.edge_is_identity() {
+        skipped.push("edge");
+        wobbled.clone()
+    } else {
+        crate::edge::edge(&wobbled, &p)
+    };
+    let pigmented = if p.pigment_is_identity() {
+        skipped.push("pigment");
+        edged.clone()
+    } else {
+        crate::pigment::pigment(&edged, &wobbled, &tex.turbulence, &tex.paper, &p)
+    };
+    let papered = if p.paper_is_identity() {
+        skipped.push("paper");
+        pigmented.clone()
+    } else {
+        crate::paper::paper(&pigmented, &tex.normals, &p)
+    };
+    let paper = papered.map(clamp01_3);
+    PostImages { wobble: wobbled, edge: edged, pigment: pigmented, paper, skipped }
+}
+
+/// A whole rendered frame: the geometry buffers, the shaded colour and every post pass.
+#[derive(Clone, Debug)]
+pub struct Frame<F> {
+    /// Rasterised geometry buffers (normals, positions, depth, coverage).
+    pub gbuffer: GBuffer<F>,
+    /// Geometry pass colour: cel or ink shading on white paper.
+    pub geometry: Image<[F; 3]>,
+    /// The post passes.
+    pub post: PostImages<F>,
+}
+
+impl<F: Float> Frame<F> {
+    /// The final image.
+    pub fn output(&self) -> &Image<[F; 3]> {
+        &self.post.paper
+    }
+}
+
+/// Renders a frame on the CPU: [`rasterize`], [`shade_gbuffer`], [`post_process`].
+pub fn render<F: Float>(tris: Triangles<'_>, raster: &RasterParams, params: &Params, tex: &Textures<F>) -> Frame<F> {
+    let gbuffer = rasterize::<F>(tris, raster);
+    let geometry = shade_gbuffer(&gbuffer, &ShadeParams::new(params));
+    let post = post_process(&geometry, tex, params);
+    Frame { gbuffer, geometry, post }
+}
+
+/// Converts a colour in [0,1] to 8-bit with round-to-nearest: `floor(clamp(c)·255 + 0.5)`,
+/// the Vulkan unorm conversion rule.
+#[inline]
+pub fn to_unorm8<F: Float>(c: F) -> u8 {
+    let v = crate::common::clamp01(c).to_f64() * 255.0 + 0.5;
+    v.floor() as u8
+}

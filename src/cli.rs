@@ -1,0 +1,200 @@
+//! Command-line definitions (clap). Names here are a contract: later work and outside
+//! checks depend on them.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// inkwash: render 3D scenes as watercolour or Chinese-ink paintings.
+#[derive(Parser, Debug)]
+#[command(name = "inkwash", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render a scene (an OBJ file or a built-in) as a painting.
+    Render(RenderArgs),
+    /// Apply the post passes (wobble, edges, pigment, paper) to an image.
+    Stylize(StylizeArgs),
+}
+
+/// Which renderer runs the frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Backend {
+    /// The GPU if an adapter exists, else the CPU reference with a notice on stderr.
+    Auto,
+    /// The GPU (wgpu); an error if there is no adapter.
+    Gpu,
+    /// The CPU reference renderer.
+    Cpu,
+}
+
+/// `inkwash render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// A .obj path, or a built-in scene: teapot | sphere | torus.
+    #[arg(default_value = "teapot")]
+    pub scene: String,
+    /// Painting style: watercolour (or watercolor) | ink.
+    #[arg(long, value_parser = parse_style)]
+    pub style: Option<inkwash_math::Style>,
+    /// Output PNG path.
+    #[arg(short, long, default_value = "inkwash.png")]
+    pub out: PathBuf,
+    /// Output width in pixels.
+    #[arg(long, default_value_t = 1280, value_parser = parse_size)]
+    pub width: u32,
+    /// Output height in pixels.
+    #[arg(long, default_value_t = 720, value_parser = parse_size)]
+    pub height: u32,
+    /// Renderer: auto | gpu | cpu.
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
+    /// Write every intermediate buffer (geometry colour, normals, depth, each pass) as PNG here.
+    #[arg(long, value_name = "DIR")]
+    pub dump_passes: Option<PathBuf>,
+    /// Effect parameters.
+    #[command(flatten)]
+    pub effect: EffectArgs,
+}
+
+/// `inkwash stylize`.
+#[derive(Args, Debug)]
+pub struct StylizeArgs {
+    /// The input PNG, treated as the geometry pass's output.
+    pub input: PathBuf,
+    /// Output PNG path.
+    #[arg(short, long)]
+    pub out: PathBuf,
+    /// Painting style whose post-pass defaults to use: watercolour | ink.
+    #[arg(long, value_parser = parse_style)]
+    pub style: Option<inkwash_math::Style>,
+    /// Renderer: auto | gpu | cpu.
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
+    /// Write every intermediate buffer as PNG here.
+    #[arg(long, value_name = "DIR")]
+    pub dump_passes: Option<PathBuf>,
+    /// Effect parameters.
+    #[command(flatten)]
+    pub effect: EffectArgs,
+}
+
+/// Every effect parameter; each overrides the preset, which overrides the style's defaults.
+#[derive(Args, Debug, Default)]
+pub struct EffectArgs {
+    /// TOML preset with any of the parameters below (keys are the flag names with `_`).
+    #[arg(long, value_name = "PATH.toml")]
+    pub preset: Option<PathBuf>,
+    /// Paint colour R,G,B in [0,1] (ink colour in the ink style).
+    #[arg(long, value_name = "R,G,B", value_parser = parse_vec3)]
+    pub color: Option<[f32; 3]>,
+    /// Light direction X,Y,Z in view space (x right, y up, z towards the viewer).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub light: Option<[f32; 3]>,
+    /// Cel band thresholds on N·L, strict `>`, in order.
+    #[arg(long, value_name = "A,B,C", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub cel_thresholds: Option<[f32; 3]>,
+    /// Cel band colour scales, brightest band first.
+    #[arg(long, value_name = "A,B,C,D", value_parser = parse_vec4, allow_hyphen_values = true)]
+    pub cel_scales: Option<[f32; 4]>,
+    /// Ink: width of the dark silhouette band in |N·V|.
+    #[arg(long, value_name = "W", value_parser = parse_f32, allow_hyphen_values = true)]
+    pub silhouette_width: Option<f32>,
+    /// Ink: darkness of the unlit interior, 0 (white) to 1 (full ink).
+    #[arg(long, value_name = "K", value_parser = parse_f32, allow_hyphen_values = true)]
+    pub ink_darkness: Option<f32>,
+    /// Wobble distortion D in uv units (0 = off).
+    #[arg(long, value_name = "D", value_parser = parse_f32, allow_hyphen_values = true)]
+    pub wobble: Option<f32>,
+    /// Use the centred wobble (paper − 0.5)·D.
+    #[arg(long)]
+    pub wobble_centred: bool,
+    /// Edge measure above which a pixel is an edge.
+    #[arg(long, value_name = "T", value_parser = parse_f32, allow_hyphen_values = true)]
+    pub edge_threshold: Option<f32>,
+    /// Edge darkening density (1 = off).
+    #[arg(long, value_name = "D", value_parser = parse_f32, allow_hyphen_values = true)]
+    pub edge_density: Option<f32>,
+    /// Turbulence-flow β (0 = off).
+    #[arg(long, value_name = "B", value_parser = parse_f32, allow_hyphen_values = true)]
+    pub turbulence_beta: Option<f32>,
+    /// Pigment-dispersion β (0 = off).
+    #[arg(long, value_name = "B", value_parser = parse_f32, allow_hyphen_values = true)]
+    pub dispersion_beta: Option<f32>,
+    /// Paper lighting strength (0 = off, 1 = full).
+    #[arg(long, value_name = "S", value_parser = parse_f32, allow_hyphen_values = true)]
+    pub paper_strength: Option<f32>,
+    /// Light direction for the paper normal map, view space.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub paper_light: Option<[f32; 3]>,
+    /// Grey paper texture PNG (read as luma), replacing the procedural grain.
+    #[arg(long, value_name = "PNG")]
+    pub paper_texture: Option<PathBuf>,
+    /// Grey turbulence texture PNG (read as luma), replacing the procedural noise.
+    #[arg(long, value_name = "PNG")]
+    pub turbulence_texture: Option<PathBuf>,
+    /// Paper normal-map PNG (rgb = normal·0.5 + 0.5), replacing the one derived from the grain.
+    #[arg(long, value_name = "PNG")]
+    pub paper_normal: Option<PathBuf>,
+    /// Texture tiling: one texture texel covers K output pixels.
+    #[arg(long, value_name = "K", value_parser = parse_positive)]
+    pub texture_scale: Option<f32>,
+    /// Seed of the procedural textures.
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
+
+fn parse_style(s: &str) -> Result<inkwash_math::Style, String> {
+    inkwash_math::Style::parse(s).ok_or_else(|| format!("unknown style '{s}' (expected watercolour, watercolor or ink)"))
+}
+
+fn parse_size(s: &str) -> Result<u32, String> {
+    let v: u32 = s.trim().parse().map_err(|_| format!("'{s}' is not a whole number of pixels"))?;
+    if v == 0 {
+        return Err("must be at least 1 pixel".into());
+    }
+    Ok(v)
+}
+
+/// A finite `f32`; NaN and infinities are rejected.
+pub fn parse_f32(s: &str) -> Result<f32, String> {
+    let v: f32 = s.trim().parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if !v.is_finite() {
+        return Err(format!("'{s}' is not a finite number"));
+    }
+    Ok(v)
+}
+
+fn parse_positive(s: &str) -> Result<f32, String> {
+    let v = parse_f32(s)?;
+    if v <= 0.0 {
+        return Err(format!("'{s}' must be greater than 0"));
+    }
+    Ok(v)
+}
+
+fn parse_list<const N: usize>(s: &str) -> Result<[f32; N], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != N {
+        return Err(format!("'{s}' needs {N} comma-separated numbers, got {}", parts.len()));
+    }
+    let mut out = [0.0; N];
+    for (o, p) in out.iter_mut().zip(parts) {
+        *o = parse_f32(p)?;
+    }
+    Ok(out)
+}
+
+fn parse_vec3(s: &str) -> Result<[f32; 3], String> {
+    parse_list::<3>(s)
+}
+
+fn parse_vec4(s: &str) -> Result<[f32; 4], String> {
+    parse_list::<4>(s)
+}

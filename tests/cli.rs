@@ -1,0 +1,297 @@
+//! End-to-end tests of the `inkwash` binary: the main job, every shared model, `stylize`,
+//! presets, pass dumps, and bad input (each checked for its exit code and message).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use inkwash_math::reference::{post_process, to_unorm8, Textures};
+use inkwash_math::texture::ProceduralTextures;
+use inkwash_math::{Image, Params};
+
+fn inkwash(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_inkwash"))
+        .args(args)
+        .current_dir(cwd)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn models_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models")
+}
+
+fn assert_ok(o: &Output) {
+    assert!(o.status.success(), "exit {:?}, stderr: {}", o.status.code(), stderr(o));
+}
+
+/// Asserts a failure with `code` and a single `error: …` line containing every `needle`.
+fn assert_error(o: &Output, code: i32, needles: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(code), "stderr: {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("notice:")).collect();
+    assert_eq!(lines.len(), 1, "expected one error line, got: {err}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    for n in needles {
+        assert!(lines[0].contains(n), "{:?} not in {:?}", n, lines[0]);
+    }
+    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
+}
+
+fn read_rgb(path: &Path) -> image::RgbImage {
+    image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgb8()
+}
+
+/// The painted look: white paper present, painted pixels present, not one flat colour.
+fn assert_painted(img: &image::RgbImage) {
+    let n = img.pixels().count();
+    let white = img.pixels().filter(|p| p.0.iter().all(|&c| c >= 235)).count();
+    let dark = img.pixels().filter(|p| p.0.iter().map(|&c| c as u32).sum::<u32>() < 600).count();
+    assert!(white > n / 10, "expected paper around the object: {white}/{n} light pixels");
+    assert!(dark > n / 50, "expected a painted object: {dark}/{n} painted pixels");
+    let distinct: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    assert!(distinct.len() > 50, "only {} distinct colours", distinct.len());
+}
+
+fn tempdir() -> tempfile::TempDir {
+    tempfile::tempdir().expect("temp dir")
+}
+
+#[test]
+fn render_with_no_arguments_writes_the_watercolour_teapot() {
+    let dir = tempdir();
+    let o = inkwash(&["render", "--backend", "cpu"], dir.path());
+    assert_ok(&o);
+    let img = read_rgb(&dir.path().join("inkwash.png"));
+    assert_eq!(img.dimensions(), (1280, 720));
+    assert_painted(&img);
+    // No temporary files are left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(leftovers.len(), 1, "{leftovers:?}");
+}
+
+#[test]
+fn render_every_shared_model_in_both_styles() {
+    let dir = tempdir();
+    for model in ["spot.obj", "stanford-bunny.obj", "ogre.obj", "fandisk.obj", "beast.obj"] {
+        for style in ["watercolour", "ink"] {
+            let path = models_dir().join(model);
+            let out = dir.path().join(format!("{model}-{style}.png"));
+            let o = inkwash(
+                &[
+                    "render",
+                    path.to_str().unwrap(),
+                    "--style",
+                    style,
+                    "--width",
+                    "320",
+                    "--height",
+                    "240",
+                    "--backend",
+                    "cpu",
+                    "-o",
+                    out.to_str().unwrap(),
+                ],
+                dir.path(),
+            );
+            assert_ok(&o);
+            let img = read_rgb(&out);
+            assert_eq!(img.dimensions(), (320, 240), "{model} {style}");
+            assert_painted(&img);
+        }
+    }
+}
+
+#[test]
+fn builtin_primitives_render_and_watercolor_spelling_is_accepted() {
+    let dir = tempdir();
+    for scene in ["sphere", "torus", "teapot"] {
+        let o = inkwash(
+            &["render", scene, "--style", "watercolor", "--width", "96", "--height", "64", "--backend", "cpu", "-o", "x.png"],
+            dir.path(),
+        );
+        assert_ok(&o);
+        assert_painted(&read_rgb(&dir.path().join("x.png")));
+    }
+}
+
+#[test]
+fn dump_passes_writes_every_buffer() {
+    let dir = tempdir();
+    let o = inkwash(&["render", "--width", "64", "--height", "48", "--backend", "cpu", "--dump-passes", "passes"], dir.path());
+    assert_ok(&o);
+    for name in ["geometry_color", "normals", "depth", "wobble", "edge", "pigment", "paper"] {
+        let img = read_rgb(&dir.path().join("passes").join(format!("{name}.png")));
+        assert_eq!(img.dimensions(), (64, 48), "{name}");
+    }
+    // The last pass is the output.
+    assert_eq!(read_rgb(&dir.path().join("passes/paper.png")), read_rgb(&dir.path().join("inkwash.png")));
+}
+
+/// A deterministic photo-like test image with flat regions, gradients and pure white.
+fn write_test_photo(path: &Path, w: u32, h: u32) -> image::RgbImage {
+    let img = image::RgbImage::from_fn(w, h, |x, y| {
+        if y < h / 4 {
+            image::Rgb([255, 255, 255])
+        } else if (x / 8 + y / 8) % 3 == 0 {
+            image::Rgb([40, 90, 200])
+        } else {
+            image::Rgb([(x * 255 / w) as u8, (y * 255 / h) as u8, 128])
+        }
+    });
+    img.save(path).unwrap();
+    img
+}
+
+#[test]
+fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
+    let dir = tempdir();
+    let input = write_test_photo(&dir.path().join("in.png"), 57, 41);
+    let cases: &[(&[&str], fn(&mut Params))] = &[
+        (&[], |_| {}),
+        (&["--wobble", "0.01", "--wobble-centred"], |p| {
+            p.wobble = 0.01;
+            p.wobble_centred = true
+        }),
+        (&["--edge-threshold", "0.05", "--edge-density", "3"], |p| {
+            p.edge_threshold = 0.05;
+            p.edge_density = 3.0
+        }),
+        (&["--turbulence-beta", "2.5", "--dispersion-beta", "0", "--seed", "42"], |p| {
+            p.turbulence_beta = 2.5;
+            p.dispersion_beta = 0.0;
+            p.seed = 42
+        }),
+        (&["--paper-strength", "1", "--paper-light", "0.3,0.2,1", "--texture-scale", "2"], |p| {
+            p.paper_strength = 1.0;
+            p.paper_light = [0.3, 0.2, 1.0];
+            p.texture_scale = 2.0
+        }),
+        (&["--style", "ink"], |p| *p = Params::for_style(inkwash_math::Style::Ink)),
+    ];
+    for (i, (flags, edit)) in cases.iter().enumerate() {
+        let out = format!("out{i}.png");
+        let mut args = vec!["stylize", "in.png", "-o", &out, "--backend", "cpu"];
+        args.extend_from_slice(flags);
+        let o = inkwash(&args, dir.path());
+        assert_ok(&o);
+        let got = read_rgb(&dir.path().join(&out));
+        let mut params = Params::default();
+        edit(&mut params);
+        let img = Image {
+            width: input.width(),
+            height: input.height(),
+            data: input.pixels().map(|p| p.0.map(|b| b as f32 / 255.0)).collect(),
+        };
+        let tex = Textures::<f32>::from_procedural(&ProceduralTextures::generate(img.width, img.height, params.seed));
+        let expected = post_process(&img, &tex, &params).paper;
+        let expected: Vec<u8> = expected.data.iter().flat_map(|c| c.map(to_unorm8)).collect();
+        assert_eq!(got.as_raw(), &expected, "case {i} ({flags:?})");
+        if i > 0 {
+            assert_ne!(got.as_raw(), input.as_raw(), "case {i} must change the image");
+        }
+    }
+}
+
+#[test]
+fn stylize_with_identity_effects_returns_the_input() {
+    let dir = tempdir();
+    let input = write_test_photo(&dir.path().join("in.png"), 33, 20);
+    let o = inkwash(
+        &[
+            "stylize", "in.png", "-o", "out.png", "--backend", "cpu", "--wobble", "0", "--edge-density", "1",
+            "--turbulence-beta", "0", "--dispersion-beta", "0", "--paper-strength", "0",
+        ],
+        dir.path(),
+    );
+    assert_ok(&o);
+    assert_eq!(read_rgb(&dir.path().join("out.png")), input);
+}
+
+#[test]
+fn preset_sets_parameters_and_flags_override_it() {
+    let dir = tempdir();
+    write_test_photo(&dir.path().join("in.png"), 30, 30);
+    std::fs::write(dir.path().join("p.toml"), "wobble = 0.0\nedge_density = 1.0\nturbulence_beta = 0.0\ndispersion_beta = 0.0\npaper_strength = 0.0\n").unwrap();
+    let o = inkwash(&["stylize", "in.png", "-o", "a.png", "--backend", "cpu", "--preset", "p.toml"], dir.path());
+    assert_ok(&o);
+    assert_eq!(read_rgb(&dir.path().join("a.png")), read_rgb(&dir.path().join("in.png")));
+    let o = inkwash(&["stylize", "in.png", "-o", "b.png", "--backend", "cpu", "--preset", "p.toml", "--paper-strength", "1"], dir.path());
+    assert_ok(&o);
+    assert_ne!(read_rgb(&dir.path().join("b.png")), read_rgb(&dir.path().join("in.png")));
+}
+
+#[test]
+fn bad_input_gives_one_clear_error_line() {
+    let dir = tempdir();
+    std::fs::write(dir.path().join("bad.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
+    std::fs::write(dir.path().join("empty.obj"), "").unwrap();
+    std::fs::write(dir.path().join("notpng.png"), "this is not a png").unwrap();
+    std::fs::write(dir.path().join("typo.toml"), "wobbel = 0.1\n").unwrap();
+    std::fs::write(dir.path().join("wrongtype.toml"), "seed = \"abc\"\n").unwrap();
+    write_test_photo(&dir.path().join("in.png"), 8, 8);
+
+    // Input errors: exit 1, the file named.
+    assert_error(&inkwash(&["render", "missing.obj", "--backend", "cpu"], dir.path()), 1, &["missing.obj"]);
+    assert_error(&inkwash(&["render", "bad.obj", "--backend", "cpu"], dir.path()), 1, &["bad.obj"]);
+    assert_error(&inkwash(&["render", "empty.obj", "--backend", "cpu"], dir.path()), 1, &["empty.obj"]);
+    assert_error(&inkwash(&["stylize", "nope.png", "-o", "o.png", "--backend", "cpu"], dir.path()), 1, &["nope.png"]);
+    assert_error(&inkwash(&["stylize", "notpng.png", "-o", "o.png", "--backend", "cpu"], dir.path()), 1, &["notpng.png"]);
+    assert_error(
+        &inkwash(&["stylize", "in.png", "-o", "o.png", "--backend", "cpu", "--paper-texture", "notpng.png"], dir.path()),
+        1,
+        &["notpng.png"],
+    );
+    assert_error(
+        &inkwash(&["stylize", "in.png", "-o", "o.png", "--backend", "cpu", "--preset", "typo.toml"], dir.path()),
+        1,
+        &["typo.toml", "line 1", "wobbel", "did you mean `wobble`"],
+    );
+    assert_error(
+        &inkwash(&["stylize", "in.png", "-o", "o.png", "--backend", "cpu", "--preset", "wrongtype.toml"], dir.path()),
+        1,
+        &["wrongtype.toml", "line 1"],
+    );
+    assert_error(
+        &inkwash(&["render", "sphere", "--width", "8", "--height", "8", "--backend", "cpu", "-o", "no/such/dir/o.png"], dir.path()),
+        1,
+        &["no/such/dir/o.png"],
+    );
+    // Nothing was written by any failing command.
+    assert!(!dir.path().join("o.png").exists());
+
+    // Usage errors: exit 2.
+    assert_error(&inkwash(&["render", "--width", "abc"], dir.path()), 2, &["--width"]);
+    assert_error(&inkwash(&["render", "--width", "0"], dir.path()), 2, &["--width"]);
+    assert_error(&inkwash(&["render", "--style", "oil"], dir.path()), 2, &["oil"]);
+    assert_error(&inkwash(&["render", "--color", "1,2"], dir.path()), 2, &["--color"]);
+    assert_error(&inkwash(&["render", "--edge-density", "NaN"], dir.path()), 2, &["NaN"]);
+    assert_error(&inkwash(&["render", "--texture-scale", "-1"], dir.path()), 2, &["--texture-scale"]);
+    assert_error(&inkwash(&["render", "--no-such-flag"], dir.path()), 2, &["--no-such-flag"]);
+}
+
+#[test]
+fn failed_write_keeps_the_earlier_file() {
+    let dir = tempdir();
+    let o = inkwash(&["render", "sphere", "--width", "16", "--height", "16", "--backend", "cpu", "-o", "keep.png"], dir.path());
+    assert_ok(&o);
+    let before = std::fs::read(dir.path().join("keep.png")).unwrap();
+    // A failing render (bad scene) must not touch the existing output.
+    let o = inkwash(&["render", "missing.obj", "--backend", "cpu", "-o", "keep.png"], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(std::fs::read(dir.path().join("keep.png")).unwrap(), before);
+}
+
+#[test]
+fn help_is_available_everywhere() {
+    let dir = tempdir();
+    for args in [&["--help"][..], &["render", "--help"], &["stylize", "--help"]] {
+        let o = inkwash(args, dir.path());
+        assert_ok(&o);
+        assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"));
+    }
+}
