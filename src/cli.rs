@@ -143,7 +143,7 @@ pub struct EffectArgs {
     #[arg(long, value_name = "PNG")]
     pub paper_normal: Option<PathBuf>,
     /// Texture tiling: one texture texel covers K output pixels.
-    #[arg(long, value_name = "K", value_parser = parse_positive)]
+    #[arg(long, value_name = "K", value_parser = parse_positive, allow_hyphen_values = true)]
     pub texture_scale: Option<f32>,
     /// Seed of the procedural textures.
     #[arg(long, value_name = "N")]

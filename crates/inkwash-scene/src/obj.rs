@@ -1,0 +1,442 @@
+//! Wavefront OBJ (+ MTL) loading on top of `tobj`.
+//!
+//! `tobj` does the parsing proper. In front of it sits one validating pass over the text that
+//! (a) reports every problem with the file name, line and values (tobj's errors carry neither),
+//! (b) guarantees that no input can make tobj panic (it does arithmetic on unchecked face
+//! indices, which overflows in debug builds, and unwraps short `Kd` lines in MTL files), and
+//! (c) normalises a few legal-but-unsupported constructs (`l`/`p` elements, which tobj would turn
+//! into triangles when triangulating; `v x y z w` and `v x y z r g b`; one-component `vt`;
+//! tab-separated `usemtl`/`mtllib`).
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::Path;
+
+use glam::DVec3;
+
+use crate::mesh::{normalized, smooth_normals};
+use crate::{Mesh, SceneError};
+
+/// Loads a Wavefront OBJ file into a single [`Mesh`].
+///
+/// * Quads and n-gons are triangulated (as fans), all objects/groups are merged, points and
+///   polylines (`p`, `l`) are ignored, relative (negative) indices work.
+/// * Colours: an object whose `usemtl` material has a `Kd` in a readable `mtllib` gets that
+///   colour (clamped to `[0, 1]`, alpha 1) on all its vertices; everything else gets alpha 0
+///   ("use the paint colour"). A missing or unreadable MTL file is not an error.
+/// * Normals: the file's `vn` where present, finite and nonzero (renormalised); otherwise smooth
+///   area-weighted normals computed from the triangles (vertices at identical positions are
+///   welded for this, so texture seams do not show).
+///
+/// Never panics, whatever the file holds.
+///
+/// # Errors
+/// [`SceneError`] naming `path` and the problem: unreadable file, empty file, no faces, a face
+/// index out of range, a non-finite vertex coordinate, or an unparsable line (with its number).
+pub fn load_obj(path: &Path) -> Result<Mesh, SceneError> {
+    let bytes = fs::read(path).map_err(|e| SceneError::Read {
+        file: path.to_path_buf(),
+        reason: io_reason(&e),
+    })?;
+    let text = String::from_utf8_lossy(&bytes);
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    parse_obj(path, text, &|name: &Path| read_mtl(&dir, name))
+}
+
+/// `io::Error`'s message without the " (os error 2)" suffix.
+fn io_reason(e: &std::io::Error) -> String {
+    let s = e.to_string();
+    match s.rfind(" (os error ") {
+        Some(i) if s.ends_with(')') => s[..i].to_string(),
+        _ => s,
+    }
+}
+
+/// Reads the MTL library `name` (as written after `mtllib`) relative to `dir`. If that fails and
+/// the name contains spaces, it is taken as a list of libraries (`mtllib a.mtl b.mtl`).
+fn read_mtl(dir: &Path, name: &Path) -> Option<String> {
+    let read = |p: &Path| {
+        fs::read(dir.join(p))
+            .ok()
+            .map(|b| String::from_utf8_lossy(&b).into_owned())
+    };
+    if let Some(text) = read(name) {
+        return Some(text);
+    }
+    let parts: Vec<String> = name
+        .to_str()?
+        .split_whitespace()
+        .filter_map(|p| read(Path::new(p)))
+        .collect();
+    (!parts.is_empty()).then(|| parts.join("\n"))
+}
+
+/// Converts tobj's (private) float type: f32, or f64 if some crate enables its `use_f64` feature.
+fn f<T: Into<f64>>(x: T) -> f32 {
+    x.into() as f32
+}
+
+/// Parses OBJ text. `file` is only used in messages and `mtl` resolves `mtllib` names to their
+/// text (`None`: unavailable).
+pub(crate) fn parse_obj(
+    file: &Path,
+    text: &str,
+    mtl: &dyn Fn(&Path) -> Option<String>,
+) -> Result<Mesh, SceneError> {
+    if text.trim().is_empty() {
+        return Err(SceneError::Empty {
+            file: file.to_path_buf(),
+        });
+    }
+    let prepared = prepare(file, text)?;
+    // `..Default::default()`: tobj's `merging`/`reordering` features add fields.
+    #[allow(clippy::needless_update)]
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
+    let (models, materials) =
+        tobj::load_obj_buf(&mut prepared.as_bytes(), &options, |name| match mtl(name) {
+            Some(t) => tobj::load_mtl_buf(&mut sanitize_mtl(&t).as_bytes()),
+            None => Err(tobj::LoadError::OpenFileFailed),
+        })
+        .map_err(|e| SceneError::Malformed {
+            file: file.to_path_buf(),
+            problem: match e {
+                tobj::LoadError::FaceVertexOutOfBounds
+                | tobj::LoadError::FaceTexCoordOutOfBounds
+                | tobj::LoadError::FaceNormalOutOfBounds => format!(
+                    "{e}: a face refers forward to an element defined after the end of its group \
+                     (not supported)"
+                ),
+                _ => e.to_string(),
+            },
+        })?;
+    let materials = materials.unwrap_or_default();
+
+    let total: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
+    if total > u32::MAX as usize {
+        return Err(SceneError::Malformed {
+            file: file.to_path_buf(),
+            problem: format!("{total} vertices do not fit 32-bit indices"),
+        });
+    }
+    let mut mesh = Mesh {
+        positions: Vec::with_capacity(total),
+        normals: Vec::with_capacity(total),
+        colors: Vec::with_capacity(total),
+        indices: Vec::new(),
+    };
+    let mut needs_normal = Vec::with_capacity(total);
+    for model in &models {
+        let m = &model.mesh;
+        let n = m.positions.len() / 3;
+        let base = mesh.positions.len() as u32;
+        let colour = m
+            .material_id
+            .and_then(|id| materials.get(id))
+            .and_then(|mat| mat.diffuse)
+            .map(|kd| kd.map(f))
+            .filter(|kd| kd.iter().all(|c| c.is_finite()))
+            .map_or([0.0; 4], |[r, g, b]| {
+                [r.clamp(0.0, 1.0), g.clamp(0.0, 1.0), b.clamp(0.0, 1.0), 1.0]
+            });
+        let has_normals = m.normals.len() == m.positions.len();
+        for v in 0..n {
+            mesh.positions.push([
+                f(m.positions[3 * v]),
+                f(m.positions[3 * v + 1]),
+                f(m.positions[3 * v + 2]),
+            ]);
+            let normal = if has_normals {
+                normalized(DVec3::new(
+                    f(m.normals[3 * v]).into(),
+                    f(m.normals[3 * v + 1]).into(),
+                    f(m.normals[3 * v + 2]).into(),
+                ))
+            } else {
+                None
+            };
+            needs_normal.push(normal.is_none());
+            mesh.normals.push(normal.unwrap_or([0.0, 1.0, 0.0]));
+            mesh.colors.push(colour);
+        }
+        // Drop any incomplete trailing triangle (cannot happen with `triangulate`, but cheap).
+        let whole = m.indices.len() / 3 * 3;
+        mesh.indices
+            .extend(m.indices[..whole].iter().map(|&i| i.saturating_add(base)));
+    }
+    if mesh.indices.is_empty() {
+        return Err(SceneError::NoFaces {
+            file: file.to_path_buf(),
+        });
+    }
+    // Indices from tobj are in range by construction; positions were checked in `prepare`.
+    // Check anyway rather than hand the renderer something out of range.
+    if let Some(&bad) = mesh.indices.iter().find(|&&i| i as usize >= total) {
+        return Err(SceneError::Malformed {
+            file: file.to_path_buf(),
+            problem: format!("internal: index {bad} out of range for {total} vertices"),
+        });
+    }
+    if needs_normal.iter().any(|&b| b) {
+        let computed = smooth_normals(&mesh.positions, &mesh.indices);
+        for ((n, c), need) in mesh.normals.iter_mut().zip(computed).zip(needs_normal) {
+            if need {
+                *n = c;
+            }
+        }
+    }
+    Ok(mesh)
+}
+
+/// The first whitespace-separated word of a line, and the rest after it (untrimmed).
+fn keyword(line: &str) -> (&str, &str) {
+    let t = line.trim_start();
+    match t.find(char::is_whitespace) {
+        Some(i) => (&t[..i], &t[i..]),
+        None => (t, ""),
+    }
+}
+
+/// A line for an error message: trimmed, at most 80 characters.
+fn excerpt(line: &str) -> String {
+    let t = line.trim();
+    match t.char_indices().nth(80) {
+        Some((i, _)) => format!("{}...", &t[..i]),
+        None => t.to_string(),
+    }
+}
+
+const KINDS: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+
+/// Validates the whole file and returns the text tobj should parse (same line count).
+fn prepare(file: &Path, text: &str) -> Result<String, SceneError> {
+    let parse_err = |line: usize, text: &str, problem: &str| SceneError::Parse {
+        file: file.to_path_buf(),
+        line,
+        problem: problem.to_string(),
+        text: excerpt(text),
+    };
+
+    // Pass 1: how many of each element the file defines (absolute indices may refer forward).
+    let mut totals = [0usize; 3];
+    for line in text.lines() {
+        match keyword(line).0 {
+            "v" => totals[0] += 1,
+            "vt" => totals[1] += 1,
+            "vn" => totals[2] += 1,
+            _ => {}
+        }
+    }
+
+    // Pass 2: validate and normalise.
+    let mut out = String::with_capacity(text.len() + 64);
+    let mut seen = [0usize; 3];
+    let mut faces = 0usize;
+    let mut has_face = false;
+    for (i, line) in text.lines().enumerate() {
+        let ln = i + 1;
+        let (kw, rest) = keyword(line);
+        // Trailing `# comments` on data lines (some exporters write them; tobj would choke).
+        let (line, rest) = match (kw, rest.find('#')) {
+            ("v" | "vt" | "vn" | "f", Some(h)) => {
+                (&line[..line.len() - rest.len() + h], &rest[..h])
+            }
+            _ => (line, rest),
+        };
+        match kw {
+            "v" => {
+                seen[0] += 1;
+                let mut words = rest.split_whitespace();
+                let mut c = [0f32; 3];
+                for x in &mut c {
+                    *x = words.next().and_then(|w| w.parse().ok()).ok_or_else(|| {
+                        parse_err(ln, line, "a vertex needs three numeric coordinates")
+                    })?;
+                }
+                if !c.iter().all(|x| x.is_finite()) {
+                    return Err(SceneError::NonFinite {
+                        file: file.to_path_buf(),
+                        vertex: seen[0],
+                        line: ln,
+                        position: c,
+                    });
+                }
+                if words.next().is_some() {
+                    // Drop the weight / vertex colour: tobj would divide by w (a rational-curve
+                    // weight, meaningless for polygons) or fail on partial colours.
+                    let _ = write!(out, "v {} {} {}", c[0], c[1], c[2]);
+                } else {
+                    out.push_str(line);
+                }
+            }
+            "vt" => {
+                seen[1] += 1;
+                let mut uv = [0f32; 2];
+                for (w, x) in rest.split_whitespace().take(2).zip(&mut uv) {
+                    *x = w
+                        .parse()
+                        .map_err(|_| parse_err(ln, line, "a texture coordinate must be numeric"))?;
+                }
+                let _ = write!(out, "vt {} {}", uv[0], uv[1]);
+            }
+            "vn" => {
+                seen[2] += 1;
+                let mut words = rest.split_whitespace();
+                for _ in 0..3 {
+                    words
+                        .next()
+                        .and_then(|w| w.parse::<f32>().ok())
+                        .ok_or_else(|| {
+                            parse_err(ln, line, "a normal needs three numeric components")
+                        })?;
+                }
+                out.push_str(line);
+            }
+            "f" => {
+                faces += 1;
+                let corners = rest.split_whitespace().count();
+                if corners >= 3 {
+                    for corner in rest.split_whitespace() {
+                        check_corner(corner, &seen, &totals).map_err(|p| match p {
+                            CornerProblem::Syntax(msg) => parse_err(ln, line, msg),
+                            CornerProblem::Absolute { kind, index } => {
+                                SceneError::IndexOutOfRange {
+                                    file: file.to_path_buf(),
+                                    face: faces,
+                                    line: ln,
+                                    what: KINDS[kind],
+                                    index,
+                                    count: totals[kind],
+                                }
+                            }
+                            CornerProblem::Relative { kind, index } => {
+                                SceneError::RelativeIndexOutOfRange {
+                                    file: file.to_path_buf(),
+                                    face: faces,
+                                    line: ln,
+                                    what: KINDS[kind],
+                                    index,
+                                    count: seen[kind],
+                                }
+                            }
+                        })?;
+                    }
+                    has_face = true;
+                    out.push_str(line);
+                }
+                // Faces with fewer than three corners are dropped (they have no area).
+            }
+            // Points and polylines are not surfaces; tobj would triangulate `l a b c`.
+            "p" | "l" => {}
+            "usemtl" | "mtllib" => {
+                // tobj splits these at the first *space* only and fails on an empty name.
+                let name = rest.trim();
+                if !name.is_empty() {
+                    out.push_str(kw);
+                    out.push(' ');
+                    out.push_str(name);
+                }
+            }
+            _ => out.push_str(line),
+        }
+        out.push('\n');
+    }
+    if !has_face {
+        return Err(SceneError::NoFaces {
+            file: file.to_path_buf(),
+        });
+    }
+    Ok(out)
+}
+
+enum CornerProblem {
+    Syntax(&'static str),
+    Absolute { kind: usize, index: i64 },
+    Relative { kind: usize, index: i64 },
+}
+
+/// Checks one face corner `v`, `v/vt`, `v//vn` or `v/vt/vn` against the element counts:
+/// `seen` (defined so far, for relative indices) and `totals` (in the whole file).
+fn check_corner(corner: &str, seen: &[usize; 3], totals: &[usize; 3]) -> Result<(), CornerProblem> {
+    for (kind, part) in corner.split('/').enumerate() {
+        if kind >= 3 {
+            return Err(CornerProblem::Syntax(
+                "a face corner has more than three indices (v/vt/vn)",
+            ));
+        }
+        if part.is_empty() {
+            if kind == 0 {
+                return Err(CornerProblem::Syntax(
+                    "a face corner lacks its vertex index",
+                ));
+            }
+            continue;
+        }
+        let index: i64 = part
+            .parse()
+            .map_err(|_| CornerProblem::Syntax("a face index is not an integer"))?;
+        // tobj ignores texture/normal indices when the file has none of that element.
+        if kind > 0 && totals[kind] == 0 {
+            continue;
+        }
+        if index == 0 {
+            return Err(CornerProblem::Syntax(
+                "face index 0 (OBJ indices start at 1)",
+            ));
+        }
+        if index > 0 {
+            if index.unsigned_abs() > totals[kind] as u64 {
+                return Err(CornerProblem::Absolute { kind, index });
+            }
+        } else if index.unsigned_abs() > seen[kind] as u64 {
+            return Err(CornerProblem::Relative { kind, index });
+        }
+    }
+    Ok(())
+}
+
+/// Keeps only what we use from an MTL file (material names and `Kd`), in a form tobj cannot fail
+/// or panic on: `Kd r` means grey `r r r`, unnamed materials get a placeholder name, `Kd spectral`
+/// / `Kd xyz` and malformed `Kd` lines are dropped.
+fn sanitize_mtl(text: &str) -> String {
+    let mut out = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let (kw, rest) = keyword(line);
+        match kw {
+            "newmtl" => {
+                let name = rest.trim();
+                if name.is_empty() {
+                    let _ = writeln!(out, "newmtl <unnamed material at line {}>", i + 1);
+                } else {
+                    let _ = writeln!(out, "newmtl {name}");
+                }
+            }
+            "Kd" => {
+                let values: Option<Vec<f32>> = rest
+                    .split_whitespace()
+                    .take(3)
+                    .map(|w| w.parse().ok())
+                    .collect();
+                let rgb = match values.as_deref() {
+                    Some(&[g]) => [g; 3],
+                    Some(&[r, g, b]) => [r, g, b],
+                    _ => continue,
+                };
+                if rgb.iter().all(|c| c.is_finite()) {
+                    let _ = writeln!(out, "Kd {} {} {}", rgb[0], rgb[1], rgb[2]);
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;
