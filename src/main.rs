@@ -3,14 +3,10 @@
 //! Exit codes: 0 success, 1 input or runtime error, 2 usage error. Every error is one line,
 //! `error: …`, naming the file and the problem; no panic or backtrace reaches the user.
 
-mod cli;
-mod commands;
-mod output;
-mod setup;
-
 use std::process::ExitCode;
 
 use clap::Parser;
+use inkwash::{cli, commands};
 
 fn main() -> ExitCode {
     // A panic is a bug, but the user still gets one line and exit code 1.

@@ -83,7 +83,7 @@ impl Params {
     pub fn for_style(style: Style) -> Params {
         let watercolour = Params {
             style: Style::Watercolour,
-            color: [0.25, 0.45, 0.78],
+            color: [0.42, 0.62, 0.95],
             light: [-0.45, 0.6, 0.65],
             cel_thresholds: [0.95, 0.5, 0.25],
             cel_scales: [1.0, 0.6, 0.4, 0.2],
@@ -92,10 +92,10 @@ impl Params {
             wobble: 0.003,
             wobble_centred: false,
             edge_threshold: 0.02,
-            edge_density: 1.8,
-            turbulence_beta: 0.7,
+            edge_density: 1.5,
+            turbulence_beta: 0.6,
             dispersion_beta: 0.5,
-            paper_strength: 0.6,
+            paper_strength: 0.5,
             paper_light: [0.0, 0.0, 1.0],
             texture_scale: 1.0,
             seed: 1,
