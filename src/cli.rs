@@ -40,9 +40,6 @@ pub struct RenderArgs {
     /// A .obj path, or a built-in scene: teapot | sphere | torus.
     #[arg(default_value = "teapot")]
     pub scene: String,
-    /// Painting style: watercolour (or watercolor) | ink.
-    #[arg(long, value_parser = parse_style)]
-    pub style: Option<inkwash_math::Style>,
     /// Output PNG path.
     #[arg(short, long, default_value = "inkwash.png")]
     pub out: PathBuf,
@@ -52,15 +49,26 @@ pub struct RenderArgs {
     /// Output height in pixels.
     #[arg(long, default_value_t = 720, value_parser = parse_size)]
     pub height: u32,
+    /// Style, backend, pass dumps.
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Effect parameters.
+    #[command(flatten)]
+    pub effect: EffectArgs,
+}
+
+/// The options `render` and `stylize` share, besides the effect parameters.
+#[derive(Args, Debug)]
+pub struct CommonArgs {
+    /// Painting style: watercolour (or watercolor) | ink.
+    #[arg(long, value_parser = parse_style)]
+    pub style: Option<inkwash_math::Style>,
     /// Renderer: auto | gpu | cpu.
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
     /// Write every intermediate buffer (geometry colour, normals, depth, each pass) as PNG here.
     #[arg(long, value_name = "DIR")]
     pub dump_passes: Option<PathBuf>,
-    /// Effect parameters.
-    #[command(flatten)]
-    pub effect: EffectArgs,
 }
 
 /// `inkwash stylize`.
@@ -71,15 +79,9 @@ pub struct StylizeArgs {
     /// Output PNG path.
     #[arg(short, long)]
     pub out: PathBuf,
-    /// Painting style whose post-pass defaults to use: watercolour | ink.
-    #[arg(long, value_parser = parse_style)]
-    pub style: Option<inkwash_math::Style>,
-    /// Renderer: auto | gpu | cpu.
-    #[arg(long, value_enum, default_value_t = Backend::Auto)]
-    pub backend: Backend,
-    /// Write every intermediate buffer as PNG here.
-    #[arg(long, value_name = "DIR")]
-    pub dump_passes: Option<PathBuf>,
+    /// Style (whose post-pass defaults apply), backend, pass dumps.
+    #[command(flatten)]
+    pub common: CommonArgs,
     /// Effect parameters.
     #[command(flatten)]
     pub effect: EffectArgs,
