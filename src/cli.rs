@@ -69,6 +69,26 @@ pub struct CommonArgs {
     /// Write every intermediate buffer (geometry colour, normals, depth, each pass) as PNG here.
     #[arg(long, value_name = "DIR")]
     pub dump_passes: Option<PathBuf>,
+    /// Render N frames (for timing); the last one is written.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub repeat: u32,
+    /// Write per-pass GPU timings as JSON here.
+    #[arg(long, value_name = "PATH.json")]
+    pub timings: Option<PathBuf>,
+    /// GPU post chain: multipass | fused.
+    #[arg(long, default_value = "multipass", value_parser = parse_variant)]
+    pub variant: inkwash_gpu::Variant,
+    /// GPU intermediate format: rgba8unorm | rgba16float | rgba32float.
+    #[arg(long, default_value = "rgba16float", value_parser = parse_format)]
+    pub intermediate_format: inkwash_gpu::IntermediateFormat,
+}
+
+fn parse_variant(s: &str) -> Result<inkwash_gpu::Variant, String> {
+    s.parse().map_err(|e| format!("{e}"))
+}
+
+fn parse_format(s: &str) -> Result<inkwash_gpu::IntermediateFormat, String> {
+    s.parse().map_err(|e| format!("{e}"))
 }
 
 /// `inkwash stylize`.

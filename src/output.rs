@@ -9,6 +9,20 @@ use inkwash_math::reference::to_unorm8;
 
 /// Encodes `img` as PNG to `path` atomically (temporary file + rename).
 pub fn write_png_atomic(path: &Path, img: &image::DynamicImage) -> Result<()> {
+    write_atomic_with(path, |w| img.write_to(w, image::ImageFormat::Png).map_err(|e| e.to_string()))
+}
+
+/// Writes `bytes` to `path` atomically (temporary file + rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_with(path, |w| std::io::Write::write_all(w, bytes).map_err(|e| e.to_string()))
+}
+
+/// Writes `path` atomically: `write` fills a temporary file beside it, which is synced and
+/// renamed over `path` only on success; on failure it is removed and `path` is untouched.
+fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::result::Result<(), String>,
+) -> Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -18,7 +32,7 @@ pub fn write_png_atomic(path: &Path, img: &image::DynamicImage) -> Result<()> {
     let result = (|| -> Result<()> {
         let file = std::fs::File::create(&tmp).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         let mut w = std::io::BufWriter::new(file);
-        img.write_to(&mut w, image::ImageFormat::Png).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+        write(&mut w).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         let file = w.into_inner().map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e.error()))?;
         file.sync_all().map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         std::fs::rename(&tmp, path).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;

@@ -1,7 +1,11 @@
 //! Rendering a scene or stylizing an image on a backend, returning the final image and, on
 //! request, every intermediate buffer under its stable name.
+//!
+//! An [`Engine`] is created once and renders many frames (`--repeat`, turntables, batches,
+//! goldens), so the GPU pipelines, the uploaded mesh and the textures are reused.
 
-use anyhow::Result;
+use anyhow::{Context, Result};
+use inkwash_gpu::{GpuContext, GpuError, GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions, Timings, Variant};
 use inkwash_math::image::Image;
 use inkwash_math::raster::{RasterParams, Triangles};
 use inkwash_math::reference::{self, PostImages, Textures};
@@ -16,9 +20,10 @@ pub struct Rendered {
     /// The final image, 8-bit RGB.
     pub output: image::RgbImage,
     /// `(name, image)` for every intermediate buffer, in pipeline order, when requested:
-    /// `geometry_color`, `normals`, `depth` (render only), `wobble`, `edge`, `pigment`, `paper`.
+    /// `geometry_color`, `normals`, `depth` (render only; `input` for stylize), then `wobble`,
+    /// `edge`, `pigment`, `paper` (or `fused` for the fused GPU variant).
     pub buffers: Vec<(&'static str, image::DynamicImage)>,
-    /// The backend that ran, after `auto` was resolved.
+    /// The backend that ran, after `auto` was resolved: `cpu` or `gpu`.
     pub backend: &'static str,
 }
 
@@ -26,6 +31,8 @@ pub struct Rendered {
 pub struct Scene {
     /// The mesh.
     pub mesh: inkwash_scene::Mesh,
+    /// The camera it was framed with.
+    pub camera: inkwash_scene::OrbitCamera,
     /// Camera matrices and raster settings.
     pub raster: RasterParams,
 }
@@ -36,6 +43,12 @@ impl Scene {
         let mesh = inkwash_scene::load_scene(spec).map_err(anyhow::Error::new)?;
         let aspect = width as f32 / height as f32;
         let camera = inkwash_scene::framed_camera(&mesh, aspect);
+        Ok(Scene::with_camera(mesh, camera, width, height))
+    }
+
+    /// A scene seen through `camera` at `width × height`.
+    pub fn with_camera(mesh: inkwash_scene::Mesh, camera: inkwash_scene::OrbitCamera, width: u32, height: u32) -> Scene {
+        let aspect = width as f32 / height as f32;
         let raster = RasterParams {
             view: camera.view().as_dmat4(),
             proj: camera.proj(aspect).as_dmat4(),
@@ -43,7 +56,15 @@ impl Scene {
             height,
             cull_back_faces: false,
         };
-        Ok(Scene { mesh, raster })
+        Scene { mesh, camera, raster }
+    }
+
+    /// The same scene with the camera orbited by `yaw` radians (turntables).
+    pub fn orbited(&self, yaw: f32) -> RasterParams {
+        let mut camera = self.camera;
+        camera.orbit(yaw, 0.0);
+        let aspect = self.raster.width as f32 / self.raster.height as f32;
+        RasterParams { view: camera.view().as_dmat4(), proj: camera.proj(aspect).as_dmat4(), ..self.raster }
     }
 
     /// The mesh as borrowed triangle arrays.
@@ -57,23 +78,164 @@ impl Scene {
     }
 }
 
-/// Which renderer runs, after `--backend auto` is resolved.
-enum Resolved {
-    Cpu,
+/// How to build an [`Engine`].
+#[derive(Clone, Copy, Debug)]
+pub struct EngineOptions {
+    /// `auto`, `gpu` or `cpu`.
+    pub backend: Backend,
+    /// GPU post-chain variant.
+    pub variant: Variant,
+    /// GPU intermediate format.
+    pub intermediate_format: IntermediateFormat,
+    /// Read back every intermediate buffer.
+    pub collect_buffers: bool,
+    /// Measure the copy floor after each GPU frame (for `--timings`).
+    pub measure_copy_floor: bool,
 }
 
-fn resolve_backend(b: Backend) -> Result<Resolved> {
-    match b {
-        Backend::Cpu => Ok(Resolved::Cpu),
-        Backend::Auto => {
-            eprintln!("notice: no GPU backend in this build; using the CPU reference renderer");
-            Ok(Resolved::Cpu)
+impl Default for EngineOptions {
+    fn default() -> Self {
+        EngineOptions {
+            backend: Backend::Auto,
+            variant: Variant::Multipass,
+            intermediate_format: IntermediateFormat::Rgba16Float,
+            collect_buffers: false,
+            measure_copy_floor: false,
         }
-        Backend::Gpu => anyhow::bail!("--backend gpu: this build has no GPU backend yet; use --backend cpu"),
     }
 }
 
-/// Renders `scene` with `params` and `textures` (sized like the output) on `backend`.
+/// A renderer on a resolved backend: the CPU reference (f32) or the wgpu pipeline.
+pub enum Engine {
+    /// The CPU reference renderer.
+    Cpu {
+        /// Read back every intermediate.
+        collect: bool,
+    },
+    /// The GPU pipeline.
+    Gpu(Box<GpuRenderer>),
+}
+
+impl Engine {
+    /// Resolves the backend: `gpu` needs an adapter (an error says how to get one); `auto`
+    /// uses one if there is one, else the CPU with a one-line notice on stderr.
+    pub fn new(opts: EngineOptions) -> Result<Engine> {
+        let cpu = Engine::Cpu { collect: opts.collect_buffers };
+        if opts.backend == Backend::Cpu {
+            return Ok(cpu);
+        }
+        let ctx = match GpuContext::new() {
+            Ok(ctx) => ctx,
+            Err(GpuError::NoAdapter { reason }) if opts.backend == Backend::Auto => {
+                eprintln!("notice: no GPU adapter ({reason}); using the CPU reference renderer");
+                return Ok(cpu);
+            }
+            Err(e) => return Err(anyhow::Error::new(e).context("--backend gpu")),
+        };
+        let ropts = RenderOptions {
+            variant: opts.variant,
+            intermediate_format: opts.intermediate_format,
+            collect_passes: opts.collect_buffers,
+            measure_copy_floor: opts.measure_copy_floor,
+            ..RenderOptions::default()
+        };
+        Ok(Engine::Gpu(Box::new(GpuRenderer::new(&ctx, ropts)?)))
+    }
+
+    /// `cpu` or `gpu`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Engine::Cpu { .. } => "cpu",
+            Engine::Gpu(_) => "gpu",
+        }
+    }
+
+    /// The GPU's accumulated per-pass timings; `None` on the CPU.
+    pub fn timings(&self) -> Option<Timings> {
+        match self {
+            Engine::Cpu { .. } => None,
+            Engine::Gpu(r) => Some(r.timings()),
+        }
+    }
+
+    /// Renders `scene` seen with `raster` (usually `scene.raster`) with `params` and
+    /// `textures` (sized like the output).
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        raster: &RasterParams,
+        params: &Params,
+        textures: &ProceduralTextures,
+    ) -> Result<Rendered> {
+        match self {
+            Engine::Cpu { collect } => {
+                let tex = Textures::<f32>::from_procedural(textures);
+                let frame = reference::render::<f32>(scene.triangles(), raster, params, &tex);
+                let mut buffers = Vec::new();
+                if *collect {
+                    buffers.push(("geometry_color", rgb8(&frame.geometry)));
+                    buffers.push(("normals", rgb8(&frame.gbuffer.normal.map(encode_normal))));
+                    buffers.push(("depth", grey8(&frame.gbuffer.depth)));
+                    buffers.extend(post_buffers(&frame.post));
+                }
+                Ok(Rendered { output: rgb8(frame.output()).into_rgb8(), buffers, backend: "cpu" })
+            }
+            Engine::Gpu(r) => {
+                let frame = r.render(scene.triangles(), raster, params, textures).context("GPU render")?;
+                Ok(gpu_rendered(frame))
+            }
+        }
+    }
+
+    /// Applies the post passes to `input` (RGB in [0,1]).
+    pub fn stylize(&mut self, input: &Image<[f32; 3]>, params: &Params, textures: &ProceduralTextures) -> Result<Rendered> {
+        match self {
+            Engine::Cpu { collect } => {
+                let tex = Textures::<f32>::from_procedural(textures);
+                let post = reference::post_process(input, &tex, params);
+                let mut buffers = Vec::new();
+                if *collect {
+                    buffers.push(("input", rgb8(input)));
+                    buffers.extend(post_buffers(&post));
+                }
+                Ok(Rendered { output: rgb8(&post.paper).into_rgb8(), buffers, backend: "cpu" })
+            }
+            Engine::Gpu(r) => {
+                let frame = r.stylize(input, params, textures).context("GPU stylize")?;
+                Ok(gpu_rendered(frame))
+            }
+        }
+    }
+}
+
+/// The GPU frame's buffers under the stable dump names.
+fn gpu_rendered(frame: GpuFrame) -> Rendered {
+    let mut buffers = Vec::new();
+    for (name, buf) in &frame.passes {
+        let stable: &'static str = match name.as_str() {
+            "geometry" => "geometry_color",
+            "input" => "input",
+            "geometry.normal" => "normals",
+            "geometry.depth" => "depth",
+            "wobble" => "wobble",
+            "edge" => "edge",
+            "pigment" => "pigment",
+            "paper" => "paper",
+            "fused" => "fused",
+            _ => continue,
+        };
+        let img = match stable {
+            "normals" => rgb8(&buf.rgb().map(encode_normal)),
+            "depth" => grey8(&buf.channel(0)),
+            _ => rgb8(&buf.rgb()),
+        };
+        buffers.push((stable, img));
+    }
+    let output = image::DynamicImage::ImageRgba8(frame.output).into_rgb8();
+    Rendered { output, buffers, backend: "gpu" }
+}
+
+/// Renders `scene` on a one-off engine for `backend` (convenience for single images).
 pub fn render_scene(
     scene: &Scene,
     params: &Params,
@@ -81,23 +243,11 @@ pub fn render_scene(
     backend: Backend,
     collect_buffers: bool,
 ) -> Result<Rendered> {
-    match resolve_backend(backend)? {
-        Resolved::Cpu => {
-            let tex = Textures::<f32>::from_procedural(textures);
-            let frame = reference::render::<f32>(scene.triangles(), &scene.raster, params, &tex);
-            let mut buffers = Vec::new();
-            if collect_buffers {
-                buffers.push(("geometry_color", rgb8(&frame.geometry)));
-                buffers.push(("normals", rgb8(&frame.gbuffer.normal.map(encode_normal))));
-                buffers.push(("depth", grey8(&frame.gbuffer.depth)));
-                buffers.extend(post_buffers(&frame.post));
-            }
-            Ok(Rendered { output: rgb8(frame.output()).into_rgb8(), buffers, backend: "cpu" })
-        }
-    }
+    let mut engine = Engine::new(EngineOptions { backend, collect_buffers, ..EngineOptions::default() })?;
+    engine.render(scene, &scene.raster, params, textures)
 }
 
-/// Applies the post passes to `input` (RGB in [0,1]) on `backend`.
+/// Stylizes `input` on a one-off engine for `backend`.
 pub fn stylize_image(
     input: &Image<[f32; 3]>,
     params: &Params,
@@ -105,18 +255,8 @@ pub fn stylize_image(
     backend: Backend,
     collect_buffers: bool,
 ) -> Result<Rendered> {
-    match resolve_backend(backend)? {
-        Resolved::Cpu => {
-            let tex = Textures::<f32>::from_procedural(textures);
-            let post = reference::post_process(input, &tex, params);
-            let mut buffers = Vec::new();
-            if collect_buffers {
-                buffers.push(("input", rgb8(input)));
-                buffers.extend(post_buffers(&post));
-            }
-            Ok(Rendered { output: rgb8(&post.paper).into_rgb8(), buffers, backend: "cpu" })
-        }
-    }
+    let mut engine = Engine::new(EngineOptions { backend, collect_buffers, ..EngineOptions::default() })?;
+    engine.stylize(input, params, textures)
 }
 
 /// A view-space normal as a colour: `n·0.5 + 0.5` of the normalised normal (zero stays grey).

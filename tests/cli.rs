@@ -295,3 +295,49 @@ fn help_is_available_everywhere() {
         assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"));
     }
 }
+
+/// The GPU backend through the CLI: same image as the CPU backend except along
+/// rasterisation edges, `--timings` in the schema, `--repeat`, both variants.
+#[test]
+fn gpu_backend_matches_cpu_and_writes_timings() {
+    let Some(_ctx) = inkwash_gpu::test_context("cli: gpu_backend_matches_cpu_and_writes_timings") else {
+        return;
+    };
+    let dir = tempdir();
+    let size = ["--width", "160", "--height", "120"];
+    for (variant, style) in [("multipass", "watercolour"), ("fused", "ink")] {
+        let mut gpu = vec!["render", "--style", style, "--backend", "gpu", "-o", "gpu.png", "--variant", variant];
+        gpu.extend_from_slice(&size);
+        gpu.extend_from_slice(&["--repeat", "3", "--timings", "t.json"]);
+        assert_ok(&inkwash(&gpu, dir.path()));
+        let mut cpu = vec!["render", "--style", style, "--backend", "cpu", "-o", "cpu.png"];
+        cpu.extend_from_slice(&size);
+        assert_ok(&inkwash(&cpu, dir.path()));
+        let (a, b) = (read_rgb(&dir.path().join("gpu.png")), read_rgb(&dir.path().join("cpu.png")));
+        let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| (0..3).any(|k| p[k].abs_diff(q[k]) > 2)).count();
+        // Mesa lavapipe (llvmpipe 15, Vulkan): only pixels on triangle edges differ (fixed-point
+        // vs f32 edge functions), and the edge/wobble passes spread each by a few pixels: < 2%.
+        assert!(differing * 50 < (a.width() * a.height()) as usize, "{variant}: {differing} pixels differ by > 2/255");
+        let t: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("t.json")).unwrap()).unwrap();
+        assert_eq!(t["frames"], 3);
+        assert_eq!(t["variant"], variant);
+        assert_eq!(t["width"], 160);
+        assert!(t["adapter"]["name"].as_str().is_some_and(|n| !n.is_empty()));
+        assert!(t["copy_floor_median_ms"].as_f64().unwrap() > 0.0);
+        assert!(t["frame_median_ms"].as_f64().unwrap() > 0.0);
+        let passes = t["passes"].as_array().unwrap();
+        assert!(passes.iter().any(|p| p["name"] == "geometry" && p["runs"] == 3));
+    }
+    // Identity parameters: every post pass is listed as skipped.
+    let mut args = vec![
+        "render", "--backend", "gpu", "-o", "id.png", "--timings", "id.json", "--wobble", "0", "--edge-density", "1",
+        "--turbulence-beta", "0", "--dispersion-beta", "0", "--paper-strength", "0",
+    ];
+    args.extend_from_slice(&size);
+    assert_ok(&inkwash(&args, dir.path()));
+    let t: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("id.json")).unwrap()).unwrap();
+    for pass in ["wobble", "edge", "pigment", "paper"] {
+        let p = t["passes"].as_array().unwrap().iter().find(|p| p["name"] == pass).expect(pass);
+        assert_eq!(p["skipped"], true, "{pass}");
+    }
+}

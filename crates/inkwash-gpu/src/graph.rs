@@ -1,0 +1,686 @@
+//! The frame graph: each pass is a function of its input [`Handle`]s and parameters that
+//! returns its output handle (kajiya's style).
+//!
+//! Skipping is part of the design:
+//!
+//! 1. **Identity passes** are a plain `if` that returns the input handle (wobble `D = 0`,
+//!    edge density 1, both β = 0, paper strength 0), exactly as
+//!    `inkwash_math::reference::post_process` does.
+//! 2. **The painted region.** Post passes draw only inside the scissor rectangle of the
+//!    geometry's projected bounds, grown by the wobble reach plus 2 texels (see
+//!    [`painted_region`]). Every intermediate is cleared to white outside it, which is what
+//!    the passes compute there (white is a fixed point of wobble, edge and pigment). Only
+//!    paper lighting changes white: the final output outside the region is copied from a
+//!    cached *blank paper* image, the paper and output passes run once over a white image,
+//!    so it equals the full-screen result exactly, by construction.
+//! 3. **Dependency tracking.** Each pass output is keyed by a hash of its input handles'
+//!    versions and of exactly the parameters it reads (see [`PASS_DEPENDENCIES`]); with
+//!    reuse enabled, a pass whose key is unchanged keeps its cached output, so changing
+//!    one parameter reruns only the passes downstream of it. [`GraphCounters`] counts what
+//!    ran, was skipped and was reused.
+
+use crate::error::GpuError;
+use crate::passes::{self, copy, edge, fused, paper, pigment, wobble, Pipelines, Rect, Target, WHITE};
+use crate::resources::{GpuImage, GpuTextures};
+use crate::timing::Recorder;
+use inkwash_math::post::PostParams;
+use std::collections::{BTreeMap, HashMap};
+use std::hash::{Hash, Hasher};
+
+/// Which parameters each pass reads (besides its input images), the contract of the
+/// dependency tracking. `camera`, `mesh` and `size` are the geometry's non-`Params` inputs.
+pub const PASS_DEPENDENCIES: &[(&str, &[&str])] = &[
+    (
+        "geometry",
+        &[
+            "style",
+            "color",
+            "light",
+            "cel_thresholds",
+            "cel_scales",
+            "silhouette_width",
+            "ink_darkness",
+            "camera",
+            "mesh",
+            "size",
+            "cull_back_faces",
+        ],
+    ),
+    ("wobble", &["wobble", "wobble_centred", "texture_scale", "textures"]),
+    ("edge", &["edge_threshold", "edge_density"]),
+    ("pigment", &["turbulence_beta", "dispersion_beta", "texture_scale", "textures"]),
+    ("paper", &["paper_strength", "paper_light", "texture_scale", "textures"]),
+];
+
+/// A pass output: which image slot holds it and the version written there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Handle {
+    pub(crate) slot: Slot,
+    pub(crate) version: u64,
+}
+
+/// The graph's image slots, one per pass output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(crate) enum Slot {
+    Geometry,
+    Input,
+    Wobble,
+    Edge,
+    Pigment,
+    Paper,
+    Fused,
+}
+
+/// How often each pass ran, was skipped (identity) or reused (unchanged inputs), since the
+/// renderer was created or the counters were reset.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct GraphCounters {
+    /// Runs per pass name (`geometry`, `wobble`, …, `fused`, `output`, `blank_paper`).
+    pub runs: BTreeMap<&'static str, u64>,
+    /// Identity skips per pass name.
+    pub skipped: BTreeMap<&'static str, u64>,
+    /// Cache reuses per pass name.
+    pub reused: BTreeMap<&'static str, u64>,
+}
+
+impl GraphCounters {
+    /// Runs of `pass`.
+    pub fn runs(&self, pass: &str) -> u64 {
+        self.runs.get(pass).copied().unwrap_or(0)
+    }
+    /// Identity skips of `pass`.
+    pub fn skipped(&self, pass: &str) -> u64 {
+        self.skipped.get(pass).copied().unwrap_or(0)
+    }
+    /// Reuses of `pass`.
+    pub fn reused(&self, pass: &str) -> u64 {
+        self.reused.get(pass).copied().unwrap_or(0)
+    }
+}
+
+/// What happened to each pass in one frame.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct FrameReport {
+    /// Passes that ran, in order.
+    pub ran: Vec<&'static str>,
+    /// Passes skipped as the identity.
+    pub skipped: Vec<&'static str>,
+    /// Passes whose cached output was reused.
+    pub reused: Vec<&'static str>,
+    /// The painted region the post passes were restricted to (`[x0, y0, x1, y1]`), `None`
+    /// when nothing is painted.
+    pub region: Option<Rect>,
+}
+
+struct SlotState {
+    image: GpuImage,
+    key: Option<u64>,
+    version: u64,
+}
+
+/// The graph's persistent state: the slot images and their cache keys, the blank paper,
+/// the counters.
+pub(crate) struct FrameGraph {
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+    slots: HashMap<Slot, SlotState>,
+    next_version: u64,
+    /// The geometry pass's extra targets: normal, position, depth.
+    pub gbuffer: Option<(GpuImage, GpuImage, GpuImage)>,
+    /// (key, blank paper in the intermediate format, blank paper as rgba8).
+    blank: Option<(u64, GpuImage, GpuImage)>,
+    white: Option<GpuImage>,
+    /// The rgba8 output and the key it was produced with.
+    pub output: Option<(GpuImage, Option<u64>)>,
+    pub counters: GraphCounters,
+}
+
+/// Hashes the parts of a cache key.
+pub(crate) fn key_of(parts: &[u64]) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    parts.hash(&mut h);
+    h.finish()
+}
+
+/// The bits of an f32, for keys.
+pub(crate) fn bits(x: f32) -> u64 {
+    u64::from(x.to_bits())
+}
+
+impl FrameGraph {
+    pub fn new(format: wgpu::TextureFormat) -> Self {
+        FrameGraph {
+            size: (0, 0),
+            format,
+            slots: HashMap::new(),
+            next_version: 1,
+            gbuffer: None,
+            blank: None,
+            white: None,
+            output: None,
+            counters: GraphCounters::default(),
+        }
+    }
+
+    /// Drops every image (and cached result) when the frame size changes.
+    pub fn ensure_size(&mut self, width: u32, height: u32) {
+        if self.size != (width, height) {
+            self.size = (width, height);
+            self.slots.clear();
+            self.gbuffer = None;
+            self.blank = None;
+            self.white = None;
+            self.output = None;
+        }
+    }
+
+    /// Forgets every cached result (the images are kept).
+    pub fn invalidate(&mut self) {
+        for s in self.slots.values_mut() {
+            s.key = None;
+        }
+        self.blank = None;
+        if let Some(o) = &mut self.output {
+            o.1 = None;
+        }
+    }
+
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// The image of slot `slot`, created on first use (`Input` is `Rgba32Float`, the others
+    /// the intermediate format).
+    pub fn slot_image(&mut self, device: &wgpu::Device, slot: Slot) -> GpuImage {
+        let (w, h) = self.size;
+        let format = if slot == Slot::Input { wgpu::TextureFormat::Rgba32Float } else { self.format };
+        self.slots
+            .entry(slot)
+            .or_insert_with(|| SlotState {
+                image: GpuImage::new(
+                    device,
+                    &format!("{slot:?}"),
+                    w,
+                    h,
+                    format,
+                    crate::resources::TARGET_USAGE,
+                ),
+                key: None,
+                version: 0,
+            })
+            .image
+            .clone()
+    }
+
+    /// The image holding `h`'s contents.
+    pub fn image(&self, h: Handle) -> GpuImage {
+        self.slots[&h.slot].image.clone()
+    }
+
+    pub fn gbuffer_images(&mut self, device: &wgpu::Device) -> (GpuImage, GpuImage, GpuImage) {
+        let (w, h) = self.size;
+        self.gbuffer
+            .get_or_insert_with(|| {
+                (
+                    GpuImage::target(device, "normal", w, h, passes::geometry::GBUFFER_FORMAT),
+                    GpuImage::target(device, "position", w, h, passes::geometry::GBUFFER_FORMAT),
+                    GpuImage::new(
+                        device,
+                        "depth",
+                        w,
+                        h,
+                        passes::geometry::DEPTH_FORMAT,
+                        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                    ),
+                )
+            })
+            .clone()
+    }
+
+    pub fn output_image(&mut self, device: &wgpu::Device) -> GpuImage {
+        let (w, h) = self.size;
+        self.output
+            .get_or_insert_with(|| {
+                (GpuImage::target(device, "output", w, h, wgpu::TextureFormat::Rgba8Unorm), None)
+            })
+            .0
+            .clone()
+    }
+
+    /// A cached result for `slot` under `key`, if reuse is on and it matches.
+    pub fn cached(&self, slot: Slot, key: u64) -> Option<Handle> {
+        let s = self.slots.get(&slot)?;
+        (s.key == Some(key)).then_some(Handle { slot, version: s.version })
+    }
+
+    /// Marks `slot` as holding a new result under `key`.
+    pub fn commit(&mut self, slot: Slot, key: u64) -> Handle {
+        let version = self.next_version;
+        self.next_version += 1;
+        let s = self.slots.get_mut(&slot).expect("slot allocated before commit");
+        s.key = Some(key);
+        s.version = version;
+        Handle { slot, version }
+    }
+}
+
+/// The painted region: `bounds` (the geometry's projected bounds) grown by the wobble reach
+/// `|D|·max(W, H)` rounded up, plus 2 texels, clamped to the image; the full image when
+/// `bounds` is the full image.
+///
+/// Why it is enough: outside the bounds the geometry colour is pure white. A wobbled pixel
+/// reads the bilinear taps `floor(q − ½ + o·size)` and `+1`, at most `reach` + 1 texels
+/// away; the edge pass reads 1 more texel around; pigment and paper are per pixel. So a
+/// pixel outside the grown region is white after wobble, edge and pigment (white is their
+/// fixed point), and after paper it is the blank paper.
+pub fn painted_region(bounds: Option<Rect>, wobble: f32, width: u32, height: u32) -> Option<Rect> {
+    let [x0, y0, x1, y1] = bounds?;
+    let reach = (f64::from(wobble.abs()) * f64::from(width.max(height))).ceil();
+    let margin = if reach.is_finite() { (reach + 2.0).min(f64::from(u32::MAX / 4)) as u32 } else { u32::MAX / 4 };
+    Some([x0.saturating_sub(margin), y0.saturating_sub(margin), (x1 + margin).min(width), (y1 + margin).min(height)])
+}
+
+/// One frame being recorded: borrows the graph, the pipelines, the recorder and the
+/// frame's inputs.
+pub(crate) struct FrameBuilder<'a> {
+    pub device: &'a wgpu::Device,
+    pub graph: &'a mut FrameGraph,
+    pub pipes: &'a mut Pipelines,
+    pub rec: &'a mut Recorder,
+    pub tex: &'a GpuTextures,
+    pub post_ubo: &'a wgpu::Buffer,
+    pub geo_ubo: &'a wgpu::Buffer,
+    pub post: PostParams<f32>,
+    /// Where post passes draw; `None` = nothing painted.
+    pub region: Option<Rect>,
+    /// The region is the whole image (no clearing outside it needed).
+    pub full: bool,
+    pub skip_identity: bool,
+    pub reuse: bool,
+    /// Every intermediate must be valid over the whole image (for reading them back).
+    pub whole_intermediates: bool,
+    pub report: FrameReport,
+}
+
+impl FrameBuilder<'_> {
+    fn skip(&mut self, name: &'static str) {
+        *self.graph.counters.skipped.entry(name).or_default() += 1;
+        self.report.skipped.push(name);
+    }
+
+    fn ran(&mut self, name: &'static str) {
+        *self.graph.counters.runs.entry(name).or_default() += 1;
+        self.report.ran.push(name);
+    }
+
+    fn reused(&mut self, name: &'static str) {
+        *self.graph.counters.reused.entry(name).or_default() += 1;
+        self.report.reused.push(name);
+    }
+
+    fn region_key(&self) -> u64 {
+        match self.region {
+            Some(r) => key_of(&r.map(u64::from)),
+            None => 0,
+        }
+    }
+
+    /// Load op of a pass whose result outside the region is white.
+    fn white_outside(&self) -> wgpu::LoadOp<wgpu::Color> {
+        if self.full {
+            wgpu::LoadOp::Load // every texel is drawn
+        } else {
+            wgpu::LoadOp::Clear(WHITE)
+        }
+    }
+
+    /// Looks up a cached result.
+    fn lookup(&mut self, slot: Slot, name: &'static str, key: u64) -> Option<Handle> {
+        if !self.reuse {
+            return None;
+        }
+        let h = self.graph.cached(slot, key)?;
+        self.reused(name);
+        Some(h)
+    }
+
+    /// Wobble: `input` resampled at `uv + paper·D`. Identity when `D = 0`.
+    pub fn wobble(&mut self, input: Handle) -> Result<Handle, GpuError> {
+        let p = self.post;
+        if self.skip_identity && p.wobble_is_identity() {
+            self.skip("wobble");
+            return Ok(input);
+        }
+        let key = key_of(&[
+            input.version,
+            bits(p.wobble),
+            u64::from(p.wobble_centred),
+            bits(p.texture_scale),
+            self.tex.ids[0],
+            self.region_key(),
+        ]);
+        if let Some(h) = self.lookup(Slot::Wobble, "wobble", key) {
+            return Ok(h);
+        }
+        let src = self.graph.image(input);
+        let dst = self.graph.slot_image(self.device, Slot::Wobble);
+        let (load, scissor, ubo) = (self.white_outside(), self.region, self.post_ubo);
+        let paper_tex = &self.tex.paper.view;
+        let pipes = &mut *self.pipes;
+        self.rec.pass("wobble", |enc, ts| {
+            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            wobble::encode(enc, pipes, ubo, &src.view, paper_tex, t)
+        })?;
+        self.ran("wobble");
+        Ok(self.graph.commit(Slot::Wobble, key))
+    }
+
+    /// Edge darkening of the wobbled image. Identity when `edge_density = 1`.
+    pub fn edge(&mut self, input: Handle) -> Result<Handle, GpuError> {
+        let p = self.post;
+        if self.skip_identity && p.edge_is_identity() {
+            self.skip("edge");
+            return Ok(input);
+        }
+        let key = key_of(&[input.version, bits(p.edge_threshold), bits(p.edge_density), self.region_key()]);
+        if let Some(h) = self.lookup(Slot::Edge, "edge", key) {
+            return Ok(h);
+        }
+        let src = self.graph.image(input);
+        let dst = self.graph.slot_image(self.device, Slot::Edge);
+        let (load, scissor, ubo) = (self.white_outside(), self.region, self.post_ubo);
+        let pipes = &mut *self.pipes;
+        self.rec.pass("edge", |enc, ts| {
+            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            edge::encode(enc, pipes, ubo, &src.view, t)
+        })?;
+        self.ran("edge");
+        Ok(self.graph.commit(Slot::Edge, key))
+    }
+
+    /// Turbulence and dispersion of the edge output, leaving pixels whose `wobbled` colour
+    /// is pure white alone. Identity when both β = 0.
+    pub fn pigment(&mut self, input: Handle, wobbled: Handle) -> Result<Handle, GpuError> {
+        let p = self.post;
+        if self.skip_identity && p.pigment_is_identity() {
+            self.skip("pigment");
+            return Ok(input);
+        }
+        let key = key_of(&[
+            input.version,
+            wobbled.version,
+            bits(p.turbulence_beta),
+            bits(p.dispersion_beta),
+            bits(p.texture_scale),
+            self.tex.ids[0],
+            self.tex.ids[1],
+            self.region_key(),
+        ]);
+        if let Some(h) = self.lookup(Slot::Pigment, "pigment", key) {
+            return Ok(h);
+        }
+        let src = self.graph.image(input);
+        let wob = self.graph.image(wobbled);
+        let dst = self.graph.slot_image(self.device, Slot::Pigment);
+        let (load, scissor, ubo) = (self.white_outside(), self.region, self.post_ubo);
+        let (turb, paper_tex) = (&self.tex.turbulence.view, &self.tex.paper.view);
+        let pipes = &mut *self.pipes;
+        self.rec.pass("pigment", |enc, ts| {
+            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            pigment::encode(enc, pipes, ubo, &src.view, &wob.view, turb, paper_tex, t)
+        })?;
+        self.ran("pigment");
+        Ok(self.graph.commit(Slot::Pigment, key))
+    }
+
+    fn paper_key(&self) -> u64 {
+        let p = self.post;
+        key_of(&[
+            bits(p.paper_strength),
+            bits(p.paper_light[0]),
+            bits(p.paper_light[1]),
+            bits(p.paper_light[2]),
+            bits(p.texture_scale),
+            self.tex.ids[2],
+        ])
+    }
+
+    /// Paper lighting. Identity when the strength is 0.
+    pub fn paper(&mut self, input: Handle) -> Result<Handle, GpuError> {
+        if self.skip_identity && self.post.paper_is_identity() {
+            self.skip("paper");
+            return Ok(input);
+        }
+        let key = key_of(&[input.version, self.paper_key(), self.region_key(), u64::from(self.whole_intermediates)]);
+        if let Some(h) = self.lookup(Slot::Paper, "paper", key) {
+            return Ok(h);
+        }
+        let src = self.graph.image(input);
+        let dst = self.graph.slot_image(self.device, Slot::Paper);
+        let load = self.paper_outside(&dst)?;
+        let (scissor, ubo) = (self.region, self.post_ubo);
+        let normals = &self.tex.normals.view;
+        let pipes = &mut *self.pipes;
+        self.rec.pass("paper", |enc, ts| {
+            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            paper::encode(enc, pipes, ubo, &src.view, normals, t)
+        })?;
+        self.ran("paper");
+        Ok(self.graph.commit(Slot::Paper, key))
+    }
+
+    /// The fused post chain (wobble, edge, pigment, paper in one pass, with the same skips).
+    /// Skipped entirely when all four are the identity.
+    pub fn fused(&mut self, input: Handle) -> Result<Handle, GpuError> {
+        let p = self.post;
+        let bits_enabled = if self.skip_identity {
+            passes::enabled_bits(&p)
+        } else {
+            passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
+        };
+        if bits_enabled == 0 {
+            self.skip("fused");
+            return Ok(input);
+        }
+        let key = key_of(&[
+            input.version,
+            u64::from(bits_enabled),
+            bits(p.wobble),
+            u64::from(p.wobble_centred),
+            bits(p.edge_threshold),
+            bits(p.edge_density),
+            bits(p.turbulence_beta),
+            bits(p.dispersion_beta),
+            self.paper_key(),
+            self.tex.ids[0],
+            self.tex.ids[1],
+            self.region_key(),
+            u64::from(self.whole_intermediates),
+        ]);
+        if let Some(h) = self.lookup(Slot::Fused, "fused", key) {
+            return Ok(h);
+        }
+        let src = self.graph.image(input);
+        let dst = self.graph.slot_image(self.device, Slot::Fused);
+        let load = if bits_enabled & passes::ENABLE_PAPER != 0 { self.paper_outside(&dst)? } else { self.white_outside() };
+        let (scissor, ubo) = (self.region, self.post_ubo);
+        let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
+        let pipes = &mut *self.pipes;
+        self.rec.pass("fused", |enc, ts| {
+            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            fused::encode(enc, pipes, ubo, &src.view, pt, tt, nt, t)
+        })?;
+        self.ran("fused");
+        Ok(self.graph.commit(Slot::Fused, key))
+    }
+
+    /// How a paper-lit target starts outside the region: when the intermediates must be
+    /// whole, the blank paper is copied in (then `Load`); otherwise the outside is never
+    /// read (the output takes the blank paper instead) and is left as it is.
+    fn paper_outside(&mut self, dst: &GpuImage) -> Result<wgpu::LoadOp<wgpu::Color>, GpuError> {
+        if self.full {
+            return Ok(wgpu::LoadOp::Load);
+        }
+        if self.whole_intermediates {
+            let (blank, _) = self.blank_paper()?;
+            dst.copy_from(self.rec.encoder(), &blank);
+        }
+        Ok(wgpu::LoadOp::Load)
+    }
+
+    /// The blank paper: paper lighting of pure white over the whole image, in the
+    /// intermediate format and converted to rgba8. Rebuilt only when the paper parameters,
+    /// the normal map or the size change.
+    fn blank_paper(&mut self) -> Result<(GpuImage, GpuImage), GpuError> {
+        let key = key_of(&[self.paper_key(), u64::from(self.skip_identity)]);
+        if let Some((k, f, o)) = &self.graph.blank {
+            if *k == key {
+                return Ok((f.clone(), o.clone()));
+            }
+        }
+        let (w, h) = self.graph.size;
+        let format = self.graph.format;
+        let device = self.device;
+        let white = self.graph.white.get_or_insert_with(|| GpuImage::target(device, "white", w, h, format)).clone();
+        let (float, rgba8) = match self.graph.blank.take() {
+            Some((_, f, o)) => (f, o),
+            None => (
+                GpuImage::target(device, "blank paper", w, h, format),
+                GpuImage::target(device, "blank paper rgba8", w, h, wgpu::TextureFormat::Rgba8Unorm),
+            ),
+        };
+        let full = Some([0, 0, w, h]);
+        let ubo = self.post_ubo;
+        let normals = &self.tex.normals.view;
+        let pipes = &mut *self.pipes;
+        self.rec.pass("blank_paper", |enc, ts| {
+            // White everywhere (a clear), then paper lighting of it.
+            passes::clear(enc, &white.view, WHITE);
+            let t = Target { view: &float.view, format, load: wgpu::LoadOp::Load, scissor: full, timestamps: ts };
+            paper::encode(enc, pipes, ubo, &white.view, normals, t)
+        })?;
+        self.rec.pass("blank_paper", |enc, ts| {
+            let t = Target {
+                view: &rgba8.view,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                load: wgpu::LoadOp::Load,
+                scissor: full,
+                timestamps: ts,
+            };
+            copy::encode_output(enc, pipes, &float.view, t)
+        })?;
+        self.ran("blank_paper");
+        self.graph.blank = Some((key, float.clone(), rgba8.clone()));
+        Ok((float, rgba8))
+    }
+
+    /// The final output: `clamp01_3` of `input` into the rgba8 output image, with the blank
+    /// paper (paper lit) or white (paper skipped) outside the region.
+    pub fn output(&mut self, input: Handle, paper_ran: bool) -> Result<GpuImage, GpuError> {
+        let key = key_of(&[input.version, u64::from(paper_ran), self.region_key(), self.paper_key()]);
+        let out = self.graph.output_image(self.device);
+        if self.reuse {
+            if let Some((_, Some(k))) = &self.graph.output {
+                if *k == key {
+                    self.reused("output");
+                    return Ok(out);
+                }
+            }
+        }
+        let load = if self.full {
+            wgpu::LoadOp::Load
+        } else if paper_ran {
+            let (_, blank) = self.blank_paper()?;
+            out.copy_from(self.rec.encoder(), &blank);
+            wgpu::LoadOp::Load
+        } else {
+            wgpu::LoadOp::Clear(WHITE)
+        };
+        let src = self.graph.image(input);
+        let scissor = self.region;
+        let pipes = &mut *self.pipes;
+        self.rec.pass("output", |enc, ts| {
+            let t = Target { view: &out.view, format: out.format, load, scissor, timestamps: ts };
+            copy::encode_output(enc, pipes, &src.view, t)
+        })?;
+        self.ran("output");
+        if let Some(o) = &mut self.graph.output {
+            o.1 = Some(key);
+        }
+        Ok(out)
+    }
+}
+
+impl FrameBuilder<'_> {
+    /// The geometry pass: `mesh` rasterised and shaded into the geometry slot (and the
+    /// G-buffer when `gbuffer`). `key` covers everything it reads (mesh, camera, shading
+    /// parameters, culling).
+    pub fn geometry(
+        &mut self,
+        mesh: &crate::passes::geometry::GpuMesh,
+        key: u64,
+        cull_back_faces: bool,
+        gbuffer: bool,
+    ) -> Result<Handle, GpuError> {
+        let key = key_of(&[key, u64::from(gbuffer)]);
+        if let Some(h) = self.lookup(Slot::Geometry, "geometry", key) {
+            return Ok(h);
+        }
+        let color = self.graph.slot_image(self.device, Slot::Geometry);
+        let (normal, position, depth) = self.graph.gbuffer_images(self.device);
+        let geo_ubo = self.geo_ubo;
+        let pipes = &mut *self.pipes;
+        self.rec.pass("geometry", |enc, ts| {
+            let t = passes::geometry::GeometryTargets {
+                color: &color.view,
+                color_format: color.format,
+                gbuffer: gbuffer.then_some((&normal.view, &position.view)),
+                depth: &depth.view,
+                timestamps: ts,
+            };
+            passes::geometry::encode(enc, pipes, geo_ubo, mesh, cull_back_faces, t)
+        })?;
+        self.ran("geometry");
+        Ok(self.graph.commit(Slot::Geometry, key))
+    }
+
+    /// True when `h` is the `stylize` input (not a geometry pass output).
+    pub fn is_input(&self, h: Handle) -> bool {
+        h.slot == Slot::Input
+    }
+
+    /// The `stylize` input: `img` written bit-exactly into the `Rgba32Float` input slot
+    /// (`id` is its content fingerprint). Not a pass: an upload.
+    pub fn input(&mut self, queue: &wgpu::Queue, img: &inkwash_math::image::Image<[f32; 3]>, id: u64) -> Handle {
+        let key = key_of(&[id, 0x1a9u64]);
+        if let Some(h) = self.graph.cached(Slot::Input, key) {
+            return h;
+        }
+        let dst = self.graph.slot_image(self.device, Slot::Input);
+        dst.write_rgb32(queue, img);
+        self.graph.commit(Slot::Input, key)
+    }
+
+    /// The multipass post chain: wobble → edge (of the wobbled image) → pigment (with the
+    /// wobbled image for the white test) → paper, as `reference::post_process`.
+    pub fn multipass(&mut self, input: Handle) -> Result<PostHandles, GpuError> {
+        let wobble = self.wobble(input)?;
+        let edge = self.edge(wobble)?;
+        let pigment = self.pigment(edge, wobble)?;
+        let paper = self.paper(pigment)?;
+        let paper_ran = paper != pigment;
+        Ok(PostHandles { wobble, edge, pigment, paper, paper_ran })
+    }
+}
+
+/// The outputs of the multipass chain (a skipped pass's handle is its input's).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PostHandles {
+    pub wobble: Handle,
+    pub edge: Handle,
+    pub pigment: Handle,
+    pub paper: Handle,
+    /// The paper pass ran (or was reused): the output needs the blank paper outside the
+    /// region.
+    pub paper_ran: bool,
+}

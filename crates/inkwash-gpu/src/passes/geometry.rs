@@ -1,0 +1,244 @@
+//! The geometry pass: rasterise the mesh with a depth buffer and shade each fragment (cel
+//! or ink), optionally writing the G-buffer (view-space normal + coverage, view-space
+//! position + depth) for the CPU re-shade checks.
+//!
+//! Shader: `shaders/geometry.wgsl` (`vs_main`; `fs_main` with the G-buffer, `fs_color`
+//! colour only). CPU mirror: `inkwash_math::raster::rasterize` (vertex stage, coverage,
+//! interpolation) and `inkwash_math::geometry::shade` (fragment stage).
+
+use super::{BindingKind, BindingLayout, PassLayout, Pipelines, Rect, Res, WHITE};
+use crate::error::GpuError;
+use inkwash_math::geometry::ShadeParams;
+use inkwash_math::params::Style;
+use inkwash_math::raster::{normal_matrix, RasterParams, Triangles};
+use wgpu::util::DeviceExt;
+
+/// Bindings: `geo` (the [`GeometryUniforms`] block).
+pub const LAYOUT: PassLayout = PassLayout {
+    name: "geometry",
+    file: "geometry.wgsl",
+    vertex_entry: "vs_main",
+    fragment_entries: &["fs_main", "fs_color"],
+    bindings: &[BindingLayout {
+        binding: 0,
+        name: "geo",
+        kind: BindingKind::Uniform { size: std::mem::size_of::<GeometryUniforms>() as u64 },
+    }],
+};
+
+/// The G-buffer formats after the colour target: normal (xyz, w = coverage) and position
+/// (xyz, w = depth), both `Rgba32Float` so the CPU re-shades exactly what the shader saw.
+pub const GBUFFER_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
+/// The depth buffer format.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Vertex buffers: positions (`vec3<f32>`, location 0), normals (location 1) and colours
+/// (`vec4<f32>`, location 2), one buffer each, as `Triangles` holds them.
+pub(crate) const VERTEX_BUFFERS: [wgpu::VertexBufferLayout<'static>; 3] = [
+    wgpu::VertexBufferLayout {
+        array_stride: 12,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &[wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x3, offset: 0, shader_location: 0 }],
+    },
+    wgpu::VertexBufferLayout {
+        array_stride: 12,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &[wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x3, offset: 0, shader_location: 1 }],
+    },
+    wgpu::VertexBufferLayout {
+        array_stride: 16,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &[wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 0, shader_location: 2 }],
+    },
+];
+
+/// The geometry pass's uniform block (WGSL `GeometryUniforms`, 240 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GeometryUniforms {
+    /// `proj · view`, multiplied in f64, converted to f32 (as the CPU rasteriser does).
+    pub view_proj: [[f32; 4]; 4],
+    /// World → view.
+    pub view: [[f32; 4]; 4],
+    /// `raster::normal_matrix(view)` as three 16-byte-aligned columns.
+    pub normal_matrix: [[f32; 4]; 3],
+    /// Paint colour.
+    pub color: [f32; 3],
+    /// 0 = watercolour (cel), 1 = ink.
+    pub style: u32,
+    /// Normalised light.
+    pub light: [f32; 3],
+    /// Ink silhouette width.
+    pub silhouette_width: f32,
+    /// Cel thresholds.
+    pub cel_thresholds: [f32; 3],
+    /// Ink darkness.
+    pub ink_darkness: f32,
+    /// Cel scales.
+    pub cel_scales: [f32; 4],
+}
+
+impl GeometryUniforms {
+    /// The block for a camera and sanitised shading parameters.
+    pub fn new(raster: &RasterParams, s: &ShadeParams<f32>) -> Self {
+        let to_f = |m: glam::DMat4| m.to_cols_array_2d().map(|c| c.map(|v| v as f32));
+        let n = normal_matrix(raster.view).to_cols_array_2d();
+        let col = |c: [f64; 3]| [c[0] as f32, c[1] as f32, c[2] as f32, 0.0];
+        GeometryUniforms {
+            view_proj: to_f(raster.proj * raster.view),
+            view: to_f(raster.view),
+            normal_matrix: [col(n[0]), col(n[1]), col(n[2])],
+            color: s.color,
+            style: match s.style {
+                Style::Watercolour => 0,
+                Style::Ink => 1,
+            },
+            light: s.light,
+            silhouette_width: s.silhouette_width,
+            cel_thresholds: s.cel_thresholds,
+            ink_darkness: s.ink_darkness,
+            cel_scales: s.cel_scales,
+        }
+    }
+}
+
+/// A mesh uploaded to the GPU.
+pub(crate) struct GpuMesh {
+    pub positions: wgpu::Buffer,
+    pub normals: wgpu::Buffer,
+    pub colors: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+    /// The 8 corners of the bounding box of every vertex a drawn triangle uses, or `None`
+    /// when nothing is drawn.
+    pub corners: Option<[glam::DVec3; 8]>,
+}
+
+impl GpuMesh {
+    /// Uploads `tris`, keeping only the triangles the CPU rasteriser can draw: whole
+    /// triangles whose three indices are in range of all three vertex slices (so the GPU never
+    /// reads a vertex out of bounds) and whose positions are finite (the CPU drops a triangle
+    /// with a non-finite clip coordinate; what a GPU does with one is undefined).
+    pub fn upload(device: &wgpu::Device, tris: &Triangles<'_>) -> Self {
+        let nv = tris.positions.len().min(tris.normals.len()).min(tris.colors.len());
+        let mut indices = Vec::with_capacity(tris.indices.len() / 3 * 3);
+        let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+        let mut used = vec![false; nv];
+        let finite = |i: u32| tris.positions[i as usize].iter().all(|c| c.is_finite());
+        for t in tris.indices.chunks_exact(3) {
+            if t.iter().all(|&i| (i as usize) < nv) && t.iter().all(|&i| finite(i)) {
+                indices.extend_from_slice(t);
+                for &i in t {
+                    used[i as usize] = true;
+                }
+            }
+        }
+        for (p, _) in tris.positions.iter().zip(&used).filter(|(_, u)| **u) {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let corners = (!indices.is_empty() && lo.iter().zip(&hi).all(|(a, b)| a <= b)).then(|| {
+            let (l, h) = (lo.map(f64::from), hi.map(f64::from));
+            std::array::from_fn(|i| {
+                glam::DVec3::new(
+                    if i & 1 == 0 { l[0] } else { h[0] },
+                    if i & 2 == 0 { l[1] } else { h[1] },
+                    if i & 4 == 0 { l[2] } else { h[2] },
+                )
+            })
+        });
+        let buffer = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages| {
+            // wgpu buffers must not be empty; pad to 16 bytes.
+            let padded;
+            let contents = if bytes.is_empty() {
+                padded = [0u8; 16];
+                &padded[..]
+            } else {
+                bytes
+            };
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+        };
+        GpuMesh {
+            positions: buffer("positions", bytemuck::cast_slice(&tris.positions[..nv]), wgpu::BufferUsages::VERTEX),
+            normals: buffer("normals", bytemuck::cast_slice(&tris.normals[..nv]), wgpu::BufferUsages::VERTEX),
+            colors: buffer("colors", bytemuck::cast_slice(&tris.colors[..nv]), wgpu::BufferUsages::VERTEX),
+            indices: buffer("indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),
+            index_count: indices.len() as u32,
+            corners,
+        }
+    }
+
+    /// The screen rectangle the mesh can cover (`raster::projected_bounds` of the bounding
+    /// box corners), `None` when nothing is visible.
+    pub fn bounds(&self, raster: &RasterParams) -> Option<Rect> {
+        let corners = self.corners?;
+        inkwash_math::raster::projected_bounds(&corners, raster.proj * raster.view, raster.width, raster.height)
+    }
+}
+
+/// The geometry pass's targets.
+pub(crate) struct GeometryTargets<'a> {
+    pub color: &'a wgpu::TextureView,
+    pub color_format: wgpu::TextureFormat,
+    /// Normal and position targets (the G-buffer), when wanted.
+    pub gbuffer: Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>,
+    pub depth: &'a wgpu::TextureView,
+    pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
+}
+
+/// Records the geometry pass: colour cleared to white (blank paper), normal to 0 (w = 0:
+/// not covered), position to (0, 0, 0, 1) (w = depth 1.0), depth to 1.0; then the mesh.
+pub(crate) fn encode(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    uniforms: &wgpu::Buffer,
+    mesh: &GpuMesh,
+    cull_back_faces: bool,
+    t: GeometryTargets<'_>,
+) -> Result<(), GpuError> {
+    let (fragment, formats) = match t.gbuffer {
+        Some(_) => ("fs_main", vec![t.color_format, GBUFFER_FORMAT, GBUFFER_FORMAT]),
+        None => ("fs_color", vec![t.color_format]),
+    };
+    let pipeline = pipes.pipeline(&LAYOUT, fragment, &formats, true, cull_back_faces)?;
+    let bgl = pipes.bind_group_layout(&LAYOUT);
+    let bg = super::bind_group(&pipes.ctx.device, &bgl, &LAYOUT, &[Res::Buffer(uniforms)]);
+    let attach = |view, clear| {
+        Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+        })
+    };
+    let mut colors = vec![attach(t.color, WHITE)];
+    if let Some((normal, position)) = t.gbuffer {
+        colors.push(attach(normal, wgpu::Color::TRANSPARENT));
+        colors.push(attach(position, wgpu::Color { r: 0.0, g: 0.0, b: 0.0, a: 1.0 }));
+    }
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("geometry"),
+        color_attachments: &colors,
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: t.depth,
+            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: t.timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    if mesh.index_count > 0 {
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bg, &[]);
+        pass.set_vertex_buffer(0, mesh.positions.slice(..));
+        pass.set_vertex_buffer(1, mesh.normals.slice(..));
+        pass.set_vertex_buffer(2, mesh.colors.slice(..));
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+    }
+    Ok(())
+}

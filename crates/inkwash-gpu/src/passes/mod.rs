@@ -1,0 +1,492 @@
+//! The passes: one module per WGSL file, each with its bind group layout as data
+//! ([`PassLayout`]) and the uniform blocks as `#[repr(C)]` structs.
+//!
+//! | module | shader | CPU mirror |
+//! |---|---|---|
+//! | [`geometry`] | `shaders/geometry.wgsl` | `inkwash_math::geometry` (+ `raster`) |
+//! | [`wobble`] | `shaders/wobble.wgsl` | `inkwash_math::wobble` |
+//! | [`edge`] | `shaders/edge.wgsl` | `inkwash_math::edge` |
+//! | [`pigment`] | `shaders/pigment.wgsl` | `inkwash_math::pigment` |
+//! | [`paper`] | `shaders/paper.wgsl` | `inkwash_math::paper` |
+//! | [`fused`] | `shaders/fused.wgsl` | `inkwash_math::reference::post_process` |
+//! | [`copy`] | `shaders/copy.wgsl` | the final clamp of `post_process` / the copy floor |
+//!
+//! [`LAYOUTS`] lists every layout, so the verification tooling can check naga's reflection
+//! of each module against exactly what [`Pipelines`] creates.
+
+pub mod copy;
+pub mod edge;
+pub mod fused;
+pub mod geometry;
+pub mod paper;
+pub mod pigment;
+pub mod wobble;
+
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::shader;
+use inkwash_math::post::PostParams;
+use std::collections::HashMap;
+
+/// What one binding of a pass's bind group 0 is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BindingKind {
+    /// `var<uniform>` of a struct of `size` bytes.
+    Uniform {
+        /// The struct's size in bytes (WGSL layout).
+        size: u64,
+    },
+    /// `texture_2d<f32>`, read with `textureLoad` only (unfilterable-float sample type, so
+    /// `rgba32float` works without `FLOAT32_FILTERABLE`).
+    Texture,
+}
+
+/// One binding of group 0.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BindingLayout {
+    /// `@binding(N)`.
+    pub binding: u32,
+    /// The WGSL variable name.
+    pub name: &'static str,
+    /// Its type.
+    pub kind: BindingKind,
+}
+
+/// A shader module's interface as the Rust side creates it: entry points, colour targets and
+/// the bindings of `@group(0)` (the only group used).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PassLayout {
+    /// Pass name (`"wobble"`, …; `"copy"` and `"fused"` for the extra modules).
+    pub name: &'static str,
+    /// Shader file, e.g. `"wobble.wgsl"`.
+    pub file: &'static str,
+    /// Vertex entry point.
+    pub vertex_entry: &'static str,
+    /// Fragment entry points.
+    pub fragment_entries: &'static [&'static str],
+    /// Group 0, in binding order.
+    pub bindings: &'static [BindingLayout],
+}
+
+/// Every module's layout, in pipeline order.
+pub const LAYOUTS: &[PassLayout] = &[
+    geometry::LAYOUT,
+    wobble::LAYOUT,
+    edge::LAYOUT,
+    pigment::LAYOUT,
+    paper::LAYOUT,
+    fused::LAYOUT,
+    copy::LAYOUT,
+];
+
+/// `PostUniforms.enabled` bit: the wobble is not the identity. WGSL: `ENABLE_WOBBLE`.
+pub const ENABLE_WOBBLE: u32 = 1;
+/// `PostUniforms.enabled` bit: edge darkening is not the identity. WGSL: `ENABLE_EDGE`.
+pub const ENABLE_EDGE: u32 = 2;
+/// `PostUniforms.enabled` bit: pigment is not the identity. WGSL: `ENABLE_PIGMENT`.
+pub const ENABLE_PIGMENT: u32 = 4;
+/// `PostUniforms.enabled` bit: paper lighting is not the identity. WGSL: `ENABLE_PAPER`.
+pub const ENABLE_PAPER: u32 = 8;
+
+/// The post passes' uniform block (WGSL `PostUniforms` in `common.wgsl`, 48 bytes): exactly
+/// the sanitised [`PostParams<f32>`], plus the `enabled` bits.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct PostUniforms {
+    /// D.
+    pub wobble: f32,
+    /// 1 when centred.
+    pub wobble_centred: u32,
+    /// Edge threshold.
+    pub edge_threshold: f32,
+    /// Edge density.
+    pub edge_density: f32,
+    /// Turbulence β.
+    pub turbulence_beta: f32,
+    /// Dispersion β.
+    pub dispersion_beta: f32,
+    /// Paper strength s.
+    pub paper_strength: f32,
+    /// Sanitised texture scale.
+    pub texture_scale: f32,
+    /// Normalised paper light.
+    pub paper_light: [f32; 3],
+    /// `ENABLE_*` bits: which post passes run (the fused pass tests them).
+    pub enabled: u32,
+}
+
+impl PostUniforms {
+    /// The block for `p` with the given `ENABLE_*` bits.
+    pub fn new(p: &PostParams<f32>, enabled: u32) -> Self {
+        PostUniforms {
+            wobble: p.wobble,
+            wobble_centred: u32::from(p.wobble_centred),
+            edge_threshold: p.edge_threshold,
+            edge_density: p.edge_density,
+            turbulence_beta: p.turbulence_beta,
+            dispersion_beta: p.dispersion_beta,
+            paper_strength: p.paper_strength,
+            texture_scale: p.texture_scale,
+            paper_light: p.paper_light,
+            enabled,
+        }
+    }
+}
+
+/// The `ENABLE_*` bits of the passes that are not the identity under `p`.
+pub fn enabled_bits(p: &PostParams<f32>) -> u32 {
+    let mut bits = 0;
+    if !p.wobble_is_identity() {
+        bits |= ENABLE_WOBBLE;
+    }
+    if !p.edge_is_identity() {
+        bits |= ENABLE_EDGE;
+    }
+    if !p.pigment_is_identity() {
+        bits |= ENABLE_PIGMENT;
+    }
+    if !p.paper_is_identity() {
+        bits |= ENABLE_PAPER;
+    }
+    bits
+}
+
+/// Key of a render pipeline: module, fragment entry, target formats, culling.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+struct PipelineKey {
+    file: &'static str,
+    fragment: &'static str,
+    targets: Vec<wgpu::TextureFormat>,
+    depth: bool,
+    cull_back_faces: bool,
+}
+
+/// Shader modules, bind group layouts and render pipelines, created on first use and
+/// cached. Every module is validated with naga (see [`shader::validate`]) before wgpu sees
+/// it, so a shader error is a [`GpuError::Shader`] with a rendered diagnostic.
+pub struct Pipelines {
+    ctx: GpuContext,
+    modules: HashMap<&'static str, wgpu::ShaderModule>,
+    layouts: HashMap<&'static str, (wgpu::BindGroupLayout, wgpu::PipelineLayout)>,
+    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+}
+
+impl Pipelines {
+    /// An empty cache on `ctx`'s device.
+    pub fn new(ctx: &GpuContext) -> Self {
+        Pipelines { ctx: ctx.clone(), modules: HashMap::new(), layouts: HashMap::new(), pipelines: HashMap::new() }
+    }
+
+    fn module(&mut self, file: &'static str) -> Result<wgpu::ShaderModule, GpuError> {
+        if let Some(m) = self.modules.get(file) {
+            return Ok(m.clone());
+        }
+        let caps = shader::naga_capabilities(self.ctx.device.features());
+        let composed = shader::compose_and_validate(file, caps)?;
+        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let m = self.ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(file),
+            source: wgpu::ShaderSource::Wgsl(composed.source.into()),
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Shader { file: format!("shaders/{file}"), message: e.to_string() });
+        }
+        self.modules.insert(file, m.clone());
+        Ok(m)
+    }
+
+    /// The bind group layout of `layout` (group 0).
+    pub fn bind_group_layout(&mut self, layout: &PassLayout) -> wgpu::BindGroupLayout {
+        self.layouts_of(layout).0
+    }
+
+    fn layouts_of(&mut self, layout: &PassLayout) -> (wgpu::BindGroupLayout, wgpu::PipelineLayout) {
+        if let Some(l) = self.layouts.get(layout.file) {
+            return l.clone();
+        }
+        let entries: Vec<wgpu::BindGroupLayoutEntry> = layout
+            .bindings
+            .iter()
+            .map(|b| wgpu::BindGroupLayoutEntry {
+                binding: b.binding,
+                visibility: match b.kind {
+                    BindingKind::Uniform { .. } => wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    BindingKind::Texture => wgpu::ShaderStages::FRAGMENT,
+                },
+                ty: match b.kind {
+                    BindingKind::Uniform { size } => wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(size),
+                    },
+                    BindingKind::Texture => wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                },
+                count: None,
+            })
+            .collect();
+        let bgl = self
+            .ctx
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(layout.name), entries: &entries });
+        let pl = self.ctx.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(layout.name),
+            bind_group_layouts: &[Some(&bgl)],
+            immediate_size: 0,
+        });
+        self.layouts.insert(layout.file, (bgl.clone(), pl.clone()));
+        (bgl, pl)
+    }
+
+    /// The render pipeline of `layout`'s `fragment` entry writing `targets`, with a
+    /// `Depth32Float` depth test (`Less`) when `depth`, culling back faces (front = CCW) when
+    /// `cull_back_faces`.
+    ///
+    /// # Errors
+    /// [`GpuError::Shader`] if the module fails to compose or validate, or wgpu rejects it.
+    pub fn pipeline(
+        &mut self,
+        layout: &PassLayout,
+        fragment: &'static str,
+        targets: &[wgpu::TextureFormat],
+        depth: bool,
+        cull_back_faces: bool,
+    ) -> Result<wgpu::RenderPipeline, GpuError> {
+        let key = PipelineKey { file: layout.file, fragment, targets: targets.to_vec(), depth, cull_back_faces };
+        if let Some(p) = self.pipelines.get(&key) {
+            return Ok(p.clone());
+        }
+        let module = self.module(layout.file)?;
+        let (_, pl) = self.layouts_of(layout);
+        let color_targets: Vec<Option<wgpu::ColorTargetState>> = targets
+            .iter()
+            .map(|&format| {
+                Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
+            })
+            .collect();
+        let vertex_buffers: Vec<Option<wgpu::VertexBufferLayout<'_>>> = if layout.name == "geometry" {
+            geometry::VERTEX_BUFFERS.iter().cloned().map(Some).collect()
+        } else {
+            Vec::new()
+        };
+        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let p = self.ctx.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(layout.name),
+            layout: Some(&pl),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some(layout.vertex_entry),
+                compilation_options: Default::default(),
+                buffers: &vertex_buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                strip_index_format: None,
+                front_face: wgpu::FrontFace::Ccw,
+                cull_mode: if cull_back_faces { Some(wgpu::Face::Back) } else { None },
+                unclipped_depth: false,
+                polygon_mode: wgpu::PolygonMode::Fill,
+                conservative: false,
+            },
+            depth_stencil: depth.then_some(wgpu::DepthStencilState {
+                format: wgpu::TextureFormat::Depth32Float,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(fragment),
+                compilation_options: Default::default(),
+                targets: &color_targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Shader { file: format!("shaders/{}", layout.file), message: e.to_string() });
+        }
+        self.pipelines.insert(key, p.clone());
+        Ok(p)
+    }
+}
+
+/// A binding's resource for [`bind_group`].
+pub(crate) enum Res<'a> {
+    Buffer(&'a wgpu::Buffer),
+    View(&'a wgpu::TextureView),
+}
+
+/// Creates group 0 of `layout` from resources in binding order.
+pub(crate) fn bind_group(
+    device: &wgpu::Device,
+    bgl: &wgpu::BindGroupLayout,
+    layout: &PassLayout,
+    resources: &[Res<'_>],
+) -> wgpu::BindGroup {
+    debug_assert_eq!(resources.len(), layout.bindings.len(), "{}", layout.name);
+    let entries: Vec<wgpu::BindGroupEntry<'_>> = layout
+        .bindings
+        .iter()
+        .zip(resources)
+        .map(|(b, r)| wgpu::BindGroupEntry {
+            binding: b.binding,
+            resource: match r {
+                Res::Buffer(buf) => buf.as_entire_binding(),
+                Res::View(v) => wgpu::BindingResource::TextureView(v),
+            },
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(layout.name), layout: bgl, entries: &entries })
+}
+
+/// A pixel rectangle `[x0, y0, x1, y1]` (`[x0, x1) × [y0, y1)`), as
+/// `inkwash_math::raster::projected_bounds` returns.
+pub type Rect = [u32; 4];
+
+/// Records one full-screen-triangle pass of `pipeline` into `target`: the target is first
+/// loaded or cleared per `load`, then the triangle is drawn inside `scissor` (nothing is drawn
+/// for `None`, an empty region).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn encode_fullscreen(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    pipeline: &wgpu::RenderPipeline,
+    bind_group: &wgpu::BindGroup,
+    target: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+    scissor: Option<Rect>,
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) {
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load, store: wgpu::StoreOp::Store },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    if let Some([x0, y0, x1, y1]) = scissor {
+        if x1 > x0 && y1 > y0 {
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, bind_group, &[]);
+            pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
+            pass.draw(0..3, 0..1);
+        }
+    }
+}
+
+/// Records a render pass that only clears `view` to `color`.
+pub(crate) fn clear(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView, color: wgpu::Color) {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("clear"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(color), store: wgpu::StoreOp::Store },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+}
+
+/// Pure white, the blank paper the intermediates are cleared to.
+pub(crate) const WHITE: wgpu::Color = wgpu::Color { r: 1.0, g: 1.0, b: 1.0, a: 1.0 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_sizes_match_wgsl() {
+        assert_eq!(std::mem::size_of::<PostUniforms>(), 48);
+        assert_eq!(std::mem::size_of::<geometry::GeometryUniforms>(), 240);
+    }
+
+    /// The reflection check in miniature: every binding the Rust side creates exists in the
+    /// module with the same group/binding and name, every global of the module is declared
+    /// here, and every entry point named here exists.
+    #[test]
+    fn layouts_match_naga_reflection() {
+        let caps = shader::naga_capabilities(wgpu::Features::TIMESTAMP_QUERY);
+        for layout in LAYOUTS {
+            let c = shader::compose_builtin(layout.file).unwrap();
+            let (module, _) = shader::validate(&c, caps).unwrap_or_else(|d| panic!("{}", d.rendered));
+            let mut globals: Vec<(u32, String, bool)> = module
+                .global_variables
+                .iter()
+                .filter_map(|(_, g)| {
+                    let rb = g.binding.as_ref()?;
+                    assert_eq!(rb.group, 0, "{}: {:?}", layout.file, g.name);
+                    let is_uniform = g.space == naga::AddressSpace::Uniform;
+                    Some((rb.binding, g.name.clone().unwrap_or_default(), is_uniform))
+                })
+                .collect();
+            globals.sort();
+            let mut ours: Vec<(u32, String, bool)> = layout
+                .bindings
+                .iter()
+                .map(|b| (b.binding, b.name.to_string(), matches!(b.kind, BindingKind::Uniform { .. })))
+                .collect();
+            ours.sort();
+            assert_eq!(globals, ours, "{}: naga (left) vs Rust layout (right)", layout.file);
+            let entries: Vec<&str> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
+            assert!(entries.contains(&layout.vertex_entry), "{}: {entries:?}", layout.file);
+            for f in layout.fragment_entries {
+                assert!(entries.contains(f), "{}: {f} not in {entries:?}", layout.file);
+            }
+        }
+    }
+}
+
+/// Where a pass writes: the view, its format, how it starts (load or clear), the scissor
+/// (the painted region; `None` draws nothing) and the optional timestamp writes.
+pub(crate) struct Target<'a> {
+    pub view: &'a wgpu::TextureView,
+    pub format: wgpu::TextureFormat,
+    pub load: wgpu::LoadOp<wgpu::Color>,
+    pub scissor: Option<Rect>,
+    pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
+}
+
+/// Records a full-screen post pass of `layout` (entry `fragment`) with `resources` bound in
+/// binding order.
+pub(crate) fn post_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    layout: &PassLayout,
+    fragment: &'static str,
+    resources: &[Res<'_>],
+    target: Target<'_>,
+) -> Result<(), GpuError> {
+    let pipeline = pipes.pipeline(layout, fragment, &[target.format], false, false)?;
+    let bgl = pipes.bind_group_layout(layout);
+    let bg = bind_group(&pipes.ctx.device, &bgl, layout, resources);
+    encode_fullscreen(encoder, layout.name, &pipeline, &bg, target.view, target.load, target.scissor, target.timestamps);
+    Ok(())
+}
+
+/// The post passes' uniform binding (binding 0 of every post pass).
+pub(crate) const POST_UNIFORMS: BindingLayout = BindingLayout {
+    binding: 0,
+    name: "params",
+    kind: BindingKind::Uniform { size: std::mem::size_of::<PostUniforms>() as u64 },
+};
+
+/// A `texture_2d<f32>` binding.
+pub(crate) const fn texture(binding: u32, name: &'static str) -> BindingLayout {
+    BindingLayout { binding, name, kind: BindingKind::Texture }
+}

@@ -1,0 +1,205 @@
+//! Reading images back from the GPU: texture → buffer copies with the row padding
+//! (`COPY_BYTES_PER_ROW_ALIGNMENT`) handled, and decoding of every format the pipeline
+//! writes into `f32` RGBA ([`PassBuffer`]) or an `image::RgbaImage`.
+
+use crate::error::GpuError;
+use crate::resources::GpuImage;
+use inkwash_math::image::Image;
+
+/// An intermediate image read back from the GPU, as `f32` RGBA, row 0 at the top.
+///
+/// Decoded exactly: `Rgba8Unorm` as `byte / 255`, `Rgba16Float` from the half floats,
+/// `Rgba32Float` as stored. For the geometry buffers the fourth channel carries extra data:
+/// `geometry.normal` has w = 1 where covered (0 elsewhere), `geometry.position` has
+/// w = the fragment depth (1.0 where not covered).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PassBuffer {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// Row-major texels.
+    pub data: Vec<[f32; 4]>,
+}
+
+impl PassBuffer {
+    /// Texel `(x, y)`. Precondition: in range.
+    pub fn get(&self, x: u32, y: u32) -> [f32; 4] {
+        self.data[y as usize * self.width as usize + x as usize]
+    }
+
+    /// The RGB channels as an image (the form the CPU passes use).
+    pub fn rgb(&self) -> Image<[f32; 3]> {
+        Image { width: self.width, height: self.height, data: self.data.iter().map(|t| [t[0], t[1], t[2]]).collect() }
+    }
+
+    /// One channel (0 = r … 3 = a) as a grey image. Precondition: `channel < 4`.
+    pub fn channel(&self, channel: usize) -> Image<f32> {
+        Image { width: self.width, height: self.height, data: self.data.iter().map(|t| t[channel]).collect() }
+    }
+
+    /// As an 8-bit image (for `--dump-passes`): each channel clamped to [0,1] and rounded
+    /// to nearest, as `inkwash_math::reference::to_unorm8`; alpha forced to 255.
+    pub fn to_rgba8(&self) -> image::RgbaImage {
+        let mut out = image::RgbaImage::new(self.width, self.height);
+        for (px, t) in out.pixels_mut().zip(&self.data) {
+            let c = |v: f32| inkwash_math::reference::to_unorm8(v);
+            *px = image::Rgba([c(t[0]), c(t[1]), c(t[2]), 255]);
+        }
+        out
+    }
+}
+
+/// A texture → buffer copy recorded but not yet mapped.
+pub(crate) struct Pending {
+    buffer: wgpu::Buffer,
+    width: u32,
+    height: u32,
+    padded_row: u32,
+    unpadded_row: u32,
+    format: wgpu::TextureFormat,
+}
+
+fn bytes_per_texel(format: wgpu::TextureFormat) -> u32 {
+    format.block_copy_size(None).unwrap_or(4)
+}
+
+/// Records a copy of the whole of `image` into a new mappable buffer, rows padded to
+/// `COPY_BYTES_PER_ROW_ALIGNMENT`.
+pub(crate) fn copy_to_buffer(device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, image: &GpuImage) -> Pending {
+    let unpadded_row = image.width * bytes_per_texel(image.format);
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded_row = unpadded_row.div_ceil(align) * align;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: u64::from(padded_row) * u64::from(image.height),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    encoder.copy_texture_to_buffer(
+        image.texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded_row),
+                rows_per_image: Some(image.height),
+            },
+        },
+        image.size(),
+    );
+    Pending { buffer, width: image.width, height: image.height, padded_row, unpadded_row, format: image.format }
+}
+
+/// Maps every buffer (after the copies were submitted), waits once, and returns each
+/// image's tightly packed bytes in order.
+pub(crate) fn map_all(device: &wgpu::Device, pending: &[&Pending]) -> Result<Vec<Vec<u8>>, GpuError> {
+    let results: Vec<std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>> = pending
+        .iter()
+        .map(|p| {
+            let (tx, rx) = std::sync::mpsc::channel();
+            p.buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r);
+            });
+            rx
+        })
+        .collect();
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| GpuError::Device(format!("waiting for the readback failed: {e}")))?;
+    let mut out = Vec::with_capacity(pending.len());
+    for (p, rx) in pending.iter().zip(results) {
+        rx.recv()
+            .map_err(|_| GpuError::Device("readback callback never ran".into()))?
+            .map_err(|e| GpuError::Device(format!("mapping the readback buffer failed: {e}")))?;
+        let view = p
+            .buffer
+            .get_mapped_range(..)
+            .map_err(|e| GpuError::Device(format!("reading the mapped buffer failed: {e:?}")))?;
+        let mut bytes = Vec::with_capacity((p.unpadded_row * p.height) as usize);
+        for row in view.chunks_exact(p.padded_row as usize) {
+            bytes.extend_from_slice(&row[..p.unpadded_row as usize]);
+        }
+        drop(view);
+        p.buffer.unmap();
+        out.push(bytes);
+    }
+    Ok(out)
+}
+
+impl Pending {
+    /// Decodes the bytes [`map_all`] returned for this readback.
+    pub fn decode(&self, bytes: &[u8]) -> PassBuffer {
+        let data = decode(bytes, self.format);
+        PassBuffer { width: self.width, height: self.height, data }
+    }
+}
+
+/// Decodes tightly packed texels of `format` into `f32` RGBA.
+pub(crate) fn decode(bytes: &[u8], format: wgpu::TextureFormat) -> Vec<[f32; 4]> {
+    use wgpu::TextureFormat as T;
+    match format {
+        T::Rgba8Unorm => bytes.chunks_exact(4).map(|c| std::array::from_fn(|k| f32::from(c[k]) / 255.0)).collect(),
+        T::R8Unorm => bytes.iter().map(|&b| [f32::from(b) / 255.0, 0.0, 0.0, 1.0]).collect(),
+        T::Rgba16Float => bytes
+            .chunks_exact(8)
+            .map(|c| std::array::from_fn(|k| f16_to_f32(u16::from_le_bytes([c[2 * k], c[2 * k + 1]]))))
+            .collect(),
+        T::Rgba32Float => bytes
+            .chunks_exact(16)
+            .map(|c| std::array::from_fn(|k| f32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]])))
+            .collect(),
+        T::Depth32Float | T::R32Float => {
+            bytes.chunks_exact(4).map(|c| [f32::from_le_bytes([c[0], c[1], c[2], c[3]]), 0.0, 0.0, 1.0]).collect()
+        }
+        other => unreachable!("no readback decoder for {other:?}"),
+    }
+}
+
+/// IEEE binary16 → binary32, exact (subnormals, infinities and NaN included).
+pub(crate) fn f16_to_f32(h: u16) -> f32 {
+    let sign = u32::from(h >> 15) << 31;
+    let exp = u32::from((h >> 10) & 0x1f);
+    let man = u32::from(h & 0x3ff);
+    let bits = match (exp, man) {
+        (0, 0) => sign,
+        (0, m) => {
+            // Subnormal: value = m · 2^-24; normalise.
+            let shift = m.leading_zeros() - 21; // bring the top set bit to bit 10
+            let m = (m << shift) & 0x3ff;
+            let e = 127 - 15 + 1 - shift;
+            sign | (e << 23) | (m << 13)
+        }
+        (0x1f, 0) => sign | 0x7f80_0000,
+        (0x1f, m) => sign | 0x7fc0_0000 | (m << 13),
+        (e, m) => sign | ((e + 127 - 15) << 23) | (m << 13),
+    };
+    f32::from_bits(bits)
+}
+
+/// Converts tightly packed `Rgba8Unorm` bytes into an image.
+pub(crate) fn rgba8_image(width: u32, height: u32, bytes: Vec<u8>) -> image::RgbaImage {
+    image::RgbaImage::from_raw(width, height, bytes).expect("readback size matches the image")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_floats_decode_exactly() {
+        assert_eq!(f16_to_f32(0x0000), 0.0);
+        assert_eq!(f16_to_f32(0x8000).to_bits(), (-0.0f32).to_bits());
+        assert_eq!(f16_to_f32(0x3c00), 1.0);
+        assert_eq!(f16_to_f32(0x3800), 0.5);
+        assert_eq!(f16_to_f32(0xc000), -2.0);
+        assert_eq!(f16_to_f32(0x7bff), 65504.0);
+        assert_eq!(f16_to_f32(0x0001), 2f32.powi(-24));
+        assert_eq!(f16_to_f32(0x03ff), 1023.0 * 2f32.powi(-24));
+        assert_eq!(f16_to_f32(0x0400), 2f32.powi(-14));
+        assert_eq!(f16_to_f32(0x7c00), f32::INFINITY);
+        assert_eq!(f16_to_f32(0xfc00), f32::NEG_INFINITY);
+        assert!(f16_to_f32(0x7e00).is_nan());
+        assert_eq!(f16_to_f32(0x3555), 0.333_251_95);
+    }
+}

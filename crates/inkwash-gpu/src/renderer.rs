@@ -1,0 +1,578 @@
+//! [`GpuRenderer`]: the high-level API the CLI and the viewer call.
+
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::format::{IntermediateFormat, Variant};
+use crate::graph::{key_of, painted_region, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle};
+use crate::passes::{self, copy, edge, fused, geometry, paper, pigment, wobble, Pipelines, Target};
+use crate::readback::{self, PassBuffer, Pending};
+use crate::resources::{fingerprint, FingerprintMemo, GpuImage, ProceduralCache, TextureCache};
+use crate::timing::{Recorder, TimingAccumulator, Timings};
+use inkwash_math::geometry::ShadeParams;
+use inkwash_math::image::Image;
+use inkwash_math::params::Params;
+use inkwash_math::post::PostParams;
+use inkwash_math::raster::{RasterParams, Triangles};
+use inkwash_math::texture::ProceduralTextures;
+use std::sync::Arc;
+use std::time::Instant;
+use wgpu::util::DeviceExt;
+
+/// Options fixed for a renderer's lifetime.
+///
+/// See also: [`GpuRenderer::new`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RenderOptions {
+    /// Multipass (default) or fused post chain.
+    pub variant: Variant,
+    /// Format of the intermediate images (default `Rgba16Float`).
+    pub intermediate_format: IntermediateFormat,
+    /// Read back every intermediate into [`GpuFrame::passes`] (and write the geometry
+    /// pass's G-buffer). For `--dump-passes` and the verification tests. Default off.
+    pub collect_passes: bool,
+    /// Skip passes whose parameters make them the identity (default on). Off forces every
+    /// pass to run (the output is identical; tests prove it).
+    pub skip_identity: bool,
+    /// Restrict post passes to the painted region (default on). Off runs them full-screen
+    /// (the output is identical; tests prove it).
+    pub painted_region: bool,
+    /// Keep pass outputs between frames and rerun only the passes whose inputs or
+    /// parameters changed (the viewer). Default off, so `--repeat N` times N full frames.
+    pub reuse_outputs: bool,
+    /// After each frame, time a plain full-screen copy at the same size and format (the
+    /// copy floor of `--timings`). Default off.
+    pub measure_copy_floor: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            variant: Variant::Multipass,
+            intermediate_format: IntermediateFormat::Rgba16Float,
+            collect_passes: false,
+            skip_identity: true,
+            painted_region: true,
+            reuse_outputs: false,
+            measure_copy_floor: false,
+        }
+    }
+}
+
+/// A rendered frame.
+#[derive(Clone, Debug)]
+pub struct GpuFrame {
+    /// The final image (clamped, rounded to 8 bits), row 0 at the top, alpha 255.
+    pub output: image::RgbaImage,
+    /// With [`RenderOptions::collect_passes`]: every intermediate, in pipeline order:
+    /// `geometry` (colour; `input` for stylize), `geometry.normal` (w = coverage),
+    /// `geometry.position` (w = depth), `geometry.depth` (the depth buffer, in r), then
+    /// `wobble`, `edge`, `pigment`, `paper` (multipass; a skipped pass's image is its input's,
+    /// as in `reference::PostImages`) or `fused`. Empty otherwise.
+    pub passes: Vec<(String, PassBuffer)>,
+    /// Passes skipped as the identity this frame.
+    pub skipped: Vec<&'static str>,
+    /// What ran, was skipped or reused, and the painted region.
+    pub report: FrameReport,
+}
+
+impl GpuFrame {
+    /// The collected intermediate named `name`, if any.
+    pub fn pass(&self, name: &str) -> Option<&PassBuffer> {
+        self.passes.iter().find(|(n, _)| n == name).map(|(_, b)| b)
+    }
+}
+
+/// One post pass, for [`GpuRenderer::run_pass`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PostPass {
+    /// `wobble.wgsl`.
+    Wobble,
+    /// `edge.wgsl`.
+    Edge,
+    /// `pigment.wgsl` (needs the wobbled image too).
+    Pigment,
+    /// `paper.wgsl`.
+    Paper,
+    /// `fused.wgsl`: the whole chain, with the identity skips of the parameters.
+    Fused,
+}
+
+impl PostPass {
+    /// Every post pass.
+    pub const ALL: [PostPass; 5] = [PostPass::Wobble, PostPass::Edge, PostPass::Pigment, PostPass::Paper, PostPass::Fused];
+
+    /// Its name (= its shader file's stem).
+    pub fn name(self) -> &'static str {
+        match self {
+            PostPass::Wobble => "wobble",
+            PostPass::Edge => "edge",
+            PostPass::Pigment => "pigment",
+            PostPass::Paper => "paper",
+            PostPass::Fused => "fused",
+        }
+    }
+}
+
+struct UploadedMesh {
+    id: u64,
+    mesh: geometry::GpuMesh,
+}
+
+/// The GPU renderer: owns the pipelines, the uploaded mesh and textures, the frame graph's
+/// images and cached pass outputs, and the accumulated timings.
+///
+/// See also: [`crate::graph`] (skipping and reuse), `shaders/` (the passes).
+pub struct GpuRenderer {
+    ctx: GpuContext,
+    opts: RenderOptions,
+    pipes: Pipelines,
+    graph: FrameGraph,
+    rec: Recorder,
+    textures: TextureCache,
+    procedural: ProceduralCache,
+    mesh: Option<UploadedMesh>,
+    mesh_memos: [FingerprintMemo; 4],
+    input_memo: FingerprintMemo,
+    geo_ubo: wgpu::Buffer,
+    post_ubo: wgpu::Buffer,
+    timings: TimingAccumulator,
+    mesh_uploads: u64,
+    scratch: Option<GpuImage>,
+}
+
+impl GpuRenderer {
+    /// A renderer on `ctx` with `opts`. Validates (with naga) and compiles the pipelines the
+    /// options need.
+    ///
+    /// # Errors
+    /// - [`GpuError::Unsupported`] if the intermediate format cannot be rendered to, or the
+    ///   G-buffer of `collect_passes` exceeds the device's colour-attachment bytes.
+    /// - [`GpuError::Shader`] if a shader fails to validate (a rendered naga diagnostic).
+    pub fn new(ctx: &GpuContext, opts: RenderOptions) -> Result<Self, GpuError> {
+        let fmt = opts.intermediate_format;
+        let unsupported = |what: String| GpuError::Unsupported { adapter: ctx.adapter_report().name.clone(), what };
+        if !ctx.supports_format(fmt) {
+            return Err(unsupported(format!("{} render targets (try --intermediate-format rgba16float)", fmt.name())));
+        }
+        if opts.collect_passes {
+            let need = fmt.bytes_per_texel() + 32;
+            let have = ctx.device.limits().max_color_attachment_bytes_per_sample;
+            if need > have || !ctx.supports_format(IntermediateFormat::Rgba32Float) {
+                return Err(unsupported(format!(
+                    "the geometry G-buffer ({need} colour-attachment bytes per sample, device allows {have})"
+                )));
+            }
+        }
+        let ubo = |label: &str, size: usize| {
+            ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: &vec![0u8; size],
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            })
+        };
+        let mut r = GpuRenderer {
+            ctx: ctx.clone(),
+            opts,
+            pipes: Pipelines::new(ctx),
+            graph: FrameGraph::new(fmt.wgpu()),
+            rec: Recorder::new(ctx, ctx.has_timestamps()),
+            textures: TextureCache::default(),
+            procedural: ProceduralCache::default(),
+            mesh: None,
+            mesh_memos: Default::default(),
+            input_memo: FingerprintMemo::default(),
+            geo_ubo: ubo("geometry uniforms", std::mem::size_of::<geometry::GeometryUniforms>()),
+            post_ubo: ubo("post uniforms", std::mem::size_of::<passes::PostUniforms>()),
+            timings: TimingAccumulator::default(),
+            mesh_uploads: 0,
+            scratch: None,
+        };
+        r.warm_pipelines()?;
+        Ok(r)
+    }
+
+    /// Creates the pipelines the options use, so shader errors surface here and the first
+    /// frame is not slowed by compilation.
+    fn warm_pipelines(&mut self) -> Result<(), GpuError> {
+        let f = self.opts.intermediate_format.wgpu();
+        let g = geometry::GBUFFER_FORMAT;
+        let geo_targets: &[wgpu::TextureFormat] = if self.opts.collect_passes { &[f, g, g] } else { &[f] };
+        let geo_entry = if self.opts.collect_passes { "fs_main" } else { "fs_color" };
+        self.pipes.pipeline(&geometry::LAYOUT, geo_entry, geo_targets, true, true)?;
+        let post: &[&passes::PassLayout] = match self.opts.variant {
+            Variant::Multipass => &[&wobble::LAYOUT, &edge::LAYOUT, &pigment::LAYOUT, &paper::LAYOUT],
+            Variant::Fused => &[&fused::LAYOUT, &paper::LAYOUT],
+        };
+        for l in post {
+            self.pipes.pipeline(l, "fs_main", &[f], false, false)?;
+        }
+        self.pipes.pipeline(&copy::LAYOUT, "fs_output", &[wgpu::TextureFormat::Rgba8Unorm], false, false)?;
+        Ok(())
+    }
+
+    /// The options this renderer was created with.
+    pub fn options(&self) -> &RenderOptions {
+        &self.opts
+    }
+
+    /// The context it renders on.
+    pub fn context(&self) -> &GpuContext {
+        &self.ctx
+    }
+
+    fn check_size(&self, width: u32, height: u32) -> Result<(), GpuError> {
+        if width == 0 || height == 0 {
+            return Err(GpuError::InvalidInput(format!("cannot render an empty {width}×{height} image")));
+        }
+        let max = self.ctx.max_texture_dimension();
+        if width > max || height > max {
+            return Err(GpuError::TooLarge { width, height, max });
+        }
+        Ok(())
+    }
+
+    /// Generated procedural textures for `(width, height, seed)`, cached (the last 2 sets):
+    /// what the CLI passes to [`GpuRenderer::render`] unless the user gave PNGs.
+    pub fn procedural_textures(&mut self, width: u32, height: u32, seed: u64) -> Arc<ProceduralTextures> {
+        self.procedural.get(width, height, seed)
+    }
+
+    fn mesh_id(&mut self, tris: &Triangles<'_>) -> u64 {
+        let parts = [
+            self.mesh_memos[0].get(bytemuck::cast_slice(tris.positions)),
+            self.mesh_memos[1].get(bytemuck::cast_slice(tris.normals)),
+            self.mesh_memos[2].get(bytemuck::cast_slice(tris.colors)),
+            self.mesh_memos[3].get(bytemuck::cast_slice(tris.indices)),
+        ];
+        key_of(&parts)
+    }
+
+    /// Renders a frame: the geometry pass, the post chain, the output.
+    ///
+    /// The mesh is uploaded only when its contents change (compared by a fingerprint, so
+    /// repeated calls with the same slices are cheap); the textures are uploaded once per
+    /// content and cached. `raster.cull_back_faces` selects culling.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidInput`] for an empty size or texture, [`GpuError::TooLarge`] above
+    /// the device's texture size, [`GpuError::Device`] if the device reports an error.
+    pub fn render(
+        &mut self,
+        tris: Triangles<'_>,
+        raster: &RasterParams,
+        params: &Params,
+        textures: &ProceduralTextures,
+    ) -> Result<GpuFrame, GpuError> {
+        let (w, h) = (raster.width, raster.height);
+        self.check_size(w, h)?;
+        let id = self.mesh_id(&tris);
+        if self.mesh.as_ref().map(|m| m.id) != Some(id) {
+            self.mesh = Some(UploadedMesh { id, mesh: geometry::GpuMesh::upload(&self.ctx.device, &tris) });
+            self.mesh_uploads += 1;
+        }
+        let shade = ShadeParams::<f32>::new(params);
+        let uniforms = geometry::GeometryUniforms::new(raster, &shade);
+        self.ctx.queue.write_buffer(&self.geo_ubo, 0, bytemuck::bytes_of(&uniforms));
+        let geo_key = key_of(&[
+            id,
+            crate::resources::fingerprint(bytemuck::bytes_of(&uniforms)),
+            u64::from(raster.cull_back_faces),
+            u64::from(w) << 32 | u64::from(h),
+        ]);
+        let mesh = self.mesh.take().expect("uploaded above");
+        let bounds = mesh.mesh.bounds(raster);
+        let cull = raster.cull_back_faces;
+        let gbuffer = self.opts.collect_passes;
+        let result = self.frame(w, h, params, textures, bounds, |fb| {
+            fb.geometry(&mesh.mesh, geo_key, cull, gbuffer)
+        });
+        self.mesh = Some(mesh);
+        result
+    }
+
+    /// Runs the post chain on an image (`inkwash stylize`): the image is uploaded bit-exactly
+    /// as `Rgba32Float` and takes the geometry pass's place; the painted region is the whole
+    /// image.
+    ///
+    /// # Errors
+    /// As [`GpuRenderer::render`].
+    pub fn stylize(
+        &mut self,
+        input: &Image<[f32; 3]>,
+        params: &Params,
+        textures: &ProceduralTextures,
+    ) -> Result<GpuFrame, GpuError> {
+        let (w, h) = (input.width, input.height);
+        self.check_size(w, h)?;
+        if input.data.len() != w as usize * h as usize {
+            return Err(GpuError::InvalidInput(format!("image data has {} texels, expected {w}×{h}", input.data.len())));
+        }
+        let id = self.input_memo.get(bytemuck::cast_slice(&input.data));
+        let queue = self.ctx.queue.clone();
+        self.frame(w, h, params, textures, Some([0, 0, w, h]), |fb| Ok(fb.input(&queue, input, id)))
+    }
+
+    /// The shared body of `render` and `stylize`: `first` produces the colour image the post
+    /// chain starts from.
+    fn frame(
+        &mut self,
+        w: u32,
+        h: u32,
+        params: &Params,
+        textures: &ProceduralTextures,
+        bounds: Option<passes::Rect>,
+        first: impl FnOnce(&mut FrameBuilder<'_>) -> Result<Handle, GpuError>,
+    ) -> Result<GpuFrame, GpuError> {
+        let wall = Instant::now();
+        let max = self.ctx.max_texture_dimension();
+        let tex = self.textures.get(&self.ctx.device, &self.ctx.queue, textures, max)?;
+        self.graph.ensure_size(w, h);
+        let post = PostParams::<f32>::new(params);
+        let enabled = if self.opts.skip_identity {
+            passes::enabled_bits(&post)
+        } else {
+            passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
+        };
+        self.ctx.queue.write_buffer(&self.post_ubo, 0, bytemuck::bytes_of(&passes::PostUniforms::new(&post, enabled)));
+        let full_rect = [0, 0, w, h];
+        let region = if self.opts.painted_region { painted_region(bounds, post.wobble, w, h) } else { Some(full_rect) };
+        let full = region == Some(full_rect);
+
+        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        self.rec.begin();
+        let collect = self.opts.collect_passes;
+        let mut fb = FrameBuilder {
+            device: &self.ctx.device,
+            graph: &mut self.graph,
+            pipes: &mut self.pipes,
+            rec: &mut self.rec,
+            tex: &tex,
+            post_ubo: &self.post_ubo,
+            geo_ubo: &self.geo_ubo,
+            post,
+            region,
+            full,
+            skip_identity: self.opts.skip_identity,
+            reuse: self.opts.reuse_outputs,
+            whole_intermediates: collect,
+            report: FrameReport { region, ..Default::default() },
+        };
+        let built = (|| {
+            let start = first(&mut fb)?;
+            let mut named: Vec<(&'static str, Handle)> = vec![(if fb.is_input(start) { "input" } else { "geometry" }, start)];
+            let (last, paper_ran) = match self.opts.variant {
+                Variant::Multipass => {
+                    let p = fb.multipass(start)?;
+                    named.extend([("wobble", p.wobble), ("edge", p.edge), ("pigment", p.pigment), ("paper", p.paper)]);
+                    (p.paper, p.paper_ran)
+                }
+                Variant::Fused => {
+                    let f = fb.fused(start)?;
+                    named.push(("fused", f));
+                    (f, f != start && (enabled & passes::ENABLE_PAPER) != 0)
+                }
+            };
+            let out = fb.output(last, paper_ran)?;
+            Ok::<_, GpuError>((named, out))
+        })();
+        let report = std::mem::take(&mut fb.report);
+        drop(fb);
+        let (named, out) = match built {
+            Ok(v) => v,
+            Err(e) => {
+                self.rec.submit();
+                return Err(e);
+            }
+        };
+
+        // Readbacks, recorded into the same submission.
+        let mut pending: Vec<(String, Pending)> = Vec::new();
+        let device = self.ctx.device.clone();
+        let enc = self.rec.encoder();
+        let out_pending = readback::copy_to_buffer(&device, enc, &out);
+        if collect {
+            let is_geometry = named[0].0 == "geometry";
+            let mut images: Vec<(String, GpuImage)> = vec![(named[0].0.to_string(), self.graph.image(named[0].1))];
+            if is_geometry {
+                if let Some((n, p, d)) = self.graph.gbuffer.clone() {
+                    images.push(("geometry.normal".into(), n));
+                    images.push(("geometry.position".into(), p));
+                    images.push(("geometry.depth".into(), d));
+                }
+            }
+            for (name, hnd) in &named[1..] {
+                images.push((name.to_string(), self.graph.image(*hnd)));
+            }
+            let enc = self.rec.encoder();
+            for (name, img) in images {
+                pending.push((name, readback::copy_to_buffer(&device, enc, &img)));
+            }
+        }
+        let measured = self.rec.finish()?;
+        let mut all: Vec<&Pending> = vec![&out_pending];
+        all.extend(pending.iter().map(|(_, p)| p));
+        let bytes = readback::map_all(&device, &all)?;
+        let mut bytes = bytes.into_iter();
+        let output = readback::rgba8_image(w, h, bytes.next().expect("output readback"));
+        let passes_out: Vec<(String, PassBuffer)> =
+            pending.iter().zip(bytes).map(|((n, p), b)| (n.clone(), p.decode(&b))).collect();
+
+        let copy_floor = if self.opts.measure_copy_floor { Some(self.copy_floor(named[0].1)?) } else { None };
+        if let Some(e) = pollster::block_on(oom.pop()) {
+            return Err(GpuError::Device(e.to_string()));
+        }
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Device(e.to_string()));
+        }
+        let frame_ms = if self.ctx.has_timestamps() { measured.frame_ms } else { wall.elapsed().as_secs_f64() * 1e3 };
+        self.timings.add_frame((w, h), &measured.durations, &report.skipped, &report.reused, frame_ms, copy_floor);
+        Ok(GpuFrame { output, passes: passes_out, skipped: report.skipped.clone(), report })
+    }
+
+    /// Times one full-screen `textureLoad` copy of `src` into a scratch image of the
+    /// intermediate format.
+    fn copy_floor(&mut self, src: Handle) -> Result<f64, GpuError> {
+        let srcimg = self.graph.image(src);
+        let fmt = self.graph.format();
+        let scratch = match &self.scratch {
+            Some(s) if s.width == srcimg.width && s.height == srcimg.height => s.clone(),
+            _ => {
+                let s = GpuImage::target(&self.ctx.device, "copy floor", srcimg.width, srcimg.height, fmt);
+                self.scratch = Some(s.clone());
+                s
+            }
+        };
+        let full = Some([0, 0, srcimg.width, srcimg.height]);
+        self.rec.begin();
+        let pipes = &mut self.pipes;
+        let start = Instant::now();
+        self.rec.pass("copy", |enc, ts| {
+            let t = Target { view: &scratch.view, format: fmt, load: wgpu::LoadOp::Load, scissor: full, timestamps: ts };
+            copy::encode_copy(enc, pipes, &srcimg.view, t)
+        })?;
+        let m = self.rec.finish()?;
+        Ok(m.durations.first().map_or(start.elapsed().as_secs_f64() * 1e3, |d| d.1))
+    }
+
+    /// Runs one post pass alone, full-screen, on exactly the given inputs (uploaded
+    /// bit-exactly as `Rgba32Float`), and reads its output back. The pass runs even when its
+    /// parameters are the identity; [`PostPass::Fused`] makes the skips `post_process` makes.
+    /// For the GPU-vs-CPU checks: the CPU mirror is `inkwash_math::<pass>::<pass>` on the
+    /// same images.
+    ///
+    /// `wobbled` is the pigment pass's second input (the wobble output; `input` itself when
+    /// `None`), ignored by the other passes. The output has `input`'s size.
+    ///
+    /// # Errors
+    /// As [`GpuRenderer::render`]; [`GpuError::InvalidInput`] if `wobbled`'s size differs.
+    pub fn run_pass(
+        &mut self,
+        pass: PostPass,
+        input: &Image<[f32; 3]>,
+        wobbled: Option<&Image<[f32; 3]>>,
+        params: &Params,
+        textures: &ProceduralTextures,
+    ) -> Result<PassBuffer, GpuError> {
+        let (w, h) = (input.width, input.height);
+        self.check_size(w, h)?;
+        if let Some(wb) = wobbled {
+            if (wb.width, wb.height) != (w, h) {
+                return Err(GpuError::InvalidInput(format!(
+                    "wobbled image is {}×{}, input {w}×{h}",
+                    wb.width, wb.height
+                )));
+            }
+        }
+        let dev = self.ctx.device.clone();
+        let queue = self.ctx.queue.clone();
+        let tex = self.textures.get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
+        let post = PostParams::<f32>::new(params);
+        let enabled = passes::enabled_bits(&post);
+        queue.write_buffer(&self.post_ubo, 0, bytemuck::bytes_of(&passes::PostUniforms::new(&post, enabled)));
+        let src = GpuImage::upload_rgb32(&dev, &queue, "pass input", input);
+        let wob = wobbled.map(|wb| GpuImage::upload_rgb32(&dev, &queue, "pass wobbled", wb));
+        let fmt = self.opts.intermediate_format.wgpu();
+        let dst = GpuImage::target(&dev, pass.name(), w, h, fmt);
+        let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
+        self.rec.begin();
+        let pipes = &mut self.pipes;
+        let ubo = &self.post_ubo;
+        let wv = wob.as_ref().map_or(&src.view, |i| &i.view);
+        self.rec.pass("pass", |enc, ts| {
+            let t = Target { view: &dst.view, format: fmt, load: wgpu::LoadOp::Load, scissor: Some([0, 0, w, h]), timestamps: ts };
+            match pass {
+                PostPass::Wobble => wobble::encode(enc, pipes, ubo, &src.view, &tex.paper.view, t),
+                PostPass::Edge => edge::encode(enc, pipes, ubo, &src.view, t),
+                PostPass::Pigment => {
+                    pigment::encode(enc, pipes, ubo, &src.view, wv, &tex.turbulence.view, &tex.paper.view, t)
+                }
+                PostPass::Paper => paper::encode(enc, pipes, ubo, &src.view, &tex.normals.view, t),
+                PostPass::Fused => {
+                    fused::encode(enc, pipes, ubo, &src.view, &tex.paper.view, &tex.turbulence.view, &tex.normals.view, t)
+                }
+            }
+        })?;
+        let p = readback::copy_to_buffer(&dev, self.rec.encoder(), &dst);
+        self.rec.finish()?;
+        let bytes = readback::map_all(&dev, &[&p])?;
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Device(e.to_string()));
+        }
+        Ok(p.decode(&bytes[0]))
+    }
+
+    /// Timings accumulated over the frames since creation or [`GpuRenderer::reset_timings`],
+    /// in the `--timings` schema.
+    pub fn timings(&self) -> Timings {
+        self.timings.report(
+            self.ctx.adapter_report(),
+            self.opts.variant.name(),
+            self.opts.intermediate_format.name(),
+            self.rec.timer_name(),
+        )
+    }
+
+    /// Forgets the accumulated timings (e.g. after warm-up frames).
+    pub fn reset_timings(&mut self) {
+        self.timings = TimingAccumulator::default();
+    }
+
+    /// How often each pass ran, was skipped or reused.
+    pub fn counters(&self) -> &GraphCounters {
+        &self.graph.counters
+    }
+
+    /// Resets the counters.
+    pub fn reset_counters(&mut self) {
+        self.graph.counters = GraphCounters::default();
+    }
+
+    /// Forgets every cached pass output and fingerprint, so the next frame re-uploads the
+    /// mesh and reruns every pass (for callers that modify slices in place).
+    pub fn invalidate(&mut self) {
+        self.graph.invalidate();
+        self.mesh = None;
+        for m in &mut self.mesh_memos {
+            m.clear();
+        }
+        self.input_memo.clear();
+        self.textures.clear_memos();
+    }
+
+    /// Mesh uploads so far (a repeated `render` of the same mesh does not upload).
+    pub fn mesh_uploads(&self) -> u64 {
+        self.mesh_uploads
+    }
+
+    /// Effect-texture uploads so far (each (kind, size, content) is uploaded once).
+    pub fn texture_uploads(&self) -> u64 {
+        self.textures.uploads
+    }
+}
+
+/// Content fingerprint used for cache keys (re-exported for tests of the crate).
+#[doc(hidden)]
+pub fn content_fingerprint(bytes: &[u8]) -> u64 {
+    fingerprint(bytes)
+}

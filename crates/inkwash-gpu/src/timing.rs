@@ -1,0 +1,401 @@
+//! Per-pass timings: GPU timestamp queries when the device has `TIMESTAMP_QUERY` (lavapipe
+//! does), else the wall clock around submit-and-wait of each pass; and [`Timings`], the
+//! `--timings` JSON.
+
+use crate::context::{AdapterReport, GpuContext};
+use crate::error::GpuError;
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// Timing of one pass over the frames rendered (the `passes` entries of `--timings`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PassTiming {
+    /// Pass name: `geometry`, `wobble`, `edge`, `pigment`, `paper`, `fused`, `output`
+    /// (the float → rgba8 conversion) or `blank_paper` (the cached paper outside the painted
+    /// region, rebuilt only when its inputs change).
+    pub name: String,
+    /// Median over the runs, in milliseconds (0 when it never ran).
+    pub median_ms: f64,
+    /// Fastest run.
+    pub min_ms: f64,
+    /// Slowest run.
+    pub max_ms: f64,
+    /// Frames in which it ran.
+    pub runs: u32,
+    /// True when it never ran because its parameters made it the identity.
+    pub skipped: bool,
+    /// Frames in which its cached output was reused instead (the graph's dependency
+    /// tracking, with `RenderOptions::reuse_outputs`).
+    pub reused: u32,
+}
+
+/// The adapter, as `--timings` reports it.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct TimingAdapter {
+    /// Adapter name.
+    pub name: String,
+    /// Backend (`vulkan`, …).
+    pub backend: String,
+    /// Device type (`Cpu` for lavapipe).
+    pub device_type: String,
+}
+
+/// Timings accumulated over the frames since the renderer was created or
+/// [`crate::GpuRenderer::reset_timings`]. Serialises to the `--timings` schema:
+///
+/// ```text
+/// { "adapter": {"name", "backend", "device_type"}, "width", "height", "frames", "variant",
+///   "passes": [{"name", "median_ms", "min_ms", "max_ms", "runs", "skipped", "reused"}],
+///   "frame_median_ms", "copy_floor_median_ms", "intermediate_format", "timer" }
+/// ```
+///
+/// `frame_median_ms` is the median over frames of the GPU time from the first pass's start
+/// to the last pass's end (timestamps), or of the wall time of the frame's submissions
+/// (wall clock). `copy_floor_median_ms` is a plain full-screen `textureLoad` copy at the same
+/// size and intermediate format, measured in the same run after each frame (`null` unless
+/// `RenderOptions::measure_copy_floor`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Timings {
+    /// The adapter used.
+    pub adapter: TimingAdapter,
+    /// Frame width of the last frame.
+    pub width: u32,
+    /// Frame height of the last frame.
+    pub height: u32,
+    /// Frames rendered.
+    pub frames: u32,
+    /// `multipass` or `fused`.
+    pub variant: String,
+    /// Per pass, in pipeline order.
+    pub passes: Vec<PassTiming>,
+    /// Median frame time.
+    pub frame_median_ms: f64,
+    /// Median of the copy floor, if measured.
+    pub copy_floor_median_ms: Option<f64>,
+    /// `rgba8unorm`, `rgba16float` or `rgba32float`.
+    pub intermediate_format: String,
+    /// `gpu-timestamp` or `wall-clock`.
+    pub timer: String,
+}
+
+impl Timings {
+    /// Pretty-printed JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("timings serialise")
+    }
+
+    /// The timing of pass `name`, if it appears.
+    pub fn pass(&self, name: &str) -> Option<&PassTiming> {
+        self.passes.iter().find(|p| p.name == name)
+    }
+}
+
+/// Canonical order of the timed passes.
+pub(crate) const TIMED_PASSES: &[&str] =
+    &["geometry", "wobble", "edge", "pigment", "paper", "fused", "output", "blank_paper"];
+
+#[derive(Default, Clone, Debug)]
+struct PassAcc {
+    samples: Vec<f64>,
+    skipped: u32,
+    reused: u32,
+}
+
+/// Samples collected frame by frame.
+#[derive(Default, Clone, Debug)]
+pub(crate) struct TimingAccumulator {
+    frames: u32,
+    size: (u32, u32),
+    passes: BTreeMap<&'static str, PassAcc>,
+    frame: Vec<f64>,
+    copy_floor: Vec<f64>,
+}
+
+fn median(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    }
+}
+
+impl TimingAccumulator {
+    /// Adds one frame: per-pass durations (summed per name), the skipped and reused passes,
+    /// the frame time and, optionally, a copy-floor sample.
+    pub fn add_frame(
+        &mut self,
+        size: (u32, u32),
+        durations: &[(&'static str, f64)],
+        skipped: &[&'static str],
+        reused: &[&'static str],
+        frame_ms: f64,
+        copy_floor_ms: Option<f64>,
+    ) {
+        self.frames += 1;
+        self.size = size;
+        let mut per: BTreeMap<&'static str, f64> = BTreeMap::new();
+        for &(n, d) in durations {
+            *per.entry(n).or_default() += d;
+        }
+        for (n, d) in per {
+            self.passes.entry(n).or_default().samples.push(d);
+        }
+        for &n in skipped {
+            self.passes.entry(n).or_default().skipped += 1;
+        }
+        for &n in reused {
+            self.passes.entry(n).or_default().reused += 1;
+        }
+        self.frame.push(frame_ms);
+        if let Some(c) = copy_floor_ms {
+            self.copy_floor.push(c);
+        }
+    }
+
+    pub fn report(&self, adapter: &AdapterReport, variant: &str, format: &str, timer: &str) -> Timings {
+        let passes = TIMED_PASSES
+            .iter()
+            .filter_map(|&name| {
+                let a = self.passes.get(name)?;
+                let min = a.samples.iter().copied().fold(f64::INFINITY, f64::min);
+                let max = a.samples.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                Some(PassTiming {
+                    name: name.to_string(),
+                    median_ms: median(&a.samples),
+                    min_ms: if a.samples.is_empty() { 0.0 } else { min },
+                    max_ms: if a.samples.is_empty() { 0.0 } else { max },
+                    runs: a.samples.len() as u32,
+                    skipped: a.samples.is_empty() && a.skipped > 0,
+                    reused: a.reused,
+                })
+            })
+            .collect();
+        Timings {
+            adapter: TimingAdapter {
+                name: adapter.name.clone(),
+                backend: adapter.backend.clone(),
+                device_type: adapter.device_type.clone(),
+            },
+            width: self.size.0,
+            height: self.size.1,
+            frames: self.frames,
+            variant: variant.to_string(),
+            passes,
+            frame_median_ms: median(&self.frame),
+            copy_floor_median_ms: (!self.copy_floor.is_empty()).then(|| median(&self.copy_floor)),
+            intermediate_format: format.to_string(),
+            timer: timer.to_string(),
+        }
+    }
+}
+
+/// Maximum timed passes per frame.
+const MAX_TIMED: u32 = 32;
+
+/// Records a frame's passes into one command encoder (timestamp mode) or submits and waits
+/// for each pass separately (wall-clock mode), and reports each pass's duration.
+pub(crate) struct Recorder {
+    ctx: GpuContext,
+    encoder: Option<wgpu::CommandEncoder>,
+    queries: Option<(wgpu::QuerySet, wgpu::Buffer, wgpu::Buffer)>,
+    marks: Vec<(&'static str, u32)>,
+    wall: Vec<(&'static str, f64)>,
+    wall_frame_ms: f64,
+}
+
+/// What [`Recorder::finish`] measured.
+#[derive(Default, Debug, Clone)]
+pub(crate) struct Measured {
+    pub durations: Vec<(&'static str, f64)>,
+    pub frame_ms: f64,
+}
+
+impl Recorder {
+    pub fn new(ctx: &GpuContext, timestamps: bool) -> Self {
+        let queries = timestamps.then(|| {
+            let qs = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("pass timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2 * MAX_TIMED,
+            });
+            let size = u64::from(2 * MAX_TIMED) * 8;
+            let resolve = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamp resolve"),
+                size,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            });
+            let read = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamp readback"),
+                size,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            (qs, resolve, read)
+        });
+        Recorder { ctx: ctx.clone(), encoder: None, queries, marks: Vec::new(), wall: Vec::new(), wall_frame_ms: 0.0 }
+    }
+
+    /// `gpu-timestamp` or `wall-clock`.
+    pub fn timer_name(&self) -> &'static str {
+        if self.queries.is_some() {
+            "gpu-timestamp"
+        } else {
+            "wall-clock"
+        }
+    }
+
+    /// Starts a new frame (clears the marks).
+    pub fn begin(&mut self) {
+        self.marks.clear();
+        self.wall.clear();
+        self.wall_frame_ms = 0.0;
+    }
+
+    /// The current command encoder (for copies between passes).
+    pub fn encoder(&mut self) -> &mut wgpu::CommandEncoder {
+        let ctx = &self.ctx;
+        self.encoder.get_or_insert_with(|| {
+            ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("inkwash frame") })
+        })
+    }
+
+    /// Records one render pass named `name`; `f` gets the encoder and the timestamp writes
+    /// to put in its `RenderPassDescriptor`.
+    pub fn pass<R>(
+        &mut self,
+        name: &'static str,
+        f: impl FnOnce(&mut wgpu::CommandEncoder, Option<wgpu::RenderPassTimestampWrites<'_>>) -> Result<R, GpuError>,
+    ) -> Result<R, GpuError> {
+        let index = self.marks.len() as u32;
+        if let Some((qs, _, _)) = self.queries.as_ref().filter(|_| index < MAX_TIMED) {
+            let qs = qs.clone();
+            let ts = wgpu::RenderPassTimestampWrites {
+                query_set: &qs,
+                beginning_of_pass_write_index: Some(2 * index),
+                end_of_pass_write_index: Some(2 * index + 1),
+            };
+            let r = f(self.encoder(), Some(ts))?;
+            self.marks.push((name, index));
+            Ok(r)
+        } else if self.queries.is_some() {
+            f(self.encoder(), None) // out of query slots: untimed
+        } else {
+            let start = Instant::now();
+            let r = f(self.encoder(), None)?;
+            self.submit_and_wait()?;
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            self.wall.push((name, ms));
+            self.wall_frame_ms += ms;
+            Ok(r)
+        }
+    }
+
+    fn submit_and_wait(&mut self) -> Result<(), GpuError> {
+        if let Some(enc) = self.encoder.take() {
+            self.ctx.queue.submit([enc.finish()]);
+        }
+        self.ctx.wait_idle()
+    }
+
+    /// Submits what is recorded, waits, and returns the measured durations. `readbacks` are
+    /// extra buffers to map in the same wait (their copies must already be recorded).
+    pub fn finish(&mut self) -> Result<Measured, GpuError> {
+        let start = Instant::now();
+        let n = self.marks.len() as u32;
+        if let Some((qs, resolve, read)) = self.queries.clone() {
+            if n > 0 {
+                let enc = self.encoder();
+                enc.resolve_query_set(&qs, 0..2 * n, &resolve, 0);
+                enc.copy_buffer_to_buffer(&resolve, 0, &read, 0, u64::from(2 * n) * 8);
+            }
+            self.submit_and_wait()?;
+            if n == 0 {
+                return Ok(Measured { durations: Vec::new(), frame_ms: start.elapsed().as_secs_f64() * 1e3 });
+            }
+            let (tx, rx) = std::sync::mpsc::channel();
+            read.slice(..u64::from(2 * n) * 8).map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r);
+            });
+            self.ctx.wait_idle()?;
+            rx.recv()
+                .map_err(|_| GpuError::Device("timestamp map callback never ran".into()))?
+                .map_err(|e| GpuError::Device(format!("mapping timestamps failed: {e}")))?;
+            let ticks: Vec<u64> = {
+                let view = read
+                    .slice(..u64::from(2 * n) * 8)
+                    .get_mapped_range()
+                    .map_err(|e| GpuError::Device(format!("reading timestamps failed: {e:?}")))?;
+                bytemuck::cast_slice::<u8, u64>(&view).to_vec()
+            };
+            read.unmap();
+            let period_ns = f64::from(self.ctx.queue.get_timestamp_period());
+            let ms = |t: u64| t as f64 * period_ns * 1e-6;
+            let mut durations = Vec::with_capacity(n as usize);
+            let (mut first, mut last) = (u64::MAX, 0u64);
+            for &(name, i) in &self.marks {
+                let (b, e) = (ticks[2 * i as usize], ticks[2 * i as usize + 1]);
+                durations.push((name, ms(e.saturating_sub(b))));
+                first = first.min(b);
+                last = last.max(e);
+            }
+            Ok(Measured { durations, frame_ms: ms(last.saturating_sub(first)) })
+        } else {
+            self.submit_and_wait()?;
+            self.wall_frame_ms += start.elapsed().as_secs_f64() * 1e3;
+            Ok(Measured { durations: std::mem::take(&mut self.wall), frame_ms: self.wall_frame_ms })
+        }
+    }
+
+    /// Submits what is recorded without waiting (readback copies are then mapped by the
+    /// caller).
+    pub fn submit(&mut self) {
+        if let Some(enc) = self.encoder.take() {
+            self.ctx.queue.submit([enc.finish()]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn report_follows_the_schema() {
+        let mut acc = TimingAccumulator::default();
+        acc.add_frame((64, 32), &[("geometry", 1.0), ("paper", 2.0), ("output", 0.5)], &["wobble"], &[], 4.0, Some(0.25));
+        acc.add_frame((64, 32), &[("geometry", 3.0), ("paper", 4.0), ("output", 0.5)], &["wobble"], &[], 8.0, Some(0.75));
+        let adapter = AdapterReport {
+            name: "llvmpipe".into(),
+            backend: "vulkan".into(),
+            device_type: "Cpu".into(),
+            driver: "llvmpipe".into(),
+            driver_info: "Mesa".into(),
+        };
+        let t = acc.report(&adapter, "multipass", "rgba16float", "gpu-timestamp");
+        let v: serde_json::Value = serde_json::from_str(&t.to_json()).unwrap();
+        assert_eq!(v["adapter"]["name"], "llvmpipe");
+        assert_eq!(v["adapter"]["backend"], "vulkan");
+        assert_eq!(v["adapter"]["device_type"], "Cpu");
+        assert_eq!(v["width"], 64);
+        assert_eq!(v["height"], 32);
+        assert_eq!(v["frames"], 2);
+        assert_eq!(v["variant"], "multipass");
+        assert_eq!(v["frame_median_ms"], 6.0);
+        assert_eq!(v["copy_floor_median_ms"], 0.5);
+        let names: Vec<&str> = v["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+        assert_eq!(names, ["geometry", "wobble", "paper", "output"]);
+        let w = &v["passes"][1];
+        assert_eq!((w["skipped"].as_bool(), w["runs"].as_u64()), (Some(true), Some(0)));
+        let g = &v["passes"][0];
+        assert_eq!((g["median_ms"].as_f64(), g["min_ms"].as_f64(), g["max_ms"].as_f64()), (Some(2.0), Some(1.0), Some(3.0)));
+        assert_eq!(g["runs"], 2);
+        assert_eq!(g["skipped"], false);
+    }
+}

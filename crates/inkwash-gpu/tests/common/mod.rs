@@ -1,0 +1,182 @@
+//! Shared helpers of the GPU tests: fixed inputs, scenes, and comparison with stated
+//! tolerances.
+#![allow(dead_code, missing_docs)]
+
+use inkwash_gpu::IntermediateFormat;
+use inkwash_math::image::Image;
+use inkwash_math::raster::{RasterParams, Triangles};
+use inkwash_scene::Mesh;
+
+/// A deterministic xorshift generator for fixed test inputs.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        self.0 = x;
+        x
+    }
+    /// Uniform in [0, 1).
+    pub fn f32(&mut self) -> f32 {
+        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// A random-ish colour image with exact 0s, exact 1s, pure white pixels and smooth areas
+/// (so edges are both present and absent).
+pub fn test_image(width: u32, height: u32, seed: u64) -> Image<[f32; 3]> {
+    let mut rng = Rng::new(seed);
+    Image::from_fn(width, height, |x, y| {
+        let r = rng.f32();
+        match (x + 3 * y) % 11 {
+            0 => [0.0, 0.0, 0.0],
+            1 => [1.0, 1.0, 1.0],
+            2 => [1.0, 0.0, 1.0],
+            3 | 4 => {
+                let v = (x as f32 / width as f32 + y as f32 / height as f32) * 0.5;
+                [v, 0.5 * v, 1.0 - v]
+            }
+            _ => [r, rng.f32(), if r > 0.9 { 1.0 } else { rng.f32() }],
+        }
+    })
+}
+
+/// The tolerance of one GPU pass's output against the f32 CPU mirror on identical inputs,
+/// per intermediate format (absolute, per channel):
+///
+/// - `rgba32float`: 2e-6 (the shaders run the same f32 operations in the same order; what is
+///   left is the GPU's freedom to contract a·b + c into an FMA and to use a division within
+///   2.5 ULP).
+/// - `rgba16float`: half-float rounding of the result, 2^-11 relative to values ≤ 1
+///   (≤ 4.9e-4), plus the f32 allowance.
+/// - `rgba8unorm`: the unorm conversion rounds to nearest, ≤ 0.5/255, plus the f32 allowance
+///   (the bound stated is 1/255 to allow a conversion that rounds either way at exact ties).
+pub fn pass_tolerance(format: IntermediateFormat) -> f32 {
+    match format {
+        IntermediateFormat::Rgba32Float => 2e-6,
+        IntermediateFormat::Rgba16Float => 4.9e-4 + 2e-6,
+        IntermediateFormat::Rgba8Unorm => 1.0 / 255.0 + 2e-6,
+    }
+}
+
+/// The extra allowance of passes that resample the colour image at a computed position
+/// (wobble, and fused which contains it): the GPU may contract `q + o·size` into one FMA,
+/// moving the sample point by up to 1 ULP of the texel coordinate (< max(W, H) + 1), which
+/// moves each of the two bilinear weights by as much: 2 ULP of the coordinate, times a colour
+/// difference ≤ 1.
+pub fn resample_allowance(width: u32, height: u32) -> f32 {
+    let c = (width.max(height) + 1) as f32;
+    let ulp = f32::from_bits(c.to_bits() + 1) - c;
+    2.0 * ulp
+}
+
+/// Statistics of a per-texel comparison.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Diff {
+    pub max: f32,
+    pub mean: f64,
+    pub worst: (u32, u32),
+    pub over: usize,
+}
+
+/// Compares RGB images texel by texel (`exclude(x, y)` texels are not counted).
+pub fn compare(
+    gpu: &Image<[f32; 3]>,
+    cpu: &Image<[f32; 3]>,
+    tol: f32,
+    exclude: impl Fn(u32, u32) -> bool,
+) -> Diff {
+    assert_eq!((gpu.width, gpu.height), (cpu.width, cpu.height));
+    let mut d = Diff::default();
+    let mut sum = 0f64;
+    let mut n = 0usize;
+    for y in 0..gpu.height {
+        for x in 0..gpu.width {
+            if exclude(x, y) {
+                continue;
+            }
+            let (g, c) = (gpu.get(x, y), cpu.get(x, y));
+            for k in 0..3 {
+                let e = (g[k] - c[k]).abs();
+                let e = if e.is_nan() { f32::INFINITY } else { e };
+                sum += f64::from(e);
+                n += 1;
+                if e > d.max {
+                    d.max = e;
+                    d.worst = (x, y);
+                }
+                if e > tol {
+                    d.over += 1;
+                }
+            }
+        }
+    }
+    d.mean = if n > 0 { sum / n as f64 } else { 0.0 };
+    d
+}
+
+/// A UV sphere of radius 1 at the origin, `rings × segments`, CCW from outside, with unit
+/// normals and colour alpha 0 (paint colour).
+pub fn sphere_mesh() -> Mesh {
+    inkwash_scene::sphere(24, 48)
+}
+
+/// The teapot at a modest tessellation.
+pub fn teapot_mesh() -> Mesh {
+    inkwash_scene::teapot(8)
+}
+
+pub fn triangles(m: &Mesh) -> Triangles<'_> {
+    Triangles { positions: &m.positions, normals: &m.normals, colors: &m.colors, indices: &m.indices }
+}
+
+/// A framed camera (3/4 view) for `mesh` at `width × height`.
+pub fn camera(mesh: &Mesh, width: u32, height: u32, cull: bool) -> RasterParams {
+    let aspect = width as f32 / height as f32;
+    let cam = inkwash_scene::framed_camera(mesh, aspect);
+    RasterParams {
+        view: cam.view().as_dmat4(),
+        proj: cam.proj(aspect).as_dmat4(),
+        width,
+        height,
+        cull_back_faces: cull,
+    }
+}
+
+/// A camera that shows `mesh` small (about `fraction` of the screen's width).
+pub fn far_camera(mesh: &Mesh, width: u32, height: u32, distance_factor: f32) -> RasterParams {
+    let aspect = width as f32 / height as f32;
+    let mut cam = inkwash_scene::framed_camera(mesh, aspect);
+    cam.distance *= distance_factor;
+    cam.far *= distance_factor;
+    RasterParams {
+        view: cam.view().as_dmat4(),
+        proj: cam.proj(aspect).as_dmat4(),
+        width,
+        height,
+        cull_back_faces: true,
+    }
+}
+
+/// RGB float image of an 8-bit output.
+pub fn rgb_of(img: &image::RgbaImage) -> Image<[f32; 3]> {
+    Image::from_fn(img.width(), img.height(), |x, y| {
+        let p = img.get_pixel(x, y).0;
+        [p[0] as f32 / 255.0, p[1] as f32 / 255.0, p[2] as f32 / 255.0]
+    })
+}
+
+/// Writes an RGB float image as PNG (for looking at failures).
+pub fn save_rgb(img: &Image<[f32; 3]>, path: &str) {
+    let out = image::RgbImage::from_fn(img.width, img.height, |x, y| {
+        let c = img.get(x, y);
+        image::Rgb(c.map(inkwash_math::reference::to_unorm8))
+    });
+    let _ = out.save(path);
+}

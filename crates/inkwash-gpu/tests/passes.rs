@@ -1,0 +1,164 @@
+//! GPU vs CPU, pass by pass: each post pass runs on the GPU and through its f32 CPU mirror on
+//! identical inputs (the CPU pass's input uploaded bit-exactly), and the outputs are
+//! compared texel by texel within the tolerance of the intermediate format
+//! (`common::pass_tolerance`).
+
+mod common;
+
+use common::{compare, pass_tolerance, resample_allowance, test_image};
+use inkwash_gpu::{GpuRenderer, IntermediateFormat, PostPass, RenderOptions};
+use inkwash_math::image::Image;
+use inkwash_math::post::PostParams;
+use inkwash_math::reference::{post_process, Textures};
+use inkwash_math::texture::ProceduralTextures;
+use inkwash_math::{Params, Style};
+
+/// The parameter sets every pass is checked with: both styles' defaults and extremes.
+fn param_sets() -> Vec<(&'static str, Params)> {
+    let wc = Params::for_style(Style::Watercolour);
+    vec![
+        ("watercolour", wc),
+        ("ink", Params::for_style(Style::Ink)),
+        (
+            "extreme",
+            Params {
+                wobble: 0.37,
+                wobble_centred: true,
+                edge_threshold: 0.0,
+                edge_density: 7.5,
+                turbulence_beta: -12.0,
+                dispersion_beta: 30.0,
+                paper_strength: 2.5,
+                paper_light: [0.3, -0.8, 0.2],
+                texture_scale: 0.37,
+                ..wc
+            },
+        ),
+        (
+            "huge",
+            Params {
+                wobble: -1e30,
+                edge_threshold: -1.0,
+                edge_density: f32::INFINITY,
+                turbulence_beta: f32::NEG_INFINITY,
+                dispersion_beta: 1e30,
+                paper_strength: -3.0,
+                paper_light: [0.0, 0.0, 0.0],
+                texture_scale: 3.3,
+                ..wc
+            },
+        ),
+        (
+            "nan",
+            Params {
+                wobble: f32::NAN,
+                edge_threshold: f32::NAN,
+                edge_density: f32::NAN,
+                turbulence_beta: f32::NAN,
+                dispersion_beta: 0.4,
+                paper_strength: f32::NAN,
+                paper_light: [f32::NAN, 1.0, 0.0],
+                texture_scale: f32::NAN,
+                ..wc
+            },
+        ),
+    ]
+}
+
+/// Texels where the CPU's edge measure is within `eps` of the threshold: a decision the GPU
+/// may legitimately take the other way (FMA contraction, division within 2.5 ULP). Excluded
+/// from the edge comparisons, and counted.
+fn near_edge_threshold(input: &Image<[f32; 3]>, p: &PostParams<f32>, eps: f32) -> Image<bool> {
+    Image::from_fn(input.width, input.height, |x, y| {
+        let mut n = [[0f32; 3]; 3];
+        for dy in -1i32..=1 {
+            for dx in -1i32..=1 {
+                n[(dy + 1) as usize][(dx + 1) as usize] =
+                    inkwash_math::intensity(input.load_clamped(x as i32 + dx, y as i32 + dy));
+            }
+        }
+        (inkwash_math::edge_measure(n) - p.edge_threshold).abs() < eps
+    })
+}
+
+fn formats(ctx: &inkwash_gpu::GpuContext) -> Vec<IntermediateFormat> {
+    IntermediateFormat::ALL.into_iter().filter(|f| ctx.supports_format(*f)).collect()
+}
+
+#[test]
+fn every_post_pass_matches_its_cpu_mirror() {
+    let Some(ctx) = inkwash_gpu::test_context("every_post_pass_matches_its_cpu_mirror") else { return };
+    let (w, h) = (37, 23);
+    let input = test_image(w, h, 7);
+    // Textures of another, odd size, so repeat addressing and tiling are exercised.
+    let textures = ProceduralTextures::generate(29, 17, 11);
+    let tex = Textures::<f32>::from_procedural(&textures);
+    let mut report = Vec::new();
+    for format in formats(&ctx) {
+        let mut r = GpuRenderer::new(&ctx, RenderOptions { intermediate_format: format, ..Default::default() }).unwrap();
+        for (set, params) in param_sets() {
+            let p = PostParams::<f32>::new(&params);
+            let wobbled_cpu = inkwash_math::wobble::wobble(&input, &tex.paper, &p);
+            // The pigment pass's "wobbled" input: the wobble of the input, with some white.
+            let expected: Vec<(PostPass, Image<[f32; 3]>)> = vec![
+                (PostPass::Wobble, wobbled_cpu.clone()),
+                (PostPass::Edge, inkwash_math::edge::edge(&input, &p)),
+                (
+                    PostPass::Pigment,
+                    inkwash_math::pigment::pigment(&input, &wobbled_cpu, &tex.turbulence, &tex.paper, &p),
+                ),
+                (PostPass::Paper, inkwash_math::paper::paper(&input, &tex.normals, &p)),
+            ];
+            let near = near_edge_threshold(&input, &p, 1e-5);
+            for (pass, cpu) in expected {
+                let wob = (pass == PostPass::Pigment).then_some(&wobbled_cpu);
+                let tol = pass_tolerance(format)
+                    + if pass == PostPass::Wobble { resample_allowance(w, h) } else { 0.0 };
+                let gpu = r.run_pass(pass, &input, wob, &params, &textures).unwrap().rgb();
+                let excl = |x, y| pass == PostPass::Edge && near.get(x, y);
+                let d = compare(&gpu, &cpu, tol, excl);
+                report.push(format!("{:<12} {:<8} {:<12} max {:.3e} mean {:.3e}", format.name(), pass.name(), set, d.max, d.mean));
+                assert!(
+                    d.over == 0,
+                    "{} {} {set}: max error {} at {:?} (gpu {:?}, cpu {:?}) > {tol}; {} texels over",
+                    format.name(),
+                    pass.name(),
+                    d.max,
+                    d.worst,
+                    gpu.get(d.worst.0, d.worst.1),
+                    cpu.get(d.worst.0, d.worst.1),
+                    d.over
+                );
+            }
+        }
+    }
+    eprintln!("{}", report.join("\n"));
+}
+
+/// The fused pass against the whole CPU post chain: exact in rgba32float (same functions,
+/// same skips); one rounding of the result in the other formats.
+#[test]
+fn fused_pass_matches_cpu_post_process() {
+    let Some(ctx) = inkwash_gpu::test_context("fused_pass_matches_cpu_post_process") else { return };
+    let (w, h) = (41, 19);
+    let input = test_image(w, h, 3);
+    let textures = ProceduralTextures::generate(23, 31, 5);
+    let tex = Textures::<f32>::from_procedural(&textures);
+    for format in formats(&ctx) {
+        let tol = pass_tolerance(format) + resample_allowance(w, h);
+        let mut r = GpuRenderer::new(&ctx, RenderOptions { intermediate_format: format, ..Default::default() }).unwrap();
+        let mut sets = param_sets();
+        sets.push(("identity", Params::default().with_identity_post()));
+        sets.push(("wobble-only", Params { edge_density: 1.0, turbulence_beta: 0.0, dispersion_beta: 0.0, paper_strength: 0.0, wobble: 0.05, ..Params::default() }));
+        for (set, params) in sets {
+            let cpu = post_process(&input, &tex, &params);
+            let gpu = r.run_pass(PostPass::Fused, &input, None, &params, &textures).unwrap().rgb();
+            let p = PostParams::<f32>::new(&params);
+            // Edge decisions near the threshold are taken on the wobbled image.
+            let near = near_edge_threshold(&cpu.wobble, &p, 1e-5);
+            let d = compare(&gpu, &cpu.paper, tol, |x, y| !p.edge_is_identity() && near.get(x, y));
+            eprintln!("{:<12} fused    {:<12} max {:.3e} mean {:.3e}", format.name(), set, d.max, d.mean);
+            assert!(d.over == 0, "{} {set}: fused max error {} at {:?} > {tol}", format.name(), d.max, d.worst);
+        }
+    }
+}

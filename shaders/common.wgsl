@@ -1,0 +1,376 @@
+// common.wgsl: every helper shared by the passes, composed into each pass by the
+// `//#include common.wgsl` line (see inkwash_gpu::shader).
+//
+// THE CONTRACT: each function here mirrors the Rust function of the same name in
+// `inkwash_math` (common.rs, wobble.rs, edge.rs, pigment.rs, paper.rs), with the same
+// operation order, constants and loop shapes, so the GPU and the CPU mirror agree to float
+// precision. Conventions (texel centres, addressing, manual bilinear, NaN handling) are
+// documented in `inkwash_math::common`.
+//
+// Textures are read with `textureLoad` only; there are no samplers anywhere.
+
+// ---------------------------------------------------------------------------------------
+// Constants (inkwash_math::common)
+// ---------------------------------------------------------------------------------------
+
+// Magnitude bound of free parameters (d, β, D, s). Rust: `PARAM_LIMIT`.
+const PARAM_LIMIT: f32 = 1e30;
+// Largest |texel-space coordinate| kept before the integer conversion: 2^23.
+// Rust: `COORD_LIMIT`.
+const COORD_LIMIT: f32 = 8388608.0;
+
+// Bits of `PostUniforms.enabled`: which post passes are not the identity. The multipass
+// graph skips disabled passes; the fused pass tests the same bits, so both variants make
+// exactly the skips of `inkwash_math::reference::post_process`.
+const ENABLE_WOBBLE: u32 = 1u;
+const ENABLE_EDGE: u32 = 2u;
+const ENABLE_PIGMENT: u32 = 4u;
+const ENABLE_PAPER: u32 = 8u;
+
+// The post passes' uniform block: exactly `inkwash_math::post::PostParams::<f32>::new`
+// (sanitised on the host). Rust side: `inkwash_gpu::passes::PostUniforms` (48 bytes).
+struct PostUniforms {
+    wobble: f32,
+    wobble_centred: u32,
+    edge_threshold: f32,
+    edge_density: f32,
+    turbulence_beta: f32,
+    dispersion_beta: f32,
+    paper_strength: f32,
+    texture_scale: f32,
+    paper_light: vec3<f32>,
+    enabled: u32,
+}
+
+// ---------------------------------------------------------------------------------------
+// Scalar helpers (inkwash_math::common, inkwash_math::float)
+// ---------------------------------------------------------------------------------------
+
+// True for NaN, on the bit pattern so that no compiler can fold it away.
+fn is_nan(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7fffffffu) > 0x7f800000u;
+}
+
+// `Float::min_`: b if b < a, else a (NaN b gives a).
+fn min_(a: f32, b: f32) -> f32 {
+    return select(a, b, b < a);
+}
+
+// `Float::max_`: b if b > a, else a (NaN b gives a).
+fn max_(a: f32, b: f32) -> f32 {
+    return select(a, b, b > a);
+}
+
+// Clamps to [0,1]; NaN becomes 0.
+fn clamp01(x: f32) -> f32 {
+    if is_nan(x) {
+        return 0.0;
+    }
+    return min_(max_(x, 0.0), 1.0);
+}
+
+// clamp01 per channel.
+fn clamp01_3(c: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(clamp01(c.x), clamp01(c.y), clamp01(c.z));
+}
+
+// Clamps a free parameter to [-PARAM_LIMIT, PARAM_LIMIT]; NaN becomes `nan_value`.
+fn clamp_param(x: f32, nan_value: f32) -> f32 {
+    if is_nan(x) {
+        return nan_value;
+    }
+    return min_(max_(x, -PARAM_LIMIT), PARAM_LIMIT);
+}
+
+// a + (b - a)·t (not the builtin `mix`, whose form differs).
+fn lerp(a: f32, b: f32, t: f32) -> f32 {
+    return a + (b - a) * t;
+}
+
+// lerp per channel.
+fn lerp3(a: vec3<f32>, b: vec3<f32>, t: f32) -> vec3<f32> {
+    return vec3<f32>(lerp(a.x, b.x, t), lerp(a.y, b.y, t), lerp(a.z, b.z, t));
+}
+
+// a.x·b.x + a.y·b.y + a.z·b.z, summed left to right (not the builtin `dot`).
+fn dot3(a: vec3<f32>, b: vec3<f32>) -> f32 {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+// v / |v|, or `fallback` when |v|² is zero, not finite, or NaN. The explicit NaN test is
+// what the Rust `len2 > 0` does implicitly; it is spelled out so no compiler can turn the
+// comparison into one that is true for NaN.
+fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    let len2 = dot3(v, v);
+    if !is_nan(len2) && len2 > 0.0 && len2 < PARAM_LIMIT {
+        let len = sqrt(len2);
+        return vec3<f32>(v.x / len, v.y / len, v.z / len);
+    }
+    return fallback;
+}
+
+// Pixel intensity (r + g + b) / 3 of the colour clamped to [0,1].
+fn intensity(c: vec3<f32>) -> f32 {
+    let k = clamp01_3(c);
+    return (k.x + k.y + k.z) / 3.0;
+}
+
+// Eq. 3.1, one channel: clamp(C · (1 − (1 − C)·(d − 1)), 0, 1), C clamped first
+// (NaN → 0), d clamped to ±PARAM_LIMIT (NaN → 1).
+fn darken(c: f32, d: f32) -> f32 {
+    let cc = clamp01(c);
+    let dd = clamp_param(d, 1.0);
+    return clamp01(cc * (1.0 - (1.0 - cc) * (dd - 1.0)));
+}
+
+// darken per channel at one density.
+fn darken3(c: vec3<f32>, d: f32) -> vec3<f32> {
+    return vec3<f32>(darken(c.x, d), darken(c.y, d), darken(c.z, d));
+}
+
+// Eq. 3.2: d = 1 + β·(I − 0.5); I clamped to [0,1] (NaN → 0.5), β to ±PARAM_LIMIT (NaN → 0).
+fn density(i: f32, beta: f32) -> f32 {
+    let ii = select(clamp01(i), 0.5, is_nan(i));
+    let b = clamp_param(beta, 0.0);
+    return 1.0 + b * (ii - 0.5);
+}
+
+// ---------------------------------------------------------------------------------------
+// Texel addressing and manual bilinear filtering (inkwash_math::common)
+// ---------------------------------------------------------------------------------------
+
+// The centre of pixel (x, y) in texel space: (x + 0.5, y + 0.5). In a fragment shader
+// this equals `@builtin(position).xy`.
+fn pixel_centre(pix: vec2<u32>) -> vec2<f32> {
+    return vec2<f32>(f32(pix.x) + 0.5, f32(pix.y) + 0.5);
+}
+
+// Normalised coordinates of pixel (x, y): pixel_centre / size.
+fn pixel_uv(pix: vec2<u32>, size: vec2<u32>) -> vec2<f32> {
+    let q = pixel_centre(pix);
+    return vec2<f32>(q.x / f32(size.x), q.y / f32(size.y));
+}
+
+// Texel-space position in a repeating texture for the output pixel centre q: q / scale.
+// Precondition: `scale` was sanitised on the host.
+fn texture_position(q: vec2<f32>, scale: f32) -> vec2<f32> {
+    return vec2<f32>(q.x / scale, q.y / scale);
+}
+
+// Clamp-to-edge addressing: i clamped to [0, n − 1]. Precondition: n ≥ 1.
+fn clamp_texel(i: i32, n: u32) -> u32 {
+    return u32(clamp(i, 0, i32(n) - 1));
+}
+
+// Repeat addressing: i mod n in [0, n − 1] (Euclidean). Precondition: n ≥ 1.
+fn repeat_texel(i: i32, n: u32) -> u32 {
+    let m = i32(n);
+    let r = i % m;
+    return u32(select(r, r + m, r < 0));
+}
+
+// Texel `(x, y)` of `t` with clamp-to-edge addressing (`Image::load_clamped`).
+fn load_clamped(t: texture_2d<f32>, x: i32, y: i32) -> vec4<f32> {
+    let size = textureDimensions(t);
+    return textureLoad(t, vec2<u32>(clamp_texel(x, size.x), clamp_texel(y, size.y)), 0);
+}
+
+// Texel `(x, y)` of `t` with repeat addressing (`Image::load_repeat`).
+fn load_repeat(t: texture_2d<f32>, x: i32, y: i32) -> vec4<f32> {
+    let size = textureDimensions(t);
+    return textureLoad(t, vec2<u32>(repeat_texel(x, size.x), repeat_texel(y, size.y)), 0);
+}
+
+// The integer texel floor(p) and the weights fract(p) of a bilinear sample.
+struct Bilinear {
+    i: vec2<i32>,
+    f: vec2<f32>,
+}
+
+// `bilinear_setup`: p = q − 0.5 clamped to [lo, hi] per axis (NaN → lo), then floor and
+// fraction.
+fn bilinear_setup(q: vec2<f32>, lo: vec2<f32>, hi: vec2<f32>) -> Bilinear {
+    var r: Bilinear;
+    for (var k = 0; k < 2; k++) {
+        let p0 = q[k] - 0.5;
+        let p = select(min_(max_(p0, lo[k]), hi[k]), lo[k], is_nan(p0));
+        let fl = floor(p);
+        r.i[k] = i32(fl);
+        r.f[k] = p - fl;
+    }
+    return r;
+}
+
+// Manual bilinear sampling of an RGB image with clamp-to-edge addressing at texel-space
+// position q; p is clamped to [−1, size] first. Rust: `bilinear_clamp` over `[F; 3]`.
+fn bilinear_clamp(t: texture_2d<f32>, q: vec2<f32>) -> vec3<f32> {
+    let size = textureDimensions(t);
+    let b = bilinear_setup(q, vec2<f32>(-1.0, -1.0), vec2<f32>(f32(size.x), f32(size.y)));
+    let t00 = load_clamped(t, b.i.x, b.i.y).rgb;
+    let t10 = load_clamped(t, b.i.x + 1, b.i.y).rgb;
+    let t01 = load_clamped(t, b.i.x, b.i.y + 1).rgb;
+    let t11 = load_clamped(t, b.i.x + 1, b.i.y + 1).rgb;
+    return lerp3(lerp3(t00, t10, b.f.x), lerp3(t01, t11, b.f.x), b.f.y);
+}
+
+// Manual bilinear sampling of a grey texture (the `.r` channel) with repeat addressing at
+// texel-space position q; p is clamped to ±COORD_LIMIT first. Rust: `bilinear_repeat`
+// over `F`.
+fn bilinear_repeat(t: texture_2d<f32>, q: vec2<f32>) -> f32 {
+    let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
+    let t00 = load_repeat(t, b.i.x, b.i.y).r;
+    let t10 = load_repeat(t, b.i.x + 1, b.i.y).r;
+    let t01 = load_repeat(t, b.i.x, b.i.y + 1).r;
+    let t11 = load_repeat(t, b.i.x + 1, b.i.y + 1).r;
+    return lerp(lerp(t00, t10, b.f.x), lerp(t01, t11, b.f.x), b.f.y);
+}
+
+// bilinear_repeat of an RGB texture (the normal map). Rust: `bilinear_repeat` over `[F; 3]`.
+fn bilinear_repeat3(t: texture_2d<f32>, q: vec2<f32>) -> vec3<f32> {
+    let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
+    let t00 = load_repeat(t, b.i.x, b.i.y).rgb;
+    let t10 = load_repeat(t, b.i.x + 1, b.i.y).rgb;
+    let t01 = load_repeat(t, b.i.x, b.i.y + 1).rgb;
+    let t11 = load_repeat(t, b.i.x + 1, b.i.y + 1).rgb;
+    return lerp3(lerp3(t00, t10, b.f.x), lerp3(t01, t11, b.f.x), b.f.y);
+}
+
+// True when all three channels are exactly 1.0: blank paper.
+fn is_white(c: vec3<f32>) -> bool {
+    return c.x == 1.0 && c.y == 1.0 && c.z == 1.0;
+}
+
+// ---------------------------------------------------------------------------------------
+// Wobble (inkwash_math::wobble). Entry point: wobble.wgsl.
+// ---------------------------------------------------------------------------------------
+
+// The wobble displacement in uv units: paper·D, or (paper − 0.5)·D when centred.
+fn wobble_offset(paper: f32, d: f32, centred: bool) -> f32 {
+    let g0 = clamp01(paper);
+    let g = select(g0, g0 - 0.5, centred);
+    return g * clamp_param(d, 0.0);
+}
+
+// wobbleUV = uv + paper·D (the same scalar offset on both components).
+fn wobble_uv(uv: vec2<f32>, paper: f32, d: f32, centred: bool) -> vec2<f32> {
+    let o = wobble_offset(paper, d, centred);
+    return vec2<f32>(uv.x + o, uv.y + o);
+}
+
+// One output pixel of the wobble pass: the paper grain at q / texture_scale gives the
+// offset, and the colour is sampled with clamp-to-edge at q + offset·size.
+fn wobble_pixel(input: texture_2d<f32>, paper: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
+    let q = pixel_centre(pix);
+    let g = bilinear_repeat(paper, texture_position(q, p.texture_scale));
+    let o = wobble_offset(g, p.wobble, p.wobble_centred != 0u);
+    let dims = textureDimensions(input);
+    let size = vec2<f32>(f32(dims.x), f32(dims.y));
+    return bilinear_clamp(input, vec2<f32>(q.x + o * size.x, q.y + o * size.y));
+}
+
+// ---------------------------------------------------------------------------------------
+// Edge darkening (inkwash_math::edge). Entry point: edge.wgsl.
+// ---------------------------------------------------------------------------------------
+
+// The mean of |I_n − I_centre| over the 8 neighbours of a 3×3 neighbourhood (row-major,
+// centre at [1][1]): the sum over all 9 (the centre adds exactly 0) divided by 8.
+fn edge_measure(i: array<array<f32, 3>, 3>) -> f32 {
+    var n = i;
+    let centre = clamp01(n[1][1]);
+    var sum = 0.0;
+    for (var row = 0; row < 3; row++) {
+        for (var col = 0; col < 3; col++) {
+            sum = sum + abs(clamp01(n[row][col]) - centre);
+        }
+    }
+    return sum / 8.0;
+}
+
+// The edge rule of `edge_pixel`: `c` darkened at the edge density when the measure of its
+// neighbourhood of intensities exceeds the threshold (strict `>`; a NaN measure or
+// threshold is no edge), else `c` unchanged.
+fn edge_darken(c: vec3<f32>, i: array<array<f32, 3>, 3>, p: PostUniforms) -> vec3<f32> {
+    let m = edge_measure(i);
+    if !is_nan(m) && !is_nan(p.edge_threshold) && m > p.edge_threshold {
+        return darken3(c, p.edge_density);
+    }
+    return c;
+}
+
+// One output pixel of edge darkening: the 3×3 intensities around `pix`, read with
+// clamp-to-edge, then edge_darken.
+fn edge_pixel(input: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
+    var n: array<array<f32, 3>, 3>;
+    for (var dy = -1; dy <= 1; dy++) {
+        for (var dx = -1; dx <= 1; dx++) {
+            let c = load_clamped(input, i32(pix.x) + dx, i32(pix.y) + dy).rgb;
+            n[dy + 1][dx + 1] = intensity(c);
+        }
+    }
+    let c = textureLoad(input, pix, 0).rgb;
+    return edge_darken(c, n, p);
+}
+
+// ---------------------------------------------------------------------------------------
+// Pigment: turbulence flow and dispersion (inkwash_math::pigment). Entry: pigment.wgsl.
+// ---------------------------------------------------------------------------------------
+
+// One output pixel of the pigment pass. `c` is the edge-darkened colour, `wobbled` the
+// wobble pass's colour at the same pixel: where it is pure white the pixel is left alone.
+fn pigment_pixel(
+    c: vec3<f32>,
+    wobbled: vec3<f32>,
+    turbulence: texture_2d<f32>,
+    paper: texture_2d<f32>,
+    pix: vec2<u32>,
+    p: PostUniforms,
+) -> vec3<f32> {
+    if is_white(wobbled) {
+        return c;
+    }
+    let t = texture_position(pixel_centre(pix), p.texture_scale);
+    let c1 = darken3(c, density(bilinear_repeat(turbulence, t), p.turbulence_beta));
+    return darken3(c1, density(bilinear_repeat(paper, t), p.dispersion_beta));
+}
+
+// ---------------------------------------------------------------------------------------
+// Paper normal-map lighting (inkwash_math::paper). Entry point: paper.wgsl.
+// ---------------------------------------------------------------------------------------
+
+// c · (1 − s + s·max(dot(l_paper, normalize(2·n_rgb − 1)), 0)), clamped to [0,1].
+// Precondition: `l_paper` is normalised (on the host).
+fn paper_light(c: vec3<f32>, n_rgb: vec3<f32>, l_paper: vec3<f32>, s: f32) -> vec3<f32> {
+    let two = 2.0;
+    let n0 = vec3<f32>(two * n_rgb.x - 1.0, two * n_rgb.y - 1.0, two * n_rgb.z - 1.0);
+    let n = normalize_or(n0, vec3<f32>(0.0, 0.0, 1.0));
+    let diffuse = max_(dot3(l_paper, n), 0.0);
+    let ss = clamp_param(s, 0.0);
+    let k = 1.0 - ss + ss * diffuse;
+    return clamp01_3(vec3<f32>(c.x * k, c.y * k, c.z * k));
+}
+
+// One output pixel of the paper pass: the normal map sampled with repeat addressing at
+// q / texture_scale, then paper_light.
+fn paper_pixel(c: vec3<f32>, normals: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
+    let t = texture_position(pixel_centre(pix), p.texture_scale);
+    return paper_light(c, bilinear_repeat3(normals, t), p.paper_light, p.paper_strength);
+}
+
+// ---------------------------------------------------------------------------------------
+// The full-screen triangle every post pass draws (clipped to the painted region by the
+// scissor rect).
+// ---------------------------------------------------------------------------------------
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) vertex: u32) -> @builtin(position) vec4<f32> {
+    // (-1,-1), (3,-1), (-1,3): one triangle covering the whole viewport.
+    let x = f32(i32(vertex & 1u) * 4 - 1);
+    let y = f32(i32(vertex >> 1u) * 4 - 1);
+    return vec4<f32>(x, y, 0.0, 1.0);
+}
+
+// The pixel a fragment shades: floor of `@builtin(position).xy` (whose value is exactly
+// the pixel centre).
+fn fragment_pixel(position: vec4<f32>) -> vec2<u32> {
+    return vec2<u32>(u32(position.x), u32(position.y));
+}

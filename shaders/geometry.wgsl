@@ -1,0 +1,132 @@
+// geometry.wgsl: the geometry pass. The vertex stage transforms the mesh exactly as the CPU
+// rasteriser's vertex stage (`inkwash_math::raster`); the fragment stage shades each
+// fragment with cel bands (watercolour) or ink tones, exactly as
+// `inkwash_math::geometry::shade`, and (entry `fs_main`) also writes the view-space normal
+// and position and the depth, so the CPU can re-shade the GPU's own buffers.
+// Rust side: `inkwash_gpu::passes::geometry`.
+
+//#include common.wgsl
+
+const STYLE_WATERCOLOUR: u32 = 0u;
+const STYLE_INK: u32 = 1u;
+
+// Camera and shading parameters: `RasterParams` (matrices converted from f64 to f32 on the
+// host, as `raster::rasterize` converts them) and `geometry::ShadeParams::<f32>::new`.
+// Rust side: `inkwash_gpu::passes::GeometryUniforms` (240 bytes).
+struct GeometryUniforms {
+    // proj · view, multiplied in f64 on the host.
+    view_proj: mat4x4<f32>,
+    // World → view.
+    view: mat4x4<f32>,
+    // `raster::normal_matrix(view)`: transpose(inverse(mat3(view))).
+    normal_matrix: mat3x3<f32>,
+    color: vec3<f32>,
+    // STYLE_WATERCOLOUR or STYLE_INK.
+    style: u32,
+    // Normalised on the host (`ShadeParams::new`).
+    light: vec3<f32>,
+    silhouette_width: f32,
+    cel_thresholds: vec3<f32>,
+    ink_darkness: f32,
+    cel_scales: vec4<f32>,
+}
+
+@group(0) @binding(0) var<uniform> geo: GeometryUniforms;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    // rgba; alpha 1 = own paint colour, alpha 0 = the user's paint colour.
+    @location(2) color: vec4<f32>,
+}
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    // View-space position and normal, interpolated perspective-correctly (not renormalised).
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec4<f32>,
+}
+
+// m · (p, 1) as the CPU's `mul_point`: M₀·x + M₁·y + M₂·z + M₃, column by column.
+fn mul_point(m: mat4x4<f32>, p: vec3<f32>) -> vec4<f32> {
+    return m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3];
+}
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    var out: VertexOut;
+    out.clip = mul_point(geo.view_proj, v.position);
+    out.position = mul_point(geo.view, v.position).xyz;
+    let m = geo.normal_matrix;
+    out.normal = m[0] * v.normal.x + m[1] * v.normal.y + m[2] * v.normal.z;
+    out.color = v.color;
+    return out;
+}
+
+// Cel shading: four bands of n_dot_l (strict `>`, tested in order; NaN gets the last band).
+// Rust: `geometry::cel`.
+fn cel(n_dot_l: f32, base: vec3<f32>, thresholds: vec3<f32>, scales: vec4<f32>) -> vec3<f32> {
+    var scale = scales[3];
+    if !is_nan(n_dot_l) && n_dot_l > thresholds[0] {
+        scale = scales[0];
+    } else if !is_nan(n_dot_l) && n_dot_l > thresholds[1] {
+        scale = scales[1];
+    } else if !is_nan(n_dot_l) && n_dot_l > thresholds[2] {
+        scale = scales[2];
+    }
+    return clamp01_3(vec3<f32>(base.x * scale, base.y * scale, base.z * scale));
+}
+
+// Ink shading: the silhouette (n_dot_v near 0) darkest, the interior from dark grey to white
+// with the light. Rust: `geometry::ink`.
+fn ink(n_dot_l: f32, n_dot_v: f32, ink_color: vec3<f32>, silhouette_width: f32, ink_darkness: f32) -> vec3<f32> {
+    let darkness = clamp01(ink_darkness);
+    let interior = lerp(1.0 - darkness, 1.0, clamp01(n_dot_l));
+    let eps = 1e-6;
+    let width = select(eps, silhouette_width, !is_nan(silhouette_width) && silhouette_width > eps);
+    let t = clamp01(abs(n_dot_v) / width);
+    let rim = t * t * (3.0 - 2.0 * t);
+    let tone = interior * rim;
+    return clamp01_3(lerp3(clamp01_3(ink_color), vec3<f32>(1.0, 1.0, 1.0), tone));
+}
+
+// One fragment: N = normalize_or(normal, (0,0,1)), n_dot_l = L·N; base = lerp(paint,
+// vertex rgb, vertex alpha); ink also uses V = normalize_or(−position, (0,0,1)).
+// Rust: `geometry::shade`.
+fn shade(normal: vec3<f32>, position: vec3<f32>, vertex_color: vec4<f32>) -> vec3<f32> {
+    let fallback = vec3<f32>(0.0, 0.0, 1.0);
+    let n = normalize_or(normal, fallback);
+    let n_dot_l = dot3(geo.light, n);
+    let base = lerp3(geo.color, vertex_color.rgb, clamp01(vertex_color.a));
+    if geo.style == STYLE_INK {
+        let v = normalize_or(vec3<f32>(-position.x, -position.y, -position.z), fallback);
+        return ink(n_dot_l, dot3(n, v), base, geo.silhouette_width, geo.ink_darkness);
+    }
+    return cel(n_dot_l, base, geo.cel_thresholds, geo.cel_scales);
+}
+
+struct GBufferOut {
+    // Shaded colour (target: the intermediate format).
+    @location(0) color: vec4<f32>,
+    // xyz: the interpolated view-space normal; w: 1 (coverage). Rgba32Float.
+    @location(1) normal: vec4<f32>,
+    // xyz: the interpolated view-space position; w: the fragment depth. Rgba32Float.
+    @location(2) position: vec4<f32>,
+}
+
+// The full geometry pass: colour plus the buffers the CPU re-shades.
+@fragment
+fn fs_main(in: VertexOut) -> GBufferOut {
+    var out: GBufferOut;
+    out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+    out.normal = vec4<f32>(in.normal, 1.0);
+    out.position = vec4<f32>(in.position, in.clip.z);
+    return out;
+}
+
+// The geometry pass when only the colour is needed (the default; cheaper).
+@fragment
+fn fs_color(in: VertexOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+}
