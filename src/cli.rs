@@ -5,6 +5,8 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use crate::output::DumpFormat;
+
 /// inkwash: render 3D scenes as watercolour or Chinese-ink paintings.
 #[derive(Parser, Debug)]
 #[command(name = "inkwash", version, about, long_about = None, propagate_version = true)]
@@ -37,9 +39,8 @@ pub enum Backend {
 /// `inkwash render`.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// A .obj path, or a built-in scene: teapot | sphere | torus.
-    #[arg(default_value = "teapot")]
-    pub scene: String,
+    /// A .obj path, or a built-in scene: teapot | sphere | torus [default: teapot].
+    pub scene: Option<String>,
     /// Output PNG path.
     #[arg(short, long, default_value = "inkwash.png")]
     pub out: PathBuf,
@@ -49,6 +50,19 @@ pub struct RenderArgs {
     /// Output height in pixels.
     #[arg(long, default_value_t = 720, value_parser = parse_size)]
     pub height: u32,
+    /// Render N frames orbiting the object (one full turn); `-o` takes a frame-number
+    /// pattern such as `frames/%04d.png`.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub turntable: Option<u32>,
+    /// Also write the frames as one animated PNG.
+    #[arg(long, value_name = "PATH")]
+    pub apng: Option<PathBuf>,
+    /// Also write the frames as one animated GIF.
+    #[arg(long, value_name = "PATH")]
+    pub gif: Option<PathBuf>,
+    /// Render every job of a TOML batch file in one process (see the README).
+    #[arg(long, value_name = "JOBS.toml", conflicts_with_all = ["scene", "turntable"])]
+    pub batch: Option<PathBuf>,
     /// Style, backend, pass dumps.
     #[command(flatten)]
     pub common: CommonArgs,
@@ -66,9 +80,13 @@ pub struct CommonArgs {
     /// Renderer: auto | gpu | cpu.
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
-    /// Write every intermediate buffer (geometry colour, normals, depth, each pass) as PNG here.
+    /// Write every intermediate buffer (geometry colour, normals, depth, each pass) here,
+    /// with a `passes.json` sidecar.
     #[arg(long, value_name = "DIR")]
     pub dump_passes: Option<PathBuf>,
+    /// File format of --dump-passes: png | png16 | exr.
+    #[arg(long, value_enum, default_value_t = DumpFormat::Png, requires = "dump_passes")]
+    pub format: DumpFormat,
     /// Render N frames (for timing); the last one is written.
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     pub repeat: u32,
@@ -173,11 +191,15 @@ pub struct EffectArgs {
 }
 
 fn parse_style(s: &str) -> Result<inkwash_math::Style, String> {
-    inkwash_math::Style::parse(s).ok_or_else(|| format!("unknown style '{s}' (expected watercolour, watercolor or ink)"))
+    inkwash_math::Style::parse(s)
+        .ok_or_else(|| format!("unknown style '{s}' (expected watercolour, watercolor or ink)"))
 }
 
 fn parse_size(s: &str) -> Result<u32, String> {
-    let v: u32 = s.trim().parse().map_err(|_| format!("'{s}' is not a whole number of pixels"))?;
+    let v: u32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a whole number of pixels"))?;
     if v == 0 {
         return Err("must be at least 1 pixel".into());
     }
@@ -186,7 +208,10 @@ fn parse_size(s: &str) -> Result<u32, String> {
 
 /// A finite `f32`; NaN and infinities are rejected.
 pub fn parse_f32(s: &str) -> Result<f32, String> {
-    let v: f32 = s.trim().parse().map_err(|_| format!("'{s}' is not a number"))?;
+    let v: f32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
     if !v.is_finite() {
         return Err(format!("'{s}' is not a finite number"));
     }
@@ -204,7 +229,10 @@ fn parse_positive(s: &str) -> Result<f32, String> {
 fn parse_list<const N: usize>(s: &str) -> Result<[f32; N], String> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != N {
-        return Err(format!("'{s}' needs {N} comma-separated numbers, got {}", parts.len()));
+        return Err(format!(
+            "'{s}' needs {N} comma-separated numbers, got {}",
+            parts.len()
+        ));
     }
     let mut out = [0.0; N];
     for (o, p) in out.iter_mut().zip(parts) {

@@ -2,8 +2,10 @@
 //! rendering a scene or stylizing an image on the chosen backend. `xtask` (goldens) and the
 //! viewer call the same functions as the CLI, so what they check is what users run.
 
+pub mod animate;
 pub mod cli;
 pub mod commands;
+pub mod interrupt;
 pub mod output;
 pub mod pipeline;
 pub mod setup;

@@ -9,12 +9,17 @@ use inkwash_math::reference::to_unorm8;
 
 /// Encodes `img` as PNG to `path` atomically (temporary file + rename).
 pub fn write_png_atomic(path: &Path, img: &image::DynamicImage) -> Result<()> {
-    write_atomic_with(path, |w| img.write_to(w, image::ImageFormat::Png).map_err(|e| e.to_string()))
+    write_atomic_with(path, |w| {
+        img.write_to(w, image::ImageFormat::Png)
+            .map_err(|e| e.to_string())
+    })
 }
 
 /// Writes `bytes` to `path` atomically (temporary file + rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    write_atomic_with(path, |w| std::io::Write::write_all(w, bytes).map_err(|e| e.to_string()))
+    write_atomic_with(path, |w| {
+        std::io::Write::write_all(w, bytes).map_err(|e| e.to_string())
+    })
 }
 
 /// Writes `path` atomically: `write` fills a temporary file beside it, which is synced and
@@ -27,40 +32,174 @@ fn write_atomic_with(
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let name = path.file_name().with_context(|| format!("cannot write {}: not a file path", path.display()))?;
-    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
+    let name = path
+        .file_name()
+        .with_context(|| format!("cannot write {}: not a file path", path.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    crate::interrupt::register_temp(&tmp);
     let result = (|| -> Result<()> {
-        let file = std::fs::File::create(&tmp).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+        let file = std::fs::File::create(&tmp)
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         let mut w = std::io::BufWriter::new(file);
         write(&mut w).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
-        let file = w.into_inner().map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e.error()))?;
-        file.sync_all().map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
-        std::fs::rename(&tmp, path).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+        let file = w
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e.error()))?;
+        file.sync_all()
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+        std::fs::rename(&tmp, path)
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         Ok(())
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
+    crate::interrupt::unregister_temp(&tmp);
     result
+}
+
+/// An intermediate buffer, in float, as the pipeline produced it.
+#[derive(Clone, Debug)]
+pub enum Buffer {
+    /// RGB in [0,1] (colours; normals encoded as `n·0.5 + 0.5`).
+    Rgb(Image<[f32; 3]>),
+    /// One channel (depth).
+    Grey(Image<f32>),
+}
+
+impl Buffer {
+    /// Width and height.
+    pub fn size(&self) -> (u32, u32) {
+        match self {
+            Buffer::Rgb(i) => (i.width, i.height),
+            Buffer::Grey(i) => (i.width, i.height),
+        }
+    }
+
+    /// As an 8-bit image (round to nearest, NaN → 0).
+    pub fn to_8bit(&self) -> image::DynamicImage {
+        match self {
+            Buffer::Rgb(i) => rgb8(i),
+            Buffer::Grey(i) => grey8(i),
+        }
+    }
+
+    /// Encoded for `format`: 8- or 16-bit PNG, or 32-bit float EXR.
+    pub fn encode(&self, format: DumpFormat) -> image::DynamicImage {
+        let q16 = |v: f32| (inkwash_math::common::clamp01(v) as f64 * 65535.0 + 0.5).floor() as u16;
+        match (format, self) {
+            (DumpFormat::Png, b) => b.to_8bit(),
+            (DumpFormat::Png16, Buffer::Rgb(i)) => image::DynamicImage::ImageRgb16(
+                image::ImageBuffer::from_raw(
+                    i.width,
+                    i.height,
+                    i.data.iter().flat_map(|c| c.map(q16)).collect(),
+                )
+                .expect("size matches"),
+            ),
+            (DumpFormat::Png16, Buffer::Grey(i)) => image::DynamicImage::ImageLuma16(
+                image::ImageBuffer::from_raw(
+                    i.width,
+                    i.height,
+                    i.data.iter().map(|&v| q16(v)).collect(),
+                )
+                .expect("size matches"),
+            ),
+            (DumpFormat::Exr, Buffer::Rgb(i)) => image::DynamicImage::ImageRgb32F(
+                image::ImageBuffer::from_raw(
+                    i.width,
+                    i.height,
+                    i.data.iter().flatten().copied().collect(),
+                )
+                .expect("size matches"),
+            ),
+            (DumpFormat::Exr, Buffer::Grey(i)) => image::DynamicImage::ImageRgb32F(
+                image::ImageBuffer::from_raw(
+                    i.width,
+                    i.height,
+                    i.data.iter().flat_map(|&v| [v, v, v]).collect(),
+                )
+                .expect("size matches"),
+            ),
+        }
+    }
+}
+
+/// The file format of `--dump-passes`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum DumpFormat {
+    /// 8-bit PNG.
+    #[default]
+    Png,
+    /// 16-bit PNG.
+    Png16,
+    /// 32-bit float OpenEXR (the float intermediates without quantisation).
+    Exr,
+}
+
+impl DumpFormat {
+    /// The file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            DumpFormat::Png | DumpFormat::Png16 => "png",
+            DumpFormat::Exr => "exr",
+        }
+    }
+
+    fn image_format(self) -> image::ImageFormat {
+        match self {
+            DumpFormat::Png | DumpFormat::Png16 => image::ImageFormat::Png,
+            DumpFormat::Exr => image::ImageFormat::OpenExr,
+        }
+    }
+
+    fn describe(self, b: &Buffer) -> &'static str {
+        match (self, b) {
+            (DumpFormat::Png, Buffer::Rgb(_)) => "png rgb8",
+            (DumpFormat::Png, Buffer::Grey(_)) => "png luma8",
+            (DumpFormat::Png16, Buffer::Rgb(_)) => "png rgb16",
+            (DumpFormat::Png16, Buffer::Grey(_)) => "png luma16",
+            (DumpFormat::Exr, _) => "exr rgb32f",
+        }
+    }
 }
 
 /// An RGB float image in [0,1] as 8-bit RGB (round to nearest, NaN → 0).
 pub fn rgb8(img: &Image<[f32; 3]>) -> image::DynamicImage {
     let data = img.data.iter().flat_map(|c| c.map(to_unorm8)).collect();
-    image::DynamicImage::ImageRgb8(image::RgbImage::from_raw(img.width, img.height, data).expect("size matches"))
+    image::DynamicImage::ImageRgb8(
+        image::RgbImage::from_raw(img.width, img.height, data).expect("size matches"),
+    )
 }
 
 /// A grey float image in [0,1] as 8-bit grey.
 pub fn grey8(img: &Image<f32>) -> image::DynamicImage {
     let data = img.data.iter().map(|&v| to_unorm8(v)).collect();
-    image::DynamicImage::ImageLuma8(image::GrayImage::from_raw(img.width, img.height, data).expect("size matches"))
+    image::DynamicImage::ImageLuma8(
+        image::GrayImage::from_raw(img.width, img.height, data).expect("size matches"),
+    )
 }
 
-/// Writes the named buffers into `dir` (created if missing) as `<name>.png`.
-pub fn dump_passes(dir: &Path, buffers: &[(&str, image::DynamicImage)]) -> Result<()> {
+/// Writes the named buffers into `dir` (created if missing) as `<name>.<ext>`, plus a
+/// `passes.json` sidecar listing each file with its size and format.
+pub fn dump_passes(dir: &Path, buffers: &[(&str, Buffer)], format: DumpFormat) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    for (name, img) in buffers {
-        write_png_atomic(&dir.join(format!("{name}.png")), img)?;
+    let mut listing = Vec::new();
+    for (name, buf) in buffers {
+        let file = format!("{name}.{}", format.extension());
+        let img = buf.encode(format);
+        write_atomic_with(&dir.join(&file), |w| {
+            img.write_to(w, format.image_format())
+                .map_err(|e| e.to_string())
+        })?;
+        let (w, h) = buf.size();
+        listing.push(serde_json::json!({ "name": name, "file": file, "width": w, "height": h, "format": format.describe(buf) }));
     }
-    Ok(())
+    let json =
+        serde_json::to_string_pretty(&serde_json::json!({ "passes": listing })).expect("json");
+    write_atomic(&dir.join("passes.json"), json.as_bytes())
 }

@@ -5,7 +5,10 @@
 //! goldens), so the GPU pipelines, the uploaded mesh and the textures are reused.
 
 use anyhow::{Context, Result};
-use inkwash_gpu::{GpuContext, GpuError, GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions, Timings, Variant};
+use inkwash_gpu::{
+    GpuContext, GpuError, GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions, Timings,
+    Variant,
+};
 use inkwash_math::image::Image;
 use inkwash_math::raster::{RasterParams, Triangles};
 use inkwash_math::reference::{self, PostImages, Textures};
@@ -13,7 +16,7 @@ use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::Params;
 
 use crate::cli::Backend;
-use crate::output::{grey8, rgb8};
+use crate::output::{rgb8, Buffer};
 
 /// The result of a render: the final 8-bit image, and the intermediates when asked for.
 pub struct Rendered {
@@ -22,7 +25,7 @@ pub struct Rendered {
     /// `(name, image)` for every intermediate buffer, in pipeline order, when requested:
     /// `geometry_color`, `normals`, `depth` (render only; `input` for stylize), then `wobble`,
     /// `edge`, `pigment`, `paper` (or `fused` for the fused GPU variant).
-    pub buffers: Vec<(&'static str, image::DynamicImage)>,
+    pub buffers: Vec<(&'static str, Buffer)>,
     /// The backend that ran, after `auto` was resolved: `cpu` or `gpu`.
     pub backend: &'static str,
 }
@@ -47,7 +50,12 @@ impl Scene {
     }
 
     /// A scene seen through `camera` at `width × height`.
-    pub fn with_camera(mesh: inkwash_scene::Mesh, camera: inkwash_scene::OrbitCamera, width: u32, height: u32) -> Scene {
+    pub fn with_camera(
+        mesh: inkwash_scene::Mesh,
+        camera: inkwash_scene::OrbitCamera,
+        width: u32,
+        height: u32,
+    ) -> Scene {
         let aspect = width as f32 / height as f32;
         let raster = RasterParams {
             view: camera.view().as_dmat4(),
@@ -56,15 +64,31 @@ impl Scene {
             height,
             cull_back_faces: false,
         };
-        Scene { mesh, camera, raster }
+        Scene {
+            mesh,
+            camera,
+            raster,
+        }
     }
 
-    /// The same scene with the camera orbited by `yaw` radians (turntables).
+    /// The same scene with the camera orbited by `yaw` radians (turntables). The depth range
+    /// is widened to the bounding sphere, which contains the mesh from every direction.
     pub fn orbited(&self, yaw: f32) -> RasterParams {
         let mut camera = self.camera;
         camera.orbit(yaw, 0.0);
+        let r = self.mesh.bounds().radius();
+        if r.is_finite() && r > 0.0 {
+            camera.far = camera.far.max(camera.distance + r * 1.01);
+            camera.near = camera
+                .near
+                .min((camera.distance - r * 1.01).max(camera.distance * 1e-3));
+        }
         let aspect = self.raster.width as f32 / self.raster.height as f32;
-        RasterParams { view: camera.view().as_dmat4(), proj: camera.proj(aspect).as_dmat4(), ..self.raster }
+        RasterParams {
+            view: camera.view().as_dmat4(),
+            proj: camera.proj(aspect).as_dmat4(),
+            ..self.raster
+        }
     }
 
     /// The mesh as borrowed triangle arrays.
@@ -120,7 +144,9 @@ impl Engine {
     /// Resolves the backend: `gpu` needs an adapter (an error says how to get one); `auto`
     /// uses one if there is one, else the CPU with a one-line notice on stderr.
     pub fn new(opts: EngineOptions) -> Result<Engine> {
-        let cpu = Engine::Cpu { collect: opts.collect_buffers };
+        let cpu = Engine::Cpu {
+            collect: opts.collect_buffers,
+        };
         if opts.backend == Backend::Cpu {
             return Ok(cpu);
         }
@@ -171,34 +197,54 @@ impl Engine {
             Engine::Cpu { collect } => {
                 let tex = Textures::<f32>::from_procedural(textures);
                 let frame = reference::render::<f32>(scene.triangles(), raster, params, &tex);
+                let output = rgb8(frame.output()).into_rgb8();
                 let mut buffers = Vec::new();
                 if *collect {
-                    buffers.push(("geometry_color", rgb8(&frame.geometry)));
-                    buffers.push(("normals", rgb8(&frame.gbuffer.normal.map(encode_normal))));
-                    buffers.push(("depth", grey8(&frame.gbuffer.depth)));
-                    buffers.extend(post_buffers(&frame.post));
+                    buffers.push(("geometry_color", Buffer::Rgb(frame.geometry)));
+                    buffers.push((
+                        "normals",
+                        Buffer::Rgb(frame.gbuffer.normal.map(encode_normal)),
+                    ));
+                    buffers.push(("depth", Buffer::Grey(frame.gbuffer.depth)));
+                    buffers.extend(post_buffers(frame.post));
                 }
-                Ok(Rendered { output: rgb8(frame.output()).into_rgb8(), buffers, backend: "cpu" })
+                Ok(Rendered {
+                    output,
+                    buffers,
+                    backend: "cpu",
+                })
             }
             Engine::Gpu(r) => {
-                let frame = r.render(scene.triangles(), raster, params, textures).context("GPU render")?;
+                let frame = r
+                    .render(scene.triangles(), raster, params, textures)
+                    .context("GPU render")?;
                 Ok(gpu_rendered(frame))
             }
         }
     }
 
     /// Applies the post passes to `input` (RGB in [0,1]).
-    pub fn stylize(&mut self, input: &Image<[f32; 3]>, params: &Params, textures: &ProceduralTextures) -> Result<Rendered> {
+    pub fn stylize(
+        &mut self,
+        input: &Image<[f32; 3]>,
+        params: &Params,
+        textures: &ProceduralTextures,
+    ) -> Result<Rendered> {
         match self {
             Engine::Cpu { collect } => {
                 let tex = Textures::<f32>::from_procedural(textures);
                 let post = reference::post_process(input, &tex, params);
+                let output = rgb8(&post.paper).into_rgb8();
                 let mut buffers = Vec::new();
                 if *collect {
-                    buffers.push(("input", rgb8(input)));
-                    buffers.extend(post_buffers(&post));
+                    buffers.push(("input", Buffer::Rgb(input.clone())));
+                    buffers.extend(post_buffers(post));
                 }
-                Ok(Rendered { output: rgb8(&post.paper).into_rgb8(), buffers, backend: "cpu" })
+                Ok(Rendered {
+                    output,
+                    buffers,
+                    backend: "cpu",
+                })
             }
             Engine::Gpu(r) => {
                 let frame = r.stylize(input, params, textures).context("GPU stylize")?;
@@ -225,14 +271,18 @@ fn gpu_rendered(frame: GpuFrame) -> Rendered {
             _ => continue,
         };
         let img = match stable {
-            "normals" => rgb8(&buf.rgb().map(encode_normal)),
-            "depth" => grey8(&buf.channel(0)),
-            _ => rgb8(&buf.rgb()),
+            "normals" => Buffer::Rgb(buf.rgb().map(encode_normal)),
+            "depth" => Buffer::Grey(buf.channel(0)),
+            _ => Buffer::Rgb(buf.rgb()),
         };
         buffers.push((stable, img));
     }
     let output = image::DynamicImage::ImageRgba8(frame.output).into_rgb8();
-    Rendered { output, buffers, backend: "gpu" }
+    Rendered {
+        output,
+        buffers,
+        backend: "gpu",
+    }
 }
 
 /// Renders `scene` on a one-off engine for `backend` (convenience for single images).
@@ -243,7 +293,11 @@ pub fn render_scene(
     backend: Backend,
     collect_buffers: bool,
 ) -> Result<Rendered> {
-    let mut engine = Engine::new(EngineOptions { backend, collect_buffers, ..EngineOptions::default() })?;
+    let mut engine = Engine::new(EngineOptions {
+        backend,
+        collect_buffers,
+        ..EngineOptions::default()
+    })?;
     engine.render(scene, &scene.raster, params, textures)
 }
 
@@ -255,7 +309,11 @@ pub fn stylize_image(
     backend: Backend,
     collect_buffers: bool,
 ) -> Result<Rendered> {
-    let mut engine = Engine::new(EngineOptions { backend, collect_buffers, ..EngineOptions::default() })?;
+    let mut engine = Engine::new(EngineOptions {
+        backend,
+        collect_buffers,
+        ..EngineOptions::default()
+    })?;
     engine.stylize(input, params, textures)
 }
 
@@ -265,11 +323,11 @@ pub fn encode_normal(n: [f32; 3]) -> [f32; 3] {
     n.map(|v| v * 0.5 + 0.5)
 }
 
-fn post_buffers(post: &PostImages<f32>) -> Vec<(&'static str, image::DynamicImage)> {
+fn post_buffers(post: PostImages<f32>) -> Vec<(&'static str, Buffer)> {
     vec![
-        ("wobble", rgb8(&post.wobble)),
-        ("edge", rgb8(&post.edge)),
-        ("pigment", rgb8(&post.pigment)),
-        ("paper", rgb8(&post.paper)),
+        ("wobble", Buffer::Rgb(post.wobble)),
+        ("edge", Buffer::Rgb(post.edge)),
+        ("pigment", Buffer::Rgb(post.pigment)),
+        ("paper", Buffer::Rgb(post.paper)),
     ]
 }

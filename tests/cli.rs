@@ -26,7 +26,12 @@ fn models_dir() -> PathBuf {
 }
 
 fn assert_ok(o: &Output) {
-    assert!(o.status.success(), "exit {:?}, stderr: {}", o.status.code(), stderr(o));
+    assert!(
+        o.status.success(),
+        "exit {:?}, stderr: {}",
+        o.status.code(),
+        stderr(o)
+    );
 }
 
 /// Asserts a failure with `code` and a single `error: …` line containing every `needle`.
@@ -39,22 +44,43 @@ fn assert_error(o: &Output, code: i32, needles: &[&str]) {
     for n in needles {
         assert!(lines[0].contains(n), "{:?} not in {:?}", n, lines[0]);
     }
-    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "{err}"
+    );
 }
 
 fn read_rgb(path: &Path) -> image::RgbImage {
-    image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgb8()
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8()
 }
 
 /// The painted look: white paper present, painted pixels present, not one flat colour.
 fn assert_painted(img: &image::RgbImage) {
     let n = img.pixels().count();
-    let white = img.pixels().filter(|p| p.0.iter().all(|&c| c >= 235)).count();
-    let dark = img.pixels().filter(|p| p.0.iter().map(|&c| c as u32).sum::<u32>() < 600).count();
-    assert!(white > n / 10, "expected paper around the object: {white}/{n} light pixels");
-    assert!(dark > n / 50, "expected a painted object: {dark}/{n} painted pixels");
+    let white = img
+        .pixels()
+        .filter(|p| p.0.iter().all(|&c| c >= 235))
+        .count();
+    let dark = img
+        .pixels()
+        .filter(|p| p.0.iter().map(|&c| c as u32).sum::<u32>() < 600)
+        .count();
+    assert!(
+        white > n / 10,
+        "expected paper around the object: {white}/{n} light pixels"
+    );
+    assert!(
+        dark > n / 50,
+        "expected a painted object: {dark}/{n} painted pixels"
+    );
     let distinct: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
-    assert!(distinct.len() > 50, "only {} distinct colours", distinct.len());
+    assert!(
+        distinct.len() > 50,
+        "only {} distinct colours",
+        distinct.len()
+    );
 }
 
 fn tempdir() -> tempfile::TempDir {
@@ -70,14 +96,23 @@ fn render_with_no_arguments_writes_the_watercolour_teapot() {
     assert_eq!(img.dimensions(), (1280, 720));
     assert_painted(&img);
     // No temporary files are left behind.
-    let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(leftovers.len(), 1, "{leftovers:?}");
 }
 
 #[test]
 fn render_every_shared_model_in_both_styles() {
     let dir = tempdir();
-    for model in ["spot.obj", "stanford-bunny.obj", "ogre.obj", "fandisk.obj", "beast.obj"] {
+    for model in [
+        "spot.obj",
+        "stanford-bunny.obj",
+        "ogre.obj",
+        "fandisk.obj",
+        "beast.obj",
+    ] {
         for style in ["watercolour", "ink"] {
             let path = models_dir().join(model);
             let out = dir.path().join(format!("{model}-{style}.png"));
@@ -111,7 +146,20 @@ fn builtin_primitives_render_and_watercolor_spelling_is_accepted() {
     let dir = tempdir();
     for scene in ["sphere", "torus", "teapot"] {
         let o = inkwash(
-            &["render", scene, "--style", "watercolor", "--width", "96", "--height", "64", "--backend", "cpu", "-o", "x.png"],
+            &[
+                "render",
+                scene,
+                "--style",
+                "watercolor",
+                "--width",
+                "96",
+                "--height",
+                "64",
+                "--backend",
+                "cpu",
+                "-o",
+                "x.png",
+            ],
             dir.path(),
         );
         assert_ok(&o);
@@ -122,14 +170,38 @@ fn builtin_primitives_render_and_watercolor_spelling_is_accepted() {
 #[test]
 fn dump_passes_writes_every_buffer() {
     let dir = tempdir();
-    let o = inkwash(&["render", "--width", "64", "--height", "48", "--backend", "cpu", "--dump-passes", "passes"], dir.path());
+    let o = inkwash(
+        &[
+            "render",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--backend",
+            "cpu",
+            "--dump-passes",
+            "passes",
+        ],
+        dir.path(),
+    );
     assert_ok(&o);
-    for name in ["geometry_color", "normals", "depth", "wobble", "edge", "pigment", "paper"] {
+    for name in [
+        "geometry_color",
+        "normals",
+        "depth",
+        "wobble",
+        "edge",
+        "pigment",
+        "paper",
+    ] {
         let img = read_rgb(&dir.path().join("passes").join(format!("{name}.png")));
         assert_eq!(img.dimensions(), (64, 48), "{name}");
     }
     // The last pass is the output.
-    assert_eq!(read_rgb(&dir.path().join("passes/paper.png")), read_rgb(&dir.path().join("inkwash.png")));
+    assert_eq!(
+        read_rgb(&dir.path().join("passes/paper.png")),
+        read_rgb(&dir.path().join("inkwash.png"))
+    );
 }
 
 /// A deterministic photo-like test image with flat regions, gradients and pure white.
@@ -161,17 +233,39 @@ fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
             p.edge_threshold = 0.05;
             p.edge_density = 3.0
         }),
-        (&["--turbulence-beta", "2.5", "--dispersion-beta", "0", "--seed", "42"], |p| {
-            p.turbulence_beta = 2.5;
-            p.dispersion_beta = 0.0;
-            p.seed = 42
+        (
+            &[
+                "--turbulence-beta",
+                "2.5",
+                "--dispersion-beta",
+                "0",
+                "--seed",
+                "42",
+            ],
+            |p| {
+                p.turbulence_beta = 2.5;
+                p.dispersion_beta = 0.0;
+                p.seed = 42
+            },
+        ),
+        (
+            &[
+                "--paper-strength",
+                "1",
+                "--paper-light",
+                "0.3,0.2,1",
+                "--texture-scale",
+                "2",
+            ],
+            |p| {
+                p.paper_strength = 1.0;
+                p.paper_light = [0.3, 0.2, 1.0];
+                p.texture_scale = 2.0
+            },
+        ),
+        (&["--style", "ink"], |p| {
+            *p = Params::for_style(inkwash_math::Style::Ink)
         }),
-        (&["--paper-strength", "1", "--paper-light", "0.3,0.2,1", "--texture-scale", "2"], |p| {
-            p.paper_strength = 1.0;
-            p.paper_light = [0.3, 0.2, 1.0];
-            p.texture_scale = 2.0
-        }),
-        (&["--style", "ink"], |p| *p = Params::for_style(inkwash_math::Style::Ink)),
     ];
     for (i, (flags, edit)) in cases.iter().enumerate() {
         let out = format!("out{i}.png");
@@ -185,14 +279,29 @@ fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
         let img = Image {
             width: input.width(),
             height: input.height(),
-            data: input.pixels().map(|p| p.0.map(|b| b as f32 / 255.0)).collect(),
+            data: input
+                .pixels()
+                .map(|p| p.0.map(|b| b as f32 / 255.0))
+                .collect(),
         };
-        let tex = Textures::<f32>::from_procedural(&ProceduralTextures::generate(img.width, img.height, params.seed));
+        let tex = Textures::<f32>::from_procedural(&ProceduralTextures::generate(
+            img.width,
+            img.height,
+            params.seed,
+        ));
         let expected = post_process(&img, &tex, &params).paper;
-        let expected: Vec<u8> = expected.data.iter().flat_map(|c| c.map(to_unorm8)).collect();
+        let expected: Vec<u8> = expected
+            .data
+            .iter()
+            .flat_map(|c| c.map(to_unorm8))
+            .collect();
         assert_eq!(got.as_raw(), &expected, "case {i} ({flags:?})");
         if i > 0 {
-            assert_ne!(got.as_raw(), input.as_raw(), "case {i} must change the image");
+            assert_ne!(
+                got.as_raw(),
+                input.as_raw(),
+                "case {i} must change the image"
+            );
         }
     }
 }
@@ -203,8 +312,22 @@ fn stylize_with_identity_effects_returns_the_input() {
     let input = write_test_photo(&dir.path().join("in.png"), 33, 20);
     let o = inkwash(
         &[
-            "stylize", "in.png", "-o", "out.png", "--backend", "cpu", "--wobble", "0", "--edge-density", "1",
-            "--turbulence-beta", "0", "--dispersion-beta", "0", "--paper-strength", "0",
+            "stylize",
+            "in.png",
+            "-o",
+            "out.png",
+            "--backend",
+            "cpu",
+            "--wobble",
+            "0",
+            "--edge-density",
+            "1",
+            "--turbulence-beta",
+            "0",
+            "--dispersion-beta",
+            "0",
+            "--paper-strength",
+            "0",
         ],
         dir.path(),
     );
@@ -217,12 +340,44 @@ fn preset_sets_parameters_and_flags_override_it() {
     let dir = tempdir();
     write_test_photo(&dir.path().join("in.png"), 30, 30);
     std::fs::write(dir.path().join("p.toml"), "wobble = 0.0\nedge_density = 1.0\nturbulence_beta = 0.0\ndispersion_beta = 0.0\npaper_strength = 0.0\n").unwrap();
-    let o = inkwash(&["stylize", "in.png", "-o", "a.png", "--backend", "cpu", "--preset", "p.toml"], dir.path());
+    let o = inkwash(
+        &[
+            "stylize",
+            "in.png",
+            "-o",
+            "a.png",
+            "--backend",
+            "cpu",
+            "--preset",
+            "p.toml",
+        ],
+        dir.path(),
+    );
     assert_ok(&o);
-    assert_eq!(read_rgb(&dir.path().join("a.png")), read_rgb(&dir.path().join("in.png")));
-    let o = inkwash(&["stylize", "in.png", "-o", "b.png", "--backend", "cpu", "--preset", "p.toml", "--paper-strength", "1"], dir.path());
+    assert_eq!(
+        read_rgb(&dir.path().join("a.png")),
+        read_rgb(&dir.path().join("in.png"))
+    );
+    let o = inkwash(
+        &[
+            "stylize",
+            "in.png",
+            "-o",
+            "b.png",
+            "--backend",
+            "cpu",
+            "--preset",
+            "p.toml",
+            "--paper-strength",
+            "1",
+        ],
+        dir.path(),
+    );
     assert_ok(&o);
-    assert_ne!(read_rgb(&dir.path().join("b.png")), read_rgb(&dir.path().join("in.png")));
+    assert_ne!(
+        read_rgb(&dir.path().join("b.png")),
+        read_rgb(&dir.path().join("in.png"))
+    );
 }
 
 #[test]
@@ -236,28 +391,104 @@ fn bad_input_gives_one_clear_error_line() {
     write_test_photo(&dir.path().join("in.png"), 8, 8);
 
     // Input errors: exit 1, the file named.
-    assert_error(&inkwash(&["render", "missing.obj", "--backend", "cpu"], dir.path()), 1, &["missing.obj"]);
-    assert_error(&inkwash(&["render", "bad.obj", "--backend", "cpu"], dir.path()), 1, &["bad.obj"]);
-    assert_error(&inkwash(&["render", "empty.obj", "--backend", "cpu"], dir.path()), 1, &["empty.obj"]);
-    assert_error(&inkwash(&["stylize", "nope.png", "-o", "o.png", "--backend", "cpu"], dir.path()), 1, &["nope.png"]);
-    assert_error(&inkwash(&["stylize", "notpng.png", "-o", "o.png", "--backend", "cpu"], dir.path()), 1, &["notpng.png"]);
     assert_error(
-        &inkwash(&["stylize", "in.png", "-o", "o.png", "--backend", "cpu", "--paper-texture", "notpng.png"], dir.path()),
+        &inkwash(&["render", "missing.obj", "--backend", "cpu"], dir.path()),
+        1,
+        &["missing.obj"],
+    );
+    assert_error(
+        &inkwash(&["render", "bad.obj", "--backend", "cpu"], dir.path()),
+        1,
+        &["bad.obj"],
+    );
+    assert_error(
+        &inkwash(&["render", "empty.obj", "--backend", "cpu"], dir.path()),
+        1,
+        &["empty.obj"],
+    );
+    assert_error(
+        &inkwash(
+            &["stylize", "nope.png", "-o", "o.png", "--backend", "cpu"],
+            dir.path(),
+        ),
+        1,
+        &["nope.png"],
+    );
+    assert_error(
+        &inkwash(
+            &["stylize", "notpng.png", "-o", "o.png", "--backend", "cpu"],
+            dir.path(),
+        ),
         1,
         &["notpng.png"],
     );
     assert_error(
-        &inkwash(&["stylize", "in.png", "-o", "o.png", "--backend", "cpu", "--preset", "typo.toml"], dir.path()),
+        &inkwash(
+            &[
+                "stylize",
+                "in.png",
+                "-o",
+                "o.png",
+                "--backend",
+                "cpu",
+                "--paper-texture",
+                "notpng.png",
+            ],
+            dir.path(),
+        ),
+        1,
+        &["notpng.png"],
+    );
+    assert_error(
+        &inkwash(
+            &[
+                "stylize",
+                "in.png",
+                "-o",
+                "o.png",
+                "--backend",
+                "cpu",
+                "--preset",
+                "typo.toml",
+            ],
+            dir.path(),
+        ),
         1,
         &["typo.toml", "line 1", "wobbel", "did you mean `wobble`"],
     );
     assert_error(
-        &inkwash(&["stylize", "in.png", "-o", "o.png", "--backend", "cpu", "--preset", "wrongtype.toml"], dir.path()),
+        &inkwash(
+            &[
+                "stylize",
+                "in.png",
+                "-o",
+                "o.png",
+                "--backend",
+                "cpu",
+                "--preset",
+                "wrongtype.toml",
+            ],
+            dir.path(),
+        ),
         1,
         &["wrongtype.toml", "line 1"],
     );
     assert_error(
-        &inkwash(&["render", "sphere", "--width", "8", "--height", "8", "--backend", "cpu", "-o", "no/such/dir/o.png"], dir.path()),
+        &inkwash(
+            &[
+                "render",
+                "sphere",
+                "--width",
+                "8",
+                "--height",
+                "8",
+                "--backend",
+                "cpu",
+                "-o",
+                "no/such/dir/o.png",
+            ],
+            dir.path(),
+        ),
         1,
         &["no/such/dir/o.png"],
     );
@@ -265,23 +496,75 @@ fn bad_input_gives_one_clear_error_line() {
     assert!(!dir.path().join("o.png").exists());
 
     // Usage errors: exit 2.
-    assert_error(&inkwash(&["render", "--width", "abc"], dir.path()), 2, &["--width"]);
-    assert_error(&inkwash(&["render", "--width", "0"], dir.path()), 2, &["--width"]);
-    assert_error(&inkwash(&["render", "--style", "oil"], dir.path()), 2, &["oil"]);
-    assert_error(&inkwash(&["render", "--color", "1,2"], dir.path()), 2, &["--color"]);
-    assert_error(&inkwash(&["render", "--edge-density", "NaN"], dir.path()), 2, &["NaN"]);
-    assert_error(&inkwash(&["render", "--texture-scale", "-1"], dir.path()), 2, &["--texture-scale"]);
-    assert_error(&inkwash(&["render", "--no-such-flag"], dir.path()), 2, &["--no-such-flag"]);
+    assert_error(
+        &inkwash(&["render", "--width", "abc"], dir.path()),
+        2,
+        &["--width"],
+    );
+    assert_error(
+        &inkwash(&["render", "--width", "0"], dir.path()),
+        2,
+        &["--width"],
+    );
+    assert_error(
+        &inkwash(&["render", "--style", "oil"], dir.path()),
+        2,
+        &["oil"],
+    );
+    assert_error(
+        &inkwash(&["render", "--color", "1,2"], dir.path()),
+        2,
+        &["--color"],
+    );
+    assert_error(
+        &inkwash(&["render", "--edge-density", "NaN"], dir.path()),
+        2,
+        &["NaN"],
+    );
+    assert_error(
+        &inkwash(&["render", "--texture-scale", "-1"], dir.path()),
+        2,
+        &["--texture-scale"],
+    );
+    assert_error(
+        &inkwash(&["render", "--no-such-flag"], dir.path()),
+        2,
+        &["--no-such-flag"],
+    );
 }
 
 #[test]
 fn failed_write_keeps_the_earlier_file() {
     let dir = tempdir();
-    let o = inkwash(&["render", "sphere", "--width", "16", "--height", "16", "--backend", "cpu", "-o", "keep.png"], dir.path());
+    let o = inkwash(
+        &[
+            "render",
+            "sphere",
+            "--width",
+            "16",
+            "--height",
+            "16",
+            "--backend",
+            "cpu",
+            "-o",
+            "keep.png",
+        ],
+        dir.path(),
+    );
     assert_ok(&o);
     let before = std::fs::read(dir.path().join("keep.png")).unwrap();
     // A failing render (bad scene) must not touch the existing output.
-    let o = inkwash(&["render", "missing.obj", "--backend", "cpu", "-o", "keep.png"], dir.path());
+    let o = inkwash(
+        &[
+            "render",
+            "missing.obj",
+            "--backend",
+            "cpu",
+            "-o",
+            "keep.png",
+        ],
+        dir.path(),
+    );
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(std::fs::read(dir.path().join("keep.png")).unwrap(), before);
 }
@@ -289,7 +572,11 @@ fn failed_write_keeps_the_earlier_file() {
 #[test]
 fn help_is_available_everywhere() {
     let dir = tempdir();
-    for args in [&["--help"][..], &["render", "--help"], &["stylize", "--help"]] {
+    for args in [
+        &["--help"][..],
+        &["render", "--help"],
+        &["stylize", "--help"],
+    ] {
         let o = inkwash(args, dir.path());
         assert_ok(&o);
         assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"));
@@ -300,25 +587,55 @@ fn help_is_available_everywhere() {
 /// rasterisation edges, `--timings` in the issue's schema, `--repeat`, both variants.
 #[test]
 fn gpu_backend_matches_cpu_and_writes_timings() {
-    let Some(_ctx) = inkwash_gpu::test_context("cli: gpu_backend_matches_cpu_and_writes_timings") else {
+    let Some(_ctx) = inkwash_gpu::test_context("cli: gpu_backend_matches_cpu_and_writes_timings")
+    else {
         return;
     };
     let dir = tempdir();
     let size = ["--width", "160", "--height", "120"];
     for (variant, style) in [("multipass", "watercolour"), ("fused", "ink")] {
-        let mut gpu = vec!["render", "--style", style, "--backend", "gpu", "-o", "gpu.png", "--variant", variant];
+        let mut gpu = vec![
+            "render",
+            "--style",
+            style,
+            "--backend",
+            "gpu",
+            "-o",
+            "gpu.png",
+            "--variant",
+            variant,
+        ];
         gpu.extend_from_slice(&size);
         gpu.extend_from_slice(&["--repeat", "3", "--timings", "t.json"]);
         assert_ok(&inkwash(&gpu, dir.path()));
-        let mut cpu = vec!["render", "--style", style, "--backend", "cpu", "-o", "cpu.png"];
+        let mut cpu = vec![
+            "render",
+            "--style",
+            style,
+            "--backend",
+            "cpu",
+            "-o",
+            "cpu.png",
+        ];
         cpu.extend_from_slice(&size);
         assert_ok(&inkwash(&cpu, dir.path()));
-        let (a, b) = (read_rgb(&dir.path().join("gpu.png")), read_rgb(&dir.path().join("cpu.png")));
-        let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| (0..3).any(|k| p[k].abs_diff(q[k]) > 2)).count();
+        let (a, b) = (
+            read_rgb(&dir.path().join("gpu.png")),
+            read_rgb(&dir.path().join("cpu.png")),
+        );
+        let differing = a
+            .pixels()
+            .zip(b.pixels())
+            .filter(|(p, q)| (0..3).any(|k| p[k].abs_diff(q[k]) > 2))
+            .count();
         // Mesa lavapipe (llvmpipe 15, Vulkan): only pixels on triangle edges differ (fixed-point
         // vs f32 edge functions), and the edge/wobble passes spread each by a few pixels: < 2%.
-        assert!(differing * 50 < (a.width() * a.height()) as usize, "{variant}: {differing} pixels differ by > 2/255");
-        let t: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("t.json")).unwrap()).unwrap();
+        assert!(
+            differing * 50 < (a.width() * a.height()) as usize,
+            "{variant}: {differing} pixels differ by > 2/255"
+        );
+        let t: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.path().join("t.json")).unwrap()).unwrap();
         assert_eq!(t["frames"], 3);
         assert_eq!(t["variant"], variant);
         assert_eq!(t["width"], 160);
@@ -326,18 +643,205 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
         assert!(t["copy_floor_median_ms"].as_f64().unwrap() > 0.0);
         assert!(t["frame_median_ms"].as_f64().unwrap() > 0.0);
         let passes = t["passes"].as_array().unwrap();
-        assert!(passes.iter().any(|p| p["name"] == "geometry" && p["runs"] == 3));
+        assert!(passes
+            .iter()
+            .any(|p| p["name"] == "geometry" && p["runs"] == 3));
     }
     // Identity parameters: every post pass is listed as skipped.
     let mut args = vec![
-        "render", "--backend", "gpu", "-o", "id.png", "--timings", "id.json", "--wobble", "0", "--edge-density", "1",
-        "--turbulence-beta", "0", "--dispersion-beta", "0", "--paper-strength", "0",
+        "render",
+        "--backend",
+        "gpu",
+        "-o",
+        "id.png",
+        "--timings",
+        "id.json",
+        "--wobble",
+        "0",
+        "--edge-density",
+        "1",
+        "--turbulence-beta",
+        "0",
+        "--dispersion-beta",
+        "0",
+        "--paper-strength",
+        "0",
     ];
     args.extend_from_slice(&size);
     assert_ok(&inkwash(&args, dir.path()));
-    let t: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("id.json")).unwrap()).unwrap();
+    let t: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("id.json")).unwrap()).unwrap();
     for pass in ["wobble", "edge", "pigment", "paper"] {
-        let p = t["passes"].as_array().unwrap().iter().find(|p| p["name"] == pass).expect(pass);
+        let p = t["passes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == pass)
+            .expect(pass);
         assert_eq!(p["skipped"], true, "{pass}");
+    }
+}
+
+#[test]
+fn turntable_writes_frames_and_animations() {
+    let dir = tempdir();
+    let o = inkwash(
+        &[
+            "render",
+            "sphere",
+            "--turntable",
+            "4",
+            "--width",
+            "40",
+            "--height",
+            "30",
+            "--backend",
+            "cpu",
+            "-o",
+            "frames/%03d.png",
+            "--apng",
+            "t.png",
+            "--gif",
+            "t.gif",
+        ],
+        dir.path(),
+    );
+    assert_ok(&o);
+    for i in 0..4 {
+        assert_eq!(
+            read_rgb(&dir.path().join(format!("frames/{i:03}.png"))).dimensions(),
+            (40, 30)
+        );
+    }
+    // The APNG has 4 frames; the GIF decodes.
+    let decoder = image::codecs::png::PngDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(dir.path().join("t.png")).unwrap(),
+    ))
+    .unwrap();
+    use image::AnimationDecoder;
+    let frames = decoder
+        .apng()
+        .unwrap()
+        .into_frames()
+        .collect_frames()
+        .unwrap();
+    assert_eq!(frames.len(), 4);
+    let gif = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(dir.path().join("t.gif")).unwrap(),
+    ))
+    .unwrap();
+    assert_eq!(gif.into_frames().collect_frames().unwrap().len(), 4);
+    // Without a pattern or an animation it is an error.
+    assert_error(
+        &inkwash(
+            &["render", "--turntable", "3", "--backend", "cpu"],
+            dir.path(),
+        ),
+        1,
+        &["--turntable"],
+    );
+}
+
+#[test]
+fn batch_renders_every_job() {
+    let dir = tempdir();
+    write_test_photo(&dir.path().join("in.png"), 20, 16);
+    std::fs::write(
+        dir.path().join("jobs.toml"),
+        r#"
+[[job]]
+scene = "torus"
+out = "a.png"
+width = 48
+height = 32
+style = "ink"
+
+[[job]]
+input = "in.png"
+out = "b.png"
+[job.params]
+paper_strength = 0.0
+wobble = 0.0
+edge_density = 1.0
+turbulence_beta = 0.0
+dispersion_beta = 0.0
+"#,
+    )
+    .unwrap();
+    assert_ok(&inkwash(
+        &["render", "--batch", "jobs.toml", "--backend", "cpu"],
+        dir.path(),
+    ));
+    assert_eq!(read_rgb(&dir.path().join("a.png")).dimensions(), (48, 32));
+    assert_eq!(
+        read_rgb(&dir.path().join("b.png")),
+        read_rgb(&dir.path().join("in.png"))
+    );
+    std::fs::write(dir.path().join("bad.toml"), "[[job]]\nout = \"x.png\"\n").unwrap();
+    assert_error(
+        &inkwash(
+            &["render", "--batch", "bad.toml", "--backend", "cpu"],
+            dir.path(),
+        ),
+        1,
+        &["bad.toml", "job 1"],
+    );
+}
+
+#[test]
+fn dump_formats_round_trip() {
+    let dir = tempdir();
+    for (format, ext) in [("png16", "png"), ("exr", "exr")] {
+        let out = format!("d-{format}");
+        let o = inkwash(
+            &[
+                "render",
+                "--width",
+                "24",
+                "--height",
+                "16",
+                "--backend",
+                "cpu",
+                "--dump-passes",
+                &out,
+                "--format",
+                format,
+            ],
+            dir.path(),
+        );
+        assert_ok(&o);
+        let listing: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(dir.path().join(&out).join("passes.json")).unwrap(),
+        )
+        .unwrap();
+        let names: Vec<&str> = listing["passes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "geometry_color",
+                "normals",
+                "depth",
+                "wobble",
+                "edge",
+                "pigment",
+                "paper"
+            ]
+        );
+        let img = image::open(dir.path().join(&out).join(format!("paper.{ext}"))).unwrap();
+        assert_eq!((img.width(), img.height()), (24, 16));
+        // The float dump decodes to the same picture as the 8-bit output, within rounding.
+        let a = img.to_rgb32f();
+        let b = read_rgb(&dir.path().join("inkwash.png"));
+        let worst = a
+            .pixels()
+            .zip(b.pixels())
+            .flat_map(|(p, q)| (0..3).map(move |k| (p[k] - q[k] as f32 / 255.0).abs()))
+            .fold(0.0f32, f32::max);
+        assert!(worst <= 0.5 / 255.0 + 1e-6, "{format}: {worst}");
     }
 }
