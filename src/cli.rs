@@ -195,6 +195,10 @@ fn parse_style(s: &str) -> Result<inkwash_math::Style, String> {
         .ok_or_else(|| format!("unknown style '{s}' (expected watercolour, watercolor or ink)"))
 }
 
+/// The largest output side: the 2D texture-size limit of common GPUs and of lavapipe; a CPU
+/// render of that size still fits in memory.
+pub const MAX_SIZE: u32 = 16384;
+
 fn parse_size(s: &str) -> Result<u32, String> {
     let v: u32 = s
         .trim()
@@ -202,6 +206,9 @@ fn parse_size(s: &str) -> Result<u32, String> {
         .map_err(|_| format!("'{s}' is not a whole number of pixels"))?;
     if v == 0 {
         return Err("must be at least 1 pixel".into());
+    }
+    if v > MAX_SIZE {
+        return Err(format!("{v} pixels is above the maximum of {MAX_SIZE}"));
     }
     Ok(v)
 }

@@ -41,8 +41,14 @@ pub fn load_preset(path: &Path) -> Result<Preset> {
 }
 
 /// Parses preset text; the error is one line (`line N: message`).
+///
+/// Besides the TOML syntax and the types, the values are checked: non-finite numbers (TOML's
+/// `nan` and `inf`, and finite values beyond the `f32` range such as `1e39`) and a
+/// `texture_scale` ≤ 0 are errors. Every other finite value is accepted, however far from the
+/// usual range: the effect formulas are total and clamp what needs clamping.
+/// Never panics, whatever the text is.
 pub fn parse_preset(text: &str) -> std::result::Result<Preset, String> {
-    toml::from_str::<Preset>(text).map_err(|e| {
+    let preset = toml::from_str::<Preset>(text).map_err(|e| {
         let line = e
             .span()
             .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
@@ -69,7 +75,58 @@ pub fn parse_preset(text: &str) -> std::result::Result<Preset, String> {
             Some(l) => format!("line {l}: {msg}"),
             None => msg,
         }
-    })
+    })?;
+    check_preset(&preset, text)?;
+    Ok(preset)
+}
+
+/// The value checks of [`parse_preset`], with the line of the offending key where it can be
+/// found.
+fn check_preset(p: &Preset, text: &str) -> std::result::Result<(), String> {
+    let at = |key: &str, msg: String| {
+        let line = text.lines().position(|l| {
+            let l = l.trim_start();
+            let l = l.strip_prefix('"').unwrap_or(l);
+            l.strip_prefix(key).is_some_and(|r| r.trim_start_matches('"').trim_start().starts_with('='))
+        });
+        match line {
+            Some(i) => format!("line {}: {msg}", i + 1),
+            None => msg,
+        }
+    };
+    const WHY: &str = "NaN, inf and values beyond ±3.4e38 (the f32 range) are rejected";
+    let scalars = [
+        ("silhouette_width", p.silhouette_width),
+        ("ink_darkness", p.ink_darkness),
+        ("wobble", p.wobble),
+        ("edge_threshold", p.edge_threshold),
+        ("edge_density", p.edge_density),
+        ("turbulence_beta", p.turbulence_beta),
+        ("dispersion_beta", p.dispersion_beta),
+        ("paper_strength", p.paper_strength),
+        ("texture_scale", p.texture_scale),
+    ];
+    for (key, v) in scalars {
+        if let Some(v) = v.filter(|v| !v.is_finite()) {
+            return Err(at(key, format!("{key} = {v} is not a finite number ({WHY})")));
+        }
+    }
+    let vectors: [(&str, Option<&[f32]>); 5] = [
+        ("color", p.color.as_ref().map(|v| &v[..])),
+        ("light", p.light.as_ref().map(|v| &v[..])),
+        ("cel_thresholds", p.cel_thresholds.as_ref().map(|v| &v[..])),
+        ("cel_scales", p.cel_scales.as_ref().map(|v| &v[..])),
+        ("paper_light", p.paper_light.as_ref().map(|v| &v[..])),
+    ];
+    for (key, v) in vectors {
+        if let Some(v) = v.filter(|v| v.iter().any(|x| !x.is_finite())) {
+            return Err(at(key, format!("{key} = {v:?} has a non-finite component ({WHY})")));
+        }
+    }
+    if let Some(v) = p.texture_scale.filter(|&v| v <= 0.0) {
+        return Err(at("texture_scale", format!("texture_scale = {v} must be greater than 0")));
+    }
+    Ok(())
 }
 
 /// The effective parameters: the style's defaults, then the preset, then the flags.
