@@ -506,6 +506,7 @@ fn bad_input_gives_one_clear_error_line() {
         2,
         &["--width"],
     );
+    assert_error(&inkwash(&["render", "--width", "100000"], dir.path()), 2, &["--width", "16384"]);
     assert_error(
         &inkwash(&["render", "--style", "oil"], dir.path()),
         2,
