@@ -162,22 +162,31 @@ fn clamp_texel(i: i32, n: u32) -> u32 {
     return u32(clamp(i, 0, i32(n) - 1));
 }
 
-// Repeat addressing: i mod n in [0, n − 1] (Euclidean). Precondition: n ≥ 1.
+// Repeat addressing: i mod n in [0, n − 1] (Euclidean, `i32::rem_euclid`), exactly.
+// Preconditions: 1 ≤ n ≤ 65536, |i| ≤ 2^23 + 2 (bilinear_setup keeps |p| ≤ COORD_LIMIT).
+//
+// Computed without integer division, which CPU rasterisers such as lavapipe cannot
+// vectorise, and without `%` of negative operands (undefined in GLSL, which the GL backend
+// translates to). Two reductions by a float quotient (Vulkan allows 2.5 ULP for division):
+// the first leaves |r0| < 5n, the second a remainder off by at most one period, which the
+// final selects fix. Replayed with perturbed quotients in the unit test
+// `repeat_texel_without_division_is_exact`.
 fn repeat_texel(i: i32, n: u32) -> u32 {
     let m = i32(n);
-    let r = i % m;
-    return u32(select(r, r + m, r < 0));
+    let r0 = i - i32(floor(f32(i) / f32(m))) * m;
+    let r1 = r0 - i32(floor(f32(r0) / f32(m))) * m;
+    let r2 = select(r1, r1 + m, r1 < 0);
+    return u32(select(r2, r2 - m, r2 >= m));
 }
 
-// Texel `(x, y)` of `t` with clamp-to-edge addressing (`Image::load_clamped`).
-fn load_clamped(t: texture_2d<f32>, x: i32, y: i32) -> vec4<f32> {
-    let size = textureDimensions(t);
+// Texel `(x, y)` of `t` (of size `size` = `textureDimensions(t)`, queried once by the
+// caller) with clamp-to-edge addressing (`Image::load_clamped`).
+fn load_clamped(t: texture_2d<f32>, size: vec2<u32>, x: i32, y: i32) -> vec4<f32> {
     return textureLoad(t, vec2<u32>(clamp_texel(x, size.x), clamp_texel(y, size.y)), 0);
 }
 
-// Texel `(x, y)` of `t` with repeat addressing (`Image::load_repeat`).
-fn load_repeat(t: texture_2d<f32>, x: i32, y: i32) -> vec4<f32> {
-    let size = textureDimensions(t);
+// Texel `(x, y)` of `t` (of size `size`) with repeat addressing (`Image::load_repeat`).
+fn load_repeat(t: texture_2d<f32>, size: vec2<u32>, x: i32, y: i32) -> vec4<f32> {
     return textureLoad(t, vec2<u32>(repeat_texel(x, size.x), repeat_texel(y, size.y)), 0);
 }
 
@@ -206,10 +215,10 @@ fn bilinear_setup(q: vec2<f32>, lo: vec2<f32>, hi: vec2<f32>) -> Bilinear {
 fn bilinear_clamp(t: texture_2d<f32>, q: vec2<f32>) -> vec3<f32> {
     let size = textureDimensions(t);
     let b = bilinear_setup(q, vec2<f32>(-1.0, -1.0), vec2<f32>(f32(size.x), f32(size.y)));
-    let t00 = load_clamped(t, b.i.x, b.i.y).rgb;
-    let t10 = load_clamped(t, b.i.x + 1, b.i.y).rgb;
-    let t01 = load_clamped(t, b.i.x, b.i.y + 1).rgb;
-    let t11 = load_clamped(t, b.i.x + 1, b.i.y + 1).rgb;
+    let t00 = load_clamped(t, size, b.i.x, b.i.y).rgb;
+    let t10 = load_clamped(t, size, b.i.x + 1, b.i.y).rgb;
+    let t01 = load_clamped(t, size, b.i.x, b.i.y + 1).rgb;
+    let t11 = load_clamped(t, size, b.i.x + 1, b.i.y + 1).rgb;
     return lerp3(lerp3(t00, t10, b.f.x), lerp3(t01, t11, b.f.x), b.f.y);
 }
 
@@ -217,21 +226,23 @@ fn bilinear_clamp(t: texture_2d<f32>, q: vec2<f32>) -> vec3<f32> {
 // texel-space position q; p is clamped to ±COORD_LIMIT first. Rust: `bilinear_repeat`
 // over `F`.
 fn bilinear_repeat(t: texture_2d<f32>, q: vec2<f32>) -> f32 {
+    let size = textureDimensions(t);
     let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
-    let t00 = load_repeat(t, b.i.x, b.i.y).r;
-    let t10 = load_repeat(t, b.i.x + 1, b.i.y).r;
-    let t01 = load_repeat(t, b.i.x, b.i.y + 1).r;
-    let t11 = load_repeat(t, b.i.x + 1, b.i.y + 1).r;
+    let t00 = load_repeat(t, size, b.i.x, b.i.y).r;
+    let t10 = load_repeat(t, size, b.i.x + 1, b.i.y).r;
+    let t01 = load_repeat(t, size, b.i.x, b.i.y + 1).r;
+    let t11 = load_repeat(t, size, b.i.x + 1, b.i.y + 1).r;
     return lerp(lerp(t00, t10, b.f.x), lerp(t01, t11, b.f.x), b.f.y);
 }
 
 // bilinear_repeat of an RGB texture (the normal map). Rust: `bilinear_repeat` over `[F; 3]`.
 fn bilinear_repeat3(t: texture_2d<f32>, q: vec2<f32>) -> vec3<f32> {
+    let size = textureDimensions(t);
     let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
-    let t00 = load_repeat(t, b.i.x, b.i.y).rgb;
-    let t10 = load_repeat(t, b.i.x + 1, b.i.y).rgb;
-    let t01 = load_repeat(t, b.i.x, b.i.y + 1).rgb;
-    let t11 = load_repeat(t, b.i.x + 1, b.i.y + 1).rgb;
+    let t00 = load_repeat(t, size, b.i.x, b.i.y).rgb;
+    let t10 = load_repeat(t, size, b.i.x + 1, b.i.y).rgb;
+    let t01 = load_repeat(t, size, b.i.x, b.i.y + 1).rgb;
+    let t11 = load_repeat(t, size, b.i.x + 1, b.i.y + 1).rgb;
     return lerp3(lerp3(t00, t10, b.f.x), lerp3(t01, t11, b.f.x), b.f.y);
 }
 
@@ -300,10 +311,11 @@ fn edge_darken(c: vec3<f32>, i: array<array<f32, 3>, 3>, p: PostUniforms) -> vec
 // One output pixel of edge darkening: the 3×3 intensities around `pix`, read with
 // clamp-to-edge, then edge_darken.
 fn edge_pixel(input: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
+    let size = textureDimensions(input);
     var n: array<array<f32, 3>, 3>;
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
-            let c = load_clamped(input, i32(pix.x) + dx, i32(pix.y) + dy).rgb;
+            let c = load_clamped(input, size, i32(pix.x) + dx, i32(pix.y) + dy).rgb;
             n[dy + 1][dx + 1] = intensity(c);
         }
     }

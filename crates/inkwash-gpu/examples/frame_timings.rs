@@ -30,10 +30,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cull_back_faces: true,
     };
     let params = Params::for_style(style);
-    let opts = RenderOptions { variant, intermediate_format: format, measure_copy_floor: true, ..Default::default() };
+    let opts = RenderOptions {
+        variant,
+        intermediate_format: format,
+        measure_copy_floor: true,
+        ..Default::default()
+    };
     let mut r = GpuRenderer::new(&ctx, opts)?;
     let textures = r.procedural_textures(w, h, params.seed);
-    let tris = Triangles { positions: &mesh.positions, normals: &mesh.normals, colors: &mesh.colors, indices: &mesh.indices };
+    let tris = Triangles {
+        positions: &mesh.positions,
+        normals: &mesh.normals,
+        colors: &mesh.colors,
+        indices: &mesh.indices,
+    };
     // Two warm-up frames (lavapipe compiles shader variants on first use).
     for _ in 0..2 {
         r.render(tris, &raster, &params, &textures)?;
@@ -46,7 +56,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let wall = start.elapsed().as_secs_f64() * 1e3 / f64::from(frames);
     println!("{}", r.timings().to_json());
-    eprintln!("wall clock per frame (incl. readback): {wall:.2} ms; {} triangles", mesh.indices.len() / 3);
+    eprintln!(
+        "wall clock per frame (incl. readback): {wall:.2} ms; {} triangles",
+        mesh.indices.len() / 3
+    );
     if let Some(f) = last {
         f.output.save("/tmp/inkwash-frame-timings.png")?;
     }

@@ -29,7 +29,11 @@ pub struct AdapterReport {
 
 impl std::fmt::Display for AdapterReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} ({}, {}, driver {} {})", self.name, self.backend, self.device_type, self.driver, self.driver_info)
+        write!(
+            f,
+            "{} ({}, {}, driver {} {})",
+            self.name, self.backend, self.device_type, self.driver, self.driver_info
+        )
     }
 }
 
@@ -75,8 +79,10 @@ pub fn requested_features(adapter_features: wgpu::Features) -> wgpu::Features {
 /// allows it.
 pub fn requested_limits(adapter: &wgpu::Limits) -> wgpu::Limits {
     let mut l = wgpu::Limits::downlevel_defaults().using_resolution(adapter.clone());
-    l.max_color_attachment_bytes_per_sample =
-        adapter.max_color_attachment_bytes_per_sample.min(48).max(l.max_color_attachment_bytes_per_sample);
+    l.max_color_attachment_bytes_per_sample = adapter
+        .max_color_attachment_bytes_per_sample
+        .min(48)
+        .max(l.max_color_attachment_bytes_per_sample);
     l.max_color_attachments = l.max_color_attachments.max(3).min(adapter.max_color_attachments);
     l
 }
@@ -122,7 +128,13 @@ impl GpuContext {
             driver: info.driver.clone(),
             driver_info: info.driver_info.clone(),
         };
-        Ok(GpuContext { instance, adapter, device, queue, report })
+        Ok(GpuContext {
+            instance,
+            adapter,
+            device,
+            queue,
+            report,
+        })
     }
 
     /// The adapter in use.
@@ -140,15 +152,35 @@ impl GpuContext {
         self.device.limits().max_texture_dimension_2d
     }
 
-    /// True when `format` can be rendered to and read with `textureLoad` on this adapter.
+    /// True when `format` can be rendered to and read with `textureLoad` on this device.
+    ///
+    /// Asks the adapter, then confirms by creating a 1×1 texture with those usages inside an
+    /// error scope: on downlevel backends (GL) the device can refuse what the adapter lists.
     pub fn supports_format(&self, format: IntermediateFormat) -> bool {
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::COPY_DST;
         let f = self.adapter.get_texture_format_features(format.wgpu());
-        f.allowed_usages.contains(
-            wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC
-                | wgpu::TextureUsages::COPY_DST,
-        )
+        if !f.allowed_usages.contains(usage) {
+            return false;
+        }
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let _probe = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("format probe"),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: format.wgpu(),
+            usage,
+            view_formats: &[],
+        });
+        pollster::block_on(scope.pop()).is_none()
     }
 
     /// Waits until the device is idle.
@@ -192,7 +224,9 @@ async fn select_adapter(
             apply_limit_buckets: false,
         })
         .await
-        .map_err(|e| GpuError::NoAdapter { reason: format!("{e}; WGPU_BACKEND={backend_env}") })
+        .map_err(|e| GpuError::NoAdapter {
+            reason: format!("{e}; WGPU_BACKEND={backend_env}"),
+        })
 }
 
 /// Environment variable that turns a missing adapter in GPU tests from a skip into a failure.

@@ -22,8 +22,11 @@ pub enum IntermediateFormat {
 
 impl IntermediateFormat {
     /// Every format, in increasing precision.
-    pub const ALL: [IntermediateFormat; 3] =
-        [IntermediateFormat::Rgba8Unorm, IntermediateFormat::Rgba16Float, IntermediateFormat::Rgba32Float];
+    pub const ALL: [IntermediateFormat; 3] = [
+        IntermediateFormat::Rgba8Unorm,
+        IntermediateFormat::Rgba16Float,
+        IntermediateFormat::Rgba32Float,
+    ];
 
     /// The wgpu texture format.
     pub fn wgpu(self) -> wgpu::TextureFormat {
@@ -64,9 +67,12 @@ impl FromStr for IntermediateFormat {
     /// Parses `rgba8unorm`, `rgba16float` or `rgba32float` (case-insensitive).
     fn from_str(s: &str) -> Result<Self, String> {
         let l = s.trim().to_ascii_lowercase();
-        IntermediateFormat::ALL.into_iter().find(|f| f.name() == l).ok_or_else(|| {
-            format!("unknown intermediate format {s:?}: expected rgba8unorm, rgba16float or rgba32float")
-        })
+        IntermediateFormat::ALL
+            .into_iter()
+            .find(|f| f.name() == l)
+            .ok_or_else(|| {
+                format!("unknown intermediate format {s:?}: expected rgba8unorm, rgba16float or rgba32float")
+            })
     }
 }
 
@@ -126,7 +132,10 @@ mod tests {
         for v in Variant::ALL {
             assert_eq!(v.name().parse::<Variant>().unwrap(), v);
         }
-        assert!("rgba16".parse::<IntermediateFormat>().unwrap_err().contains("rgba16float"));
+        assert!("rgba16"
+            .parse::<IntermediateFormat>()
+            .unwrap_err()
+            .contains("rgba16float"));
         assert!("single".parse::<Variant>().unwrap_err().contains("multipass"));
         assert_eq!(IntermediateFormat::default(), IntermediateFormat::Rgba16Float);
     }

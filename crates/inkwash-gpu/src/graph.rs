@@ -48,7 +48,10 @@ pub const PASS_DEPENDENCIES: &[(&str, &[&str])] = &[
     ),
     ("wobble", &["wobble", "wobble_centred", "texture_scale", "textures"]),
     ("edge", &["edge_threshold", "edge_density"]),
-    ("pigment", &["turbulence_beta", "dispersion_beta", "texture_scale", "textures"]),
+    (
+        "pigment",
+        &["turbulence_beta", "dispersion_beta", "texture_scale", "textures"],
+    ),
     ("paper", &["paper_strength", "paper_light", "texture_scale", "textures"]),
 ];
 
@@ -125,8 +128,10 @@ pub(crate) struct FrameGraph {
     format: wgpu::TextureFormat,
     slots: HashMap<Slot, SlotState>,
     next_version: u64,
-    /// The geometry pass's extra targets: normal, position, depth.
-    pub gbuffer: Option<(GpuImage, GpuImage, GpuImage)>,
+    /// The geometry pass's G-buffer targets (normal, position), created when first wanted.
+    pub gbuffer: Option<(GpuImage, GpuImage)>,
+    /// The geometry pass's depth buffer.
+    pub depth: Option<GpuImage>,
     /// (key, blank paper in the intermediate format, blank paper as rgba8).
     blank: Option<(u64, GpuImage, GpuImage)>,
     white: Option<GpuImage>,
@@ -155,6 +160,7 @@ impl FrameGraph {
             slots: HashMap::new(),
             next_version: 1,
             gbuffer: None,
+            depth: None,
             blank: None,
             white: None,
             output: None,
@@ -168,6 +174,7 @@ impl FrameGraph {
             self.size = (width, height);
             self.slots.clear();
             self.gbuffer = None;
+            self.depth = None;
             self.blank = None;
             self.white = None;
             self.output = None;
@@ -193,18 +200,15 @@ impl FrameGraph {
     /// the intermediate format).
     pub fn slot_image(&mut self, device: &wgpu::Device, slot: Slot) -> GpuImage {
         let (w, h) = self.size;
-        let format = if slot == Slot::Input { wgpu::TextureFormat::Rgba32Float } else { self.format };
+        let (format, usage) = if slot == Slot::Input {
+            (wgpu::TextureFormat::Rgba32Float, crate::resources::INPUT_USAGE)
+        } else {
+            (self.format, crate::resources::TARGET_USAGE)
+        };
         self.slots
             .entry(slot)
             .or_insert_with(|| SlotState {
-                image: GpuImage::new(
-                    device,
-                    &format!("{slot:?}"),
-                    w,
-                    h,
-                    format,
-                    crate::resources::TARGET_USAGE,
-                ),
+                image: GpuImage::new(device, &format!("{slot:?}"), w, h, format, usage),
                 key: None,
                 version: 0,
             })
@@ -217,21 +221,29 @@ impl FrameGraph {
         self.slots[&h.slot].image.clone()
     }
 
-    pub fn gbuffer_images(&mut self, device: &wgpu::Device) -> (GpuImage, GpuImage, GpuImage) {
+    pub fn gbuffer_images(&mut self, device: &wgpu::Device) -> (GpuImage, GpuImage) {
         let (w, h) = self.size;
         self.gbuffer
             .get_or_insert_with(|| {
                 (
                     GpuImage::target(device, "normal", w, h, passes::geometry::GBUFFER_FORMAT),
                     GpuImage::target(device, "position", w, h, passes::geometry::GBUFFER_FORMAT),
-                    GpuImage::new(
-                        device,
-                        "depth",
-                        w,
-                        h,
-                        passes::geometry::DEPTH_FORMAT,
-                        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                    ),
+                )
+            })
+            .clone()
+    }
+
+    pub fn depth_image(&mut self, device: &wgpu::Device) -> GpuImage {
+        let (w, h) = self.size;
+        self.depth
+            .get_or_insert_with(|| {
+                GpuImage::new(
+                    device,
+                    "depth",
+                    w,
+                    h,
+                    passes::geometry::DEPTH_FORMAT,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
                 )
             })
             .clone()
@@ -241,7 +253,10 @@ impl FrameGraph {
         let (w, h) = self.size;
         self.output
             .get_or_insert_with(|| {
-                (GpuImage::target(device, "output", w, h, wgpu::TextureFormat::Rgba8Unorm), None)
+                (
+                    GpuImage::target(device, "output", w, h, wgpu::TextureFormat::Rgba8Unorm),
+                    None,
+                )
             })
             .0
             .clone()
@@ -250,7 +265,10 @@ impl FrameGraph {
     /// A cached result for `slot` under `key`, if reuse is on and it matches.
     pub fn cached(&self, slot: Slot, key: u64) -> Option<Handle> {
         let s = self.slots.get(&slot)?;
-        (s.key == Some(key)).then_some(Handle { slot, version: s.version })
+        (s.key == Some(key)).then_some(Handle {
+            slot,
+            version: s.version,
+        })
     }
 
     /// Marks `slot` as holding a new result under `key`.
@@ -276,8 +294,17 @@ impl FrameGraph {
 pub fn painted_region(bounds: Option<Rect>, wobble: f32, width: u32, height: u32) -> Option<Rect> {
     let [x0, y0, x1, y1] = bounds?;
     let reach = (f64::from(wobble.abs()) * f64::from(width.max(height))).ceil();
-    let margin = if reach.is_finite() { (reach + 2.0).min(f64::from(u32::MAX / 4)) as u32 } else { u32::MAX / 4 };
-    Some([x0.saturating_sub(margin), y0.saturating_sub(margin), (x1 + margin).min(width), (y1 + margin).min(height)])
+    let margin = if reach.is_finite() {
+        (reach + 2.0).min(f64::from(u32::MAX / 4)) as u32
+    } else {
+        u32::MAX / 4
+    };
+    Some([
+        x0.saturating_sub(margin),
+        y0.saturating_sub(margin),
+        (x1 + margin).min(width),
+        (y1 + margin).min(height),
+    ])
 }
 
 /// One frame being recorded: borrows the graph, the pipelines, the recorder and the
@@ -368,7 +395,13 @@ impl FrameBuilder<'_> {
         let paper_tex = &self.tex.paper.view;
         let pipes = &mut *self.pipes;
         self.rec.pass("wobble", |enc, ts| {
-            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            let t = Target {
+                view: &dst.view,
+                format: dst.format,
+                load,
+                scissor,
+                timestamps: ts,
+            };
             wobble::encode(enc, pipes, ubo, &src.view, paper_tex, t)
         })?;
         self.ran("wobble");
@@ -382,7 +415,12 @@ impl FrameBuilder<'_> {
             self.skip("edge");
             return Ok(input);
         }
-        let key = key_of(&[input.version, bits(p.edge_threshold), bits(p.edge_density), self.region_key()]);
+        let key = key_of(&[
+            input.version,
+            bits(p.edge_threshold),
+            bits(p.edge_density),
+            self.region_key(),
+        ]);
         if let Some(h) = self.lookup(Slot::Edge, "edge", key) {
             return Ok(h);
         }
@@ -391,7 +429,13 @@ impl FrameBuilder<'_> {
         let (load, scissor, ubo) = (self.white_outside(), self.region, self.post_ubo);
         let pipes = &mut *self.pipes;
         self.rec.pass("edge", |enc, ts| {
-            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            let t = Target {
+                view: &dst.view,
+                format: dst.format,
+                load,
+                scissor,
+                timestamps: ts,
+            };
             edge::encode(enc, pipes, ubo, &src.view, t)
         })?;
         self.ran("edge");
@@ -426,7 +470,13 @@ impl FrameBuilder<'_> {
         let (turb, paper_tex) = (&self.tex.turbulence.view, &self.tex.paper.view);
         let pipes = &mut *self.pipes;
         self.rec.pass("pigment", |enc, ts| {
-            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            let t = Target {
+                view: &dst.view,
+                format: dst.format,
+                load,
+                scissor,
+                timestamps: ts,
+            };
             pigment::encode(enc, pipes, ubo, &src.view, &wob.view, turb, paper_tex, t)
         })?;
         self.ran("pigment");
@@ -451,7 +501,12 @@ impl FrameBuilder<'_> {
             self.skip("paper");
             return Ok(input);
         }
-        let key = key_of(&[input.version, self.paper_key(), self.region_key(), u64::from(self.whole_intermediates)]);
+        let key = key_of(&[
+            input.version,
+            self.paper_key(),
+            self.region_key(),
+            u64::from(self.whole_intermediates),
+        ]);
         if let Some(h) = self.lookup(Slot::Paper, "paper", key) {
             return Ok(h);
         }
@@ -462,7 +517,13 @@ impl FrameBuilder<'_> {
         let normals = &self.tex.normals.view;
         let pipes = &mut *self.pipes;
         self.rec.pass("paper", |enc, ts| {
-            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            let t = Target {
+                view: &dst.view,
+                format: dst.format,
+                load,
+                scissor,
+                timestamps: ts,
+            };
             paper::encode(enc, pipes, ubo, &src.view, normals, t)
         })?;
         self.ran("paper");
@@ -502,12 +563,22 @@ impl FrameBuilder<'_> {
         }
         let src = self.graph.image(input);
         let dst = self.graph.slot_image(self.device, Slot::Fused);
-        let load = if bits_enabled & passes::ENABLE_PAPER != 0 { self.paper_outside(&dst)? } else { self.white_outside() };
+        let load = if bits_enabled & passes::ENABLE_PAPER != 0 {
+            self.paper_outside(&dst)?
+        } else {
+            self.white_outside()
+        };
         let (scissor, ubo) = (self.region, self.post_ubo);
         let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
         let pipes = &mut *self.pipes;
         self.rec.pass("fused", |enc, ts| {
-            let t = Target { view: &dst.view, format: dst.format, load, scissor, timestamps: ts };
+            let t = Target {
+                view: &dst.view,
+                format: dst.format,
+                load,
+                scissor,
+                timestamps: ts,
+            };
             fused::encode(enc, pipes, ubo, &src.view, pt, tt, nt, t)
         })?;
         self.ran("fused");
@@ -541,7 +612,11 @@ impl FrameBuilder<'_> {
         let (w, h) = self.graph.size;
         let format = self.graph.format;
         let device = self.device;
-        let white = self.graph.white.get_or_insert_with(|| GpuImage::target(device, "white", w, h, format)).clone();
+        let white = self
+            .graph
+            .white
+            .get_or_insert_with(|| GpuImage::target(device, "white", w, h, format))
+            .clone();
         let (float, rgba8) = match self.graph.blank.take() {
             Some((_, f, o)) => (f, o),
             None => (
@@ -556,7 +631,13 @@ impl FrameBuilder<'_> {
         self.rec.pass("blank_paper", |enc, ts| {
             // White everywhere (a clear), then paper lighting of it.
             passes::clear(enc, &white.view, WHITE);
-            let t = Target { view: &float.view, format, load: wgpu::LoadOp::Load, scissor: full, timestamps: ts };
+            let t = Target {
+                view: &float.view,
+                format,
+                load: wgpu::LoadOp::Load,
+                scissor: full,
+                timestamps: ts,
+            };
             paper::encode(enc, pipes, ubo, &white.view, normals, t)
         })?;
         self.rec.pass("blank_paper", |enc, ts| {
@@ -600,7 +681,13 @@ impl FrameBuilder<'_> {
         let scissor = self.region;
         let pipes = &mut *self.pipes;
         self.rec.pass("output", |enc, ts| {
-            let t = Target { view: &out.view, format: out.format, load, scissor, timestamps: ts };
+            let t = Target {
+                view: &out.view,
+                format: out.format,
+                load,
+                scissor,
+                timestamps: ts,
+            };
             copy::encode_output(enc, pipes, &src.view, t)
         })?;
         self.ran("output");
@@ -627,14 +714,15 @@ impl FrameBuilder<'_> {
             return Ok(h);
         }
         let color = self.graph.slot_image(self.device, Slot::Geometry);
-        let (normal, position, depth) = self.graph.gbuffer_images(self.device);
+        let gb = gbuffer.then(|| self.graph.gbuffer_images(self.device));
+        let depth = self.graph.depth_image(self.device);
         let geo_ubo = self.geo_ubo;
         let pipes = &mut *self.pipes;
         self.rec.pass("geometry", |enc, ts| {
             let t = passes::geometry::GeometryTargets {
                 color: &color.view,
                 color_format: color.format,
-                gbuffer: gbuffer.then_some((&normal.view, &position.view)),
+                gbuffer: gb.as_ref().map(|(n, p)| (&n.view, &p.view)),
                 depth: &depth.view,
                 timestamps: ts,
             };
@@ -669,7 +757,13 @@ impl FrameBuilder<'_> {
         let pigment = self.pigment(edge, wobble)?;
         let paper = self.paper(pigment)?;
         let paper_ran = paper != pigment;
-        Ok(PostHandles { wobble, edge, pigment, paper, paper_ran })
+        Ok(PostHandles {
+            wobble,
+            edge,
+            pigment,
+            paper,
+            paper_ran,
+        })
     }
 }
 

@@ -20,7 +20,7 @@
 //! | [`renderer`] | [`GpuRenderer`]: `render`, `stylize`, `run_pass`, timings, counters |
 //! | [`readback`] | texture → buffer with row padding, decoding to [`PassBuffer`] / `image::RgbaImage` |
 //! | [`timing`] | timestamp queries or wall clock; [`Timings`], the `--timings` JSON |
-//! | [`format`] | [`IntermediateFormat`], [`Variant`] |
+//! | [`format`](mod@format) | [`IntermediateFormat`], [`Variant`] |
 //! | [`error`] | [`GpuError`] |
 //!
 //! ## A frame

@@ -30,15 +30,23 @@ impl PassBuffer {
 
     /// The RGB channels as an image (the form the CPU passes use).
     pub fn rgb(&self) -> Image<[f32; 3]> {
-        Image { width: self.width, height: self.height, data: self.data.iter().map(|t| [t[0], t[1], t[2]]).collect() }
+        Image {
+            width: self.width,
+            height: self.height,
+            data: self.data.iter().map(|t| [t[0], t[1], t[2]]).collect(),
+        }
     }
 
     /// One channel (0 = r … 3 = a) as a grey image. Precondition: `channel < 4`.
     pub fn channel(&self, channel: usize) -> Image<f32> {
-        Image { width: self.width, height: self.height, data: self.data.iter().map(|t| t[channel]).collect() }
+        Image {
+            width: self.width,
+            height: self.height,
+            data: self.data.iter().map(|t| t[channel]).collect(),
+        }
     }
 
-    /// As an 8-bit image (for `--dump-passes`): each channel clamped to [0,1] and rounded
+    /// As an 8-bit image (for `--dump-passes`): each channel clamped to `[0, 1]` and rounded
     /// to nearest, as `inkwash_math::reference::to_unorm8`; alpha forced to 255.
     pub fn to_rgba8(&self) -> image::RgbaImage {
         let mut out = image::RgbaImage::new(self.width, self.height);
@@ -88,7 +96,14 @@ pub(crate) fn copy_to_buffer(device: &wgpu::Device, encoder: &mut wgpu::CommandE
         },
         image.size(),
     );
-    Pending { buffer, width: image.width, height: image.height, padded_row, unpadded_row, format: image.format }
+    Pending {
+        buffer,
+        width: image.width,
+        height: image.height,
+        padded_row,
+        unpadded_row,
+        format: image.format,
+    }
 }
 
 /// Maps every buffer (after the copies were submitted), waits once, and returns each
@@ -131,7 +146,11 @@ impl Pending {
     /// Decodes the bytes [`map_all`] returned for this readback.
     pub fn decode(&self, bytes: &[u8]) -> PassBuffer {
         let data = decode(bytes, self.format);
-        PassBuffer { width: self.width, height: self.height, data }
+        PassBuffer {
+            width: self.width,
+            height: self.height,
+            data,
+        }
     }
 }
 
@@ -139,7 +158,10 @@ impl Pending {
 pub(crate) fn decode(bytes: &[u8], format: wgpu::TextureFormat) -> Vec<[f32; 4]> {
     use wgpu::TextureFormat as T;
     match format {
-        T::Rgba8Unorm => bytes.chunks_exact(4).map(|c| std::array::from_fn(|k| f32::from(c[k]) / 255.0)).collect(),
+        T::Rgba8Unorm => bytes
+            .chunks_exact(4)
+            .map(|c| std::array::from_fn(|k| f32::from(c[k]) / 255.0))
+            .collect(),
         T::R8Unorm => bytes.iter().map(|&b| [f32::from(b) / 255.0, 0.0, 0.0, 1.0]).collect(),
         T::Rgba16Float => bytes
             .chunks_exact(8)
@@ -149,9 +171,10 @@ pub(crate) fn decode(bytes: &[u8], format: wgpu::TextureFormat) -> Vec<[f32; 4]>
             .chunks_exact(16)
             .map(|c| std::array::from_fn(|k| f32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]])))
             .collect(),
-        T::Depth32Float | T::R32Float => {
-            bytes.chunks_exact(4).map(|c| [f32::from_le_bytes([c[0], c[1], c[2], c[3]]), 0.0, 0.0, 1.0]).collect()
-        }
+        T::Depth32Float | T::R32Float => bytes
+            .chunks_exact(4)
+            .map(|c| [f32::from_le_bytes([c[0], c[1], c[2], c[3]]), 0.0, 0.0, 1.0])
+            .collect(),
         other => unreachable!("no readback decoder for {other:?}"),
     }
 }

@@ -6,7 +6,7 @@ use crate::format::{IntermediateFormat, Variant};
 use crate::graph::{key_of, painted_region, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle};
 use crate::passes::{self, copy, edge, fused, geometry, paper, pigment, wobble, Pipelines, Target};
 use crate::readback::{self, PassBuffer, Pending};
-use crate::resources::{fingerprint, FingerprintMemo, GpuImage, ProceduralCache, TextureCache};
+use crate::resources::{FingerprintMemo, GpuImage, ProceduralCache, TextureCache};
 use crate::timing::{Recorder, TimingAccumulator, Timings};
 use inkwash_math::geometry::ShadeParams;
 use inkwash_math::image::Image;
@@ -28,7 +28,8 @@ pub struct RenderOptions {
     /// Format of the intermediate images (default `Rgba16Float`).
     pub intermediate_format: IntermediateFormat,
     /// Read back every intermediate into [`GpuFrame::passes`] (and write the geometry
-    /// pass's G-buffer). For `--dump-passes` and the verification tests. Default off.
+    /// pass's G-buffer where the device can, see [`GpuRenderer::has_gbuffer`]). For
+    /// `--dump-passes` and the verification tests. Default off.
     pub collect_passes: bool,
     /// Skip passes whose parameters make them the identity (default on). Off forces every
     /// pass to run (the output is identical; tests prove it).
@@ -65,7 +66,8 @@ pub struct GpuFrame {
     pub output: image::RgbaImage,
     /// With [`RenderOptions::collect_passes`]: every intermediate, in pipeline order:
     /// `geometry` (colour; `input` for stylize), `geometry.normal` (w = coverage),
-    /// `geometry.position` (w = depth), `geometry.depth` (the depth buffer, in r), then
+    /// `geometry.position` (w = depth), `geometry.depth` (the depth buffer, in r; these three
+    /// only where [`GpuRenderer::has_gbuffer`]), then
     /// `wobble`, `edge`, `pigment`, `paper` (multipass; a skipped pass's image is its input's,
     /// as in `reference::PostImages`) or `fused`. Empty otherwise.
     pub passes: Vec<(String, PassBuffer)>,
@@ -99,7 +101,13 @@ pub enum PostPass {
 
 impl PostPass {
     /// Every post pass.
-    pub const ALL: [PostPass; 5] = [PostPass::Wobble, PostPass::Edge, PostPass::Pigment, PostPass::Paper, PostPass::Fused];
+    pub const ALL: [PostPass; 5] = [
+        PostPass::Wobble,
+        PostPass::Edge,
+        PostPass::Pigment,
+        PostPass::Paper,
+        PostPass::Fused,
+    ];
 
     /// Its name (= its shader file's stem).
     pub fn name(self) -> &'static str {
@@ -138,6 +146,15 @@ pub struct GpuRenderer {
     timings: TimingAccumulator,
     mesh_uploads: u64,
     scratch: Option<GpuImage>,
+    gbuffer: bool,
+}
+
+/// True when the device can render the geometry G-buffer next to a colour target of
+/// `format`: two `Rgba32Float` targets, within the colour-attachment bytes per sample.
+fn gbuffer_supported(ctx: &GpuContext, format: IntermediateFormat) -> bool {
+    let need = format.bytes_per_texel() + 32;
+    let have = ctx.device.limits().max_color_attachment_bytes_per_sample;
+    need <= have && ctx.supports_format(IntermediateFormat::Rgba32Float)
 }
 
 impl GpuRenderer {
@@ -145,24 +162,21 @@ impl GpuRenderer {
     /// options need.
     ///
     /// # Errors
-    /// - [`GpuError::Unsupported`] if the intermediate format cannot be rendered to, or the
-    ///   G-buffer of `collect_passes` exceeds the device's colour-attachment bytes.
+    /// - [`GpuError::Unsupported`] if the intermediate format cannot be rendered to.
     /// - [`GpuError::Shader`] if a shader fails to validate (a rendered naga diagnostic).
     pub fn new(ctx: &GpuContext, opts: RenderOptions) -> Result<Self, GpuError> {
         let fmt = opts.intermediate_format;
-        let unsupported = |what: String| GpuError::Unsupported { adapter: ctx.adapter_report().name.clone(), what };
+        let unsupported = |what: String| GpuError::Unsupported {
+            adapter: ctx.adapter_report().name.clone(),
+            what,
+        };
         if !ctx.supports_format(fmt) {
-            return Err(unsupported(format!("{} render targets (try --intermediate-format rgba16float)", fmt.name())));
+            return Err(unsupported(format!(
+                "{} render targets (try --intermediate-format rgba16float)",
+                fmt.name()
+            )));
         }
-        if opts.collect_passes {
-            let need = fmt.bytes_per_texel() + 32;
-            let have = ctx.device.limits().max_color_attachment_bytes_per_sample;
-            if need > have || !ctx.supports_format(IntermediateFormat::Rgba32Float) {
-                return Err(unsupported(format!(
-                    "the geometry G-buffer ({need} colour-attachment bytes per sample, device allows {have})"
-                )));
-            }
-        }
+        let gbuffer = opts.collect_passes && gbuffer_supported(ctx, fmt);
         let ubo = |label: &str, size: usize| {
             ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -186,6 +200,7 @@ impl GpuRenderer {
             timings: TimingAccumulator::default(),
             mesh_uploads: 0,
             scratch: None,
+            gbuffer,
         };
         r.warm_pipelines()?;
         Ok(r)
@@ -196,9 +211,10 @@ impl GpuRenderer {
     fn warm_pipelines(&mut self) -> Result<(), GpuError> {
         let f = self.opts.intermediate_format.wgpu();
         let g = geometry::GBUFFER_FORMAT;
-        let geo_targets: &[wgpu::TextureFormat] = if self.opts.collect_passes { &[f, g, g] } else { &[f] };
-        let geo_entry = if self.opts.collect_passes { "fs_main" } else { "fs_color" };
-        self.pipes.pipeline(&geometry::LAYOUT, geo_entry, geo_targets, true, true)?;
+        let geo_targets: &[wgpu::TextureFormat] = if self.gbuffer { &[f, g, g] } else { &[f] };
+        let geo_entry = if self.gbuffer { "fs_main" } else { "fs_color" };
+        self.pipes
+            .pipeline(&geometry::LAYOUT, geo_entry, geo_targets, true, true)?;
         let post: &[&passes::PassLayout] = match self.opts.variant {
             Variant::Multipass => &[&wobble::LAYOUT, &edge::LAYOUT, &pigment::LAYOUT, &paper::LAYOUT],
             Variant::Fused => &[&fused::LAYOUT, &paper::LAYOUT],
@@ -206,8 +222,21 @@ impl GpuRenderer {
         for l in post {
             self.pipes.pipeline(l, "fs_main", &[f], false, false)?;
         }
-        self.pipes.pipeline(&copy::LAYOUT, "fs_output", &[wgpu::TextureFormat::Rgba8Unorm], false, false)?;
+        self.pipes.pipeline(
+            &copy::LAYOUT,
+            "fs_output",
+            &[wgpu::TextureFormat::Rgba8Unorm],
+            false,
+            false,
+        )?;
         Ok(())
+    }
+
+    /// True when [`RenderOptions::collect_passes`] also collects the geometry G-buffer
+    /// (`geometry.normal`, `geometry.position`, `geometry.depth`): the device must render two
+    /// `Rgba32Float` targets beside the colour (Vulkan, Metal, DX12 do; GL does not).
+    pub fn has_gbuffer(&self) -> bool {
+        self.gbuffer
     }
 
     /// The options this renderer was created with.
@@ -222,7 +251,9 @@ impl GpuRenderer {
 
     fn check_size(&self, width: u32, height: u32) -> Result<(), GpuError> {
         if width == 0 || height == 0 {
-            return Err(GpuError::InvalidInput(format!("cannot render an empty {width}×{height} image")));
+            return Err(GpuError::InvalidInput(format!(
+                "cannot render an empty {width}×{height} image"
+            )));
         }
         let max = self.ctx.max_texture_dimension();
         if width > max || height > max {
@@ -267,12 +298,17 @@ impl GpuRenderer {
         self.check_size(w, h)?;
         let id = self.mesh_id(&tris);
         if self.mesh.as_ref().map(|m| m.id) != Some(id) {
-            self.mesh = Some(UploadedMesh { id, mesh: geometry::GpuMesh::upload(&self.ctx.device, &tris) });
+            self.mesh = Some(UploadedMesh {
+                id,
+                mesh: geometry::GpuMesh::upload(&self.ctx.device, &tris),
+            });
             self.mesh_uploads += 1;
         }
         let shade = ShadeParams::<f32>::new(params);
         let uniforms = geometry::GeometryUniforms::new(raster, &shade);
-        self.ctx.queue.write_buffer(&self.geo_ubo, 0, bytemuck::bytes_of(&uniforms));
+        self.ctx
+            .queue
+            .write_buffer(&self.geo_ubo, 0, bytemuck::bytes_of(&uniforms));
         let geo_key = key_of(&[
             id,
             crate::resources::fingerprint(bytemuck::bytes_of(&uniforms)),
@@ -282,7 +318,7 @@ impl GpuRenderer {
         let mesh = self.mesh.take().expect("uploaded above");
         let bounds = mesh.mesh.bounds(raster);
         let cull = raster.cull_back_faces;
-        let gbuffer = self.opts.collect_passes;
+        let gbuffer = self.gbuffer;
         let result = self.frame(w, h, params, textures, bounds, |fb| {
             fb.geometry(&mesh.mesh, geo_key, cull, gbuffer)
         });
@@ -305,11 +341,16 @@ impl GpuRenderer {
         let (w, h) = (input.width, input.height);
         self.check_size(w, h)?;
         if input.data.len() != w as usize * h as usize {
-            return Err(GpuError::InvalidInput(format!("image data has {} texels, expected {w}×{h}", input.data.len())));
+            return Err(GpuError::InvalidInput(format!(
+                "image data has {} texels, expected {w}×{h}",
+                input.data.len()
+            )));
         }
         let id = self.input_memo.get(bytemuck::cast_slice(&input.data));
         let queue = self.ctx.queue.clone();
-        self.frame(w, h, params, textures, Some([0, 0, w, h]), |fb| Ok(fb.input(&queue, input, id)))
+        self.frame(w, h, params, textures, Some([0, 0, w, h]), |fb| {
+            Ok(fb.input(&queue, input, id))
+        })
     }
 
     /// The shared body of `render` and `stylize`: `first` produces the colour image the post
@@ -333,9 +374,17 @@ impl GpuRenderer {
         } else {
             passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
         };
-        self.ctx.queue.write_buffer(&self.post_ubo, 0, bytemuck::bytes_of(&passes::PostUniforms::new(&post, enabled)));
+        self.ctx.queue.write_buffer(
+            &self.post_ubo,
+            0,
+            bytemuck::bytes_of(&passes::PostUniforms::new(&post, enabled)),
+        );
         let full_rect = [0, 0, w, h];
-        let region = if self.opts.painted_region { painted_region(bounds, post.wobble, w, h) } else { Some(full_rect) };
+        let region = if self.opts.painted_region {
+            painted_region(bounds, post.wobble, w, h)
+        } else {
+            Some(full_rect)
+        };
         let full = region == Some(full_rect);
 
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -356,15 +405,24 @@ impl GpuRenderer {
             skip_identity: self.opts.skip_identity,
             reuse: self.opts.reuse_outputs,
             whole_intermediates: collect,
-            report: FrameReport { region, ..Default::default() },
+            report: FrameReport {
+                region,
+                ..Default::default()
+            },
         };
         let built = (|| {
             let start = first(&mut fb)?;
-            let mut named: Vec<(&'static str, Handle)> = vec![(if fb.is_input(start) { "input" } else { "geometry" }, start)];
+            let mut named: Vec<(&'static str, Handle)> =
+                vec![(if fb.is_input(start) { "input" } else { "geometry" }, start)];
             let (last, paper_ran) = match self.opts.variant {
                 Variant::Multipass => {
                     let p = fb.multipass(start)?;
-                    named.extend([("wobble", p.wobble), ("edge", p.edge), ("pigment", p.pigment), ("paper", p.paper)]);
+                    named.extend([
+                        ("wobble", p.wobble),
+                        ("edge", p.edge),
+                        ("pigment", p.pigment),
+                        ("paper", p.paper),
+                    ]);
                     (p.paper, p.paper_ran)
                 }
                 Variant::Fused => {
@@ -395,7 +453,7 @@ impl GpuRenderer {
             let is_geometry = named[0].0 == "geometry";
             let mut images: Vec<(String, GpuImage)> = vec![(named[0].0.to_string(), self.graph.image(named[0].1))];
             if is_geometry {
-                if let Some((n, p, d)) = self.graph.gbuffer.clone() {
+                if let (Some((n, p)), Some(d)) = (self.graph.gbuffer.clone(), self.graph.depth.clone()) {
                     images.push(("geometry.normal".into(), n));
                     images.push(("geometry.position".into(), p));
                     images.push(("geometry.depth".into(), d));
@@ -415,19 +473,42 @@ impl GpuRenderer {
         let bytes = readback::map_all(&device, &all)?;
         let mut bytes = bytes.into_iter();
         let output = readback::rgba8_image(w, h, bytes.next().expect("output readback"));
-        let passes_out: Vec<(String, PassBuffer)> =
-            pending.iter().zip(bytes).map(|((n, p), b)| (n.clone(), p.decode(&b))).collect();
+        let passes_out: Vec<(String, PassBuffer)> = pending
+            .iter()
+            .zip(bytes)
+            .map(|((n, p), b)| (n.clone(), p.decode(&b)))
+            .collect();
 
-        let copy_floor = if self.opts.measure_copy_floor { Some(self.copy_floor(named[0].1)?) } else { None };
+        let copy_floor = if self.opts.measure_copy_floor {
+            Some(self.copy_floor(named[0].1)?)
+        } else {
+            None
+        };
         if let Some(e) = pollster::block_on(oom.pop()) {
             return Err(GpuError::Device(e.to_string()));
         }
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Device(e.to_string()));
         }
-        let frame_ms = if self.ctx.has_timestamps() { measured.frame_ms } else { wall.elapsed().as_secs_f64() * 1e3 };
-        self.timings.add_frame((w, h), &measured.durations, &report.skipped, &report.reused, frame_ms, copy_floor);
-        Ok(GpuFrame { output, passes: passes_out, skipped: report.skipped.clone(), report })
+        let frame_ms = if self.ctx.has_timestamps() {
+            measured.frame_ms
+        } else {
+            wall.elapsed().as_secs_f64() * 1e3
+        };
+        self.timings.add_frame(
+            (w, h),
+            &measured.durations,
+            &report.skipped,
+            &report.reused,
+            frame_ms,
+            copy_floor,
+        );
+        Ok(GpuFrame {
+            output,
+            passes: passes_out,
+            skipped: report.skipped.clone(),
+            report,
+        })
     }
 
     /// Times one full-screen `textureLoad` copy of `src` into a scratch image of the
@@ -448,7 +529,13 @@ impl GpuRenderer {
         let pipes = &mut self.pipes;
         let start = Instant::now();
         self.rec.pass("copy", |enc, ts| {
-            let t = Target { view: &scratch.view, format: fmt, load: wgpu::LoadOp::Load, scissor: full, timestamps: ts };
+            let t = Target {
+                view: &scratch.view,
+                format: fmt,
+                load: wgpu::LoadOp::Load,
+                scissor: full,
+                timestamps: ts,
+            };
             copy::encode_copy(enc, pipes, &srcimg.view, t)
         })?;
         let m = self.rec.finish()?;
@@ -486,10 +573,16 @@ impl GpuRenderer {
         }
         let dev = self.ctx.device.clone();
         let queue = self.ctx.queue.clone();
-        let tex = self.textures.get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
+        let tex = self
+            .textures
+            .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
         let post = PostParams::<f32>::new(params);
         let enabled = passes::enabled_bits(&post);
-        queue.write_buffer(&self.post_ubo, 0, bytemuck::bytes_of(&passes::PostUniforms::new(&post, enabled)));
+        queue.write_buffer(
+            &self.post_ubo,
+            0,
+            bytemuck::bytes_of(&passes::PostUniforms::new(&post, enabled)),
+        );
         let src = GpuImage::upload_rgb32(&dev, &queue, "pass input", input);
         let wob = wobbled.map(|wb| GpuImage::upload_rgb32(&dev, &queue, "pass wobbled", wb));
         let fmt = self.opts.intermediate_format.wgpu();
@@ -500,7 +593,13 @@ impl GpuRenderer {
         let ubo = &self.post_ubo;
         let wv = wob.as_ref().map_or(&src.view, |i| &i.view);
         self.rec.pass("pass", |enc, ts| {
-            let t = Target { view: &dst.view, format: fmt, load: wgpu::LoadOp::Load, scissor: Some([0, 0, w, h]), timestamps: ts };
+            let t = Target {
+                view: &dst.view,
+                format: fmt,
+                load: wgpu::LoadOp::Load,
+                scissor: Some([0, 0, w, h]),
+                timestamps: ts,
+            };
             match pass {
                 PostPass::Wobble => wobble::encode(enc, pipes, ubo, &src.view, &tex.paper.view, t),
                 PostPass::Edge => edge::encode(enc, pipes, ubo, &src.view, t),
@@ -508,9 +607,16 @@ impl GpuRenderer {
                     pigment::encode(enc, pipes, ubo, &src.view, wv, &tex.turbulence.view, &tex.paper.view, t)
                 }
                 PostPass::Paper => paper::encode(enc, pipes, ubo, &src.view, &tex.normals.view, t),
-                PostPass::Fused => {
-                    fused::encode(enc, pipes, ubo, &src.view, &tex.paper.view, &tex.turbulence.view, &tex.normals.view, t)
-                }
+                PostPass::Fused => fused::encode(
+                    enc,
+                    pipes,
+                    ubo,
+                    &src.view,
+                    &tex.paper.view,
+                    &tex.turbulence.view,
+                    &tex.normals.view,
+                    t,
+                ),
             }
         })?;
         let p = readback::copy_to_buffer(&dev, self.rec.encoder(), &dst);
@@ -569,10 +675,4 @@ impl GpuRenderer {
     pub fn texture_uploads(&self) -> u64 {
         self.textures.uploads
     }
-}
-
-/// Content fingerprint used for cache keys (re-exported for tests of the crate).
-#[doc(hidden)]
-pub fn content_fingerprint(bytes: &[u8]) -> u64 {
-    fingerprint(bytes)
 }

@@ -39,7 +39,11 @@ impl GpuImage {
     ) -> Self {
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
-            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -48,7 +52,13 @@ impl GpuImage {
             view_formats: &[],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        GpuImage { texture, view, width, height, format }
+        GpuImage {
+            texture,
+            view,
+            width,
+            height,
+            format,
+        }
     }
 
     /// A render target of the given size and format.
@@ -76,7 +86,11 @@ impl GpuImage {
     }
 
     pub fn size(&self) -> wgpu::Extent3d {
-        wgpu::Extent3d { width: self.width, height: self.height, depth_or_array_layers: 1 }
+        wgpu::Extent3d {
+            width: self.width,
+            height: self.height,
+            depth_or_array_layers: 1,
+        }
     }
 
     /// Records a whole-image copy from `src` (same size and format) into `self`.
@@ -87,7 +101,14 @@ impl GpuImage {
     /// Uploads an RGB float image as `Rgba32Float` (alpha 1), bit-exact: the pass inputs of
     /// `stylize` and of the per-pass checks see exactly the CPU's values.
     pub fn upload_rgb32(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, img: &Image<[f32; 3]>) -> Self {
-        let g = Self::new(device, label, img.width, img.height, wgpu::TextureFormat::Rgba32Float, INPUT_USAGE);
+        let g = Self::new(
+            device,
+            label,
+            img.width,
+            img.height,
+            wgpu::TextureFormat::Rgba32Float,
+            INPUT_USAGE,
+        );
         g.write_rgb32(queue, img);
         g
     }
@@ -138,7 +159,11 @@ impl QuickKey {
             }
         }
         sampled.extend_from_slice(&bytes[words * 8..]);
-        QuickKey { ptr: bytes.as_ptr() as usize, len: bytes.len(), sample: fingerprint(&sampled) }
+        QuickKey {
+            ptr: bytes.as_ptr() as usize,
+            len: bytes.len(),
+            sample: fingerprint(&sampled),
+        }
     }
 }
 
@@ -208,10 +233,17 @@ impl TextureCache {
                 TextureKind::PaperNormals => (t.normals.width, t.normals.height),
             };
             if w == 0 || h == 0 {
-                return Err(GpuError::InvalidInput(format!("the {} texture is empty ({w}×{h})", kind.name())));
+                return Err(GpuError::InvalidInput(format!(
+                    "the {} texture is empty ({w}×{h})",
+                    kind.name()
+                )));
             }
             if w > max_dim || h > max_dim {
-                return Err(GpuError::TooLarge { width: w, height: h, max: max_dim });
+                return Err(GpuError::TooLarge {
+                    width: w,
+                    height: h,
+                    max: max_dim,
+                });
             }
             let bytes = t.bytes(kind);
             let bpt = if kind == TextureKind::PaperNormals { 4 } else { 1 };
@@ -222,18 +254,28 @@ impl TextureCache {
                     bytes.len()
                 )));
             }
-            let id = fingerprint(&[
-                self.memos[k].get(bytes).to_le_bytes(),
-                (u64::from(w) << 32 | u64::from(h)).to_le_bytes(),
-                (k as u64).to_le_bytes(),
-            ]
-            .concat());
+            let id = fingerprint(
+                &[
+                    self.memos[k].get(bytes).to_le_bytes(),
+                    (u64::from(w) << 32 | u64::from(h)).to_le_bytes(),
+                    (k as u64).to_le_bytes(),
+                ]
+                .concat(),
+            );
             ids[k] = id;
-            let found = self.entries.iter().find(|(kk, i, _)| *kk == kind && *i == id).map(|e| e.2.clone());
+            let found = self
+                .entries
+                .iter()
+                .find(|(kk, i, _)| *kk == kind && *i == id)
+                .map(|e| e.2.clone());
             let img = match found {
                 Some(img) => img,
                 None => {
-                    let format = if bpt == 4 { wgpu::TextureFormat::Rgba8Unorm } else { wgpu::TextureFormat::R8Unorm };
+                    let format = if bpt == 4 {
+                        wgpu::TextureFormat::Rgba8Unorm
+                    } else {
+                        wgpu::TextureFormat::R8Unorm
+                    };
                     let img = GpuImage::new(device, kind.name(), w, h, format, INPUT_USAGE);
                     img.write(queue, bytes, bpt as u32);
                     self.uploads += 1;
@@ -251,7 +293,12 @@ impl TextureCache {
         let normals = imgs.pop().expect("3 textures");
         let turbulence = imgs.pop().expect("3 textures");
         let paper = imgs.pop().expect("3 textures");
-        Ok(GpuTextures { paper, turbulence, normals, ids })
+        Ok(GpuTextures {
+            paper,
+            turbulence,
+            normals,
+            ids,
+        })
     }
 
     pub fn clear_memos(&mut self) {

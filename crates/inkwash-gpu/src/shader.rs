@@ -31,7 +31,10 @@ pub struct ShaderFile {
 
 macro_rules! shader_file {
     ($name:literal) => {
-        ShaderFile { name: $name, source: include_str!(concat!("../../../shaders/", $name)) }
+        ShaderFile {
+            name: $name,
+            source: include_str!(concat!("../../../shaders/", $name)),
+        }
     };
 }
 
@@ -50,8 +53,15 @@ pub const SHADER_FILES: &[ShaderFile] = &[
 
 /// The files that are compiled as shader modules (every file but `common.wgsl`, which is
 /// only included).
-pub const MODULE_FILES: &[&str] =
-    &["geometry.wgsl", "wobble.wgsl", "edge.wgsl", "pigment.wgsl", "paper.wgsl", "copy.wgsl", "fused.wgsl"];
+pub const MODULE_FILES: &[&str] = &[
+    "geometry.wgsl",
+    "wobble.wgsl",
+    "edge.wgsl",
+    "pigment.wgsl",
+    "paper.wgsl",
+    "copy.wgsl",
+    "fused.wgsl",
+];
 
 /// The embedded text of `shaders/<name>`, if it is one of [`SHADER_FILES`].
 pub fn builtin_source(name: &str) -> Option<&'static str> {
@@ -110,7 +120,12 @@ impl Composed {
         let before = &text[..offset.min(text.len())];
         let line = before.matches('\n').count() + 1;
         let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        Some(FileLocation { file: seg.file.clone(), offset, line, column })
+        Some(FileLocation {
+            file: seg.file.clone(),
+            offset,
+            line,
+            column,
+        })
     }
 
     fn file_index(&self, name: &str) -> usize {
@@ -125,7 +140,12 @@ const INCLUDE: &str = "//#include ";
 /// # Errors
 /// [`GpuError::Shader`] for a missing file, a cycle or a malformed include line.
 pub fn compose(name: &str, lookup: &dyn Fn(&str) -> Option<String>) -> Result<Composed, GpuError> {
-    let mut c = Composed { name: name.to_string(), source: String::new(), segments: Vec::new(), files: Vec::new() };
+    let mut c = Composed {
+        name: name.to_string(),
+        source: String::new(),
+        segments: Vec::new(),
+        files: Vec::new(),
+    };
     let mut stack = Vec::new();
     compose_into(&mut c, name, lookup, &mut stack)?;
     Ok(c)
@@ -246,7 +266,10 @@ pub struct ShaderDiagnostic {
 impl ShaderDiagnostic {
     /// As a [`GpuError::Shader`].
     pub fn into_error(self) -> GpuError {
-        GpuError::Shader { file: format!("shaders/{}", self.location.file), message: self.rendered }
+        GpuError::Shader {
+            file: format!("shaders/{}", self.location.file),
+            message: self.rendered,
+        }
     }
 }
 
@@ -297,27 +320,54 @@ fn diagnostic(
     use codespan_reporting::diagnostic::{Diagnostic, Label};
     use codespan_reporting::files::SimpleFiles;
     let mut files = SimpleFiles::new();
-    let ids: Vec<usize> =
-        composed.files.iter().map(|(n, t)| files.add(format!("shaders/{n}"), t.clone())).collect();
+    let ids: Vec<usize> = composed
+        .files
+        .iter()
+        .map(|(n, t)| files.add(format!("shaders/{n}"), t.clone()))
+        .collect();
     let mut cs_labels = Vec::new();
     let mut primary: Option<FileLocation> = None;
     for (i, (span, text)) in labels.iter().enumerate() {
-        let Some(range) = span.to_range() else { continue };
-        let (Some(start), Some(end)) = (composed.locate(range.start), composed.locate(range.end)) else { continue };
+        let Some(range) = span.to_range() else {
+            continue;
+        };
+        let (Some(start), Some(end)) = (composed.locate(range.start), composed.locate(range.end)) else {
+            continue;
+        };
         let id = ids[composed.file_index(&start.file)];
-        let end_off = if end.file == start.file { end.offset.max(start.offset) } else { start.offset };
-        let label = if i == 0 { Label::primary(id, start.offset..end_off) } else { Label::secondary(id, start.offset..end_off) };
+        let end_off = if end.file == start.file {
+            end.offset.max(start.offset)
+        } else {
+            start.offset
+        };
+        let label = if i == 0 {
+            Label::primary(id, start.offset..end_off)
+        } else {
+            Label::secondary(id, start.offset..end_off)
+        };
         cs_labels.push(label.with_message(text.clone()));
         if primary.is_none() {
             primary = Some(start);
         }
     }
-    let d = Diagnostic::error().with_message(message.to_string()).with_labels(cs_labels).with_notes(notes);
+    let d = Diagnostic::error()
+        .with_message(message.to_string())
+        .with_labels(cs_labels)
+        .with_notes(notes);
     let config = codespan_reporting::term::Config::default();
     let rendered = codespan_reporting::term::emit_into_string(&config, &files, &d)
         .unwrap_or_else(|e| format!("error: {message} (could not render: {e})"));
-    let location = primary.unwrap_or(FileLocation { file: composed.name.clone(), offset: 0, line: 1, column: 1 });
-    ShaderDiagnostic { location, message: message.to_string(), rendered }
+    let location = primary.unwrap_or(FileLocation {
+        file: composed.name.clone(),
+        offset: 0,
+        line: 1,
+        column: 1,
+    });
+    ShaderDiagnostic {
+        location,
+        message: message.to_string(),
+        rendered,
+    }
 }
 
 #[cfg(test)]
@@ -352,18 +402,28 @@ mod tests {
         embedded.sort();
         assert_eq!(on_disk, embedded);
         for f in SHADER_FILES {
-            assert_eq!(std::fs::read_to_string(dir.join(f.name)).unwrap(), f.source, "{}", f.name);
+            assert_eq!(
+                std::fs::read_to_string(dir.join(f.name)).unwrap(),
+                f.source,
+                "{}",
+                f.name
+            );
         }
     }
 
     #[test]
     fn source_map_points_into_included_file() {
-        static FILES: &[(&str, &str)] =
-            &[("a.wgsl", "// a\n//#include b.wgsl\nfn a() {}\n"), ("b.wgsl", "fn b() {}\nfn c() {}\n")];
+        static FILES: &[(&str, &str)] = &[
+            ("a.wgsl", "// a\n//#include b.wgsl\nfn a() {}\n"),
+            ("b.wgsl", "fn b() {}\nfn c() {}\n"),
+        ];
         let c = compose("a.wgsl", &lookup(FILES)).unwrap();
         assert_eq!(c.source, "// a\nfn b() {}\nfn c() {}\nfn a() {}\n");
         let at = |s: &str| c.locate(c.source.find(s).unwrap()).unwrap();
-        assert_eq!((at("fn c").file.as_str(), at("fn c").line, at("fn c").column), ("b.wgsl", 2, 1));
+        assert_eq!(
+            (at("fn c").file.as_str(), at("fn c").line, at("fn c").column),
+            ("b.wgsl", 2, 1)
+        );
         assert_eq!((at("fn a").file.as_str(), at("fn a").line), ("a.wgsl", 3));
         assert_eq!((at("// a").file.as_str(), at("// a").line), ("a.wgsl", 1));
     }
@@ -387,8 +447,14 @@ mod tests {
     #[test]
     fn diagnostics_name_the_included_file_and_line() {
         static FILES: &[(&str, &str)] = &[
-            ("p.wgsl", "//#include h.wgsl\n@fragment fn fs_main() -> @location(0) vec4<f32> { return vec4<f32>(h()); }\n"),
-            ("h.wgsl", "fn ok() -> f32 { return 1.0; }\nfn h() -> f32 { return undefined_thing; }\n"),
+            (
+                "p.wgsl",
+                "//#include h.wgsl\n@fragment fn fs_main() -> @location(0) vec4<f32> { return vec4<f32>(h()); }\n",
+            ),
+            (
+                "h.wgsl",
+                "fn ok() -> f32 { return 1.0; }\nfn h() -> f32 { return undefined_thing; }\n",
+            ),
         ];
         let c = compose("p.wgsl", &lookup(FILES)).unwrap();
         let d = validate(&c, naga::valid::Capabilities::empty()).unwrap_err();
@@ -399,7 +465,10 @@ mod tests {
 
         // A validation (not parse) error in the root file keeps the root's own line numbers.
         static BAD: &[(&str, &str)] = &[
-            ("p.wgsl", "//#include h.wgsl\n\nfn f() -> f32 { let x: u32 = 1u; return x; }\n"),
+            (
+                "p.wgsl",
+                "//#include h.wgsl\n\nfn f() -> f32 { let x: u32 = 1u; return x; }\n",
+            ),
             ("h.wgsl", "fn h() -> f32 { return 1.0; }\n"),
         ];
         let c = compose("p.wgsl", &lookup(BAD)).unwrap();

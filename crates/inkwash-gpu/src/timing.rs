@@ -91,8 +91,16 @@ impl Timings {
 }
 
 /// Canonical order of the timed passes.
-pub(crate) const TIMED_PASSES: &[&str] =
-    &["geometry", "wobble", "edge", "pigment", "paper", "fused", "output", "blank_paper"];
+pub(crate) const TIMED_PASSES: &[&str] = &[
+    "geometry",
+    "wobble",
+    "edge",
+    "pigment",
+    "paper",
+    "fused",
+    "output",
+    "blank_paper",
+];
 
 #[derive(Default, Clone, Debug)]
 struct PassAcc {
@@ -239,7 +247,14 @@ impl Recorder {
             });
             (qs, resolve, read)
         });
-        Recorder { ctx: ctx.clone(), encoder: None, queries, marks: Vec::new(), wall: Vec::new(), wall_frame_ms: 0.0 }
+        Recorder {
+            ctx: ctx.clone(),
+            encoder: None,
+            queries,
+            marks: Vec::new(),
+            wall: Vec::new(),
+            wall_frame_ms: 0.0,
+        }
     }
 
     /// `gpu-timestamp` or `wall-clock`.
@@ -262,7 +277,9 @@ impl Recorder {
     pub fn encoder(&mut self) -> &mut wgpu::CommandEncoder {
         let ctx = &self.ctx;
         self.encoder.get_or_insert_with(|| {
-            ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("inkwash frame") })
+            ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("inkwash frame"),
+            })
         })
     }
 
@@ -317,12 +334,16 @@ impl Recorder {
             }
             self.submit_and_wait()?;
             if n == 0 {
-                return Ok(Measured { durations: Vec::new(), frame_ms: start.elapsed().as_secs_f64() * 1e3 });
+                return Ok(Measured {
+                    durations: Vec::new(),
+                    frame_ms: start.elapsed().as_secs_f64() * 1e3,
+                });
             }
             let (tx, rx) = std::sync::mpsc::channel();
-            read.slice(..u64::from(2 * n) * 8).map_async(wgpu::MapMode::Read, move |r| {
-                let _ = tx.send(r);
-            });
+            read.slice(..u64::from(2 * n) * 8)
+                .map_async(wgpu::MapMode::Read, move |r| {
+                    let _ = tx.send(r);
+                });
             self.ctx.wait_idle()?;
             rx.recv()
                 .map_err(|_| GpuError::Device("timestamp map callback never ran".into()))?
@@ -345,11 +366,17 @@ impl Recorder {
                 first = first.min(b);
                 last = last.max(e);
             }
-            Ok(Measured { durations, frame_ms: ms(last.saturating_sub(first)) })
+            Ok(Measured {
+                durations,
+                frame_ms: ms(last.saturating_sub(first)),
+            })
         } else {
             self.submit_and_wait()?;
             self.wall_frame_ms += start.elapsed().as_secs_f64() * 1e3;
-            Ok(Measured { durations: std::mem::take(&mut self.wall), frame_ms: self.wall_frame_ms })
+            Ok(Measured {
+                durations: std::mem::take(&mut self.wall),
+                frame_ms: self.wall_frame_ms,
+            })
         }
     }
 
@@ -369,8 +396,22 @@ mod tests {
     #[test]
     fn report_follows_the_schema() {
         let mut acc = TimingAccumulator::default();
-        acc.add_frame((64, 32), &[("geometry", 1.0), ("paper", 2.0), ("output", 0.5)], &["wobble"], &[], 4.0, Some(0.25));
-        acc.add_frame((64, 32), &[("geometry", 3.0), ("paper", 4.0), ("output", 0.5)], &["wobble"], &[], 8.0, Some(0.75));
+        acc.add_frame(
+            (64, 32),
+            &[("geometry", 1.0), ("paper", 2.0), ("output", 0.5)],
+            &["wobble"],
+            &[],
+            4.0,
+            Some(0.25),
+        );
+        acc.add_frame(
+            (64, 32),
+            &[("geometry", 3.0), ("paper", 4.0), ("output", 0.5)],
+            &["wobble"],
+            &[],
+            8.0,
+            Some(0.75),
+        );
         let adapter = AdapterReport {
             name: "llvmpipe".into(),
             backend: "vulkan".into(),
@@ -389,12 +430,20 @@ mod tests {
         assert_eq!(v["variant"], "multipass");
         assert_eq!(v["frame_median_ms"], 6.0);
         assert_eq!(v["copy_floor_median_ms"], 0.5);
-        let names: Vec<&str> = v["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+        let names: Vec<&str> = v["passes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["name"].as_str().unwrap())
+            .collect();
         assert_eq!(names, ["geometry", "wobble", "paper", "output"]);
         let w = &v["passes"][1];
         assert_eq!((w["skipped"].as_bool(), w["runs"].as_u64()), (Some(true), Some(0)));
         let g = &v["passes"][0];
-        assert_eq!((g["median_ms"].as_f64(), g["min_ms"].as_f64(), g["max_ms"].as_f64()), (Some(2.0), Some(1.0), Some(3.0)));
+        assert_eq!(
+            (g["median_ms"].as_f64(), g["min_ms"].as_f64(), g["max_ms"].as_f64()),
+            (Some(2.0), Some(1.0), Some(3.0))
+        );
         assert_eq!(g["runs"], 2);
         assert_eq!(g["skipped"], false);
     }

@@ -20,7 +20,11 @@ struct Stats {
 fn stats(gpu: &image::RgbaImage, cpu: &Image<[f32; 3]>) -> Stats {
     let g = rgb_of(gpu);
     let d = compare(&g, cpu, 2.0 / 255.0 + 1e-6, |_, _| false);
-    Stats { max: d.max * 255.0, mean: d.mean * 255.0, over_2lsb: d.over as f64 / (3 * cpu.data.len()) as f64 }
+    Stats {
+        max: d.max * 255.0,
+        mean: d.mean * 255.0,
+        over_2lsb: d.over as f64 / (3 * cpu.data.len()) as f64,
+    }
 }
 
 /// Teapot, both styles, every variant and format: the GPU frame against the f32 and f64 CPU
@@ -34,26 +38,47 @@ fn stats(gpu: &image::RgbaImage, cpu: &Image<[f32; 3]>) -> Stats {
 /// average) or 0.6/255 (rgba8unorm).
 #[test]
 fn teapot_frame_matches_cpu_reference() {
-    let Some(ctx) = inkwash_gpu::test_context("teapot_frame_matches_cpu_reference") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("teapot_frame_matches_cpu_reference") else {
+        return;
+    };
     let mesh = common::teapot_mesh();
     let (w, h) = (240, 160);
     let raster = common::camera(&mesh, w, h, true);
     for style in [Style::Watercolour, Style::Ink] {
         let params = Params::for_style(style);
         let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, params.seed);
-        let cpu32 = render::<f32>(common::triangles(&mesh), &raster, &params, &Textures::from_procedural(&textures));
-        let cpu64 = render::<f64>(common::triangles(&mesh), &raster, &params, &Textures::from_procedural(&textures));
+        let cpu32 = render::<f32>(
+            common::triangles(&mesh),
+            &raster,
+            &params,
+            &Textures::from_procedural(&textures),
+        );
+        let cpu64 = render::<f64>(
+            common::triangles(&mesh),
+            &raster,
+            &params,
+            &Textures::from_procedural(&textures),
+        );
         let cpu64_as32 = cpu64.output().map(|c| c.map(|v| v as f32));
         for variant in Variant::ALL {
             for format in IntermediateFormat::ALL {
                 if !ctx.supports_format(format) {
                     continue;
                 }
-                let opts = RenderOptions { variant, intermediate_format: format, ..Default::default() };
+                let opts = RenderOptions {
+                    variant,
+                    intermediate_format: format,
+                    ..Default::default()
+                };
                 let mut r = GpuRenderer::new(&ctx, opts).unwrap();
                 let frame = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
-                if style == Style::Watercolour && variant == Variant::Multipass && format == IntermediateFormat::Rgba16Float {
-                    let _ = frame.output.save(std::env::temp_dir().join("inkwash-gpu-teapot-watercolour.png"));
+                if style == Style::Watercolour
+                    && variant == Variant::Multipass
+                    && format == IntermediateFormat::Rgba16Float
+                {
+                    let _ = frame
+                        .output
+                        .save(std::env::temp_dir().join("inkwash-gpu-teapot-watercolour.png"));
                 }
                 let s32 = stats(&frame.output, cpu32.output());
                 let s64 = stats(&frame.output, &cpu64_as32);
@@ -68,7 +93,11 @@ fn teapot_frame_matches_cpu_reference() {
                     s64.max,
                     s64.mean
                 );
-                let mean_bound = if format == IntermediateFormat::Rgba8Unorm { 0.6 } else { 0.35 };
+                let mean_bound = if format == IntermediateFormat::Rgba8Unorm {
+                    0.6
+                } else {
+                    0.35
+                };
                 assert!(s32.over_2lsb < 0.01, "{:.3}% of values > 2 LSB", 100.0 * s32.over_2lsb);
                 assert!(s32.mean < mean_bound, "mean {} LSB", s32.mean);
             }
@@ -80,7 +109,9 @@ fn teapot_frame_matches_cpu_reference() {
 /// computes (same functions; the wobble recomputed per neighbour is the same arithmetic).
 #[test]
 fn fused_equals_multipass() {
-    let Some(ctx) = inkwash_gpu::test_context("fused_equals_multipass") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("fused_equals_multipass") else {
+        return;
+    };
     let format = IntermediateFormat::Rgba32Float;
     if !ctx.supports_format(format) {
         return;
@@ -92,13 +123,28 @@ fn fused_equals_multipass() {
         let params = Params::for_style(style);
         let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, 3);
         let run = |variant| {
-            let opts = RenderOptions { variant, intermediate_format: format, collect_passes: true, ..Default::default() };
+            let opts = RenderOptions {
+                variant,
+                intermediate_format: format,
+                collect_passes: true,
+                ..Default::default()
+            };
             let mut r = GpuRenderer::new(&ctx, opts).unwrap();
             r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap()
         };
         let (m, f) = (run(Variant::Multipass), run(Variant::Fused));
-        let d = compare(&f.pass("fused").unwrap().rgb(), &m.pass("paper").unwrap().rgb(), 2e-6, |_, _| false);
-        eprintln!("{}: fused vs multipass max {:.2e}, {} values over 2e-6", style.name(), d.max, d.over);
+        let d = compare(
+            &f.pass("fused").unwrap().rgb(),
+            &m.pass("paper").unwrap().rgb(),
+            2e-6,
+            |_, _| false,
+        );
+        eprintln!(
+            "{}: fused vs multipass max {:.2e}, {} values over 2e-6",
+            style.name(),
+            d.max,
+            d.over
+        );
         assert_eq!(d.over, 0, "{d:?}");
         let out = compare(&rgb_of(&f.output), &rgb_of(&m.output), 1.0 / 255.0 + 1e-6, |_, _| false);
         assert_eq!(out.over, 0, "{out:?}");
@@ -108,7 +154,9 @@ fn fused_equals_multipass() {
 /// `stylize`: the input uploaded bit-exactly, the chain against `post_process` on the CPU.
 #[test]
 fn stylize_matches_cpu_post_process() {
-    let Some(ctx) = inkwash_gpu::test_context("stylize_matches_cpu_post_process") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("stylize_matches_cpu_post_process") else {
+        return;
+    };
     let (w, h) = (97, 61);
     let input = common::test_image(w, h, 21);
     for variant in Variant::ALL {
@@ -120,7 +168,12 @@ fn stylize_matches_cpu_post_process() {
                 let params = Params::for_style(style);
                 let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, 9);
                 let cpu = post_process(&input, &Textures::<f32>::from_procedural(&textures), &params);
-                let opts = RenderOptions { variant, intermediate_format: format, collect_passes: true, ..Default::default() };
+                let opts = RenderOptions {
+                    variant,
+                    intermediate_format: format,
+                    collect_passes: true,
+                    ..Default::default()
+                };
                 let mut r = GpuRenderer::new(&ctx, opts).unwrap();
                 let frame = r.stylize(&input, &params, &textures).unwrap();
                 assert_eq!(frame.passes[0].0, "input");
@@ -140,7 +193,12 @@ fn stylize_matches_cpu_post_process() {
                 if format == IntermediateFormat::Rgba32Float {
                     assert!(s.max <= 0.5 + 1e-3, "max {} LSB", s.max);
                 } else {
-                    assert!(s.over_2lsb < 0.01 && s.mean < 0.6, "{:.3}% > 2 LSB, mean {}", 100.0 * s.over_2lsb, s.mean);
+                    assert!(
+                        s.over_2lsb < 0.01 && s.mean < 0.6,
+                        "{:.3}% > 2 LSB, mean {}",
+                        100.0 * s.over_2lsb,
+                        s.mean
+                    );
                 }
             }
         }

@@ -12,6 +12,33 @@ use inkwash_math::raster::{rasterize, RasterParams, Triangles};
 use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::{Params, Style};
 
+/// The test context, if it can write the G-buffer (two `Rgba32Float` targets); a loud skip
+/// otherwise. Vulkan (CI's lavapipe) must have it.
+fn gbuffer_context(test: &str) -> Option<inkwash_gpu::GpuContext> {
+    let ctx = inkwash_gpu::test_context(test)?;
+    let ok = ctx.supports_format(IntermediateFormat::Rgba32Float)
+        && GpuRenderer::new(
+            &ctx,
+            RenderOptions {
+                collect_passes: true,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+        .has_gbuffer();
+    if ctx.adapter_report().backend == "vulkan" {
+        assert!(ok, "a Vulkan adapter must support the rgba32float G-buffer");
+    }
+    if !ok {
+        eprintln!(
+            "SKIPPED (adapter cannot render the rgba32float G-buffer): {test} on {}",
+            ctx.adapter_report()
+        );
+        return None;
+    }
+    Some(ctx)
+}
+
 fn render_collect(
     ctx: &inkwash_gpu::GpuContext,
     format: IntermediateFormat,
@@ -21,9 +48,14 @@ fn render_collect(
 ) -> GpuFrame {
     let mut r = GpuRenderer::new(
         ctx,
-        RenderOptions { intermediate_format: format, collect_passes: true, ..Default::default() },
+        RenderOptions {
+            intermediate_format: format,
+            collect_passes: true,
+            ..Default::default()
+        },
     )
     .unwrap();
+    assert!(r.has_gbuffer());
     let tex = ProceduralTextures::generate(16, 16, 1);
     r.render(tris, raster, params, &tex).unwrap()
 }
@@ -70,7 +102,10 @@ fn reshade_check(frame: &GpuFrame, params: &Params, vertex_color: [f32; 4], tol:
             }
             for k in 0..3 {
                 let e = (g[k] - cpu[k]).abs();
-                assert!(e <= tol, "({x}, {y}) channel {k}: gpu {g:?} cpu {cpu:?} (error {e} > {tol})");
+                assert!(
+                    e <= tol,
+                    "({x}, {y}) channel {k}: gpu {g:?} cpu {cpu:?} (error {e} > {tol})"
+                );
                 max = max.max(e);
             }
             n += 1;
@@ -96,7 +131,10 @@ fn coverage_check(gpu_normal: &PassBuffer, cpu_covered: &Image<bool>) -> (usize,
             covered += usize::from(c);
             if g != c {
                 diff += 1;
-                assert!(boundary(x, y), "coverage differs at interior pixel ({x}, {y}): gpu {g}, cpu {c}");
+                assert!(
+                    boundary(x, y),
+                    "coverage differs at interior pixel ({x}, {y}): gpu {g}, cpu {c}"
+                );
             }
         }
     }
@@ -105,24 +143,40 @@ fn coverage_check(gpu_normal: &PassBuffer, cpu_covered: &Image<bool>) -> (usize,
 
 #[test]
 fn geometry_reshade_and_coverage_match_cpu() {
-    let Some(ctx) = inkwash_gpu::test_context("geometry_reshade_and_coverage_match_cpu") else { return };
+    let Some(ctx) = gbuffer_context("geometry_reshade_and_coverage_match_cpu") else {
+        return;
+    };
     let sphere = common::sphere_mesh();
     let teapot = common::teapot_mesh();
     // A sphere with its own vertex colour (alpha 1), to exercise the colour attribute.
     let mut painted = common::sphere_mesh();
     let own = [0.9f32, 0.35, 0.1, 1.0];
     painted.colors.iter_mut().for_each(|c| *c = own);
-    let meshes = [("sphere", &sphere, [0.0f32; 4]), ("teapot", &teapot, [0.0; 4]), ("painted sphere", &painted, own)];
+    let meshes = [
+        ("sphere", &sphere, [0.0f32; 4]),
+        ("teapot", &teapot, [0.0; 4]),
+        ("painted sphere", &painted, own),
+    ];
     let (w, h) = (160, 112);
-    for format in [IntermediateFormat::Rgba32Float, IntermediateFormat::Rgba16Float, IntermediateFormat::Rgba8Unorm] {
+    for format in [
+        IntermediateFormat::Rgba32Float,
+        IntermediateFormat::Rgba16Float,
+        IntermediateFormat::Rgba8Unorm,
+    ] {
         if !ctx.supports_format(format) {
             continue;
         }
         for (name, mesh, vc) in meshes {
-            assert!(mesh.colors.iter().all(|c| *c == vc), "the check assumes a uniform vertex colour");
+            assert!(
+                mesh.colors.iter().all(|c| *c == vc),
+                "the check assumes a uniform vertex colour"
+            );
             for style in [Style::Watercolour, Style::Ink] {
                 for cull in [true, false] {
-                    let params = Params { light: [-0.5, 0.7, 0.5], ..Params::for_style(style) };
+                    let params = Params {
+                        light: [-0.5, 0.7, 0.5],
+                        ..Params::for_style(style)
+                    };
                     let raster = common::camera(mesh, w, h, cull);
                     let frame = render_collect(&ctx, format, common::triangles(mesh), &raster, &params);
                     let (max, n, excl) = reshade_check(&frame, &params, vc, reshade_tolerance(format));
@@ -134,7 +188,10 @@ fn geometry_reshade_and_coverage_match_cpu() {
                         style.name(),
                     );
                     assert!(n > 1000, "{name}: only {n} covered pixels");
-                    assert!((diff as f64) < 0.02 * covered as f64, "{name}: {diff} of {covered} pixels differ in coverage");
+                    assert!(
+                        (diff as f64) < 0.02 * covered as f64,
+                        "{name}: {diff} of {covered} pixels differ in coverage"
+                    );
                 }
             }
         }
@@ -146,14 +203,25 @@ fn geometry_reshade_and_coverage_match_cpu() {
 /// arithmetic, so not exactly).
 #[test]
 fn geometry_buffers_agree_with_cpu_rasteriser() {
-    let Some(ctx) = inkwash_gpu::test_context("geometry_buffers_agree_with_cpu_rasteriser") else { return };
+    let Some(ctx) = gbuffer_context("geometry_buffers_agree_with_cpu_rasteriser") else {
+        return;
+    };
     let mesh = common::sphere_mesh();
     let (w, h) = (128, 96);
     let raster = common::camera(&mesh, w, h, true);
     let params = Params::default();
-    let frame = render_collect(&ctx, IntermediateFormat::Rgba32Float, common::triangles(&mesh), &raster, &params);
+    let frame = render_collect(
+        &ctx,
+        IntermediateFormat::Rgba32Float,
+        common::triangles(&mesh),
+        &raster,
+        &params,
+    );
     let g = rasterize::<f32>(common::triangles(&mesh), &raster);
-    let (normal, position) = (frame.pass("geometry.normal").unwrap(), frame.pass("geometry.position").unwrap());
+    let (normal, position) = (
+        frame.pass("geometry.normal").unwrap(),
+        frame.pass("geometry.position").unwrap(),
+    );
     let depth = frame.pass("geometry.depth").unwrap();
     let (mut dn, mut dp, mut dd) = (0f32, 0f32, 0f32);
     let mut n = 0;
@@ -184,7 +252,10 @@ fn geometry_buffers_agree_with_cpu_rasteriser() {
     assert!(n > 1000, "{n}");
     // Observed on lavapipe: ~1e-6 (the snapped fixed-point edge functions give slightly
     // different barycentrics).
-    assert!(dn < 1e-4 && dp < 1e-4 && dd < 1e-5, "normal {dn}, position {dp}, depth {dd}");
+    assert!(
+        dn < 1e-4 && dp < 1e-4 && dd < 1e-5,
+        "normal {dn}, position {dp}, depth {dd}"
+    );
 }
 
 /// One triangle, identity view and projection (clip = position): in NDC it covers the
@@ -193,7 +264,9 @@ fn geometry_buffers_agree_with_cpu_rasteriser() {
 /// reversed twin does not.
 #[test]
 fn orientation_row_zero_is_top_and_ccw_is_front() {
-    let Some(ctx) = inkwash_gpu::test_context("orientation_row_zero_is_top_and_ccw_is_front") else { return };
+    let Some(ctx) = gbuffer_context("orientation_row_zero_is_top_and_ccw_is_front") else {
+        return;
+    };
     let positions = [[-1.0f32, 1.0, 0.5], [-1.0, 0.0, 0.5], [0.0, 1.0, 0.5]];
     let normals = [[0.0f32, 0.0, 1.0]; 3];
     let colors = [[0.0f32; 4]; 3];
@@ -205,19 +278,35 @@ fn orientation_row_zero_is_top_and_ccw_is_front() {
         height: h,
         cull_back_faces: true,
     };
-    let params = Params { light: [0.0, 0.0, 1.0], ..Params::default() }.with_identity_post();
+    let params = Params {
+        light: [0.0, 0.0, 1.0],
+        ..Params::default()
+    }
+    .with_identity_post();
     let ccw = [0u32, 1, 2];
     let cw = [0u32, 2, 1];
     for (indices, expect_drawn) in [(&ccw, true), (&cw, false)] {
-        let tris = Triangles { positions: &positions, normals: &normals, colors: &colors, indices };
+        let tris = Triangles {
+            positions: &positions,
+            normals: &normals,
+            colors: &colors,
+            indices,
+        };
         let frame = render_collect(&ctx, IntermediateFormat::Rgba32Float, tris, &raster, &params);
         let cov = frame.pass("geometry.normal").unwrap();
         let count = |x0: u32, x1: u32, y0: u32, y1: u32| {
-            (y0..y1).flat_map(|y| (x0..x1).map(move |x| (x, y))).filter(|&(x, y)| cov.get(x, y)[3] == 1.0).count()
+            (y0..y1)
+                .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+                .filter(|&(x, y)| cov.get(x, y)[3] == 1.0)
+                .count()
         };
         let total = count(0, w, 0, h);
         if expect_drawn {
-            assert_eq!(total, count(0, w / 2, 0, h / 2), "everything drawn lies in the top-left quarter");
+            assert_eq!(
+                total,
+                count(0, w / 2, 0, h / 2),
+                "everything drawn lies in the top-left quarter"
+            );
             assert!(total > 100, "{total}");
             // The upper-left half of the quarter: pixel (1, 1) covered, (w/2 - 2, h/2 - 2) not.
             assert_eq!(cov.get(1, 1)[3], 1.0);
@@ -241,18 +330,29 @@ fn orientation_row_zero_is_top_and_ccw_is_front() {
 fn geometry_colour_compares_with_cpu_shading_of_cpu_rasteriser() {
     // The whole geometry pass (raster + shade) vs the CPU on a teapot: identical except at
     // coverage-boundary pixels.
-    let Some(ctx) = inkwash_gpu::test_context("geometry_colour_compares_with_cpu_shading_of_cpu_rasteriser") else {
+    let Some(ctx) = gbuffer_context("geometry_colour_compares_with_cpu_shading_of_cpu_rasteriser") else {
         return;
     };
     let mesh = common::teapot_mesh();
     let (w, h) = (200, 140);
     let raster = common::camera(&mesh, w, h, true);
     let params = Params::for_style(Style::Ink);
-    let frame = render_collect(&ctx, IntermediateFormat::Rgba32Float, common::triangles(&mesh), &raster, &params);
+    let frame = render_collect(
+        &ctx,
+        IntermediateFormat::Rgba32Float,
+        common::triangles(&mesh),
+        &raster,
+        &params,
+    );
     let g = rasterize::<f32>(common::triangles(&mesh), &raster);
     let cpu = inkwash_math::geometry::shade_gbuffer(&g, &ShadeParams::new(&params));
     let gpu = frame.pass("geometry").unwrap().rgb();
     let d = compare(&gpu, &cpu, 1e-3, |_, _| false);
-    eprintln!("teapot ink geometry colour: {} channel values over 1e-3 of {}; mean {:.2e}", d.over, 3 * w * h, d.mean);
+    eprintln!(
+        "teapot ink geometry colour: {} channel values over 1e-3 of {}; mean {:.2e}",
+        d.over,
+        3 * w * h,
+        d.mean
+    );
     assert!((d.over as f64) < 0.01 * f64::from(3 * w * h), "{d:?}");
 }

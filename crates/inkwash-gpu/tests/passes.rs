@@ -81,13 +81,31 @@ fn near_edge_threshold(input: &Image<[f32; 3]>, p: &PostParams<f32>, eps: f32) -
     })
 }
 
+/// Texels where a pigment layer's sampled grey value is within `eps` of 0.5: with a huge β
+/// the sign of `I − 0.5` decides between "darken to 0" and "lighten to 1", and a 1-ULP
+/// difference in the GPU's bilinear weights (FMA contraction) can flip it. Excluded from the
+/// pigment comparisons.
+fn near_neutral_density(w: u32, h: u32, tex: &Textures<f32>, p: &PostParams<f32>, eps: f32) -> Image<bool> {
+    use inkwash_math::common::{bilinear_repeat, pixel_centre, texture_position};
+    Image::from_fn(w, h, |x, y| {
+        let t = texture_position(pixel_centre::<f32>(x, y), p.texture_scale);
+        let near = |img: &Image<f32>| (bilinear_repeat(img, t) - 0.5).abs() < eps;
+        near(&tex.turbulence) || near(&tex.paper)
+    })
+}
+
 fn formats(ctx: &inkwash_gpu::GpuContext) -> Vec<IntermediateFormat> {
-    IntermediateFormat::ALL.into_iter().filter(|f| ctx.supports_format(*f)).collect()
+    IntermediateFormat::ALL
+        .into_iter()
+        .filter(|f| ctx.supports_format(*f))
+        .collect()
 }
 
 #[test]
 fn every_post_pass_matches_its_cpu_mirror() {
-    let Some(ctx) = inkwash_gpu::test_context("every_post_pass_matches_its_cpu_mirror") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("every_post_pass_matches_its_cpu_mirror") else {
+        return;
+    };
     let (w, h) = (37, 23);
     let input = test_image(w, h, 7);
     // Textures of another, odd size, so repeat addressing and tiling are exercised.
@@ -95,7 +113,14 @@ fn every_post_pass_matches_its_cpu_mirror() {
     let tex = Textures::<f32>::from_procedural(&textures);
     let mut report = Vec::new();
     for format in formats(&ctx) {
-        let mut r = GpuRenderer::new(&ctx, RenderOptions { intermediate_format: format, ..Default::default() }).unwrap();
+        let mut r = GpuRenderer::new(
+            &ctx,
+            RenderOptions {
+                intermediate_format: format,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         for (set, params) in param_sets() {
             let p = PostParams::<f32>::new(&params);
             let wobbled_cpu = inkwash_math::wobble::wobble(&input, &tex.paper, &p);
@@ -110,14 +135,28 @@ fn every_post_pass_matches_its_cpu_mirror() {
                 (PostPass::Paper, inkwash_math::paper::paper(&input, &tex.normals, &p)),
             ];
             let near = near_edge_threshold(&input, &p, 1e-5);
+            let neutral = near_neutral_density(w, h, &tex, &p, 1e-6);
             for (pass, cpu) in expected {
                 let wob = (pass == PostPass::Pigment).then_some(&wobbled_cpu);
                 let tol = pass_tolerance(format)
-                    + if pass == PostPass::Wobble { resample_allowance(w, h) } else { 0.0 };
+                    + if pass == PostPass::Wobble {
+                        resample_allowance(w, h)
+                    } else {
+                        0.0
+                    };
                 let gpu = r.run_pass(pass, &input, wob, &params, &textures).unwrap().rgb();
-                let excl = |x, y| pass == PostPass::Edge && near.get(x, y);
+                let excl = |x, y| {
+                    (pass == PostPass::Edge && near.get(x, y)) || (pass == PostPass::Pigment && neutral.get(x, y))
+                };
                 let d = compare(&gpu, &cpu, tol, excl);
-                report.push(format!("{:<12} {:<8} {:<12} max {:.3e} mean {:.3e}", format.name(), pass.name(), set, d.max, d.mean));
+                report.push(format!(
+                    "{:<12} {:<8} {:<12} max {:.3e} mean {:.3e}",
+                    format.name(),
+                    pass.name(),
+                    set,
+                    d.max,
+                    d.mean
+                ));
                 assert!(
                     d.over == 0,
                     "{} {} {set}: max error {} at {:?} (gpu {:?}, cpu {:?}) > {tol}; {} texels over",
@@ -139,26 +178,60 @@ fn every_post_pass_matches_its_cpu_mirror() {
 /// same skips); one rounding of the result in the other formats.
 #[test]
 fn fused_pass_matches_cpu_post_process() {
-    let Some(ctx) = inkwash_gpu::test_context("fused_pass_matches_cpu_post_process") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("fused_pass_matches_cpu_post_process") else {
+        return;
+    };
     let (w, h) = (41, 19);
     let input = test_image(w, h, 3);
     let textures = ProceduralTextures::generate(23, 31, 5);
     let tex = Textures::<f32>::from_procedural(&textures);
     for format in formats(&ctx) {
         let tol = pass_tolerance(format) + resample_allowance(w, h);
-        let mut r = GpuRenderer::new(&ctx, RenderOptions { intermediate_format: format, ..Default::default() }).unwrap();
+        let mut r = GpuRenderer::new(
+            &ctx,
+            RenderOptions {
+                intermediate_format: format,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let mut sets = param_sets();
         sets.push(("identity", Params::default().with_identity_post()));
-        sets.push(("wobble-only", Params { edge_density: 1.0, turbulence_beta: 0.0, dispersion_beta: 0.0, paper_strength: 0.0, wobble: 0.05, ..Params::default() }));
+        sets.push((
+            "wobble-only",
+            Params {
+                edge_density: 1.0,
+                turbulence_beta: 0.0,
+                dispersion_beta: 0.0,
+                paper_strength: 0.0,
+                wobble: 0.05,
+                ..Params::default()
+            },
+        ));
         for (set, params) in sets {
             let cpu = post_process(&input, &tex, &params);
-            let gpu = r.run_pass(PostPass::Fused, &input, None, &params, &textures).unwrap().rgb();
+            let gpu = r
+                .run_pass(PostPass::Fused, &input, None, &params, &textures)
+                .unwrap()
+                .rgb();
             let p = PostParams::<f32>::new(&params);
             // Edge decisions near the threshold are taken on the wobbled image.
             let near = near_edge_threshold(&cpu.wobble, &p, 1e-5);
             let d = compare(&gpu, &cpu.paper, tol, |x, y| !p.edge_is_identity() && near.get(x, y));
-            eprintln!("{:<12} fused    {:<12} max {:.3e} mean {:.3e}", format.name(), set, d.max, d.mean);
-            assert!(d.over == 0, "{} {set}: fused max error {} at {:?} > {tol}", format.name(), d.max, d.worst);
+            eprintln!(
+                "{:<12} fused    {:<12} max {:.3e} mean {:.3e}",
+                format.name(),
+                set,
+                d.max,
+                d.mean
+            );
+            assert!(
+                d.over == 0,
+                "{} {set}: fused max error {} at {:?} > {tol}",
+                format.name(),
+                d.max,
+                d.worst
+            );
         }
     }
 }

@@ -20,15 +20,37 @@ fn identity_variants() -> Vec<(&'static str, Params)> {
         ("all", p.with_identity_post()),
         ("wobble", Params { wobble: 0.0, ..p }),
         ("edge", Params { edge_density: 1.0, ..p }),
-        ("pigment", Params { turbulence_beta: 0.0, dispersion_beta: 0.0, ..p }),
-        ("paper", Params { paper_strength: 0.0, ..p }),
-        ("wobble+paper", Params { wobble: 0.0, paper_strength: 0.0, ..p }),
+        (
+            "pigment",
+            Params {
+                turbulence_beta: 0.0,
+                dispersion_beta: 0.0,
+                ..p
+            },
+        ),
+        (
+            "paper",
+            Params {
+                paper_strength: 0.0,
+                ..p
+            },
+        ),
+        (
+            "wobble+paper",
+            Params {
+                wobble: 0.0,
+                paper_strength: 0.0,
+                ..p
+            },
+        ),
     ]
 }
 
 #[test]
 fn identity_passes_are_skipped_and_the_output_is_identical() {
-    let Some(ctx) = inkwash_gpu::test_context("identity_passes_are_skipped_and_the_output_is_identical") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("identity_passes_are_skipped_and_the_output_is_identical") else {
+        return;
+    };
     let mesh = common::teapot_mesh();
     let (w, h) = (160, 100);
     let raster = common::camera(&mesh, w, h, true);
@@ -36,12 +58,30 @@ fn identity_passes_are_skipped_and_the_output_is_identical() {
     for variant in Variant::ALL {
         for format in [IntermediateFormat::Rgba16Float, IntermediateFormat::Rgba8Unorm] {
             for (name, params) in identity_variants() {
-                let base = RenderOptions { variant, intermediate_format: format, collect_passes: true, ..Default::default() };
+                let base = RenderOptions {
+                    variant,
+                    intermediate_format: format,
+                    collect_passes: true,
+                    ..Default::default()
+                };
                 let mut skip = renderer(&ctx, base);
-                let mut force = renderer(&ctx, RenderOptions { skip_identity: false, ..base });
-                let a = skip.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
-                let b = force.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
-                assert!(a.output == b.output, "{variant} {format} {name}: skipped output differs from forced");
+                let mut force = renderer(
+                    &ctx,
+                    RenderOptions {
+                        skip_identity: false,
+                        ..base
+                    },
+                );
+                let a = skip
+                    .render(common::triangles(&mesh), &raster, &params, &textures)
+                    .unwrap();
+                let b = force
+                    .render(common::triangles(&mesh), &raster, &params, &textures)
+                    .unwrap();
+                assert!(
+                    a.output == b.output,
+                    "{variant} {format} {name}: skipped output differs from forced"
+                );
                 // Every intermediate too (a skipped pass's image is its input's).
                 for ((na, pa), (nb, pb)) in a.passes.iter().zip(&b.passes) {
                     assert_eq!(na, nb);
@@ -77,27 +117,70 @@ fn identity_passes_are_skipped_and_the_output_is_identical() {
 /// is every intermediate.
 #[test]
 fn painted_region_output_is_identical_to_full_screen() {
-    let Some(ctx) = inkwash_gpu::test_context("painted_region_output_is_identical_to_full_screen") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("painted_region_output_is_identical_to_full_screen") else {
+        return;
+    };
     let mesh = common::teapot_mesh();
     let (w, h) = (200, 150);
     let textures = ProceduralTextures::generate(w, h, 4);
-    let cameras: [(&str, RasterParams); 2] =
-        [("small", common::far_camera(&mesh, w, h, 3.5)), ("framed", common::camera(&mesh, w, h, true))];
+    let cameras: [(&str, RasterParams); 2] = [
+        ("small", common::far_camera(&mesh, w, h, 3.5)),
+        ("framed", common::camera(&mesh, w, h, true)),
+    ];
     for (cam, raster) in cameras {
         for style in [Style::Watercolour, Style::Ink] {
             for (pname, params) in [
                 ("default", Params::for_style(style)),
-                ("strong wobble", Params { wobble: 0.03, ..Params::for_style(style) }),
-                ("centred wobble", Params { wobble: -0.02, wobble_centred: true, ..Params::for_style(style) }),
-                ("negative threshold", Params { edge_threshold: -0.5, ..Params::for_style(style) }),
-                ("no paper", Params { paper_strength: 0.0, ..Params::for_style(style) }),
+                (
+                    "strong wobble",
+                    Params {
+                        wobble: 0.03,
+                        ..Params::for_style(style)
+                    },
+                ),
+                (
+                    "centred wobble",
+                    Params {
+                        wobble: -0.02,
+                        wobble_centred: true,
+                        ..Params::for_style(style)
+                    },
+                ),
+                (
+                    "negative threshold",
+                    Params {
+                        edge_threshold: -0.5,
+                        ..Params::for_style(style)
+                    },
+                ),
+                (
+                    "no paper",
+                    Params {
+                        paper_strength: 0.0,
+                        ..Params::for_style(style)
+                    },
+                ),
             ] {
                 for variant in Variant::ALL {
-                    let base = RenderOptions { variant, collect_passes: true, ..Default::default() };
+                    let base = RenderOptions {
+                        variant,
+                        collect_passes: true,
+                        ..Default::default()
+                    };
                     let mut region = renderer(&ctx, base);
-                    let mut full = renderer(&ctx, RenderOptions { painted_region: false, ..base });
-                    let a = region.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
-                    let b = full.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+                    let mut full = renderer(
+                        &ctx,
+                        RenderOptions {
+                            painted_region: false,
+                            ..base
+                        },
+                    );
+                    let a = region
+                        .render(common::triangles(&mesh), &raster, &params, &textures)
+                        .unwrap();
+                    let b = full
+                        .render(common::triangles(&mesh), &raster, &params, &textures)
+                        .unwrap();
                     let r = a.report.region.expect("something is painted");
                     let frac = f64::from((r[2] - r[0]) * (r[3] - r[1])) / f64::from(w * h);
                     if cam == "small" {
@@ -105,7 +188,10 @@ fn painted_region_output_is_identical_to_full_screen() {
                     }
                     assert_eq!(b.report.region, Some([0, 0, w, h]));
                     let what = format!("{cam} {} {pname} {variant}", style.name());
-                    assert!(a.output == b.output, "{what}: painted-region output differs from full screen");
+                    assert!(
+                        a.output == b.output,
+                        "{what}: painted-region output differs from full screen"
+                    );
                     for ((na, pa), (_, pb)) in a.passes.iter().zip(&b.passes) {
                         assert!(pa == pb, "{what}: intermediate {na} differs");
                     }
@@ -119,18 +205,37 @@ fn painted_region_output_is_identical_to_full_screen() {
 /// region and the output takes the blank paper outside), the output is still identical.
 #[test]
 fn painted_region_fast_path_is_identical() {
-    let Some(ctx) = inkwash_gpu::test_context("painted_region_fast_path_is_identical") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("painted_region_fast_path_is_identical") else {
+        return;
+    };
     let mesh = common::sphere_mesh();
     let (w, h) = (180, 120);
     let raster = common::far_camera(&mesh, w, h, 3.0);
     let textures = ProceduralTextures::generate(w, h, 8);
     for variant in Variant::ALL {
         let params = Params::default();
-        let mut region = renderer(&ctx, RenderOptions { variant, ..Default::default() });
-        let mut full = renderer(&ctx, RenderOptions { variant, painted_region: false, ..Default::default() });
+        let mut region = renderer(
+            &ctx,
+            RenderOptions {
+                variant,
+                ..Default::default()
+            },
+        );
+        let mut full = renderer(
+            &ctx,
+            RenderOptions {
+                variant,
+                painted_region: false,
+                ..Default::default()
+            },
+        );
         for _ in 0..2 {
-            let a = region.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
-            let b = full.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+            let a = region
+                .render(common::triangles(&mesh), &raster, &params, &textures)
+                .unwrap();
+            let b = full
+                .render(common::triangles(&mesh), &raster, &params, &textures)
+                .unwrap();
             assert!(a.output == b.output, "{variant}");
         }
         // The blank paper was built once and reused by the second frame.
@@ -141,7 +246,9 @@ fn painted_region_fast_path_is_identical() {
 /// Nothing visible (the camera looks away): the frame is blank paper, as on the CPU.
 #[test]
 fn empty_view_is_blank_paper() {
-    let Some(ctx) = inkwash_gpu::test_context("empty_view_is_blank_paper") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("empty_view_is_blank_paper") else {
+        return;
+    };
     let mesh = common::sphere_mesh();
     let (w, h) = (64, 48);
     let mut raster = common::camera(&mesh, w, h, true);
@@ -158,7 +265,9 @@ fn empty_view_is_blank_paper() {
         &inkwash_math::reference::Textures::from_procedural(&textures),
     );
     // The blank paper passes through the rgba16float intermediate, then rgba8: two roundings.
-    let d = common::compare(&common::rgb_of(&a.output), cpu.output(), 1.0 / 255.0 + 1e-6, |_, _| false);
+    let d = common::compare(&common::rgb_of(&a.output), cpu.output(), 1.0 / 255.0 + 1e-6, |_, _| {
+        false
+    });
     assert_eq!(d.over, 0, "{d:?}");
 }
 
@@ -168,7 +277,9 @@ fn empty_view_is_blank_paper() {
 /// a fresh renderer's.
 #[test]
 fn changing_one_parameter_reruns_only_downstream_passes() {
-    let Some(ctx) = inkwash_gpu::test_context("changing_one_parameter_reruns_only_downstream_passes") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("changing_one_parameter_reruns_only_downstream_passes") else {
+        return;
+    };
     let mesh = common::teapot_mesh();
     let (w, h) = (160, 100);
     let raster = common::camera(&mesh, w, h, true);
@@ -179,21 +290,92 @@ fn changing_one_parameter_reruns_only_downstream_passes() {
     let steps: Vec<Step> = vec![
         ("first", p0, false, &["geometry", "wobble", "edge", "pigment", "paper"]),
         ("unchanged", p0, false, &[]),
-        ("paper_strength", Params { paper_strength: 0.3, ..p0 }, false, &["paper"]),
-        ("paper_light", Params { paper_strength: 0.3, paper_light: [0.2, 0.3, 1.0], ..p0 }, false, &["paper"]),
-        ("edge_density", Params { edge_density: 1.4, ..p0 }, false, &["edge", "pigment", "paper"]),
-        ("turbulence", Params { edge_density: 1.4, turbulence_beta: 0.2, ..p0 }, false, &["pigment", "paper"]),
-        ("wobble", Params { edge_density: 1.4, turbulence_beta: 0.2, wobble: 0.004, ..p0 }, false, &["wobble", "edge", "pigment", "paper"]),
-        ("cel colour", Params { color: [0.8, 0.3, 0.2], ..p0 }, false, &["geometry", "wobble", "edge", "pigment", "paper"]),
-        ("camera", Params { color: [0.8, 0.3, 0.2], ..p0 }, true, &["geometry", "wobble", "edge", "pigment", "paper"]),
+        (
+            "paper_strength",
+            Params {
+                paper_strength: 0.3,
+                ..p0
+            },
+            false,
+            &["paper"],
+        ),
+        (
+            "paper_light",
+            Params {
+                paper_strength: 0.3,
+                paper_light: [0.2, 0.3, 1.0],
+                ..p0
+            },
+            false,
+            &["paper"],
+        ),
+        (
+            "edge_density",
+            Params {
+                edge_density: 1.4,
+                ..p0
+            },
+            false,
+            &["edge", "pigment", "paper"],
+        ),
+        (
+            "turbulence",
+            Params {
+                edge_density: 1.4,
+                turbulence_beta: 0.2,
+                ..p0
+            },
+            false,
+            &["pigment", "paper"],
+        ),
+        (
+            "wobble",
+            Params {
+                edge_density: 1.4,
+                turbulence_beta: 0.2,
+                wobble: 0.004,
+                ..p0
+            },
+            false,
+            &["wobble", "edge", "pigment", "paper"],
+        ),
+        (
+            "cel colour",
+            Params {
+                color: [0.8, 0.3, 0.2],
+                ..p0
+            },
+            false,
+            &["geometry", "wobble", "edge", "pigment", "paper"],
+        ),
+        (
+            "camera",
+            Params {
+                color: [0.8, 0.3, 0.2],
+                ..p0
+            },
+            true,
+            &["geometry", "wobble", "edge", "pigment", "paper"],
+        ),
     ];
-    let mut r = renderer(&ctx, RenderOptions { reuse_outputs: true, ..Default::default() });
+    let mut r = renderer(
+        &ctx,
+        RenderOptions {
+            reuse_outputs: true,
+            ..Default::default()
+        },
+    );
     for (name, params, move_camera, expect) in steps {
         let cam = if move_camera { &moved } else { &raster };
         r.reset_counters();
         let frame = r.render(common::triangles(&mesh), cam, &params, &textures).unwrap();
-        let ran: Vec<&str> =
-            frame.report.ran.iter().copied().filter(|p| inkwash_math::PASSES.contains(p)).collect();
+        let ran: Vec<&str> = frame
+            .report
+            .ran
+            .iter()
+            .copied()
+            .filter(|p| inkwash_math::PASSES.contains(p))
+            .collect();
         assert_eq!(ran, expect, "{name}: passes rerun");
         for pass in inkwash_math::PASSES {
             let rerun = expect.contains(pass);
@@ -202,7 +384,10 @@ fn changing_one_parameter_reruns_only_downstream_passes() {
         }
         let mut fresh = renderer(&ctx, RenderOptions::default());
         let want = fresh.render(common::triangles(&mesh), cam, &params, &textures).unwrap();
-        assert!(frame.output == want.output, "{name}: reused output differs from a fresh render");
+        assert!(
+            frame.output == want.output,
+            "{name}: reused output differs from a fresh render"
+        );
     }
     assert_eq!(r.mesh_uploads(), 1, "the mesh is uploaded once");
     assert_eq!(r.texture_uploads(), 3, "each texture is uploaded once");
@@ -212,7 +397,9 @@ fn changing_one_parameter_reruns_only_downstream_passes() {
 /// each time (no reuse by default, so each frame is timed in full).
 #[test]
 fn repeated_frames_upload_once_and_run_in_full() {
-    let Some(ctx) = inkwash_gpu::test_context("repeated_frames_upload_once_and_run_in_full") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("repeated_frames_upload_once_and_run_in_full") else {
+        return;
+    };
     let mesh = common::sphere_mesh();
     let (w, h) = (96, 64);
     let raster = common::camera(&mesh, w, h, true);
@@ -232,7 +419,8 @@ fn repeated_frames_upload_once_and_run_in_full() {
     // New data is noticed.
     let mut moved = mesh.clone();
     moved.positions.iter_mut().for_each(|p| p[0] += 0.25);
-    r.render(common::triangles(&moved), &raster, &params, &textures).unwrap();
+    r.render(common::triangles(&moved), &raster, &params, &textures)
+        .unwrap();
     assert_eq!(r.mesh_uploads(), 2);
     let other = r.procedural_textures(w, h, params.seed + 1);
     r.render(common::triangles(&moved), &raster, &params, &other).unwrap();
@@ -241,14 +429,98 @@ fn repeated_frames_upload_once_and_run_in_full() {
 
 #[test]
 fn too_large_is_an_error_not_a_crash() {
-    let Some(ctx) = inkwash_gpu::test_context("too_large_is_an_error_not_a_crash") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("too_large_is_an_error_not_a_crash") else {
+        return;
+    };
     let max = ctx.max_texture_dimension();
     let mesh = common::sphere_mesh();
     let raster = common::camera(&mesh, max + 1, 4, true);
     let mut r = renderer(&ctx, RenderOptions::default());
     let textures = ProceduralTextures::generate(4, 4, 1);
-    let e = r.render(common::triangles(&mesh), &raster, &Params::default(), &textures).unwrap_err();
-    assert!(matches!(e, inkwash_gpu::GpuError::TooLarge { width, max: m, .. } if width == max + 1 && m == max), "{e}");
-    let e = r.render(common::triangles(&mesh), &RasterParams { width: 0, ..raster }, &Params::default(), &textures);
+    let e = r
+        .render(common::triangles(&mesh), &raster, &Params::default(), &textures)
+        .unwrap_err();
+    assert!(
+        matches!(e, inkwash_gpu::GpuError::TooLarge { width, max: m, .. } if width == max + 1 && m == max),
+        "{e}"
+    );
+    let e = r.render(
+        common::triangles(&mesh),
+        &RasterParams { width: 0, ..raster },
+        &Params::default(),
+        &textures,
+    );
     assert!(matches!(e, Err(inkwash_gpu::GpuError::InvalidInput(_))));
+}
+
+/// `graph::PASS_DEPENDENCIES` is the contract: perturbing any one parameter reruns exactly
+/// the first pass that declares it and everything downstream, and reuses the rest.
+#[test]
+fn pass_dependencies_are_exact() {
+    let Some(ctx) = inkwash_gpu::test_context("pass_dependencies_are_exact") else {
+        return;
+    };
+    let mesh = common::sphere_mesh();
+    let (w, h) = (80, 60);
+    let raster = common::camera(&mesh, w, h, true);
+    let p0 = Params::default();
+    type Perturb = fn(&mut Params);
+    let fields: Vec<(&str, Perturb)> = vec![
+        ("style", |p| p.style = Style::Ink),
+        ("color", |p| p.color[1] += 0.1),
+        ("light", |p| p.light[0] += 0.1),
+        ("cel_thresholds", |p| p.cel_thresholds[1] += 0.05),
+        ("cel_scales", |p| p.cel_scales[2] += 0.05),
+        ("silhouette_width", |p| p.silhouette_width += 0.1),
+        ("ink_darkness", |p| p.ink_darkness -= 0.1),
+        ("wobble", |p| p.wobble += 0.001),
+        ("wobble_centred", |p| p.wobble_centred = !p.wobble_centred),
+        ("texture_scale", |p| p.texture_scale = 2.0),
+        ("edge_threshold", |p| p.edge_threshold += 0.01),
+        ("edge_density", |p| p.edge_density += 0.1),
+        ("turbulence_beta", |p| p.turbulence_beta += 0.1),
+        ("dispersion_beta", |p| p.dispersion_beta += 0.1),
+        ("paper_strength", |p| p.paper_strength += 0.1),
+        ("paper_light", |p| p.paper_light[0] += 0.2),
+    ];
+    let deps = inkwash_gpu::graph::PASS_DEPENDENCIES;
+    let mut r = renderer(
+        &ctx,
+        RenderOptions {
+            reuse_outputs: true,
+            ..Default::default()
+        },
+    );
+    let textures = r.procedural_textures(w, h, p0.seed);
+    for (field, perturb) in fields {
+        let first = deps
+            .iter()
+            .position(|(_, d)| d.contains(&field))
+            .unwrap_or_else(|| panic!("{field} undeclared"));
+        let expect: Vec<&str> = deps[first..].iter().map(|(n, _)| *n).collect();
+        r.render(common::triangles(&mesh), &raster, &p0, &textures).unwrap();
+        let mut p = p0;
+        perturb(&mut p);
+        let frame = r.render(common::triangles(&mesh), &raster, &p, &textures).unwrap();
+        let ran: Vec<&str> = frame
+            .report
+            .ran
+            .iter()
+            .copied()
+            .filter(|n| inkwash_math::PASSES.contains(n))
+            .collect();
+        assert_eq!(ran, expect, "changing {field}");
+    }
+    // The textures (a new seed): every pass that reads them, and downstream.
+    r.render(common::triangles(&mesh), &raster, &p0, &textures).unwrap();
+    let other = r.procedural_textures(w, h, p0.seed + 7);
+    let frame = r.render(common::triangles(&mesh), &raster, &p0, &other).unwrap();
+    let ran: Vec<&str> = frame
+        .report
+        .ran
+        .iter()
+        .copied()
+        .filter(|n| inkwash_math::PASSES.contains(n))
+        .collect();
+    assert_eq!(ran, ["wobble", "edge", "pigment", "paper"]);
 }

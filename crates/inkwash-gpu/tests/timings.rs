@@ -8,13 +8,26 @@ use inkwash_math::Params;
 
 #[test]
 fn timings_follow_the_schema_and_list_skipped_passes() {
-    let Some(ctx) = inkwash_gpu::test_context("timings_follow_the_schema_and_list_skipped_passes") else { return };
+    let Some(ctx) = inkwash_gpu::test_context("timings_follow_the_schema_and_list_skipped_passes") else {
+        return;
+    };
     let mesh = common::teapot_mesh();
     let (w, h) = (128, 96);
     let raster = common::camera(&mesh, w, h, true);
     for variant in Variant::ALL {
-        let mut r = GpuRenderer::new(&ctx, RenderOptions { variant, measure_copy_floor: true, ..Default::default() }).unwrap();
-        let params = Params { wobble: 0.0, ..Params::default() };
+        let mut r = GpuRenderer::new(
+            &ctx,
+            RenderOptions {
+                variant,
+                measure_copy_floor: true,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let params = Params {
+            wobble: 0.0,
+            ..Params::default()
+        };
         let textures = r.procedural_textures(w, h, params.seed);
         for _ in 0..3 {
             r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
@@ -24,7 +37,10 @@ fn timings_follow_the_schema_and_list_skipped_passes() {
         assert_eq!(v["adapter"]["name"], ctx.adapter_report().name.as_str());
         assert_eq!(v["adapter"]["backend"], ctx.adapter_report().backend.as_str());
         assert!(v["adapter"]["device_type"].is_string());
-        assert_eq!((v["width"].as_u64(), v["height"].as_u64(), v["frames"].as_u64()), (Some(128), Some(96), Some(3)));
+        assert_eq!(
+            (v["width"].as_u64(), v["height"].as_u64(), v["frames"].as_u64()),
+            (Some(128), Some(96), Some(3))
+        );
         assert_eq!(v["variant"], variant.name());
         assert!(v["frame_median_ms"].as_f64().unwrap() > 0.0);
         assert!(v["copy_floor_median_ms"].as_f64().unwrap() > 0.0);
@@ -43,7 +59,11 @@ fn timings_follow_the_schema_and_list_skipped_passes() {
                 assert_eq!((wob["skipped"].as_bool(), wob["runs"].as_u64()), (Some(true), Some(0)));
                 for n in ["edge", "pigment", "paper", "output"] {
                     let p = get(n).unwrap();
-                    assert_eq!((p["skipped"].as_bool(), p["runs"].as_u64()), (Some(false), Some(3)), "{n}");
+                    assert_eq!(
+                        (p["skipped"].as_bool(), p["runs"].as_u64()),
+                        (Some(false), Some(3)),
+                        "{n}"
+                    );
                 }
             }
             Variant::Fused => assert_eq!(get("fused").unwrap()["runs"], 3),

@@ -20,8 +20,14 @@ fn every_shader_on_disk_validates_with_requested_capabilities() {
     modules.sort();
     let mut expected: Vec<String> = MODULE_FILES.iter().map(|s| s.to_string()).collect();
     expected.sort();
-    assert_eq!(modules, expected, "every shader file is a known module (or common.wgsl)");
-    let mut caps = vec![("requested (no adapter)", naga_capabilities(inkwash_gpu::context::requested_features(wgpu::Features::all())))];
+    assert_eq!(
+        modules, expected,
+        "every shader file is a known module (or common.wgsl)"
+    );
+    let mut caps = vec![(
+        "requested (no adapter)",
+        naga_capabilities(inkwash_gpu::context::requested_features(wgpu::Features::all())),
+    )];
     if let Ok(ctx) = inkwash_gpu::GpuContext::new() {
         caps.push(("device", naga_capabilities(ctx.device.features())));
     }
@@ -42,7 +48,9 @@ fn every_pass_has_a_shader_and_a_layout() {
         let file = format!("{pass}.wgsl");
         assert!(shader_dir().join(&file).exists(), "shaders/{file} missing");
         assert!(
-            inkwash_gpu::passes::LAYOUTS.iter().any(|l| l.name == *pass && l.file == file),
+            inkwash_gpu::passes::LAYOUTS
+                .iter()
+                .any(|l| l.name == *pass && l.file == file),
             "no layout for {pass}"
         );
     }

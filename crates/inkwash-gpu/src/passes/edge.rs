@@ -24,5 +24,12 @@ pub(crate) fn encode(
     input: &wgpu::TextureView,
     target: Target<'_>,
 ) -> Result<(), GpuError> {
-    post_pass(encoder, pipes, &LAYOUT, "fs_main", &[Res::Buffer(params), Res::View(input)], target)
+    post_pass(
+        encoder,
+        pipes,
+        &LAYOUT,
+        "fs_main",
+        &[Res::Buffer(params), Res::View(input)],
+        target,
+    )
 }

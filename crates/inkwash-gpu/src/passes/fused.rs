@@ -41,7 +41,13 @@ pub(crate) fn encode(
         pipes,
         &LAYOUT,
         "fs_main",
-        &[Res::Buffer(params), Res::View(input), Res::View(paper), Res::View(turbulence), Res::View(normals)],
+        &[
+            Res::Buffer(params),
+            Res::View(input),
+            Res::View(paper),
+            Res::View(turbulence),
+            Res::View(normals),
+        ],
         target,
     )
 }

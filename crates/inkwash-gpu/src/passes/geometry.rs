@@ -22,7 +22,9 @@ pub const LAYOUT: PassLayout = PassLayout {
     bindings: &[BindingLayout {
         binding: 0,
         name: "geo",
-        kind: BindingKind::Uniform { size: std::mem::size_of::<GeometryUniforms>() as u64 },
+        kind: BindingKind::Uniform {
+            size: std::mem::size_of::<GeometryUniforms>() as u64,
+        },
     }],
 };
 
@@ -39,17 +41,29 @@ pub(crate) const VERTEX_BUFFERS: [wgpu::VertexBufferLayout<'static>; 3] = [
     wgpu::VertexBufferLayout {
         array_stride: 12,
         step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &[wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x3, offset: 0, shader_location: 0 }],
+        attributes: &[wgpu::VertexAttribute {
+            format: wgpu::VertexFormat::Float32x3,
+            offset: 0,
+            shader_location: 0,
+        }],
     },
     wgpu::VertexBufferLayout {
         array_stride: 12,
         step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &[wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x3, offset: 0, shader_location: 1 }],
+        attributes: &[wgpu::VertexAttribute {
+            format: wgpu::VertexFormat::Float32x3,
+            offset: 0,
+            shader_location: 1,
+        }],
     },
     wgpu::VertexBufferLayout {
         array_stride: 16,
         step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &[wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 0, shader_location: 2 }],
+        attributes: &[wgpu::VertexAttribute {
+            format: wgpu::VertexFormat::Float32x4,
+            offset: 0,
+            shader_location: 2,
+        }],
     },
 ];
 
@@ -159,12 +173,28 @@ impl GpuMesh {
             } else {
                 bytes
             };
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
         };
         GpuMesh {
-            positions: buffer("positions", bytemuck::cast_slice(&tris.positions[..nv]), wgpu::BufferUsages::VERTEX),
-            normals: buffer("normals", bytemuck::cast_slice(&tris.normals[..nv]), wgpu::BufferUsages::VERTEX),
-            colors: buffer("colors", bytemuck::cast_slice(&tris.colors[..nv]), wgpu::BufferUsages::VERTEX),
+            positions: buffer(
+                "positions",
+                bytemuck::cast_slice(&tris.positions[..nv]),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            normals: buffer(
+                "normals",
+                bytemuck::cast_slice(&tris.normals[..nv]),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            colors: buffer(
+                "colors",
+                bytemuck::cast_slice(&tris.colors[..nv]),
+                wgpu::BufferUsages::VERTEX,
+            ),
             indices: buffer("indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),
             index_count: indices.len() as u32,
             corners,
@@ -211,20 +241,34 @@ pub(crate) fn encode(
             view,
             depth_slice: None,
             resolve_target: None,
-            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(clear),
+                store: wgpu::StoreOp::Store,
+            },
         })
     };
     let mut colors = vec![attach(t.color, WHITE)];
     if let Some((normal, position)) = t.gbuffer {
         colors.push(attach(normal, wgpu::Color::TRANSPARENT));
-        colors.push(attach(position, wgpu::Color { r: 0.0, g: 0.0, b: 0.0, a: 1.0 }));
+        colors.push(attach(
+            position,
+            wgpu::Color {
+                r: 0.0,
+                g: 0.0,
+                b: 0.0,
+                a: 1.0,
+            },
+        ));
     }
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("geometry"),
         color_attachments: &colors,
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
             view: t.depth,
-            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
             stencil_ops: None,
         }),
         timestamp_writes: t.timestamps,

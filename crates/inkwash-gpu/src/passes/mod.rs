@@ -174,7 +174,12 @@ pub struct Pipelines {
 impl Pipelines {
     /// An empty cache on `ctx`'s device.
     pub fn new(ctx: &GpuContext) -> Self {
-        Pipelines { ctx: ctx.clone(), modules: HashMap::new(), layouts: HashMap::new(), pipelines: HashMap::new() }
+        Pipelines {
+            ctx: ctx.clone(),
+            modules: HashMap::new(),
+            layouts: HashMap::new(),
+            pipelines: HashMap::new(),
+        }
     }
 
     fn module(&mut self, file: &'static str) -> Result<wgpu::ShaderModule, GpuError> {
@@ -189,7 +194,10 @@ impl Pipelines {
             source: wgpu::ShaderSource::Wgsl(composed.source.into()),
         });
         if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Shader { file: format!("shaders/{file}"), message: e.to_string() });
+            return Err(GpuError::Shader {
+                file: format!("shaders/{file}"),
+                message: e.to_string(),
+            });
         }
         self.modules.insert(file, m.clone());
         Ok(m)
@@ -231,7 +239,10 @@ impl Pipelines {
         let bgl = self
             .ctx
             .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(layout.name), entries: &entries });
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(layout.name),
+                entries: &entries,
+            });
         let pl = self.ctx.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some(layout.name),
             bind_group_layouts: &[Some(&bgl)],
@@ -255,7 +266,13 @@ impl Pipelines {
         depth: bool,
         cull_back_faces: bool,
     ) -> Result<wgpu::RenderPipeline, GpuError> {
-        let key = PipelineKey { file: layout.file, fragment, targets: targets.to_vec(), depth, cull_back_faces };
+        let key = PipelineKey {
+            file: layout.file,
+            fragment,
+            targets: targets.to_vec(),
+            depth,
+            cull_back_faces,
+        };
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(p.clone());
         }
@@ -264,7 +281,11 @@ impl Pipelines {
         let color_targets: Vec<Option<wgpu::ColorTargetState>> = targets
             .iter()
             .map(|&format| {
-                Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
+                Some(wgpu::ColorTargetState {
+                    format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })
             })
             .collect();
         let vertex_buffers: Vec<Option<wgpu::VertexBufferLayout<'_>>> = if layout.name == "geometry" {
@@ -309,7 +330,10 @@ impl Pipelines {
             cache: None,
         });
         if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Shader { file: format!("shaders/{}", layout.file), message: e.to_string() });
+            return Err(GpuError::Shader {
+                file: format!("shaders/{}", layout.file),
+                message: e.to_string(),
+            });
         }
         self.pipelines.insert(key, p.clone());
         Ok(p)
@@ -342,7 +366,11 @@ pub(crate) fn bind_group(
             },
         })
         .collect();
-    device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(layout.name), layout: bgl, entries: &entries })
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(layout.name),
+        layout: bgl,
+        entries: &entries,
+    })
 }
 
 /// A pixel rectangle `[x0, y0, x1, y1]` (`[x0, x1) × [y0, y1)`), as
@@ -369,7 +397,10 @@ pub(crate) fn encode_fullscreen(
             view: target,
             depth_slice: None,
             resolve_target: None,
-            ops: wgpu::Operations { load, store: wgpu::StoreOp::Store },
+            ops: wgpu::Operations {
+                load,
+                store: wgpu::StoreOp::Store,
+            },
         })],
         depth_stencil_attachment: None,
         timestamp_writes: timestamps,
@@ -394,7 +425,10 @@ pub(crate) fn clear(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView
             view,
             depth_slice: None,
             resolve_target: None,
-            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(color), store: wgpu::StoreOp::Store },
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(color),
+                store: wgpu::StoreOp::Store,
+            },
         })],
         depth_stencil_attachment: None,
         timestamp_writes: None,
@@ -404,7 +438,66 @@ pub(crate) fn clear(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView
 }
 
 /// Pure white, the blank paper the intermediates are cleared to.
-pub(crate) const WHITE: wgpu::Color = wgpu::Color { r: 1.0, g: 1.0, b: 1.0, a: 1.0 };
+pub(crate) const WHITE: wgpu::Color = wgpu::Color {
+    r: 1.0,
+    g: 1.0,
+    b: 1.0,
+    a: 1.0,
+};
+
+/// Where a pass writes: the view, its format, how it starts (load or clear), the scissor
+/// (the painted region; `None` draws nothing) and the optional timestamp writes.
+pub(crate) struct Target<'a> {
+    pub view: &'a wgpu::TextureView,
+    pub format: wgpu::TextureFormat,
+    pub load: wgpu::LoadOp<wgpu::Color>,
+    pub scissor: Option<Rect>,
+    pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
+}
+
+/// Records a full-screen post pass of `layout` (entry `fragment`) with `resources` bound in
+/// binding order.
+pub(crate) fn post_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    layout: &PassLayout,
+    fragment: &'static str,
+    resources: &[Res<'_>],
+    target: Target<'_>,
+) -> Result<(), GpuError> {
+    let pipeline = pipes.pipeline(layout, fragment, &[target.format], false, false)?;
+    let bgl = pipes.bind_group_layout(layout);
+    let bg = bind_group(&pipes.ctx.device, &bgl, layout, resources);
+    encode_fullscreen(
+        encoder,
+        layout.name,
+        &pipeline,
+        &bg,
+        target.view,
+        target.load,
+        target.scissor,
+        target.timestamps,
+    );
+    Ok(())
+}
+
+/// The post passes' uniform binding (binding 0 of every post pass).
+pub(crate) const POST_UNIFORMS: BindingLayout = BindingLayout {
+    binding: 0,
+    name: "params",
+    kind: BindingKind::Uniform {
+        size: std::mem::size_of::<PostUniforms>() as u64,
+    },
+};
+
+/// A `texture_2d<f32>` binding.
+pub(crate) const fn texture(binding: u32, name: &'static str) -> BindingLayout {
+    BindingLayout {
+        binding,
+        name,
+        kind: BindingKind::Texture,
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -439,7 +532,13 @@ mod tests {
             let mut ours: Vec<(u32, String, bool)> = layout
                 .bindings
                 .iter()
-                .map(|b| (b.binding, b.name.to_string(), matches!(b.kind, BindingKind::Uniform { .. })))
+                .map(|b| {
+                    (
+                        b.binding,
+                        b.name.to_string(),
+                        matches!(b.kind, BindingKind::Uniform { .. }),
+                    )
+                })
                 .collect();
             ours.sort();
             assert_eq!(globals, ours, "{}: naga (left) vs Rust layout (right)", layout.file);
@@ -450,43 +549,45 @@ mod tests {
             }
         }
     }
-}
 
-/// Where a pass writes: the view, its format, how it starts (load or clear), the scissor
-/// (the painted region; `None` draws nothing) and the optional timestamp writes.
-pub(crate) struct Target<'a> {
-    pub view: &'a wgpu::TextureView,
-    pub format: wgpu::TextureFormat,
-    pub load: wgpu::LoadOp<wgpu::Color>,
-    pub scissor: Option<Rect>,
-    pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
-}
-
-/// Records a full-screen post pass of `layout` (entry `fragment`) with `resources` bound in
-/// binding order.
-pub(crate) fn post_pass(
-    encoder: &mut wgpu::CommandEncoder,
-    pipes: &mut Pipelines,
-    layout: &PassLayout,
-    fragment: &'static str,
-    resources: &[Res<'_>],
-    target: Target<'_>,
-) -> Result<(), GpuError> {
-    let pipeline = pipes.pipeline(layout, fragment, &[target.format], false, false)?;
-    let bgl = pipes.bind_group_layout(layout);
-    let bg = bind_group(&pipes.ctx.device, &bgl, layout, resources);
-    encode_fullscreen(encoder, layout.name, &pipeline, &bg, target.view, target.load, target.scissor, target.timestamps);
-    Ok(())
-}
-
-/// The post passes' uniform binding (binding 0 of every post pass).
-pub(crate) const POST_UNIFORMS: BindingLayout = BindingLayout {
-    binding: 0,
-    name: "params",
-    kind: BindingKind::Uniform { size: std::mem::size_of::<PostUniforms>() as u64 },
-};
-
-/// A `texture_2d<f32>` binding.
-pub(crate) const fn texture(binding: u32, name: &'static str) -> BindingLayout {
-    BindingLayout { binding, name, kind: BindingKind::Texture }
+    /// `repeat_texel` in common.wgsl avoids integer division: two reductions by a float
+    /// quotient, then one fix-up each way. Replayed here in f32 with every quotient perturbed
+    /// by up to ±3 ULP (Vulkan allows 2.5 ULP for division), it equals `rem_euclid` for
+    /// |i| ≤ 2^23 + 2 and every texture size tried up to 65536.
+    #[test]
+    fn repeat_texel_without_division_is_exact() {
+        fn div(a: i32, m: i32, ulps: i32) -> i32 {
+            let q = a as f32 / m as f32;
+            let q = if q == 0.0 {
+                q
+            } else {
+                f32::from_bits((q.to_bits() as i32 + ulps) as u32)
+            };
+            q.floor() as i32
+        }
+        fn wgsl_repeat(i: i32, n: u32, (u0, u1): (i32, i32)) -> u32 {
+            let m = n as i32;
+            let r0 = i - div(i, m, u0) * m;
+            let r1 = r0 - div(r0, m, u1) * m;
+            let r2 = if r1 < 0 { r1 + m } else { r1 };
+            (if r2 >= m { r2 - m } else { r2 }) as u32
+        }
+        let lim = (1 << 23) + 2;
+        let mut is: Vec<i32> = (-600..600).collect();
+        for k in 0..2000 {
+            let v = (k * 4201) % lim;
+            is.extend([v, -v, lim - k, -(lim - k)]);
+        }
+        for n in (1..=70).chain([127, 255, 256, 1000, 1023, 1920, 4096, 8191, 8192, 16384, 65535, 65536]) {
+            for &i in &is {
+                for ulps in [(-3, -3), (-3, 3), (0, 0), (3, -3), (3, 3), (-1, 1)] {
+                    assert_eq!(
+                        wgsl_repeat(i, n, ulps),
+                        i.rem_euclid(n as i32) as u32,
+                        "i {i} n {n} ulps {ulps:?}"
+                    );
+                }
+            }
+        }
+    }
 }

@@ -40,7 +40,13 @@ pub(crate) fn encode(
         pipes,
         &LAYOUT,
         "fs_main",
-        &[Res::Buffer(params), Res::View(input), Res::View(wobbled), Res::View(turbulence), Res::View(paper)],
+        &[
+            Res::Buffer(params),
+            Res::View(input),
+            Res::View(wobbled),
+            Res::View(turbulence),
+            Res::View(paper),
+        ],
         target,
     )
 }

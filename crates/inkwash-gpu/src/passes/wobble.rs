@@ -24,5 +24,12 @@ pub(crate) fn encode(
     paper: &wgpu::TextureView,
     target: Target<'_>,
 ) -> Result<(), GpuError> {
-    post_pass(encoder, pipes, &LAYOUT, "fs_main", &[Res::Buffer(params), Res::View(input), Res::View(paper)], target)
+    post_pass(
+        encoder,
+        pipes,
+        &LAYOUT,
+        "fs_main",
+        &[Res::Buffer(params), Res::View(input), Res::View(paper)],
+        target,
+    )
 }

@@ -86,12 +86,7 @@ pub struct Diff {
 }
 
 /// Compares RGB images texel by texel (`exclude(x, y)` texels are not counted).
-pub fn compare(
-    gpu: &Image<[f32; 3]>,
-    cpu: &Image<[f32; 3]>,
-    tol: f32,
-    exclude: impl Fn(u32, u32) -> bool,
-) -> Diff {
+pub fn compare(gpu: &Image<[f32; 3]>, cpu: &Image<[f32; 3]>, tol: f32, exclude: impl Fn(u32, u32) -> bool) -> Diff {
     assert_eq!((gpu.width, gpu.height), (cpu.width, cpu.height));
     let mut d = Diff::default();
     let mut sum = 0f64;
@@ -133,7 +128,12 @@ pub fn teapot_mesh() -> Mesh {
 }
 
 pub fn triangles(m: &Mesh) -> Triangles<'_> {
-    Triangles { positions: &m.positions, normals: &m.normals, colors: &m.colors, indices: &m.indices }
+    Triangles {
+        positions: &m.positions,
+        normals: &m.normals,
+        colors: &m.colors,
+        indices: &m.indices,
+    }
 }
 
 /// A framed camera (3/4 view) for `mesh` at `width × height`.
