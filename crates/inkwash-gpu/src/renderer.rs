@@ -165,6 +165,22 @@ impl GpuRenderer {
     /// - [`GpuError::Unsupported`] if the intermediate format cannot be rendered to.
     /// - [`GpuError::Shader`] if a shader fails to validate (a rendered naga diagnostic).
     pub fn new(ctx: &GpuContext, opts: RenderOptions) -> Result<Self, GpuError> {
+        Self::build(ctx, opts, None)
+    }
+
+    /// Like [`GpuRenderer::new`], but the WGSL is read from `dir/*.wgsl` at run time instead
+    /// of the copies embedded at build time: the viewer's shader hot reload and
+    /// `cargo xtask mutate` use it. Every module is composed, validated with naga and
+    /// compiled here, so a broken file is reported now, as a [`GpuError::Shader`] whose
+    /// message is naga's rendered diagnostic (file, line, caret).
+    ///
+    /// # Errors
+    /// As [`GpuRenderer::new`]; a file that cannot be read is a [`GpuError::Shader`] too.
+    pub fn with_shader_dir(ctx: &GpuContext, opts: RenderOptions, dir: &std::path::Path) -> Result<Self, GpuError> {
+        Self::build(ctx, opts, Some(dir.to_path_buf()))
+    }
+
+    fn build(ctx: &GpuContext, opts: RenderOptions, shader_dir: Option<std::path::PathBuf>) -> Result<Self, GpuError> {
         let fmt = opts.intermediate_format;
         let unsupported = |what: String| GpuError::Unsupported {
             adapter: ctx.adapter_report().name.clone(),
@@ -187,7 +203,7 @@ impl GpuRenderer {
         let mut r = GpuRenderer {
             ctx: ctx.clone(),
             opts,
-            pipes: Pipelines::new(ctx),
+            pipes: Pipelines::new(ctx, shader_dir),
             graph: FrameGraph::new(fmt.wgpu()),
             rec: Recorder::new(ctx, ctx.has_timestamps()),
             textures: TextureCache::default(),

@@ -166,16 +166,21 @@ struct PipelineKey {
 /// it, so a shader error is a [`GpuError::Shader`] with a rendered diagnostic.
 pub struct Pipelines {
     ctx: GpuContext,
+    /// Where the WGSL comes from: `None` = the embedded copies, `Some(dir)` = `dir/*.wgsl`
+    /// read at run time (hot reload, mutation testing).
+    shader_dir: Option<std::path::PathBuf>,
     modules: HashMap<&'static str, wgpu::ShaderModule>,
     layouts: HashMap<&'static str, (wgpu::BindGroupLayout, wgpu::PipelineLayout)>,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
 }
 
 impl Pipelines {
-    /// An empty cache on `ctx`'s device.
-    pub fn new(ctx: &GpuContext) -> Self {
+    /// An empty cache on `ctx`'s device, with shaders from `shader_dir` (or the embedded
+    /// copies when `None`).
+    pub fn new(ctx: &GpuContext, shader_dir: Option<std::path::PathBuf>) -> Self {
         Pipelines {
             ctx: ctx.clone(),
+            shader_dir,
             modules: HashMap::new(),
             layouts: HashMap::new(),
             pipelines: HashMap::new(),
@@ -187,7 +192,14 @@ impl Pipelines {
             return Ok(m.clone());
         }
         let caps = shader::naga_capabilities(self.ctx.device.features());
-        let composed = shader::compose_and_validate(file, caps)?;
+        let composed = match &self.shader_dir {
+            None => shader::compose_and_validate(file, caps)?,
+            Some(dir) => {
+                let c = shader::compose_from_dir(dir, file)?;
+                shader::validate(&c, caps).map_err(|d| d.into_error())?;
+                c
+            }
+        };
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let m = self.ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(file),
