@@ -177,6 +177,8 @@ pub fn pixel_uv<F: Float>(x: u32, y: u32, width: u32, height: u32) -> [F; 2] {
 /// WGSL twin: none; the scale is sanitised on the host before upload.
 #[inline]
 pub fn sanitize_texture_scale<F: Float>(scale: F) -> F {
+    // Written negated on purpose: NaN fails `scale > 0`, so NaN takes this branch too.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     if !(scale > F::ZERO) {
         F::ONE
     } else {
