@@ -1,15 +1,18 @@
 //! `cargo xtask ci`: every CI step in order, one summary line each, e.g.
 //!
 //! ```text
+//! validate: 19 passed, 0 failed (0.1 s)
 //! tidy: 7 passed, 0 failed (0.1 s)
-//! golden: 16 passed, 0 failed (9.8 s)
-//! ci: 2 passed, 0 failed (9.9 s)
+//! prop: 7 passed, 0 failed (70.2 s)
+//! golden: 18 passed, 0 failed (9.8 s)
+//! ci: 4 passed, 0 failed (80.3 s)
 //! ```
 //!
 //! A step is a [`Step`]: a name and a function that runs it and returns its counts. All
 //! steps run even when one fails (so one run shows everything), and the command fails if
-//! any did. To add a step — `validate` before `tidy`, `prop` before `golden`, as issue 4
-//! orders them — add its module and one entry to [`STEPS`].
+//! any did. The order is issue 4's: `validate` (naga + layout reflection, then the parity
+//! checks of `tidy`), `prop` at CI size ([`crate::prop::CI_CASES`] cases per pass, plus the
+//! whole frame), then `golden`. To add a step, add its module and one entry to [`STEPS`].
 
 use std::time::{Duration, Instant};
 
@@ -36,12 +39,18 @@ pub struct Step {
 
 /// The steps, in order.
 pub const STEPS: &[Step] = &[
-    // { name: "validate", run: validate_step } — naga validation + layout reflection (issue 4 §1).
+    Step {
+        name: "validate",
+        run: validate_step,
+    },
     Step {
         name: "tidy",
         run: tidy_step,
     },
-    // { name: "prop", run: prop_step } — GPU-vs-mirror properties at CI size (issue 4 §2).
+    Step {
+        name: "prop",
+        run: prop_step,
+    },
     Step {
         name: "golden",
         run: golden_step,
@@ -108,6 +117,28 @@ fn tidy_step() -> Result<Outcome> {
         }
     }
     Ok(outcome)
+}
+
+fn validate_step() -> Result<Outcome> {
+    let root = crate::paths::root();
+    let report = crate::validate::run(&root, &crate::validate::default_shader_dir(&root));
+    for p in report.problems() {
+        eprintln!("validate {p}");
+    }
+    Ok(Outcome {
+        passed: report.passed(),
+        failed: report.failed(),
+        skipped: 0,
+    })
+}
+
+fn prop_step() -> Result<Outcome> {
+    let summary = crate::prop::run(&crate::prop::Config::default())?;
+    Ok(Outcome {
+        passed: summary.passed(),
+        failed: summary.failed(),
+        skipped: summary.skipped(),
+    })
 }
 
 fn golden_step() -> Result<Outcome> {

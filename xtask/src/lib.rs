@@ -6,19 +6,25 @@
 //!
 //! | module | command | what |
 //! |---|---|---|
+//! | [`validate`] | `cargo xtask validate` | naga validation of every `shaders/*.wgsl` (composed, requested features' capabilities), reflection vs `passes::LAYOUTS`, parity (via [`tidy`]) |
+//! | [`prop`] | `cargo xtask prop [--cases N] [--seed S] [--pass NAME] [--replay TOKEN]` | differential properties, GPU vs the CPU mirror pass by pass, and the whole frame by FLIP |
 //! | [`golden`] | `cargo xtask golden [--bless] [--filter NAME]` | render every case in `goldens/`, compare with FLIP + abs error, write `target/golden/report.html` |
+//! | [`mutate`] | `cargo xtask mutate [--budget N]` | mutants of the WGSL in a temporary copy, judged by validate, prop and the GPU goldens; the mutation score |
 //! | [`tidy`] | `cargo xtask tidy` | parity checks: passes ↔ shaders ↔ mirrors ↔ goldens, no duplicated WGSL fn, commented tolerances, README ↔ `.ci/run` |
-//! | [`ci`] | `cargo xtask ci` | every step in order, one summary line each |
+//! | [`ci`] | `cargo xtask ci` | every step in order (validate, tidy, prop, golden), one summary line each |
 //!
-//! Commands still to come slot in the same way — a module with a `run` function, a variant
-//! in `main.rs`, and (for the ones CI runs) a [`ci::Step`]: `validate` (naga validation and
-//! layout reflection), `prop` (GPU-vs-mirror differential properties), `mutate`, `bench`.
+//! A new command slots in the same way: a module with a `run` function, a variant in
+//! `main.rs`, and (for the ones CI runs) a [`ci::Step`].
 //!
 //! Shared helpers: [`paths`] (workspace root, target dir, shared models) and [`gpu`] (the
 //! "GPU required means required" rule).
 
+pub mod bench;
 pub mod ci;
 pub mod golden;
 pub mod gpu;
+pub mod mutate;
 pub mod paths;
+pub mod prop;
 pub mod tidy;
+pub mod validate;

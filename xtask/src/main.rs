@@ -31,8 +31,76 @@ enum Cmd {
     /// Parity checks: passes ↔ shaders ↔ CPU mirrors ↔ goldens, duplicated WGSL functions,
     /// tolerance comments, README test command ↔ .ci/run.
     Tidy,
-    /// Every CI step in order (tidy, golden), one summary line each.
+    /// naga validation of every shaders/*.wgsl (composed, with the requested features'
+    /// capabilities), reflection vs the Rust bind group layouts, and the parity checks.
+    Validate {
+        /// Validate the WGSL in DIR instead of shaders/.
+        #[arg(long, value_name = "DIR")]
+        shader_dir: Option<std::path::PathBuf>,
+    },
+    /// Differential property tests, GPU vs the CPU mirror, pass by pass (+ the whole frame).
+    Prop {
+        /// Cases per pass (the deep run: 10000).
+        #[arg(long, default_value_t = xtask::prop::CI_CASES)]
+        cases: u32,
+        /// Seed (each pass derives its own from it).
+        #[arg(long, default_value_t = xtask::prop::DEFAULT_SEED)]
+        seed: u64,
+        /// Only this pass (repeatable): geometry, wobble, edge, pigment, paper, fused, frame.
+        #[arg(long = "pass", value_name = "NAME")]
+        passes: Vec<String>,
+        /// Only this intermediate format (repeatable): rgba8unorm, rgba16float, rgba32float.
+        #[arg(long = "format", value_name = "F")]
+        formats: Vec<inkwash_gpu::IntermediateFormat>,
+        /// Read the WGSL from DIR at run time instead of the embedded shaders.
+        #[arg(long, value_name = "DIR")]
+        shader_dir: Option<std::path::PathBuf>,
+        /// Rerun exactly one case, from the token a failure printed (or @FILE).
+        #[arg(long, value_name = "TOKEN", conflicts_with_all = ["cases", "seed", "passes", "formats"])]
+        replay: Option<String>,
+        /// The whole-frame check renders the teapot only, not ../shared/models.
+        #[arg(long)]
+        no_models: bool,
+    },
+    /// Mutation testing of the WGSL (in a temporary copy): how many mutants the tests kill.
+    Mutate {
+        /// Run at most N mutants, spread evenly over all of them.
+        #[arg(long, value_name = "N")]
+        budget: Option<usize>,
+        /// Only mutants whose description (file:line:col (fn) op `a` → `b`) contains TEXT.
+        #[arg(long, value_name = "TEXT")]
+        filter: Option<String>,
+        /// Prop cases per pass per mutant.
+        #[arg(long, default_value_t = 48)]
+        cases: u32,
+        /// Skip the golden cases (prop only).
+        #[arg(long)]
+        no_goldens: bool,
+        /// List the mutants and stop.
+        #[arg(long)]
+        list: bool,
+    },
+    /// Every CI step in order (validate, tidy, prop, golden), one summary line each.
     Ci,
+    /// Run time against error for every variant, the performance targets, scaling, a peer;
+    /// writes target/bench/report.md (+ .json, time_vs_error.png, scaling.png).
+    Bench {
+        /// Fewer frames, no 4K / 1M-triangle cases.
+        #[arg(long)]
+        quick: bool,
+        /// Frames timed per configuration.
+        #[arg(long, default_value_t = 12)]
+        frames: u32,
+        /// Save this run as target/bench/baselines/NAME.json.
+        #[arg(long, value_name = "NAME")]
+        save_baseline: Option<String>,
+        /// Flag passes > 10% slower (as ratios to the copy floor) than baseline NAME.
+        #[arg(long, value_name = "NAME")]
+        baseline: Option<String>,
+        /// Skip the OpenCV comparison.
+        #[arg(long)]
+        no_peer: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -44,7 +112,38 @@ fn main() -> ExitCode {
             regen_inputs,
         } => golden(bless, filter, regen_inputs),
         Cmd::Tidy => tidy(),
+        Cmd::Validate { shader_dir } => validate(shader_dir),
+        Cmd::Prop {
+            cases,
+            seed,
+            passes,
+            formats,
+            shader_dir,
+            replay,
+            no_models,
+        } => prop(cases, seed, passes, formats, shader_dir, replay, no_models),
+        Cmd::Mutate {
+            budget,
+            filter,
+            cases,
+            no_goldens,
+            list,
+        } => mutate(budget, filter, cases, !no_goldens, list),
         Cmd::Ci => Ok(xtask::ci::run()),
+        Cmd::Bench {
+            quick,
+            frames,
+            save_baseline,
+            baseline,
+            no_peer,
+        } => bench(xtask::bench::Options {
+            quick,
+            frames,
+            save_baseline,
+            baseline,
+            peer: !no_peer,
+            ..Default::default()
+        }),
     };
     match ok {
         Ok(true) => ExitCode::SUCCESS,
@@ -75,6 +174,102 @@ fn golden(bless: bool, filter: Option<String>, regen_inputs: bool) -> anyhow::Re
         println!("to accept the new images (after looking at them in the report): cargo xtask golden --bless");
     }
     Ok(summary.ok())
+}
+
+fn bench(opts: xtask::bench::Options) -> anyhow::Result<bool> {
+    let r = xtask::bench::run(&opts)?;
+    for t in &r.targets {
+        println!(
+            "target {}: {} — {}",
+            t.id,
+            if t.met { "met" } else { "NOT met" },
+            t.measured
+        );
+    }
+    for x in &r.regressions {
+        println!("regression: {x}");
+    }
+    println!("report: {}", xtask::paths::display(&opts.out.join("report.md")));
+    Ok(r.regressions.is_empty())
+}
+
+fn validate(shader_dir: Option<std::path::PathBuf>) -> anyhow::Result<bool> {
+    let root = xtask::paths::root();
+    let dir = shader_dir.unwrap_or_else(|| xtask::validate::default_shader_dir(&root));
+    let report = xtask::validate::run(&root, &dir);
+    xtask::validate::print(&report);
+    Ok(report.failed() == 0)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn prop(
+    cases: u32,
+    seed: u64,
+    passes: Vec<String>,
+    formats: Vec<inkwash_gpu::IntermediateFormat>,
+    shader_dir: Option<std::path::PathBuf>,
+    replay: Option<String>,
+    no_models: bool,
+) -> anyhow::Result<bool> {
+    use xtask::prop;
+    if let Some(token) = replay {
+        let r = prop::replay(&token, shader_dir, xtask::gpu::required())?;
+        if let prop::Status::Fail(report) = &r.status {
+            println!("{report}");
+        }
+        println!("{}", r.line());
+        return Ok(matches!(r.status, prop::Status::Pass));
+    }
+    let cfg = prop::Config {
+        cases,
+        seed,
+        passes: if passes.is_empty() {
+            prop::PASSES.iter().map(|s| s.to_string()).collect()
+        } else {
+            passes
+        },
+        shader_dir,
+        formats: (!formats.is_empty()).then_some(formats),
+        models: !no_models,
+        ..prop::Config::default()
+    };
+    let summary = prop::run(&cfg)?;
+    println!();
+    for r in &summary.results {
+        println!("{}", r.line());
+    }
+    println!(
+        "prop: {} passed, {} failed, {} skipped ({:.1} s, {})",
+        summary.passed(),
+        summary.failed(),
+        summary.skipped(),
+        summary.elapsed.as_secs_f64(),
+        summary.adapter
+    );
+    Ok(summary.failed() == 0)
+}
+
+fn mutate(budget: Option<usize>, filter: Option<String>, cases: u32, goldens: bool, list: bool) -> anyhow::Result<bool> {
+    let opts = xtask::mutate::Options {
+        budget,
+        filter,
+        cases,
+        goldens,
+        ..Default::default()
+    };
+    if list {
+        let all = xtask::mutate::mutants(&opts.shaders)?;
+        for m in &all {
+            if opts.filter.as_ref().is_none_or(|f| m.describe().contains(f.as_str())) {
+                println!("{}", m.describe());
+            }
+        }
+        println!("{} mutants", all.len());
+        return Ok(true);
+    }
+    let report = xtask::mutate::run(&opts)?;
+    print!("{}", report.summary());
+    Ok(report.missing() == 0 && report.errors() == 0)
 }
 
 fn tidy() -> anyhow::Result<bool> {

@@ -173,12 +173,19 @@ impl Summary {
 /// Returns an error only when the cases cannot be read or the report cannot be written; a
 /// failing case is in the [`Summary`].
 pub fn run(opts: &Options) -> Result<Summary> {
+    run_with(opts, Engines::default(), &|_| true)
+}
+
+/// [`run`] with the given engines and only the cases `keep` selects (`cargo xtask mutate`
+/// renders the GPU cases with [`Engines::with_shader_dir`]).
+pub fn run_with(opts: &Options, mut engines: Engines, keep: &dyn Fn(&Case) -> bool) -> Result<Summary> {
     let start = Instant::now();
     let cases = case::load_all(&opts.goldens)?;
     let selected: Vec<Case> = match &opts.filter {
         Some(f) => cases.into_iter().filter(|c| c.name.contains(f.as_str())).collect(),
         None => cases,
     };
+    let selected: Vec<Case> = selected.into_iter().filter(|c| keep(c)).collect();
     if selected.is_empty() {
         match &opts.filter {
             Some(f) => bail!(
@@ -194,7 +201,6 @@ pub fn run(opts: &Options) -> Result<Summary> {
             eprintln!("golden: wrote missing input {}", crate::paths::display(&path));
         }
     }
-    let mut engines = Engines::default();
     let mut results = Vec::new();
     for case in selected {
         let result = run_case(case, opts, &mut engines);
@@ -257,6 +263,17 @@ pub struct Engines {
 }
 
 impl Engines {
+    /// Engines whose GPU renderer reads its WGSL from `dir` at run time
+    /// (`GpuRenderer::with_shader_dir`, default options); the CPU engine is the usual one.
+    pub fn with_shader_dir(dir: &Path) -> Engines {
+        let gpu = (|| -> Result<Engine> {
+            let ctx = inkwash_gpu::GpuContext::new()?;
+            let r = inkwash_gpu::GpuRenderer::with_shader_dir(&ctx, inkwash_gpu::RenderOptions::default(), dir)?;
+            Ok(Engine::Gpu(Box::new(r)))
+        })();
+        Engines { cpu: None, gpu: Some(gpu) }
+    }
+
     /// The engine for `backend`, created on first use.
     pub fn get(&mut self, backend: CaseBackend) -> Result<&mut Engine> {
         let make = |b: CaseBackend| {

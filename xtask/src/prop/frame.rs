@@ -1,0 +1,176 @@
+//! The whole frame, CPU reference (`inkwash_math::reference::render`, f32) against the GPU
+//! (`GpuRenderer::render`, the default rgba16float intermediates, multipass and fused), on
+//! the teapot and every shared model (`../shared/models/*.obj`), both styles, default
+//! parameters. Compared with FLIP (nv-flip, through [`crate::golden::compare`]) plus a
+//! per-channel absolute-error histogram.
+//!
+//! Pass by pass the GPU matches the mirror (the other properties); what is left here is
+//! rasterisation: the GPU's fixed-point rasteriser and the CPU's f32 edge functions may
+//! disagree about coverage of a silhouette pixel, and the wobble and edge detector spread
+//! such a pixel over a few neighbours. Hence a perceptual bound plus a histogram bound, not
+//! a per-texel one. The thresholds ([`FLIP_MEAN_MAX`], [`FLIP_P99_MAX`],
+//! [`OVER_2_LSB_MAX`], [`OVER_32_LSB_MAX`]) are stated for Mesa lavapipe 22.3.6 (llvmpipe,
+//! Vulkan) with the measured values next to them.
+
+use std::path::PathBuf;
+
+use inkwash::pipeline::Scene;
+use inkwash_gpu::{FusedKernel, IntermediateFormat, Variant};
+use inkwash_math::reference::{render, to_unorm8, Textures};
+use inkwash_math::texture::ProceduralTextures;
+use inkwash_math::{Params, Style};
+
+use super::Gpu;
+use crate::golden::compare::{self, bucket_label, Metrics, HISTOGRAM_BUCKETS};
+
+/// Largest FLIP mean. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), 192×144: ≤ 0.0021 measured
+/// over the teapot and the five shared models in both styles (ogre ink the worst).
+pub const FLIP_MEAN_MAX: f64 = 0.006;
+/// Largest FLIP 99th percentile. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan): ≤ 0.07 measured
+/// (silhouette pixels covered differently).
+pub const FLIP_P99_MAX: f64 = 0.2;
+/// Largest fraction of channel values more than 2/255 off. Mesa lavapipe 22.3.6 (llvmpipe,
+/// Vulkan): ≤ 0.6% measured (the README's "fewer than 2% of pixels").
+pub const OVER_2_LSB_MAX: f64 = 0.02;
+/// Largest fraction of channel values more than 31/255 off (a whole coverage flip on a
+/// high-contrast silhouette). Mesa lavapipe 22.3.6 (llvmpipe, Vulkan): ≤ 0.25% measured.
+pub const OVER_32_LSB_MAX: f64 = 0.008;
+
+/// The scenes: the teapot, and with `models` every `.obj` in the shared models directory.
+pub fn scenes(models: bool) -> Vec<(String, String)> {
+    let mut v = vec![("teapot".to_string(), "teapot".to_string())];
+    if models {
+        let dir = crate::paths::shared_models();
+        let mut objs: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .map(|rd| {
+                rd.filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|e| e == "obj"))
+                    .collect()
+            })
+            .unwrap_or_default();
+        objs.sort();
+        for p in objs {
+            let name = p.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+            v.push((name, p.display().to_string()));
+        }
+    }
+    v
+}
+
+/// One scene × style × variant's result.
+pub struct FrameResult {
+    /// `teapot watercolour multipass`.
+    pub name: String,
+    /// The metrics (CPU as the expected image).
+    pub metrics: Metrics,
+    /// Fraction of channel values > 2 LSB off.
+    pub over_2: f64,
+    /// Fraction of channel values > 31 LSB off.
+    pub over_32: f64,
+    /// The bounds violated (empty: pass).
+    pub violations: Vec<String>,
+}
+
+impl FrameResult {
+    /// One summary line.
+    pub fn line(&self) -> String {
+        format!(
+            "{:<34} flip mean {:.5} p99 {:.4}  >2 LSB {:.3}%  >31 LSB {:.3}%  max {:.0}",
+            self.name,
+            self.metrics.flip_mean,
+            self.metrics.flip_p99,
+            100.0 * self.over_2,
+            100.0 * self.over_32,
+            self.metrics.max_abs
+        )
+    }
+
+    /// The histogram, one row per channel.
+    pub fn histogram(&self) -> String {
+        let mut s = format!("    {:<4}", "");
+        for i in 0..HISTOGRAM_BUCKETS.len() {
+            s += &format!(" {:>8}", bucket_label(i));
+        }
+        for (c, row) in ["R", "G", "B"].iter().zip(&self.metrics.histogram) {
+            s += &format!("\n    {c:<4}");
+            for n in row {
+                s += &format!(" {n:>8}");
+            }
+        }
+        s
+    }
+}
+
+fn over(m: &Metrics, min_err: u8) -> f64 {
+    let mut n = 0u64;
+    let mut total = 0u64;
+    for row in &m.histogram {
+        for (i, &count) in row.iter().enumerate() {
+            total += count;
+            // Bucket i holds errors (HISTOGRAM_BUCKETS[i-1], HISTOGRAM_BUCKETS[i]].
+            let lo = if i == 0 { 0 } else { HISTOGRAM_BUCKETS[i - 1] + 1 };
+            if lo > min_err {
+                n += count;
+            }
+        }
+    }
+    if total == 0 {
+        0.0
+    } else {
+        n as f64 / total as f64
+    }
+}
+
+/// Renders one scene on both sides and compares.
+pub fn check_scene(gpu: &mut Gpu, name: &str, spec: &str, size: (u32, u32)) -> Result<Vec<FrameResult>, String> {
+    let (w, h) = size;
+    let scene = Scene::load(spec, w, h).map_err(|e| format!("{name}: {e:#}"))?;
+    let mut out = Vec::new();
+    for style in [Style::Watercolour, Style::Ink] {
+        let params = Params::for_style(style);
+        let textures = ProceduralTextures::generate(w, h, params.seed);
+        let cpu = render::<f32>(
+            scene.triangles(),
+            &scene.raster,
+            &params,
+            &Textures::from_procedural(&textures),
+        );
+        let cpu8 = image::RgbImage::from_fn(w, h, |x, y| image::Rgb(cpu.output().get(x, y).map(to_unorm8)));
+        for variant in [Variant::Multipass, Variant::Fused] {
+            let r = gpu
+                .renderer_with(IntermediateFormat::Rgba16Float, variant, FusedKernel::default())
+                .map_err(|e| format!("renderer: {e:#}"))?;
+            let frame = r
+                .render(scene.triangles(), &scene.raster, &params, &textures)
+                .map_err(|e| format!("{name}: GPU render: {e}"))?;
+            let gpu8 = image::DynamicImage::ImageRgba8(frame.output).into_rgb8();
+            let (metrics, _) = compare::compare(&cpu8, &gpu8);
+            let (over_2, over_32) = (over(&metrics, 2), over(&metrics, 31));
+            let mut violations = Vec::new();
+            if metrics.flip_mean > FLIP_MEAN_MAX {
+                violations.push(format!("flip mean {:.5} > {FLIP_MEAN_MAX}", metrics.flip_mean));
+            }
+            if metrics.flip_p99 > FLIP_P99_MAX {
+                violations.push(format!("flip p99 {:.4} > {FLIP_P99_MAX}", metrics.flip_p99));
+            }
+            if over_2 > OVER_2_LSB_MAX {
+                violations.push(format!("{:.3}% of channel values > 2 LSB off (max {:.1}%)", 100.0 * over_2, 100.0 * OVER_2_LSB_MAX));
+            }
+            if over_32 > OVER_32_LSB_MAX {
+                violations.push(format!(
+                    "{:.3}% of channel values > 31 LSB off (max {:.1}%)",
+                    100.0 * over_32,
+                    100.0 * OVER_32_LSB_MAX
+                ));
+            }
+            out.push(FrameResult {
+                name: format!("{name} {} {}", style.name(), variant.name()),
+                metrics,
+                over_2,
+                over_32,
+                violations,
+            });
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,322 @@
+//! proptest strategies: colours, images, textures and parameters, over their ranges and
+//! beyond them.
+//!
+//! - Colours hit exactly 0, exactly 1, 1 − 1 ULP (of f32 and of f16), 254/255, 0.5, any
+//!   byte/255, uniform [0, 1] and out-of-range values; for float intermediate formats
+//!   (which can hold them) also NaN (several payloads, quiet and signalling), ±∞, ±10³⁰,
+//!   a denormal and −0.
+//! - Images are 1×1 to 64×64 (odd sizes included, small ones favoured), painted from a
+//!   small palette plus free pixels, so flat regions (edge measure exactly 0) and edges both
+//!   occur.
+//! - Textures are the procedural ones at a random size and seed, or random bytes biased to
+//!   0, 1, 127, 128, 254, 255 (so a bilinear grey of exactly 0.5 is reachable).
+//! - Parameters: the identities (D = 0, d = 1, β = 0, s = 0), typical ranges, extremes
+//!   (d and β up to ±10⁶, ±10³⁰, ±∞, NaN; D up to 10⁴ so samples land far outside the
+//!   image; thresholds 0, 1, negative, NaN and *within a few ULP of an actual edge measure
+//!   of the image*), texture scales 1 (the single-load shader path), 0.5, 1/3, log-uniform
+//!   over [2⁻¹⁰, 2¹⁰] and invalid ones.
+
+use inkwash_math::image::Image;
+use inkwash_math::texture::ProceduralTextures;
+use proptest::prelude::*;
+use proptest::sample::select;
+
+/// 1 − 1 ULP in f32.
+pub const ONE_MINUS_ULP32: f32 = 0.999_999_94;
+/// 1 − 1 ULP in binary16 (1 − 2⁻¹¹).
+pub const ONE_MINUS_ULP16: f32 = 0.999_511_7;
+
+/// NaNs with different payloads (quiet, signalling-pattern, negative, all-ones).
+pub const NANS: [u32; 4] = [0x7fc0_0000, 0x7f80_0001, 0xffc0_0000, 0x7fff_ffff];
+
+fn specials(v: &'static [f32]) -> BoxedStrategy<f32> {
+    select(v.to_vec()).boxed()
+}
+
+fn signed(mag: impl Strategy<Value = f32> + 'static) -> BoxedStrategy<f32> {
+    (mag, any::<bool>())
+        .prop_map(|(m, neg)| if neg { -m } else { m })
+        .boxed()
+}
+
+/// One colour channel. `float_format`: the intermediate format can hold NaN/∞.
+pub fn channel(float_format: bool) -> BoxedStrategy<f32> {
+    let base = prop_oneof![
+        4 => Just(0.0f32),
+        4 => Just(1.0f32),
+        2 => specials(&[ONE_MINUS_ULP32, ONE_MINUS_ULP16, 254.0 / 255.0, 0.5, 1.0 / 255.0]),
+        6 => any::<u8>().prop_map(|b| f32::from(b) / 255.0),
+        10 => 0.0f32..=1.0f32,
+        2 => -0.5f32..1.5f32,
+    ]
+    .boxed();
+    if !float_format {
+        return base;
+    }
+    prop_oneof![
+        30 => base,
+        2 => select(NANS.to_vec()).prop_map(f32::from_bits),
+        2 => specials(&[f32::INFINITY, f32::NEG_INFINITY]),
+        1 => specials(&[1e30, -1e30, 3.0, -2.0]),
+        1 => specials(&[1e-40, -0.0, f32::MIN_POSITIVE]),
+    ]
+    .boxed()
+}
+
+/// An RGB colour: three channels, a grey, or pure white.
+pub fn colour(float_format: bool) -> BoxedStrategy<[f32; 3]> {
+    prop_oneof![
+        6 => (channel(float_format), channel(float_format), channel(float_format)).prop_map(|(r, g, b)| [r, g, b]),
+        2 => channel(float_format).prop_map(|v| [v, v, v]),
+        2 => Just([1.0f32; 3]),
+        1 => Just([0.0f32; 3]),
+    ]
+    .boxed()
+}
+
+/// Image sizes: 1..=64 on each side, mostly small (fast), odd sizes as likely as even.
+pub fn size() -> BoxedStrategy<(u32, u32)> {
+    prop_oneof![
+        6 => (1u32..=12, 1u32..=12),
+        3 => (1u32..=64, 1u32..=64),
+        1 => (prop_oneof![Just(1u32), Just(2), Just(63), Just(64)], prop_oneof![Just(1u32), Just(3), Just(64)]),
+    ]
+    .boxed()
+}
+
+#[derive(Clone, Debug)]
+enum Px {
+    Palette(usize),
+    Own([f32; 3]),
+}
+
+/// A colour image of `w × h` from a palette of up to 4 colours plus free pixels.
+pub fn image_of(w: u32, h: u32, float_format: bool) -> BoxedStrategy<Image<[f32; 3]>> {
+    let n = (w * h) as usize;
+    let px = prop_oneof![
+        3 => (0usize..4).prop_map(Px::Palette),
+        1 => colour(float_format).prop_map(Px::Own),
+    ];
+    (proptest::collection::vec(colour(float_format), 1..=4), proptest::collection::vec(px, n))
+        .prop_map(move |(pal, pxs)| Image {
+            width: w,
+            height: h,
+            data: pxs
+                .into_iter()
+                .map(|p| match p {
+                    Px::Palette(i) => pal[i % pal.len()],
+                    Px::Own(c) => c,
+                })
+                .collect(),
+        })
+        .boxed()
+}
+
+/// An image of any [`size`].
+pub fn image(float_format: bool) -> BoxedStrategy<Image<[f32; 3]>> {
+    size()
+        .prop_flat_map(move |(w, h)| image_of(w, h, float_format))
+        .boxed()
+}
+
+fn texture_byte() -> BoxedStrategy<u8> {
+    prop_oneof![
+        3 => select(vec![0u8, 1, 127, 128, 254, 255]),
+        5 => any::<u8>(),
+    ]
+    .boxed()
+}
+
+fn grey_texture() -> BoxedStrategy<Image<u8>> {
+    (1u32..=9, 1u32..=9)
+        .prop_flat_map(|(w, h)| {
+            proptest::collection::vec(texture_byte(), (w * h) as usize).prop_map(move |data| Image {
+                width: w,
+                height: h,
+                data,
+            })
+        })
+        .boxed()
+}
+
+fn normal_texture() -> BoxedStrategy<Image<[u8; 4]>> {
+    (1u32..=9, 1u32..=9)
+        .prop_flat_map(|(w, h)| {
+            let texel = prop_oneof![
+                2 => Just([128u8, 128, 255, 255]),
+                1 => Just([127u8, 128, 128, 255]),
+                6 => (texture_byte(), texture_byte(), texture_byte()).prop_map(|(r, g, b)| [r, g, b, 255]),
+            ];
+            proptest::collection::vec(texel, (w * h) as usize).prop_map(move |data| Image {
+                width: w,
+                height: h,
+                data,
+            })
+        })
+        .boxed()
+}
+
+/// The three effect textures.
+pub fn textures() -> BoxedStrategy<ProceduralTextures> {
+    prop_oneof![
+        1 => (1u32..=24, 1u32..=24, 0u64..1000).prop_map(|(w, h, s)| ProceduralTextures::generate(w, h, s)),
+        1 => (grey_texture(), grey_texture(), normal_texture()).prop_map(|(paper, turbulence, normals)| ProceduralTextures {
+            paper,
+            turbulence,
+            normals,
+        }),
+    ]
+    .boxed()
+}
+
+fn non_finite() -> BoxedStrategy<f32> {
+    specials(&[1e30, -1e30, f32::INFINITY, f32::NEG_INFINITY, f32::NAN])
+}
+
+/// Wobble D.
+pub fn wobble() -> BoxedStrategy<f32> {
+    prop_oneof![
+        3 => Just(0.0f32),
+        3 => signed(0.0f32..0.05),
+        2 => signed(0.05f32..2.0),
+        1 => signed(2.0f32..1e4),
+        1 => non_finite(),
+    ]
+    .boxed()
+}
+
+/// Edge threshold (see [`near_measure`] for thresholds at an actual measure).
+pub fn threshold() -> BoxedStrategy<f32> {
+    prop_oneof![
+        3 => Just(0.0f32),
+        2 => Just(1.0f32),
+        4 => 0.0f32..0.3,
+        2 => 0.0f32..=1.0,
+        1 => specials(&[-1.0, 2.0, f32::NAN, f32::MIN_POSITIVE, ONE_MINUS_ULP32]),
+    ]
+    .boxed()
+}
+
+/// Edge density d.
+pub fn density() -> BoxedStrategy<f32> {
+    prop_oneof![
+        2 => Just(1.0f32),
+        4 => 0.0f32..3.0,
+        2 => -3.0f32..8.0,
+        1 => signed(8.0f32..1e6),
+        1 => non_finite(),
+        1 => specials(&[0.0, 2.0, -1.0]),
+    ]
+    .boxed()
+}
+
+/// A β.
+pub fn beta() -> BoxedStrategy<f32> {
+    prop_oneof![
+        2 => Just(0.0f32),
+        4 => -2.0f32..2.0,
+        1 => signed(2.0f32..1e6),
+        1 => non_finite(),
+    ]
+    .boxed()
+}
+
+/// Paper strength s.
+pub fn strength() -> BoxedStrategy<f32> {
+    prop_oneof![
+        2 => Just(0.0f32),
+        1 => Just(1.0f32),
+        3 => 0.0f32..=1.0,
+        2 => -3.0f32..3.0,
+        1 => signed(3.0f32..1e6),
+        1 => non_finite(),
+    ]
+    .boxed()
+}
+
+/// A direction (normalised on the host): unit-ish, zero, NaN, huge.
+pub fn direction() -> BoxedStrategy<[f32; 3]> {
+    prop_oneof![
+        2 => Just([0.0f32, 0.0, 1.0]),
+        5 => (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0).prop_map(|(x, y, z)| [x, y, z]),
+        1 => specials(&[0.0, f32::NAN, 1e30, -1e-30]).prop_map(|v| [v, 0.5, 0.0]),
+        1 => Just([0.0f32; 3]),
+    ]
+    .boxed()
+}
+
+/// Texture scale.
+pub fn texture_scale() -> BoxedStrategy<f32> {
+    prop_oneof![
+        8 => Just(1.0f32),
+        3 => specials(&[0.5, 2.0, 1.0 / 3.0, 3.0, 0.37, 1.0 / 1024.0, 1024.0]),
+        3 => (-10.0f32..10.0).prop_map(f32::exp2),
+        1 => specials(&[0.0, -1.0, f32::NAN, 1e9, 1e-9, f32::INFINITY]),
+    ]
+    .boxed()
+}
+
+/// The post parameters (the shading ones stay at their defaults).
+#[derive(Clone, Copy, Debug)]
+pub struct Post {
+    /// D.
+    pub wobble: f32,
+    /// Centred wobble.
+    pub centred: bool,
+    /// Edge threshold.
+    pub threshold: f32,
+    /// Edge density.
+    pub density: f32,
+    /// Turbulence β.
+    pub turbulence: f32,
+    /// Dispersion β.
+    pub dispersion: f32,
+    /// Paper strength.
+    pub strength: f32,
+    /// Paper light.
+    pub light: [f32; 3],
+    /// Texture scale.
+    pub scale: f32,
+}
+
+/// Every post parameter.
+pub fn post() -> BoxedStrategy<Post> {
+    (
+        (wobble(), any::<bool>(), threshold(), density()),
+        (beta(), beta(), strength(), direction(), texture_scale()),
+    )
+        .prop_map(|((wobble, centred, threshold, density), (turbulence, dispersion, strength, light, scale))| Post {
+            wobble,
+            centred,
+            threshold,
+            density,
+            turbulence,
+            dispersion,
+            strength,
+            light,
+            scale,
+        })
+        .boxed()
+}
+
+/// The f32 edge measure of pixel `i` of `img` (as the CPU mirror computes it), moved by
+/// `ulps` ULPs: a threshold on which the decision is within rounding.
+pub fn near_measure(img: &Image<[f32; 3]>, i: usize, ulps: i32) -> f32 {
+    let (x, y) = ((i as u32) % img.width, (i as u32) / img.width);
+    let mut n = [[0f32; 3]; 3];
+    for dy in -1i32..=1 {
+        for dx in -1i32..=1 {
+            n[(dy + 1) as usize][(dx + 1) as usize] =
+                inkwash_math::intensity(img.load_clamped(x as i32 + dx, y as i32 + dy));
+        }
+    }
+    let mut m = inkwash_math::edge_measure(n);
+    for _ in 0..ulps.unsigned_abs() {
+        m = if ulps > 0 {
+            super::value::next_up32(m)
+        } else {
+            super::value::next_down32(m)
+        };
+    }
+    m
+}

@@ -1,0 +1,631 @@
+//! The geometry pass, shading isolated from rasterisation: the GPU renders a mesh with the
+//! G-buffer on, and every covered pixel's colour is checked against
+//! `inkwash_math::geometry::shade` re-run on the GPU's OWN interpolated normal and position
+//! (`geometry.normal`, `geometry.position`, both `rgba32float`). Coverage differences
+//! between rasterisers therefore cannot matter; uncovered pixels must be blank paper.
+//!
+//! The oracle follows `shade` in interval arithmetic like the post-pass oracle
+//! ([`super::oracle`]): `normalize_or` (its `len² > 0`, `< PARAM_LIMIT` decision may go
+//! either way near the bounds), `N·L` and `N·V` within 32u and 40u (the normalisations'
+//! `sqrt` and divisions, the dot products; u = 2⁻²⁴), the cel bands (a band is a candidate
+//! when `N·L` may fall in it: thresholds within rounding give two), and the ink tone, which
+//! is monotone in `N·L` and `|N·V|` (so the ends of their intervals bound it; a tiny
+//! silhouette width amplifies an N·V interval into a wide tone interval, as it must). The
+//! interpolated vertex colour of a mesh with one colour is that colour within 4u (relative).
+
+use std::fmt;
+
+use anyhow::{bail, Result};
+use glam::DMat4;
+use inkwash_gpu::{FusedKernel, IntermediateFormat};
+use inkwash_math::geometry::{shade, ShadeParams};
+use inkwash_math::raster::{RasterParams, Triangles};
+use inkwash_math::{Params, Style};
+use proptest::prelude::*;
+use proptest::sample::select;
+
+use super::codec::{Dec, Enc};
+use super::oracle::{clamp01, C3};
+use super::value::{V, U};
+use super::{Gpu, Mismatch, Texel};
+
+/// Relative error of the interpolated value of an attribute that is the same at every
+/// vertex. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan): up to 18u (u = 2⁻²⁴) observed with
+/// perspective; the bound is 256u ≈ 1.5e-5. Rasterisation, not shading: only the vertex
+/// colour carries it (normal and position are read back from the G-buffer).
+pub const INTERP_REL: f64 = 256.0 * U;
+
+/// One geometry case.
+#[derive(Clone)]
+pub struct GeoCase {
+    /// The colour target's format.
+    pub format: IntermediateFormat,
+    /// Target size.
+    pub width: u32,
+    /// Target size.
+    pub height: u32,
+    /// Vertex positions.
+    pub positions: Vec<[f32; 3]>,
+    /// Vertex normals (any length, zero included).
+    pub normals: Vec<[f32; 3]>,
+    /// The one vertex colour of every vertex (alpha 0: the paint colour; 1: its own).
+    pub vertex_color: [f32; 4],
+    /// Triangle list.
+    pub indices: Vec<u32>,
+    /// World → view.
+    pub view: DMat4,
+    /// View → clip.
+    pub proj: DMat4,
+    /// Back-face culling.
+    pub cull: bool,
+    /// Shading parameters (post parameters are the identity: not part of this check).
+    pub params: Params,
+}
+
+impl fmt::Debug for GeoCase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = &self.params;
+        writeln!(
+            f,
+            "geometry pass, {} colour target, {}×{}, {} triangle(s), cull {}",
+            self.format.name(),
+            self.width,
+            self.height,
+            self.indices.len() / 3,
+            self.cull
+        )?;
+        writeln!(
+            f,
+            "  params: style {}, color {:?}, light {:?}, cel_thresholds {:?}, cel_scales {:?}, silhouette_width {:?}, ink_darkness {:?}",
+            p.style.name(),
+            p.color,
+            p.light,
+            p.cel_thresholds,
+            p.cel_scales,
+            p.silhouette_width,
+            p.ink_darkness
+        )?;
+        writeln!(f, "  vertex colour {:?}", self.vertex_color)?;
+        if self.positions.len() <= 24 {
+            for (i, (p, n)) in self.positions.iter().zip(&self.normals).enumerate() {
+                writeln!(f, "  v{i}: position {p:?} normal {n:?}")?;
+            }
+            writeln!(f, "  indices {:?}", self.indices)?;
+        }
+        writeln!(
+            f,
+            "  view {:?}\n  proj {:?}",
+            self.view.to_cols_array(),
+            self.proj.to_cols_array()
+        )
+    }
+}
+
+impl GeoCase {
+    /// The replay token.
+    pub fn encode(&self) -> String {
+        let mut e = Enc::default();
+        e.u8(IntermediateFormat::ALL.iter().position(|f| *f == self.format).unwrap_or(0) as u8);
+        e.u32(self.width);
+        e.u32(self.height);
+        e.u32(self.positions.len() as u32);
+        for (p, n) in self.positions.iter().zip(&self.normals) {
+            for v in p.iter().chain(n) {
+                e.f32(*v);
+            }
+        }
+        for v in self.vertex_color {
+            e.f32(v);
+        }
+        e.u32(self.indices.len() as u32);
+        for i in &self.indices {
+            e.u32(*i);
+        }
+        for v in self.view.to_cols_array().iter().chain(&self.proj.to_cols_array()) {
+            e.f64(*v);
+        }
+        e.u8(u8::from(self.cull));
+        let p = &self.params;
+        e.u8(u8::from(p.style == Style::Ink));
+        for v in p
+            .color
+            .iter()
+            .chain(&p.light)
+            .chain(&p.cel_thresholds)
+            .chain(&p.cel_scales)
+            .chain([&p.silhouette_width, &p.ink_darkness])
+        {
+            e.f32(*v);
+        }
+        e.token("geometry")
+    }
+
+    /// Smaller variants for the final greedy reduction: one triangle fewer, a smaller target.
+    pub fn reductions(&self) -> Vec<GeoCase> {
+        let mut v = Vec::new();
+        let tris = self.indices.len() / 3;
+        if tris > 1 && tris <= 64 {
+            for t in 0..tris {
+                let mut c = self.clone();
+                c.indices.drain(3 * t..3 * t + 3);
+                v.push(c);
+            }
+        }
+        for (w, h) in [(self.width.div_ceil(2), self.height), (self.width, self.height.div_ceil(2))] {
+            if (w, h) != (self.width, self.height) {
+                v.push(GeoCase {
+                    width: w,
+                    height: h,
+                    ..self.clone()
+                });
+            }
+        }
+        v
+    }
+
+    /// Reads a token written by [`GeoCase::encode`].
+    pub fn decode(d: &mut Dec) -> Result<GeoCase> {
+        let format = *IntermediateFormat::ALL
+            .get(d.u8()? as usize)
+            .ok_or_else(|| anyhow::anyhow!("replay token: bad format"))?;
+        let (width, height) = (d.u32()?, d.u32()?);
+        if width == 0 || height == 0 || width > 4096 || height > 4096 {
+            bail!("replay token: bad size");
+        }
+        let nv = d.u32()? as usize;
+        if nv > 1 << 20 {
+            bail!("replay token: too many vertices");
+        }
+        let (mut positions, mut normals) = (Vec::new(), Vec::new());
+        for _ in 0..nv {
+            positions.push([d.f32()?, d.f32()?, d.f32()?]);
+            normals.push([d.f32()?, d.f32()?, d.f32()?]);
+        }
+        let vertex_color = [d.f32()?, d.f32()?, d.f32()?, d.f32()?];
+        let ni = d.u32()? as usize;
+        if ni > 1 << 22 {
+            bail!("replay token: too many indices");
+        }
+        let mut indices = Vec::new();
+        for _ in 0..ni {
+            indices.push(d.u32()?);
+        }
+        let mut m = [0f64; 32];
+        for v in &mut m {
+            *v = d.f64()?;
+        }
+        let cull = d.u8()? == 1;
+        let ink = d.u8()? == 1;
+        let mut f = [0f32; 15];
+        for v in &mut f {
+            *v = d.f32()?;
+        }
+        d.finish()?;
+        let mut view = [0f64; 16];
+        view.copy_from_slice(&m[..16]);
+        let mut proj = [0f64; 16];
+        proj.copy_from_slice(&m[16..]);
+        Ok(GeoCase {
+            format,
+            width,
+            height,
+            positions,
+            normals,
+            vertex_color,
+            indices,
+            view: DMat4::from_cols_array(&view),
+            proj: DMat4::from_cols_array(&proj),
+            cull,
+            params: Params {
+                style: if ink { Style::Ink } else { Style::Watercolour },
+                color: [f[0], f[1], f[2]],
+                light: [f[3], f[4], f[5]],
+                cel_thresholds: [f[6], f[7], f[8]],
+                cel_scales: [f[9], f[10], f[11], f[12]],
+                silhouette_width: f[13],
+                ink_darkness: f[14],
+                ..Params::default()
+            }
+            .with_identity_post(),
+        })
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Mesh {
+    positions: Vec<[f32; 3]>,
+    normals: Vec<[f32; 3]>,
+    indices: Vec<u32>,
+    view: DMat4,
+    proj: DMat4,
+    /// The first triangle's normal when it is flat (its N·L is a threshold candidate).
+    flat_normal: Option<[f32; 3]>,
+}
+
+fn normal() -> BoxedStrategy<[f32; 3]> {
+    let dir = (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0);
+    prop_oneof![
+        6 => dir.clone().prop_map(|(x, y, z)| [x, y, z]),
+        1 => (dir, select(vec![1e-3f32, 1e3, 1e-20, 1e20])).prop_map(|((x, y, z), s)| [x * s, y * s, z * s]),
+        1 => Just([0.0f32; 3]),
+        1 => select(vec![[0.0f32, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]),
+    ]
+    .boxed()
+}
+
+/// A soup of 1–6 triangles in NDC (identity view and projection, no perspective), flat or
+/// smooth normals.
+fn soup() -> BoxedStrategy<Mesh> {
+    let vertex = (-1.3f32..1.3, -1.3f32..1.3, 0.02f32..0.98).prop_map(|(x, y, z)| [x, y, z]);
+    let tri = (
+        [vertex.clone(), vertex.clone(), vertex],
+        any::<bool>(),
+        [normal(), normal(), normal()],
+    );
+    proptest::collection::vec(tri, 1..=6)
+        .prop_map(|tris| {
+            let mut m = Mesh {
+                positions: Vec::new(),
+                normals: Vec::new(),
+                indices: Vec::new(),
+                view: DMat4::IDENTITY,
+                proj: DMat4::IDENTITY,
+                flat_normal: None,
+            };
+            for (k, (ps, flat, ns)) in tris.into_iter().enumerate() {
+                for j in 0..3 {
+                    m.indices.push(m.positions.len() as u32);
+                    m.positions.push(ps[j]);
+                    m.normals.push(if flat { ns[0] } else { ns[j] });
+                }
+                if k == 0 && flat {
+                    m.flat_normal = Some(ns[0]);
+                }
+            }
+            m
+        })
+        .boxed()
+}
+
+/// A sphere or torus seen by a framed, orbited perspective camera.
+fn primitive(aspect: f32) -> BoxedStrategy<Mesh> {
+    (any::<bool>(), 3u32..10, 3u32..14, -3.2f32..3.2, -1.4f32..1.4)
+        .prop_map(move |(torus, a, b, yaw, pitch)| {
+            let mesh = if torus {
+                inkwash_scene::torus(a + 3, b, 1.0, 0.35)
+            } else {
+                inkwash_scene::sphere(a, b)
+            };
+            let mut cam = inkwash_scene::framed_camera(&mesh, aspect);
+            cam.orbit(yaw, pitch);
+            Mesh {
+                positions: mesh.positions.clone(),
+                normals: mesh.normals.clone(),
+                indices: mesh.indices.clone(),
+                view: cam.view().as_dmat4(),
+                proj: cam.proj(aspect).as_dmat4(),
+                flat_normal: None,
+            }
+        })
+        .boxed()
+}
+
+fn unit() -> BoxedStrategy<f32> {
+    prop_oneof![
+        2 => Just(0.0f32),
+        2 => Just(1.0f32),
+        6 => 0.0f32..=1.0,
+        1 => -0.5f32..1.5,
+    ]
+    .boxed()
+}
+
+/// The cases, on the given formats.
+pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<GeoCase> {
+    (select(formats), super::gen::size())
+        .prop_flat_map(|(format, (w, h))| {
+            let aspect = w as f32 / h as f32;
+            let mesh = prop_oneof![1 => soup(), 1 => primitive(aspect)];
+            let params = (
+                any::<bool>(),
+                (unit(), unit(), unit()),
+                super::gen::direction(),
+                ((-1.2f32..1.2), (-1.2f32..1.2), (-1.2f32..1.2)),
+                (0.0f32..1.5, 0.0f32..1.5, 0.0f32..1.5, 0.0f32..1.5),
+                prop_oneof![
+                    4 => 0.05f32..1.0,
+                    1 => select(vec![0.0f32, 1e-6, 2e-6, 1e-3, 10.0, f32::NAN, -1.0])
+                ],
+                prop_oneof![4 => 0.0f32..=1.0, 1 => select(vec![0.0f32, 1.0, -1.0, 2.0, f32::NAN])],
+            );
+            (
+                Just(format),
+                Just((w, h)),
+                mesh,
+                params,
+                (any::<bool>(), prop_oneof![2 => Just(false), 1 => Just(true)], (unit(), unit(), unit())),
+                (0u8..6, 0usize..3, -2i32..=2),
+            )
+        })
+        .prop_map(
+            |(format, (w, h), mesh, (ink, color, light, t, s, width, dark), (cull, own, vc), (tpick, tk, ulps))| {
+                let mut thresholds = [t.0, t.1, t.2];
+                // Put one threshold at (or a few ULP from) the flat triangle's actual N·L,
+                // or at 0 / 1.
+                if let Some(n) = mesh.flat_normal {
+                    let sp = ShadeParams::<f32>::new(&Params {
+                        light,
+                        ..Params::default()
+                    });
+                    let nn = inkwash_math::common::normalize_or(n, [0.0, 0.0, 1.0]);
+                    let mut ndl = inkwash_math::common::dot3(sp.light, nn);
+                    for _ in 0..ulps.unsigned_abs() {
+                        ndl = if ulps > 0 {
+                            super::value::next_up32(ndl)
+                        } else {
+                            super::value::next_down32(ndl)
+                        };
+                    }
+                    match tpick {
+                        0 | 1 => thresholds[tk] = ndl,
+                        2 => thresholds[tk] = 0.0,
+                        3 => thresholds[tk] = 1.0,
+                        _ => {}
+                    }
+                }
+                let params = Params {
+                    style: if ink { Style::Ink } else { Style::Watercolour },
+                    color: [color.0, color.1, color.2],
+                    light,
+                    cel_thresholds: thresholds,
+                    cel_scales: [s.0, s.1, s.2, s.3],
+                    silhouette_width: width,
+                    ink_darkness: dark,
+                    ..Params::default()
+                }
+                .with_identity_post();
+                GeoCase {
+                    format,
+                    width: w,
+                    height: h,
+                    positions: mesh.positions,
+                    normals: mesh.normals,
+                    vertex_color: [vc.0, vc.1, vc.2, if own { 1.0 } else { 0.0 }],
+                    indices: mesh.indices,
+                    view: mesh.view,
+                    proj: mesh.proj,
+                    cull,
+                    params,
+                }
+            },
+        )
+        .boxed()
+}
+
+/// `normalize_or(v, (0,0,1))` for the exact f32 vector `v`: the possible (direction box,
+/// is the fallback) outcomes.
+fn normalize(v: [f32; 3]) -> Vec<[V; 3]> {
+    let v = v.map(f64::from);
+    let len2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    let fallback = [V::exact(0.0), V::exact(0.0), V::exact(1.0)];
+    let lim = inkwash_math::common::PARAM_LIMIT;
+    if len2.is_nan() {
+        return vec![fallback];
+    }
+    let (lo, hi) = (len2 * (1.0 - 4.0 * U), len2 * (1.0 + 4.0 * U));
+    let mut out = Vec::new();
+    // The f32 len² may underflow (or be flushed) to 0 below ~1e-38.
+    if lo <= 1e-37 || hi >= lim {
+        out.push(fallback);
+    }
+    if hi > 0.0 && lo < lim {
+        let len = len2.sqrt();
+        if len > 0.0 && len.is_finite() {
+            out.push(v.map(|c| V::exact(c / len).widen(16.0 * U)));
+        }
+    }
+    out
+}
+
+fn dot(a: &[V; 3], b: &[f64; 3], err: f64) -> V {
+    let mid: f64 = (0..3).map(|k| 0.5 * (a[k].lo + a[k].hi) * b[k]).sum();
+    let spread: f64 = (0..3).map(|k| 0.5 * (a[k].hi - a[k].lo) * b[k].abs()).sum();
+    V::exact(mid).widen(spread + err)
+}
+
+fn dot_vv(a: &[V; 3], b: &[V; 3], err: f64) -> V {
+    let mut lo = 0.0;
+    let mut hi = 0.0;
+    for k in 0..3 {
+        let p = [a[k].lo * b[k].lo, a[k].lo * b[k].hi, a[k].hi * b[k].lo, a[k].hi * b[k].hi];
+        lo += p.iter().copied().fold(f64::INFINITY, f64::min);
+        hi += p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    }
+    V { lo, hi, nan: false }.widen(err)
+}
+
+fn lerp(a: f64, b: f64, t: f64) -> f64 {
+    a + (b - a) * t
+}
+
+/// The candidates for one covered pixel.
+pub fn shade_candidates(normal: [f32; 3], position: [f32; 3], vc: [f32; 4], sp: &ShadeParams<f32>) -> Vec<C3> {
+    let light = sp.light.map(f64::from);
+    // Vertex colour: the one colour of the mesh, as the rasteriser interpolates it: exact
+    // for 0 (0/w over 1/w), else within INTERP_REL (perspective-correct interpolation of a
+    // constant attribute is not exact: 18u observed on lavapipe).
+    let a = clamp01(V::exact(f64::from(vc[3])).widen(INTERP_REL * f64::from(vc[3]).abs()));
+    let base: C3 = [0, 1, 2].map(|k| {
+        let c = f64::from(sp.color[k]);
+        let v = f64::from(vc[k]);
+        let vs = [v * (1.0 - INTERP_REL), v * (1.0 + INTERP_REL)];
+        if a.single() == Some(0.0) {
+            return V::exact(c);
+        }
+        let r = V::of(vs.iter().flat_map(|&vv| [lerp(c, vv, a.lo), lerp(c, vv, a.hi)]));
+        r.widen(3.0 * U * r.magnitude().max(1.0))
+    });
+    let mut out = Vec::new();
+    for n in normalize(normal) {
+        let ndl = dot(&n, &light, 32.0 * U);
+        match sp.style {
+            Style::Watercolour => {
+                // A denormal threshold may be flushed to 0: [lo, hi] per threshold.
+                let t = sp.cel_thresholds.map(V::input);
+                let mut upper = f64::INFINITY; // x ≤ every earlier non-NaN threshold (its hi)
+                for band in 0..4 {
+                    let lower = if band < 3 { t[band].lo } else { f64::NEG_INFINITY };
+                    // Band `band` needs x > lower (not for NaN thresholds) and x ≤ upper.
+                    let possible = if band < 3 && t[band].nan {
+                        false
+                    } else {
+                        ndl.hi > lower && ndl.lo <= upper && lower < upper
+                    };
+                    if possible {
+                        let s = f64::from(sp.cel_scales[band]);
+                        out.push(base.map(|b| {
+                            let r = V::of([b.lo * s, b.hi * s]);
+                            clamp01(r.widen(U * r.magnitude()))
+                        }));
+                    }
+                    if band < 3 && !t[band].nan {
+                        upper = upper.min(t[band].hi);
+                    }
+                }
+            }
+            Style::Ink => {
+                let p = position.map(|c| -c);
+                for v in normalize(p) {
+                    let ndv = dot_vv(&n, &v, 40.0 * U);
+                    out.push(ink(ndl, ndv, &base, sp));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn ink(ndl: V, ndv: V, base: &C3, sp: &ShadeParams<f32>) -> C3 {
+    let darkness = clamp01(V::exact(f64::from(sp.ink_darkness))).lo;
+    let interior = |x: f64| lerp(1.0 - darkness, 1.0, x.clamp(0.0, 1.0));
+    let eps = 1e-6f32;
+    let sw = sp.silhouette_width;
+    let width = f64::from(if !sw.is_nan() && sw > eps { sw } else { eps });
+    let (alo, ahi) = if ndv.lo <= 0.0 && ndv.hi >= 0.0 {
+        (0.0, ndv.lo.abs().max(ndv.hi.abs()))
+    } else {
+        (ndv.lo.abs().min(ndv.hi.abs()), ndv.lo.abs().max(ndv.hi.abs()))
+    };
+    let t = |a: f64, rel: f64| (a / width * (1.0 + rel)).clamp(0.0, 1.0);
+    let rim = |t: f64| t * t * (3.0 - 2.0 * t);
+    let tone_lo = interior(ndl.lo) * rim(t(alo, -5.0 * U));
+    let tone_hi = interior(ndl.hi) * rim(t(ahi, 5.0 * U));
+    base.map(|b| {
+        let k = clamp01(b);
+        let r = V::of([lerp(k.lo, 1.0, tone_lo), lerp(k.hi, 1.0, tone_hi)]);
+        clamp01(r.widen(16.0 * U))
+    })
+}
+
+/// Renders the case on the GPU and checks every pixel.
+pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
+    let r = gpu
+        .renderer(case.format, FusedKernel::default())
+        .map_err(|e| Mismatch::error(format!("renderer: {e:#}")))?;
+    if !r.has_gbuffer() {
+        return Err(Mismatch::error(format!(
+            "the renderer cannot write the G-buffer on {}",
+            r.context().adapter_report()
+        )));
+    }
+    let colors = vec![case.vertex_color; case.positions.len()];
+    let tris = Triangles {
+        positions: &case.positions,
+        normals: &case.normals,
+        colors: &colors,
+        indices: &case.indices,
+    };
+    let raster = RasterParams {
+        view: case.view,
+        proj: case.proj,
+        width: case.width,
+        height: case.height,
+        cull_back_faces: case.cull,
+    };
+    let tex = inkwash_math::texture::ProceduralTextures::generate(4, 4, 1);
+    let frame = r
+        .render(tris, &raster, &case.params, &tex)
+        .map_err(|e| Mismatch::error(format!("render: {e}")))?;
+    let (Some(color), Some(normal), Some(position)) = (
+        frame.pass("geometry"),
+        frame.pass("geometry.normal"),
+        frame.pass("geometry.position"),
+    ) else {
+        return Err(Mismatch::error("render did not return the geometry buffers".into()));
+    };
+    let sp = ShadeParams::<f32>::new(&case.params);
+    let sp64 = ShadeParams::<f64>::new(&case.params);
+    let mut mm = Mismatch::default();
+    let mut covered = 0;
+    for y in 0..case.height {
+        for x in 0..case.width {
+            let g = color.get(x, y);
+            let gpu3 = [g[0], g[1], g[2]];
+            let nb = normal.get(x, y);
+            let pb = position.get(x, y);
+            let (n3, p3) = ([nb[0], nb[1], nb[2]], [pb[0], pb[1], pb[2]]);
+            if nb[3] == 0.0 {
+                if gpu3 != [1.0; 3] {
+                    mm.texels.push(Texel::new(
+                        x,
+                        y,
+                        n3,
+                        [1.0; 3],
+                        [1.0; 3],
+                        &[[V::exact(1.0); 3]],
+                        gpu3,
+                        case.format,
+                    ));
+                }
+                continue;
+            }
+            if nb[3] != 1.0 {
+                mm.extra
+                    .push(format!("({x}, {y}): normal.w = {} (coverage must be 0 or 1)", nb[3]));
+                continue;
+            }
+            covered += 1;
+            let e32 = shade(n3, p3, case.vertex_color, &sp);
+            let e64 = shade(
+                n3.map(f64::from),
+                p3.map(f64::from),
+                case.vertex_color.map(f64::from),
+                &sp64,
+            );
+            let mut all = shade_candidates(n3, p3, case.vertex_color, &sp);
+            if !all
+                .iter()
+                .any(|c| (0..3).all(|k| super::value::accepts(&c[k], IntermediateFormat::Rgba32Float, e32[k])))
+            {
+                mm.oracle
+                    .push(Texel::new(x, y, n3, e32, e64, &all, gpu3, case.format));
+            }
+            let n = all.len();
+            all.push(e32.map(|v| V::exact(f64::from(v))));
+            all.push(e64.map(V::exact));
+            let ok = all
+                .iter()
+                .any(|c| (0..3).all(|k| super::value::accepts(&c[k], case.format, gpu3[k])));
+            if !ok {
+                mm.texels
+                    .push(Texel::new(x, y, n3, e32, e64, &all[..n], gpu3, case.format));
+            }
+        }
+    }
+    mm.total = (case.width * case.height) as usize;
+    if mm.is_empty() {
+        Ok(covered)
+    } else {
+        Err(mm)
+    }
+}

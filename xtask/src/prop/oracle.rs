@@ -1,0 +1,559 @@
+//! The acceptance oracle: for each output texel of a post pass, the set of values a
+//! conforming GPU may produce from exactly these inputs, as a short list of candidate boxes
+//! (one per outcome of a decision that rounding can flip), each channel a [`V`].
+//!
+//! # What it is, and why
+//!
+//! The GPU runs the same formulas as the CPU mirror in the same order, but Vulkan lets it
+//! (a) contract `a·b + c` into an FMA, (b) divide within 2.5 ULP, (c) take `sqrt` within its
+//! inherited precision and (d) flush denormals. A fixed tolerance on `|gpu − cpu|` is either
+//! too loose to catch bugs or wrong where the formula amplifies a rounding difference: a
+//! huge β turns one ULP of the grey value into a large change of density; a texel coordinate
+//! of 60 000 has an ULP of 2⁻⁸ texel; the ink silhouette divides by a width as small as
+//! 10⁻⁶; and *decisions* (edge measure > threshold, the cel bands, `is_white`, which
+//! bilinear cell `floor` picks) can go either way within rounding of the boundary.
+//!
+//! So the oracle follows the WGSL step by step in interval arithmetic (f64 bounds), widening
+//! each step by the error bound of that step, and branching where a decision is within that
+//! error of its boundary (both outcomes become candidates; a decision clear of its boundary,
+//! or one on exact values, has one outcome). Bounds, with u = 2⁻²⁴ (f32 unit roundoff):
+//!
+//! | step | bound (on top of the exact interval of its inputs) |
+//! |---|---|
+//! | `texture_position` `q / scale` | 2.5 ULP relative (5u); exact when scale = 1 |
+//! | `p = q − 0.5` | 1 ULP of p |
+//! | bilinear (3 `lerp`s) | 10u·max\|tap\| + 3·2⁻¹²⁶ (a flushed denormal intermediate per lerp); exact when the four taps are equal or both weights are 0 |
+//! | `intensity` | 11u (two adds, a division); exact for black |
+//! | `edge_measure` | 16u·m (nine adds and abs-differences, one division); exact when every difference is exactly 0 |
+//! | `darken` (eq. 3.1) | 8u·max(1, \|C'\|) before the clamp; exact for C ∈ {0, 1} or d = 1 |
+//! | `density` (eq. 3.2) | 2u·(1 + \|β\|/2 + \|d\|); exact for β = 0 or I = 0.5 |
+//! | `wobble_offset`, `q + o·size` | u·\|o\|, then u·(\|o·size\| + \|pos\|)·2; exact for D = 0 |
+//! | paper `normalize` + `dot` | 20u, plus 2·(box half-diagonal)/\|n\| for the direction; any diffuse in [0, 1] when the box reaches 0 |
+//! | paper `1 − s + s·diffuse`, `c·k` | 3u·(1 + 2\|s\|), then u·\|c·k\|; exact for s = 0 |
+//!
+//! Identical inputs give identical results (the GPU is deterministic), so a neighbour whose
+//! colour is bit-identical to the centre's contributes exactly 0 to the edge measure: that
+//! keeps threshold 0 decisions on flat regions exact.
+//!
+//! The f32 CPU mirror is one conforming evaluation, so it must lie inside the oracle's set:
+//! [`super`] checks that on every case (a violation is reported as a bug of this file, not of
+//! the shader). The f32 and f64 mirror results are also accepted directly (the f64 mirror
+//! takes the exact-arithmetic side of every decision), as issue 4 asks.
+
+use inkwash_math::image::Image;
+use inkwash_math::post::PostParams;
+
+use super::value::{V, U};
+
+/// One candidate colour: a set per channel.
+pub type C3 = [V; 3];
+
+/// An exact colour as a shader reads it from an `rgba32float` texture (denormals may be
+/// flushed).
+pub fn input3(c: [f32; 3]) -> C3 {
+    c.map(V::input)
+}
+
+/// `clamp01`: NaN → 0, then clamp (exact).
+pub fn clamp01(v: V) -> V {
+    let mut r = v.map_monotone(|x| x.clamp(0.0, 1.0));
+    r.nan = false;
+    if v.nan {
+        r = r.join(V::exact(0.0));
+    }
+    r
+}
+
+/// The points where a piecewise-bilinear function of one coordinate in `[lo, hi]` can take
+/// its extremes: the ends and every integer (cell boundary) between; `None` when the range
+/// spans more than a few cells (then the hull of the taps is used).
+fn axis_points(lo: f64, hi: f64) -> Option<Vec<f64>> {
+    if lo == hi {
+        return Some(vec![lo]);
+    }
+    let (a, b) = (lo.floor(), hi.floor());
+    if b - a > 4.0 {
+        return None;
+    }
+    let mut v = vec![lo];
+    let mut k = a + 1.0;
+    while k < hi {
+        v.push(k);
+        k += 1.0;
+    }
+    v.push(hi);
+    Some(v)
+}
+
+fn lerp(a: f64, b: f64, t: f64) -> f64 {
+    a + (b - a) * t
+}
+
+/// The set of bilinear samples (`chans` channels) at positions `p` (already `q − 0.5` and
+/// clamped, as `bilinear_setup` leaves it) in the box `px × py`, with `tap(i, j)` the
+/// (addressed) texel.
+fn bilinear_box(px: V, py: V, chans: usize, tap: &dyn Fn(i32, i32) -> [f64; 3]) -> C3 {
+    let mut out = [V::EMPTY; 3];
+    let (xs, ys) = (axis_points(px.lo, px.hi), axis_points(py.lo, py.hi));
+    match (xs, ys) {
+        (Some(xs), Some(ys)) => {
+            for &x in &xs {
+                for &y in &ys {
+                    let (ix, iy) = (x.floor(), y.floor());
+                    let (fx, fy) = (x - ix, y - iy);
+                    let (ix, iy) = (ix as i32, iy as i32);
+                    let t = [tap(ix, iy), tap(ix + 1, iy), tap(ix, iy + 1), tap(ix + 1, iy + 1)];
+                    for (k, o) in out.iter_mut().enumerate().take(chans) {
+                        let v = lerp(lerp(t[0][k], t[1][k], fx), lerp(t[2][k], t[3][k], fx), fy);
+                        let equal = t.iter().all(|tt| tt[k].to_bits() == t[0][k].to_bits());
+                        let exact = equal || (fx == 0.0 && fy == 0.0);
+                        let m = t.iter().fold(0f64, |m, tt| if tt[k].is_finite() { m.max(tt[k].abs()) } else { m });
+                        let mut s = V::exact(v);
+                        if !exact {
+                            // Rounding, plus the flush of a denormal intermediate in each of
+                            // the three lerps (each loses less than the smallest normal).
+                            s = s.widen(10.0 * U * m + 3.0 * super::value::F32_MIN_NORMAL);
+                        } else if v.abs() < super::value::F32_MIN_NORMAL && v != 0.0 {
+                            s = s.join(V::exact(0.0)); // a denormal texel may be flushed
+                        }
+                        // An infinite tap with weight 0 gives NaN in f32 as in f64; a
+                        // weight that rounding may make 0 or not can give either.
+                        if t.iter().any(|tt| !tt[k].is_finite()) && !exact {
+                            s = s.join(V::NAN);
+                        }
+                        *o = o.join(s);
+                    }
+                }
+            }
+        }
+        _ => {
+            // Many cells: every sample is a convex combination of taps in the window.
+            let (x0, x1) = (px.lo.floor() as i64, px.hi.floor() as i64 + 1);
+            let (y0, y1) = (py.lo.floor() as i64, py.hi.floor() as i64 + 1);
+            let step = |a: i64, b: i64| ((b - a) / 512).max(1);
+            let (sx, sy) = (step(x0, x1), step(y0, y1));
+            let mut y = y0;
+            while y <= y1 {
+                let mut x = x0;
+                while x <= x1 {
+                    let t = tap(x as i32, y as i32);
+                    for (k, o) in out.iter_mut().enumerate().take(chans) {
+                        *o = o.join(V::exact(t[k]));
+                        if !t[k].is_finite() {
+                            *o = o.join(V::NAN);
+                        }
+                    }
+                    x += sx;
+                }
+                y += sy;
+            }
+            for o in out.iter_mut().take(chans) {
+                *o = o.widen(10.0 * U * o.magnitude());
+            }
+        }
+    }
+    out
+}
+
+/// `bilinear_setup`'s `p`: `q − 0.5` (one correctly rounded f32 subtraction, monotone, so
+/// the bounds round outwards), clamped to `[lo, hi]`, NaN → lo.
+fn setup_axis(q: V, lo: f64, hi: f64) -> V {
+    use super::value::{f32_down, f32_up};
+    let mut p = if q.is_empty_range() {
+        V::EMPTY
+    } else {
+        V {
+            lo: f64::from(f32_down(q.lo - 0.5)),
+            hi: f64::from(f32_up(q.hi - 0.5)),
+            nan: false,
+        }
+    };
+    p.nan = false;
+    let mut r = p.map_monotone(|x| x.clamp(lo, hi));
+    if q.nan {
+        r = r.join(V::exact(lo));
+    }
+    r
+}
+
+/// `bilinear_repeat` (`bilinear_repeat3` for 3 channels) of `img` at texel-space `q`.
+pub fn sample_repeat(img: &dyn Fn(u32, u32) -> [f64; 3], size: (u32, u32), chans: usize, q: [V; 2]) -> C3 {
+    let lim = inkwash_math::common::COORD_LIMIT;
+    let px = setup_axis(q[0], -lim, lim);
+    let py = setup_axis(q[1], -lim, lim);
+    let tap = |i: i32, j: i32| {
+        img(
+            inkwash_math::common::repeat_texel(i, size.0),
+            inkwash_math::common::repeat_texel(j, size.1),
+        )
+    };
+    bilinear_box(px, py, chans, &tap)
+}
+
+/// `bilinear_clamp` of `img` at texel-space `q`.
+pub fn sample_clamp(img: &Image<[f32; 3]>, q: [V; 2]) -> C3 {
+    let px = setup_axis(q[0], -1.0, f64::from(img.width));
+    let py = setup_axis(q[1], -1.0, f64::from(img.height));
+    let tap = |i: i32, j: i32| img.load_clamped(i, j).map(tap_value);
+    bilinear_box(px, py, 3, &tap)
+}
+
+/// A tap as the shader reads it (denormals kept: the flush is allowed for by widening).
+fn tap_value(x: f32) -> f64 {
+    f64::from(x)
+}
+
+/// `texture_position(q, scale)` for the pixel centre of `(x, y)`: `q / scale`, within
+/// 2.5 ULP (exact for scale 1).
+pub fn texture_position(x: u32, y: u32, scale: f32) -> [V; 2] {
+    let q = [f64::from(x) + 0.5, f64::from(y) + 0.5];
+    q.map(|c| {
+        if scale == 1.0 {
+            V::exact(c)
+        } else {
+            let t = c / f64::from(scale);
+            V::exact(t).widen(5.0 * U * t.abs())
+        }
+    })
+}
+
+/// The textures as f32 texel values (`byte / 255`, what `textureLoad` returns).
+pub struct Tex<'a> {
+    /// Paper grain.
+    pub paper: &'a Image<f32>,
+    /// Turbulence.
+    pub turbulence: &'a Image<f32>,
+    /// Normal map.
+    pub normals: &'a Image<[f32; 3]>,
+}
+
+fn grey_sample(img: &Image<f32>, q: [V; 2]) -> V {
+    let f = |x: u32, y: u32| {
+        let v = f64::from(img.get(x, y));
+        [v, v, v]
+    };
+    sample_repeat(&f, (img.width, img.height), 1, q)[0]
+}
+
+fn rgb_sample(img: &Image<[f32; 3]>, q: [V; 2]) -> C3 {
+    let f = |x: u32, y: u32| img.get(x, y).map(f64::from);
+    sample_repeat(&f, (img.width, img.height), 3, q)
+}
+
+/// `wobble_offset(paper, d, centred)`.
+fn wobble_offset(g: V, d: f32, centred: bool) -> V {
+    let g0 = clamp01(g);
+    let gc = if centred {
+        let s = g0.map_monotone(|x| x - 0.5);
+        // Exact (Sterbenz) for g0 in [0.25, 1]; else one rounding.
+        if g0.lo >= 0.25 {
+            s
+        } else {
+            s.widen(0.5 * U)
+        }
+    } else {
+        g0
+    };
+    let d = f64::from(d);
+    if d == 0.0 {
+        return V::exact(0.0);
+    }
+    let o = V::of([gc.lo * d, gc.hi * d]);
+    o.widen(U * o.magnitude())
+}
+
+/// One pixel of the wobble pass.
+pub fn wobble_px(input: &Image<[f32; 3]>, paper: &Image<f32>, x: u32, y: u32, p: &PostParams<f32>) -> C3 {
+    let t = texture_position(x, y, p.texture_scale);
+    let g = grey_sample(paper, t);
+    let o = wobble_offset(g, p.wobble, p.wobble_centred);
+    let q = [f64::from(x) + 0.5, f64::from(y) + 0.5];
+    let size = [f64::from(input.width), f64::from(input.height)];
+    let pos = [0, 1].map(|k| {
+        if o.single() == Some(0.0) {
+            return V::exact(q[k]);
+        }
+        let r = V::of([q[k] + o.lo * size[k], q[k] + o.hi * size[k]]);
+        r.widen(2.0 * U * (o.magnitude() * size[k] + r.magnitude()))
+    });
+    sample_clamp(input, pos)
+}
+
+/// `intensity(c)`.
+pub fn intensity(c: &C3) -> V {
+    let k = c.map(clamp01);
+    if k.iter().any(V::is_empty_range) {
+        return V::EMPTY;
+    }
+    let lo = (k[0].lo + k[1].lo + k[2].lo) / 3.0;
+    let hi = (k[0].hi + k[1].hi + k[2].hi) / 3.0;
+    let r = V { lo, hi, nan: false };
+    if r.single() == Some(0.0) {
+        r
+    } else {
+        r.widen(11.0 * U)
+    }
+}
+
+/// True when two colour sets are one and the same exact value (so the GPU computed the
+/// same thing from them).
+fn same(a: &C3, b: &C3) -> bool {
+    (0..3).all(|k| match (a[k].single(), b[k].single()) {
+        (Some(x), Some(y)) => x.to_bits() == y.to_bits(),
+        _ => false,
+    })
+}
+
+/// `edge_measure` of the 3×3 neighbourhood `n` (row-major, centre at `[1][1]`).
+pub fn edge_measure(n: &[[C3; 3]; 3]) -> V {
+    let centre = &n[1][1];
+    let ic = intensity(centre);
+    let mut others: Vec<V> = Vec::new();
+    for (r, row) in n.iter().enumerate() {
+        for (c, col) in row.iter().enumerate() {
+            if (r, c) == (1, 1) || same(col, centre) {
+                continue; // exactly 0
+            }
+            others.push(intensity(col));
+        }
+    }
+    if others.is_empty() {
+        return V::exact(0.0);
+    }
+    let dmin = |x: f64, i: &V| (i.lo - x).max(x - i.hi).max(0.0);
+    let dmax = |x: f64, i: &V| (i.lo - x).abs().max((i.hi - x).abs());
+    let mut xs = vec![ic.lo, ic.hi];
+    for o in &others {
+        for b in [o.lo, o.hi] {
+            if b > ic.lo && b < ic.hi {
+                xs.push(b);
+            }
+        }
+    }
+    let lo = xs
+        .iter()
+        .map(|&x| others.iter().map(|o| dmin(x, o)).sum::<f64>())
+        .fold(f64::INFINITY, f64::min)
+        / 8.0;
+    let hi = [ic.lo, ic.hi]
+        .iter()
+        .map(|&x| others.iter().map(|o| dmax(x, o)).sum::<f64>())
+        .fold(0.0, f64::max)
+        / 8.0;
+    V { lo, hi, nan: false }.widen(16.0 * U * hi)
+}
+
+/// `darken(c, d)` (eq. 3.1) for every c in `c` and d in `d`.
+pub fn darken(c: V, d: V) -> V {
+    let cc = clamp01(c);
+    if cc.is_empty_range() || d.is_empty_range() {
+        return V::EMPTY;
+    }
+    if let Some(x) = cc.single() {
+        if x == 0.0 || x == 1.0 {
+            return cc;
+        }
+    }
+    if d.single() == Some(1.0) {
+        return cc;
+    }
+    let f = |c: f64, d: f64| c * (1.0 - (1.0 - c) * (d - 1.0));
+    let mut vals = Vec::new();
+    for dd in [d.lo, d.hi] {
+        let mut cs = vec![cc.lo, cc.hi];
+        if dd != 1.0 {
+            let vertex = (dd - 2.0) / (2.0 * (dd - 1.0));
+            if vertex > cc.lo && vertex < cc.hi {
+                cs.push(vertex);
+            }
+        }
+        for c in cs {
+            vals.push(f(c, dd));
+        }
+    }
+    let raw = V::of(vals);
+    let wide = V {
+        lo: raw.lo - 8.0 * U * raw.lo.abs().max(1.0),
+        hi: raw.hi + 8.0 * U * raw.hi.abs().max(1.0),
+        nan: false,
+    };
+    clamp01(wide.widen(0.0))
+}
+
+/// `darken3`.
+pub fn darken3(c: &C3, d: V) -> C3 {
+    [darken(c[0], d), darken(c[1], d), darken(c[2], d)]
+}
+
+/// `density(i, beta)` (eq. 3.2) for every i in `g`.
+pub fn density(g: V, beta: f32) -> V {
+    let beta = f64::from(beta);
+    if beta == 0.0 {
+        return V::exact(1.0);
+    }
+    let i = clamp01(g);
+    if i.single() == Some(0.5) {
+        return V::exact(1.0);
+    }
+    let d = V::of([1.0 + beta * (i.lo - 0.5), 1.0 + beta * (i.hi - 0.5)]);
+    d.widen(2.0 * U * (1.0 + beta.abs() * 0.5 + d.magnitude()))
+}
+
+/// Pigment of one pixel with edge-darkened colour `c` and wobbled colour `w`: one candidate
+/// per possible outcome of the `is_white(w)` test.
+pub fn pigment_px(c: &C3, w: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> Vec<C3> {
+    let white_possible = w.iter().all(|v| v.contains(1.0));
+    let other_possible = w.iter().any(|v| v.single() != Some(1.0));
+    let mut out = Vec::new();
+    if white_possible {
+        out.push(*c);
+    }
+    if other_possible {
+        let t = texture_position(x, y, p.texture_scale);
+        let d1 = density(grey_sample(tex.turbulence, t), p.turbulence_beta);
+        let c1 = darken3(c, d1);
+        let d2 = density(grey_sample(tex.paper, t), p.dispersion_beta);
+        out.push(darken3(&c1, d2));
+    }
+    out
+}
+
+/// `paper_light(c, n_rgb, l, s)` for every normal in the box `n`.
+pub fn paper_light(c: &C3, n: &C3, l: [f32; 3], s: f32) -> C3 {
+    let s = f64::from(s);
+    if s == 0.0 {
+        // k = 1 − 0 + 0·diffuse = 1 exactly; c·1 = c.
+        return c.map(clamp01);
+    }
+    // n0 = 2n − 1 (2n exact; − 1 one rounding).
+    let n0: [V; 3] = n.map(|v| v.map_monotone(|x| 2.0 * x - 1.0).widen(U));
+    let mid: [f64; 3] = n0.map(|v| 0.5 * (v.lo + v.hi));
+    let half = n0.map(|v| 0.5 * (v.hi - v.lo));
+    let half_diag = (half[0] * half[0] + half[1] * half[1] + half[2] * half[2]).sqrt();
+    let len = (mid[0] * mid[0] + mid[1] * mid[1] + mid[2] * mid[2]).sqrt();
+    let l = l.map(f64::from);
+    let diffuse = if len - half_diag <= 1e-30 {
+        // The box reaches the zero vector: any direction (or the fallback) is possible.
+        V { lo: 0.0, hi: 1.0, nan: false }
+    } else {
+        let d = (l[0] * mid[0] + l[1] * mid[1] + l[2] * mid[2]) / len;
+        let e = 20.0 * U + 2.0 * half_diag / (len - half_diag);
+        V::of([(d - e).max(0.0), (d + e).max(0.0)])
+    };
+    let k = V::of([1.0 - s + s * diffuse.lo, 1.0 - s + s * diffuse.hi]);
+    let k = k.widen(3.0 * U * (1.0 + 2.0 * s.abs()));
+    c.map(|cv| {
+        if cv.is_empty_range() {
+            return if cv.nan { V::exact(0.0) } else { V::EMPTY };
+        }
+        let prods = [cv.lo * k.lo, cv.lo * k.hi, cv.hi * k.lo, cv.hi * k.hi];
+        let mut r = V::of(prods);
+        r = r.widen(U * r.magnitude());
+        let mut out = clamp01(r);
+        if cv.nan {
+            out = out.join(V::exact(0.0));
+        }
+        out
+    })
+}
+
+/// One pixel of the paper pass with incoming colour `c`.
+pub fn paper_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> C3 {
+    let t = texture_position(x, y, p.texture_scale);
+    let n = rgb_sample(tex.normals, t);
+    paper_light(c, &n, p.paper_light, p.paper_strength)
+}
+
+/// Edge darkening of the pixel whose 3×3 neighbourhood (of incoming colours) is `n`: the
+/// candidates "not an edge" and/or "an edge".
+pub fn edge_from(n: &[[C3; 3]; 3], p: &PostParams<f32>) -> Vec<C3> {
+    let m = edge_measure(n);
+    // A denormal threshold may be flushed to 0 in the comparison.
+    let thr = V::input(p.edge_threshold);
+    let c = n[1][1];
+    let mut out = Vec::new();
+    let edge_possible = !thr.nan && m.hi > thr.lo;
+    let plain_possible = thr.nan || m.lo <= thr.hi;
+    if plain_possible {
+        out.push(c);
+    }
+    if edge_possible {
+        out.push(darken3(&c, V::exact(f64::from(p.edge_density))));
+    }
+    out
+}
+
+fn neighbourhood(img: &Image<C3>, x: u32, y: u32) -> [[C3; 3]; 3] {
+    let mut n = [[[V::EMPTY; 3]; 3]; 3];
+    for dy in -1i32..=1 {
+        for dx in -1i32..=1 {
+            n[(dy + 1) as usize][(dx + 1) as usize] = img.load_clamped(x as i32 + dx, y as i32 + dy);
+        }
+    }
+    n
+}
+
+/// The candidates of every texel of one post pass (or the fused chain) on exact inputs.
+pub enum Pass<'a> {
+    /// `wobble.wgsl` on `input`.
+    Wobble,
+    /// `edge.wgsl` on `input`.
+    Edge,
+    /// `pigment.wgsl` on `input` with the wobbled image.
+    Pigment(&'a Image<[f32; 3]>),
+    /// `paper.wgsl` on `input`.
+    Paper,
+    /// The fused chain with its identity skips.
+    Fused,
+}
+
+/// Row-major, one list per texel.
+fn per_texel(w: u32, h: u32, mut f: impl FnMut(u32, u32) -> Vec<C3>) -> Vec<Vec<C3>> {
+    let mut v = Vec::with_capacity((w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            v.push(f(x, y));
+        }
+    }
+    v
+}
+
+/// The candidates for every output texel of `pass` on `input`, row-major.
+pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &PostParams<f32>) -> Vec<Vec<C3>> {
+    let exact = Image {
+        width: input.width,
+        height: input.height,
+        data: input.data.iter().map(|&c| input3(c)).collect(),
+    };
+    let (w, h) = (input.width, input.height);
+    match pass {
+        Pass::Wobble => per_texel(w, h, |x, y| vec![wobble_px(input, tex.paper, x, y, p)]),
+        Pass::Edge => per_texel(w, h, |x, y| edge_from(&neighbourhood(&exact, x, y), p)),
+        Pass::Pigment(wob) => per_texel(w, h, |x, y| {
+            pigment_px(&exact.get(x, y), &input3(wob.get(x, y)), tex, x, y, p)
+        }),
+        Pass::Paper => per_texel(w, h, |x, y| vec![paper_px(&exact.get(x, y), tex, x, y, p)]),
+        Pass::Fused => {
+            let wob = if p.wobble_is_identity() {
+                exact.clone()
+            } else {
+                Image::from_fn(w, h, |x, y| wobble_px(input, tex.paper, x, y, p))
+            };
+            per_texel(w, h, |x, y| {
+                let wc = wob.get(x, y);
+                let mut cands = if p.edge_is_identity() {
+                    vec![wc]
+                } else {
+                    edge_from(&neighbourhood(&wob, x, y), p)
+                };
+                if !p.pigment_is_identity() {
+                    cands = cands.iter().flat_map(|c| pigment_px(c, &wc, tex, x, y, p)).collect();
+                }
+                if !p.paper_is_identity() {
+                    cands = cands.iter().map(|c| paper_px(c, tex, x, y, p)).collect();
+                }
+                cands
+            })
+        }
+    }
+}

@@ -1,0 +1,459 @@
+//! The post passes (wobble, edge, pigment, paper, fused): one case is a pass run on the GPU
+//! (`GpuRenderer::run_pass`, inputs uploaded bit-exactly as `rgba32float`) and through its
+//! CPU mirror on identical inputs, compared texel by texel through the [`oracle`].
+
+use std::fmt;
+
+use anyhow::{bail, Result};
+use inkwash_gpu::{FusedKernel, IntermediateFormat, PostPass};
+use inkwash_math::image::Image;
+use inkwash_math::post::PostParams;
+use inkwash_math::reference::Textures;
+use inkwash_math::texture::ProceduralTextures;
+use inkwash_math::Params;
+use proptest::prelude::*;
+use proptest::sample::select;
+
+use super::codec::{Dec, Enc};
+use super::gen;
+use super::oracle::{self, C3};
+use super::value::V;
+use super::{Gpu, Mismatch};
+
+/// One post-pass case: everything `run_pass` takes.
+#[derive(Clone)]
+pub struct PostCase {
+    /// The pass.
+    pub pass: PostPass,
+    /// The intermediate format of the pass's target.
+    pub format: IntermediateFormat,
+    /// For [`PostPass::Fused`]: which implementation (compute or fragment).
+    pub kernel: FusedKernel,
+    /// The input colour image.
+    pub input: Image<[f32; 3]>,
+    /// The pigment pass's wobbled image (same size); `None` for the other passes.
+    pub wobbled: Option<Image<[f32; 3]>>,
+    /// The effect textures.
+    pub tex: ProceduralTextures,
+    /// The parameters (only the post ones vary).
+    pub params: Params,
+}
+
+/// The name of a post pass as `--pass` spells it.
+pub fn pass_name(p: PostPass) -> &'static str {
+    p.name()
+}
+
+fn fmt_colour(c: [f32; 3]) -> String {
+    format!("[{:?}, {:?}, {:?}]", c[0], c[1], c[2])
+}
+
+fn fmt_image(f: &mut fmt::Formatter<'_>, name: &str, img: &Image<[f32; 3]>) -> fmt::Result {
+    writeln!(f, "  {name}: {}×{}", img.width, img.height)?;
+    if img.data.len() <= 64 {
+        for y in 0..img.height {
+            let row: Vec<String> = (0..img.width).map(|x| fmt_colour(img.get(x, y))).collect();
+            writeln!(f, "    row {y}: {}", row.join(" "))?;
+        }
+    }
+    Ok(())
+}
+
+fn fmt_grey(img: &Image<u8>) -> String {
+    if img.data.len() <= 32 {
+        format!("{}×{} {:?}", img.width, img.height, img.data)
+    } else {
+        format!("{}×{} (fnv {:016x})", img.width, img.height, inkwash_math::texture::fnv1a64(&img.data))
+    }
+}
+
+impl fmt::Debug for PostCase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = &self.params;
+        writeln!(
+            f,
+            "{} pass, {} target{}",
+            self.pass.name(),
+            self.format.name(),
+            if self.pass == PostPass::Fused {
+                format!(", {} kernel", self.kernel.name())
+            } else {
+                String::new()
+            }
+        )?;
+        writeln!(
+            f,
+            "  params: wobble {:?}{}, edge_threshold {:?}, edge_density {:?}, turbulence_beta {:?}, dispersion_beta {:?}, paper_strength {:?}, paper_light {:?}, texture_scale {:?}",
+            p.wobble,
+            if p.wobble_centred { " (centred)" } else { "" },
+            p.edge_threshold,
+            p.edge_density,
+            p.turbulence_beta,
+            p.dispersion_beta,
+            p.paper_strength,
+            p.paper_light,
+            p.texture_scale
+        )?;
+        fmt_image(f, "input", &self.input)?;
+        if let Some(w) = &self.wobbled {
+            fmt_image(f, "wobbled", w)?;
+        }
+        let n = &self.tex.normals;
+        writeln!(
+            f,
+            "  textures: paper {}, turbulence {}, normals {}×{}{}",
+            fmt_grey(&self.tex.paper),
+            fmt_grey(&self.tex.turbulence),
+            n.width,
+            n.height,
+            if n.data.len() <= 8 {
+                format!(" {:?}", n.data)
+            } else {
+                String::new()
+            }
+        )
+    }
+}
+
+fn pass_code(p: PostPass) -> u8 {
+    PostPass::ALL.iter().position(|q| *q == p).unwrap_or(0) as u8
+}
+
+fn format_code(f: IntermediateFormat) -> u8 {
+    IntermediateFormat::ALL.iter().position(|q| *q == f).unwrap_or(0) as u8
+}
+
+fn kernel_code(k: FusedKernel) -> u8 {
+    FusedKernel::ALL.iter().position(|q| *q == k).unwrap_or(0) as u8
+}
+
+fn enc_image(e: &mut Enc, img: &Image<[f32; 3]>) {
+    e.u32(img.width);
+    e.u32(img.height);
+    for c in &img.data {
+        for v in c {
+            e.f32(*v);
+        }
+    }
+}
+
+fn dec_image(d: &mut Dec) -> Result<Image<[f32; 3]>> {
+    let (w, h) = (d.u32()?, d.u32()?);
+    if w == 0 || h == 0 || w > 4096 || h > 4096 {
+        bail!("replay token: bad image size {w}×{h}");
+    }
+    let mut data = Vec::with_capacity((w * h) as usize);
+    for _ in 0..w * h {
+        data.push([d.f32()?, d.f32()?, d.f32()?]);
+    }
+    Ok(Image { width: w, height: h, data })
+}
+
+fn enc_bytes_image<T: Copy>(e: &mut Enc, img: &Image<T>, bytes: &[u8]) {
+    e.u32(img.width);
+    e.u32(img.height);
+    e.bytes(bytes);
+}
+
+impl PostCase {
+    /// The replay token.
+    pub fn encode(&self) -> String {
+        let mut e = Enc::default();
+        e.u8(format_code(self.format));
+        e.u8(kernel_code(self.kernel));
+        enc_image(&mut e, &self.input);
+        match &self.wobbled {
+            Some(w) => {
+                e.u8(1);
+                enc_image(&mut e, w);
+            }
+            None => e.u8(0),
+        }
+        enc_bytes_image(&mut e, &self.tex.paper, &self.tex.paper.data);
+        enc_bytes_image(&mut e, &self.tex.turbulence, &self.tex.turbulence.data);
+        enc_bytes_image(&mut e, &self.tex.normals, self.tex.normals.data.as_flattened());
+        let p = &self.params;
+        for v in [
+            p.wobble,
+            p.edge_threshold,
+            p.edge_density,
+            p.turbulence_beta,
+            p.dispersion_beta,
+            p.paper_strength,
+            p.paper_light[0],
+            p.paper_light[1],
+            p.paper_light[2],
+            p.texture_scale,
+        ] {
+            e.f32(v);
+        }
+        e.u8(u8::from(p.wobble_centred));
+        let _ = pass_code(self.pass);
+        e.token(self.pass.name())
+    }
+
+    /// Smaller variants of the case for the final greedy crop: the top-left part of the
+    /// images (pixel coordinates, hence texture positions, unchanged).
+    pub fn reductions(&self) -> Vec<PostCase> {
+        let (w, h) = (self.input.width, self.input.height);
+        let mut sizes = vec![(w.div_ceil(2), h), (w, h.div_ceil(2)), (w - 1, h), (w, h - 1)];
+        sizes.retain(|&(a, b)| a >= 1 && b >= 1 && (a, b) != (w, h));
+        sizes.dedup();
+        let crop = |img: &Image<[f32; 3]>, a: u32, b: u32| Image::from_fn(a, b, |x, y| img.get(x, y));
+        sizes
+            .into_iter()
+            .map(|(a, b)| PostCase {
+                input: crop(&self.input, a, b),
+                wobbled: self.wobbled.as_ref().map(|wb| crop(wb, a, b)),
+                ..self.clone()
+            })
+            .collect()
+    }
+
+    /// Reads a token written by [`PostCase::encode`] for `pass`.
+    pub fn decode(pass: PostPass, d: &mut Dec) -> Result<PostCase> {
+        let format = *IntermediateFormat::ALL
+            .get(d.u8()? as usize)
+            .ok_or_else(|| anyhow::anyhow!("replay token: bad format"))?;
+        let kernel = *FusedKernel::ALL
+            .get(d.u8()? as usize)
+            .ok_or_else(|| anyhow::anyhow!("replay token: bad kernel"))?;
+        let input = dec_image(d)?;
+        let wobbled = if d.u8()? == 1 { Some(dec_image(d)?) } else { None };
+        let grey = |d: &mut Dec| -> Result<Image<u8>> {
+            let (w, h) = (d.u32()?, d.u32()?);
+            let data = d.bytes()?;
+            if data.len() != (w * h) as usize || data.is_empty() {
+                bail!("replay token: bad texture");
+            }
+            Ok(Image { width: w, height: h, data })
+        };
+        let paper = grey(d)?;
+        let turbulence = grey(d)?;
+        let (nw, nh) = (d.u32()?, d.u32()?);
+        let nb = d.bytes()?;
+        if nb.len() != (nw * nh * 4) as usize || nb.is_empty() {
+            bail!("replay token: bad normal map");
+        }
+        let normals = Image {
+            width: nw,
+            height: nh,
+            data: nb.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect(),
+        };
+        let mut v = [0f32; 10];
+        for x in &mut v {
+            *x = d.f32()?;
+        }
+        let centred = d.u8()? == 1;
+        d.finish()?;
+        Ok(PostCase {
+            pass,
+            format,
+            kernel,
+            input,
+            wobbled,
+            tex: ProceduralTextures {
+                paper,
+                turbulence,
+                normals,
+            },
+            params: with_post(
+                &gen::Post {
+                    wobble: v[0],
+                    centred,
+                    threshold: v[1],
+                    density: v[2],
+                    turbulence: v[3],
+                    dispersion: v[4],
+                    strength: v[5],
+                    light: [v[6], v[7], v[8]],
+                    scale: v[9],
+                },
+                None,
+            ),
+        })
+    }
+}
+
+/// `Params::default()` with the post parameters of `p` (and `threshold` instead of
+/// `p.threshold` when given).
+pub fn with_post(p: &gen::Post, threshold: Option<f32>) -> Params {
+    Params {
+        wobble: p.wobble,
+        wobble_centred: p.centred,
+        edge_threshold: threshold.unwrap_or(p.threshold),
+        edge_density: p.density,
+        turbulence_beta: p.turbulence,
+        dispersion_beta: p.dispersion,
+        paper_strength: p.strength,
+        paper_light: p.light,
+        texture_scale: p.scale,
+        ..Params::default()
+    }
+}
+
+/// The cases of `pass` on the given formats.
+pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrategy<PostCase> {
+    let kernels = if pass == PostPass::Fused {
+        FusedKernel::ALL.to_vec()
+    } else {
+        vec![FusedKernel::default()]
+    };
+    (select(formats), select(kernels))
+        .prop_flat_map(|(format, kernel)| {
+            let float = format != IntermediateFormat::Rgba8Unorm;
+            (Just(format), Just(kernel), gen::image(float))
+        })
+        .prop_flat_map(move |(format, kernel, input)| {
+            let n = input.data.len();
+            let float = format != IntermediateFormat::Rgba8Unorm;
+            (
+                Just((format, kernel, input)),
+                (gen::textures(), gen::post()),
+                // The pigment pass's wobbled image: the input's pixel, pure white, white but
+                // 1 − 1 ULP in one channel, or another colour.
+                proptest::collection::vec((0u8..5, gen::colour(float)), n),
+                // A threshold at an actual edge measure of the image (± 2 ULP), sometimes.
+                (0..n, -2i32..=2, 0u8..4),
+            )
+        })
+        .prop_map(move |((format, kernel, input), (tex, post), wmask, (i, ulps, pick))| {
+            let threshold = (pick == 0).then(|| gen::near_measure(&input, i, ulps));
+            let wobbled = (pass == PostPass::Pigment).then(|| Image {
+                width: input.width,
+                height: input.height,
+                data: input
+                    .data
+                    .iter()
+                    .zip(&wmask)
+                    .map(|(&c, &(k, other))| match k {
+                        0 | 1 => c,
+                        2 => [1.0; 3],
+                        3 => [1.0, gen::ONE_MINUS_ULP32, 1.0],
+                        _ => other,
+                    })
+                    .collect(),
+            });
+            PostCase {
+                pass,
+                format,
+                kernel,
+                input,
+                wobbled,
+                tex,
+                params: with_post(&post, threshold),
+            }
+        })
+        .boxed()
+}
+
+/// The CPU mirror of the case's pass in `F`, as `run_pass` defines its output: the pass's
+/// whole-image function, or for fused `post_process` before its final clamp.
+fn mirror<F: inkwash_math::Float>(case: &PostCase) -> Image<[F; 3]> {
+    let conv = |img: &Image<[f32; 3]>| img.map(|c| c.map(F::from_f32));
+    let input = conv(&case.input);
+    let tex = Textures::<F>::from_procedural(&case.tex);
+    let p = PostParams::<F>::new(&case.params);
+    match case.pass {
+        PostPass::Wobble => inkwash_math::wobble::wobble(&input, &tex.paper, &p),
+        PostPass::Edge => inkwash_math::edge::edge(&input, &p),
+        PostPass::Pigment => {
+            let w = conv(case.wobbled.as_ref().unwrap_or(&case.input));
+            inkwash_math::pigment::pigment(&input, &w, &tex.turbulence, &tex.paper, &p)
+        }
+        PostPass::Paper => inkwash_math::paper::paper(&input, &tex.normals, &p),
+        PostPass::Fused => {
+            let post = inkwash_math::reference::post_process(&input, &tex, &case.params);
+            // post_process clamps at the end; the fused pass leaves that to the output
+            // conversion. paper_light clamps itself, so only a skipped paper pass differs.
+            if p.paper_is_identity() {
+                post.pigment
+            } else {
+                post.paper
+            }
+        }
+    }
+}
+
+/// Runs one case and compares: `Ok(texels compared)` or the mismatches.
+pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
+    let r = gpu
+        .renderer(case.format, case.kernel)
+        .map_err(|e| Mismatch::error(format!("renderer: {e:#}")))?;
+    let t0 = std::time::Instant::now();
+    let out = r
+        .run_pass(case.pass, &case.input, case.wobbled.as_ref(), &case.params, &case.tex)
+        .map_err(|e| Mismatch::error(format!("run_pass: {e}")))?;
+    let t_gpu = t0.elapsed();
+    let m32 = mirror::<f32>(case);
+    let m64 = mirror::<f64>(case);
+    let tex32 = Textures::<f32>::from_procedural(&case.tex);
+    let tex = oracle::Tex {
+        paper: &tex32.paper,
+        turbulence: &tex32.turbulence,
+        normals: &tex32.normals,
+    };
+    let p = PostParams::<f32>::new(&case.params);
+    let opass = match case.pass {
+        PostPass::Wobble => oracle::Pass::Wobble,
+        PostPass::Edge => oracle::Pass::Edge,
+        PostPass::Pigment => oracle::Pass::Pigment(case.wobbled.as_ref().unwrap_or(&case.input)),
+        PostPass::Paper => oracle::Pass::Paper,
+        PostPass::Fused => oracle::Pass::Fused,
+    };
+    let t1 = std::time::Instant::now();
+    let cands = oracle::expected(&opass, &case.input, &tex, &p);
+    if std::env::var_os("INKWASH_PROP_TIMING").is_some() {
+        eprintln!("gpu {:?} mirrors {:?} oracle {:?} ({}x{}, scale {})", t_gpu, t1 - t0 - t_gpu, t1.elapsed(), case.input.width, case.input.height, case.params.texture_scale);
+    }
+    let mut mm = Mismatch::default();
+    for y in 0..case.input.height {
+        for x in 0..case.input.width {
+            let g = out.get(x, y);
+            let gpu3 = [g[0], g[1], g[2]];
+            let e32 = m32.get(x, y);
+            let e64 = m64.get(x, y);
+            let mut all: Vec<C3> = cands[(y * case.input.width + x) as usize].clone();
+            // The oracle must admit the f32 mirror (one conforming evaluation).
+            if !all
+                .iter()
+                .any(|c| (0..3).all(|k| super::value::accepts(&c[k], IntermediateFormat::Rgba32Float, e32[k])))
+            {
+                mm.oracle.push(super::Texel::new(
+                    x,
+                    y,
+                    case.input.get(x, y),
+                    e32,
+                    e64,
+                    &all,
+                    gpu3,
+                    case.format,
+                ));
+            }
+            all.push(e32.map(|v| V::exact(f64::from(v))));
+            all.push(e64.map(V::exact));
+            let ok = all
+                .iter()
+                .any(|c| (0..3).all(|k| super::value::accepts(&c[k], case.format, gpu3[k])));
+            if !ok {
+                let n = all.len() - 2;
+                mm.texels.push(super::Texel::new(
+                    x,
+                    y,
+                    case.input.get(x, y),
+                    e32,
+                    e64,
+                    &all[..n],
+                    gpu3,
+                    case.format,
+                ));
+            }
+        }
+    }
+    mm.total = case.input.data.len();
+    if mm.is_empty() {
+        Ok(case.input.data.len())
+    } else {
+        Err(mm)
+    }
+}

@@ -1,0 +1,105 @@
+//! The mutation tool's contract: which edits it makes (and where it makes none), that a
+//! mutant runs in a temporary copy (the tree's shaders/ is byte-for-byte unchanged after a
+//! run), and the verdicts: a semantic bug is killed by the prop suite, a mutant that does
+//! not compile is "killed by validate", counted separately.
+
+use xtask::mutate::{self, Operator, Verdict};
+
+const SNIPPET: &str = "// a + b in a comment: not mutated\n\
+@group(0) @binding(1) var input: texture_2d<f32>;\n\
+var<private> n: array<array<f32, 3>, 3>;\n\
+fn f(a: f32, b: f32) -> vec2<f32> {\n\
+    let c = clamp01(a * b + 0.5);\n\
+    if a > b && a <= 2.0 {\n\
+        return vec2<f32>(c, -1.0);\n\
+    }\n\
+    return vec2<f32>(max_(a, b), 3u == 3u);\n\
+}\n";
+
+#[test]
+fn mutants_are_the_listed_edits_outside_comments_attributes_and_types() {
+    let ms = mutate::mutants_of("x.wgsl", SNIPPET);
+    let d: Vec<String> = ms.iter().map(|m| format!("{} {} {}", m.op.name(), m.original, m.replacement)).collect();
+    for want in [
+        "arith * /",
+        "arith + -",
+        "literal 0.5 0.5005",
+        "compare > <",
+        "boundary > >=",
+        "compare <= >=",
+        "boundary <= <",
+        "literal 2.0 2.002",
+        "literal 1.0 1.001",
+        "compare == !=",
+        "literal 3u 4u",
+    ] {
+        assert!(d.contains(&want.to_string()), "missing {want:?} in {d:#?}");
+    }
+    // Unary minus is not an operator flip; attributes and type brackets are left alone.
+    assert!(!ms.iter().any(|m| m.line == 1), "comment mutated: {d:#?}");
+    assert!(!ms.iter().any(|m| m.line == 2), "attribute or binding type mutated: {d:#?}");
+    assert!(!ms.iter().any(|m| m.line == 3), "array type mutated: {d:#?}");
+    assert!(!ms.iter().any(|m| m.original == "-" && m.op == Operator::Arith), "{d:#?}");
+    // Clamps dropped: clamp01(x) → (x), max_(a, b) → (a).
+    let clamps: Vec<&mutate::Mutant> = ms.iter().filter(|m| m.op == Operator::Clamp).collect();
+    assert_eq!(clamps.len(), 2, "{d:#?}");
+    assert_eq!(clamps[0].replacement, "(a * b + 0.5)");
+    assert_eq!(clamps[1].replacement, "(a)");
+    assert!(ms.iter().all(|m| m.function == "f"), "{:?}", ms.iter().map(|m| &m.function).collect::<Vec<_>>());
+    // Applying edits exactly the range.
+    let m = ms.iter().find(|m| m.op == Operator::Arith && m.original == "*").unwrap();
+    assert!(m.apply(SNIPPET).contains("clamp01(a / b + 0.5)"));
+}
+
+#[test]
+fn every_shader_has_mutants_of_every_kind() {
+    let all = mutate::mutants(&xtask::paths::root().join("shaders")).unwrap();
+    for op in [Operator::Arith, Operator::Compare, Operator::Boundary, Operator::Literal, Operator::Clamp] {
+        assert!(all.iter().any(|m| m.op == op), "no {} mutant", op.name());
+    }
+    assert!(all.len() > 100, "{} mutants", all.len());
+}
+
+fn hash_shaders() -> Vec<(String, u64)> {
+    let dir = xtask::paths::root().join("shaders");
+    xtask::validate::wgsl_files(&dir)
+        .into_iter()
+        .map(|f| {
+            let b = std::fs::read(dir.join(&f)).unwrap();
+            (f, inkwash_math::texture::fnv1a64(&b))
+        })
+        .collect()
+}
+
+/// Two mutants of darken: a sign flip (killed by prop) and one that does not compile (killed
+/// by validate); the tree is untouched afterwards.
+#[test]
+fn verdicts_and_the_tree_is_never_mutated() {
+    if xtask::prop::context(xtask::gpu::required()).expect("context").is_none() {
+        return;
+    }
+    let before = hash_shaders();
+    let opts = mutate::Options {
+        cases: 32,
+        goldens: false,
+        verbose: true,
+        ..mutate::Options::default()
+    };
+    let all = mutate::mutants(&opts.shaders).unwrap();
+    let flip = all
+        .iter()
+        .find(|m| m.file == "common.wgsl" && m.function == "darken" && m.op == Operator::Arith && m.original == "-")
+        .expect("darken has a subtraction")
+        .clone();
+    let mut broken = flip.clone();
+    broken.replacement = "- -".to_string(); // `a - - b` is valid; make it a syntax error:
+    broken.replacement = "-)".to_string();
+    let report = mutate::run_mutants(&opts, vec![flip, broken]).unwrap();
+    assert_eq!(hash_shaders(), before, "shaders/ changed during a mutation run");
+    eprintln!("{}", report.summary());
+    assert!(matches!(report.results[0].1, Verdict::KilledByProp(_)), "{:?}", report.results[0].1);
+    assert!(matches!(report.results[1].1, Verdict::KilledByValidate(_)), "{:?}", report.results[1].1);
+    assert_eq!(report.killed_by_validate(), 1);
+    assert_eq!(report.killed_by_tests(), 1);
+    assert!(report.summary().contains("mutation score: 100.0%"), "{}", report.summary());
+}

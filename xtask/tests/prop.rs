@@ -1,0 +1,149 @@
+//! `cargo xtask prop` under `cargo test`: every pass at `prop::CI_CASES` (256) cases, the
+//! whole-frame comparison, and the tool's own contract: a semantically broken shader fails
+//! with a shrunk case and a replay command that reproduces exactly that case.
+//!
+//! GPU work follows the "GPU required means required" rule: without an adapter each test
+//! skips loudly, and with `INKWASH_REQUIRE_GPU=1` that is a failure.
+
+use xtask::prop::{self, Config, Status};
+
+fn run_pass(pass: &str) {
+    let cfg = Config {
+        passes: vec![pass.to_string()],
+        verbose: true,
+        ..Config::default()
+    };
+    let summary = prop::run(&cfg).expect("prop suite runs");
+    for r in &summary.results {
+        eprintln!("{}", r.line());
+        match &r.status {
+            Status::Pass | Status::Skipped(_) => {}
+            Status::Fail(report) => panic!("{report}"),
+            Status::Error(e) => panic!("prop {pass}: {e}"),
+        }
+    }
+    if summary.skipped() == 0 && pass != "frame" {
+        assert_eq!(summary.results[0].cases, prop::CI_CASES, "{pass}");
+    }
+}
+
+#[test]
+fn prop_geometry() {
+    run_pass("geometry");
+}
+
+#[test]
+fn prop_wobble() {
+    run_pass("wobble");
+}
+
+#[test]
+fn prop_edge() {
+    run_pass("edge");
+}
+
+#[test]
+fn prop_pigment() {
+    run_pass("pigment");
+}
+
+#[test]
+fn prop_paper() {
+    run_pass("paper");
+}
+
+#[test]
+fn prop_fused() {
+    run_pass("fused");
+}
+
+#[test]
+fn prop_frame() {
+    run_pass("frame");
+}
+
+#[test]
+fn ci_runs_at_least_256_cases_per_pass() {
+    assert!(prop::CI_CASES >= 256);
+    assert_eq!(Config::default().cases, prop::CI_CASES);
+}
+
+/// A sign flipped in `darken` (eq. 3.1) in a scratch copy of shaders/: the edge property
+/// fails, the case is shrunk to a handful of texels, the report has the table and the
+/// commands, and `--replay` of its token fails the same way; the unbroken shaders pass the
+/// same replayed case.
+#[test]
+fn a_broken_darken_fails_with_a_shrunk_case_that_replays() {
+    let Some(ctx) = prop::context(xtask::gpu::required()).expect("context") else {
+        return;
+    };
+    drop(ctx);
+    let root = xtask::paths::root();
+    let tmp = tempfile::tempdir().unwrap();
+    for f in xtask::validate::wgsl_files(&root.join("shaders")) {
+        let mut text = std::fs::read_to_string(root.join("shaders").join(&f)).unwrap();
+        if f == "common.wgsl" {
+            // The first `-` of darken's body flipped to `+`: C·(1 + (1 − C)(d − 1)).
+            let m = xtask::mutate::mutants_of(&f, &text)
+                .into_iter()
+                .find(|m| m.function == "darken" && m.original == "-" && m.op == xtask::mutate::Operator::Arith)
+                .expect("darken has a subtraction");
+            eprintln!("mutant: {}", m.describe());
+            text = m.apply(&text);
+        }
+        std::fs::write(tmp.path().join(&f), text).unwrap();
+    }
+    let cfg = Config {
+        passes: vec!["edge".to_string()],
+        cases: 64,
+        shader_dir: Some(tmp.path().to_path_buf()),
+        formats: Some(vec![inkwash_gpu::IntermediateFormat::Rgba32Float]),
+        ..Config::default()
+    };
+    let summary = prop::run(&cfg).unwrap();
+    let r = &summary.results[0];
+    let Status::Fail(report) = &r.status else {
+        panic!("the broken darken was not caught: {}", r.line());
+    };
+    eprintln!("{report}");
+    assert!(report.contains("minimal failing case (shrunk)"), "{report}");
+    assert!(report.contains("texels outside the acceptance"), "{report}");
+    assert!(report.contains("expected (f32 mirror)") && report.contains("actual (GPU)"), "{report}");
+    assert!(report.contains("rerun exactly this case: cargo xtask prop"), "{report}");
+    assert!(report.contains(&format!("--seed {}", cfg.seed)), "{report}");
+    let token = r.token.clone().expect("a replay token");
+    // Shrunk: the image is small.
+    let (_, mut dec) = prop::codec::Dec::parse(&token).unwrap();
+    let case = prop::post::PostCase::decode(inkwash_gpu::PostPass::Edge, &mut dec).unwrap();
+    assert!(case.input.data.len() <= 16, "not shrunk: {case:?}");
+    // The token replays exactly that failure, and the real shaders pass it.
+    let again = prop::replay(&token, Some(tmp.path().to_path_buf()), false).unwrap();
+    assert!(matches!(again.status, Status::Fail(_)), "replay did not fail");
+    let good = prop::replay(&token, None, false).unwrap();
+    assert!(matches!(good.status, Status::Pass), "the real shaders fail the replayed case");
+}
+
+#[test]
+fn replay_tokens_round_trip() {
+    use proptest::strategy::{Strategy, ValueTree};
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::deterministic();
+    for pass in inkwash_gpu::PostPass::ALL {
+        let s = prop::post::strategy(pass, inkwash_gpu::IntermediateFormat::ALL.to_vec());
+        for _ in 0..8 {
+            let case = s.new_tree(&mut runner).unwrap().current();
+            let token = case.encode();
+            let (name, mut dec) = prop::codec::Dec::parse(&token).unwrap();
+            assert_eq!(name, pass.name());
+            let back = prop::post::PostCase::decode(pass, &mut dec).unwrap();
+            assert_eq!(back.encode(), token);
+        }
+    }
+    let s = prop::geometry::strategy(inkwash_gpu::IntermediateFormat::ALL.to_vec());
+    for _ in 0..8 {
+        let case = s.new_tree(&mut runner).unwrap().current();
+        let token = case.encode();
+        let (_, mut dec) = prop::codec::Dec::parse(&token).unwrap();
+        assert_eq!(prop::geometry::GeoCase::decode(&mut dec).unwrap().encode(), token);
+    }
+}
