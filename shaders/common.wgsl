@@ -27,6 +27,24 @@ const ENABLE_EDGE: u32 = 2u;
 const ENABLE_PIGMENT: u32 = 4u;
 const ENABLE_PAPER: u32 = 8u;
 
+// Pipeline-overridable: true only in pipelines created for a sanitised texture scale of
+// exactly 1.0 (the host decides; `inkwash_gpu::passes::TextureScale`). Then every repeat-
+// addressed texture position is a texel centre, `bilinear_setup` gives weights of exactly 0,
+// and the bilinear result IS the texel t00 (lerp(a, b, 0) = a + (b − a)·0 = a for finite
+// texels), so the other three loads are skipped: the same value, bit for bit, with a quarter
+// of the loads. With the default (false) every sample takes the general path.
+override TEXTURE_SCALE_ONE: bool = false;
+
+// Pipeline-overridable: the 4-neighbour edge measure (`EdgeNeighbours::Four`, an
+// approximation offered for the time-vs-error table; the CPU reference is the 8-neighbour
+// measure): the mean of |I_n − I_centre| over the 4 edge-adjacent neighbours. The corner
+// loads are then dead code and are not made.
+override EDGE_FOUR: bool = false;
+
+// Pipeline-overridable, for the fused split kernel writing the final Rgba8Unorm output
+// directly (`finish_output`): the pass applies the output conversion's clamp itself.
+override DIRECT_OUTPUT: bool = false;
+
 // The post passes' uniform block: exactly `inkwash_math::post::PostParams::<f32>::new`
 // (sanitised on the host). Rust side: `inkwash_gpu::passes::PostUniforms` (48 bytes).
 struct PostUniforms {
@@ -228,6 +246,9 @@ fn bilinear_clamp(t: texture_2d<f32>, q: vec2<f32>) -> vec3<f32> {
 fn bilinear_repeat(t: texture_2d<f32>, q: vec2<f32>) -> f32 {
     let size = textureDimensions(t);
     let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
+    if TEXTURE_SCALE_ONE {
+        return load_repeat(t, size, b.i.x, b.i.y).r;
+    }
     let t00 = load_repeat(t, size, b.i.x, b.i.y).r;
     let t10 = load_repeat(t, size, b.i.x + 1, b.i.y).r;
     let t01 = load_repeat(t, size, b.i.x, b.i.y + 1).r;
@@ -239,6 +260,9 @@ fn bilinear_repeat(t: texture_2d<f32>, q: vec2<f32>) -> f32 {
 fn bilinear_repeat3(t: texture_2d<f32>, q: vec2<f32>) -> vec3<f32> {
     let size = textureDimensions(t);
     let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
+    if TEXTURE_SCALE_ONE {
+        return load_repeat(t, size, b.i.x, b.i.y).rgb;
+    }
     let t00 = load_repeat(t, size, b.i.x, b.i.y).rgb;
     let t10 = load_repeat(t, size, b.i.x + 1, b.i.y).rgb;
     let t01 = load_repeat(t, size, b.i.x, b.i.y + 1).rgb;
@@ -288,6 +312,13 @@ fn wobble_pixel(input: texture_2d<f32>, paper: texture_2d<f32>, pix: vec2<u32>, 
 fn edge_measure(i: array<array<f32, 3>, 3>) -> f32 {
     var n = i;
     let centre = clamp01(n[1][1]);
+    if EDGE_FOUR {
+        let up = abs(clamp01(n[0][1]) - centre);
+        let left = abs(clamp01(n[1][0]) - centre);
+        let right = abs(clamp01(n[1][2]) - centre);
+        let down = abs(clamp01(n[2][1]) - centre);
+        return (up + left + right + down) / 4.0;
+    }
     var sum = 0.0;
     for (var row = 0; row < 3; row++) {
         for (var col = 0; col < 3; col++) {
@@ -313,14 +344,19 @@ fn edge_darken(c: vec3<f32>, i: array<array<f32, 3>, 3>, p: PostUniforms) -> vec
 fn edge_pixel(input: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
     let size = textureDimensions(input);
     var n: array<array<f32, 3>, 3>;
+    var centre: vec3<f32>;
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
             let c = load_clamped(input, size, i32(pix.x) + dx, i32(pix.y) + dy).rgb;
             n[dy + 1][dx + 1] = intensity(c);
+            if dx == 0 && dy == 0 {
+                // The centre texel itself (clamp_texel of an in-image pixel is the pixel):
+                // loaded once, not twice.
+                centre = c;
+            }
         }
     }
-    let c = textureLoad(input, pix, 0).rgb;
-    return edge_darken(c, n, p);
+    return edge_darken(centre, n, p);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -366,6 +402,72 @@ fn paper_light(c: vec3<f32>, n_rgb: vec3<f32>, l_paper: vec3<f32>, s: f32) -> ve
 fn paper_pixel(c: vec3<f32>, normals: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
     let t = texture_position(pixel_centre(pix), p.texture_scale);
     return paper_light(c, bilinear_repeat3(normals, t), p.paper_light, p.paper_strength);
+}
+
+// ---------------------------------------------------------------------------------------
+// The fused chain after the wobble (inkwash_math::reference::post_process). Used by both
+// fused implementations (fused.wgsl, fused_compute.wgsl), so they are one computation.
+// ---------------------------------------------------------------------------------------
+
+// Edge darkening, pigment and paper lighting of one pixel, given its wobbled colour `w` and
+// the intensities `n` of the wobbled 3×3 neighbourhood (clamp-addressed), with the skips of
+// the `enabled` bits: exactly the multipass chain after the wobble pass.
+fn post_after_wobble(
+    w: vec3<f32>,
+    n: array<array<f32, 3>, 3>,
+    turbulence: texture_2d<f32>,
+    paper: texture_2d<f32>,
+    normals: texture_2d<f32>,
+    pix: vec2<u32>,
+    p: PostUniforms,
+) -> vec3<f32> {
+    var c = w;
+    if (p.enabled & ENABLE_EDGE) != 0u {
+        c = edge_darken(w, n, p);
+    }
+    if (p.enabled & ENABLE_PIGMENT) != 0u {
+        c = pigment_pixel(c, w, turbulence, paper, pix, p);
+    }
+    if (p.enabled & ENABLE_PAPER) != 0u {
+        c = paper_pixel(c, normals, pix, p);
+    }
+    return c;
+}
+
+// An f32 carried exactly by an Rgba8Unorm texel: its four bytes, little-endian, each
+// written as (byte + 0.25) / 255 so that a float→unorm conversion rounding to nearest or
+// toward zero stores the byte itself. CPU rasterisers load Rgba8Unorm far faster than any
+// float format, so the split fused kernel keeps the wobbled intensities this way.
+fn encode_f32_unorm8(x: f32) -> vec4<f32> {
+    let u = bitcast<u32>(x);
+    let b = vec4<u32>(u & 255u, (u >> 8u) & 255u, (u >> 16u) & 255u, u >> 24u);
+    return (vec4<f32>(b) + 0.25) / 255.0;
+}
+
+// The f32 of `encode_f32_unorm8`, from the loaded texel (byte / 255 per channel).
+fn decode_f32_unorm8(t: vec4<f32>) -> f32 {
+    let b = vec4<u32>(round(t * 255.0));
+    return bitcast<f32>(b.x | (b.y << 8u) | (b.z << 16u) | (b.w << 24u));
+}
+
+// What a pass writes for colour `c`: `c` itself, or with DIRECT_OUTPUT what the output
+// conversion (copy.wgsl `fs_output`) makes of it: clamp01_3 (the Rgba8Unorm target then
+// rounds as the output pass's would). Used only where no rounding of an intermediate lies
+// in between: rgba32float holds `c` exactly, and an rgba8unorm intermediate rounds as the
+// output does (rounding to 8 bits twice is rounding once).
+fn finish_output(c: vec3<f32>) -> vec4<f32> {
+    if DIRECT_OUTPUT {
+        return vec4<f32>(clamp01_3(c), 1.0);
+    }
+    return vec4<f32>(c, 1.0);
+}
+
+// The wobble pass's output at `pix` (its input when the wobble is disabled).
+fn wobbled_or_input(input: texture_2d<f32>, paper: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
+    if (p.enabled & ENABLE_WOBBLE) != 0u {
+        return wobble_pixel(input, paper, pix, p);
+    }
+    return textureLoad(input, pix, 0).rgb;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -12,48 +12,74 @@
 @group(0) @binding(0) var<uniform> params: PostUniforms;
 // The geometry pass's colour image (or the stylize input).
 @group(0) @binding(1) var input: texture_2d<f32>;
-// Grey paper grain (R8Unorm).
+// Grey paper grain (Rgba8Unorm, the grey in every colour channel).
 @group(0) @binding(2) var paper_tex: texture_2d<f32>;
-// Grey Perlin turbulence (R8Unorm).
+// Grey Perlin turbulence (Rgba8Unorm, the grey in every colour channel).
 @group(0) @binding(3) var turbulence_tex: texture_2d<f32>;
 // Paper normal map (Rgba8Unorm).
 @group(0) @binding(4) var normals_tex: texture_2d<f32>;
-
-// The wobble pass's output at `pix` (its input when the wobble is the identity).
-fn wobbled_at(pix: vec2<u32>) -> vec3<f32> {
-    if (params.enabled & ENABLE_WOBBLE) != 0u {
-        return wobble_pixel(input, paper_tex, pix, params);
-    }
-    return textureLoad(input, pix, 0).rgb;
-}
+// fs_after_wobble only: the wobbled intensities, each f32 carried by an Rgba8Unorm texel
+// (`encode_f32_unorm8`). The other entries get any texture here and do not read it.
+@group(0) @binding(5) var intensity_tex: texture_2d<f32>;
 
 // The whole post chain at one pixel, as `inkwash_math::reference::post_process` (before
 // its final clamp, which the output conversion applies).
 fn fused_pixel(pix: vec2<u32>) -> vec3<f32> {
-    let w = wobbled_at(pix);
-    var c = w;
+    let w = wobbled_or_input(input, paper_tex, pix, params);
+    var n: array<array<f32, 3>, 3>;
     if (params.enabled & ENABLE_EDGE) != 0u {
         let size = textureDimensions(input);
-        var n: array<array<f32, 3>, 3>;
         for (var dy = -1; dy <= 1; dy++) {
             for (var dx = -1; dx <= 1; dx++) {
                 let x = clamp_texel(i32(pix.x) + dx, size.x);
                 let y = clamp_texel(i32(pix.y) + dy, size.y);
-                n[dy + 1][dx + 1] = intensity(wobbled_at(vec2<u32>(x, y)));
+                n[dy + 1][dx + 1] = intensity(wobbled_or_input(input, paper_tex, vec2<u32>(x, y), params));
             }
         }
-        c = edge_darken(w, n, params);
     }
-    if (params.enabled & ENABLE_PIGMENT) != 0u {
-        c = pigment_pixel(c, w, turbulence_tex, paper_tex, pix, params);
-    }
-    if (params.enabled & ENABLE_PAPER) != 0u {
-        c = paper_pixel(c, normals_tex, pix, params);
-    }
-    return c;
+    return post_after_wobble(w, n, turbulence_tex, paper_tex, normals_tex, pix, params);
 }
 
 @fragment
 fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(fused_pixel(fragment_pixel(position)), 1.0);
+}
+
+// The second pass of the split kernel (`FusedKernel::Split`) when the wobble ran: `input`
+// and `intensity_tex` are the wobble pass's `fs_with_intensity` outputs (the wobbled colour
+// in rgba32float, exact f32, and its intensity, exact), so this is fused_pixel with the
+// wobbled values read instead of recomputed — the same functions on the same values.
+// Separate entry points rather than a uniform test: CPU rasterisers run both sides of a
+// branch.
+@fragment
+fn fs_after_wobble(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let pix = fragment_pixel(position);
+    let w = textureLoad(input, pix, 0).rgb;
+    var n: array<array<f32, 3>, 3>;
+    if (params.enabled & ENABLE_EDGE) != 0u {
+        let size = textureDimensions(input);
+        for (var dy = -1; dy <= 1; dy++) {
+            for (var dx = -1; dx <= 1; dx++) {
+                n[dy + 1][dx + 1] = decode_f32_unorm8(load_clamped(intensity_tex, size, i32(pix.x) + dx, i32(pix.y) + dy));
+            }
+        }
+    }
+    return finish_output(post_after_wobble(w, n, turbulence_tex, paper_tex, normals_tex, pix, params));
+}
+
+// The split kernel when the wobble is the identity: fused_pixel with the wobble bit off.
+@fragment
+fn fs_after_input(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let pix = fragment_pixel(position);
+    let w = textureLoad(input, pix, 0).rgb;
+    var n: array<array<f32, 3>, 3>;
+    if (params.enabled & ENABLE_EDGE) != 0u {
+        let size = textureDimensions(input);
+        for (var dy = -1; dy <= 1; dy++) {
+            for (var dx = -1; dx <= 1; dx++) {
+                n[dy + 1][dx + 1] = intensity(load_clamped(input, size, i32(pix.x) + dx, i32(pix.y) + dy).rgb);
+            }
+        }
+    }
+    return finish_output(post_after_wobble(w, n, turbulence_tex, paper_tex, normals_tex, pix, params));
 }

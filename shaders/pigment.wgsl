@@ -10,9 +10,9 @@
 @group(0) @binding(1) var input: texture_2d<f32>;
 // The wobble pass's output (for the pure-white test).
 @group(0) @binding(2) var wobbled: texture_2d<f32>;
-// Grey Perlin turbulence (R8Unorm), repeat addressing.
+// Grey Perlin turbulence (Rgba8Unorm, the grey in every colour channel), repeat addressing.
 @group(0) @binding(3) var turbulence_tex: texture_2d<f32>;
-// Grey paper grain (R8Unorm), repeat addressing.
+// Grey paper grain (Rgba8Unorm, the grey in every colour channel), repeat addressing.
 @group(0) @binding(4) var paper_tex: texture_2d<f32>;
 
 @fragment

@@ -8,11 +8,29 @@
 @group(0) @binding(0) var<uniform> params: PostUniforms;
 // The geometry pass's colour image (or the stylize input).
 @group(0) @binding(1) var input: texture_2d<f32>;
-// The grey paper grain (R8Unorm), repeat addressing.
+// The grey paper grain (Rgba8Unorm, the grey in every colour channel), repeat addressing.
 @group(0) @binding(2) var paper_tex: texture_2d<f32>;
 
 @fragment
 fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let pix = fragment_pixel(position);
     return vec4<f32>(wobble_pixel(input, paper_tex, pix, params), 1.0);
+}
+
+// The first pass of the split fused kernel: the wobbled colour (into an rgba32float image,
+// exact f32) and its intensity, carried exactly in an Rgba8Unorm target
+// (`encode_f32_unorm8`), so the second pass loads each neighbour's intensity cheaply
+// instead of loading its colour and recomputing it.
+struct WobbleWithIntensity {
+    @location(0) color: vec4<f32>,
+    @location(1) intensity: vec4<f32>,
+}
+
+@fragment
+fn fs_with_intensity(@builtin(position) position: vec4<f32>) -> WobbleWithIntensity {
+    let w = wobble_pixel(input, paper_tex, fragment_pixel(position), params);
+    var out: WobbleWithIntensity;
+    out.color = vec4<f32>(w, 1.0);
+    out.intensity = encode_f32_unorm8(intensity(w));
+    return out;
 }

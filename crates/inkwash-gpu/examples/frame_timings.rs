@@ -1,11 +1,12 @@
 //! Renders the teapot N times and prints the `--timings` JSON (a quick look at per-pass
 //! cost before the criterion benches exist).
 //!
-//! `cargo run --release -p inkwash-gpu --example frame_timings -- [WIDTH HEIGHT FRAMES VARIANT FORMAT STYLE]`
+//! `cargo run --release -p inkwash-gpu --example frame_timings -- [WIDTH HEIGHT FRAMES VARIANT FORMAT STYLE KERNEL]`
+//! (KERNEL: the fused kernel, `split` (default), `compute` or `fragment`)
 //! e.g. `-- 1280 720 30 multipass rgba16float watercolour`. Writes the last frame to
 //! `/tmp/inkwash-frame-timings.png`.
 
-use inkwash_gpu::{GpuContext, GpuRenderer, IntermediateFormat, RenderOptions, Variant};
+use inkwash_gpu::{FusedKernel, GpuContext, GpuRenderer, IntermediateFormat, RenderOptions, Variant};
 use inkwash_math::raster::{RasterParams, Triangles};
 use inkwash_math::{Params, Style};
 
@@ -17,6 +18,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let variant: Variant = arg(3, "multipass").parse()?;
     let format: IntermediateFormat = arg(4, "rgba16float").parse()?;
     let style = Style::parse(&arg(5, "watercolour")).ok_or("style: watercolour or ink")?;
+    let fused_kernel: FusedKernel = arg(6, "split").parse()?;
     let ctx = GpuContext::new()?;
     eprintln!("adapter: {}", ctx.adapter_report());
     let mesh = inkwash_scene::teapot(inkwash_scene::DEFAULT_TEAPOT_SUBDIVISIONS);
@@ -34,6 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         variant,
         intermediate_format: format,
         measure_copy_floor: true,
+        fused_kernel,
         ..Default::default()
     };
     let mut r = GpuRenderer::new(&ctx, opts)?;

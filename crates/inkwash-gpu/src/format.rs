@@ -83,8 +83,8 @@ pub enum Variant {
     /// writing an intermediate image; identity passes are skipped.
     #[default]
     Multipass,
-    /// One pass doing all four effects (`fused.wgsl`), recomputing the wobble for each of
-    /// the edge detector's 9 neighbours.
+    /// The four effects fused into one computation in f32, rounded to the intermediate
+    /// format once (`fused.wgsl`, `fused_compute.wgsl`); see [`FusedKernel`] for how.
     Fused,
 }
 
@@ -116,6 +116,81 @@ impl FromStr for Variant {
             .into_iter()
             .find(|v| v.name() == l)
             .ok_or_else(|| format!("unknown variant {s:?}: expected multipass or fused"))
+    }
+}
+
+/// Which implementation runs [`Variant::Fused`]. All three compute the same values with the
+/// same `common.wgsl` functions, in f32 from the input to the fused output (the tests hold
+/// them to each other and to the CPU mirror).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum FusedKernel {
+    /// Two fragment passes (the default): `wobble.wgsl` into an internal `rgba32float`
+    /// image (exact f32, so no rounding is added), then `fused.wgsl` with the wobble bit
+    /// off, which reads the wobbled 3×3 neighbourhood from it. The wobble is computed once
+    /// per pixel instead of 9 times.
+    #[default]
+    Split,
+    /// `shaders/fused_compute.wgsl`: 4×4 pixel blocks per invocation, the wobble computed
+    /// once per block texel plus a 1-texel ring. Falls back to [`FusedKernel::Split`] where
+    /// the device has no compute shaders or storage textures of the format. On lavapipe it
+    /// is slower than `Split` (CPU rasterisers run compute invocations less efficiently).
+    Compute,
+    /// `shaders/fused.wgsl` alone: one fragment per pixel, the wobble recomputed for each of
+    /// the edge detector's 9 neighbours (the reference implementation; slow).
+    Fragment,
+}
+
+impl FusedKernel {
+    /// Every choice.
+    pub const ALL: [FusedKernel; 3] = [FusedKernel::Split, FusedKernel::Compute, FusedKernel::Fragment];
+
+    /// `split`, `compute` or `fragment`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FusedKernel::Split => "split",
+            FusedKernel::Compute => "compute",
+            FusedKernel::Fragment => "fragment",
+        }
+    }
+}
+
+impl fmt::Display for FusedKernel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for FusedKernel {
+    type Err = String;
+    /// Parses `split`, `compute` or `fragment` (case-insensitive).
+    fn from_str(s: &str) -> Result<Self, String> {
+        let l = s.trim().to_ascii_lowercase();
+        FusedKernel::ALL
+            .into_iter()
+            .find(|v| v.name() == l)
+            .ok_or_else(|| format!("unknown fused kernel {s:?}: expected split, compute or fragment"))
+    }
+}
+
+/// The edge measure: the reference's 8 neighbours, or 4 (an approximation with fewer loads,
+/// offered for the time-vs-error table; it has no CPU mirror of its own and is measured
+/// against the 8-neighbour reference).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum EdgeNeighbours {
+    /// Mean absolute intensity difference to the 8 neighbours (the design; the default).
+    #[default]
+    Eight,
+    /// Mean over the 4 edge-adjacent neighbours.
+    Four,
+}
+
+impl EdgeNeighbours {
+    /// `8` or `4`.
+    pub fn count(self) -> u32 {
+        match self {
+            EdgeNeighbours::Eight => 8,
+            EdgeNeighbours::Four => 4,
+        }
     }
 }
 

@@ -20,7 +20,9 @@
 //!    ran, was skipped and was reused.
 
 use crate::error::GpuError;
-use crate::passes::{self, copy, edge, fused, paper, pigment, wobble, Pipelines, Rect, Target, WHITE};
+use crate::passes::{
+    self, copy, edge, fused, paper, pigment, wobble, ComputeTarget, Pipelines, Rect, RegionUniforms, Target, WHITE,
+};
 use crate::resources::{GpuImage, GpuTextures};
 use crate::timing::Recorder;
 use inkwash_math::post::PostParams;
@@ -126,6 +128,8 @@ struct SlotState {
 pub(crate) struct FrameGraph {
     size: (u32, u32),
     format: wgpu::TextureFormat,
+    /// The slot images are also storage textures (compute passes write them).
+    storage: bool,
     slots: HashMap<Slot, SlotState>,
     next_version: u64,
     /// The geometry pass's G-buffer targets (normal, position), created when first wanted.
@@ -135,6 +139,9 @@ pub(crate) struct FrameGraph {
     /// (key, blank paper in the intermediate format, blank paper as rgba8).
     blank: Option<(u64, GpuImage, GpuImage)>,
     white: Option<GpuImage>,
+    /// The split fused kernel's wobbled image (internal, `rgba32float` where supported) and
+    /// its intensities.
+    split: Option<(GpuImage, GpuImage)>,
     /// The rgba8 output and the key it was produced with.
     pub output: Option<(GpuImage, Option<u64>)>,
     pub counters: GraphCounters,
@@ -153,16 +160,18 @@ pub(crate) fn bits(x: f32) -> u64 {
 }
 
 impl FrameGraph {
-    pub fn new(format: wgpu::TextureFormat) -> Self {
+    pub fn new(format: wgpu::TextureFormat, storage: bool) -> Self {
         FrameGraph {
             size: (0, 0),
             format,
+            storage,
             slots: HashMap::new(),
             next_version: 1,
             gbuffer: None,
             depth: None,
             blank: None,
             white: None,
+            split: None,
             output: None,
             counters: GraphCounters::default(),
         }
@@ -177,8 +186,22 @@ impl FrameGraph {
             self.depth = None;
             self.blank = None;
             self.white = None;
+            self.split = None;
             self.output = None;
         }
+    }
+
+    /// The split fused kernel's wobbled image (in `format`) and its intensities (each f32 in
+    /// an Rgba8Unorm texel).
+    pub fn split_images(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat) -> (GpuImage, GpuImage) {
+        let (w, h) = self.size;
+        if self.split.as_ref().is_none_or(|(i, _)| i.format != format) {
+            self.split = Some((
+                GpuImage::target(device, "fused wobble", w, h, format),
+                GpuImage::target(device, "fused intensity", w, h, wgpu::TextureFormat::Rgba8Unorm),
+            ));
+        }
+        self.split.clone().expect("set above")
     }
 
     /// Forgets every cached result (the images are kept).
@@ -202,6 +225,8 @@ impl FrameGraph {
         let (w, h) = self.size;
         let (format, usage) = if slot == Slot::Input {
             (wgpu::TextureFormat::Rgba32Float, crate::resources::INPUT_USAGE)
+        } else if self.storage {
+            (self.format, crate::resources::STORAGE_TARGET_USAGE)
         } else {
             (self.format, crate::resources::TARGET_USAGE)
         };
@@ -317,6 +342,13 @@ pub(crate) struct FrameBuilder<'a> {
     pub tex: &'a GpuTextures,
     pub post_ubo: &'a wgpu::Buffer,
     pub geo_ubo: &'a wgpu::Buffer,
+    /// The compute passes' region uniform ([`RegionUniforms`]).
+    pub region_ubo: &'a wgpu::Buffer,
+    pub queue: &'a wgpu::Queue,
+    /// Run the fused chain as the compute shader.
+    pub fused_compute: bool,
+    /// Run the fused chain as the split kernel, the wobbled image in this format.
+    pub fused_split: Option<wgpu::TextureFormat>,
     pub post: PostParams<f32>,
     /// Where post passes draw; `None` = nothing painted.
     pub region: Option<Rect>,
@@ -571,18 +603,141 @@ impl FrameBuilder<'_> {
         let (scissor, ubo) = (self.region, self.post_ubo);
         let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
         let pipes = &mut *self.pipes;
-        self.rec.pass("fused", |enc, ts| {
+        if self.fused_compute {
+            // A compute pass has no load op: the outside of the region is cleared (white)
+            // or already holds what `paper_outside` put there.
+            if let wgpu::LoadOp::Clear(c) = load {
+                passes::clear(self.rec.encoder(), &dst.view, c);
+            }
+            let rect = scissor.unwrap_or([0, 0, 0, 0]);
+            self.queue.write_buffer(
+                self.region_ubo,
+                0,
+                bytemuck::bytes_of(&RegionUniforms {
+                    origin: [rect[0], rect[1]],
+                    end: [rect[2], rect[3]],
+                }),
+            );
+            let region_ubo = self.region_ubo;
+            self.rec.compute("fused", |enc, ts| {
+                let t = ComputeTarget {
+                    view: &dst.view,
+                    format: dst.format,
+                    rect,
+                    region_ubo,
+                    timestamps: ts,
+                };
+                fused::encode_compute(enc, pipes, ubo, &src.view, pt, tt, nt, t)
+            })?;
+        } else if let Some(split_format) = self.fused_split {
+            // The split kernel: the wobble once per pixel into an exact f32 image and its
+            // intensities (white outside the region, as the wobble pass), then fused.wgsl's
+            // fs_after_wobble on them. Timed as "fused.wobble" and "fused".
+            let full = self.full;
+            let (src, inten) = if bits_enabled & passes::ENABLE_WOBBLE != 0 {
+                let (wob, inten) = self.graph.split_images(self.device, split_format);
+                self.rec.pass("fused.wobble", |enc, ts| {
+                    let c = (&wob.view, wob.format);
+                    wobble::encode_with_intensity(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
+                })?;
+                (wob, Some(inten))
+            } else {
+                (src, None)
+            };
+            let entry = split_entry(bits_enabled);
+            self.rec.pass("fused", |enc, ts| {
+                let t = Target {
+                    view: &dst.view,
+                    format: dst.format,
+                    load,
+                    scissor,
+                    timestamps: ts,
+                };
+                let iv = inten.as_ref().map(|i| &i.view);
+                fused::encode(enc, pipes, entry, ubo, &src.view, pt, tt, nt, iv, t)
+            })?;
+        } else {
+            self.rec.pass("fused", |enc, ts| {
+                let t = Target {
+                    view: &dst.view,
+                    format: dst.format,
+                    load,
+                    scissor,
+                    timestamps: ts,
+                };
+                fused::encode(enc, pipes, "fs_main", ubo, &src.view, pt, tt, nt, None, t)
+            })?;
+        }
+        self.ran("fused");
+        Ok(self.graph.commit(Slot::Fused, key))
+    }
+
+    /// The split fused kernel writing the final output directly (no fused intermediate, no
+    /// output pass): byte for byte what `fused` then `output` give (`finish_output` applies
+    /// the output conversion's clamp), for frames that neither collect intermediates nor
+    /// reuse outputs, with rgba8unorm or rgba32float intermediates (whose rounding is none,
+    /// or the output's own; see the renderer's `direct_output`). `None` when the chain is all identity (the
+    /// caller then runs the output pass on `input`).
+    pub fn fused_to_output(&mut self, input: Handle) -> Result<Option<GpuImage>, GpuError> {
+        let Some(split_format) = self.fused_split else {
+            return Ok(None);
+        };
+        let p = self.post;
+        let bits_enabled = if self.skip_identity {
+            passes::enabled_bits(&p)
+        } else {
+            passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
+        };
+        if bits_enabled == 0 {
+            return Ok(None);
+        }
+        let out = self.graph.output_image(self.device);
+        let paper_on = bits_enabled & passes::ENABLE_PAPER != 0;
+        let load = if self.full {
+            wgpu::LoadOp::Load
+        } else if paper_on {
+            let (_, blank) = self.blank_paper()?;
+            out.copy_from(self.rec.encoder(), &blank);
+            wgpu::LoadOp::Load
+        } else {
+            wgpu::LoadOp::Clear(WHITE)
+        };
+        let src = self.graph.image(input);
+        let scissor = self.region;
+        let ubo = self.post_ubo;
+        let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
+        let full = self.full;
+        let pipes = &mut *self.pipes;
+        let (src, inten) = if bits_enabled & passes::ENABLE_WOBBLE != 0 {
+            let (wob, inten) = self.graph.split_images(self.device, split_format);
+            self.rec.pass("fused.wobble", |enc, ts| {
+                let c = (&wob.view, wob.format);
+                wobble::encode_with_intensity(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
+            })?;
+            (wob, Some(inten))
+        } else {
+            (src, None)
+        };
+        let entry = split_entry(bits_enabled);
+        pipes.set_direct_output(true);
+        let r = self.rec.pass("fused", |enc, ts| {
             let t = Target {
-                view: &dst.view,
-                format: dst.format,
+                view: &out.view,
+                format: out.format,
                 load,
                 scissor,
                 timestamps: ts,
             };
-            fused::encode(enc, pipes, ubo, &src.view, pt, tt, nt, t)
-        })?;
+            let iv = inten.as_ref().map(|i| &i.view);
+            fused::encode(enc, pipes, entry, ubo, &src.view, pt, tt, nt, iv, t)
+        });
+        pipes.set_direct_output(false);
+        r?;
         self.ran("fused");
-        Ok(self.graph.commit(Slot::Fused, key))
+        if let Some(o) = &mut self.graph.output {
+            o.1 = None;
+        }
+        Ok(Some(out))
     }
 
     /// How a paper-lit target starts outside the region: when the intermediates must be
@@ -764,6 +919,16 @@ impl FrameBuilder<'_> {
             paper,
             paper_ran,
         })
+    }
+}
+
+/// The split fused kernel's second-pass entry point: `fs_after_wobble` reads the wobbled
+/// image with its intensities, `fs_after_input` the input when the wobble is the identity.
+pub(crate) fn split_entry(bits_enabled: u32) -> &'static str {
+    if bits_enabled & passes::ENABLE_WOBBLE != 0 {
+        "fs_after_wobble"
+    } else {
+        "fs_after_input"
     }
 }
 

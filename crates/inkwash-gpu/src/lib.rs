@@ -29,9 +29,18 @@
 //! geometry (cel/ink, depth; G-buffer when collecting)      shaders/geometry.wgsl
 //!   → wobble → edge (of the wobbled image) → pigment (+ wobbled, for the white test)
 //!   → paper                                     shaders/{wobble,edge,pigment,paper}.wgsl
-//!     (or one fused pass, shaders/fused.wgsl)
+//!     (or fused, one f32 computation — FusedKernel::Split: the wobble once into rgba32float
+//!      plus its intensities, then fused.wgsl fs_after_wobble; ::Compute: fused_compute.wgsl,
+//!      4×4 blocks per invocation; ::Fragment: fused.wgsl fs_main)
 //!   → output: clamp to [0,1], Rgba8Unorm         shaders/copy.wgsl (fs_output)
 //! ```
+//!
+//! **Performance notes (lavapipe).** Texture loads dominate; only `Rgba8Unorm` has a fast
+//! load path there (the effect textures are uploaded as Rgba8Unorm); at texture scale 1 the
+//! repeat-addressed bilinear samples are single loads (`TEXTURE_SCALE_ONE`, exact); CPU
+//! rasterisers run both sides of every branch, so specialised entry points and pipeline
+//! overrides replace uniform tests; workgroup memory is far slower than the loads it would
+//! save. `cargo xtask bench` measures every variant against the f64 reference.
 //!
 //! Identity passes are not run (their input handle is passed through), post passes draw
 //! only inside the painted region (the rest is white, or the cached blank paper), and with
@@ -65,7 +74,7 @@ pub mod timing;
 
 pub use context::{test_context, AdapterReport, GpuContext};
 pub use error::GpuError;
-pub use format::{IntermediateFormat, Variant};
+pub use format::{EdgeNeighbours, FusedKernel, IntermediateFormat, Variant};
 pub use graph::{FrameReport, GraphCounters};
 pub use readback::PassBuffer;
 pub use renderer::{GpuFrame, GpuRenderer, PostPass, RenderOptions};

@@ -2,7 +2,7 @@
 
 use crate::context::GpuContext;
 use crate::error::GpuError;
-use crate::format::{IntermediateFormat, Variant};
+use crate::format::{EdgeNeighbours, FusedKernel, IntermediateFormat, Variant};
 use crate::graph::{key_of, painted_region, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle};
 use crate::passes::{self, copy, edge, fused, geometry, paper, pigment, wobble, Pipelines, Target};
 use crate::readback::{self, PassBuffer, Pending};
@@ -43,6 +43,12 @@ pub struct RenderOptions {
     /// After each frame, time a plain full-screen copy at the same size and format (the
     /// copy floor of `--timings`). Default off.
     pub measure_copy_floor: bool,
+    /// Which implementation runs [`Variant::Fused`] (default [`FusedKernel::Split`]). All
+    /// give the same values.
+    pub fused_kernel: FusedKernel,
+    /// The edge measure (default [`EdgeNeighbours::Eight`], the design's; `Four` is an
+    /// approximation with fewer loads, for the time-vs-error table).
+    pub edge_neighbours: EdgeNeighbours,
 }
 
 impl Default for RenderOptions {
@@ -55,6 +61,8 @@ impl Default for RenderOptions {
             painted_region: true,
             reuse_outputs: false,
             measure_copy_floor: false,
+            fused_kernel: FusedKernel::Split,
+            edge_neighbours: EdgeNeighbours::Eight,
         }
     }
 }
@@ -143,6 +151,11 @@ pub struct GpuRenderer {
     input_memo: FingerprintMemo,
     geo_ubo: wgpu::Buffer,
     post_ubo: wgpu::Buffer,
+    region_ubo: wgpu::Buffer,
+    /// `Variant::Fused` runs as the compute shader.
+    fused_compute: bool,
+    /// `Variant::Fused` runs as the split kernel, with the wobbled image in this format.
+    fused_split: Option<IntermediateFormat>,
     timings: TimingAccumulator,
     mesh_uploads: u64,
     scratch: Option<GpuImage>,
@@ -155,6 +168,20 @@ fn gbuffer_supported(ctx: &GpuContext, format: IntermediateFormat) -> bool {
     let need = format.bytes_per_texel() + 32;
     let have = ctx.device.limits().max_color_attachment_bytes_per_sample;
     need <= have && ctx.supports_format(IntermediateFormat::Rgba32Float)
+}
+
+/// True when the device can run the compute passes writing intermediates of `format`:
+/// compute shaders, write-only storage textures of the format, 8×8 workgroups.
+pub fn compute_supported(ctx: &GpuContext, format: IntermediateFormat) -> bool {
+    let flags = ctx.adapter.get_downlevel_capabilities().flags;
+    let usages = ctx.adapter.get_texture_format_features(format.wgpu()).allowed_usages;
+    let l = ctx.device.limits();
+    flags.contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
+        && usages.contains(wgpu::TextureUsages::STORAGE_BINDING)
+        && l.max_storage_textures_per_shader_stage >= 1
+        && l.max_compute_invocations_per_workgroup >= 64
+        && l.max_compute_workgroup_size_x >= 8
+        && l.max_compute_workgroup_size_y >= 8
 }
 
 impl GpuRenderer {
@@ -193,6 +220,14 @@ impl GpuRenderer {
             )));
         }
         let gbuffer = opts.collect_passes && gbuffer_supported(ctx, fmt);
+        let fused_compute = opts.fused_kernel == FusedKernel::Compute && compute_supported(ctx, fmt);
+        let fused_split =
+            opts.fused_kernel == FusedKernel::Split || (opts.fused_kernel == FusedKernel::Compute && !fused_compute);
+        let split_format = if ctx.supports_format(IntermediateFormat::Rgba32Float) {
+            IntermediateFormat::Rgba32Float
+        } else {
+            fmt
+        };
         let ubo = |label: &str, size: usize| {
             ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -204,7 +239,7 @@ impl GpuRenderer {
             ctx: ctx.clone(),
             opts,
             pipes: Pipelines::new(ctx, shader_dir),
-            graph: FrameGraph::new(fmt.wgpu()),
+            graph: FrameGraph::new(fmt.wgpu(), fused_compute),
             rec: Recorder::new(ctx, ctx.has_timestamps()),
             textures: TextureCache::default(),
             procedural: ProceduralCache::default(),
@@ -213,11 +248,15 @@ impl GpuRenderer {
             input_memo: FingerprintMemo::default(),
             geo_ubo: ubo("geometry uniforms", std::mem::size_of::<geometry::GeometryUniforms>()),
             post_ubo: ubo("post uniforms", std::mem::size_of::<passes::PostUniforms>()),
+            region_ubo: ubo("region uniforms", std::mem::size_of::<passes::RegionUniforms>()),
+            fused_compute,
+            fused_split: fused_split.then_some(split_format),
             timings: TimingAccumulator::default(),
             mesh_uploads: 0,
             scratch: None,
             gbuffer,
         };
+        r.pipes.set_edge_four(opts.edge_neighbours == EdgeNeighbours::Four);
         r.warm_pipelines()?;
         Ok(r)
     }
@@ -231,12 +270,31 @@ impl GpuRenderer {
         let geo_entry = if self.gbuffer { "fs_main" } else { "fs_color" };
         self.pipes
             .pipeline(&geometry::LAYOUT, geo_entry, geo_targets, true, true)?;
+        // The default texture scale (1) first; other scales compile on first use.
+        self.pipes.set_texture_scale(1.0);
         let post: &[&passes::PassLayout] = match self.opts.variant {
             Variant::Multipass => &[&wobble::LAYOUT, &edge::LAYOUT, &pigment::LAYOUT, &paper::LAYOUT],
+            Variant::Fused if self.fused_compute => &[&paper::LAYOUT],
             Variant::Fused => &[&fused::LAYOUT, &paper::LAYOUT],
         };
         for l in post {
             self.pipes.pipeline(l, "fs_main", &[f], false, false)?;
+        }
+        if let (Variant::Fused, Some(sf)) = (self.opts.variant, self.fused_split) {
+            let targets = [sf.wgpu(), wgpu::TextureFormat::Rgba8Unorm];
+            self.pipes
+                .pipeline(&wobble::LAYOUT, "fs_with_intensity", &targets, false, false)?;
+            let direct = self.direct_output();
+            let target = if direct { wgpu::TextureFormat::Rgba8Unorm } else { f };
+            self.pipes.set_direct_output(direct);
+            let r = self
+                .pipes
+                .pipeline(&fused::LAYOUT, "fs_after_wobble", &[target], false, false);
+            self.pipes.set_direct_output(false);
+            r?;
+        }
+        if self.opts.variant == Variant::Fused && self.fused_compute {
+            self.pipes.compute_pipeline(&fused::COMPUTE_LAYOUT, f)?;
         }
         self.pipes.pipeline(
             &copy::LAYOUT,
@@ -246,6 +304,26 @@ impl GpuRenderer {
             false,
         )?;
         Ok(())
+    }
+
+    /// The split fused kernel writes the final output itself (no fused intermediate is kept
+    /// and no output pass runs): frames that neither collect intermediates nor reuse
+    /// outputs, with an intermediate format whose rounding changes nothing there (rgba32float
+    /// holds the value exactly; rgba8unorm rounds as the output does). Not rgba16float: its
+    /// rounding mode is the driver's (lavapipe's is not round-to-nearest), so the output pass
+    /// after the real intermediate stays.
+    fn direct_output(&self) -> bool {
+        self.opts.variant == Variant::Fused
+            && self.fused_split.is_some()
+            && !self.opts.collect_passes
+            && !self.opts.reuse_outputs
+            && self.opts.intermediate_format != IntermediateFormat::Rgba16Float
+    }
+
+    /// True when [`Variant::Fused`] runs as the compute shader on this renderer (see
+    /// [`RenderOptions::fused_kernel`]).
+    pub fn fused_runs_compute(&self) -> bool {
+        self.fused_compute
     }
 
     /// True when [`RenderOptions::collect_passes`] also collects the geometry G-buffer
@@ -390,11 +468,7 @@ impl GpuRenderer {
         } else {
             passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
         };
-        self.ctx.queue.write_buffer(
-            &self.post_ubo,
-            0,
-            bytemuck::bytes_of(&passes::PostUniforms::new(&post, enabled)),
-        );
+        self.write_post_uniforms(&post, enabled);
         let full_rect = [0, 0, w, h];
         let region = if self.opts.painted_region {
             painted_region(bounds, post.wobble, w, h)
@@ -402,7 +476,9 @@ impl GpuRenderer {
             Some(full_rect)
         };
         let full = region == Some(full_rect);
+        self.pipes.set_texture_scale(post.texture_scale);
 
+        let direct = self.direct_output();
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         self.rec.begin();
@@ -415,6 +491,10 @@ impl GpuRenderer {
             tex: &tex,
             post_ubo: &self.post_ubo,
             geo_ubo: &self.geo_ubo,
+            region_ubo: &self.region_ubo,
+            queue: &self.ctx.queue,
+            fused_compute: self.fused_compute,
+            fused_split: self.fused_split.map(IntermediateFormat::wgpu),
             post,
             region,
             full,
@@ -440,6 +520,12 @@ impl GpuRenderer {
                         ("paper", p.paper),
                     ]);
                     (p.paper, p.paper_ran)
+                }
+                Variant::Fused if direct => {
+                    if let Some(out) = fb.fused_to_output(start)? {
+                        return Ok::<_, GpuError>((named, out));
+                    }
+                    (start, false)
                 }
                 Variant::Fused => {
                     let f = fb.fused(start)?;
@@ -527,6 +613,15 @@ impl GpuRenderer {
         })
     }
 
+    /// Writes the post uniforms.
+    fn write_post_uniforms(&self, post: &PostParams<f32>, enabled: u32) {
+        self.ctx.queue.write_buffer(
+            &self.post_ubo,
+            0,
+            bytemuck::bytes_of(&passes::PostUniforms::new(post, enabled)),
+        );
+    }
+
     /// Times one full-screen `textureLoad` copy of `src` into a scratch image of the
     /// intermediate format.
     fn copy_floor(&mut self, src: Handle) -> Result<f64, GpuError> {
@@ -594,36 +689,83 @@ impl GpuRenderer {
             .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
         let post = PostParams::<f32>::new(params);
         let enabled = passes::enabled_bits(&post);
-        queue.write_buffer(
-            &self.post_ubo,
-            0,
-            bytemuck::bytes_of(&passes::PostUniforms::new(&post, enabled)),
-        );
+        self.write_post_uniforms(&post, enabled);
+        self.pipes.set_texture_scale(post.texture_scale);
+        let fused_compute = pass == PostPass::Fused && self.fused_compute;
+        if fused_compute {
+            queue.write_buffer(
+                &self.region_ubo,
+                0,
+                bytemuck::bytes_of(&passes::RegionUniforms {
+                    origin: [0, 0],
+                    end: [w, h],
+                }),
+            );
+        }
         let src = GpuImage::upload_rgb32(&dev, &queue, "pass input", input);
         let wob = wobbled.map(|wb| GpuImage::upload_rgb32(&dev, &queue, "pass wobbled", wb));
         let fmt = self.opts.intermediate_format.wgpu();
-        let dst = GpuImage::target(&dev, pass.name(), w, h, fmt);
+        let usage = if fused_compute {
+            crate::resources::STORAGE_TARGET_USAGE
+        } else {
+            crate::resources::TARGET_USAGE
+        };
+        let dst = GpuImage::new(&dev, pass.name(), w, h, fmt, usage);
         let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
         self.rec.begin();
         let pipes = &mut self.pipes;
         let ubo = &self.post_ubo;
         let wv = wob.as_ref().map_or(&src.view, |i| &i.view);
-        self.rec.pass("pass", |enc, ts| {
-            let t = Target {
-                view: &dst.view,
-                format: fmt,
-                load: wgpu::LoadOp::Load,
-                scissor: Some([0, 0, w, h]),
-                timestamps: ts,
-            };
-            match pass {
-                PostPass::Wobble => wobble::encode(enc, pipes, ubo, &src.view, &tex.paper.view, t),
-                PostPass::Edge => edge::encode(enc, pipes, ubo, &src.view, t),
-                PostPass::Pigment => {
-                    pigment::encode(enc, pipes, ubo, &src.view, wv, &tex.turbulence.view, &tex.paper.view, t)
-                }
-                PostPass::Paper => paper::encode(enc, pipes, ubo, &src.view, &tex.normals.view, t),
-                PostPass::Fused => fused::encode(
+        let split = (pass == PostPass::Fused && !fused_compute)
+            .then_some(self.fused_split)
+            .flatten()
+            .map(|f| (f, enabled & passes::ENABLE_WOBBLE != 0));
+        if let Some((split_format, wobble_on)) = split {
+            // The split fused kernel, as the graph runs it.
+            let full = Some([0, 0, w, h]);
+            let wimg = GpuImage::target(&dev, "pass fused wobble", w, h, split_format.wgpu());
+            let iimg = GpuImage::target(&dev, "pass fused intensity", w, h, wgpu::TextureFormat::Rgba8Unorm);
+            if wobble_on {
+                let paper_tex = &tex.paper.view;
+                self.rec.pass("pass", |enc, ts| {
+                    let c = (&wimg.view, wimg.format);
+                    wobble::encode_with_intensity(enc, pipes, ubo, &src.view, paper_tex, c, &iimg.view, true, full, ts)
+                })?;
+            }
+            let from = if wobble_on { &wimg.view } else { &src.view };
+            let entry = crate::graph::split_entry(enabled);
+            self.rec.pass("pass", |enc, ts| {
+                let t = Target {
+                    view: &dst.view,
+                    format: fmt,
+                    load: wgpu::LoadOp::Load,
+                    scissor: full,
+                    timestamps: ts,
+                };
+                fused::encode(
+                    enc,
+                    pipes,
+                    entry,
+                    ubo,
+                    from,
+                    &tex.paper.view,
+                    &tex.turbulence.view,
+                    &tex.normals.view,
+                    wobble_on.then_some(&iimg.view),
+                    t,
+                )
+            })?;
+        } else if fused_compute {
+            let region_ubo = &self.region_ubo;
+            self.rec.compute("pass", |enc, ts| {
+                let t = passes::ComputeTarget {
+                    view: &dst.view,
+                    format: fmt,
+                    rect: [0, 0, w, h],
+                    region_ubo,
+                    timestamps: ts,
+                };
+                fused::encode_compute(
                     enc,
                     pipes,
                     ubo,
@@ -632,9 +774,39 @@ impl GpuRenderer {
                     &tex.turbulence.view,
                     &tex.normals.view,
                     t,
-                ),
-            }
-        })?;
+                )
+            })?;
+        } else {
+            self.rec.pass("pass", |enc, ts| {
+                let t = Target {
+                    view: &dst.view,
+                    format: fmt,
+                    load: wgpu::LoadOp::Load,
+                    scissor: Some([0, 0, w, h]),
+                    timestamps: ts,
+                };
+                match pass {
+                    PostPass::Wobble => wobble::encode(enc, pipes, ubo, &src.view, &tex.paper.view, t),
+                    PostPass::Edge => edge::encode(enc, pipes, ubo, &src.view, t),
+                    PostPass::Pigment => {
+                        pigment::encode(enc, pipes, ubo, &src.view, wv, &tex.turbulence.view, &tex.paper.view, t)
+                    }
+                    PostPass::Paper => paper::encode(enc, pipes, ubo, &src.view, &tex.normals.view, t),
+                    PostPass::Fused => fused::encode(
+                        enc,
+                        pipes,
+                        "fs_main",
+                        ubo,
+                        &src.view,
+                        &tex.paper.view,
+                        &tex.turbulence.view,
+                        &tex.normals.view,
+                        None,
+                        t,
+                    ),
+                }
+            })?;
+        }
         let p = readback::copy_to_buffer(&dev, self.rec.encoder(), &dst);
         self.rec.finish()?;
         let bytes = readback::map_all(&dev, &[&p])?;

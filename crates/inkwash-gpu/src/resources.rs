@@ -23,6 +23,10 @@ pub(crate) const TARGET_USAGE: wgpu::TextureUsages = wgpu::TextureUsages::RENDER
     .union(wgpu::TextureUsages::COPY_SRC)
     .union(wgpu::TextureUsages::COPY_DST);
 
+/// Usages of render targets that compute passes also write (where the device has compute
+/// shaders and storage textures of the format).
+pub(crate) const STORAGE_TARGET_USAGE: wgpu::TextureUsages = TARGET_USAGE.union(wgpu::TextureUsages::STORAGE_BINDING);
+
 /// Usages of uploaded inputs.
 pub(crate) const INPUT_USAGE: wgpu::TextureUsages = wgpu::TextureUsages::TEXTURE_BINDING
     .union(wgpu::TextureUsages::COPY_SRC)
@@ -215,8 +219,8 @@ pub(crate) struct TextureCache {
 const KEEP_PER_KIND: usize = 4;
 
 impl TextureCache {
-    /// The GPU textures of `t`, uploading those not cached. Paper and turbulence are
-    /// `R8Unorm`, the normal map `Rgba8Unorm`, byte for byte.
+    /// The GPU textures of `t`, uploading those not cached: all three `Rgba8Unorm`, the normal
+    /// map byte for byte, each grey byte `v` as `(v, v, v, 255)`.
     pub fn get(
         &mut self,
         device: &wgpu::Device,
@@ -271,13 +275,18 @@ impl TextureCache {
             let img = match found {
                 Some(img) => img,
                 None => {
-                    let format = if bpt == 4 {
-                        wgpu::TextureFormat::Rgba8Unorm
-                    } else {
-                        wgpu::TextureFormat::R8Unorm
-                    };
+                    // Every effect texture is Rgba8Unorm: the grey layers carry their byte in
+                    // r, g and b (alpha 255). The texels read are the same `byte / 255`, and
+                    // Rgba8Unorm is the format CPU rasterisers (lavapipe) load fastest — an
+                    // R8Unorm load costs about twice as much there.
+                    let format = wgpu::TextureFormat::Rgba8Unorm;
                     let img = GpuImage::new(device, kind.name(), w, h, format, INPUT_USAGE);
-                    img.write(queue, bytes, bpt as u32);
+                    if bpt == 4 {
+                        img.write(queue, bytes, 4);
+                    } else {
+                        let rgba: Vec<u8> = bytes.iter().flat_map(|&b| [b, b, b, 255]).collect();
+                        img.write(queue, &rgba, 4);
+                    }
                     self.uploads += 1;
                     if self.entries.iter().filter(|(kk, _, _)| *kk == kind).count() >= KEEP_PER_KIND {
                         if let Some(pos) = self.entries.iter().position(|(kk, _, _)| *kk == kind) {

@@ -39,7 +39,7 @@ macro_rules! shader_file {
 }
 
 /// Every file of `shaders/`: `common.wgsl` (helpers, included by the others), one file per
-/// pass of [`inkwash_math::PASSES`], `copy.wgsl` and `fused.wgsl`.
+/// pass of [`inkwash_math::PASSES`], `copy.wgsl`, `fused.wgsl` and `fused_compute.wgsl`.
 pub const SHADER_FILES: &[ShaderFile] = &[
     shader_file!("common.wgsl"),
     shader_file!("geometry.wgsl"),
@@ -49,6 +49,7 @@ pub const SHADER_FILES: &[ShaderFile] = &[
     shader_file!("paper.wgsl"),
     shader_file!("copy.wgsl"),
     shader_file!("fused.wgsl"),
+    shader_file!("fused_compute.wgsl"),
 ];
 
 /// The files that are compiled as shader modules (every file but `common.wgsl`, which is
@@ -61,6 +62,7 @@ pub const MODULE_FILES: &[&str] = &[
     "paper.wgsl",
     "copy.wgsl",
     "fused.wgsl",
+    "fused_compute.wgsl",
 ];
 
 /// The embedded text of `shaders/<name>`, if it is one of [`SHADER_FILES`].

@@ -10,7 +10,8 @@ use std::time::Instant;
 /// Timing of one pass over the frames rendered (the `passes` entries of `--timings`).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct PassTiming {
-    /// Pass name: `geometry`, `wobble`, `edge`, `pigment`, `paper`, `fused`, `output`
+    /// Pass name: `geometry`, `wobble`, `edge`, `pigment`, `paper`, `fused.wobble` (the
+    /// split fused kernel's first pass), `fused`, `output`
     /// (the float → rgba8 conversion) or `blank_paper` (the cached paper outside the painted
     /// region, rebuilt only when its inputs change).
     pub name: String,
@@ -97,6 +98,7 @@ pub(crate) const TIMED_PASSES: &[&str] = &[
     "edge",
     "pigment",
     "paper",
+    "fused.wobble",
     "fused",
     "output",
     "blank_paper",
@@ -303,6 +305,36 @@ impl Recorder {
             Ok(r)
         } else if self.queries.is_some() {
             f(self.encoder(), None) // out of query slots: untimed
+        } else {
+            let start = Instant::now();
+            let r = f(self.encoder(), None)?;
+            self.submit_and_wait()?;
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            self.wall.push((name, ms));
+            self.wall_frame_ms += ms;
+            Ok(r)
+        }
+    }
+
+    /// Records one compute pass named `name`, as [`Recorder::pass`] does a render pass.
+    pub fn compute<R>(
+        &mut self,
+        name: &'static str,
+        f: impl FnOnce(&mut wgpu::CommandEncoder, Option<wgpu::ComputePassTimestampWrites<'_>>) -> Result<R, GpuError>,
+    ) -> Result<R, GpuError> {
+        let index = self.marks.len() as u32;
+        if let Some((qs, _, _)) = self.queries.as_ref().filter(|_| index < MAX_TIMED) {
+            let qs = qs.clone();
+            let ts = wgpu::ComputePassTimestampWrites {
+                query_set: &qs,
+                beginning_of_pass_write_index: Some(2 * index),
+                end_of_pass_write_index: Some(2 * index + 1),
+            };
+            let r = f(self.encoder(), Some(ts))?;
+            self.marks.push((name, index));
+            Ok(r)
+        } else if self.queries.is_some() {
+            f(self.encoder(), None)
         } else {
             let start = Instant::now();
             let r = f(self.encoder(), None)?;

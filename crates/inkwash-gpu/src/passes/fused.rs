@@ -1,32 +1,105 @@
 //! The fused post pass: wobble, edge, pigment and paper in one pass.
 //!
-//! Shader: `shaders/fused.wgsl`, built from the same `common.wgsl` functions as the separate
-//! passes and making the same identity skips (the `enabled` bits of
-//! [`super::PostUniforms`]), so it equals the multipass chain by construction. CPU mirror:
-//! `inkwash_math::reference::post_process` (before its final clamp).
+//! Two implementations of one computation, both built from the same `common.wgsl` functions
+//! as the separate passes and making the same identity skips (the `enabled` bits of
+//! [`super::PostUniforms`]), so they equal the multipass chain by construction:
+//!
+//! - the split kernel (`FusedKernel::Split`, the default): `wobble.wgsl` into an internal
+//!   `rgba32float` image (exact f32), then `shaders/fused.wgsl`'s `fs_after_wobble`, which is
+//!   `fs_main` with the wobble bit off: the wobble once per pixel instead of 9 times.
+//! - `shaders/fused_compute.wgsl` ([`COMPUTE_LAYOUT`], `FusedKernel::Compute`): each
+//!   invocation shades a 4×4 block, computing the wobble once per block texel plus a 1-texel
+//!   ring and reading the edge neighbourhoods from registers.
+//! - `shaders/fused.wgsl`'s `fs_main` ([`LAYOUT`], `FusedKernel::Fragment`): one fragment
+//!   per pixel, the wobble recomputed for each of the edge detector's 9 neighbours.
+//!
+//! CPU mirror: `inkwash_math::reference::post_process` (before its final clamp).
 
-use super::{post_pass, texture, PassLayout, Pipelines, Res, Target, POST_UNIFORMS};
+use super::{
+    compute_pass, post_pass, texture, BindingKind, BindingLayout, ComputeLayout, ComputeTarget, PassLayout, Pipelines,
+    RegionUniforms, Res, Target, POST_UNIFORMS,
+};
 use crate::error::GpuError;
 
 /// Bindings: `params`, `input` (the colour image), `paper_tex`, `turbulence_tex`,
-/// `normals_tex`.
+/// `normals_tex`, `intensity_tex` (read by `fs_after_wobble` only).
 pub const LAYOUT: PassLayout = PassLayout {
     name: "fused",
     file: "fused.wgsl",
     vertex_entry: "vs_fullscreen",
-    fragment_entries: &["fs_main"],
+    fragment_entries: &["fs_main", "fs_after_wobble", "fs_after_input"],
     bindings: &[
         POST_UNIFORMS,
         texture(1, "input"),
         texture(2, "paper_tex"),
         texture(3, "turbulence_tex"),
         texture(4, "normals_tex"),
+        texture(5, "intensity_tex"),
     ],
 };
 
-/// Records the pass.
+/// Records the pass: entry `fs_main` (the whole chain), or the split kernel's second pass:
+/// `fs_after_wobble` (`input` and `intensity` are the wobble pass's `fs_with_intensity`
+/// images) or `fs_after_input` (the wobble is the identity). `intensity` is bound only for
+/// `fs_after_wobble` (the others get `input` there and do not read it).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn encode(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    entry: &'static str,
+    params: &wgpu::Buffer,
+    input: &wgpu::TextureView,
+    paper: &wgpu::TextureView,
+    turbulence: &wgpu::TextureView,
+    normals: &wgpu::TextureView,
+    intensity: Option<&wgpu::TextureView>,
+    target: Target<'_>,
+) -> Result<(), GpuError> {
+    post_pass(
+        encoder,
+        pipes,
+        &LAYOUT,
+        entry,
+        &[
+            Res::Buffer(params),
+            Res::View(input),
+            Res::View(paper),
+            Res::View(turbulence),
+            Res::View(normals),
+            Res::View(intensity.unwrap_or(input)),
+        ],
+        target,
+    )
+}
+
+/// The compute implementation: bindings `params`, `input`, `paper_tex`, `turbulence_tex`,
+/// `normals_tex`, `region` ([`RegionUniforms`]) and the storage texture `output`.
+pub const COMPUTE_LAYOUT: ComputeLayout = ComputeLayout {
+    name: "fused",
+    file: "fused_compute.wgsl",
+    entry: "cs_main",
+    workgroup_size: (8, 8),
+    block: (4, 4),
+    bindings: &[
+        POST_UNIFORMS,
+        texture(1, "input"),
+        texture(2, "paper_tex"),
+        texture(3, "turbulence_tex"),
+        texture(4, "normals_tex"),
+        BindingLayout {
+            binding: 5,
+            name: "region",
+            kind: BindingKind::Uniform {
+                size: std::mem::size_of::<RegionUniforms>() as u64,
+            },
+        },
+    ],
+    storage_textures: &[(6, "output")],
+};
+
+/// Records the compute implementation over `target.rect`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn encode_compute(
     encoder: &mut wgpu::CommandEncoder,
     pipes: &mut Pipelines,
     params: &wgpu::Buffer,
@@ -34,13 +107,12 @@ pub(crate) fn encode(
     paper: &wgpu::TextureView,
     turbulence: &wgpu::TextureView,
     normals: &wgpu::TextureView,
-    target: Target<'_>,
+    target: ComputeTarget<'_>,
 ) -> Result<(), GpuError> {
-    post_pass(
+    compute_pass(
         encoder,
         pipes,
-        &LAYOUT,
-        "fs_main",
+        &COMPUTE_LAYOUT,
         &[
             Res::Buffer(params),
             Res::View(input),

@@ -151,7 +151,8 @@ pub fn enabled_bits(p: &PostParams<f32>) -> u32 {
     bits
 }
 
-/// Key of a render pipeline: module, fragment entry, target formats, culling.
+/// Key of a render pipeline: module, fragment entry, target formats, culling, and the
+/// `TEXTURE_SCALE_ONE` override.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 struct PipelineKey {
     file: &'static str,
@@ -159,7 +160,76 @@ struct PipelineKey {
     targets: Vec<wgpu::TextureFormat>,
     depth: bool,
     cull_back_faces: bool,
+    overrides: Overrides,
 }
+
+/// The pipeline-overridable constants of `common.wgsl` a pipeline is created with (part of
+/// every pipeline's cache key).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Overrides {
+    /// `TEXTURE_SCALE_ONE`: the sanitised texture scale is exactly 1 (single-load path).
+    pub texture_scale_one: bool,
+    /// `EDGE_FOUR`: the 4-neighbour edge measure.
+    pub edge_four: bool,
+    /// `DIRECT_OUTPUT`: the pass writes the final Rgba8Unorm output (`finish_output`).
+    pub direct_output: bool,
+}
+
+impl Overrides {
+    fn constants(&self) -> Vec<(&'static str, f64)> {
+        let b = |x: bool| if x { 1.0 } else { 0.0 };
+        vec![
+            (TEXTURE_SCALE_ONE, b(self.texture_scale_one)),
+            ("EDGE_FOUR", b(self.edge_four)),
+            ("DIRECT_OUTPUT", b(self.direct_output)),
+        ]
+    }
+}
+
+/// A compute module's interface as the Rust side creates it: the entry point, the bindings
+/// of `@group(0)` read by it (uniforms, sampled textures) and its write-only storage
+/// textures, whose format is the intermediate format (substituted into the source, see
+/// [`storage_format_source`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ComputeLayout {
+    /// Pass name (`"fused"`).
+    pub name: &'static str,
+    /// Shader file, e.g. `"fused_compute.wgsl"`.
+    pub file: &'static str,
+    /// Compute entry point.
+    pub entry: &'static str,
+    /// `@workgroup_size` (x, y) of the entry point.
+    pub workgroup_size: (u32, u32),
+    /// Pixels per invocation (x, y): each invocation shades a block.
+    pub block: (u32, u32),
+    /// Uniform and sampled-texture bindings, in binding order.
+    pub bindings: &'static [BindingLayout],
+    /// Write-only storage textures `(binding, name)`, declared in the file as
+    /// `texture_storage_2d<rgba16float, write>`.
+    pub storage_textures: &'static [(u32, &'static str)],
+}
+
+/// Every compute module's layout.
+pub const COMPUTE_LAYOUTS: &[ComputeLayout] = &[fused::COMPUTE_LAYOUT];
+
+/// The storage texel format a compute module file declares; [`storage_format_source`]
+/// replaces it with the intermediate format's.
+pub const DECLARED_STORAGE_FORMAT: &str = "texture_storage_2d<rgba16float, write>";
+
+/// `source` with every storage texture declared for `format` (WGSL spells the formats as
+/// [`crate::IntermediateFormat::name`] does).
+pub fn storage_format_source(source: &str, format: wgpu::TextureFormat) -> String {
+    let name = match format {
+        wgpu::TextureFormat::Rgba8Unorm => "rgba8unorm",
+        wgpu::TextureFormat::Rgba32Float => "rgba32float",
+        _ => "rgba16float",
+    };
+    source.replace(DECLARED_STORAGE_FORMAT, &format!("texture_storage_2d<{name}, write>"))
+}
+
+/// The name of the pipeline-overridable constant that selects the single-load path of the
+/// repeat-addressed textures (`common.wgsl`), set when the sanitised texture scale is 1.
+pub const TEXTURE_SCALE_ONE: &str = "TEXTURE_SCALE_ONE";
 
 /// Shader modules, bind group layouts and render pipelines, created on first use and
 /// cached. Every module is validated with naga (see [`shader::validate`]) before wgpu sees
@@ -172,6 +242,12 @@ pub struct Pipelines {
     modules: HashMap<&'static str, wgpu::ShaderModule>,
     layouts: HashMap<&'static str, (wgpu::BindGroupLayout, wgpu::PipelineLayout)>,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    compute_modules: HashMap<(&'static str, wgpu::TextureFormat), wgpu::ShaderModule>,
+    compute_layouts: HashMap<(&'static str, wgpu::TextureFormat), (wgpu::BindGroupLayout, wgpu::PipelineLayout)>,
+    compute_pipelines: HashMap<(&'static str, wgpu::TextureFormat, Overrides), wgpu::ComputePipeline>,
+    /// The overrides of the pipelines handed out now: the texture scale of the frame being
+    /// recorded, the renderer's edge measure, and (set around one pass) the direct output.
+    overrides: Overrides,
 }
 
 impl Pipelines {
@@ -184,7 +260,166 @@ impl Pipelines {
             modules: HashMap::new(),
             layouts: HashMap::new(),
             pipelines: HashMap::new(),
+            compute_modules: HashMap::new(),
+            compute_layouts: HashMap::new(),
+            compute_pipelines: HashMap::new(),
+            overrides: Overrides::default(),
         }
+    }
+
+    /// Selects the pipelines for the sanitised texture scale `scale` (the single-load path
+    /// of the repeat-addressed textures when it is exactly 1).
+    pub fn set_texture_scale(&mut self, scale: f32) {
+        self.overrides.texture_scale_one = scale == 1.0;
+    }
+
+    /// Selects the 4-neighbour (`true`) or the 8-neighbour edge measure.
+    pub fn set_edge_four(&mut self, four: bool) {
+        self.overrides.edge_four = four;
+    }
+
+    /// `true`: the pipelines handed out until reset write the final output directly (see
+    /// `finish_output` in `common.wgsl`).
+    pub(crate) fn set_direct_output(&mut self, direct: bool) {
+        self.overrides.direct_output = direct;
+    }
+
+    fn overrides(&self) -> Vec<(&'static str, f64)> {
+        self.overrides.constants()
+    }
+
+    fn compute_module(
+        &mut self,
+        file: &'static str,
+        format: wgpu::TextureFormat,
+    ) -> Result<wgpu::ShaderModule, GpuError> {
+        if let Some(m) = self.compute_modules.get(&(file, format)) {
+            return Ok(m.clone());
+        }
+        let caps = shader::naga_capabilities(self.ctx.device.features());
+        let mut composed = match &self.shader_dir {
+            None => shader::compose_builtin(file)?,
+            Some(dir) => shader::compose_from_dir(dir, file)?,
+        };
+        // Same length per replacement is not needed: the source map only serves diagnostics,
+        // and the file as written (rgba16float) is what the validation tools check.
+        composed.source = storage_format_source(&composed.source, format);
+        shader::validate(&composed, caps).map_err(|d| d.into_error())?;
+        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let m = self.ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(file),
+            source: wgpu::ShaderSource::Wgsl(composed.source.into()),
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Shader {
+                file: format!("shaders/{file}"),
+                message: e.to_string(),
+            });
+        }
+        self.compute_modules.insert((file, format), m.clone());
+        Ok(m)
+    }
+
+    /// The bind group layout (group 0) and pipeline layout of compute module `layout`
+    /// writing storage textures of `format`.
+    pub fn compute_bind_group_layout(
+        &mut self,
+        layout: &ComputeLayout,
+        format: wgpu::TextureFormat,
+    ) -> wgpu::BindGroupLayout {
+        self.compute_layouts_of(layout, format).0
+    }
+
+    fn compute_layouts_of(
+        &mut self,
+        layout: &ComputeLayout,
+        format: wgpu::TextureFormat,
+    ) -> (wgpu::BindGroupLayout, wgpu::PipelineLayout) {
+        if let Some(l) = self.compute_layouts.get(&(layout.file, format)) {
+            return l.clone();
+        }
+        let mut entries: Vec<wgpu::BindGroupLayoutEntry> = layout
+            .bindings
+            .iter()
+            .map(|b| wgpu::BindGroupLayoutEntry {
+                binding: b.binding,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: binding_type(b.kind),
+                count: None,
+            })
+            .collect();
+        entries.extend(
+            layout
+                .storage_textures
+                .iter()
+                .map(|&(binding, _)| wgpu::BindGroupLayoutEntry {
+                    binding,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                    },
+                    count: None,
+                }),
+        );
+        entries.sort_by_key(|e| e.binding);
+        let bgl = self
+            .ctx
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(layout.file),
+                entries: &entries,
+            });
+        let pl = self.ctx.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(layout.file),
+            bind_group_layouts: &[Some(&bgl)],
+            immediate_size: 0,
+        });
+        self.compute_layouts
+            .insert((layout.file, format), (bgl.clone(), pl.clone()));
+        (bgl, pl)
+    }
+
+    /// The compute pipeline of `layout` writing storage textures of `format`.
+    ///
+    /// # Errors
+    /// [`GpuError::Shader`] if the module fails to compose or validate, or wgpu rejects it.
+    pub fn compute_pipeline(
+        &mut self,
+        layout: &ComputeLayout,
+        format: wgpu::TextureFormat,
+    ) -> Result<wgpu::ComputePipeline, GpuError> {
+        let key = (layout.file, format, self.overrides);
+        if let Some(p) = self.compute_pipelines.get(&key) {
+            return Ok(p.clone());
+        }
+        let module = self.compute_module(layout.file, format)?;
+        let (_, pl) = self.compute_layouts_of(layout, format);
+        let constants = self.overrides();
+        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let p = self
+            .ctx
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(layout.file),
+                layout: Some(&pl),
+                module: &module,
+                entry_point: Some(layout.entry),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &constants,
+                    zero_initialize_workgroup_memory: false,
+                },
+                cache: None,
+            });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Shader {
+                file: format!("shaders/{}", layout.file),
+                message: e.to_string(),
+            });
+        }
+        self.compute_pipelines.insert(key, p.clone());
+        Ok(p)
     }
 
     fn module(&mut self, file: &'static str) -> Result<wgpu::ShaderModule, GpuError> {
@@ -233,18 +468,7 @@ impl Pipelines {
                     BindingKind::Uniform { .. } => wgpu::ShaderStages::VERTEX_FRAGMENT,
                     BindingKind::Texture => wgpu::ShaderStages::FRAGMENT,
                 },
-                ty: match b.kind {
-                    BindingKind::Uniform { size } => wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: wgpu::BufferSize::new(size),
-                    },
-                    BindingKind::Texture => wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                },
+                ty: binding_type(b.kind),
                 count: None,
             })
             .collect();
@@ -284,6 +508,7 @@ impl Pipelines {
             targets: targets.to_vec(),
             depth,
             cull_back_faces,
+            overrides: self.overrides,
         };
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(p.clone());
@@ -305,6 +530,11 @@ impl Pipelines {
         } else {
             Vec::new()
         };
+        let constants = self.overrides();
+        let compilation_options = wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            zero_initialize_workgroup_memory: true,
+        };
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let p = self.ctx.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(layout.name),
@@ -312,7 +542,7 @@ impl Pipelines {
             vertex: wgpu::VertexState {
                 module: &module,
                 entry_point: Some(layout.vertex_entry),
-                compilation_options: Default::default(),
+                compilation_options: compilation_options.clone(),
                 buffers: &vertex_buffers,
             },
             primitive: wgpu::PrimitiveState {
@@ -335,7 +565,7 @@ impl Pipelines {
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some(fragment),
-                compilation_options: Default::default(),
+                compilation_options,
                 targets: &color_targets,
             }),
             multiview_mask: None,
@@ -349,6 +579,22 @@ impl Pipelines {
         }
         self.pipelines.insert(key, p.clone());
         Ok(p)
+    }
+}
+
+/// The wgpu binding type of a uniform or sampled-texture binding.
+fn binding_type(kind: BindingKind) -> wgpu::BindingType {
+    match kind {
+        BindingKind::Uniform { size } => wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: wgpu::BufferSize::new(size),
+        },
+        BindingKind::Texture => wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
     }
 }
 
@@ -383,6 +629,104 @@ pub(crate) fn bind_group(
         layout: bgl,
         entries: &entries,
     })
+}
+
+/// Creates group 0 of compute `layout` from its bindings' resources, then its storage
+/// textures', each in binding order.
+pub(crate) fn compute_bind_group(
+    device: &wgpu::Device,
+    bgl: &wgpu::BindGroupLayout,
+    layout: &ComputeLayout,
+    resources: &[Res<'_>],
+    storage: &[&wgpu::TextureView],
+) -> wgpu::BindGroup {
+    debug_assert_eq!(resources.len(), layout.bindings.len(), "{}", layout.name);
+    debug_assert_eq!(storage.len(), layout.storage_textures.len(), "{}", layout.name);
+    let mut entries: Vec<wgpu::BindGroupEntry<'_>> = layout
+        .bindings
+        .iter()
+        .zip(resources)
+        .map(|(b, r)| wgpu::BindGroupEntry {
+            binding: b.binding,
+            resource: match r {
+                Res::Buffer(buf) => buf.as_entire_binding(),
+                Res::View(v) => wgpu::BindingResource::TextureView(v),
+            },
+        })
+        .collect();
+    entries.extend(
+        layout
+            .storage_textures
+            .iter()
+            .zip(storage)
+            .map(|(&(binding, _), v)| wgpu::BindGroupEntry {
+                binding,
+                resource: wgpu::BindingResource::TextureView(v),
+            }),
+    );
+    entries.sort_by_key(|e| e.binding);
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(layout.name),
+        layout: bgl,
+        entries: &entries,
+    })
+}
+
+/// The region uniform of compute passes (`struct Region` in the compute shaders): the
+/// rectangle `[origin, end)` to shade.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct RegionUniforms {
+    /// Top-left pixel.
+    pub origin: [u32; 2],
+    /// One past the bottom-right pixel.
+    pub end: [u32; 2],
+}
+
+/// Where a compute pass writes: the storage view, the rectangle to shade, the uniform
+/// buffer holding that rectangle ([`RegionUniforms`], written by the caller before the
+/// submission), and the optional timestamp writes.
+pub(crate) struct ComputeTarget<'a> {
+    pub view: &'a wgpu::TextureView,
+    pub format: wgpu::TextureFormat,
+    pub rect: Rect,
+    pub region_ubo: &'a wgpu::Buffer,
+    pub timestamps: Option<wgpu::ComputePassTimestampWrites<'a>>,
+}
+
+/// Records one compute pass of `layout` over `target.rect` (nothing for an empty one), with
+/// `resources` (the bindings before the region uniform, in order) and the storage target.
+pub(crate) fn compute_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    layout: &ComputeLayout,
+    resources: &[Res<'_>],
+    target: ComputeTarget<'_>,
+) -> Result<(), GpuError> {
+    let pipeline = pipes.compute_pipeline(layout, target.format)?;
+    let bgl = pipes.compute_bind_group_layout(layout, target.format);
+    let mut res: Vec<Res<'_>> = resources
+        .iter()
+        .map(|r| match r {
+            Res::Buffer(b) => Res::Buffer(b),
+            Res::View(v) => Res::View(v),
+        })
+        .collect();
+    res.push(Res::Buffer(target.region_ubo));
+    let bg = compute_bind_group(&pipes.ctx.device, &bgl, layout, &res, &[target.view]);
+    let [x0, y0, x1, y1] = target.rect;
+    let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+        label: Some(layout.name),
+        timestamp_writes: target.timestamps,
+    });
+    if x1 > x0 && y1 > y0 {
+        let (wx, wy) = layout.workgroup_size;
+        let (bx, by) = layout.block;
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bg, &[]);
+        pass.dispatch_workgroups((x1 - x0).div_ceil(wx * bx), (y1 - y0).div_ceil(wy * by), 1);
+    }
+    Ok(())
 }
 
 /// A pixel rectangle `[x0, y0, x1, y1]` (`[x0, x1) × [y0, y1)`), as
@@ -558,6 +902,48 @@ mod tests {
             assert!(entries.contains(&layout.vertex_entry), "{}: {entries:?}", layout.file);
             for f in layout.fragment_entries {
                 assert!(entries.contains(f), "{}: {f} not in {entries:?}", layout.file);
+            }
+        }
+    }
+
+    /// The same reflection check for the compute modules: sampled bindings, the region
+    /// uniform and the storage textures, and the entry point.
+    #[test]
+    fn compute_layouts_match_naga_reflection() {
+        let caps = shader::naga_capabilities(wgpu::Features::TIMESTAMP_QUERY);
+        for layout in COMPUTE_LAYOUTS {
+            let c = shader::compose_builtin(layout.file).unwrap();
+            assert!(c.source.contains(DECLARED_STORAGE_FORMAT), "{}", layout.file);
+            let (module, _) = shader::validate(&c, caps).unwrap_or_else(|d| panic!("{}", d.rendered));
+            let mut globals: Vec<(u32, String)> = module
+                .global_variables
+                .iter()
+                .filter_map(|(_, g)| Some((g.binding.as_ref()?.binding, g.name.clone().unwrap_or_default())))
+                .collect();
+            globals.sort();
+            let mut ours: Vec<(u32, String)> = layout
+                .bindings
+                .iter()
+                .map(|b| (b.binding, b.name.to_string()))
+                .chain(layout.storage_textures.iter().map(|&(b, n)| (b, n.to_string())))
+                .collect();
+            ours.sort();
+            assert_eq!(globals, ours, "{}", layout.file);
+            let ep = module
+                .entry_points
+                .iter()
+                .find(|e| e.name == layout.entry)
+                .unwrap_or_else(|| panic!("{}: no {}", layout.file, layout.entry));
+            assert_eq!(
+                (ep.workgroup_size[0], ep.workgroup_size[1]),
+                layout.workgroup_size,
+                "{}",
+                layout.file
+            );
+            for f in [wgpu::TextureFormat::Rgba8Unorm, wgpu::TextureFormat::Rgba32Float] {
+                let mut v = c.clone();
+                v.source = storage_format_source(&c.source, f);
+                shader::validate(&v, caps).unwrap_or_else(|d| panic!("{f:?}: {}", d.rendered));
             }
         }
     }

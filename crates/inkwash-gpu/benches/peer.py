@@ -1,0 +1,33 @@
+#!/usr/bin/env python3
+"""The peer of `cargo xtask bench`: OpenCV's cv2.stylization on the same image.
+
+Usage: peer.py INPUT.png [OUTPUT.png]. Prints {"median_ms": ..., "runs": [...], "opencv": ...}
+on stdout: the median wall time of cv2.stylization (default sigma_s=60, sigma_r=0.45) over 3
+runs after one warm-up, image decoding excluded. Needs `pip install opencv-python-headless`.
+"""
+import json
+import sys
+import time
+
+import cv2
+
+
+def main():
+    img = cv2.imread(sys.argv[1], cv2.IMREAD_COLOR)
+    if img is None:
+        sys.exit(f"cannot read {sys.argv[1]}")
+    out = cv2.stylization(img)
+    runs = []
+    for _ in range(3):
+        t = time.perf_counter()
+        out = cv2.stylization(img)
+        runs.append((time.perf_counter() - t) * 1e3)
+    if len(sys.argv) > 2:
+        cv2.imwrite(sys.argv[2], out)
+    runs.sort()
+    print(json.dumps({"median_ms": runs[1], "runs": runs, "opencv": cv2.__version__,
+                      "size": [img.shape[1], img.shape[0]]}))
+
+
+if __name__ == "__main__":
+    main()
