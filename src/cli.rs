@@ -23,6 +23,8 @@ pub enum Command {
     Render(RenderArgs),
     /// Apply the post passes (wobble, edges, pigment, paper) to an image.
     Stylize(StylizeArgs),
+    /// Open the interactive viewer: every parameter live, orbit camera, debug views.
+    View(ViewArgs),
 }
 
 /// Which renderer runs the frame.
@@ -118,6 +120,37 @@ pub struct StylizeArgs {
     #[arg(short, long)]
     pub out: PathBuf,
     /// Style (whose post-pass defaults apply), backend, pass dumps.
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Effect parameters.
+    #[command(flatten)]
+    pub effect: EffectArgs,
+}
+
+/// `inkwash view`.
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    /// A .obj path, or a built-in scene: teapot | sphere | torus [default: teapot].
+    pub scene: Option<String>,
+    /// Initial window width in pixels.
+    #[arg(long, default_value_t = 1280, value_parser = parse_size)]
+    pub width: u32,
+    /// Initial window height in pixels.
+    #[arg(long, default_value_t = 800, value_parser = parse_size)]
+    pub height: u32,
+    /// Rebuild the pipelines when a file in shaders/ changes (errors show in the window).
+    #[arg(long)]
+    pub watch_shaders: bool,
+    /// Exit after N frames have been shown (for tests and screenshots).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub exit_after_frames: Option<u64>,
+    /// With --exit-after-frames: write the 3D view (not the panel) to this PNG.
+    #[arg(long, value_name = "PATH", requires = "exit_after_frames")]
+    pub screenshot: Option<PathBuf>,
+    /// With --exit-after-frames: write the whole window (panel and painting) to this PNG.
+    #[arg(long, value_name = "PATH", requires = "exit_after_frames")]
+    pub screenshot_window: Option<PathBuf>,
+    /// Style, backend (the viewer needs the GPU), pipeline variant and format.
     #[command(flatten)]
     pub common: CommonArgs,
     /// Effect parameters.

@@ -27,7 +27,40 @@ pub fn run(cli: Cli) -> Result<()> {
             }
         }
         Command::Stylize(args) => stylize(args),
+        Command::View(args) => view(args),
     }
+}
+
+/// `inkwash view`: the interactive viewer, starting from the parameters `render` would use.
+fn view(args: crate::cli::ViewArgs) -> Result<()> {
+    let c = &args.common;
+    if c.backend == Backend::Cpu {
+        bail!("the viewer runs on the GPU; --backend cpu is for render and stylize");
+    }
+    if c.dump_passes.is_some() || c.timings.is_some() || c.repeat != 1 {
+        bail!("--dump-passes, --timings and --repeat are render options; the viewer shows passes and timings live");
+    }
+    let params = build_params(c.style, &args.effect)?;
+    let e = &args.effect;
+    let textures = inkwash_viewer::TextureOverrides {
+        paper: e.paper_texture.as_deref().map(crate::setup::read_grey_texture).transpose()?,
+        turbulence: e.turbulence_texture.as_deref().map(crate::setup::read_grey_texture).transpose()?,
+        normals: e.paper_normal.as_deref().map(crate::setup::read_normal_texture).transpose()?,
+    };
+    inkwash_viewer::run(inkwash_viewer::ViewerConfig {
+        scene: args.scene.clone().unwrap_or_else(|| "teapot".into()),
+        params,
+        variant: c.variant,
+        intermediate_format: c.intermediate_format,
+        textures,
+        watch_shaders: args.watch_shaders,
+        exit_after_frames: args.exit_after_frames,
+        screenshot: args.screenshot.clone(),
+        window_screenshot: args.screenshot_window.clone(),
+        width: args.width,
+        height: args.height,
+        ..Default::default()
+    })
 }
 
 fn engine(c: &CommonArgs) -> Result<Engine> {

@@ -1,0 +1,253 @@
+//! Presets: the TOML format of `inkwash render --preset` ([`inkwash_math::params::Preset`]),
+//! saved and loaded by the viewer, and the named presets shipped in `assets/presets/`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use inkwash_math::params::Preset;
+use inkwash_math::Params;
+
+use crate::state::UiState;
+
+/// A named preset shipped with inkwash (embedded, so it is there whatever the directory).
+#[derive(Clone, Copy, Debug)]
+pub struct Shipped {
+    /// The name, = the file stem in `assets/presets/`.
+    pub name: &'static str,
+    /// The TOML text.
+    pub text: &'static str,
+}
+
+/// The presets in `assets/presets/`.
+pub const SHIPPED: &[Shipped] = &[
+    Shipped {
+        name: "wet-wash",
+        text: include_str!("../../../assets/presets/wet-wash.toml"),
+    },
+    Shipped {
+        name: "dry-brush-paper",
+        text: include_str!("../../../assets/presets/dry-brush-paper.toml"),
+    },
+    Shipped {
+        name: "sumi-e",
+        text: include_str!("../../../assets/presets/sumi-e.toml"),
+    },
+];
+
+/// Largest preset file read (as the CLI: 1 MiB).
+const MAX_BYTES: u64 = 1 << 20;
+
+/// Parses preset text. Unknown keys, non-finite numbers and a `texture_scale` ≤ 0 are
+/// errors (one line, with the TOML parser's line number where it has one), as for
+/// `render --preset`.
+pub fn parse(text: &str) -> Result<Preset, String> {
+    let p: Preset = toml::from_str(text).map_err(|e| {
+        let line = e.span().map(|s| {
+            text.as_bytes()[..s.start.min(text.len())]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count()
+                + 1
+        });
+        let msg = e.message().replace('\n', " ");
+        match line {
+            Some(l) => format!("line {l}: {msg}"),
+            None => msg,
+        }
+    })?;
+    let mut params = Params::default();
+    p.apply(&mut params);
+    check(&params)?;
+    Ok(p)
+}
+
+/// Rejects what no render can use: non-finite values, `texture_scale` ≤ 0.
+pub fn check(p: &Params) -> Result<(), String> {
+    let scalars = [
+        ("silhouette_width", p.silhouette_width),
+        ("ink_darkness", p.ink_darkness),
+        ("wobble", p.wobble),
+        ("edge_threshold", p.edge_threshold),
+        ("edge_density", p.edge_density),
+        ("turbulence_beta", p.turbulence_beta),
+        ("dispersion_beta", p.dispersion_beta),
+        ("paper_strength", p.paper_strength),
+        ("texture_scale", p.texture_scale),
+    ];
+    let vectors: [(&str, &[f32]); 5] = [
+        ("color", &p.color),
+        ("light", &p.light),
+        ("cel_thresholds", &p.cel_thresholds),
+        ("cel_scales", &p.cel_scales),
+        ("paper_light", &p.paper_light),
+    ];
+    for (name, v) in scalars
+        .iter()
+        .map(|(n, v)| (*n, std::slice::from_ref(v)))
+        .chain(vectors)
+    {
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(format!("{name} = {v:?} is not finite"));
+        }
+    }
+    if p.texture_scale <= 0.0 {
+        return Err(format!("texture_scale = {} must be greater than 0", p.texture_scale));
+    }
+    Ok(())
+}
+
+/// Reads and parses a preset file; errors name the file.
+pub fn load(path: &Path) -> Result<Preset> {
+    use std::io::Read as _;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_BYTES + 1).read_to_end(&mut bytes))
+        .with_context(|| format!("cannot read preset {}", path.display()))?;
+    if bytes.len() as u64 > MAX_BYTES {
+        bail!("{}: preset is larger than {} KiB", path.display(), MAX_BYTES >> 10);
+    }
+    let text = String::from_utf8(bytes).map_err(|_| anyhow::anyhow!("{}: not UTF-8 text", path.display()))?;
+    parse(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+}
+
+/// The state a preset gives, as `render --preset` does: the preset's style (or the current
+/// one) with its defaults, then the preset's values.
+pub fn apply(current: &UiState, preset: &Preset) -> UiState {
+    let style = preset.style.unwrap_or(current.params.style);
+    let mut p = Params::for_style(style);
+    preset.apply(&mut p);
+    p.style = style;
+    UiState::new(p)
+}
+
+/// The preset TOML of a state: every parameter, as rendered (disabled effects at their
+/// identity values), so `render --preset` paints the same picture.
+pub fn to_toml(state: &UiState) -> String {
+    let header = "# inkwash preset: `inkwash render --preset FILE` or load it in `inkwash view`.\n";
+    let body = toml::to_string(&Preset::from_params(&state.effective())).expect("a preset serialises");
+    format!("{header}{body}")
+}
+
+/// Writes [`to_toml`] to `path` (through a temporary file and a rename).
+pub fn save(path: &Path, state: &UiState) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let tmp = path.with_extension("toml.tmp");
+    std::fs::write(&tmp, to_toml(state)).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Where the preset files live: `assets/presets` under the current directory if it exists,
+/// else the source tree's.
+pub fn default_dir() -> PathBuf {
+    let local = PathBuf::from("assets/presets");
+    if local.is_dir() {
+        return local;
+    }
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/presets"))
+}
+
+/// The `*.toml` files in `dir`, sorted (none if it cannot be read).
+pub fn list(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::Effect;
+    use inkwash_math::Style;
+
+    #[test]
+    fn preset_round_trips() {
+        for style in [Style::Watercolour, Style::Ink] {
+            let mut ui = UiState::new(Params::for_style(style));
+            ui.params.color = [0.9, 0.3, 0.1];
+            ui.params.light = [-0.2, 0.8, 0.1];
+            ui.params.cel_scales = [1.0, 0.7, 0.35, 0.1];
+            ui.params.wobble = 0.0071;
+            ui.params.wobble_centred = true;
+            ui.params.texture_scale = 2.5;
+            ui.params.seed = 12345678901;
+            ui.set_enabled(Effect::Dispersion, false);
+            let text = to_toml(&ui);
+            let back = apply(&UiState::new(Params::default()), &parse(&text).unwrap());
+            assert_eq!(back.effective(), ui.effective(), "{text}");
+            // Bit-exact floats through TOML.
+            assert_eq!(back.effective().wobble.to_bits(), 0.0071f32.to_bits());
+            // A disabled effect is saved as its identity and loads switched off.
+            assert!(!back.is_enabled(Effect::Dispersion));
+            assert!(text.contains("dispersion_beta = 0.0"), "{text}");
+            // And saving again gives the same file.
+            assert_eq!(to_toml(&back), text);
+        }
+    }
+
+    #[test]
+    fn save_and_load_files() {
+        let dir = std::env::temp_dir().join(format!("inkwash-viewer-presets-{}", std::process::id()));
+        let path = dir.join("sub/mine.toml");
+        let mut ui = UiState::new(Params::for_style(Style::Ink));
+        ui.params.edge_density = 2.75;
+        save(&path, &ui).unwrap();
+        assert_eq!(list(&dir.join("sub")), vec![path.clone()]);
+        let back = apply(&UiState::new(Params::default()), &load(&path).unwrap());
+        assert_eq!(back.effective(), ui.effective());
+        std::fs::write(&path, "edge_densty = 2\n").unwrap();
+        let e = load(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("mine.toml") && e.contains("line 1") && e.contains("edge_densty"),
+            "{e}"
+        );
+        std::fs::write(&path, "texture_scale = 0\n").unwrap();
+        assert!(load(&path).unwrap_err().to_string().contains("texture_scale"));
+        std::fs::write(&path, "wobble = nan\n").unwrap();
+        assert!(load(&path).unwrap_err().to_string().contains("not finite"));
+        let e = load(&dir.join("missing.toml")).unwrap_err().to_string();
+        assert!(e.contains("cannot read preset"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_partial_preset_keeps_the_style_defaults() {
+        let ui = apply(
+            &UiState::new(Params::default()),
+            &parse("style = \"ink\"\nwobble = 0.01\n").unwrap(),
+        );
+        let want = Params {
+            wobble: 0.01,
+            ..Params::for_style(Style::Ink)
+        };
+        assert_eq!(ui.effective(), want);
+    }
+
+    #[test]
+    fn shipped_presets_parse_and_are_in_the_directory() {
+        let dir = default_dir();
+        let files = list(&dir);
+        for s in SHIPPED {
+            let p = parse(s.text).unwrap_or_else(|e| panic!("{}: {e}", s.name));
+            assert!(p.style.is_some(), "{} names its style", s.name);
+            let path = dir.join(format!("{}.toml", s.name));
+            assert!(files.contains(&path), "{} in {}", s.name, dir.display());
+            assert_eq!(std::fs::read_to_string(&path).unwrap(), s.text);
+            // Loading it and saving it again gives the same painting.
+            let ui = apply(&UiState::new(Params::default()), &p);
+            let again = apply(&ui, &parse(&to_toml(&ui)).unwrap());
+            assert_eq!(again.effective(), ui.effective(), "{}", s.name);
+        }
+        assert_eq!(
+            SHIPPED.iter().map(|s| s.name).collect::<Vec<_>>(),
+            ["wet-wash", "dry-brush-paper", "sumi-e"]
+        );
+    }
+}

@@ -1,0 +1,213 @@
+//! Debug views: any intermediate buffer of the frame, shown in place of the painting.
+
+use inkwash_gpu::PassBuffer;
+
+/// What the viewport shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum View {
+    /// The finished painting.
+    #[default]
+    Final,
+    /// The geometry pass's colour (cel or ink shading, before any post pass).
+    Geometry,
+    /// View-space normals (`n·0.5 + 0.5`), paper white where nothing is drawn.
+    Normals,
+    /// View-space positions, normalised to the visible range.
+    Position,
+    /// The depth buffer, near dark and far light, normalised to the visible range.
+    Depth,
+    /// The wobble pass's output.
+    Wobble,
+    /// The edge-darkening pass's output.
+    Edge,
+    /// The pigment pass's output (turbulence and dispersion).
+    Pigment,
+    /// The paper pass's output.
+    Paper,
+    /// The fused pass's output (fused variant).
+    Fused,
+}
+
+impl View {
+    /// Every view, in pipeline order.
+    pub const ALL: [View; 10] = [
+        View::Final,
+        View::Geometry,
+        View::Normals,
+        View::Position,
+        View::Depth,
+        View::Wobble,
+        View::Edge,
+        View::Pigment,
+        View::Paper,
+        View::Fused,
+    ];
+
+    /// The buffer's name in `GpuFrame::passes` (`None` for the final painting).
+    pub fn buffer(self) -> Option<&'static str> {
+        Some(match self {
+            View::Final => return None,
+            View::Geometry => "geometry",
+            View::Normals => "geometry.normal",
+            View::Position => "geometry.position",
+            View::Depth => "geometry.depth",
+            View::Wobble => "wobble",
+            View::Edge => "edge",
+            View::Pigment => "pigment",
+            View::Paper => "paper",
+            View::Fused => "fused",
+        })
+    }
+
+    /// The menu label.
+    pub fn label(self) -> &'static str {
+        match self {
+            View::Final => "final painting",
+            View::Geometry => "geometry colour",
+            View::Normals => "normals",
+            View::Position => "position",
+            View::Depth => "depth",
+            View::Wobble => "after wobble",
+            View::Edge => "after edge darkening",
+            View::Pigment => "after pigment",
+            View::Paper => "after paper",
+            View::Fused => "after fused pass",
+        }
+    }
+
+    /// True for the geometry pass's G-buffer views (which need a device that renders it).
+    pub fn is_gbuffer(self) -> bool {
+        matches!(self, View::Normals | View::Position | View::Depth)
+    }
+
+    /// Whether the view exists for the post-chain variant (`fused` has no per-pass images).
+    pub fn exists_for(self, fused: bool) -> bool {
+        match self {
+            View::Wobble | View::Edge | View::Pigment | View::Paper => !fused,
+            View::Fused => fused,
+            _ => true,
+        }
+    }
+}
+
+/// A buffer as an 8-bit image to display.
+///
+/// Colour buffers are clamped and rounded as `--dump-passes` writes them; normals are
+/// `n·0.5 + 0.5`; positions and depth are normalised over the covered pixels (uncovered
+/// pixels are white, the blank paper).
+pub fn to_display(view: View, buf: &PassBuffer) -> image::RgbaImage {
+    match view {
+        View::Normals => map(buf, |t| {
+            if t[3] > 0.0 {
+                let n = inkwash_math::common::normalize_or([t[0], t[1], t[2]], [0.0, 0.0, 0.0]);
+                Some(n.map(|v| v * 0.5 + 0.5))
+            } else {
+                None
+            }
+        }),
+        View::Position => {
+            let covered = |t: &[f32; 4]| t[3] < 1.0;
+            let (lo, hi) = range(buf, covered, |t| [t[0], t[1], t[2]]);
+            map(buf, |t| {
+                covered(&t).then(|| std::array::from_fn(|i| norm(t[i], lo[i], hi[i])))
+            })
+        }
+        View::Depth => {
+            let covered = |t: &[f32; 4]| t[0] < 1.0;
+            let (lo, hi) = range(buf, covered, |t| [t[0]; 3]);
+            map(buf, |t| covered(&t).then(|| [0.1 + 0.8 * norm(t[0], lo[0], hi[0]); 3]))
+        }
+        _ => buf.to_rgba8(),
+    }
+}
+
+fn norm(v: f32, lo: f32, hi: f32) -> f32 {
+    if hi > lo {
+        ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+    } else {
+        0.5
+    }
+}
+
+fn range(
+    buf: &PassBuffer,
+    covered: impl Fn(&[f32; 4]) -> bool,
+    f: impl Fn(&[f32; 4]) -> [f32; 3],
+) -> ([f32; 3], [f32; 3]) {
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for t in buf.data.iter().filter(|t| covered(t)) {
+        let v = f(t);
+        for i in 0..3 {
+            if v[i].is_finite() {
+                lo[i] = lo[i].min(v[i]);
+                hi[i] = hi[i].max(v[i]);
+            }
+        }
+    }
+    (lo, hi)
+}
+
+fn map(buf: &PassBuffer, f: impl Fn([f32; 4]) -> Option<[f32; 3]>) -> image::RgbaImage {
+    let mut out = image::RgbaImage::new(buf.width, buf.height);
+    for (px, t) in out.pixels_mut().zip(&buf.data) {
+        let c = f(*t).unwrap_or([1.0; 3]).map(inkwash_math::reference::to_unorm8);
+        *px = image::Rgba([c[0], c[1], c[2], 255]);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn buf(data: Vec<[f32; 4]>) -> PassBuffer {
+        PassBuffer {
+            width: data.len() as u32,
+            height: 1,
+            data,
+        }
+    }
+
+    #[test]
+    fn gbuffer_views_are_readable() {
+        let n = buf(vec![[0.0, 0.0, 1.0, 1.0], [0.0, 0.0, 0.0, 0.0]]);
+        let img = to_display(View::Normals, &n);
+        assert_eq!(img.get_pixel(0, 0).0, [128, 128, 255, 255]);
+        assert_eq!(img.get_pixel(1, 0).0, [255, 255, 255, 255], "uncovered is paper");
+        let d = buf(vec![[0.2, 0.0, 0.0, 0.0], [0.6, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]]);
+        let img = to_display(View::Depth, &d);
+        assert!(img.get_pixel(0, 0).0[0] < img.get_pixel(1, 0).0[0], "near is darker");
+        assert_eq!(img.get_pixel(2, 0).0, [255; 4]);
+        let p = buf(vec![
+            [-1.0, 0.0, -5.0, 0.3],
+            [1.0, 2.0, -4.0, 0.4],
+            [9.0, 9.0, 9.0, 1.0],
+        ]);
+        let img = to_display(View::Position, &p);
+        assert_eq!(img.get_pixel(0, 0).0, [0, 0, 0, 255]);
+        assert_eq!(img.get_pixel(1, 0).0, [255, 255, 255, 255]);
+        let c = buf(vec![[0.5, 2.0, -1.0, 1.0]]);
+        assert_eq!(to_display(View::Edge, &c).get_pixel(0, 0).0, [128, 255, 0, 255]);
+    }
+
+    #[test]
+    fn views_name_every_collected_buffer() {
+        let names: Vec<_> = View::ALL.iter().filter_map(|v| v.buffer()).collect();
+        for n in [
+            "geometry",
+            "geometry.normal",
+            "geometry.position",
+            "geometry.depth",
+            "wobble",
+            "edge",
+            "pigment",
+            "paper",
+            "fused",
+        ] {
+            assert!(names.contains(&n), "{n}");
+        }
+        assert!(View::Fused.exists_for(true) && !View::Fused.exists_for(false));
+        assert!(View::Edge.exists_for(false) && !View::Edge.exists_for(true));
+    }
+}
