@@ -49,26 +49,19 @@ pub fn load_preset(path: &Path) -> Result<Preset> {
 /// Never panics, whatever the text is.
 pub fn parse_preset(text: &str) -> std::result::Result<Preset, String> {
     let preset = toml::from_str::<Preset>(text).map_err(|e| {
-        let line = e
-            .span()
-            .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+        // Count bytes, not chars: a span need not fall on a char boundary.
+        let line = e.span().map(|s| {
+            let upto = &text.as_bytes()[..s.start.min(text.len())];
+            upto.iter().filter(|&&b| b == b'\n').count() + 1
+        });
         let mut msg = e.message().replace('\n', " ");
-        if let Some(key) = msg
-            .strip_prefix("unknown field `")
-            .and_then(|r| r.split('`').next())
-        {
-            let best = Preset::KEYS
-                .iter()
-                .map(|k| (strsim::levenshtein(key, k), *k))
-                .min();
+        if let Some(key) = msg.strip_prefix("unknown field `").and_then(|r| r.split('`').next()) {
+            let best = Preset::KEYS.iter().map(|k| (strsim::levenshtein(key, k), *k)).min();
             msg = match best {
                 Some((dist, k)) if dist <= 3 => {
                     format!("unknown key `{key}` (did you mean `{k}`?)")
                 }
-                _ => format!(
-                    "unknown key `{key}` (valid keys: {})",
-                    Preset::KEYS.join(", ")
-                ),
+                _ => format!("unknown key `{key}` (valid keys: {})", Preset::KEYS.join(", ")),
             };
         }
         match line {
@@ -87,7 +80,8 @@ fn check_preset(p: &Preset, text: &str) -> std::result::Result<(), String> {
         let line = text.lines().position(|l| {
             let l = l.trim_start();
             let l = l.strip_prefix('"').unwrap_or(l);
-            l.strip_prefix(key).is_some_and(|r| r.trim_start_matches('"').trim_start().starts_with('='))
+            l.strip_prefix(key)
+                .is_some_and(|r| r.trim_start_matches('"').trim_start().starts_with('='))
         });
         match line {
             Some(i) => format!("line {}: {msg}", i + 1),
@@ -124,7 +118,10 @@ fn check_preset(p: &Preset, text: &str) -> std::result::Result<(), String> {
         }
     }
     if let Some(v) = p.texture_scale.filter(|&v| v <= 0.0) {
-        return Err(at("texture_scale", format!("texture_scale = {v} must be greater than 0")));
+        return Err(at(
+            "texture_scale",
+            format!("texture_scale = {v} must be greater than 0"),
+        ));
     }
     Ok(())
 }
@@ -163,10 +160,7 @@ pub fn build_params(style_flag: Option<Style>, effect: &EffectArgs) -> Result<Pa
         p.wobble_centred = true;
     }
     validate_params(&p).with_context(|| match &effect.preset {
-        Some(path) => format!(
-            "invalid parameters (from flags or preset {})",
-            path.display()
-        ),
+        Some(path) => format!("invalid parameters (from flags or preset {})", path.display()),
         None => "invalid parameters".to_string(),
     })?;
     Ok(p)
@@ -226,11 +220,10 @@ pub fn image_limits() -> image::Limits {
     limits
 }
 
-/// Decodes a PNG (or any image the `image` crate's enabled decoders accept, detected from
-/// its bytes, not its name) from a file, under [`image_limits`].
+/// Decodes a PNG from a file, under [`image_limits`]. The format is detected from the bytes,
+/// not the name: anything but PNG is an error naming what it is.
 pub fn read_image(path: &Path) -> Result<image::DynamicImage> {
-    let file =
-        std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let file = std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
     decode_image(&path.display().to_string(), std::io::BufReader::new(file))
 }
 
@@ -242,24 +235,34 @@ pub fn decode_image_bytes(name: &str, bytes: &[u8]) -> Result<image::DynamicImag
 
 /// Decodes an image from `reader` under [`image_limits`]: a declared size beyond them is
 /// rejected before anything is allocated, and so is an empty (0-pixel) image.
-pub fn decode_image<R: std::io::BufRead + std::io::Seek>(
-    name: &str,
-    mut reader: R,
-) -> Result<image::DynamicImage> {
+pub fn decode_image<R: std::io::BufRead + std::io::Seek>(name: &str, mut reader: R) -> Result<image::DynamicImage> {
     let declared = png_declared_size(&mut reader);
+    if let Some(problem) = png_structure_problem(&mut reader) {
+        bail!("{name}: not a readable PNG: {problem}");
+    }
     let mut decoder = image::ImageReader::new(reader)
         .with_guessed_format()
         .with_context(|| format!("cannot read {name}"))?;
     decoder.limits(image_limits());
-    let img = decoder.decode().map_err(|e| match (&e, declared) {
-        (image::ImageError::Limits(_), Some((w, h))) => anyhow::anyhow!(
-            "{name}: image is too large ({w}×{h}; at most {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE} pixels and {} MiB decoded)",
-            MAX_IMAGE_BYTES >> 20
-        ),
-        (image::ImageError::Limits(_), None) => anyhow::anyhow!(
-            "{name}: image is too large (at most {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE} pixels and {} MiB decoded)",
-            MAX_IMAGE_BYTES >> 20
-        ),
+    // Only PNG is read, whatever other decoders the build has (GIF and EXR are enabled for
+    // writing): a smaller attack surface, and what the flags document. Unrecognised bytes go to
+    // the PNG decoder, which names what is wrong with them.
+    match decoder.format() {
+        Some(image::ImageFormat::Png) | None => decoder.set_format(image::ImageFormat::Png),
+        Some(other) => bail!("{name}: not a readable PNG: the bytes are {other:?}, and only PNG is read"),
+    }
+    let img = decoder.decode().map_err(|e| match &e {
+        image::ImageError::Limits(_) => {
+            let size = match declared {
+                Some((w, h, Some(bytes))) => format!("{w}×{h}, {} MiB decoded; ", bytes.div_ceil(1 << 20)),
+                Some((w, h, None)) => format!("{w}×{h}; "),
+                None => String::new(),
+            };
+            anyhow::anyhow!(
+                "{name}: image is too large ({size}at most {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE} pixels and {} MiB decoded)",
+                MAX_IMAGE_BYTES >> 20
+            )
+        }
         _ => anyhow::anyhow!("{name}: not a readable PNG: {e}"),
     })?;
     if img.width() == 0 || img.height() == 0 {
@@ -268,10 +271,11 @@ pub fn decode_image<R: std::io::BufRead + std::io::Seek>(
     Ok(img)
 }
 
-/// The width and height a PNG's IHDR declares, for messages; the reader is left where it was.
-fn png_declared_size<R: std::io::Read + std::io::Seek>(reader: &mut R) -> Option<(u32, u32)> {
+/// The width, height and (where the colour type is valid) decoded size in bytes that a PNG's
+/// IHDR declares, for messages. The reader is left where it was.
+fn png_declared_size<R: std::io::Read + std::io::Seek>(reader: &mut R) -> Option<(u32, u32, Option<u64>)> {
     let start = reader.stream_position().ok()?;
-    let mut head = [0u8; 24];
+    let mut head = [0u8; 26];
     let read = reader.read_exact(&mut head);
     reader.seek(std::io::SeekFrom::Start(start)).ok()?;
     read.ok()?;
@@ -279,7 +283,52 @@ fn png_declared_size<R: std::io::Read + std::io::Seek>(reader: &mut R) -> Option
         return None;
     }
     let be = |i: usize| u32::from_be_bytes([head[i], head[i + 1], head[i + 2], head[i + 3]]);
-    Some((be(16), be(20)))
+    let (w, h) = (be(16), be(20));
+    // Channels as decoded (palettes expand to RGB) and bytes per sample (16-bit stays 16-bit).
+    let channels = match head[25] {
+        0 => Some(1u64),
+        2 | 3 => Some(3),
+        4 => Some(2),
+        6 => Some(4),
+        _ => None,
+    };
+    let sample = if head[24] == 16 { 2 } else { 1 };
+    Some((w, h, channels.map(|c| (w as u64 * h as u64).saturating_mul(c * sample))))
+}
+
+/// Structural problems in a PNG's chunk list that crash the `png` decoder (0.18.1) instead of
+/// being reported, found by fuzzing: a `PLTE` whose length is not a multiple of 3 (a slice
+/// index panic while expanding the palette). Walks the chunk headers only (seeking over the
+/// data), and leaves the reader where it was. `None` for anything that is not a PNG.
+fn png_structure_problem<R: std::io::Read + std::io::Seek>(reader: &mut R) -> Option<String> {
+    use std::io::SeekFrom;
+    let start = reader.stream_position().ok()?;
+    let mut problem = None;
+    let mut head = [0u8; 8];
+    if reader.read_exact(&mut head).is_ok() && &head == b"\x89PNG\r\n\x1a\n" {
+        // At most a million chunks: a bound, not a limit any real file meets.
+        for _ in 0..1_000_000 {
+            if reader.read_exact(&mut head).is_err() {
+                break;
+            }
+            let len = u32::from_be_bytes([head[0], head[1], head[2], head[3]]);
+            match &head[4..8] {
+                b"PLTE" if len % 3 != 0 || len > 3 * 256 => {
+                    problem = Some(format!(
+                        "its PLTE chunk is {len} bytes (a palette is 1 to 256 RGB triples)"
+                    ));
+                    break;
+                }
+                b"IEND" => break,
+                _ => {}
+            }
+            if reader.seek(SeekFrom::Current(i64::from(len) + 4)).is_err() {
+                break;
+            }
+        }
+    }
+    reader.seek(SeekFrom::Start(start)).ok()?;
+    problem
 }
 
 /// A grey texture from any image: its luma, one byte per texel (16-bit images are scaled,
@@ -310,10 +359,7 @@ pub fn color_image(img: &image::DynamicImage) -> Image<[f32; 3]> {
     Image {
         width: rgb.width(),
         height: rgb.height(),
-        data: rgb
-            .pixels()
-            .map(|p| p.0.map(|b| b as f32 / 255.0))
-            .collect(),
+        data: rgb.pixels().map(|p| p.0.map(|b| b as f32 / 255.0)).collect(),
     }
 }
 
@@ -335,12 +381,7 @@ pub fn read_color_image(path: &Path) -> Result<Image<[f32; 3]>> {
 /// The effect textures for an output of `width × height`: procedural from the seed, each
 /// replaced by the user's PNG where one is given. A user paper texture without a user normal
 /// map gets a normal map derived from it.
-pub fn build_textures(
-    width: u32,
-    height: u32,
-    params: &Params,
-    effect: &EffectArgs,
-) -> Result<ProceduralTextures> {
+pub fn build_textures(width: u32, height: u32, params: &Params, effect: &EffectArgs) -> Result<ProceduralTextures> {
     let mut t = ProceduralTextures::generate(width, height, params.seed);
     if let Some(p) = &effect.paper_texture {
         t.paper = read_grey_texture(p)?;
@@ -353,4 +394,133 @@ pub fn build_textures(
         t.normals = read_normal_texture(p)?;
     }
     Ok(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn preset_values_are_checked_with_their_line() {
+        assert_eq!(parse_preset("").unwrap(), Preset::default());
+        let e = parse_preset("wobble = 0.1\nedge_density = nan\n").unwrap_err();
+        assert!(
+            e.starts_with("line 2: edge_density = NaN is not a finite number"),
+            "{e}"
+        );
+        let e = parse_preset("\n\ndispersion_beta = 1e39\n").unwrap_err();
+        assert!(
+            e.starts_with("line 3: dispersion_beta = inf is not a finite number"),
+            "{e}"
+        );
+        assert!(e.contains("beyond ±3.4e38"), "{e}");
+        let e = parse_preset("light = [0, -inf, 1]").unwrap_err();
+        assert!(
+            e.starts_with("line 1: light = [0.0, -inf, 1.0] has a non-finite component"),
+            "{e}"
+        );
+        let e = parse_preset("seed = 3\n\"texture_scale\" = -1\n").unwrap_err();
+        assert_eq!(e, "line 2: texture_scale = -1 must be greater than 0");
+        // Wild but finite: accepted, and then accepted by the parameter check too.
+        let p =
+            parse_preset("edge_density = -1e6\nturbulence_beta = 1e6\nwobble = 10\ntexture_scale = 1e-30\n").unwrap();
+        let mut params = Params::default();
+        p.apply(&mut params);
+        validate_params(&params).unwrap();
+    }
+
+    #[test]
+    fn preset_error_lines_count_bytes_not_chars() {
+        // Multi-byte characters before the error: the line number is still right.
+        let e = parse_preset("# ümlaut ✓ 水墨\n# 🖌\nwobble = \"x\"\n").unwrap_err();
+        assert!(e.starts_with("line 3: "), "{e}");
+    }
+
+    /// Fuzz crash (texture target, crash-f8cafa8f): an IHDR of 0xffffffff × 0xffffffff made the
+    /// decoded-size estimate for the message overflow u64 (a panic with overflow checks).
+    #[test]
+    fn fuzz_regression_ihdr_max_dimensions() {
+        let crash = b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR\xff\xff\xff\xff\xff\xff\xff\xff\x08\x03\0\0\0\x51\x86\x6c\xdb\x3d\0\xa8\x0cPLTiE\xff\xff\xff\0\r\x01";
+        let e = decode_image_bytes("crash.png", crash).unwrap_err().to_string();
+        assert!(e.starts_with("crash.png: "), "{e}");
+    }
+
+    /// Fuzz crash (texture target, crash-c29ac140, here with valid CRCs so it also reaches the
+    /// decoder outside fuzzing builds): a 13-byte PLTE made the png crate's palette expansion
+    /// index out of bounds (png 0.18.1, src/decoder/transform/palette.rs:74).
+    #[test]
+    fn fuzz_regression_plte_length_not_a_multiple_of_three() {
+        let crash = b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x05\0\0\0@\x01\x03\0\0\0\xe84/y\0\0\0\rPLTE\xff\xffS\0\x03t\xb0\xb1S\xff&\x80\0gqK\x01\0\0\0.IDATx\x01\x01#\0\xdc\xff\0\x020\x03\0\x01\0\x02\x03\0\0\x89PNG\r\n\x1a\n";
+        let e = decode_image_bytes("plte.png", crash).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "plte.png: not a readable PNG: its PLTE chunk is 13 bytes (a palette is 1 to 256 RGB triples)"
+        );
+        // Every length that is not a whole number of triples, in a PNG that is otherwise fine.
+        for len in [1usize, 2, 4, 5, 769, 771] {
+            let mut p = b"\x89PNG\r\n\x1a\n".to_vec();
+            chunk(&mut p, b"IHDR", &[0, 0, 0, 2, 0, 0, 0, 2, 8, 3, 0, 0, 0]);
+            chunk(&mut p, b"PLTE", &vec![200; len]);
+            chunk(
+                &mut p,
+                b"IDAT",
+                &[
+                    0x78, 0x01, 0x01, 0x06, 0x00, 0xf9, 0xff, 0, 0, 0, 0, 0, 0, 0x00, 0x06, 0x00, 0x01,
+                ],
+            );
+            chunk(&mut p, b"IEND", &[]);
+            let e = decode_image_bytes("p.png", &p).unwrap_err().to_string();
+            assert!(e.contains(&format!("its PLTE chunk is {len} bytes")), "{e}");
+        }
+    }
+
+    fn chunk(out: &mut Vec<u8>, ty: &[u8; 4], data: &[u8]) {
+        out.extend((data.len() as u32).to_be_bytes());
+        let start = out.len();
+        out.extend(ty);
+        out.extend(data);
+        let crc = crc32(&out[start..]);
+        out.extend(crc.to_be_bytes());
+    }
+
+    #[test]
+    fn images_are_png_only_and_size_checked_first() {
+        let gif = b"GIF89a\x01\x00\x01\x00\x80\x00\x00\xff\xff\xff\x00\x00\x00!\xf9\x04\x01\x00\x00\x00\x00,\x00\x00\x00\x00\x01\x00\x01\x00\x00\x02\x02D\x01\x00;";
+        let e = decode_image_bytes("a.png", gif).unwrap_err().to_string();
+        assert_eq!(e, "a.png: not a readable PNG: the bytes are Gif, and only PNG is read");
+        let e = decode_image_bytes("b.png", b"").unwrap_err().to_string();
+        assert!(e.starts_with("b.png: not a readable PNG"), "{e}");
+
+        // A valid PNG round-trips; one declaring 100000×100000 is refused from its header alone.
+        let mut bytes = Vec::new();
+        image::DynamicImage::ImageLuma8(image::GrayImage::from_pixel(3, 2, image::Luma([7])))
+            .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+            .unwrap();
+        let img = decode_image_bytes("c.png", &bytes).unwrap();
+        assert_eq!(grey_texture(&img).data, vec![7; 6]);
+        let mut huge = bytes.clone();
+        huge[16..24].copy_from_slice(&[0, 1, 0x86, 0xa0, 0, 1, 0x86, 0xa0]); // IHDR 100000×100000
+        let crc = crc32(&huge[12..29]);
+        huge[29..33].copy_from_slice(&crc.to_be_bytes());
+        let e = decode_image_bytes("d.png", &huge).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "d.png: image is too large (100000×100000, 9537 MiB decoded; at most 16384×16384 pixels and 512 MiB decoded)"
+        );
+    }
+
+    fn crc32(data: &[u8]) -> u32 {
+        let mut crc = 0xffff_ffffu32;
+        for &b in data {
+            crc ^= b as u32;
+            for _ in 0..8 {
+                crc = if crc & 1 != 0 {
+                    (crc >> 1) ^ 0xedb8_8320
+                } else {
+                    crc >> 1
+                };
+            }
+        }
+        !crc
+    }
 }

@@ -100,6 +100,9 @@ impl OrbitCamera {
             // A point: something small relative to its magnitude (f32 resolution there).
             r = (center.abs().max_element() * 1e-3).max(1e-6);
         }
+        // Keep every distance below finite even for boxes near `f32::MAX` (which no loader
+        // produces, see `MAX_COORDINATE`): the camera then is finite, if not useful.
+        r = r.min(f32::MAX / 16.0);
         if !(self.fov_y.is_finite() && self.fov_y > 1e-3 && self.fov_y < 3.1) {
             self.fov_y = Self::default().fov_y;
         }
@@ -137,13 +140,16 @@ impl OrbitCamera {
         } else {
             sphere_distance
         };
+        let distance = distance.min(f32::MAX / 8.0);
         self.target = center;
         self.distance = distance;
         // Depth along the view axis of any point of the box is between the corners' extremes.
         let depths = corners.map(|c| distance - c.dot(back));
         let nearest = depths.iter().copied().fold(f32::INFINITY, f32::min);
         let farthest = depths.iter().copied().fold(0.0f32, f32::max);
-        self.far = (distance + r * 1.01).min(farthest * 1.01 + r * 0.01).max(distance * 1.001);
+        self.far = (distance + r * 1.01)
+            .min(farthest * 1.01 + r * 0.01)
+            .max(distance * 1.001);
         self.near = (nearest * 0.99 - r * 0.01).max(distance * 1e-3).min(self.far * 0.5);
     }
 
@@ -282,6 +288,32 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn frame_stays_finite_for_boxes_up_to_f32_max() {
+        for extent in [1e18f32, 1e30, 1e38, f32::MAX] {
+            for aspect in [1.0, 1e-5, 1e5] {
+                let b = Aabb {
+                    min: Vec3::splat(-extent),
+                    max: Vec3::splat(extent),
+                };
+                let mut cam = OrbitCamera::default();
+                cam.frame(b, aspect);
+                let fields = [cam.distance, cam.near, cam.far, cam.target.x, cam.eye().x];
+                assert!(fields.iter().all(|v| v.is_finite()), "{extent} {aspect}: {cam:?}");
+                assert!(0.0 < cam.near && cam.near < cam.far, "{extent} {aspect}: {cam:?}");
+            }
+        }
+        // Within the loader's bound the view-projection is finite and frames the box.
+        let b = Aabb {
+            min: Vec3::splat(-crate::MAX_COORDINATE as f32),
+            max: Vec3::splat(crate::MAX_COORDINATE as f32),
+        };
+        let mut cam = OrbitCamera::default();
+        cam.frame(b, 4.0 / 3.0);
+        assert!(cam.view_proj(4.0 / 3.0).is_finite());
+        assert_framed(&cam, b, 4.0 / 3.0);
     }
 
     #[test]

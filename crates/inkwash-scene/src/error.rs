@@ -83,6 +83,37 @@ pub enum SceneError {
         /// The position as parsed.
         position: [f32; 3],
     },
+    /// A vertex coordinate is finite but beyond [`crate::MAX_COORDINATE`] in magnitude: too large
+    /// for the `f32` camera and renderers to frame.
+    #[error(
+        "{}: vertex {vertex} (line {line}) has a coordinate beyond ±{limit:e} ({}, {}, {}): \
+         too large to frame and render",
+        .file.display(), short(.position[0]), short(.position[1]), short(.position[2])
+    )]
+    CoordinateTooLarge {
+        /// The file.
+        file: PathBuf,
+        /// 1-based vertex number (the index a face would use).
+        vertex: usize,
+        /// 1-based line number.
+        line: usize,
+        /// The position as written (parsed in `f64`, so values beyond the `f32` range show).
+        position: [f64; 3],
+        /// The bound, [`crate::MAX_COORDINATE`].
+        limit: f64,
+    },
+    /// Every triangle has zero area (all vertices identical, or collinear): nothing to draw.
+    #[error(
+        "{}: {} zero area (all vertices coincide or are collinear): nothing to draw",
+        .file.display(),
+        if *.triangles == 1 { "the only triangle has".to_string() } else { format!("all {} triangles have", .triangles) }
+    )]
+    AllDegenerate {
+        /// The file.
+        file: PathBuf,
+        /// How many triangles the file has (after triangulating its polygons).
+        triangles: usize,
+    },
     /// A line that cannot be parsed.
     #[error("{}: line {line}: {problem}: `{text}`", .file.display())]
     Parse {
@@ -114,5 +145,14 @@ fn counted(n: usize, what: &str) -> String {
         (1, _) => format!("1 {what}"),
         (_, "vertex") => format!("{n} vertices"),
         _ => format!("{n} {what}s"),
+    }
+}
+
+/// A coordinate for a message: plain when moderate, scientific when huge (`1e38`, not 39 digits).
+fn short(x: f64) -> String {
+    if x.abs() >= 1e7 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }

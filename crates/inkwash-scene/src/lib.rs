@@ -22,7 +22,7 @@ mod teapot;
 pub use camera::{framed_camera, OrbitCamera};
 pub use error::SceneError;
 pub use mesh::{Aabb, Mesh};
-pub use obj::load_obj;
+pub use obj::{load_obj, load_obj_from_bytes, MAX_COORDINATE};
 pub use primitives::{sphere, torus};
 pub use teapot::{teapot, DEFAULT_TEAPOT_SUBDIVISIONS};
 
@@ -95,19 +95,13 @@ mod tests {
         }
         let teapot = load_scene(" Teapot ").unwrap();
         let n = teapot.triangle_count();
-        assert!(
-            (10_000..=20_000).contains(&n),
-            "default teapot has {n} triangles"
-        );
+        assert!((10_000..=20_000).contains(&n), "default teapot has {n} triangles");
     }
 
     #[test]
     fn load_scene_missing_file_names_file_and_builtins() {
         let err = load_scene("no/such/teapott.obj").unwrap_err().to_string();
-        assert!(
-            err.starts_with("no/such/teapott.obj: cannot read: "),
-            "{err}"
-        );
+        assert!(err.starts_with("no/such/teapott.obj: cannot read: "), "{err}");
         assert!(err.contains("No such file or directory"), "{err}");
         assert!(err.contains("teapot, sphere, torus"), "{err}");
     }

@@ -80,12 +80,7 @@ impl Mesh {
         if n > u32::MAX as usize {
             return bad(format!("{n} vertices do not fit 32-bit indices"));
         }
-        if let Some((i, &v)) = self
-            .indices
-            .iter()
-            .enumerate()
-            .find(|(_, &v)| v as usize >= n)
-        {
+        if let Some((i, &v)) = self.indices.iter().enumerate().find(|(_, &v)| v as usize >= n) {
             return bad(format!(
                 "triangle {} references vertex {v} but the mesh has {n} vertices",
                 i / 3
@@ -135,8 +130,12 @@ impl Aabb {
 
     /// Half the length of the diagonal: the radius of the smallest sphere about
     /// [`Aabb::center`] that contains the box.
+    ///
+    /// Computed in `f64`, so boxes up to `f32::MAX` across do not overflow (the result saturates
+    /// at `f32::MAX`); always finite for a finite box.
     pub fn radius(&self) -> f32 {
-        ((self.max - self.min) * 0.5).length()
+        let r = ((self.max.as_dvec3() - self.min.as_dvec3()) * 0.5).length();
+        (r as f32).min(f32::MAX)
     }
 
     /// The eight corners; bit 0 of the index selects max x, bit 1 max y, bit 2 max z.
@@ -180,8 +179,7 @@ pub(crate) fn smooth_normals(positions: &[[f32; 3]], indices: &[u32]) -> Vec<[f3
         .collect();
     let mut acc = vec![DVec3::ZERO; groups.len()];
     for tri in indices.chunks_exact(3) {
-        let [a, b, c] =
-            [tri[0], tri[1], tri[2]].map(|i| Vec3::from_array(positions[i as usize]).as_dvec3());
+        let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| Vec3::from_array(positions[i as usize]).as_dvec3());
         // Twice the area times the unit normal: area weighting for free.
         let n = (b - a).cross(c - a);
         for &i in tri {
@@ -203,8 +201,7 @@ pub(crate) mod test_util {
         mesh.indices
             .chunks_exact(3)
             .map(|t| {
-                let [a, b, c] = [t[0], t[1], t[2]]
-                    .map(|i| Vec3::from_array(mesh.positions[i as usize]).as_dvec3());
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| Vec3::from_array(mesh.positions[i as usize]).as_dvec3());
                 a.dot(b.cross(c)) / 6.0
             })
             .sum()
@@ -216,8 +213,7 @@ pub(crate) mod test_util {
         let mut agree = 0usize;
         let mut total = 0usize;
         for t in mesh.indices.chunks_exact(3) {
-            let [a, b, c] =
-                [t[0], t[1], t[2]].map(|i| Vec3::from_array(mesh.positions[i as usize]).as_dvec3());
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| Vec3::from_array(mesh.positions[i as usize]).as_dvec3());
             let f = (b - a).cross(c - a);
             if f.length_squared() == 0.0 {
                 continue;
@@ -238,10 +234,7 @@ pub(crate) mod test_util {
     pub fn assert_unit_normals(mesh: &Mesh) {
         for (i, n) in mesh.normals.iter().enumerate() {
             let v = Vec3::from_array(*n);
-            assert!(
-                v.is_finite() && (v.length() - 1.0).abs() < 1e-4,
-                "normal {i} = {n:?}"
-            );
+            assert!(v.is_finite() && (v.length() - 1.0).abs() < 1e-4, "normal {i} = {n:?}");
         }
     }
 }
@@ -252,12 +245,7 @@ mod tests {
 
     fn quad_mesh() -> Mesh {
         Mesh {
-            positions: vec![
-                [0.0, 0.0, 0.0],
-                [1.0, 0.0, 0.0],
-                [1.0, 1.0, 0.0],
-                [0.0, 1.0, 0.0],
-            ],
+            positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
             normals: vec![[0.0, 0.0, 1.0]; 4],
             colors: vec![[0.0; 4]; 4],
             indices: vec![0, 1, 2, 0, 2, 3],
@@ -303,10 +291,7 @@ mod tests {
         let mut m = good.clone();
         m.indices[4] = 4;
         let e = m.validate().unwrap_err().to_string();
-        assert!(
-            e.contains("references vertex 4 but the mesh has 4 vertices"),
-            "{e}"
-        );
+        assert!(e.contains("references vertex 4 but the mesh has 4 vertices"), "{e}");
 
         let mut m = good.clone();
         m.normals.pop();
@@ -361,10 +346,6 @@ mod tests {
         let indices = vec![0, 1, 2, 0, 3, 1];
         let n = smooth_normals(&positions, &indices);
         // (0, 10, 100) normalized: dominated by the big face.
-        assert!(
-            n[0][2] > 0.99 && n[0][1] > 0.09 && n[0][1] < 0.11,
-            "{:?}",
-            n[0]
-        );
+        assert!(n[0][2] > 0.99 && n[0][1] > 0.09 && n[0][1] < 0.11, "{:?}", n[0]);
     }
 }

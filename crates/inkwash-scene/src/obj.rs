@@ -10,12 +10,25 @@
 
 use std::fmt::Write as _;
 use std::fs;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 
 use crate::mesh::{normalized, smooth_normals};
 use crate::{Mesh, SceneError};
+
+/// Largest magnitude a vertex coordinate may have: `1e18`.
+///
+/// Cameras, matrices and the GPU pipeline work in `f32`; up to this bound every distance and
+/// squared distance the framing and rendering compute stays finite with a wide margin (a model
+/// `2e18` across is framed from about `1e19` away). Beyond it an OBJ is reported as an error
+/// rather than rendered as a blank page. Real models are many orders of magnitude smaller.
+pub const MAX_COORDINATE: f64 = 1e18;
+
+/// Largest MTL file read: 16 MiB, and the most read for one OBJ, all libraries together. Larger
+/// (or non-regular) files count as missing, and so does every library once the total is
+/// reached; a library named twice is read once.
+const MAX_MTL_BYTES: u64 = 16 << 20;
 
 /// Loads a Wavefront OBJ file into a single [`Mesh`].
 ///
@@ -24,6 +37,11 @@ use crate::{Mesh, SceneError};
 /// * Colours: an object whose `usemtl` material has a `Kd` in a readable `mtllib` gets that
 ///   colour (clamped to `[0, 1]`, alpha 1) on all its vertices; everything else gets alpha 0
 ///   ("use the paint colour"). A missing or unreadable MTL file is not an error.
+/// * `mtllib` paths never leave the OBJ's directory: a relative path that stays inside it (or in
+///   a subdirectory) is used as written; an absolute path, a Windows path, or one that climbs
+///   out with `..` is reduced to its file name and looked for next to the OBJ. Only regular
+///   files of at most 16 MiB are read. So `mtllib ../../etc/passwd` looks for `passwd` beside
+///   the OBJ, and, not finding it, loads the model uncoloured.
 /// * Normals: the file's `vn` where present, finite and nonzero (renormalised); otherwise smooth
 ///   area-weighted normals computed from the triangles (vertices at identical positions are
 ///   welded for this, so texture seams do not show).
@@ -31,17 +49,56 @@ use crate::{Mesh, SceneError};
 /// Never panics, whatever the file holds.
 ///
 /// # Errors
-/// [`SceneError`] naming `path` and the problem: unreadable file, empty file, no faces, a face
-/// index out of range, a non-finite vertex coordinate, or an unparsable line (with its number).
+/// [`SceneError`] naming `path` and the problem: unreadable file (or a device), empty file, no
+/// faces, every triangle of zero area, a face index out of range, a non-finite vertex coordinate
+/// or one beyond [`MAX_COORDINATE`], or an unparsable line (with its number).
 pub fn load_obj(path: &Path) -> Result<Mesh, SceneError> {
-    let bytes = fs::read(path).map_err(|e| SceneError::Read {
+    let bytes = read_obj_file(path).map_err(|e| SceneError::Read {
         file: path.to_path_buf(),
         reason: io_reason(&e),
     })?;
-    let text = String::from_utf8_lossy(&bytes);
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse_obj(path, text, &|name: &Path| read_mtl(&dir, name))
+    load_obj_from_bytes(path, &bytes, &|name: &Path| read_mtl(&dir, name))
+}
+
+/// Loads OBJ text held in memory, exactly as [`load_obj`] loads a file: `file` is used only in
+/// messages, and `mtl` resolves the name written after `mtllib` (as written, before any path
+/// checks) to the library's bytes, `None` when it is unavailable.
+///
+/// Never panics, whatever the bytes are (this is the fuzzing entry point).
+///
+/// # Errors
+/// As [`load_obj`], except that nothing is read from disk.
+pub fn load_obj_from_bytes(
+    file: &Path,
+    bytes: &[u8],
+    mtl: &dyn Fn(&Path) -> Option<Vec<u8>>,
+) -> Result<Mesh, SceneError> {
+    let text = String::from_utf8_lossy(bytes);
+    // Classic Mac OS line ends (a lone CR): `str::lines` only splits at LF.
+    let text = if text.contains('\r') {
+        std::borrow::Cow::Owned(text.replace("\r\n", "\n").replace('\r', "\n"))
+    } else {
+        text
+    };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let mtl_text = |name: &Path| mtl(name).map(|b| String::from_utf8_lossy(&b).into_owned());
+    parse_obj(file, text, &mtl_text)
+}
+
+/// Reads the OBJ file, refusing devices (`/dev/zero` would never end). Pipes are read.
+fn read_obj_file(path: &Path) -> std::io::Result<Vec<u8>> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if let Ok(meta) = fs::metadata(path) {
+            let t = meta.file_type();
+            if t.is_char_device() || t.is_block_device() || t.is_socket() {
+                return Err(std::io::Error::other("not a regular file"));
+            }
+        }
+    }
+    fs::read(path)
 }
 
 /// `io::Error`'s message without the " (os error 2)" suffix.
@@ -53,23 +110,62 @@ fn io_reason(e: &std::io::Error) -> String {
     }
 }
 
-/// Reads the MTL library `name` (as written after `mtllib`) relative to `dir`. If that fails and
-/// the name contains spaces, it is taken as a list of libraries (`mtllib a.mtl b.mtl`).
-fn read_mtl(dir: &Path, name: &Path) -> Option<String> {
-    let read = |p: &Path| {
-        fs::read(dir.join(p))
-            .ok()
-            .map(|b| String::from_utf8_lossy(&b).into_owned())
-    };
-    if let Some(text) = read(name) {
-        return Some(text);
+/// Where `mtllib NAME` is looked for, relative to the OBJ's directory (see [`load_obj`]): `NAME`
+/// itself when it is relative and stays inside the directory, else just its file name. `/` and
+/// `\` both separate components. `None` when nothing usable is left (`mtllib ..`).
+pub(crate) fn mtl_relative_path(name: &str) -> Option<PathBuf> {
+    let absolute = name.starts_with(['/', '\\'])
+        || name.as_bytes().get(1) == Some(&b':') // `C:\...`
+        || Path::new(name).has_root();
+    let mut kept: Vec<&str> = Vec::new();
+    let mut escapes = absolute;
+    for part in name.split(['/', '\\']) {
+        match part {
+            "" | "." => {}
+            ".." => {
+                if kept.pop().is_none() {
+                    escapes = true;
+                }
+            }
+            p => kept.push(p),
+        }
     }
-    let parts: Vec<String> = name
-        .to_str()?
-        .split_whitespace()
-        .filter_map(|p| read(Path::new(p)))
-        .collect();
-    (!parts.is_empty()).then(|| parts.join("\n"))
+    if escapes {
+        let file_name = name.split(['/', '\\']).rev().find(|p| !matches!(*p, "" | "." | ".."))?;
+        // A drive-relative `C:name` keeps only `name`.
+        let file_name = file_name.rsplit(':').next().unwrap_or(file_name);
+        return (!file_name.is_empty()).then(|| PathBuf::from(file_name));
+    }
+    (!kept.is_empty()).then(|| kept.iter().collect())
+}
+
+/// Reads a regular file of at most [`MAX_MTL_BYTES`]; anything else is `None`.
+fn read_small_file(path: &Path) -> Option<Vec<u8>> {
+    use std::io::Read as _;
+    let meta = fs::metadata(path).ok()?;
+    if !meta.is_file() || meta.len() > MAX_MTL_BYTES {
+        return None;
+    }
+    let mut bytes = Vec::new();
+    fs::File::open(path)
+        .ok()?
+        .take(MAX_MTL_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .ok()?;
+    (bytes.len() as u64 <= MAX_MTL_BYTES).then_some(bytes)
+}
+
+/// Reads the MTL library `name` (as written after `mtllib`) inside `dir`, following the path
+/// policy of [`mtl_relative_path`]. If that fails and the name contains spaces, it is taken as a
+/// list of libraries (`mtllib a.mtl b.mtl`).
+fn read_mtl(dir: &Path, name: &Path) -> Option<Vec<u8>> {
+    let read = |p: &str| read_small_file(&dir.join(mtl_relative_path(p)?));
+    let name = name.to_string_lossy();
+    if let Some(bytes) = read(&name) {
+        return Some(bytes);
+    }
+    let parts: Vec<Vec<u8>> = name.split_whitespace().filter_map(read).collect();
+    (!parts.is_empty()).then(|| parts.join(&b'\n'))
 }
 
 /// Converts tobj's (private) float type: f32, or f64 if some crate enables its `use_f64` feature.
@@ -79,11 +175,7 @@ fn f<T: Into<f64>>(x: T) -> f32 {
 
 /// Parses OBJ text. `file` is only used in messages and `mtl` resolves `mtllib` names to their
 /// text (`None`: unavailable).
-pub(crate) fn parse_obj(
-    file: &Path,
-    text: &str,
-    mtl: &dyn Fn(&Path) -> Option<String>,
-) -> Result<Mesh, SceneError> {
+pub(crate) fn parse_obj(file: &Path, text: &str, mtl: &dyn Fn(&Path) -> Option<String>) -> Result<Mesh, SceneError> {
     if text.trim().is_empty() {
         return Err(SceneError::Empty {
             file: file.to_path_buf(),
@@ -99,12 +191,25 @@ pub(crate) fn parse_obj(
         ignore_lines: true,
         ..Default::default()
     };
-    let (models, materials) =
-        tobj::load_obj_buf(&mut prepared.as_bytes(), &options, |name| match mtl(name) {
-            Some(t) => tobj::load_mtl_buf(&mut sanitize_mtl(&t).as_bytes()),
+    // Each library is read once, and all of them together at most MAX_MTL_BYTES: a small OBJ
+    // repeating `mtllib big.mtl` must not make us parse gigabytes.
+    let libraries = std::cell::RefCell::new((std::collections::HashSet::<PathBuf>::new(), 0usize));
+    let load_mtl = |name: &Path| {
+        let key = mtl_relative_path(&name.to_string_lossy()).unwrap_or_else(|| name.to_path_buf());
+        let mut libs = libraries.borrow_mut();
+        if libs.1 > MAX_MTL_BYTES as usize || !libs.0.insert(key) {
+            return Err(tobj::LoadError::OpenFileFailed);
+        }
+        match mtl(name) {
+            Some(t) => {
+                libs.1 += t.len();
+                tobj::load_mtl_buf(&mut sanitize_mtl(&t).as_bytes())
+            }
             None => Err(tobj::LoadError::OpenFileFailed),
-        })
-        .map_err(|e| SceneError::Malformed {
+        }
+    };
+    let (models, materials) =
+        tobj::load_obj_buf(&mut prepared.as_bytes(), &options, load_mtl).map_err(|e| SceneError::Malformed {
             file: file.to_path_buf(),
             problem: match e {
                 tobj::LoadError::FaceVertexOutOfBounds
@@ -183,6 +288,15 @@ pub(crate) fn parse_obj(
             problem: format!("internal: index {bad} out of range for {total} vertices"),
         });
     }
+    if !mesh.indices.chunks_exact(3).any(|t| {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| Vec3::from_array(mesh.positions[i as usize]).as_dvec3());
+        (b - a).cross(c - a) != DVec3::ZERO
+    }) {
+        return Err(SceneError::AllDegenerate {
+            file: file.to_path_buf(),
+            triangles: mesh.triangle_count(),
+        });
+    }
     if needs_normal.iter().any(|&b| b) {
         let computed = smooth_normals(&mesh.positions, &mesh.indices);
         for ((n, c), need) in mesh.normals.iter_mut().zip(computed).zip(needs_normal) {
@@ -244,27 +358,37 @@ fn prepare(file: &Path, text: &str) -> Result<String, SceneError> {
         let (kw, rest) = keyword(line);
         // Trailing `# comments` on data lines (some exporters write them; tobj would choke).
         let (line, rest) = match (kw, rest.find('#')) {
-            ("v" | "vt" | "vn" | "f", Some(h)) => {
-                (&line[..line.len() - rest.len() + h], &rest[..h])
-            }
+            ("v" | "vt" | "vn" | "f", Some(h)) => (&line[..line.len() - rest.len() + h], &rest[..h]),
             _ => (line, rest),
         };
         match kw {
             "v" => {
                 seen[0] += 1;
                 let mut words = rest.split_whitespace();
-                let mut c = [0f32; 3];
-                for x in &mut c {
-                    *x = words.next().and_then(|w| w.parse().ok()).ok_or_else(|| {
-                        parse_err(ln, line, "a vertex needs three numeric coordinates")
-                    })?;
+                // Parsed in f64 to tell `1e39` (too large) from `inf` (not a number).
+                let mut wide = [0f64; 3];
+                for x in &mut wide {
+                    *x = words
+                        .next()
+                        .and_then(|w| w.parse().ok())
+                        .ok_or_else(|| parse_err(ln, line, "a vertex needs three numeric coordinates"))?;
                 }
-                if !c.iter().all(|x| x.is_finite()) {
+                let c = wide.map(|x| x as f32);
+                if !wide.iter().all(|x| x.is_finite()) {
                     return Err(SceneError::NonFinite {
                         file: file.to_path_buf(),
                         vertex: seen[0],
                         line: ln,
                         position: c,
+                    });
+                }
+                if wide.iter().any(|x| x.abs() > MAX_COORDINATE) {
+                    return Err(SceneError::CoordinateTooLarge {
+                        file: file.to_path_buf(),
+                        vertex: seen[0],
+                        line: ln,
+                        position: wide,
+                        limit: MAX_COORDINATE,
                     });
                 }
                 if words.next().is_some() {
@@ -292,9 +416,7 @@ fn prepare(file: &Path, text: &str) -> Result<String, SceneError> {
                     words
                         .next()
                         .and_then(|w| w.parse::<f32>().ok())
-                        .ok_or_else(|| {
-                            parse_err(ln, line, "a normal needs three numeric components")
-                        })?;
+                        .ok_or_else(|| parse_err(ln, line, "a normal needs three numeric components"))?;
                 }
                 out.push_str(line);
             }
@@ -305,26 +427,22 @@ fn prepare(file: &Path, text: &str) -> Result<String, SceneError> {
                     for corner in rest.split_whitespace() {
                         check_corner(corner, &seen, &totals).map_err(|p| match p {
                             CornerProblem::Syntax(msg) => parse_err(ln, line, msg),
-                            CornerProblem::Absolute { kind, index } => {
-                                SceneError::IndexOutOfRange {
-                                    file: file.to_path_buf(),
-                                    face: faces,
-                                    line: ln,
-                                    what: KINDS[kind],
-                                    index,
-                                    count: totals[kind],
-                                }
-                            }
-                            CornerProblem::Relative { kind, index } => {
-                                SceneError::RelativeIndexOutOfRange {
-                                    file: file.to_path_buf(),
-                                    face: faces,
-                                    line: ln,
-                                    what: KINDS[kind],
-                                    index,
-                                    count: seen[kind],
-                                }
-                            }
+                            CornerProblem::Absolute { kind, index } => SceneError::IndexOutOfRange {
+                                file: file.to_path_buf(),
+                                face: faces,
+                                line: ln,
+                                what: KINDS[kind],
+                                index,
+                                count: totals[kind],
+                            },
+                            CornerProblem::Relative { kind, index } => SceneError::RelativeIndexOutOfRange {
+                                file: file.to_path_buf(),
+                                face: faces,
+                                line: ln,
+                                what: KINDS[kind],
+                                index,
+                                count: seen[kind],
+                            },
                         })?;
                     }
                     has_face = true;
@@ -372,9 +490,7 @@ fn check_corner(corner: &str, seen: &[usize; 3], totals: &[usize; 3]) -> Result<
         }
         if part.is_empty() {
             if kind == 0 {
-                return Err(CornerProblem::Syntax(
-                    "a face corner lacks its vertex index",
-                ));
+                return Err(CornerProblem::Syntax("a face corner lacks its vertex index"));
             }
             continue;
         }
@@ -386,9 +502,7 @@ fn check_corner(corner: &str, seen: &[usize; 3], totals: &[usize; 3]) -> Result<
             continue;
         }
         if index == 0 {
-            return Err(CornerProblem::Syntax(
-                "face index 0 (OBJ indices start at 1)",
-            ));
+            return Err(CornerProblem::Syntax("face index 0 (OBJ indices start at 1)"));
         }
         if index > 0 {
             if index.unsigned_abs() > totals[kind] as u64 {
@@ -418,11 +532,7 @@ fn sanitize_mtl(text: &str) -> String {
                 }
             }
             "Kd" => {
-                let values: Option<Vec<f32>> = rest
-                    .split_whitespace()
-                    .take(3)
-                    .map(|w| w.parse().ok())
-                    .collect();
+                let values: Option<Vec<f32>> = rest.split_whitespace().take(3).map(|w| w.parse().ok()).collect();
                 let rgb = match values.as_deref() {
                     Some(&[g]) => [g; 3],
                     Some(&[r, g, b]) => [r, g, b],

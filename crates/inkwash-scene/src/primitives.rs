@@ -53,13 +53,7 @@ pub fn sphere(rings: u32, segments: u32) -> Mesh {
     // s = theta (southward), t = phi (eastward): dP/ds x dP/dt is outward.
     for i in 0..rings {
         for j in 0..segments {
-            push_quad(
-                &mut indices,
-                vid(i, j),
-                vid(i + 1, j),
-                vid(i + 1, j + 1),
-                vid(i, j + 1),
-            );
+            push_quad(&mut indices, vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1));
         }
     }
     let n = positions.len();
@@ -79,12 +73,7 @@ pub fn sphere(rings: u32, segments: u32) -> Mesh {
 /// to 1.0 (major) / 0.25 (minor). Expect `major_radius > minor_radius` for a torus that does not
 /// intersect itself. No duplicated seams; `2 * major_segments * minor_segments` triangles;
 /// analytic outward normals; counter-clockwise from outside; colours have alpha 0.
-pub fn torus(
-    major_segments: u32,
-    minor_segments: u32,
-    major_radius: f32,
-    minor_radius: f32,
-) -> Mesh {
+pub fn torus(major_segments: u32, minor_segments: u32, major_radius: f32, minor_radius: f32) -> Mesh {
     let big_m = major_segments.clamp(3, 4096);
     let small_m = minor_segments.clamp(3, 4096);
     let fix = |r: f32, default: f32| if r.is_finite() { r.abs() } else { default };
@@ -110,13 +99,7 @@ pub fn torus(
     // s = phi (around y), t = theta (around the tube): dP/ds x dP/dt is outward.
     for i in 0..big_m {
         for j in 0..small_m {
-            push_quad(
-                &mut indices,
-                vid(i, j),
-                vid(i + 1, j),
-                vid(i + 1, j + 1),
-                vid(i, j + 1),
-            );
+            push_quad(&mut indices, vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1));
         }
     }
     Mesh {
@@ -161,10 +144,7 @@ mod tests {
             let m = torus(a, b, 1.0, 0.35);
             m.validate().unwrap();
             assert_unit_normals(&m);
-            assert_eq!(
-                m.triangle_count(),
-                2 * a.max(3) as usize * b.max(3) as usize
-            );
+            assert_eq!(m.triangle_count(), 2 * a.max(3) as usize * b.max(3) as usize);
             assert_eq!(normal_agreement(&m), 1.0);
             assert!(signed_volume(&m) > 0.0);
         }
@@ -173,10 +153,7 @@ mod tests {
         let exact = 2.0 * std::f64::consts::PI.powi(2) * 1.0 * 0.35f64.powi(2);
         assert!((vol - exact).abs() / exact < 0.01, "{vol} vs {exact}");
         let b = m.bounds();
-        assert!(
-            (b.max.y - 0.35).abs() < 1e-5 && (b.max.x - 1.35).abs() < 1e-5,
-            "{b:?}"
-        );
+        assert!((b.max.y - 0.35).abs() < 1e-5 && (b.max.x - 1.35).abs() < 1e-5, "{b:?}");
         // Negative and non-finite radii still give a valid outward mesh.
         let m = torus(8, 8, -2.0, f32::NAN);
         m.validate().unwrap();

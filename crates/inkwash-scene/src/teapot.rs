@@ -25,16 +25,12 @@ fn parse_patches(text: &str) -> Result<Vec<Patch>, String> {
         .filter(|l| !l.starts_with('#'))
         .flat_map(str::split_whitespace);
     let mut next = |what: &str| tokens.next().ok_or_else(|| format!("missing {what}"));
-    let patch_count: usize = next("patch count")?
-        .parse()
-        .map_err(|e| format!("patch count: {e}"))?;
+    let patch_count: usize = next("patch count")?.parse().map_err(|e| format!("patch count: {e}"))?;
     let mut indices = Vec::with_capacity(patch_count);
     for p in 0..patch_count {
         let mut idx = [0usize; 16];
         for i in &mut idx {
-            *i = next("patch index")?
-                .parse()
-                .map_err(|e| format!("patch {p}: {e}"))?;
+            *i = next("patch index")?.parse().map_err(|e| format!("patch {p}: {e}"))?;
         }
         indices.push(idx);
     }
@@ -45,9 +41,7 @@ fn parse_patches(text: &str) -> Result<Vec<Patch>, String> {
     for v in 0..vertex_count {
         let mut c = [0f32; 3];
         for x in &mut c {
-            *x = next("coordinate")?
-                .parse()
-                .map_err(|e| format!("vertex {v}: {e}"))?;
+            *x = next("coordinate")?.parse().map_err(|e| format!("vertex {v}: {e}"))?;
         }
         vertices.push(Vec3::new(c[0], c[2], -c[1]));
     }
@@ -109,10 +103,7 @@ fn eval(patch: &Patch, u: f32, v: f32) -> (Vec3, Vec3, Vec3) {
 
 /// Largest distance of a control point from the first one: the patch's length scale.
 fn extent(patch: &Patch) -> f32 {
-    patch
-        .iter()
-        .map(|p| p.distance(patch[0]))
-        .fold(0.0, f32::max)
+    patch.iter().map(|p| p.distance(patch[0])).fold(0.0, f32::max)
 }
 
 /// The outward surface normal at `(u, v)`, if the derivatives there span a plane.
@@ -137,11 +128,7 @@ fn normal(patch: &Patch, extent: f32, u: f32, v: f32) -> Vec3 {
     }
     let inward = |t: f32, d: f32| if t < 0.5 { t + d } else { t - d };
     for d in [1e-3, 1e-2, 5e-2] {
-        for (uu, vv) in [
-            (inward(u, d), v),
-            (u, inward(v, d)),
-            (inward(u, d), inward(v, d)),
-        ] {
+        for (uu, vv) in [(inward(u, d), v), (u, inward(v, d)), (inward(u, d), inward(v, d))] {
             if let Some(n) = raw_normal(patch, extent, uu, vv) {
                 return n;
             }
@@ -248,10 +235,7 @@ mod tests {
         assert!(b.min.y.abs() < 1e-4, "{b:?}");
         assert!((b.max.y - 3.15).abs() < 1e-3, "{b:?}");
         assert!(b.min.x < -2.9 && b.max.x > 3.1, "{b:?}");
-        assert!(
-            (b.max.z - 2.0).abs() < 0.01 && (b.min.z + 2.0).abs() < 0.01,
-            "{b:?}"
-        );
+        assert!((b.max.z - 2.0).abs() < 0.01 && (b.min.z + 2.0).abs() < 0.01, "{b:?}");
         let vol = signed_volume(&m);
         // The body alone is a solid of revolution of roughly 30 cubic units.
         assert!(vol > 20.0 && vol < 45.0, "volume {vol}");
@@ -291,10 +275,7 @@ mod tests {
             if p.x.abs() < 1e-4 && p.z > 1.9 {
                 side += 1;
                 assert!(n.z > 0.85 && n.x.abs() < 1e-4, "{p}: {n}");
-                assert!(
-                    (p.y - 0.9).abs() < 1e-4 || (n.y > 0.0) == (p.y > 0.9),
-                    "{p}: {n}"
-                );
+                assert!((p.y - 0.9).abs() < 1e-4 || (n.y > 0.0) == (p.y > 0.9), "{p}: {n}");
             }
         }
         assert!(side > 4);

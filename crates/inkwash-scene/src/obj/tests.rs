@@ -1,3 +1,4 @@
+use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -146,11 +147,7 @@ fn vt_vn_mixes() {
                 vt 0 0\nvt 1 0\nvt 1 1\nvt 0\n\
                 vn 1 0 1\nvn 0 0 0\nvn 0 0 5\n";
     // All corners with normals: the file's normals, renormalised; a zero one is recomputed.
-    let m = load_text(
-        "vn.obj",
-        &format!("{text}f 1/1/1 2/2/2 3/3/3\nf 1//1 3//3 4//3\n"),
-    )
-    .unwrap();
+    let m = load_text("vn.obj", &format!("{text}f 1/1/1 2/2/2 3/3/3\nf 1//1 3//3 4//3\n")).unwrap();
     m.validate().unwrap();
     assert_eq!(m.triangle_count(), 2);
     let s = std::f32::consts::FRAC_1_SQRT_2;
@@ -169,11 +166,7 @@ fn vt_vn_mixes() {
     assert_eq!(normal_at(&m, [0.0, 1.0, 0.0]), vec![[0.0, 0.0, 1.0]]);
 
     // v/vt only, v only, and a corner mix within one face: computed normals.
-    let m = load_text(
-        "vt.obj",
-        &format!("{text}f 1/1 2/2 3/3\nf 1 3 4\nf 1/1/1 3//3 4/4\n"),
-    )
-    .unwrap();
+    let m = load_text("vt.obj", &format!("{text}f 1/1 2/2 3/3\nf 1 3 4\nf 1/1/1 3//3 4/4\n")).unwrap();
     m.validate().unwrap();
     assert_eq!(m.triangle_count(), 3);
     assert_unit_normals(&m);
@@ -202,10 +195,7 @@ fn relative_indices_match_absolute_ones() {
             .collect()
     };
     assert_eq!(tri(0), expected);
-    assert_eq!(
-        tri(1),
-        vec![[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-    );
+    assert_eq!(tri(1), vec![[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
 }
 
 #[test]
@@ -283,20 +273,127 @@ fn lenient_with_legal_oddities() {
     // coordinates, points and polylines (ignored: tobj would triangulate `l 1 2 3`), short faces,
     // comments without a space, non-UTF-8 bytes.
     let mut bytes =
-        b"\xef\xbb\xbfv 0 0 0 2 # weight\r\n#comment\r\nv 0 0 0 2\r\nv 1 0 0 1 0 0\r\nv 0 1 0\r\nv 0 0 1\r\nvt 0.5\r\n".to_vec();
-    bytes.extend_from_slice(
-        b"# caf\xe9\r\np 1\r\nl 1 2 3\r\nf 1 2\r\nf -4/1 3/1 4/1 # inline\r\ns off\r\ng\r\n",
-    );
+        b"\xef\xbb\xbfv 0 0 0 2 # weight\r\n#comment\r\nv 0 0 0 2\r\nv 1 0 0 1 0 0\r\nv 0 1 0\r\nv 0 0 1\r\nvt 0.5\r\n"
+            .to_vec();
+    bytes.extend_from_slice(b"# caf\xe9\r\np 1\r\nl 1 2 3\r\nf 1 2\r\nf -4/1 3/1 4/1 # inline\r\ns off\r\ng\r\n");
     let dir = Scratch::new("odd");
     let path = dir.write("odd.obj", bytes);
     let m = load_obj(&path).unwrap();
     m.validate().unwrap();
     assert_eq!(m.triangle_count(), 1);
     // w is not a divisor for polygons.
-    assert_eq!(
-        m.positions,
-        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+    assert_eq!(m.positions, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+}
+
+#[test]
+fn mtllib_paths_never_leave_the_directory() {
+    for (name, expected) in [
+        ("paints.mtl", Some("paints.mtl")),
+        ("sub/paints.mtl", Some("sub/paints.mtl")),
+        ("./sub/../paints.mtl", Some("paints.mtl")),
+        ("sub\\paints.mtl", Some("sub/paints.mtl")),
+        ("../../etc/passwd", Some("passwd")),
+        ("sub/../../x.mtl", Some("x.mtl")),
+        ("/etc/passwd", Some("passwd")),
+        ("C:\\Users\\bob\\model.mtl", Some("model.mtl")),
+        ("C:model.mtl", Some("model.mtl")),
+        ("..", None),
+        ("/", None),
+        (".", None),
+    ] {
+        assert_eq!(mtl_relative_path(name), expected.map(PathBuf::from), "{name}");
+    }
+
+    // A library outside the directory is not read, even when it exists and parses; the same
+    // file name next to the OBJ is used instead.
+    let dir = Scratch::new("escape");
+    fs::create_dir_all(dir.0.join("model")).unwrap();
+    dir.write("secret.mtl", "newmtl m\nKd 1 0 0\n");
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n";
+    let outside = dir.0.join("secret.mtl").display().to_string();
+    for lib in ["../secret.mtl", outside.as_str(), "..\\secret.mtl"] {
+        let path = dir.write("model/m.obj", format!("mtllib {lib}\n{obj}"));
+        let m = load_obj(&path).unwrap();
+        assert_eq!(m.colors, vec![[0.0; 4]; 3], "{lib} was read");
+    }
+    dir.write("model/secret.mtl", "newmtl m\nKd 0 1 0\n");
+    for lib in ["../secret.mtl", outside.as_str(), "..\\secret.mtl", "secret.mtl"] {
+        let path = dir.write("model/m.obj", format!("mtllib {lib}\n{obj}"));
+        let m = load_obj(&path).unwrap();
+        assert_eq!(m.colors, vec![[0.0, 1.0, 0.0, 1.0]; 3], "{lib}");
+    }
+}
+
+#[test]
+fn devices_are_refused_and_mtl_devices_are_missing() {
+    let e = load_obj(Path::new("/dev/zero")).unwrap_err().to_string();
+    assert_eq!(e, "/dev/zero: cannot read: not a regular file");
+    // `mtllib /dev/zero` becomes `zero` next to the OBJ; a FIFO or device there is skipped.
+    let m = load_text("devzero.obj", "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    assert_eq!(m.colors, vec![[0.0; 4]; 3]);
+    assert!(read_small_file(Path::new("/dev/zero")).is_none());
+}
+
+#[test]
+fn repeated_mtllib_is_read_once() {
+    use std::cell::Cell;
+    let reads = Cell::new(0);
+    let mut text = String::new();
+    for _ in 0..10_000 {
+        text.push_str("mtllib big.mtl\nmtllib ./big.mtl\n");
+    }
+    text.push_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+    let big = format!("newmtl m\nKd 0 0 1\n{}", "# padding\n".repeat(100_000));
+    let m = load_obj_from_bytes(Path::new("rep.obj"), text.as_bytes(), &|_| {
+        reads.set(reads.get() + 1);
+        Some(big.clone().into_bytes())
+    })
+    .unwrap();
+    assert_eq!(reads.get(), 1);
+    assert_eq!(m.colors[0], [0.0, 0.0, 1.0, 1.0]);
+    // Distinct libraries stop being read once 16 MiB have been.
+    let mut text = String::new();
+    for i in 0..100 {
+        let _ = writeln!(text, "mtllib lib{i}.mtl");
+    }
+    text.push_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    let reads = Cell::new(0);
+    let chunk = vec![b'#'; 4 << 20];
+    load_obj_from_bytes(Path::new("many.obj"), text.as_bytes(), &|_| {
+        reads.set(reads.get() + 1);
+        Some(chunk.clone())
+    })
+    .unwrap();
+    assert_eq!(reads.get(), 5);
+}
+
+#[test]
+fn lone_cr_line_ends_and_huge_literals() {
+    let m = load_text("cr.obj", "v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r").unwrap();
+    assert_eq!(m.triangle_count(), 1);
+    let (e, _) = err_text("e39.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n");
+    assert!(
+        e.ends_with("vertex 2 (line 2) has a coordinate beyond ±1e18 (1e39, 0, 0): too large to frame and render"),
+        "{e}"
     );
+}
+
+#[test]
+fn from_bytes_matches_the_file_loader() {
+    let dir = Scratch::new("bytes");
+    dir.write("p.mtl", "newmtl red\nKd 1 0 0\n");
+    let text = "\u{feff}mtllib p.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+    let path = dir.write("b.obj", text);
+    let from_file = load_obj(&path).unwrap();
+    let from_bytes = load_obj_from_bytes(Path::new("b.obj"), text.as_bytes(), &|name| {
+        assert_eq!(name, Path::new("p.mtl"));
+        Some(b"newmtl red\nKd 1 0 0\n".to_vec())
+    })
+    .unwrap();
+    assert_eq!(from_file, from_bytes);
+    assert_eq!(from_bytes.colors[0], [1.0, 0.0, 0.0, 1.0]);
+    let e = load_obj_from_bytes(Path::new("mem.obj"), b"", &|_| None).unwrap_err();
+    assert_eq!(e.to_string(), "mem.obj: file is empty");
 }
 
 // ---------------------------------------------------------------- errors
@@ -311,26 +408,15 @@ fn out_of_range_index_names_face_line_and_counts() {
     let (e, p) = err_text("oor-rel.obj", "v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n");
     assert_eq!(
         e,
-        format!(
-            "{p}: face 1 (line 3) references vertex -3 (relative) but only 2 vertices precede it"
-        )
+        format!("{p}: face 1 (line 3) references vertex -3 (relative) but only 2 vertices precede it")
     );
-    let (e, _) = err_text(
-        "oor-vn.obj",
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n",
-    );
+    let (e, _) = err_text("oor-vn.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n");
     assert!(
         e.ends_with("face 1 (line 5) references normal 2 but the file has 1 normal"),
         "{e}"
     );
-    let (e, _) = err_text(
-        "oor-vt.obj",
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/-2 3/1\n",
-    );
-    assert!(
-        e.contains("references texture coordinate -2 (relative)"),
-        "{e}"
-    );
+    let (e, _) = err_text("oor-vt.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/-2 3/1\n");
+    assert!(e.contains("references texture coordinate -2 (relative)"), "{e}");
     // Huge indices must not overflow anything.
     let (e, _) = err_text(
         "huge.obj",
@@ -373,6 +459,50 @@ fn non_finite_coordinates_are_errors() {
 }
 
 #[test]
+fn coordinates_beyond_the_limit_are_errors() {
+    let (e, p) = err_text("big.obj", "v 0 0 0\nv 1e38 0 0\nv 0 1 0\nf 1 2 3\n");
+    assert_eq!(
+        e,
+        format!(
+            "{p}: vertex 2 (line 2) has a coordinate beyond ±1e18 (1e38, 0, 0): too large to \
+             frame and render"
+        )
+    );
+    let (e, _) = err_text("big2.obj", "v 0 0 -1.5e18\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    assert!(e.contains("vertex 1 (line 1) has a coordinate beyond ±1e18"), "{e}");
+    // At the limit: loads, and frames to finite matrices.
+    let m = load_text(
+        "limit.obj",
+        "v -1e18 -1e18 -1e18\nv 1e18 -1e18 -1e18\nv 0 1e18 1e18\nf 1 2 3\n",
+    )
+    .unwrap();
+    m.validate().unwrap();
+    let cam = crate::framed_camera(&m, 4.0 / 3.0);
+    assert!(cam.view_proj(4.0 / 3.0).is_finite(), "{cam:?}");
+}
+
+#[test]
+fn all_zero_area_triangles_are_an_error_some_are_fine() {
+    let (e, p) = err_text("same.obj", "v 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\n");
+    assert_eq!(
+        e,
+        format!("{p}: the only triangle has zero area (all vertices coincide or are collinear): nothing to draw")
+    );
+    let (e, _) = err_text("line.obj", "v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3 3\nf 3 2 1\n");
+    assert!(e.contains(": all 3 triangles have zero area"), "{e}");
+    // One real triangle among degenerate ones: loads, with finite unit normals everywhere.
+    let m = load_text(
+        "mixed.obj",
+        "v 0 0 0\nv 1 1 1\nv 2 2 2\nv 0 1 0\nf 1 2 3\nf 1 1 1\nf 1 2 4\n",
+    )
+    .unwrap();
+    m.validate().unwrap();
+    assert_eq!(m.triangle_count(), 3);
+    // Tiny but nonzero (the area underflows f32, not f64): loads.
+    load_text("tiny.obj", "v 0 0 0\nv 1e-30 0 0\nv 0 1e-30 0\nf 1 2 3\n").unwrap();
+}
+
+#[test]
 fn syntax_errors_name_the_line() {
     let (e, p) = err_text("short.obj", "v 0 0 0\nv 1 0\nf 1 2 3\n");
     assert_eq!(
@@ -380,20 +510,11 @@ fn syntax_errors_name_the_line() {
         format!("{p}: line 2: a vertex needs three numeric coordinates: `v 1 0`")
     );
     let (e, _) = err_text("vn.obj", "v 0 0 0\nvn 0 x 1\nf 1 1 1\n");
-    assert!(
-        e.contains("line 2: a normal needs three numeric components"),
-        "{e}"
-    );
+    assert!(e.contains("line 2: a normal needs three numeric components"), "{e}");
     let (e, _) = err_text("slash.obj", "v 0 0 0\nf 1/1/1/1 1 1\n");
-    assert!(
-        e.contains("line 2: a face corner has more than three indices"),
-        "{e}"
-    );
+    assert!(e.contains("line 2: a face corner has more than three indices"), "{e}");
     let (e, _) = err_text("novert.obj", "v 0 0 0\nf /1 1 1\n");
-    assert!(
-        e.contains("line 2: a face corner lacks its vertex index"),
-        "{e}"
-    );
+    assert!(e.contains("line 2: a face corner lacks its vertex index"), "{e}");
 }
 
 #[test]
@@ -403,16 +524,10 @@ fn unreadable_files() {
     let e = load_obj(&missing).unwrap_err().to_string();
     assert_eq!(
         e,
-        format!(
-            "{}: cannot read: No such file or directory",
-            missing.display()
-        )
+        format!("{}: cannot read: No such file or directory", missing.display())
     );
     let e = load_obj(&dir.0).unwrap_err().to_string();
-    assert!(
-        e.starts_with(&format!("{}: cannot read: ", dir.0.display())),
-        "{e}"
-    );
+    assert!(e.starts_with(&format!("{}: cannot read: ", dir.0.display())), "{e}");
 }
 
 #[test]
