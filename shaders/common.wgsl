@@ -163,12 +163,6 @@ fn pixel_centre(pix: vec2<u32>) -> vec2<f32> {
     return vec2<f32>(f32(pix.x) + 0.5, f32(pix.y) + 0.5);
 }
 
-// Normalised coordinates of pixel (x, y): pixel_centre / size.
-fn pixel_uv(pix: vec2<u32>, size: vec2<u32>) -> vec2<f32> {
-    let q = pixel_centre(pix);
-    return vec2<f32>(q.x / f32(size.x), q.y / f32(size.y));
-}
-
 // Texel-space position in a repeating texture for the output pixel centre q: q / scale.
 // Precondition: `scale` was sanitised on the host.
 fn texture_position(q: vec2<f32>, scale: f32) -> vec2<f32> {

@@ -163,15 +163,6 @@ pub fn pixel_centre<F: Float>(x: u32, y: u32) -> [F; 2] {
     [F::from_f64(x as f64 + 0.5), F::from_f64(y as f64 + 0.5)]
 }
 
-/// Normalised coordinates of pixel `(x, y)`: `uv = ((x + 0.5) / W, (y + 0.5) / H)`.
-///
-/// WGSL twin: `pixel_uv`.
-#[inline]
-pub fn pixel_uv<F: Float>(x: u32, y: u32, width: u32, height: u32) -> [F; 2] {
-    let q = pixel_centre::<F>(x, y);
-    [q[0] / F::from_f64(width as f64), q[1] / F::from_f64(height as f64)]
-}
-
 /// Sanitised `texture_scale`: NaN or non-positive → 1, then clamped to [1/1024, 1024].
 ///
 /// WGSL twin: none; the scale is sanitised on the host before upload.

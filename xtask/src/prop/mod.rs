@@ -543,9 +543,10 @@ fn run_prop<T: std::fmt::Debug + Clone>(
                 "rerun exactly this case: {}",
                 replay_command(name, cfg.seed, &token, &cfg.shader_dir)
             );
+            let dir = cfg.shader_dir.as_ref().map(|d| format!(" --shader-dir {}", d.display())).unwrap_or_default();
             let _ = writeln!(
                 s,
-                "rerun the search:        cargo xtask prop --pass {name} --seed {} --cases {}",
+                "rerun the search:        cargo xtask prop{dir} --pass {name} --seed {} --cases {}",
                 cfg.seed, cfg.cases
             );
             PassResult {
