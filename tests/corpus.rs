@@ -13,7 +13,8 @@
 //! by [`generate`] into a temporary directory (`file = "gen/NAME"`); the binary files (PNGs,
 //! binary garbage) are committed and pinned to their generator, [`binary_corpus`].
 //!
-//! All runs use `--backend cpu`, so the corpus does not depend on a GPU.
+//! All runs use `--backend cpu`, so the corpus does not depend on a GPU, except the GPU run of
+//! the two-million-triangle case (`backend = "gpu"`).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -104,9 +105,30 @@ struct Case {
     /// Run by its own test (slow or measured), not by the sweep of its kind.
     #[serde(default)]
     heavy: bool,
+    /// The `--backend` (default `cpu`). A `gpu` case needs an adapter: it is skipped loudly
+    /// without one, and fails without one under `INKWASH_REQUIRE_GPU=1`.
+    #[serde(default)]
+    backend: Backend,
     /// Why the case exists and why this outcome.
     #[allow(dead_code)]
     note: String,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq, Debug, Default)]
+#[serde(rename_all = "lowercase")]
+enum Backend {
+    #[default]
+    Cpu,
+    Gpu,
+}
+
+impl Backend {
+    fn flag(self) -> &'static str {
+        match self {
+            Backend::Cpu => "cpu",
+            Backend::Gpu => "gpu",
+        }
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Debug)]
@@ -267,7 +289,7 @@ impl Ctx {
 }
 
 /// The command line for `role` with `file` (None: the same command without it).
-fn command(role: Role, file: Option<&str>, out: &Path, extra: &[String], ctx: &Ctx) -> Vec<String> {
+fn command(role: Role, file: Option<&str>, out: &Path, backend: Backend, extra: &[String], ctx: &Ctx) -> Vec<String> {
     let out = out.display().to_string();
     let size =
         |v: &mut Vec<String>| v.extend(["--width", &W.to_string(), "--height", &H.to_string()].map(String::from));
@@ -291,7 +313,7 @@ fn command(role: Role, file: Option<&str>, out: &Path, extra: &[String], ctx: &C
             }
         }
     }
-    v.extend(["--backend".into(), "cpu".into(), "-o".into(), out]);
+    v.extend(["--backend".into(), backend.flag().into(), "-o".into(), out]);
     v.extend(extra.iter().cloned());
     v
 }
@@ -309,7 +331,7 @@ fn check_case(case: &Case) -> Result<Run, String> {
     let ctx = ctx();
     let file = ctx.input(&case.file);
     let out = ctx.output(&case.file);
-    let args = command(case.role, Some(&file), &out, &case.args, ctx);
+    let args = command(case.role, Some(&file), &out, case.backend, &case.args, ctx);
     let r = run(&args, Path::new(CORPUS), case.max_memory_mib);
     let ctx_msg = || {
         format!(
@@ -391,7 +413,7 @@ fn check_case(case: &Case) -> Result<Run, String> {
             }
             if case.unchanged {
                 let base_out = ctx.output(&format!("{}-baseline", case.file));
-                let base_args = command(case.role, None, &base_out, &case.args, ctx);
+                let base_args = command(case.role, None, &base_out, case.backend, &case.args, ctx);
                 let b = run(&base_args, Path::new(CORPUS), None);
                 if b.code != Some(0) {
                     return Err(format!(
@@ -457,18 +479,23 @@ fn corpus_preset() {
     sweep(Kind::Preset);
 }
 
-/// Two million tiny triangles render at 64×48, within memory. Prints the time and the peak
-/// resident set (VmHWM) of the child; fails above 2 GiB or 60 s.
+/// Two million tiny triangles render at 64×48 on each backend, within memory. Prints the time
+/// and the peak resident set (VmHWM) of the child; fails above 2 GiB or 60 s. Measured on the
+/// 2-core CI machine (lavapipe): CPU 4.1 s and 351 MiB; GPU 3.6 s and 387 MiB (at 1280×720:
+/// 359 and 458 MiB).
 #[test]
 fn corpus_two_million_triangles() {
     let heavy: Vec<&Case> = expectations().case.iter().filter(|c| c.heavy).collect();
-    assert!(!heavy.is_empty());
+    assert!(heavy.iter().any(|c| c.backend == Backend::Cpu) && heavy.iter().any(|c| c.backend == Backend::Gpu));
     for case in heavy {
-        let r = check_case(case).unwrap_or_else(|e| panic!("{}: {e}", case.file));
+        if case.backend == Backend::Gpu && inkwash_gpu::test_context("corpus_two_million_triangles (gpu)").is_none() {
+            continue;
+        }
+        let r = check_case(case).unwrap_or_else(|e| panic!("{} ({:?}): {e}", case.file, case.backend));
         let peak_mib = r.peak_kib.map(|k| k / 1024);
         eprintln!(
-            "{}: rendered in {:?}, peak resident {:?} MiB",
-            case.file, r.elapsed, peak_mib
+            "{} ({:?}): rendered in {:?}, peak resident {:?} MiB",
+            case.file, case.backend, r.elapsed, peak_mib
         );
         assert!(r.elapsed < Duration::from_secs(60), "{}: {:?}", case.file, r.elapsed);
         if let Some(mib) = peak_mib {
