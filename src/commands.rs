@@ -91,6 +91,7 @@ fn render(args: &RenderArgs) -> Result<()> {
     let c = &args.common;
     let params = build_params(c.style, &args.effect)?;
     let scene = Scene::load(scene_spec(args), args.width, args.height)?;
+    crate::memory::check_frame_fits(args.width, args.height)?;
     let textures = build_textures(args.width, args.height, &params, &args.effect)?;
     let mut engine = engine(c)?;
     let mut last = None;
@@ -104,6 +105,7 @@ fn stylize(args: StylizeArgs) -> Result<()> {
     let c = &args.common;
     let params = build_params(c.style, &args.effect)?;
     let input = read_color_image(&args.input)?;
+    crate::memory::check_frame_fits(input.width, input.height)?;
     let textures = build_textures(input.width, input.height, &params, &args.effect)?;
     let mut engine = engine(c)?;
     let mut last = None;
@@ -151,6 +153,7 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
     }
     let params = build_params(c.style, &args.effect)?;
     let scene = Scene::load(scene_spec(args), args.width, args.height)?;
+    crate::memory::check_frame_fits(args.width, args.height)?;
     let textures = build_textures(args.width, args.height, &params, &args.effect)?;
     let mut engine = engine(c)?;
     let mut anims = Vec::new();
@@ -270,15 +273,17 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
                     job.width.unwrap_or(args.width),
                     job.height.unwrap_or(args.height),
                 );
-                if w == 0 || h == 0 {
-                    bail!("{}: width and height must be at least 1", ctx());
+                if w == 0 || h == 0 || w > crate::cli::MAX_SIZE || h > crate::cli::MAX_SIZE {
+                    bail!("{}: width and height must be 1 to {} pixels", ctx(), crate::cli::MAX_SIZE);
                 }
+                crate::memory::check_frame_fits(w, h).with_context(ctx)?;
                 let scene = Scene::load(&spec, w, h)?;
                 let tex = cached_textures(&mut textures, w, h, &params, args)?;
                 engine.render(&scene, &scene.raster, &params, tex)?
             }
             (None, Some(input)) => {
                 let img = read_color_image(&resolve(input))?;
+                crate::memory::check_frame_fits(img.width, img.height).with_context(ctx)?;
                 let tex = cached_textures(&mut textures, img.width, img.height, &params, args)?;
                 engine.stylize(&img, &params, tex)?
             }

@@ -6,6 +6,7 @@ pub mod animate;
 pub mod cli;
 pub mod commands;
 pub mod interrupt;
+pub mod memory;
 pub mod output;
 pub mod pipeline;
 pub mod setup;

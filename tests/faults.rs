@@ -318,3 +318,64 @@ fn ctrl_c_during_a_long_render_exits_promptly_and_cleans_up() {
         image::open(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
     }
 }
+
+/// A frame too big for the memory there is: one error line before anything big is allocated
+/// (not an abort from a failed allocation), on both backends, for render, turntable and batch
+/// jobs. Run under `ulimit -v` (2 GiB) so the outcome does not depend on the machine.
+#[test]
+fn a_frame_too_big_for_memory_is_refused_up_front() {
+    let dir = tempdir();
+    let limited = |args: &[&str]| {
+        Command::new("sh")
+            .arg("-c")
+            .arg("ulimit -v 2097152 && exec \"$0\" \"$@\"")
+            .arg(EXE)
+            .args(args)
+            .current_dir(dir.path())
+            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+            .env_remove("RUST_BACKTRACE")
+            .stdin(Stdio::null())
+            .output()
+            .expect("sh starts")
+    };
+    let huge = ["render", "sphere", "--width", "16384", "--height", "16384"];
+    for backend in ["cpu", "gpu", "auto"] {
+        let o = limited(&[&huge[..], &["--backend", backend, "-o", "huge.png"]].concat());
+        assert_one_error(
+            &o,
+            &["a 16384×16384 frame needs about 32.2 GiB of memory", "is available"],
+        );
+    }
+    let o = limited(&[&huge[..], &["--backend", "cpu", "--turntable", "2", "-o", "t%d.png"]].concat());
+    assert_one_error(&o, &["16384×16384 frame needs about"]);
+    std::fs::write(
+        dir.path().join("jobs.toml"),
+        "[[job]]\nscene = \"sphere\"\nout = \"j.png\"\nwidth = 9000\nheight = 9000\n",
+    )
+    .unwrap();
+    let o = limited(&["render", "--batch", "jobs.toml", "--backend", "cpu"]);
+    assert_one_error(&o, &["jobs.toml: job 1", "9000×9000 frame needs about"]);
+    std::fs::write(
+        dir.path().join("jobs.toml"),
+        "[[job]]\nscene = \"sphere\"\nout = \"j.png\"\nwidth = 100000\n",
+    )
+    .unwrap();
+    let o = inkwash(&["render", "--batch", "jobs.toml", "--backend", "cpu"], dir.path(), &[]);
+    assert_one_error(&o, &["jobs.toml: job 1", "1 to 16384 pixels"]);
+    // Small frames still render under the same limit.
+    let o = limited(&[
+        "render",
+        "sphere",
+        "--width",
+        "256",
+        "--height",
+        "256",
+        "--backend",
+        "cpu",
+        "-o",
+        "ok.png",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(temp_files(dir.path()), Vec::<String>::new());
+    assert!(!dir.path().join("huge.png").exists() && !dir.path().join("j.png").exists());
+}
