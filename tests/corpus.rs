@@ -482,7 +482,7 @@ fn corpus_preset() {
 /// Two million tiny triangles render at 64×48 on each backend, within memory. Prints the time
 /// and the peak resident set (VmHWM) of the child; fails above 2 GiB or 60 s. Measured on the
 /// 2-core CI machine (lavapipe): CPU 4.1 s and 351 MiB; GPU 3.6 s and 387 MiB (at 1280×720:
-/// 359 and 458 MiB).
+/// 351 and 458 MiB).
 #[test]
 fn corpus_two_million_triangles() {
     let heavy: Vec<&Case> = expectations().case.iter().filter(|c| c.heavy).collect();
