@@ -243,6 +243,30 @@ pub struct Target {
     pub measured: String,
     /// Met?
     pub met: bool,
+    /// When not met: the measured figure over the goal's bound (e.g. 1.55 = 1.55× too slow,
+    /// or 1.55× the error allowed); for 3c the passes rerun over the one allowed.
+    #[serde(default)]
+    pub misses_by: Option<f64>,
+}
+
+impl Target {
+    /// A target whose figure is `value` against the bound `bound` (met when `value ≤ bound`);
+    /// `measured` gets "misses by X×" appended when it is not met.
+    fn bounded(id: &str, goal: &str, measured: String, value: f64, bound: f64) -> Target {
+        let met = value <= bound;
+        let misses_by = (!met).then(|| value / bound);
+        let measured = match misses_by {
+            Some(x) => format!("{measured}; **misses by {x:.2}×**"),
+            None => measured,
+        };
+        Target {
+            id: id.into(),
+            goal: goal.into(),
+            measured,
+            met,
+            misses_by,
+        }
+    }
 }
 
 /// A scaling measurement.
@@ -296,6 +320,9 @@ pub struct Report {
     pub triangles: Vec<ScalePoint>,
     /// Peer, when run.
     pub peer: Option<Peer>,
+    /// Why the peer was not run (`--no-peer`, OpenCV missing, …), when it was not.
+    #[serde(default)]
+    pub peer_skipped: Option<String>,
     /// Regressions against the baseline (empty when none was given).
     pub regressions: Vec<String>,
     /// The baseline compared with.
@@ -674,10 +701,10 @@ pub fn run(opts: &Options) -> Result<Report> {
         .min_by(|a, b| a.timing.post_ratio().total_cmp(&b.timing.post_ratio()))
         .context("no rows")?;
     let default = rows.iter().find(|r| r.default).context("no default row")?;
-    targets.push(Target {
-        id: "1".into(),
-        goal: "watercolour post passes at 1920×1080 ≤ 3× copy floor (fastest variant)".into(),
-        measured: format!(
+    targets.push(Target::bounded(
+        "1",
+        "watercolour post passes at 1920×1080 ≤ 3× copy floor (fastest variant)",
+        format!(
             "fastest {}: {:.2}× ({:.1} ms, floor {:.1} ms); default {}: {:.2}× ({:.1} ms, floor {:.1} ms); output conversion excluded ({:.2}× / {:.2}×)",
             fastest.key,
             fastest.timing.post_ratio(),
@@ -690,8 +717,9 @@ pub fn run(opts: &Options) -> Result<Report> {
             fastest.timing.output_ms / fastest.timing.floor_ms,
             default.timing.output_ms / default.timing.floor_ms,
         ),
-        met: fastest.timing.post_ratio() <= 3.0,
-    });
+        fastest.timing.post_ratio(),
+        3.0,
+    ));
 
     // Target 2: 1280×720 frame rate, default and the fastest configuration.
     eprintln!("bench: 1280×720 frame rate");
@@ -707,10 +735,11 @@ pub fn run(opts: &Options) -> Result<Report> {
     ];
     let t720 = measure_interleaved(&mut pair, &teapot, &r720, &wc, frames)?;
     let fps = |t: &TimingRow| 1000.0 / t.frame_ms;
-    targets.push(Target {
-        id: "2".into(),
-        goal: "teapot watercolour 1280×720 ≥ 60 fps on lavapipe, geometry included".into(),
-        measured: format!(
+    let best_fps = fps(&t720[0]).max(fps(&t720[1]));
+    targets.push(Target::bounded(
+        "2",
+        "teapot watercolour 1280×720 ≥ 60 fps on lavapipe, geometry included",
+        format!(
             "default {}: {:.1} fps (GPU frame {:.1} ms: geometry {:.1}, post {:.1}, output {:.1}; wall {:.1} ms incl. readback); fastest {}: {:.1} fps (GPU frame {:.1} ms, wall {:.1} ms); copy floor {:.1} ms",
             default_cfg.key(),
             fps(&t720[0]),
@@ -725,8 +754,10 @@ pub fn run(opts: &Options) -> Result<Report> {
             t720[1].wall_ms,
             t720[0].floor_ms,
         ),
-        met: fps(&t720[0]).max(fps(&t720[1])) >= 60.0,
-    });
+        // As frame times: 60 fps is 16.7 ms.
+        1000.0 / best_fps,
+        1000.0 / 60.0,
+    ));
     drop(pair);
 
     // Target 3a: identity.
@@ -741,15 +772,16 @@ pub fn run(opts: &Options) -> Result<Report> {
     )?];
     let ti = measure_interleaved(&mut one, &teapot, &r720, &identity, frames)?.remove(0);
     let bound = ti.geometry_ms + 1.2 * ti.floor_ms;
-    targets.push(Target {
-        id: "3a".into(),
-        goal: "every effect at identity: frame ≤ geometry + 1.2× copy floor".into(),
-        measured: format!(
+    targets.push(Target::bounded(
+        "3a",
+        "every effect at identity: frame ≤ geometry + 1.2× copy floor",
+        format!(
             "1280×720: frame {:.1} ms vs geometry {:.1} + 1.2 × floor {:.1} = {:.1} ms (post passes run: {:.1} ms; output {:.1} ms)",
             ti.frame_ms, ti.geometry_ms, ti.floor_ms, bound, ti.post_ms, ti.output_ms
         ),
-        met: ti.frame_ms <= bound,
-    });
+        ti.frame_ms,
+        bound,
+    ));
     // Target 3b: a small object.
     let small = teapot.camera(1280, 720, 1.5);
     let mut regions = [
@@ -779,10 +811,10 @@ pub fn run(opts: &Options) -> Result<Report> {
         });
     let ts = measure_interleaved(&mut regions, &teapot, &small, &wc, frames)?;
     let frac = ts[0].post_ms / ts[1].post_ms;
-    targets.push(Target {
-        id: "3b".into(),
-        goal: "object covering ~20% of the screen: post passes ≤ 35% of the full-screen passes".into(),
-        measured: format!(
+    targets.push(Target::bounded(
+        "3b",
+        "object covering ~20% of the screen: post passes ≤ 35% of the full-screen passes",
+        format!(
             "painted region {:.1}% of 1280×720: post {:.1} ms vs {:.1} ms full-screen = {:.1}% (output {:.1} vs {:.1} ms)",
             100.0 * cover,
             ts[0].post_ms,
@@ -791,8 +823,9 @@ pub fn run(opts: &Options) -> Result<Report> {
             ts[0].output_ms,
             ts[1].output_ms
         ),
-        met: frac <= 0.35,
-    });
+        frac,
+        0.35,
+    ));
     drop(regions);
     // Target 3c: the graph's dependency tracking.
     let mut reuse = GpuRenderer::new(
@@ -816,10 +849,10 @@ pub fn run(opts: &Options) -> Result<Report> {
         .copied()
         .filter(|p| inkwash_math::PASSES.contains(p))
         .collect();
-    targets.push(Target {
-        id: "3c".into(),
-        goal: "changing only the paper strength reruns only the paper pass (counted)".into(),
-        measured: format!(
+    targets.push(Target::bounded(
+        "3c",
+        "changing only the paper strength reruns only the paper pass (counted)",
+        format!(
             "passes rerun: {:?}; reused: {:?}; counters: paper runs {}, edge runs {}, geometry runs {}",
             ran,
             f.report.reused,
@@ -827,15 +860,17 @@ pub fn run(opts: &Options) -> Result<Report> {
             reuse.counters().runs("edge"),
             reuse.counters().runs("geometry")
         ),
-        met: ran == ["paper"],
-    });
+        // Passes rerun over the one allowed; any pass other than paper is a miss.
+        if ran == ["paper"] { 1.0 } else { ran.len().max(2) as f64 },
+        1.0,
+    ));
     drop(reuse);
 
     // Target 4.
-    targets.push(Target {
-        id: "4".into(),
-        goal: "default path max error ≤ 1/255 against the f64 reference".into(),
-        measured: format!(
+    targets.push(Target::bounded(
+        "4",
+        "default path max error ≤ 1/255 against the f64 reference (threshold-ambiguous texels excluded)",
+        format!(
             "default {}: max {:.2} LSB over all texels; {:.2} LSB excluding the {:.3}% threshold-ambiguous texels (|edge measure − threshold| ≤ {THRESHOLD_BAND:e} in f64); mean {:.3} LSB. Inputs: {}",
             default.key,
             default.error.max_lsb,
@@ -844,8 +879,9 @@ pub fn run(opts: &Options) -> Result<Report> {
             default.error.mean_lsb,
             refs.iter().map(|r| r.name.as_str()).collect::<Vec<_>>().join(", ")
         ),
-        met: default.error.max_unambiguous_lsb <= 1.0,
-    });
+        default.error.max_unambiguous_lsb,
+        1.0,
+    ));
 
     // Scaling.
     eprintln!("bench: scaling");
@@ -899,17 +935,18 @@ pub fn run(opts: &Options) -> Result<Report> {
         });
     }
 
-    let peer = if opts.peer {
+    let (peer, peer_skipped) = if opts.peer {
         eprintln!("bench: peer (cv2.stylization)");
         match peer(&ctx, &opts.out) {
-            Ok(p) => Some(p),
+            Ok(p) => (Some(p), None),
             Err(e) => {
-                eprintln!("bench: peer comparison not run: {e:#}");
-                None
+                let why = format!("{e:#}");
+                eprintln!("bench: peer skipped: {why}");
+                (None, Some(why))
             }
         }
     } else {
-        None
+        (None, Some("--no-peer".to_string()))
     };
 
     let mut report = Report {
@@ -921,6 +958,7 @@ pub fn run(opts: &Options) -> Result<Report> {
         resolution,
         triangles,
         peer,
+        peer_skipped,
         regressions: Vec::new(),
         baseline: opts.baseline.clone(),
     };
@@ -1017,12 +1055,18 @@ fn peer(ctx: &GpuContext, out: &Path) -> Result<Peer> {
         None
     };
     let script = crate::paths::root().join("crates/inkwash-gpu/benches/peer.py");
-    let o = std::process::Command::new("python3")
+    let o = match std::process::Command::new("python3")
         .arg(&script)
         .arg(&png)
         .arg(dir.join("opencv.png"))
         .output()
-        .context("running python3 (pip install opencv-python-headless)")?;
+    {
+        Ok(o) => o,
+        Err(e) => bail!("cannot run python3 ({e}); the peer needs python3 with `pip install opencv-python-headless`"),
+    };
+    if o.status.code() == Some(peer_py::NO_OPENCV) {
+        bail!("OpenCV is missing: python3 cannot import cv2 (`pip install opencv-python-headless`)");
+    }
     if !o.status.success() {
         bail!(
             "{} failed: {}",
@@ -1039,6 +1083,12 @@ fn peer(ctx: &GpuContext, out: &Path) -> Result<Peer> {
         opencv_version: v["opencv"].as_str().unwrap_or("?").to_string(),
         ratio: opencv_ms / inkwash_ms,
     })
+}
+
+/// What `benches/peer.py` promises.
+mod peer_py {
+    /// Its exit status when `import cv2` fails.
+    pub const NO_OPENCV: i32 = 3;
 }
 
 fn fmt_lsb(x: f64) -> String {
@@ -1102,7 +1152,11 @@ pub fn write_report(r: &Report, out: &Path) -> Result<()> {
             t.id,
             t.goal,
             t.measured,
-            if t.met { "yes" } else { "**no**" }
+            match (t.met, t.misses_by) {
+                (true, _) => "yes".to_string(),
+                (false, Some(x)) => format!("**no** ({x:.2}×)"),
+                (false, None) => "**no**".to_string(),
+            }
         );
     }
     md += "\n## Scaling\n\n| series | size | frame ms | geometry ms | copy floor ms |\n|---|---|---:|---:|---:|\n";
@@ -1126,7 +1180,12 @@ pub fn write_report(r: &Report, out: &Path) -> Result<()> {
                 p.ratio
             );
         }
-        None => md += "Not run (needs `python3` with `pip install opencv-python-headless`).\n",
+        None => {
+            md += &format!(
+                "peer skipped: {} (the peer is `crates/inkwash-gpu/benches/peer.py`: `python3` with `pip install opencv-python-headless`).\n",
+                r.peer_skipped.as_deref().unwrap_or("not run")
+            )
+        }
     }
     md += "\n## Regressions\n\n";
     match &r.baseline {
@@ -1340,6 +1399,7 @@ mod tests {
             resolution: vec![],
             triangles: vec![],
             peer: None,
+            peer_skipped: Some("test".into()),
             regressions: vec![],
             baseline: None,
         };
@@ -1348,5 +1408,52 @@ mod tests {
         assert_eq!(regressions(&old, &new).len(), 1);
         let same = report(vec![row("a", 2.1, 1.0)]);
         assert!(regressions(&old, &same).is_empty());
+    }
+
+    /// The report writer on a made-up run (nothing is timed): a missed target says by how
+    /// much, a skipped peer says why, and both plots are written.
+    #[test]
+    fn report_shows_misses_and_skipped_peer() {
+        let mut rows = vec![row("a", 4.5, 0.5), row("b", 6.0, 1.2)];
+        rows[1].default = true;
+        mark_pareto(&mut rows);
+        let point = |x: f64, label: &str| ScalePoint {
+            series: "multipass/rgba16float".into(),
+            x,
+            label: label.into(),
+            frame_ms: x / 1e4,
+            geometry_ms: x / 1e5,
+            floor_ms: x / 2e5,
+        };
+        let r = Report {
+            adapter: "test".into(),
+            quick: true,
+            frames: 1,
+            rows,
+            targets: vec![
+                Target::bounded("1", "≤ 3× floor", "4.50×".into(), 4.5, 3.0),
+                Target::bounded("3b", "≤ 35%", "25%".into(), 0.25, 0.35),
+            ],
+            resolution: vec![point(512.0 * 512.0, "512×512"), point(1920.0 * 1080.0, "1920×1080")],
+            triangles: vec![point(1e4, "10k"), point(1e5, "100k")],
+            peer: None,
+            peer_skipped: Some("OpenCV is missing".into()),
+            regressions: vec![],
+            baseline: None,
+        };
+        assert_eq!(r.targets[0].misses_by, Some(1.5));
+        assert!(r.targets[1].met && r.targets[1].misses_by.is_none());
+        let dir = tempfile::tempdir().unwrap();
+        write_report(&r, dir.path()).unwrap();
+        let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+        assert!(md.contains("**misses by 1.50×**"), "{md}");
+        assert!(md.contains("| **no** (1.50×) |"), "{md}");
+        assert!(md.contains("peer skipped: OpenCV is missing"), "{md}");
+        for png in ["time_vs_error.png", "scaling.png"] {
+            assert!(std::fs::metadata(dir.path().join(png)).unwrap().len() > 1000, "{png}");
+        }
+        let back: Report =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap()).unwrap();
+        assert_eq!(back.targets[0].misses_by, Some(1.5));
     }
 }

@@ -3,13 +3,20 @@
 
 Usage: peer.py INPUT.png [OUTPUT.png]. Prints {"median_ms": ..., "runs": [...], "opencv": ...}
 on stdout: the median wall time of cv2.stylization (default sigma_s=60, sigma_r=0.45) over 3
-runs after one warm-up, image decoding excluded. Needs `pip install opencv-python-headless`.
+runs after one warm-up, image decoding excluded. Needs `pip install opencv-python-headless`;
+without it, says so on stderr and exits with status 3 (`cargo xtask bench` then reports
+"peer skipped: OpenCV is missing").
 """
 import json
 import sys
 import time
 
-import cv2
+try:
+    import cv2
+except ImportError as e:
+    print(f"peer skipped: python3 cannot import cv2 ({e}); pip install opencv-python-headless",
+          file=sys.stderr)
+    sys.exit(3)
 
 
 def main():
