@@ -605,6 +605,7 @@ impl GpuRenderer {
             frame_ms,
             copy_floor,
         );
+        self.timings.set_region(report.region);
         Ok(GpuFrame {
             output,
             passes: passes_out,

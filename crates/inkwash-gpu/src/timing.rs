@@ -47,14 +47,18 @@ pub struct TimingAdapter {
 /// ```text
 /// { "adapter": {"name", "backend", "device_type"}, "width", "height", "frames", "variant",
 ///   "passes": [{"name", "median_ms", "min_ms", "max_ms", "runs", "skipped", "reused"}],
-///   "frame_median_ms", "copy_floor_median_ms", "intermediate_format", "timer" }
+///   "frame_median_ms", "copy_floor_median_ms", "intermediate_format", "timer",
+///   "painted_region": {"rect": [x0, y0, x1, y1], "fraction"} | null }
 /// ```
 ///
 /// `frame_median_ms` is the median over frames of the GPU time from the first pass's start
 /// to the last pass's end (timestamps), or of the wall time of the frame's submissions
 /// (wall clock). `copy_floor_median_ms` is a plain full-screen `textureLoad` copy at the same
 /// size and intermediate format, measured in the same run after each frame (`null` unless
-/// `RenderOptions::measure_copy_floor`).
+/// `RenderOptions::measure_copy_floor`). `painted_region` is the last frame's: the rectangle
+/// the post passes were restricted to and its fraction of the frame (`null` before the first
+/// frame, or when nothing was painted); with the per-pass `skipped` and `reused` entries it
+/// shows what skipping saved.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Timings {
     /// The adapter used.
@@ -77,6 +81,18 @@ pub struct Timings {
     pub intermediate_format: String,
     /// `gpu-timestamp` or `wall-clock`.
     pub timer: String,
+    /// The last frame's painted region, if any.
+    pub painted_region: Option<PaintedRegion>,
+}
+
+/// The rectangle the post passes drew in (`RenderOptions::painted_region`; outside it is the
+/// cached blank paper), as `--timings` reports it.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PaintedRegion {
+    /// `[x0, y0, x1, y1]`, pixels, end exclusive.
+    pub rect: [u32; 4],
+    /// Its area over the frame's (1 = the whole frame).
+    pub fraction: f64,
 }
 
 impl Timings {
@@ -119,6 +135,7 @@ pub(crate) struct TimingAccumulator {
     passes: BTreeMap<&'static str, PassAcc>,
     frame: Vec<f64>,
     copy_floor: Vec<f64>,
+    region: Option<[u32; 4]>,
 }
 
 fn median(v: &[f64]) -> f64 {
@@ -168,6 +185,11 @@ impl TimingAccumulator {
         }
     }
 
+    /// Records the painted region of the frame just added (`None`: nothing painted).
+    pub fn set_region(&mut self, region: Option<[u32; 4]>) {
+        self.region = region;
+    }
+
     pub fn report(&self, adapter: &AdapterReport, variant: &str, format: &str, timer: &str) -> Timings {
         let passes = TIMED_PASSES
             .iter()
@@ -201,6 +223,14 @@ impl TimingAccumulator {
             copy_floor_median_ms: (!self.copy_floor.is_empty()).then(|| median(&self.copy_floor)),
             intermediate_format: format.to_string(),
             timer: timer.to_string(),
+            painted_region: self.region.map(|r| {
+                let area = f64::from(self.size.0) * f64::from(self.size.1);
+                PaintedRegion {
+                    rect: r,
+                    fraction: f64::from(r[2].saturating_sub(r[0])) * f64::from(r[3].saturating_sub(r[1]))
+                        / area.max(1.0),
+                }
+            }),
         }
     }
 }

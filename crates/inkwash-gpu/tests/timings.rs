@@ -44,6 +44,25 @@ fn timings_follow_the_schema_and_list_skipped_passes() {
         assert_eq!(v["variant"], variant.name());
         assert!(v["frame_median_ms"].as_f64().unwrap() > 0.0);
         assert!(v["copy_floor_median_ms"].as_f64().unwrap() > 0.0);
+        // The painted region: inside the frame, its fraction its area over the frame's; the
+        // framed teapot leaves blank paper around it, so it is less than the whole frame.
+        let region = &v["painted_region"];
+        let rect: Vec<u64> = region["rect"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap())
+            .collect();
+        assert!(
+            rect[0] < rect[2] && rect[2] <= 128 && rect[1] < rect[3] && rect[3] <= 96,
+            "{rect:?}"
+        );
+        let fraction = region["fraction"].as_f64().unwrap();
+        assert_eq!(
+            fraction,
+            ((rect[2] - rect[0]) * (rect[3] - rect[1])) as f64 / (128.0 * 96.0)
+        );
+        assert!(fraction < 1.0, "{fraction}");
         let passes = v["passes"].as_array().unwrap();
         for p in passes {
             for key in ["name", "median_ms", "min_ms", "max_ms", "runs", "skipped"] {

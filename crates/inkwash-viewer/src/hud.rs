@@ -132,6 +132,7 @@ mod tests {
             copy_floor_median_ms: None,
             intermediate_format: "rgba16float".into(),
             timer: "gpu-timestamp".into(),
+            painted_region: None,
         };
         let lines = pass_lines(&timings, &report);
         assert_eq!(
