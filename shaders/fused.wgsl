@@ -60,9 +60,14 @@ fn fs_after_wobble(@builtin(position) position: vec4<f32>) -> @location(0) vec4<
         let size = textureDimensions(input);
         for (var dy = -1; dy <= 1; dy++) {
             for (var dx = -1; dx <= 1; dx++) {
-                n[dy + 1][dx + 1] = decode_f32_unorm8(load_clamped(intensity_tex, size, i32(pix.x) + dx, i32(pix.y) + dy));
+                if dx != 0 || dy != 0 {
+                    n[dy + 1][dx + 1] = decode_f32_unorm8(load_clamped(intensity_tex, size, i32(pix.x) + dx, i32(pix.y) + dy));
+                }
             }
         }
+        // The centre's intensity from its colour, already loaded: the value the wobble pass
+        // encoded (intensity of the same f32 colour), one texture load fewer.
+        n[1][1] = intensity(w);
     }
     return finish_output(post_after_wobble(w, n, turbulence_tex, paper_tex, normals_tex, pix, params));
 }
@@ -77,9 +82,13 @@ fn fs_after_input(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f
         let size = textureDimensions(input);
         for (var dy = -1; dy <= 1; dy++) {
             for (var dx = -1; dx <= 1; dx++) {
-                n[dy + 1][dx + 1] = intensity(load_clamped(input, size, i32(pix.x) + dx, i32(pix.y) + dy).rgb);
+                if dx != 0 || dy != 0 {
+                    n[dy + 1][dx + 1] = intensity(load_clamped(input, size, i32(pix.x) + dx, i32(pix.y) + dy).rgb);
+                }
             }
         }
+        // The centre texel is `w` itself (clamp_texel of an in-image pixel is the pixel).
+        n[1][1] = intensity(w);
     }
     return finish_output(post_after_wobble(w, n, turbulence_tex, paper_tex, normals_tex, pix, params));
 }
