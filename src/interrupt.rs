@@ -8,15 +8,31 @@ use std::sync::Mutex;
 static IN_FLIGHT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 /// Installs the handler.
+///
+/// A temporary file is registered just before it is created, so one registered an instant
+/// before Ctrl-C may not exist yet when the handler first looks: the handler removes what is
+/// registered, waits [`SETTLE`] for such a creation to happen, then removes again while
+/// holding the registry (so nothing new can be registered) and exits.
 pub fn install() {
     let _ = ctrlc::set_handler(|| {
-        let files = IN_FLIGHT.lock().map(|v| v.clone()).unwrap_or_default();
-        for f in files {
-            let _ = std::fs::remove_file(f);
+        remove_all(&IN_FLIGHT.lock().map(|v| v.clone()).unwrap_or_default());
+        std::thread::sleep(SETTLE);
+        let held = IN_FLIGHT.lock();
+        if let Ok(files) = &held {
+            remove_all(files);
         }
         eprintln!("error: interrupted");
         std::process::exit(130);
     });
+}
+
+/// How long the handler waits between its two removal passes.
+pub const SETTLE: std::time::Duration = std::time::Duration::from_millis(20);
+
+fn remove_all(files: &[PathBuf]) {
+    for f in files {
+        let _ = std::fs::remove_file(f);
+    }
 }
 
 /// Records a temporary file that the handler must remove if Ctrl-C comes.
