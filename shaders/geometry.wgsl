@@ -46,6 +46,9 @@ struct VertexOut {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) color: vec4<f32>,
+    // Object-space position (the mesh's own coordinates), perspective-correct: the
+    // `object_position` buffer of `--pigment-space object`. Rust: `GBuffer::object_position`.
+    @location(3) object: vec3<f32>,
 }
 
 // m · (p, 1) as the CPU's `mul_point`: M₀·x + M₁·y + M₂·z + M₃, column by column.
@@ -61,6 +64,7 @@ fn vs_main(v: VertexIn) -> VertexOut {
     let m = geo.normal_matrix;
     out.normal = m[0] * v.normal.x + m[1] * v.normal.y + m[2] * v.normal.z;
     out.color = v.color;
+    out.object = v.position;
     return out;
 }
 
@@ -129,4 +133,39 @@ fn fs_main(in: VertexOut) -> GBufferOut {
 @fragment
 fn fs_color(in: VertexOut) -> @location(0) vec4<f32> {
     return vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+}
+
+struct ObjectOut {
+    // Shaded colour (target: the intermediate format).
+    @location(0) color: vec4<f32>,
+    // xyz: the interpolated object-space position; w: 1 (coverage). Rgba32Float.
+    @location(1) object: vec4<f32>,
+}
+
+// The geometry pass for `--pigment-space object`: colour plus the object-space position.
+@fragment
+fn fs_object(in: VertexOut) -> ObjectOut {
+    var out: ObjectOut;
+    out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+    out.object = vec4<f32>(in.object, 1.0);
+    return out;
+}
+
+struct GBufferObjectOut {
+    @location(0) color: vec4<f32>,
+    @location(1) normal: vec4<f32>,
+    @location(2) position: vec4<f32>,
+    // xyz: the interpolated object-space position; w: 1 (coverage). Rgba32Float.
+    @location(3) object: vec4<f32>,
+}
+
+// The full G-buffer (as `fs_main`) plus the object-space position.
+@fragment
+fn fs_main_object(in: VertexOut) -> GBufferObjectOut {
+    var out: GBufferObjectOut;
+    out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+    out.normal = vec4<f32>(in.normal, 1.0);
+    out.position = vec4<f32>(in.position, in.clip.z);
+    out.object = vec4<f32>(in.object, 1.0);
+    return out;
 }

@@ -200,6 +200,11 @@ pub struct EffectArgs {
     /// Pigment-dispersion β (0 = off).
     #[arg(long, value_name = "B", value_parser = parse_f32, allow_hyphen_values = true)]
     pub dispersion_beta: Option<f32>,
+    /// Where the turbulence and dispersion noise lives: `screen` (fixed to the image, the
+    /// thesis's form) or `object` (attached to the surface, so it moves with the object in a
+    /// turntable; no "shower door"). The paper grain and paper lighting stay on the screen.
+    #[arg(long, value_name = "SPACE", value_parser = parse_pigment_space)]
+    pub pigment_space: Option<inkwash_math::params::PigmentSpace>,
     /// Paper lighting strength (0 = off, 1 = full).
     #[arg(long, value_name = "S", value_parser = parse_f32, allow_hyphen_values = true)]
     pub paper_strength: Option<f32>,
@@ -221,6 +226,11 @@ pub struct EffectArgs {
     /// Seed of the procedural textures.
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
+}
+
+fn parse_pigment_space(s: &str) -> Result<inkwash_math::params::PigmentSpace, String> {
+    inkwash_math::params::PigmentSpace::parse(s)
+        .ok_or_else(|| format!("unknown pigment space '{s}' (expected screen or object)"))
 }
 
 fn parse_style(s: &str) -> Result<inkwash_math::Style, String> {

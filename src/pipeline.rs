@@ -206,6 +206,9 @@ impl Engine {
                         Buffer::Rgb(frame.gbuffer.normal.map(encode_normal)),
                     ));
                     buffers.push(("depth", Buffer::Grey(frame.gbuffer.depth)));
+                    if params.pigment_space == inkwash_math::params::PigmentSpace::Object {
+                        buffers.push(("object_position", Buffer::Rgb(frame.gbuffer.object_position)));
+                    }
                     buffers.extend(post_buffers(frame.post));
                 }
                 Ok(Rendered {
@@ -263,6 +266,7 @@ fn gpu_rendered(frame: GpuFrame) -> Rendered {
             "input" => "input",
             "geometry.normal" => "normals",
             "geometry.depth" => "depth",
+            "geometry.object" => "object_position",
             "wobble" => "wobble",
             "edge" => "edge",
             "pigment" => "pigment",

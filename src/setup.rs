@@ -151,6 +151,7 @@ pub fn build_params(style_flag: Option<Style>, effect: &EffectArgs) -> Result<Pa
         edge_density,
         turbulence_beta,
         dispersion_beta,
+        pigment_space,
         paper_strength,
         paper_light,
         texture_scale,

@@ -11,6 +11,7 @@
 //! | [`golden`] | `cargo xtask golden [--bless] [--filter NAME]` | render every case in `goldens/`, compare with FLIP + abs error, write `target/golden/report.html` |
 //! | [`mutate`] | `cargo xtask mutate [--budget N]` | mutants of the WGSL in a temporary copy, judged by validate, prop and the GPU goldens; the mutation score |
 //! | [`tidy`] | `cargo xtask tidy` | parity checks: passes ↔ shaders ↔ mirrors ↔ goldens, no duplicated WGSL fn, commented tolerances, README ↔ `.ci/run` |
+//! | [`flicker`] | `cargo xtask flicker [--frames N] [--scene S]` | the pigment layer's flicker over a turntable, screen vs object pigment space |
 //! | [`ci`] | `cargo xtask ci` | every step in order (validate, tidy, prop, golden), one summary line each |
 //!
 //! A new command slots in the same way: a module with a `run` function, a variant in
@@ -21,6 +22,7 @@
 
 pub mod bench;
 pub mod ci;
+pub mod flicker;
 pub mod golden;
 pub mod gpu;
 pub mod mutate;

@@ -46,7 +46,7 @@ enum Cmd {
         /// Seed (each pass derives its own from it).
         #[arg(long, default_value_t = xtask::prop::DEFAULT_SEED)]
         seed: u64,
-        /// Only this pass (repeatable): geometry, wobble, edge, pigment, paper, fused, frame.
+        /// Only this pass (repeatable): geometry, wobble, edge, pigment, pigment-object, paper, fused, frame.
         #[arg(long = "pass", value_name = "NAME")]
         passes: Vec<String>,
         /// Only this intermediate format (repeatable): rgba8unorm, rgba16float, rgba32float.
@@ -82,6 +82,22 @@ enum Cmd {
     },
     /// Every CI step in order (validate, tidy, prop, golden), one summary line each.
     Ci,
+    /// The pigment layer's flicker over a turntable (mean per-pixel change of its darkening
+    /// factor between consecutive frames, motion-compensated), screen vs object space.
+    Flicker {
+        /// Scene: teapot (default), sphere, torus or an OBJ path.
+        #[arg(long, default_value = "teapot")]
+        scene: String,
+        /// Frames in one orbit.
+        #[arg(long, default_value_t = 36)]
+        frames: u32,
+        /// Image width and height.
+        #[arg(long, default_value_t = 256)]
+        size: u32,
+        /// Style: watercolour or ink.
+        #[arg(long, default_value = "watercolour")]
+        style: String,
+    },
     /// Run time against error for every variant, the performance targets, scaling, a peer;
     /// writes target/bench/report.md (+ .json, time_vs_error.png, scaling.png).
     Bench {
@@ -130,6 +146,12 @@ fn main() -> ExitCode {
             list,
         } => mutate(budget, filter, cases, !no_goldens, list),
         Cmd::Ci => Ok(xtask::ci::run()),
+        Cmd::Flicker {
+            scene,
+            frames,
+            size,
+            style,
+        } => flicker(scene, frames, size, &style),
         Cmd::Bench {
             quick,
             frames,
@@ -174,6 +196,28 @@ fn golden(bless: bool, filter: Option<String>, regen_inputs: bool) -> anyhow::Re
         println!("to accept the new images (after looking at them in the report): cargo xtask golden --bless");
     }
     Ok(summary.ok())
+}
+
+fn flicker(scene: String, frames: u32, size: u32, style: &str) -> anyhow::Result<bool> {
+    let style = inkwash_math::Style::parse(style).ok_or_else(|| anyhow::anyhow!("unknown style '{style}'"))?;
+    let opts = xtask::flicker::Options {
+        scene,
+        style,
+        frames,
+        width: size,
+        height: size,
+    };
+    let [screen, object] = xtask::flicker::run(&opts)?;
+    for s in [screen, object] {
+        println!(
+            "flicker {:<6}: {:.5} (mean |Δk| per pixel, {:.0} pixels per frame pair)",
+            s.space.name(),
+            s.mean,
+            s.pixels
+        );
+    }
+    println!("ratio screen / object: {:.1}×", screen.mean / object.mean);
+    Ok(true)
 }
 
 fn bench(opts: xtask::bench::Options) -> anyhow::Result<bool> {

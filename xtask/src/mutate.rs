@@ -642,7 +642,7 @@ fn passes_for(file: &str) -> Vec<String> {
         "geometry.wgsl" => &["geometry", "frame"],
         "wobble.wgsl" => &["wobble", "fused", "frame"],
         "edge.wgsl" => &["edge", "frame"],
-        "pigment.wgsl" => &["pigment", "frame"],
+        "pigment.wgsl" => &["pigment", "pigment-object", "frame"],
         "paper.wgsl" => &["paper", "fused", "frame"],
         "fused.wgsl" | "fused_compute.wgsl" => &["fused", "frame"],
         "copy.wgsl" => &["frame"],

@@ -48,6 +48,11 @@ fn prop_pigment() {
 }
 
 #[test]
+fn prop_pigment_object() {
+    run_pass("pigment-object");
+}
+
+#[test]
 fn prop_paper() {
     run_pass("paper");
 }

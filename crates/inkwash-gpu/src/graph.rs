@@ -46,13 +46,15 @@ pub const PASS_DEPENDENCIES: &[(&str, &[&str])] = &[
             "mesh",
             "size",
             "cull_back_faces",
+            // Object space needs the geometry's object positions (another target).
+            "pigment_space",
         ],
     ),
     ("wobble", &["wobble", "wobble_centred", "texture_scale", "textures"]),
     ("edge", &["edge_threshold", "edge_density"]),
     (
         "pigment",
-        &["turbulence_beta", "dispersion_beta", "texture_scale", "textures"],
+        &["turbulence_beta", "dispersion_beta", "pigment_space", "texture_scale", "textures"],
     ),
     ("paper", &["paper_strength", "paper_light", "texture_scale", "textures"]),
 ];
@@ -136,6 +138,10 @@ pub(crate) struct FrameGraph {
     pub gbuffer: Option<(GpuImage, GpuImage)>,
     /// The geometry pass's depth buffer.
     pub depth: Option<GpuImage>,
+    /// The geometry pass's object-space position target (`--pigment-space object`).
+    pub object: Option<GpuImage>,
+    /// A 1×1 placeholder bound as the pigment pass's object positions in screen space.
+    placeholder: Option<GpuImage>,
     /// (key, blank paper in the intermediate format, blank paper as rgba8).
     blank: Option<(u64, GpuImage, GpuImage)>,
     white: Option<GpuImage>,
@@ -169,6 +175,8 @@ impl FrameGraph {
             next_version: 1,
             gbuffer: None,
             depth: None,
+            object: None,
+            placeholder: None,
             blank: None,
             white: None,
             split: None,
@@ -184,6 +192,7 @@ impl FrameGraph {
             self.slots.clear();
             self.gbuffer = None;
             self.depth = None;
+            self.object = None;
             self.blank = None;
             self.white = None;
             self.split = None;
@@ -255,6 +264,21 @@ impl FrameGraph {
                     GpuImage::target(device, "position", w, h, passes::geometry::GBUFFER_FORMAT),
                 )
             })
+            .clone()
+    }
+
+    /// The object-space position target, created when first wanted.
+    pub fn object_image(&mut self, device: &wgpu::Device) -> GpuImage {
+        let (w, h) = self.size;
+        self.object
+            .get_or_insert_with(|| GpuImage::target(device, "object position", w, h, passes::geometry::GBUFFER_FORMAT))
+            .clone()
+    }
+
+    /// The 1×1 placeholder for the pigment pass's object positions in screen space.
+    pub fn placeholder_image(&mut self, device: &wgpu::Device) -> GpuImage {
+        self.placeholder
+            .get_or_insert_with(|| GpuImage::target(device, "placeholder", 1, 1, passes::geometry::GBUFFER_FORMAT))
             .clone()
     }
 
@@ -342,6 +366,12 @@ pub(crate) struct FrameBuilder<'a> {
     pub tex: &'a GpuTextures,
     pub post_ubo: &'a wgpu::Buffer,
     pub geo_ubo: &'a wgpu::Buffer,
+    /// The pigment pass's object-space frame ([`pigment::ObjectUniforms`]).
+    pub object_ubo: &'a wgpu::Buffer,
+    /// The pigment pass runs in object space (`fs_object`) on the geometry's object
+    /// positions; `object_key` fingerprints its frame uniform.
+    pub object_space: bool,
+    pub object_key: u64,
     /// The compute passes' region uniform ([`RegionUniforms`]).
     pub region_ubo: &'a wgpu::Buffer,
     pub queue: &'a wgpu::Queue,
@@ -491,6 +521,8 @@ impl FrameBuilder<'_> {
             self.tex.ids[0],
             self.tex.ids[1],
             self.region_key(),
+            u64::from(self.object_space),
+            self.object_key,
         ]);
         if let Some(h) = self.lookup(Slot::Pigment, "pigment", key) {
             return Ok(h);
@@ -500,6 +532,12 @@ impl FrameBuilder<'_> {
         let dst = self.graph.slot_image(self.device, Slot::Pigment);
         let (load, scissor, ubo) = (self.white_outside(), self.region, self.post_ubo);
         let (turb, paper_tex) = (&self.tex.turbulence.view, &self.tex.paper.view);
+        let object_space = self.object_space;
+        let object_img = match (object_space, self.graph.object.clone()) {
+            (true, Some(o)) => o,
+            _ => self.graph.placeholder_image(self.device),
+        };
+        let object_ubo = self.object_ubo;
         let pipes = &mut *self.pipes;
         self.rec.pass("pigment", |enc, ts| {
             let t = Target {
@@ -509,7 +547,12 @@ impl FrameBuilder<'_> {
                 scissor,
                 timestamps: ts,
             };
-            pigment::encode(enc, pipes, ubo, &src.view, &wob.view, turb, paper_tex, t)
+            let object = pigment::ObjectBinding {
+                object_space,
+                position: &object_img.view,
+                frame: object_ubo,
+            };
+            pigment::encode(enc, pipes, ubo, &src.view, &wob.view, turb, paper_tex, object, t)
         })?;
         self.ran("pigment");
         Ok(self.graph.commit(Slot::Pigment, key))
@@ -855,21 +898,23 @@ impl FrameBuilder<'_> {
 
 impl FrameBuilder<'_> {
     /// The geometry pass: `mesh` rasterised and shaded into the geometry slot (and the
-    /// G-buffer when `gbuffer`). `key` covers everything it reads (mesh, camera, shading
-    /// parameters, culling).
+    /// G-buffer when `gbuffer`, the object positions when `object`). `key` covers everything
+    /// it reads (mesh, camera, shading parameters, culling).
     pub fn geometry(
         &mut self,
         mesh: &crate::passes::geometry::GpuMesh,
         key: u64,
         cull_back_faces: bool,
         gbuffer: bool,
+        object: bool,
     ) -> Result<Handle, GpuError> {
-        let key = key_of(&[key, u64::from(gbuffer)]);
+        let key = key_of(&[key, u64::from(gbuffer), u64::from(object)]);
         if let Some(h) = self.lookup(Slot::Geometry, "geometry", key) {
             return Ok(h);
         }
         let color = self.graph.slot_image(self.device, Slot::Geometry);
         let gb = gbuffer.then(|| self.graph.gbuffer_images(self.device));
+        let ob = object.then(|| self.graph.object_image(self.device));
         let depth = self.graph.depth_image(self.device);
         let geo_ubo = self.geo_ubo;
         let pipes = &mut *self.pipes;
@@ -878,6 +923,7 @@ impl FrameBuilder<'_> {
                 color: &color.view,
                 color_format: color.format,
                 gbuffer: gb.as_ref().map(|(n, p)| (&n.view, &p.view)),
+                object: ob.as_ref().map(|o| &o.view),
                 depth: &depth.view,
                 timestamps: ts,
             };

@@ -10,7 +10,7 @@ use crate::resources::{FingerprintMemo, GpuImage, ProceduralCache, TextureCache}
 use crate::timing::{Recorder, TimingAccumulator, Timings};
 use inkwash_math::geometry::ShadeParams;
 use inkwash_math::image::Image;
-use inkwash_math::params::Params;
+use inkwash_math::params::{Params, PigmentSpace};
 use inkwash_math::post::PostParams;
 use inkwash_math::raster::{RasterParams, Triangles};
 use inkwash_math::texture::ProceduralTextures;
@@ -151,6 +151,7 @@ pub struct GpuRenderer {
     input_memo: FingerprintMemo,
     geo_ubo: wgpu::Buffer,
     post_ubo: wgpu::Buffer,
+    object_ubo: wgpu::Buffer,
     region_ubo: wgpu::Buffer,
     /// `Variant::Fused` runs as the compute shader.
     fused_compute: bool,
@@ -164,8 +165,8 @@ pub struct GpuRenderer {
 
 /// True when the device can render the geometry G-buffer next to a colour target of
 /// `format`: two `Rgba32Float` targets, within the colour-attachment bytes per sample.
-fn gbuffer_supported(ctx: &GpuContext, format: IntermediateFormat) -> bool {
-    let need = format.bytes_per_texel() + 32;
+fn gbuffer_supported(ctx: &GpuContext, format: IntermediateFormat, extra: u32) -> bool {
+    let need = format.bytes_per_texel() + 32 + extra;
     let have = ctx.device.limits().max_color_attachment_bytes_per_sample;
     need <= have && ctx.supports_format(IntermediateFormat::Rgba32Float)
 }
@@ -219,7 +220,8 @@ impl GpuRenderer {
                 fmt.name()
             )));
         }
-        let gbuffer = opts.collect_passes && gbuffer_supported(ctx, fmt);
+        let gbuffer = opts.collect_passes && gbuffer_supported(ctx, fmt, 0);
+        let gbuffer_object = gbuffer && gbuffer_supported(ctx, fmt, 16);
         let fused_compute = opts.fused_kernel == FusedKernel::Compute && compute_supported(ctx, fmt);
         let fused_split =
             opts.fused_kernel == FusedKernel::Split || (opts.fused_kernel == FusedKernel::Compute && !fused_compute);
@@ -258,6 +260,7 @@ impl GpuRenderer {
         };
         r.pipes.set_edge_four(opts.edge_neighbours == EdgeNeighbours::Four);
         r.warm_pipelines()?;
+            object_ubo: ubo("object uniforms", std::mem::size_of::<pigment::ObjectUniforms>()),
         Ok(r)
     }
 
@@ -265,6 +268,7 @@ impl GpuRenderer {
     /// frame is not slowed by compilation.
     fn warm_pipelines(&mut self) -> Result<(), GpuError> {
         let f = self.opts.intermediate_format.wgpu();
+            gbuffer_object,
         let g = geometry::GBUFFER_FORMAT;
         let geo_targets: &[wgpu::TextureFormat] = if self.gbuffer { &[f, g, g] } else { &[f] };
         let geo_entry = if self.gbuffer { "fs_main" } else { "fs_color" };
@@ -410,11 +414,24 @@ impl GpuRenderer {
             u64::from(w) << 32 | u64::from(h),
         ]);
         let mesh = self.mesh.take().expect("uploaded above");
+        let object = params.pigment_space == PigmentSpace::Object;
+        let object_key = if object {
+            let frame = inkwash_math::reference::object_frame::<f32>(&tris, raster, params);
+            let block = pigment::ObjectUniforms::new(&frame);
+            self.ctx
+                .queue
+                .write_buffer(&self.object_ubo, 0, bytemuck::bytes_of(&block));
+            crate::resources::fingerprint(bytemuck::bytes_of(&block))
+        } else {
+            0
+        };
         let bounds = mesh.mesh.bounds(raster);
         let cull = raster.cull_back_faces;
-        let gbuffer = self.gbuffer;
-        let result = self.frame(w, h, params, textures, bounds, |fb| {
-            fb.geometry(&mesh.mesh, geo_key, cull, gbuffer)
+        // With the object target the G-buffer needs 16 more bytes per sample; where they do
+        // not fit, the object-space frame goes without the view-space G-buffer.
+        let gbuffer = self.gbuffer && (!object || self.gbuffer_object);
+        let result = self.frame(w, h, params, textures, bounds, object.then_some(object_key), |fb| {
+            fb.geometry(&mesh.mesh, geo_key, cull, gbuffer, object)
         });
         self.mesh = Some(mesh);
         result
@@ -442,13 +459,18 @@ impl GpuRenderer {
         }
         let id = self.input_memo.get(bytemuck::cast_slice(&input.data));
         let queue = self.ctx.queue.clone();
-        self.frame(w, h, params, textures, Some([0, 0, w, h]), |fb| {
+        self.frame(w, h, params, textures, Some([0, 0, w, h]), None, |fb| {
             Ok(fb.input(&queue, input, id))
         })
     }
 
     /// The shared body of `render` and `stylize`: `first` produces the colour image the post
-    /// chain starts from.
+    /// chain starts from. `object`: the pigment runs in object space (the geometry writes the
+    /// object positions), with this fingerprint of the frame uniform.
+    ///
+    /// In object space [`Variant::Fused`] falls back to the multipass chain for the frame
+    /// (the fused shaders have no object-space pigment); the output is the multipass one.
+    #[allow(clippy::too_many_arguments)]
     fn frame(
         &mut self,
         w: u32,
@@ -466,6 +488,7 @@ impl GpuRenderer {
         let enabled = if self.opts.skip_identity {
             passes::enabled_bits(&post)
         } else {
+        object: Option<u64>,
             passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
         };
         self.write_post_uniforms(&post, enabled);
@@ -478,7 +501,12 @@ impl GpuRenderer {
         let full = region == Some(full_rect);
         self.pipes.set_texture_scale(post.texture_scale);
 
-        let direct = self.direct_output();
+        let variant = if object.is_some() {
+            Variant::Multipass
+        } else {
+            self.opts.variant
+        };
+        let direct = self.direct_output() && variant == Variant::Fused;
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         self.rec.begin();
@@ -501,6 +529,9 @@ impl GpuRenderer {
             skip_identity: self.opts.skip_identity,
             reuse: self.opts.reuse_outputs,
             whole_intermediates: collect,
+            object_ubo: &self.object_ubo,
+            object_space: object.is_some(),
+            object_key: object.unwrap_or(0),
             report: FrameReport {
                 region,
                 ..Default::default()
@@ -510,7 +541,7 @@ impl GpuRenderer {
             let start = first(&mut fb)?;
             let mut named: Vec<(&'static str, Handle)> =
                 vec![(if fb.is_input(start) { "input" } else { "geometry" }, start)];
-            let (last, paper_ran) = match self.opts.variant {
+            let (last, paper_ran) = match variant {
                 Variant::Multipass => {
                     let p = fb.multipass(start)?;
                     named.extend([
@@ -570,6 +601,9 @@ impl GpuRenderer {
             }
         }
         let measured = self.rec.finish()?;
+                if let (true, Some(o)) = (object.is_some(), self.graph.object.clone()) {
+                    images.push(("geometry.object".into(), o));
+                }
         let mut all: Vec<&Pending> = vec![&out_pending];
         all.extend(pending.iter().map(|(_, p)| p));
         let bytes = readback::map_all(&device, &all)?;
@@ -690,8 +724,49 @@ impl GpuRenderer {
             .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
         let post = PostParams::<f32>::new(params);
         let enabled = passes::enabled_bits(&post);
+    ) -> Result<PassBuffer, GpuError> {
+        self.run_pass_with(pass, input, wobbled, None, params, textures)
+    }
+
+    /// The object-space pigment pass (`fs_object` of `pigment.wgsl`) alone, full-screen, on
+    /// exactly the given inputs, as [`GpuRenderer::run_pass`] runs the others: `object` holds
+    /// the object-space position per pixel in xyz and the coverage in w (0 = not covered),
+    /// uploaded bit-exactly as `Rgba32Float`; `frame` is the noise frame. The CPU mirror is
+    /// `inkwash_math::pigment::pigment_object` on the same images.
+    ///
+    /// # Errors
+    /// As [`GpuRenderer::run_pass`]; [`GpuError::InvalidInput`] if `object`'s size differs.
+    pub fn run_pigment_object(
+        &mut self,
+        input: &Image<[f32; 3]>,
+        wobbled: Option<&Image<[f32; 3]>>,
+        object: &Image<[f32; 4]>,
+        frame: &inkwash_math::pigment::ObjectFrame<f32>,
+        params: &Params,
+        textures: &ProceduralTextures,
+    ) -> Result<PassBuffer, GpuError> {
+        self.run_pass_with(PostPass::Pigment, input, wobbled, Some((object, frame)), params, textures)
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn run_pass_with(
+        &mut self,
+        pass: PostPass,
+        input: &Image<[f32; 3]>,
+        wobbled: Option<&Image<[f32; 3]>>,
+        object: Option<(&Image<[f32; 4]>, &inkwash_math::pigment::ObjectFrame<f32>)>,
+        params: &Params,
+        textures: &ProceduralTextures,
         self.write_post_uniforms(&post, enabled);
         self.pipes.set_texture_scale(post.texture_scale);
+        if let Some((o, _)) = object {
+            if (o.width, o.height) != (w, h) || o.data.len() != w as usize * h as usize {
+                return Err(GpuError::InvalidInput(format!(
+                    "object position image is {}×{}, input {w}×{h}",
+                    o.width, o.height
+                )));
+            }
+        }
         let fused_compute = pass == PostPass::Fused && self.fused_compute;
         if fused_compute {
             queue.write_buffer(
@@ -723,6 +798,32 @@ impl GpuRenderer {
             .map(|f| (f, enabled & passes::ENABLE_WOBBLE != 0));
         if let Some((split_format, wobble_on)) = split {
             // The split fused kernel, as the graph runs it.
+        let obj = match object {
+            Some((o, f)) => {
+                let img = GpuImage::new(
+                    &dev,
+                    "pass object",
+                    w,
+                    h,
+                    wgpu::TextureFormat::Rgba32Float,
+                    crate::resources::INPUT_USAGE,
+                );
+                img.write(&queue, bytemuck::cast_slice(&o.data), 16);
+                let block = pigment::ObjectUniforms::new(f);
+                queue.write_buffer(&self.object_ubo, 0, bytemuck::bytes_of(&block));
+                img
+            }
+            None => GpuImage::new(
+                &dev,
+                "pass object placeholder",
+                1,
+                1,
+                wgpu::TextureFormat::Rgba32Float,
+                crate::resources::INPUT_USAGE,
+            ),
+        };
+        let object_space = object.is_some();
+        let object_ubo = &self.object_ubo;
             let full = Some([0, 0, w, h]);
             let wimg = GpuImage::target(&dev, "pass fused wobble", w, h, split_format.wgpu());
             let iimg = GpuImage::target(&dev, "pass fused intensity", w, h, wgpu::TextureFormat::Rgba8Unorm);
@@ -790,7 +891,13 @@ impl GpuRenderer {
                     PostPass::Wobble => wobble::encode(enc, pipes, ubo, &src.view, &tex.paper.view, t),
                     PostPass::Edge => edge::encode(enc, pipes, ubo, &src.view, t),
                     PostPass::Pigment => {
-                        pigment::encode(enc, pipes, ubo, &src.view, wv, &tex.turbulence.view, &tex.paper.view, t)
+                        let object = pigment::ObjectBinding {
+                            object_space,
+                            position: &obj.view,
+                            frame: object_ubo,
+                        };
+                        let (tv, pv) = (&tex.turbulence.view, &tex.paper.view);
+                        pigment::encode(enc, pipes, ubo, &src.view, wv, tv, pv, object, t)
                     }
                     PostPass::Paper => paper::encode(enc, pipes, ubo, &src.view, &tex.normals.view, t),
                     PostPass::Fused => fused::encode(

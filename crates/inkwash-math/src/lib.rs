@@ -17,6 +17,7 @@
 
 pub mod common;
 pub mod edge;
+pub mod flicker;
 pub mod float;
 pub mod geometry;
 pub mod image;

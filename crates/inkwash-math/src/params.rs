@@ -1,5 +1,7 @@
 //! Every user-facing parameter, with the defaults of each style, and the TOML preset form.
 
+pub use crate::pigment::PigmentSpace;
+
 /// Which painting style the geometry pass shades with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -65,6 +67,9 @@ pub struct Params {
     pub turbulence_beta: f32,
     /// Pigment-dispersion β for eq. 3.2; 0 is the identity.
     pub dispersion_beta: f32,
+    /// Where the turbulence and dispersion noise lives: on the screen (default) or on the
+    /// surface (`object`, temporally coherent; see [`PigmentSpace`]).
+    pub pigment_space: PigmentSpace,
     /// Paper lighting strength s; 0 is the identity, 1 the seed's form.
     pub paper_strength: f32,
     /// Light direction for the paper normal map, view space.
@@ -95,6 +100,7 @@ impl Params {
             edge_density: 1.5,
             turbulence_beta: 0.6,
             dispersion_beta: 0.5,
+            pigment_space: PigmentSpace::Screen,
             paper_strength: 0.5,
             paper_light: [0.0, 0.0, 1.0],
             texture_scale: 1.0,
@@ -163,6 +169,8 @@ pub struct Preset {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dispersion_beta: Option<f32>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub pigment_space: Option<PigmentSpace>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub paper_strength: Option<f32>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub paper_light: Option<[f32; 3]>,
@@ -177,8 +185,8 @@ impl Preset {
     /// The TOML keys a preset accepts, for "did you mean" suggestions.
     pub const KEYS: &'static [&'static str] = &[
         "style", "color", "light", "cel_thresholds", "cel_scales", "silhouette_width", "ink_darkness", "wobble",
-        "wobble_centred", "edge_threshold", "edge_density", "turbulence_beta", "dispersion_beta", "paper_strength",
-        "paper_light", "texture_scale", "seed",
+        "wobble_centred", "edge_threshold", "edge_density", "turbulence_beta", "dispersion_beta", "pigment_space",
+        "paper_strength", "paper_light", "texture_scale", "seed",
     ];
 
     /// Overwrites the fields of `p` that this preset sets.
@@ -188,8 +196,8 @@ impl Preset {
         }
         set!(
             style, color, light, cel_thresholds, cel_scales, silhouette_width, ink_darkness, wobble, wobble_centred,
-            edge_threshold, edge_density, turbulence_beta, dispersion_beta, paper_strength, paper_light, texture_scale,
-            seed
+            edge_threshold, edge_density, turbulence_beta, dispersion_beta, pigment_space, paper_strength, paper_light,
+            texture_scale, seed
         );
     }
 
@@ -209,6 +217,7 @@ impl Preset {
             edge_density: Some(p.edge_density),
             turbulence_beta: Some(p.turbulence_beta),
             dispersion_beta: Some(p.dispersion_beta),
+            pigment_space: Some(p.pigment_space),
             paper_strength: Some(p.paper_strength),
             paper_light: Some(p.paper_light),
             texture_scale: Some(p.texture_scale),

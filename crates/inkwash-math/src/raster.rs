@@ -91,6 +91,10 @@ pub struct GBuffer<F> {
     pub position: Image<[F; 3]>,
     /// Interpolated vertex colour rgba (perspective-correct). Zero where not covered.
     pub color: Image<[F; 4]>,
+    /// Interpolated OBJECT-space position (the mesh's own coordinates, perspective-correct):
+    /// the `object_position` buffer of `--pigment-space object`. Zero where not covered.
+    /// GPU twin: the `object` output of `fs_object` / `fs_main_object` in `geometry.wgsl`.
+    pub object_position: Image<[F; 3]>,
     /// Depth: NDC z in \[0, 1\] (linear in screen space, as the GPU's depth buffer); 1.0 where not covered.
     pub depth: Image<F>,
     /// true where a fragment was written.
@@ -105,6 +109,7 @@ impl<F: Float> GBuffer<F> {
             normal: Image::filled(width, height, [F::ZERO; 3]),
             position: Image::filled(width, height, [F::ZERO; 3]),
             color: Image::filled(width, height, [F::ZERO; 4]),
+            object_position: Image::filled(width, height, [F::ZERO; 3]),
             depth: Image::filled(width, height, F::ONE),
             covered: Image::filled(width, height, false),
         }
@@ -242,8 +247,9 @@ pub fn rasterize<F: Float>(tris: Triangles<'_>, params: &RasterParams) -> GBuffe
         .zip(g.normal.data.par_chunks_mut(band_px))
         .zip(g.position.data.par_chunks_mut(band_px))
         .zip(g.color.data.par_chunks_mut(band_px))
+        .zip(g.object_position.data.par_chunks_mut(band_px))
         .enumerate()
-        .for_each(|(band, ((((depth, covered), normal), position), color))| {
+        .for_each(|(band, (((((depth, covered), normal), position), color), object))| {
             let y0 = band as u32 * BAND_ROWS;
             let rows = (depth.len() / w) as u32;
             let y1 = y0 + rows;
@@ -254,7 +260,7 @@ pub fn rasterize<F: Float>(tris: Triangles<'_>, params: &RasterParams) -> GBuffe
                 }
             }
             // Resolve: attributes of the winning fragment only.
-            let mut cache: Option<(u32, TriEdges<F>, [[F; 10]; 3])> = None;
+            let mut cache: Option<(u32, TriEdges<F>, [[F; ATTRS]; 3])> = None;
             for (o, &id) in ids.iter().enumerate() {
                 if id == NONE {
                     continue;
@@ -290,10 +296,37 @@ pub fn rasterize<F: Float>(tris: Triangles<'_>, params: &RasterParams) -> GBuffe
                 position[o] = [interp(0), interp(1), interp(2)];
                 normal[o] = [interp(3), interp(4), interp(5)];
                 color[o] = [interp(6), interp(7), interp(8), interp(9)];
+                object[o] = [interp(10), interp(11), interp(12)];
                 covered[o] = true;
             }
         });
     g
+}
+
+/// The bounding box `(lo, hi)` of every vertex a drawable triangle uses: whole triangles
+/// whose three indices are in range of all three vertex slices and whose positions are
+/// finite (the triangles the rasteriser and the GPU upload keep). `None` when there is none.
+///
+/// Used for the object-space noise frame ([`crate::pigment::ObjectFrame::new`]) by both
+/// renderers, so they agree on it bit for bit.
+pub fn mesh_bounds(tris: &Triangles<'_>) -> Option<([f32; 3], [f32; 3])> {
+    let nv = tris.positions.len().min(tris.normals.len()).min(tris.colors.len());
+    let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+    let finite = |i: u32| tris.positions[i as usize].iter().all(|c| c.is_finite());
+    let mut any = false;
+    for t in tris.indices.chunks_exact(3) {
+        if t.iter().all(|&i| (i as usize) < nv) && t.iter().all(|&i| finite(i)) {
+            any = true;
+            for &i in t {
+                let p = tris.positions[i as usize];
+                for k in 0..3 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+        }
+    }
+    any.then_some((lo, hi))
 }
 
 /// Screen-space pixel bounds `[x0, y0, x1, y1]` (the rectangle `[x0, x1) × [y0, y1)`) of the
@@ -412,6 +445,9 @@ struct Setup<F> {
     bbox: [u32; 4],
 }
 
+/// Interpolated attributes per vertex: view position, view normal, colour, object position.
+const ATTRS: usize = 13;
+
 /// Per-call constants in `F`.
 struct Ctx<F> {
     mvp: M4<F>,
@@ -442,33 +478,35 @@ impl<F: Float> Ctx<F> {
         }
     }
 
-    /// View position (3), view normal (3), colour (4) of vertex `k` (in range).
+    /// View position (3), view normal (3), colour (4), object position (3) of vertex `k`
+    /// (in range).
     #[inline]
-    fn vertex_attrs(&self, tris: &Triangles<'_>, k: usize) -> [F; 10] {
+    fn vertex_attrs(&self, tris: &Triangles<'_>, k: usize) -> [F; ATTRS] {
         let p = tris.positions[k].map(F::from_f32);
         let n = tris.normals[k].map(F::from_f32);
         let c = tris.colors[k].map(F::from_f32);
         let v = &self.view;
         let m = &self.normal;
-        let mut out = [F::ZERO; 10];
+        let mut out = [F::ZERO; ATTRS];
         for r in 0..3 {
             out[r] = v[0][r] * p[0] + v[1][r] * p[1] + v[2][r] * p[2] + v[3][r];
             out[3 + r] = m[0][r] * n[0] + m[1][r] * n[1] + m[2][r] * n[2];
         }
         out[6..10].copy_from_slice(&c);
+        out[10..13].copy_from_slice(&p);
         out
     }
 
     /// Attributes of a post-clip vertex.
     #[inline]
-    fn source_attrs(&self, tris: &Triangles<'_>, s: VSrc<F>) -> [F; 10] {
+    fn source_attrs(&self, tris: &Triangles<'_>, s: VSrc<F>) -> [F; ATTRS] {
         let a = self.vertex_attrs(tris, s.a as usize);
         if s.a == s.b {
             return a;
         }
         let b = self.vertex_attrs(tris, s.b as usize);
         let mut out = a;
-        for k in 0..10 {
+        for k in 0..ATTRS {
             out[k] = a[k] + s.t * (b[k] - a[k]);
         }
         out

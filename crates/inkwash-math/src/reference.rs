@@ -9,7 +9,8 @@ use crate::common::clamp01_3;
 use crate::float::Float;
 use crate::geometry::{shade_gbuffer, ShadeParams};
 use crate::image::Image;
-use crate::params::Params;
+use crate::params::{Params, PigmentSpace};
+use crate::pigment::{ObjectFrame, ObjectInputs};
 use crate::post::PostParams;
 use crate::raster::{rasterize, GBuffer, RasterParams, Triangles};
 use crate::texture::ProceduralTextures;
@@ -67,7 +68,23 @@ pub struct PostImages<F> {
 /// Runs the post chain on a colour image (the geometry pass's output, or a `stylize` input):
 /// wobble → edge darkening (on the wobbled image) → turbulence → dispersion → paper
 /// lighting, then a final clamp to [0,1].
+///
+/// The pigment noise is in screen space here (an image has no object-space positions; a
+/// `stylize` with `pigment_space = object` is the screen form). See [`post_process_with`].
 pub fn post_process<F: Float>(input: &Image<[F; 3]>, tex: &Textures<F>, params: &Params) -> PostImages<F> {
+    post_process_with(input, None, tex, params)
+}
+
+/// [`post_process`] with the geometry's object-space positions: when
+/// `params.pigment_space` is [`PigmentSpace::Object`] and `object` is given, the pigment
+/// pass is [`crate::pigment::pigment_object`] (solid noise on the surface) instead of the
+/// screen-space [`crate::pigment::pigment`]. Every other pass is unchanged.
+pub fn post_process_with<F: Float>(
+    input: &Image<[F; 3]>,
+    object: Option<&ObjectInputs<'_, F>>,
+    tex: &Textures<F>,
+    params: &Params,
+) -> PostImages<F> {
     let p = PostParams::<F>::new(params);
     let mut skipped = Vec::new();
     let wobbled = if p.wobble_is_identity() {
@@ -85,6 +102,8 @@ pub fn post_process<F: Float>(input: &Image<[F; 3]>, tex: &Textures<F>, params: 
     let pigmented = if p.pigment_is_identity() {
         skipped.push("pigment");
         edged.clone()
+    } else if let (PigmentSpace::Object, Some(o)) = (params.pigment_space, object) {
+        crate::pigment::pigment_object(&edged, &wobbled, o, &p)
     } else {
         crate::pigment::pigment(&edged, &wobbled, &tex.turbulence, &tex.paper, &p)
     };
@@ -116,11 +135,23 @@ impl<F: Float> Frame<F> {
     }
 }
 
-/// Renders a frame on the CPU: [`rasterize`], [`shade_gbuffer`], [`post_process`].
+/// The object-space noise frame of `tris` drawn with `raster` under `params`
+/// ([`ObjectFrame::new`] of [`crate::raster::mesh_bounds`]); the unit frame at the origin
+/// for an empty mesh. The GPU renderer computes exactly this.
+pub fn object_frame<F: Float>(tris: &Triangles<'_>, raster: &RasterParams, params: &Params) -> ObjectFrame<F> {
+    let (lo, hi) = crate::raster::mesh_bounds(tris).unwrap_or(([0.0; 3], [0.0; 3]));
+    let scale = PostParams::<F>::new(params).texture_scale;
+    ObjectFrame::new(lo, hi, raster.height, scale, params.seed)
+}
+
+/// Renders a frame on the CPU: [`rasterize`], [`shade_gbuffer`], [`post_process_with`]
+/// (with the G-buffer's object positions, for `pigment_space = object`).
 pub fn render<F: Float>(tris: Triangles<'_>, raster: &RasterParams, params: &Params, tex: &Textures<F>) -> Frame<F> {
+    let frame = object_frame(&tris, raster, params);
     let gbuffer = rasterize::<F>(tris, raster);
     let geometry = shade_gbuffer(&gbuffer, &ShadeParams::new(params));
-    let post = post_process(&geometry, tex, params);
+    let object = ObjectInputs { position: &gbuffer.object_position, covered: &gbuffer.covered, frame };
+    let post = post_process_with(&geometry, Some(&object), tex, params);
     Frame { gbuffer, geometry, post }
 }
 

@@ -1197,6 +1197,16 @@ impl Model {
                         ui.add(slider(&mut p.dispersion_beta, 0.0..=2.0))
                     });
                 });
+                row(ui, s, ParamKey::PigmentSpace, "on the object", |ui, p| {
+                    let mut object = p.pigment_space == inkwash_math::params::PigmentSpace::Object;
+                    let r = ui.checkbox(&mut object, "");
+                    p.pigment_space = if object {
+                        inkwash_math::params::PigmentSpace::Object
+                    } else {
+                        inkwash_math::params::PigmentSpace::Screen
+                    };
+                    r
+                });
             });
         egui::CollapsingHeader::new("paper").default_open(true).show(ui, |ui| {
             effect_toggle(ui, s, Effect::Paper, "A flat, untextured sheet.");

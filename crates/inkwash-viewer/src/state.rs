@@ -30,6 +30,7 @@ pub enum ParamKey {
     EdgeDensity,
     TurbulenceBeta,
     DispersionBeta,
+    PigmentSpace,
     PaperStrength,
     PaperLight,
     TextureScale,
@@ -38,7 +39,7 @@ pub enum ParamKey {
 
 impl ParamKey {
     /// Every parameter, in the order of [`Params`].
-    pub const ALL: [ParamKey; 17] = [
+    pub const ALL: [ParamKey; 18] = [
         ParamKey::Style,
         ParamKey::Color,
         ParamKey::Light,
@@ -52,6 +53,7 @@ impl ParamKey {
         ParamKey::EdgeDensity,
         ParamKey::TurbulenceBeta,
         ParamKey::DispersionBeta,
+        ParamKey::PigmentSpace,
         ParamKey::PaperStrength,
         ParamKey::PaperLight,
         ParamKey::TextureScale,
@@ -74,6 +76,7 @@ impl ParamKey {
             ParamKey::EdgeDensity => "edge_density",
             ParamKey::TurbulenceBeta => "turbulence_beta",
             ParamKey::DispersionBeta => "dispersion_beta",
+            ParamKey::PigmentSpace => "pigment_space",
             ParamKey::PaperStrength => "paper_strength",
             ParamKey::PaperLight => "paper_light",
             ParamKey::TextureScale => "texture_scale",
@@ -107,6 +110,7 @@ impl ParamKey {
             ParamKey::EdgeDensity => to.edge_density = from.edge_density,
             ParamKey::TurbulenceBeta => to.turbulence_beta = from.turbulence_beta,
             ParamKey::DispersionBeta => to.dispersion_beta = from.dispersion_beta,
+            ParamKey::PigmentSpace => to.pigment_space = from.pigment_space,
             ParamKey::PaperStrength => to.paper_strength = from.paper_strength,
             ParamKey::PaperLight => to.paper_light = from.paper_light,
             ParamKey::TextureScale => to.texture_scale = from.texture_scale,
@@ -134,6 +138,7 @@ impl ParamKey {
             ParamKey::EdgeDensity => f(&[a.edge_density], &[b.edge_density]),
             ParamKey::TurbulenceBeta => f(&[a.turbulence_beta], &[b.turbulence_beta]),
             ParamKey::DispersionBeta => f(&[a.dispersion_beta], &[b.dispersion_beta]),
+            ParamKey::PigmentSpace => a.pigment_space != b.pigment_space,
             ParamKey::PaperStrength => f(&[a.paper_strength], &[b.paper_strength]),
             ParamKey::PaperLight => f(&a.paper_light, &b.paper_light),
             ParamKey::TextureScale => f(&[a.texture_scale], &[b.texture_scale]),
@@ -193,6 +198,11 @@ impl ParamKey {
             ParamKey::DispersionBeta => {
                 "Pigment settling into the paper's grain: fine speckle where particles caught \
                  in the tooth of the paper. 0 gives a smooth wash."
+            }
+            ParamKey::PigmentSpace => {
+                "Where the pooling and the speckle of the pigment live: on the screen (the \
+                 thesis's way; in motion the object slides under them) or on the object \
+                 itself, so they turn with it. The paper always stays on the screen."
             }
             ParamKey::PaperStrength => {
                 "How much the paper's texture shows through, lit from the paper light: the \
@@ -474,6 +484,8 @@ fn pass_keys(f: &FrameInputs) -> Vec<(&'static str, Option<u64>)> {
         hash_of(&p.cel_scales.map(bits)),
         bits(p.silhouette_width),
         bits(p.ink_darkness),
+        // Object space adds the object-position target.
+        u64::from(p.pigment_space == inkwash_math::params::PigmentSpace::Object),
         f.camera,
         f.mesh,
         size,
@@ -487,7 +499,10 @@ fn pass_keys(f: &FrameInputs) -> Vec<(&'static str, Option<u64>)> {
         textures,
     ]);
     let mut out = vec![("geometry", Some(geo))];
-    match f.variant {
+    // In object space the fused variant falls back to the multipass chain.
+    let object = p.pigment_space == inkwash_math::params::PigmentSpace::Object;
+    let variant = if object { Variant::Multipass } else { f.variant };
+    match variant {
         Variant::Multipass => {
             let wobble = (!post.wobble_is_identity()).then(|| {
                 hash_of(&[
@@ -514,6 +529,7 @@ fn pass_keys(f: &FrameInputs) -> Vec<(&'static str, Option<u64>)> {
                     bits(post.texture_scale),
                     textures,
                     region,
+                    u64::from(object),
                 ])
             });
             let pig_h = pigment.unwrap_or(edge_h);
@@ -630,6 +646,12 @@ mod tests {
             ParamKey::EdgeDensity => p.edge_density += 0.25,
             ParamKey::TurbulenceBeta => p.turbulence_beta += 0.1,
             ParamKey::DispersionBeta => p.dispersion_beta += 0.1,
+            ParamKey::PigmentSpace => {
+                p.pigment_space = match p.pigment_space {
+                    inkwash_math::params::PigmentSpace::Screen => inkwash_math::params::PigmentSpace::Object,
+                    inkwash_math::params::PigmentSpace::Object => inkwash_math::params::PigmentSpace::Screen,
+                }
+            }
             ParamKey::PaperStrength => p.paper_strength += 0.1,
             ParamKey::PaperLight => p.paper_light[0] += 0.3,
             ParamKey::TextureScale => p.texture_scale += 1.0,

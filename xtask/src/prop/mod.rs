@@ -5,6 +5,7 @@
 //! |---|---|---|
 //! | `geometry` | a random triangle soup (NDC) or a sphere/torus under an orbited camera, random shading parameters, rendered with the G-buffer | `geometry::shade` re-run on the GPU's own normal and position of each covered pixel |
 //! | `wobble`, `edge`, `pigment`, `paper` | one pass on a random image, textures and parameters (`GpuRenderer::run_pass`) | the pass's CPU mirror (`inkwash_math::<pass>`) |
+//! | `pigment-object` | the object-space pigment pass (`--pigment-space object`) on a random image, object positions and noise frame (`GpuRenderer::run_pigment_object`) | `inkwash_math::pigment::pigment_object` ([`object`]) |
 //! | `fused` | the fused chain, compute and fragment kernels | `reference::post_process` (before its final clamp) |
 //! | `frame` | teapot + `../shared/models/*.obj`, both styles, multipass and fused | `reference::render`, by FLIP and an error histogram ([`frame`]) |
 //!
@@ -27,6 +28,7 @@ pub mod codec;
 pub mod frame;
 pub mod gen;
 pub mod geometry;
+pub mod object;
 pub mod oracle;
 pub mod post;
 pub mod value;
@@ -44,7 +46,7 @@ use proptest::test_runner::{Config as PtConfig, RngAlgorithm, TestCaseError, Tes
 use oracle::C3;
 
 /// Every property, in pipeline order (`frame` last).
-pub const PASSES: &[&str] = &["geometry", "wobble", "edge", "pigment", "paper", "fused", "frame"];
+pub const PASSES: &[&str] = &["geometry", "wobble", "edge", "pigment", "pigment-object", "paper", "fused", "frame"];
 
 /// Cases per pass under `cargo test` and `cargo xtask ci`.
 pub const CI_CASES: u32 = 256;
@@ -659,6 +661,15 @@ pub fn run_on(cfg: &Config, gpu: Gpu) -> Vec<PassResult> {
                     pass: other.to_string(),
                     cases: 0,
                     texels: 0,
+            "pigment-object" => run_prop(
+                name,
+                cfg,
+                &gpu,
+                object::strategy(fmts.clone()),
+                object::check,
+                object::ObjectCase::encode,
+                object::ObjectCase::reductions,
+            ),
                     status: Status::Error(format!("unknown pass {other:?} (expected one of {})", PASSES.join(", "))),
                     elapsed: Duration::ZERO,
                     token: None,
@@ -765,6 +776,9 @@ pub fn replay(token: &str, shader_dir: Option<PathBuf>, require_gpu: bool) -> Re
         Ok(n) => (Status::Pass, n as u64),
         Err(mm) => {
             s += &mm.render();
+    } else if pass == "pigment-object" {
+        let case = object::ObjectCase::decode(&mut dec)?;
+        (format!("{case:?}"), object::check(&mut gpu, &case))
             (Status::Fail(s.clone()), 0)
         }
     };

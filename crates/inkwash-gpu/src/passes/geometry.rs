@@ -18,7 +18,7 @@ pub const LAYOUT: PassLayout = PassLayout {
     name: "geometry",
     file: "geometry.wgsl",
     vertex_entry: "vs_main",
-    fragment_entries: &["fs_main", "fs_color"],
+    fragment_entries: &["fs_main", "fs_color", "fs_object", "fs_main_object"],
     bindings: &[BindingLayout {
         binding: 0,
         name: "geo",
@@ -215,12 +215,17 @@ pub(crate) struct GeometryTargets<'a> {
     pub color_format: wgpu::TextureFormat,
     /// Normal and position targets (the G-buffer), when wanted.
     pub gbuffer: Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>,
+    /// The object-space position target (`GBUFFER_FORMAT`; xyz, w = coverage), for
+    /// `--pigment-space object`.
+    pub object: Option<&'a wgpu::TextureView>,
     pub depth: &'a wgpu::TextureView,
     pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
 
 /// Records the geometry pass: colour cleared to white (blank paper), normal to 0 (w = 0:
-/// not covered), position to (0, 0, 0, 1) (w = depth 1.0), depth to 1.0; then the mesh.
+/// not covered), position to (0, 0, 0, 1) (w = depth 1.0), object position to 0 (w = 0: not
+/// covered), depth to 1.0; then the mesh. The fragment entry follows the targets:
+/// `fs_color`, `fs_main` (G-buffer), `fs_object` (object position), `fs_main_object` (both).
 pub(crate) fn encode(
     encoder: &mut wgpu::CommandEncoder,
     pipes: &mut Pipelines,
@@ -229,9 +234,12 @@ pub(crate) fn encode(
     cull_back_faces: bool,
     t: GeometryTargets<'_>,
 ) -> Result<(), GpuError> {
-    let (fragment, formats) = match t.gbuffer {
-        Some(_) => ("fs_main", vec![t.color_format, GBUFFER_FORMAT, GBUFFER_FORMAT]),
-        None => ("fs_color", vec![t.color_format]),
+    let g = GBUFFER_FORMAT;
+    let (fragment, formats) = match (t.gbuffer.is_some(), t.object.is_some()) {
+        (true, false) => ("fs_main", vec![t.color_format, g, g]),
+        (false, false) => ("fs_color", vec![t.color_format]),
+        (false, true) => ("fs_object", vec![t.color_format, g]),
+        (true, true) => ("fs_main_object", vec![t.color_format, g, g, g]),
     };
     let pipeline = pipes.pipeline(&LAYOUT, fragment, &formats, true, cull_back_faces)?;
     let bgl = pipes.bind_group_layout(&LAYOUT);
@@ -259,6 +267,9 @@ pub(crate) fn encode(
                 a: 1.0,
             },
         ));
+    }
+    if let Some(object) = t.object {
+        colors.push(attach(object, wgpu::Color::TRANSPARENT));
     }
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("geometry"),
