@@ -9,7 +9,7 @@
 
 use crate::error::GpuError;
 use crate::format::IntermediateFormat;
-use std::sync::OnceLock;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// What adapter is in use, for logs, `--timings` and reports.
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
@@ -53,6 +53,8 @@ pub struct GpuContext {
     /// The device's queue.
     pub queue: wgpu::Queue,
     report: AdapterReport,
+    /// Why the device was lost, once it is (set by the device-lost callback).
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 /// Creates an instance configured from the environment (`WGPU_BACKEND`, `WGPU_DEBUG`,
@@ -128,12 +130,23 @@ impl GpuContext {
             driver: info.driver.clone(),
             driver_info: info.driver_info.clone(),
         };
+        let lost = Arc::new(Mutex::new(None));
+        let slot = Arc::clone(&lost);
+        device.set_device_lost_callback(move |reason, message| {
+            if let Ok(mut slot) = slot.lock() {
+                slot.get_or_insert(match reason {
+                    wgpu::DeviceLostReason::Destroyed => "the device was destroyed".to_string(),
+                    wgpu::DeviceLostReason::Unknown => message.replace('\n', " "),
+                });
+            }
+        });
         Ok(GpuContext {
             instance,
             adapter,
             device,
             queue,
             report,
+            lost,
         })
     }
 
@@ -145,6 +158,13 @@ impl GpuContext {
     /// True when per-pass GPU timestamps are available (`TIMESTAMP_QUERY` was granted).
     pub fn has_timestamps(&self) -> bool {
         self.device.features().contains(wgpu::Features::TIMESTAMP_QUERY)
+    }
+
+    /// Why the device was lost (a driver reset, a crash, `Device::destroy`), or `None` while
+    /// it is alive. Once lost, every operation fails; the renderer reports this reason
+    /// instead of the symptom (a failed map).
+    pub fn lost(&self) -> Option<String> {
+        self.lost.lock().ok().and_then(|s| s.clone())
     }
 
     /// The largest width or height of an image the device can render.

@@ -163,6 +163,26 @@ pub struct GpuRenderer {
     gbuffer: bool,
 }
 
+/// The cause of a frame's failure `symptom`: a lost device, else the error the frame's
+/// out-of-memory or validation scope caught (out-of-memory first; popped in stack order), else
+/// `symptom` itself.
+fn frame_error(
+    ctx: &GpuContext,
+    oom: wgpu::ErrorScopeGuard,
+    validation: wgpu::ErrorScopeGuard,
+    symptom: GpuError,
+) -> GpuError {
+    let oom = pollster::block_on(oom.pop());
+    let validation = pollster::block_on(validation.pop());
+    if let Some(why) = ctx.lost() {
+        return GpuError::Device(format!("the GPU device was lost: {why}"));
+    }
+    match oom.or(validation) {
+        Some(e) => GpuError::Device(format!("{e}").replace('\n', " ")),
+        None => symptom,
+    }
+}
+
 /// True when the device can render the geometry G-buffer next to a colour target of
 /// `format`: two `Rgba32Float` targets, within the colour-attachment bytes per sample.
 fn gbuffer_supported(ctx: &GpuContext, format: IntermediateFormat, extra: u32) -> bool {
@@ -600,13 +620,21 @@ impl GpuRenderer {
                 pending.push((name, readback::copy_to_buffer(&device, enc, &img)));
             }
         }
-        let measured = self.rec.finish()?;
+        // A failure from here on (a map that fails) is usually the symptom of an error the
+        // scopes caught (a texture that could not be allocated): report that cause.
+        let measured = match self.rec.finish() {
+            Ok(m) => m,
+            Err(e) => return Err(frame_error(&self.ctx, oom, scope, e)),
+        };
                 if let (true, Some(o)) = (object.is_some(), self.graph.object.clone()) {
                     images.push(("geometry.object".into(), o));
                 }
         let mut all: Vec<&Pending> = vec![&out_pending];
         all.extend(pending.iter().map(|(_, p)| p));
-        let bytes = readback::map_all(&device, &all)?;
+        let bytes = match readback::map_all(&device, &all) {
+            Ok(b) => b,
+            Err(e) => return Err(frame_error(&self.ctx, oom, scope, e)),
+        };
         let mut bytes = bytes.into_iter();
         let output = readback::rgba8_image(w, h, bytes.next().expect("output readback"));
         let passes_out: Vec<(String, PassBuffer)> = pending
