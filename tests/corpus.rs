@@ -13,6 +13,9 @@
 //! by [`generate`] into a temporary directory (`file = "gen/NAME"`); the binary files (PNGs,
 //! binary garbage) are committed and pinned to their generator, [`binary_corpus`].
 //!
+//! `[[flag]]` cases are hostile command lines (sizes 0 and 100000, NaN and negative values,
+//! unwritable outputs) with their exit codes, checked by [`corpus_flags`].
+//!
 //! All runs use `--backend cpu`, so the corpus does not depend on a GPU, except the GPU run of
 //! the two-million-triangle case (`backend = "gpu"`).
 
@@ -41,6 +44,25 @@ struct Expectations {
     /// Files that are not cases themselves (MTL libraries the OBJ cases use).
     support: Vec<String>,
     case: Vec<Case>,
+    /// Command lines with hostile flags (no input file involved).
+    flag: Vec<FlagCase>,
+}
+
+/// A command line and its expected outcome. The command is `inkwash render sphere --backend
+/// cpu ARGS`, plus `--width 64 --height 48` and `-o OUT` unless ARGS give them; in ARGS, `OUT`
+/// is a fresh output path and `FILE` a regular file, both in a temporary directory.
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+struct FlagCase {
+    args: Vec<String>,
+    /// The exit code: 0 (a PNG is written, no NaN pixel), 1 (runtime error) or 2 (usage).
+    exit: i32,
+    /// Substrings of the one `error:` line (exit 1 or 2).
+    #[serde(default)]
+    message: Vec<String>,
+    /// Why the case exists and why this outcome.
+    #[allow(dead_code)]
+    note: String,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq, Eq, Debug)]
@@ -504,6 +526,64 @@ fn corpus_two_million_triangles() {
     }
 }
 
+/// Every `[[flag]]` case gets its exit code; failures give one `error:` line and write nothing.
+#[test]
+fn corpus_flags() {
+    let mut failures = Vec::new();
+    for case in &expectations().flag {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out.png");
+        std::fs::write(dir.path().join("file"), b"a regular file").unwrap();
+        let subst = |a: &String| {
+            a.replace("OUT", &out.display().to_string())
+                .replace("FILE", &dir.path().join("file").display().to_string())
+        };
+        let mut args: Vec<String> = ["render", "sphere", "--backend", "cpu"].map(String::from).to_vec();
+        args.extend(case.args.iter().map(subst));
+        for (flag, v) in [("--width", W), ("--height", H)] {
+            if !case.args.iter().any(|a| a == flag) {
+                args.extend([flag.to_string(), v.to_string()]);
+            }
+        }
+        if !case.args.iter().any(|a| a == "-o") {
+            args.extend(["-o".to_string(), out.display().to_string()]);
+        }
+        let r = run(&args, dir.path(), None);
+        let lines = error_lines(&r.stderr);
+        let what = format!("`inkwash {}` exited {:?}: {}", args.join(" "), r.code, r.stderr);
+        let problem = if r.code != Some(case.exit) {
+            Some(format!("expected exit {}", case.exit))
+        } else if r.stderr.contains("panicked") || r.stderr.contains("internal error") {
+            Some("a panic".to_string())
+        } else if case.exit == 0 {
+            match image::open(&out) {
+                Ok(img) if img.to_rgb8().pixels().any(|p| p.0 == [0, 0, 0]) => Some("a pure black (NaN) pixel".into()),
+                Ok(_) if !lines.is_empty() => Some("an error line on success".into()),
+                Ok(_) => None,
+                Err(e) => Some(format!("no readable output: {e}")),
+            }
+        } else if lines.len() != 1 || !lines[0].starts_with("error: ") {
+            Some("expected exactly one `error:` line".into())
+        } else if let Some(m) = case.message.iter().find(|m| !lines[0].contains(m.as_str())) {
+            Some(format!("{m:?} not in the error line"))
+        } else if out.exists() {
+            Some("a failing run wrote its output".into())
+        } else {
+            None
+        };
+        match problem {
+            Some(p) => failures.push(format!("{p}: {what}")),
+            None => eprintln!("ok   {:?} (exit {})", case.args, case.exit),
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} flag case(s) failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
 /// The corpus is all accounted for: every committed file is a case or a support file, every
 /// case's file exists, and the minimum counts hold.
 #[test]
@@ -548,7 +628,12 @@ fn corpus_is_complete() {
     for c in &e.case {
         *counts.entry(c.kind()).or_insert(0usize) += 1;
     }
-    eprintln!("corpus: {counts:?} ({} cases)", e.case.len());
+    eprintln!(
+        "corpus: {counts:?}, {} flag cases ({} cases)",
+        e.flag.len(),
+        e.case.len() + e.flag.len()
+    );
+    assert!(e.flag.len() >= 8, "{} flag cases", e.flag.len());
     assert!(counts[&Kind::Obj] >= 25, "{counts:?}");
     assert!(counts[&Kind::Png] >= 7, "{counts:?}");
     assert!(counts[&Kind::Preset] >= 4, "{counts:?}");
