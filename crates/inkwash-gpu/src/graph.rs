@@ -76,6 +76,9 @@ pub(crate) enum Slot {
     Pigment,
     Paper,
     Fused,
+    /// User passes ([`crate::CustomPass`]), alternating between two images.
+    Custom0,
+    Custom1,
 }
 
 /// How often each pass ran, was skipped (identity) or reused (unchanged inputs), since the
@@ -931,6 +934,33 @@ impl FrameBuilder<'_> {
         })?;
         self.ran("geometry");
         Ok(self.graph.commit(Slot::Geometry, key))
+    }
+
+    /// The `i`-th user pass on `input` (see [`crate::custom`]): full screen, into the
+    /// alternating custom slots. Reused when its input and shader are unchanged.
+    pub fn custom(&mut self, input: Handle, pass: &crate::CustomPass, i: usize) -> Result<Handle, GpuError> {
+        let slot = if i % 2 == 0 { Slot::Custom0 } else { Slot::Custom1 };
+        let key = key_of(&[input.version, pass.id, i as u64, 0xc057]);
+        if let Some(h) = self.lookup(slot, "custom", key) {
+            return Ok(h);
+        }
+        let src = self.graph.image(input);
+        let dst = self.graph.slot_image(self.device, slot);
+        let bg = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(&pass.name),
+            layout: &pass.layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&src.view),
+            }],
+        });
+        let full = Some([0, 0, dst.width, dst.height]);
+        self.rec.pass("custom", |enc, ts| {
+            passes::encode_fullscreen(enc, &pass.name, &pass.pipeline, &bg, &dst.view, wgpu::LoadOp::Load, full, ts);
+            Ok(())
+        })?;
+        self.ran("custom");
+        Ok(self.graph.commit(slot, key))
     }
 
     /// True when `h` is the `stylize` input (not a geometry pass output).

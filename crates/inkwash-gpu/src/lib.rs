@@ -62,6 +62,7 @@
 //! ```
 
 pub mod context;
+pub mod custom;
 pub mod error;
 pub mod format;
 pub mod graph;
@@ -73,6 +74,7 @@ pub mod shader;
 pub mod timing;
 
 pub use context::{test_context, AdapterReport, GpuContext};
+pub use custom::CustomPass;
 pub use error::GpuError;
 pub use format::{EdgeNeighbours, FusedKernel, IntermediateFormat, Variant};
 pub use graph::{FrameReport, GraphCounters};

@@ -161,6 +161,10 @@ pub struct GpuRenderer {
     mesh_uploads: u64,
     scratch: Option<GpuImage>,
     gbuffer: bool,
+    /// The G-buffer fits beside the object-position target too (`fs_main_object`).
+    gbuffer_object: bool,
+    /// User passes, run after the post chain in this order.
+    custom: Vec<crate::CustomPass>,
 }
 
 /// The cause of a frame's failure `symptom`: a lost device, else the error the frame's
@@ -270,6 +274,7 @@ impl GpuRenderer {
             input_memo: FingerprintMemo::default(),
             geo_ubo: ubo("geometry uniforms", std::mem::size_of::<geometry::GeometryUniforms>()),
             post_ubo: ubo("post uniforms", std::mem::size_of::<passes::PostUniforms>()),
+            object_ubo: ubo("object uniforms", std::mem::size_of::<pigment::ObjectUniforms>()),
             region_ubo: ubo("region uniforms", std::mem::size_of::<passes::RegionUniforms>()),
             fused_compute,
             fused_split: fused_split.then_some(split_format),
@@ -277,10 +282,11 @@ impl GpuRenderer {
             mesh_uploads: 0,
             scratch: None,
             gbuffer,
+            gbuffer_object,
+            custom: Vec::new(),
         };
         r.pipes.set_edge_four(opts.edge_neighbours == EdgeNeighbours::Four);
         r.warm_pipelines()?;
-            object_ubo: ubo("object uniforms", std::mem::size_of::<pigment::ObjectUniforms>()),
         Ok(r)
     }
 
@@ -288,7 +294,6 @@ impl GpuRenderer {
     /// frame is not slowed by compilation.
     fn warm_pipelines(&mut self) -> Result<(), GpuError> {
         let f = self.opts.intermediate_format.wgpu();
-            gbuffer_object,
         let g = geometry::GBUFFER_FORMAT;
         let geo_targets: &[wgpu::TextureFormat] = if self.gbuffer { &[f, g, g] } else { &[f] };
         let geo_entry = if self.gbuffer { "fs_main" } else { "fs_color" };
@@ -355,6 +360,30 @@ impl GpuRenderer {
     /// `Rgba32Float` targets beside the colour (Vulkan, Metal, DX12 do; GL does not).
     pub fn has_gbuffer(&self) -> bool {
         self.gbuffer
+    }
+
+    /// Adds a user pass to the frame graph: it runs after the post chain (and after the
+    /// passes added before it), before the final clamp; see [`crate::custom`]. While any is
+    /// installed the post passes run over the whole image.
+    ///
+    /// # Errors
+    /// [`GpuError::InvalidInput`] if `pass` was compiled for another intermediate format.
+    pub fn add_pass(&mut self, pass: crate::CustomPass) -> Result<(), GpuError> {
+        if pass.format != self.opts.intermediate_format.wgpu() {
+            return Err(GpuError::InvalidInput(format!(
+                "user pass {} was compiled for {:?}, this renderer renders {}",
+                pass.name,
+                pass.format,
+                self.opts.intermediate_format.name()
+            )));
+        }
+        self.custom.push(pass);
+        Ok(())
+    }
+
+    /// Removes every user pass.
+    pub fn clear_passes(&mut self) {
+        self.custom.clear();
     }
 
     /// The options this renderer was created with.
@@ -424,16 +453,6 @@ impl GpuRenderer {
         }
         let shade = ShadeParams::<f32>::new(params);
         let uniforms = geometry::GeometryUniforms::new(raster, &shade);
-        self.ctx
-            .queue
-            .write_buffer(&self.geo_ubo, 0, bytemuck::bytes_of(&uniforms));
-        let geo_key = key_of(&[
-            id,
-            crate::resources::fingerprint(bytemuck::bytes_of(&uniforms)),
-            u64::from(raster.cull_back_faces),
-            u64::from(w) << 32 | u64::from(h),
-        ]);
-        let mesh = self.mesh.take().expect("uploaded above");
         let object = params.pigment_space == PigmentSpace::Object;
         let object_key = if object {
             let frame = inkwash_math::reference::object_frame::<f32>(&tris, raster, params);
@@ -445,6 +464,16 @@ impl GpuRenderer {
         } else {
             0
         };
+        self.ctx
+            .queue
+            .write_buffer(&self.geo_ubo, 0, bytemuck::bytes_of(&uniforms));
+        let geo_key = key_of(&[
+            id,
+            crate::resources::fingerprint(bytemuck::bytes_of(&uniforms)),
+            u64::from(raster.cull_back_faces),
+            u64::from(w) << 32 | u64::from(h),
+        ]);
+        let mesh = self.mesh.take().expect("uploaded above");
         let bounds = mesh.mesh.bounds(raster);
         let cull = raster.cull_back_faces;
         // With the object target the G-buffer needs 16 more bytes per sample; where they do
@@ -498,6 +527,7 @@ impl GpuRenderer {
         params: &Params,
         textures: &ProceduralTextures,
         bounds: Option<passes::Rect>,
+        object: Option<u64>,
         first: impl FnOnce(&mut FrameBuilder<'_>) -> Result<Handle, GpuError>,
     ) -> Result<GpuFrame, GpuError> {
         let wall = Instant::now();
@@ -508,12 +538,11 @@ impl GpuRenderer {
         let enabled = if self.opts.skip_identity {
             passes::enabled_bits(&post)
         } else {
-        object: Option<u64>,
             passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
         };
         self.write_post_uniforms(&post, enabled);
         let full_rect = [0, 0, w, h];
-        let region = if self.opts.painted_region {
+        let region = if self.opts.painted_region && self.custom.is_empty() {
             painted_region(bounds, post.wobble, w, h)
         } else {
             Some(full_rect)
@@ -526,7 +555,8 @@ impl GpuRenderer {
         } else {
             self.opts.variant
         };
-        let direct = self.direct_output() && variant == Variant::Fused;
+        let direct = self.direct_output() && variant == Variant::Fused && self.custom.is_empty();
+        let custom = &self.custom;
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         self.rec.begin();
@@ -539,6 +569,9 @@ impl GpuRenderer {
             tex: &tex,
             post_ubo: &self.post_ubo,
             geo_ubo: &self.geo_ubo,
+            object_ubo: &self.object_ubo,
+            object_space: object.is_some(),
+            object_key: object.unwrap_or(0),
             region_ubo: &self.region_ubo,
             queue: &self.ctx.queue,
             fused_compute: self.fused_compute,
@@ -549,9 +582,6 @@ impl GpuRenderer {
             skip_identity: self.opts.skip_identity,
             reuse: self.opts.reuse_outputs,
             whole_intermediates: collect,
-            object_ubo: &self.object_ubo,
-            object_space: object.is_some(),
-            object_key: object.unwrap_or(0),
             report: FrameReport {
                 region,
                 ..Default::default()
@@ -561,7 +591,7 @@ impl GpuRenderer {
             let start = first(&mut fb)?;
             let mut named: Vec<(&'static str, Handle)> =
                 vec![(if fb.is_input(start) { "input" } else { "geometry" }, start)];
-            let (last, paper_ran) = match variant {
+            let (mut last, paper_ran) = match variant {
                 Variant::Multipass => {
                     let p = fb.multipass(start)?;
                     named.extend([
@@ -584,6 +614,10 @@ impl GpuRenderer {
                     (f, f != start && (enabled & passes::ENABLE_PAPER) != 0)
                 }
             };
+            for (i, pass) in custom.iter().enumerate() {
+                last = fb.custom(last, pass, i)?;
+                named.push(("custom", last));
+            }
             let out = fb.output(last, paper_ran)?;
             Ok::<_, GpuError>((named, out))
         })();
@@ -611,6 +645,9 @@ impl GpuRenderer {
                     images.push(("geometry.position".into(), p));
                     images.push(("geometry.depth".into(), d));
                 }
+                if let (true, Some(o)) = (object.is_some(), self.graph.object.clone()) {
+                    images.push(("geometry.object".into(), o));
+                }
             }
             for (name, hnd) in &named[1..] {
                 images.push((name.to_string(), self.graph.image(*hnd)));
@@ -626,9 +663,6 @@ impl GpuRenderer {
             Ok(m) => m,
             Err(e) => return Err(frame_error(&self.ctx, oom, scope, e)),
         };
-                if let (true, Some(o)) = (object.is_some(), self.graph.object.clone()) {
-                    images.push(("geometry.object".into(), o));
-                }
         let mut all: Vec<&Pending> = vec![&out_pending];
         all.extend(pending.iter().map(|(_, p)| p));
         let bytes = match readback::map_all(&device, &all) {
@@ -735,24 +769,6 @@ impl GpuRenderer {
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<PassBuffer, GpuError> {
-        let (w, h) = (input.width, input.height);
-        self.check_size(w, h)?;
-        if let Some(wb) = wobbled {
-            if (wb.width, wb.height) != (w, h) {
-                return Err(GpuError::InvalidInput(format!(
-                    "wobbled image is {}×{}, input {w}×{h}",
-                    wb.width, wb.height
-                )));
-            }
-        }
-        let dev = self.ctx.device.clone();
-        let queue = self.ctx.queue.clone();
-        let tex = self
-            .textures
-            .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
-        let post = PostParams::<f32>::new(params);
-        let enabled = passes::enabled_bits(&post);
-    ) -> Result<PassBuffer, GpuError> {
         self.run_pass_with(pass, input, wobbled, None, params, textures)
     }
 
@@ -785,8 +801,8 @@ impl GpuRenderer {
         object: Option<(&Image<[f32; 4]>, &inkwash_math::pigment::ObjectFrame<f32>)>,
         params: &Params,
         textures: &ProceduralTextures,
-        self.write_post_uniforms(&post, enabled);
-        self.pipes.set_texture_scale(post.texture_scale);
+    ) -> Result<PassBuffer, GpuError> {
+        let (w, h) = (input.width, input.height);
         if let Some((o, _)) = object {
             if (o.width, o.height) != (w, h) || o.data.len() != w as usize * h as usize {
                 return Err(GpuError::InvalidInput(format!(
@@ -795,6 +811,24 @@ impl GpuRenderer {
                 )));
             }
         }
+        self.check_size(w, h)?;
+        if let Some(wb) = wobbled {
+            if (wb.width, wb.height) != (w, h) {
+                return Err(GpuError::InvalidInput(format!(
+                    "wobbled image is {}×{}, input {w}×{h}",
+                    wb.width, wb.height
+                )));
+            }
+        }
+        let dev = self.ctx.device.clone();
+        let queue = self.ctx.queue.clone();
+        let tex = self
+            .textures
+            .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
+        let post = PostParams::<f32>::new(params);
+        let enabled = passes::enabled_bits(&post);
+        self.write_post_uniforms(&post, enabled);
+        self.pipes.set_texture_scale(post.texture_scale);
         let fused_compute = pass == PostPass::Fused && self.fused_compute;
         if fused_compute {
             queue.write_buffer(
@@ -808,24 +842,6 @@ impl GpuRenderer {
         }
         let src = GpuImage::upload_rgb32(&dev, &queue, "pass input", input);
         let wob = wobbled.map(|wb| GpuImage::upload_rgb32(&dev, &queue, "pass wobbled", wb));
-        let fmt = self.opts.intermediate_format.wgpu();
-        let usage = if fused_compute {
-            crate::resources::STORAGE_TARGET_USAGE
-        } else {
-            crate::resources::TARGET_USAGE
-        };
-        let dst = GpuImage::new(&dev, pass.name(), w, h, fmt, usage);
-        let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
-        self.rec.begin();
-        let pipes = &mut self.pipes;
-        let ubo = &self.post_ubo;
-        let wv = wob.as_ref().map_or(&src.view, |i| &i.view);
-        let split = (pass == PostPass::Fused && !fused_compute)
-            .then_some(self.fused_split)
-            .flatten()
-            .map(|f| (f, enabled & passes::ENABLE_WOBBLE != 0));
-        if let Some((split_format, wobble_on)) = split {
-            // The split fused kernel, as the graph runs it.
         let obj = match object {
             Some((o, f)) => {
                 let img = GpuImage::new(
@@ -852,6 +868,24 @@ impl GpuRenderer {
         };
         let object_space = object.is_some();
         let object_ubo = &self.object_ubo;
+        let fmt = self.opts.intermediate_format.wgpu();
+        let usage = if fused_compute {
+            crate::resources::STORAGE_TARGET_USAGE
+        } else {
+            crate::resources::TARGET_USAGE
+        };
+        let dst = GpuImage::new(&dev, pass.name(), w, h, fmt, usage);
+        let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
+        self.rec.begin();
+        let pipes = &mut self.pipes;
+        let ubo = &self.post_ubo;
+        let wv = wob.as_ref().map_or(&src.view, |i| &i.view);
+        let split = (pass == PostPass::Fused && !fused_compute)
+            .then_some(self.fused_split)
+            .flatten()
+            .map(|f| (f, enabled & passes::ENABLE_WOBBLE != 0));
+        if let Some((split_format, wobble_on)) = split {
+            // The split fused kernel, as the graph runs it.
             let full = Some([0, 0, w, h]);
             let wimg = GpuImage::target(&dev, "pass fused wobble", w, h, split_format.wgpu());
             let iimg = GpuImage::target(&dev, "pass fused intensity", w, h, wgpu::TextureFormat::Rgba8Unorm);
