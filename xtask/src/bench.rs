@@ -701,15 +701,22 @@ pub fn run(opts: &Options) -> Result<Report> {
         .min_by(|a, b| a.timing.post_ratio().total_cmp(&b.timing.post_ratio()))
         .context("no rows")?;
     let default = rows.iter().find(|r| r.default).context("no default row")?;
+    // The fastest row whose error is within target 4's bound (the 4-neighbour edge measure
+    // is an approximation far outside it).
+    let fastest_exact = rows
+        .iter()
+        .filter(|r| r.error.max_unambiguous_lsb <= 1.0)
+        .min_by(|a, b| a.timing.post_ratio().total_cmp(&b.timing.post_ratio()));
     targets.push(Target::bounded(
         "1",
         "watercolour post passes at 1920×1080 ≤ 3× copy floor (fastest variant)",
         format!(
-            "fastest {}: {:.2}× ({:.1} ms, floor {:.1} ms); default {}: {:.2}× ({:.1} ms, floor {:.1} ms); output conversion excluded ({:.2}× / {:.2}×)",
+            "fastest {}: {:.2}× ({:.1} ms, floor {:.1} ms); fastest within 1 LSB {}; default {}: {:.2}× ({:.1} ms, floor {:.1} ms); output conversion excluded ({:.2}× / {:.2}×)",
             fastest.key,
             fastest.timing.post_ratio(),
             fastest.timing.post_ms,
             fastest.timing.floor_ms,
+            fastest_exact.map_or("none".to_string(), |r| format!("{}: {:.2}×", r.key, r.timing.post_ratio())),
             default.key,
             default.timing.post_ratio(),
             default.timing.post_ms,
