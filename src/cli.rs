@@ -164,7 +164,7 @@ pub struct EffectArgs {
     /// TOML preset with any of the parameters below (keys are the flag names with `_`).
     #[arg(long, value_name = "PATH.toml")]
     pub preset: Option<PathBuf>,
-    /// Paint colour R,G,B in [0,1] (ink colour in the ink style).
+    /// Paint colour R,G,B in [0, 1] (ink colour in the ink style).
     #[arg(long, value_name = "R,G,B", value_parser = parse_vec3)]
     pub color: Option<[f32; 3]>,
     /// Light direction X,Y,Z in view space (x right, y up, z towards the viewer).

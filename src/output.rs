@@ -65,7 +65,7 @@ fn write_atomic_with(
 /// An intermediate buffer, in float, as the pipeline produced it.
 #[derive(Clone, Debug)]
 pub enum Buffer {
-    /// RGB in [0,1] (colours; normals encoded as `n·0.5 + 0.5`).
+    /// RGB in \[0,1\] (colours; normals encoded as `n·0.5 + 0.5`).
     Rgb(Image<[f32; 3]>),
     /// One channel (depth).
     Grey(Image<f32>),
@@ -168,7 +168,7 @@ impl DumpFormat {
     }
 }
 
-/// An RGB float image in [0,1] as 8-bit RGB (round to nearest, NaN → 0).
+/// An RGB float image in \[0,1\] as 8-bit RGB (round to nearest, NaN → 0).
 pub fn rgb8(img: &Image<[f32; 3]>) -> image::DynamicImage {
     let data = img.data.iter().flat_map(|c| c.map(to_unorm8)).collect();
     image::DynamicImage::ImageRgb8(
@@ -176,7 +176,7 @@ pub fn rgb8(img: &Image<[f32; 3]>) -> image::DynamicImage {
     )
 }
 
-/// A grey float image in [0,1] as 8-bit grey.
+/// A grey float image in \[0,1\] as 8-bit grey.
 pub fn grey8(img: &Image<f32>) -> image::DynamicImage {
     let data = img.data.iter().map(|&v| to_unorm8(v)).collect();
     image::DynamicImage::ImageLuma8(

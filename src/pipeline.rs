@@ -226,7 +226,7 @@ impl Engine {
         }
     }
 
-    /// Applies the post passes to `input` (RGB in [0,1]).
+    /// Applies the post passes to `input` (RGB in \[0,1\]).
     pub fn stylize(
         &mut self,
         input: &Image<[f32; 3]>,

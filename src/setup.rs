@@ -353,7 +353,7 @@ pub fn normal_texture(img: &image::DynamicImage) -> Image<[u8; 4]> {
     }
 }
 
-/// A colour image from any image: RGB in [0,1] (8-bit values / 255, no sRGB decode; alpha
+/// A colour image from any image: RGB in \[0,1\] (8-bit values / 255, no sRGB decode; alpha
 /// ignored).
 pub fn color_image(img: &image::DynamicImage) -> Image<[f32; 3]> {
     let rgb = img.to_rgb8();
@@ -374,7 +374,7 @@ pub fn read_normal_texture(path: &Path) -> Result<Image<[u8; 4]>> {
     Ok(normal_texture(&read_image(path)?))
 }
 
-/// Reads a colour image as RGB in [0,1] (bytes / 255, no sRGB decode).
+/// Reads a colour image as RGB in \[0,1\] (bytes / 255, no sRGB decode).
 pub fn read_color_image(path: &Path) -> Result<Image<[f32; 3]>> {
     Ok(color_image(&read_image(path)?))
 }

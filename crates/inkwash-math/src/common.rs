@@ -6,7 +6,7 @@
 //!
 //! # Conventions (exact; the GPU is tested against them)
 //!
-//! - Colours are RGB in [0,1]: stored 8-bit values divided by 255. No sRGB decode anywhere.
+//! - Colours are RGB in \[0,1\]: stored 8-bit values divided by 255. No sRGB decode anywhere.
 //! - Pixel `(x, y)` of a `W×H` image, row 0 at the top, has its centre at texel-space
 //!   position `q = (x + 0.5, y + 0.5)` and `uv = q / (W, H)`.
 //! - Bilinear sampling at texel-space position `q` (equivalently at `uv = q / size`):
@@ -40,7 +40,7 @@ pub fn is_nan<F: Float>(x: F) -> bool {
     x.is_nan()
 }
 
-/// Clamps to [0,1]; NaN becomes 0. `+Inf` → 1, `−Inf` → 0.
+/// Clamps to \[0,1\]; NaN becomes 0. `+Inf` → 1, `−Inf` → 0.
 ///
 /// WGSL twin: `clamp01`.
 #[inline]
@@ -108,7 +108,7 @@ pub fn normalize_or<F: Float>(v: [F; 3], fallback: [F; 3]) -> [F; 3] {
     }
 }
 
-/// Pixel intensity `I = (r + g + b) / 3` (DESIGN.md §3), of the colour clamped to [0,1]
+/// Pixel intensity `I = (r + g + b) / 3` (DESIGN.md §3), of the colour clamped to \[0,1\]
 /// (NaN channels count as 0).
 ///
 /// WGSL twin: `intensity`.
@@ -124,7 +124,7 @@ pub fn intensity<F: Float>(c: [F; 3]) -> F {
 /// - `d = 1` is the identity; `d > 1` darkens; `d < 1` lightens.
 /// - `c = 0` and `c = 1` are fixed points for every `d`.
 /// - Decreasing in `d` for `c` in (0,1).
-/// - Defined for any input: `c` is first clamped to [0,1] (NaN → 0, so NaN colour gives 0);
+/// - Defined for any input: `c` is first clamped to \[0,1\] (NaN → 0, so NaN colour gives 0);
 ///   `d` is clamped to `±PARAM_LIMIT` (NaN → 1, so NaN density is the identity). The output
 ///   is never NaN or Inf.
 ///
@@ -144,7 +144,7 @@ pub fn darken3<F: Float>(c: [F; 3], d: F) -> [F; 3] {
 
 /// Eq. 3.2, pigment density from a grey texture value: `d = 1 + β · (I − 0.5)`.
 ///
-/// `β = 0` gives `d = 1` (so [`darken`] is the identity). `i` is clamped to [0,1] (NaN → 0.5,
+/// `β = 0` gives `d = 1` (so [`darken`] is the identity). `i` is clamped to \[0,1\] (NaN → 0.5,
 /// the neutral value); `β` is clamped to `±PARAM_LIMIT` (NaN → 0). Never NaN or Inf.
 ///
 /// WGSL twin: `density`.

@@ -12,7 +12,7 @@ use crate::post::PostParams;
 /// the mean of the 8 values `|I_n − I_centre|`.
 ///
 /// Computed as the sum over all 9 (the centre adds exactly 0) divided by 8, in row-major
-/// order. Inputs are clamped to [0,1] (NaN → 0). WGSL twin: `edge_measure`.
+/// order. Inputs are clamped to \[0,1\] (NaN → 0). WGSL twin: `edge_measure`.
 #[inline]
 pub fn edge_measure<F: Float>(i: [[F; 3]; 3]) -> F {
     let centre = clamp01(i[1][1]);

@@ -49,7 +49,7 @@ pub fn cel<F: Float>(n_dot_l: F, base: [F; 3], thresholds: [F; 3], scales: [F; 4
 ///
 /// `n_dot_v` is `dot(normalize(N), normalize(V))` with V towards the eye, so it is 0 at the
 /// silhouette. `silhouette_width` is clamped below at 1e-6 (NaN → 1e-6); `ink_darkness` and
-/// the inputs are clamped to [0,1] (NaN → 0). Never NaN out.
+/// the inputs are clamped to \[0,1\] (NaN → 0). Never NaN out.
 ///
 /// WGSL twin: `ink` in `shaders/geometry.wgsl`.
 #[inline]

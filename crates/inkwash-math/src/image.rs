@@ -1,7 +1,7 @@
 //! A plain row-major image container shared by every CPU pass.
 //!
 //! Row 0 is the top of the image; pixel `(x, y)` lives at `data[y * width + x]`.
-//! The texel type is usually `[F; 3]` (an RGB colour in [0,1]), `F` (a grey layer) or
+//! The texel type is usually `[F; 3]` (an RGB colour in \[0,1\]), `F` (a grey layer) or
 //! `u8` / `[u8; 4]` (texture bytes exactly as uploaded to the GPU).
 
 /// A `width × height` image of texels of type `T`, row 0 at the top.

@@ -11,9 +11,9 @@ use crate::post::PostParams;
 
 /// Paper lighting of one colour:
 /// `c · (1 − s + s · max(dot(normalize(l_paper), normalize(2·n_rgb − 1)), 0))`, clamped to
-/// [0,1].
+/// \[0,1\].
 ///
-/// `n_rgb` is the normal map texel in [0,1]³; `l_paper` must already be normalised
+/// `n_rgb` is the normal map texel in \[0,1\]³; `l_paper` must already be normalised
 /// ([`PostParams::new`]). A zero or NaN decoded normal becomes (0,0,1), so flat paper gives
 /// diffuse 1 under the default light and white stays white. `s = 0` is the identity, `s = 1`
 /// the seed's form; `s` is clamped to `±PARAM_LIMIT` (NaN → 0). NaN colour channels

@@ -38,7 +38,7 @@ impl Style {
 /// them to its float type.
 ///
 /// Directions (`light`, `paper_light`) are in view space: x right, y up, z towards the
-/// viewer. Colours are RGB in [0,1].
+/// viewer. Colours are RGB in \[0,1\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
     /// Shading style of the geometry pass.

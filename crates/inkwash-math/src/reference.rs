@@ -23,7 +23,7 @@ pub struct Textures<F> {
     pub paper: Image<F>,
     /// Grey Perlin turbulence.
     pub turbulence: Image<F>,
-    /// Paper normal map, rgb in [0,1].
+    /// Paper normal map, rgb in \[0,1\].
     pub normals: Image<[F; 3]>,
 }
 
@@ -59,7 +59,7 @@ pub struct PostImages<F> {
     pub edge: Image<[F; 3]>,
     /// After turbulence and dispersion.
     pub pigment: Image<[F; 3]>,
-    /// After paper lighting, clamped to [0,1]: the final image.
+    /// After paper lighting, clamped to \[0,1\]: the final image.
     pub paper: Image<[F; 3]>,
     /// Names of the passes that were skipped because their parameters are the identity.
     pub skipped: Vec<&'static str>,
@@ -67,7 +67,7 @@ pub struct PostImages<F> {
 
 /// Runs the post chain on a colour image (the geometry pass's output, or a `stylize` input):
 /// wobble → edge darkening (on the wobbled image) → turbulence → dispersion → paper
-/// lighting, then a final clamp to [0,1].
+/// lighting, then a final clamp to \[0,1\].
 ///
 /// The pigment noise is in screen space here (an image has no object-space positions; a
 /// `stylize` with `pigment_space = object` is the screen form). See [`post_process_with`].
@@ -155,7 +155,7 @@ pub fn render<F: Float>(tris: Triangles<'_>, raster: &RasterParams, params: &Par
     Frame { gbuffer, geometry, post }
 }
 
-/// Converts a colour in [0,1] to 8-bit with round-to-nearest: `floor(clamp(c)·255 + 0.5)`,
+/// Converts a colour in \[0,1\] to 8-bit with round-to-nearest: `floor(clamp(c)·255 + 0.5)`,
 /// the Vulkan unorm conversion rule.
 #[inline]
 pub fn to_unorm8<F: Float>(c: F) -> u8 {

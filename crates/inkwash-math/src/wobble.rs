@@ -9,7 +9,7 @@ use crate::post::PostParams;
 
 /// The wobble displacement in uv units: `paper·D`, or `(paper − 0.5)·D` when `centred`.
 ///
-/// `paper` is clamped to [0,1] (NaN → 0) and `d` to `±PARAM_LIMIT` (NaN → 0), so the
+/// `paper` is clamped to \[0,1\] (NaN → 0) and `d` to `±PARAM_LIMIT` (NaN → 0), so the
 /// result is finite. WGSL twin: `wobble_offset`.
 #[inline]
 pub fn wobble_offset<F: Float>(paper: F, d: F, centred: bool) -> F {
