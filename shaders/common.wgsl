@@ -280,12 +280,6 @@ fn wobble_offset(paper: f32, d: f32, centred: bool) -> f32 {
     return g * clamp_param(d, 0.0);
 }
 
-// wobbleUV = uv + paper·D (the same scalar offset on both components).
-fn wobble_uv(uv: vec2<f32>, paper: f32, d: f32, centred: bool) -> vec2<f32> {
-    let o = wobble_offset(paper, d, centred);
-    return vec2<f32>(uv.x + o, uv.y + o);
-}
-
 // One output pixel of the wobble pass: the paper grain at q / texture_scale gives the
 // offset, and the colour is sampled with clamp-to-edge at q + offset·size.
 fn wobble_pixel(input: texture_2d<f32>, paper: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {

@@ -1,5 +1,5 @@
 // wobble.wgsl: paper wobble, the colour image resampled at uv + paper(uv)·D.
-// Mirror of `inkwash_math::wobble::wobble_pixel`; the math (`wobble_offset`, `wobble_uv`,
+// Mirror of `inkwash_math::wobble::wobble_pixel`; the math (`wobble_offset`,
 // `wobble_pixel`) lives in common.wgsl so the fused pass shares it.
 // Rust side: `inkwash_gpu::passes::wobble`.
 

@@ -87,6 +87,8 @@ pub struct Mutant {
     pub function: String,
     /// The source line, trimmed.
     pub source_line: String,
+    /// Byte offset of the mutated text in `source_line`.
+    pub line_offset: usize,
 }
 
 impl Mutant {
@@ -179,8 +181,10 @@ fn tokens(src: &str) -> Vec<(usize, usize, Tok)> {
             out.push((s, i, Tok::Num(src[s..i].to_string())));
         } else {
             let two = if i + 1 < b.len() { &src[i..i + 2] } else { "" };
-            let len = if ["<=", ">=", "==", "!=", "&&", "||", "->", "++", "--", "<<", ">>", "+=", "-=", "*=", "/="]
-                .contains(&two)
+            let len = if [
+                "<=", ">=", "==", "!=", "&&", "||", "->", "++", "--", "<<", ">>", "+=", "-=", "*=", "/=",
+            ]
+            .contains(&two)
             {
                 2
             } else {
@@ -211,7 +215,16 @@ const GENERIC: &[&str] = &[
 ];
 
 /// Functions whose call "drops a clamp" when replaced by its first argument.
-const CLAMPS: &[&str] = &["clamp", "clamp01", "clamp01_3", "clamp_param", "min_", "max_", "min", "max"];
+const CLAMPS: &[&str] = &[
+    "clamp",
+    "clamp01",
+    "clamp01_3",
+    "clamp_param",
+    "min_",
+    "max_",
+    "min",
+    "max",
+];
 
 fn line_col(src: &str, at: usize) -> (usize, usize) {
     let before = &src[..at];
@@ -221,7 +234,11 @@ fn line_col(src: &str, at: usize) -> (usize, usize) {
 }
 
 fn nudge(num: &str) -> Option<String> {
-    let suffix: String = num.chars().rev().take_while(|c| matches!(c, 'u' | 'i' | 'f' | 'h')).collect();
+    let suffix: String = num
+        .chars()
+        .rev()
+        .take_while(|c| matches!(c, 'u' | 'i' | 'f' | 'h'))
+        .collect();
     let body = &num[..num.len() - suffix.len()];
     let is_hex = body.starts_with("0x") || body.starts_with("0X");
     let is_float = !is_hex && (body.contains('.') || body.contains('e') || body.contains('E') || suffix == "f");
@@ -341,7 +358,11 @@ pub fn mutants_of(file: &str, src: &str) -> Vec<Mutant> {
     };
     let mut push = |start: usize, end: usize, replacement: String, op: Operator, k: usize| {
         let (line, column) = line_col(src, start);
-        let source_line = src.lines().nth(line - 1).unwrap_or("").trim().to_string();
+        let raw = src.lines().nth(line - 1).unwrap_or("");
+        let source_line = raw.trim().to_string();
+        let line_start = src[..start].rfind('\n').map_or(0, |i| i + 1);
+        let lead = raw.len() - raw.trim_start().len();
+        let line_offset = (start - line_start).saturating_sub(lead);
         out.push(Mutant {
             file: file.to_string(),
             start,
@@ -353,6 +374,7 @@ pub fn mutants_of(file: &str, src: &str) -> Vec<Mutant> {
             column,
             function: function[k].clone(),
             source_line,
+            line_offset,
         });
     };
     for k in 0..n {
@@ -455,33 +477,111 @@ pub fn mutants(dir: &Path) -> Result<Vec<Mutant>> {
 }
 
 /// A survivor known to be an equivalent mutant: no output of the pipeline can change.
-/// Matched by file, enclosing function, the trimmed source line, the original and the
-/// replacement (not by line number, so it survives edits elsewhere in the file).
+/// Matched by file, enclosing function, a span of the trimmed source line that covers the
+/// mutated text, the original and the replacement (not by line number, so it survives edits
+/// elsewhere in the file).
 pub struct Equivalent {
     /// The file.
     pub file: &'static str,
-    /// The enclosing function.
+    /// The enclosing function (empty = any).
     pub function: &'static str,
-    /// A substring of the trimmed source line.
-    pub line_contains: &'static str,
-    /// The original text (`*` = any).
+    /// A substring of the trimmed source line that contains the mutated text (empty = any).
+    pub at: &'static str,
+    /// The original text (empty = any).
     pub original: &'static str,
-    /// The replacement (`*` = any).
+    /// The replacement (empty = any).
     pub replacement: &'static str,
     /// Why it is equivalent.
     pub why: &'static str,
 }
 
+const fn eq(
+    file: &'static str,
+    function: &'static str,
+    at: &'static str,
+    original: &'static str,
+    replacement: &'static str,
+    why: &'static str,
+) -> Equivalent {
+    Equivalent {
+        file,
+        function,
+        at,
+        original,
+        replacement,
+        why,
+    }
+}
+
+const HOST_CLAMPED: &str = "the parameter is already clamped to ±PARAM_LIMIT (NaN replaced) on the host by PostParams::new, whose values are uploaded as they are";
+const INTENSITIES: &str = "every caller passes intensities, already in [0, 1] (intensity() clamps with clamp01_3; fs_after_wobble decodes them bit-exactly)";
+const MIRRORED: &str = "mirrors the 3×3 neighbourhood: the edge measure is symmetric, the same differences summed in another order (equal within rounding)";
+const LOOP_START: &str = "an extra first iteration at −2: wgpu's Restrict bounds checks keep its store inside the array, a later iteration overwrites it, its texture read is clamp-addressed";
+const EDGE_GUARD: &str = "(enabled & ENABLE_EDGE) is 0 or 2, so `!= 1u` is always true: the neighbourhood is also loaded when edge darkening is off, and then nothing reads it";
+const REPEAT_FIX: &str = "repeat_texel's second reduction and correction selects are reached only with an inexact f32 quotient (Vulkan allows 2.5 ULP); with correctly rounded division (lavapipe) r0 is already in [0, n). The CPU twin replays perturbed quotients (unit test repeat_texel_without_division_is_exact)";
+
 /// The known equivalent mutants (reviewed by hand; see the mutation section of the README).
-pub const EQUIVALENT: &[Equivalent] = &[];
+pub const EQUIVALENT: &[Equivalent] = &[
+    eq("common.wgsl", "clamp_param", "min_(max_(x, -PARAM_LIMIT), PARAM_LIMIT)", "", "",
+        "every argument is already within ±PARAM_LIMIT: D, d, β, s are clamped on the host (PostParams::new), darken's d is edge_density or density(), |1 + β(I − ½)| ≤ ½·10³⁰ + 1"),
+    eq("common.wgsl", "darken", "clamp_param(d, 1.0)", "", "",
+        "d is the host-clamped edge_density or a density() (finite, |d| ≤ ½·10³⁰ + 1): neither the clamp nor its NaN value is ever used"),
+    eq("common.wgsl", "density", "clamp_param(beta, 0.0)", "", "", HOST_CLAMPED),
+    eq("common.wgsl", "wobble_offset", "clamp_param(d, 0.0)", "clamp_param(d, 0.0)", "", HOST_CLAMPED),
+    eq("common.wgsl", "wobble_offset", "clamp_param(d, 0.0)", "0.0", "", HOST_CLAMPED),
+    eq("common.wgsl", "paper_light", "clamp_param(s, 0.0)", "", "", HOST_CLAMPED),
+    eq("common.wgsl", "edge_measure", "clamp01(n[1][1])", "clamp01(n[1][1])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[0][1])", "clamp01(n[0][1])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[1][0])", "clamp01(n[1][0])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[1][2])", "clamp01(n[1][2])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[2][1])", "clamp01(n[2][1])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[row][col])", "clamp01(n[row][col])", "", INTENSITIES),
+    eq("common.wgsl", "bilinear_clamp", "vec2<f32>(-1.0, -1.0)", "1.0", "",
+        "lower bound −1 → −1.001: for p in [−1.001, −1) both taps clamp to texel 0 and lerp(t, t, f) is t (NaN for a non-finite t), as at p = −1"),
+    eq("common.wgsl", "repeat_texel", "r0 - i32", "-", "+", REPEAT_FIX),
+    eq("common.wgsl", "repeat_texel", "(f32(r0) / f32(m))) * m", "*", "/", REPEAT_FIX),
+    eq("common.wgsl", "repeat_texel", "select(r1, r1 + m, r1 < 0)", "", "", REPEAT_FIX),
+    eq("common.wgsl", "repeat_texel", "r2 - m", "-", "+", REPEAT_FIX),
+    eq("common.wgsl", "repeat_texel", "r2 >= m", ">=", ">", REPEAT_FIX),
+    eq("common.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-", MIRRORED),
+    eq("common.wgsl", "edge_pixel", "i32(pix.y) + dy", "+", "-", MIRRORED),
+    eq("common.wgsl", "edge_pixel", "var dy = -1", "1", "2", LOOP_START),
+    eq("common.wgsl", "edge_pixel", "var dx = -1", "1", "2", LOOP_START),
+    eq("common.wgsl", "finish_output", "vec4<f32>(clamp01_3(c), 1.0)", "1.0", "",
+        "DIRECT_OUTPUT pipelines render only into the Rgba8Unorm output, which stores 1.001 as 1"),
+    eq("copy.wgsl", "fs_output", "vec4<f32>(clamp01_3(c), 1.0)", "1.0", "",
+        "fs_output renders only into the Rgba8Unorm output, which stores 1.001 as 1"),
+    eq("copy.wgsl", "fs_copy", "", "", "", "fs_copy is the benchmarks' copy floor: only timed, its output is never read"),
+    eq("wobble.wgsl", "fs_with_intensity", "vec4<f32>(w, 1.0)", "1.0", "",
+        "the split kernel's internal wobbled image: fs_after_wobble reads only its rgb"),
+    eq("fused.wgsl", "", "(params.enabled & ENABLE_EDGE) != 0u", "0u", "1u", EDGE_GUARD),
+    eq("fused_compute.wgsl", "", "(params.enabled & ENABLE_EDGE) != 0u", "0u", "1u", EDGE_GUARD),
+    eq("fused.wgsl", "", "i32(pix.x) + dx", "+", "-", MIRRORED),
+    eq("fused.wgsl", "", "i32(pix.y) + dy", "+", "-", MIRRORED),
+    eq("fused.wgsl", "", "var dy = -1", "1", "2", LOOP_START),
+    eq("fused.wgsl", "", "var dx = -1", "1", "2", LOOP_START),
+];
+
+fn covers(line: &str, at: &str, offset: usize, len: usize) -> bool {
+    if at.is_empty() {
+        return true;
+    }
+    line.match_indices(at)
+        .any(|(p, _)| p <= offset && offset + len <= p + at.len())
+}
+
+/// Why `m` is a known equivalent mutant (its [`EQUIVALENT`] entry), if it is one.
+pub fn equivalence(m: &Mutant) -> Option<&'static str> {
+    equivalent(m).map(|e| e.why)
+}
 
 fn equivalent(m: &Mutant) -> Option<&'static Equivalent> {
     EQUIVALENT.iter().find(|e| {
         e.file == m.file
-            && e.function == m.function
-            && m.source_line.contains(e.line_contains)
-            && (e.original == "*" || e.original == m.original)
-            && (e.replacement == "*" || e.replacement == m.replacement)
+            && (e.function.is_empty() || e.function == m.function)
+            && covers(&m.source_line, e.at, m.line_offset, m.original.len())
+            && (e.original.is_empty() || e.original == m.original)
+            && (e.replacement.is_empty() || e.replacement == m.replacement)
     })
 }
 
@@ -592,7 +692,12 @@ impl Report {
     pub fn summary(&self) -> String {
         let mut s = String::new();
         let n = self.results.len();
-        let _ = writeln!(s, "mutate: {n} mutants run (of {} generated) in {:.0} s", self.generated, self.elapsed.as_secs_f64());
+        let _ = writeln!(
+            s,
+            "mutate: {n} mutants run (of {} generated) in {:.0} s",
+            self.generated,
+            self.elapsed.as_secs_f64()
+        );
         let by = |f: &dyn Fn(&Verdict) -> bool| self.count(f);
         let _ = writeln!(
             s,
@@ -604,8 +709,18 @@ impl Report {
             "  killed by golden:    {}",
             by(&|v| matches!(v, Verdict::KilledByGolden(_)))
         );
-        let _ = writeln!(s, "  killed by validate:  {} (do not compile)", self.killed_by_validate());
-        let _ = writeln!(s, "  survived:            {} ({} equivalent, {} missing a test)", self.equivalent() + self.missing(), self.equivalent(), self.missing());
+        let _ = writeln!(
+            s,
+            "  killed by validate:  {} (do not compile)",
+            self.killed_by_validate()
+        );
+        let _ = writeln!(
+            s,
+            "  survived:            {} ({} equivalent, {} missing a test)",
+            self.equivalent() + self.missing(),
+            self.equivalent(),
+            self.missing()
+        );
         if self.errors() > 0 {
             let _ = writeln!(s, "  errors:              {}", self.errors());
         }
@@ -784,7 +899,8 @@ pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
             .find(|(f, _)| *f == m.file)
             .map(|(_, s)| s.clone())
             .unwrap_or_default();
-        std::fs::write(dir.join(&m.file), m.apply(&src)).with_context(|| format!("writing the mutant of {}", m.file))?;
+        std::fs::write(dir.join(&m.file), m.apply(&src))
+            .with_context(|| format!("writing the mutant of {}", m.file))?;
         let verdict = judge(&m, &dir, &ctx, opts);
         std::fs::write(dir.join(&m.file), &src).with_context(|| format!("restoring {}", m.file))?;
         let dt = t.elapsed();
@@ -797,7 +913,12 @@ pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
                 Verdict::Survived(None) => "SURVIVED".to_string(),
                 Verdict::Error(e) => format!("ERROR {e}"),
             };
-            eprintln!("mutant {}/{total} {}: {v} [{:.1} s]", i + 1, m.describe(), dt.as_secs_f64());
+            eprintln!(
+                "mutant {}/{total} {}: {v} [{:.1} s]",
+                i + 1,
+                m.describe(),
+                dt.as_secs_f64()
+            );
         }
         results.push((m, verdict, dt));
     }

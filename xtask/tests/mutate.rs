@@ -19,7 +19,10 @@ fn f(a: f32, b: f32) -> vec2<f32> {\n\
 #[test]
 fn mutants_are_the_listed_edits_outside_comments_attributes_and_types() {
     let ms = mutate::mutants_of("x.wgsl", SNIPPET);
-    let d: Vec<String> = ms.iter().map(|m| format!("{} {} {}", m.op.name(), m.original, m.replacement)).collect();
+    let d: Vec<String> = ms
+        .iter()
+        .map(|m| format!("{} {} {}", m.op.name(), m.original, m.replacement))
+        .collect();
     for want in [
         "arith * /",
         "arith + -",
@@ -37,24 +40,43 @@ fn mutants_are_the_listed_edits_outside_comments_attributes_and_types() {
     }
     // Unary minus is not an operator flip; attributes and type brackets are left alone.
     assert!(!ms.iter().any(|m| m.line == 1), "comment mutated: {d:#?}");
-    assert!(!ms.iter().any(|m| m.line == 2), "attribute or binding type mutated: {d:#?}");
+    assert!(
+        !ms.iter().any(|m| m.line == 2),
+        "attribute or binding type mutated: {d:#?}"
+    );
     assert!(!ms.iter().any(|m| m.line == 3), "array type mutated: {d:#?}");
-    assert!(!ms.iter().any(|m| m.original == "-" && m.op == Operator::Arith), "{d:#?}");
+    assert!(
+        !ms.iter().any(|m| m.original == "-" && m.op == Operator::Arith),
+        "{d:#?}"
+    );
     // Clamps dropped: clamp01(x) → (x), max_(a, b) → (a).
     let clamps: Vec<&mutate::Mutant> = ms.iter().filter(|m| m.op == Operator::Clamp).collect();
     assert_eq!(clamps.len(), 2, "{d:#?}");
     assert_eq!(clamps[0].replacement, "(a * b + 0.5)");
     assert_eq!(clamps[1].replacement, "(a)");
-    assert!(ms.iter().all(|m| m.function == "f"), "{:?}", ms.iter().map(|m| &m.function).collect::<Vec<_>>());
+    assert!(
+        ms.iter().all(|m| m.function == "f"),
+        "{:?}",
+        ms.iter().map(|m| &m.function).collect::<Vec<_>>()
+    );
     // Applying edits exactly the range.
-    let m = ms.iter().find(|m| m.op == Operator::Arith && m.original == "*").unwrap();
+    let m = ms
+        .iter()
+        .find(|m| m.op == Operator::Arith && m.original == "*")
+        .unwrap();
     assert!(m.apply(SNIPPET).contains("clamp01(a / b + 0.5)"));
 }
 
 #[test]
 fn every_shader_has_mutants_of_every_kind() {
     let all = mutate::mutants(&xtask::paths::root().join("shaders")).unwrap();
-    for op in [Operator::Arith, Operator::Compare, Operator::Boundary, Operator::Literal, Operator::Clamp] {
+    for op in [
+        Operator::Arith,
+        Operator::Compare,
+        Operator::Boundary,
+        Operator::Literal,
+        Operator::Clamp,
+    ] {
         assert!(all.iter().any(|m| m.op == op), "no {} mutant", op.name());
     }
     assert!(all.len() > 100, "{} mutants", all.len());
@@ -97,9 +119,57 @@ fn verdicts_and_the_tree_is_never_mutated() {
     let report = mutate::run_mutants(&opts, vec![flip, broken]).unwrap();
     assert_eq!(hash_shaders(), before, "shaders/ changed during a mutation run");
     eprintln!("{}", report.summary());
-    assert!(matches!(report.results[0].1, Verdict::KilledByProp(_)), "{:?}", report.results[0].1);
-    assert!(matches!(report.results[1].1, Verdict::KilledByValidate(_)), "{:?}", report.results[1].1);
+    assert!(
+        matches!(report.results[0].1, Verdict::KilledByProp(_)),
+        "{:?}",
+        report.results[0].1
+    );
+    assert!(
+        matches!(report.results[1].1, Verdict::KilledByValidate(_)),
+        "{:?}",
+        report.results[1].1
+    );
     assert_eq!(report.killed_by_validate(), 1);
     assert_eq!(report.killed_by_tests(), 1);
-    assert!(report.summary().contains("mutation score: 100.0%"), "{}", report.summary());
+    assert!(
+        report.summary().contains("mutation score: 100.0%"),
+        "{}",
+        report.summary()
+    );
+}
+
+/// The equivalent-mutant table matches the mutated token, not just the line: on
+/// `n[dy + 1][dx + 1] = … i32(pix.x) + dx …` only the neighbourhood offsets are excused, and
+/// a killable edit next to an excused one (`r2 >= m` → `<=`) is not.
+#[test]
+fn equivalents_match_the_mutated_token() {
+    let all = mutate::mutants(&xtask::paths::root().join("shaders")).unwrap();
+    let find = |file: &str, func: &str, line_has: &str, orig: &str, repl: &str| -> Vec<&mutate::Mutant> {
+        all.iter()
+            .filter(|m| {
+                m.file == file
+                    && m.function == func
+                    && m.source_line.contains(line_has)
+                    && m.original == orig
+                    && m.replacement == repl
+            })
+            .collect()
+    };
+    let loads = find("common.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-");
+    assert_eq!(loads.len(), 2, "{loads:?}");
+    assert!(loads.iter().all(|m| mutate::equivalence(m).is_some()));
+    let index = find("fused.wgsl", "fs_after_input", "n[dy + 1][dx + 1]", "+", "-");
+    assert!(index.len() >= 3, "{index:?}");
+    let excused = index.iter().filter(|m| mutate::equivalence(m).is_some()).count();
+    assert_eq!(excused, 2, "only the two load offsets are equivalent: {index:?}");
+    for m in find("common.wgsl", "repeat_texel", "r2 >= m", ">=", "<=") {
+        assert!(mutate::equivalence(m).is_none(), "{}", m.describe());
+    }
+    for m in find("common.wgsl", "repeat_texel", "r2 >= m", ">=", ">") {
+        assert!(mutate::equivalence(m).is_some(), "{}", m.describe());
+    }
+    // Every entry's reason is one line.
+    for e in mutate::EQUIVALENT {
+        assert!(!e.why.contains('\n') && !e.why.is_empty());
+    }
 }

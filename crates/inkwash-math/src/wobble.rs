@@ -22,8 +22,8 @@ pub fn wobble_offset<F: Float>(paper: F, d: F, centred: bool) -> F {
 /// `uv + (paper − 0.5)·D` when `centred`. `D = 0` is the identity. The same scalar offset is
 /// added to both components.
 ///
-/// WGSL twin: `wobble_uv` (the pass computes the same point in texel space, see
-/// [`wobble_pixel`]).
+/// WGSL twin: none of its own: `wobble_pixel` in `shaders/common.wgsl` computes the same
+/// point in texel space, `q + wobble_offset·size` (see [`wobble_pixel`]).
 #[inline]
 pub fn wobble_uv<F: Float>(uv: [F; 2], paper: F, d: F, centred: bool) -> [F; 2] {
     let o = wobble_offset(paper, d, centred);

@@ -97,7 +97,10 @@ pub fn image_of(w: u32, h: u32, float_format: bool) -> BoxedStrategy<Image<[f32;
         3 => (0usize..4).prop_map(Px::Palette),
         1 => colour(float_format).prop_map(Px::Own),
     ];
-    (proptest::collection::vec(colour(float_format), 1..=4), proptest::collection::vec(px, n))
+    (
+        proptest::collection::vec(colour(float_format), 1..=4),
+        proptest::collection::vec(px, n),
+    )
         .prop_map(move |(pal, pxs)| Image {
             width: w,
             height: h,
@@ -114,9 +117,7 @@ pub fn image_of(w: u32, h: u32, float_format: bool) -> BoxedStrategy<Image<[f32;
 
 /// An image of any [`size`].
 pub fn image(float_format: bool) -> BoxedStrategy<Image<[f32; 3]>> {
-    size()
-        .prop_flat_map(move |(w, h)| image_of(w, h, float_format))
-        .boxed()
+    size().prop_flat_map(move |(w, h)| image_of(w, h, float_format)).boxed()
 }
 
 fn texture_byte() -> BoxedStrategy<u8> {
@@ -285,18 +286,41 @@ pub fn post() -> BoxedStrategy<Post> {
         (wobble(), any::<bool>(), threshold(), density()),
         (beta(), beta(), strength(), direction(), texture_scale()),
     )
-        .prop_map(|((wobble, centred, threshold, density), (turbulence, dispersion, strength, light, scale))| Post {
-            wobble,
-            centred,
-            threshold,
-            density,
-            turbulence,
-            dispersion,
-            strength,
-            light,
-            scale,
-        })
+        .prop_map(
+            |((wobble, centred, threshold, density), (turbulence, dispersion, strength, light, scale))| Post {
+                wobble,
+                centred,
+                threshold,
+                density,
+                turbulence,
+                dispersion,
+                strength,
+                light,
+                scale,
+            },
+        )
         .boxed()
+}
+
+/// As [`near_measure`], for the 4-neighbour measure (`post::edge_measure4`).
+pub fn near_measure4(img: &Image<[f32; 3]>, i: usize, ulps: i32) -> f32 {
+    let (x, y) = ((i as u32) % img.width, (i as u32) / img.width);
+    let mut n = [[0f32; 3]; 3];
+    for dy in -1i32..=1 {
+        for dx in -1i32..=1 {
+            n[(dy + 1) as usize][(dx + 1) as usize] =
+                inkwash_math::intensity(img.load_clamped(x as i32 + dx, y as i32 + dy));
+        }
+    }
+    let mut m = super::post::edge_measure4(n);
+    for _ in 0..ulps.unsigned_abs() {
+        m = if ulps > 0 {
+            super::value::next_up32(m)
+        } else {
+            super::value::next_down32(m)
+        };
+    }
+    m
 }
 
 /// The f32 edge measure of pixel `i` of `img` (as the CPU mirror computes it), moved by

@@ -26,7 +26,7 @@ use proptest::sample::select;
 
 use super::codec::{Dec, Enc};
 use super::oracle::{clamp01, C3};
-use super::value::{V, U};
+use super::value::{U, V};
 use super::{Gpu, Mismatch, Texel};
 
 /// Relative error of the interpolated value of an attribute that is the same at every
@@ -105,7 +105,10 @@ impl GeoCase {
     /// The replay token.
     pub fn encode(&self) -> String {
         let mut e = Enc::default();
-        e.u8(IntermediateFormat::ALL.iter().position(|f| *f == self.format).unwrap_or(0) as u8);
+        e.u8(IntermediateFormat::ALL
+            .iter()
+            .position(|f| *f == self.format)
+            .unwrap_or(0) as u8);
         e.u32(self.width);
         e.u32(self.height);
         e.u32(self.positions.len() as u32);
@@ -151,7 +154,10 @@ impl GeoCase {
                 v.push(c);
             }
         }
-        for (w, h) in [(self.width.div_ceil(2), self.height), (self.width, self.height.div_ceil(2))] {
+        for (w, h) in [
+            (self.width.div_ceil(2), self.height),
+            (self.width, self.height.div_ceil(2)),
+        ] {
             if (w, h) != (self.width, self.height) {
                 v.push(GeoCase {
                     width: w,
@@ -240,6 +246,9 @@ struct Mesh {
     proj: DMat4,
     /// The first triangle's normal when it is flat (its N·L is a threshold candidate).
     flat_normal: Option<[f32; 3]>,
+    /// An axis-aligned quad ([`axis`]) and its normal: the light and thresholds are then
+    /// chosen so that N·L is exactly a threshold.
+    axis: Option<[f32; 3]>,
 }
 
 fn normal() -> BoxedStrategy<[f32; 3]> {
@@ -247,8 +256,10 @@ fn normal() -> BoxedStrategy<[f32; 3]> {
     prop_oneof![
         6 => dir.clone().prop_map(|(x, y, z)| [x, y, z]),
         1 => (dir, select(vec![1e-3f32, 1e3, 1e-20, 1e20])).prop_map(|((x, y, z), s)| [x * s, y * s, z * s]),
-        1 => Just([0.0f32; 3]),
+        2 => Just([0.0f32; 3]),
         1 => select(vec![[0.0f32, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]),
+        // |n|² = 1.0005·10³⁰, just above PARAM_LIMIT: normalize_or must fall back.
+        1 => Just([1.00025e15f32, 0.0, 0.0]),
     ]
     .boxed()
 }
@@ -271,6 +282,7 @@ fn soup() -> BoxedStrategy<Mesh> {
                 view: DMat4::IDENTITY,
                 proj: DMat4::IDENTITY,
                 flat_normal: None,
+                axis: None,
             };
             for (k, (ps, flat, ns)) in tris.into_iter().enumerate() {
                 for j in 0..3 {
@@ -305,9 +317,54 @@ fn primitive(aspect: f32) -> BoxedStrategy<Mesh> {
                 view: cam.view().as_dmat4(),
                 proj: cam.proj(aspect).as_dmat4(),
                 flat_normal: None,
+                axis: None,
             }
         })
         .boxed()
+}
+
+/// A quad filling the viewport (both windings, so culling leaves one) with one axis-aligned
+/// or zero normal. With an axis-aligned light, N·L (or, for the zero normal, L·fallback) is
+/// then exactly 0 or 1 on any conforming device where it is a sum of exact products.
+fn axis() -> BoxedStrategy<Mesh> {
+    // The zero normal and one whose |n|² = 1.0005·10³⁰ just exceeds PARAM_LIMIT take the
+    // fallback (0, 0, 1).
+    select(vec![
+        [1.0f32, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [-1.0, 0.0, 0.0],
+        [0.0; 3],
+        [0.0; 3],
+        [1.00025e15, 0.0, 0.0],
+    ])
+    .prop_map(|n| {
+        let q = [
+            [-1.0f32, -1.0, 0.5],
+            [1.0, -1.0, 0.5],
+            [1.0, 1.0, 0.5],
+            [-1.0, 1.0, 0.5],
+        ];
+        let tris: [[usize; 3]; 4] = [[0, 1, 2], [0, 2, 3], [0, 2, 1], [0, 3, 2]];
+        let mut m = Mesh {
+            positions: Vec::new(),
+            normals: Vec::new(),
+            indices: Vec::new(),
+            view: DMat4::IDENTITY,
+            proj: DMat4::IDENTITY,
+            flat_normal: None,
+            axis: Some(n),
+        };
+        for t in tris {
+            for j in t {
+                m.indices.push(m.positions.len() as u32);
+                m.positions.push(q[j]);
+                m.normals.push(n);
+            }
+        }
+        m
+    })
+    .boxed()
 }
 
 fn unit() -> BoxedStrategy<f32> {
@@ -325,7 +382,7 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<GeoCase> {
     (select(formats), super::gen::size())
         .prop_flat_map(|(format, (w, h))| {
             let aspect = w as f32 / h as f32;
-            let mesh = prop_oneof![1 => soup(), 1 => primitive(aspect)];
+            let mesh = prop_oneof![2 => soup(), 2 => primitive(aspect), 3 => axis()];
             let params = (
                 any::<bool>(),
                 (unit(), unit(), unit()),
@@ -343,13 +400,50 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<GeoCase> {
                 Just((w, h)),
                 mesh,
                 params,
-                (any::<bool>(), prop_oneof![2 => Just(false), 1 => Just(true)], (unit(), unit(), unit())),
+                (
+                    any::<bool>(),
+                    prop_oneof![2 => Just(false), 1 => Just(true)],
+                    (unit(), unit(), unit()),
+                ),
                 (0u8..6, 0usize..3, -2i32..=2),
             )
         })
         .prop_map(
-            |(format, (w, h), mesh, (ink, color, light, t, s, width, dark), (cull, own, vc), (tpick, tk, ulps))| {
+            |(format, (w, h), mesh, (ink, color, mut light, t, s, width, dark), (cull, own, vc), (tpick, tk, ulps))| {
                 let mut thresholds = [t.0, t.1, t.2];
+                let mut ink = ink;
+                if let Some(n) = mesh.axis {
+                    // An axis light across the normal (N·L = 0 exactly: a sum of exact zero
+                    // products; for the zero normal, across the fallback (0, 0, 1)), or along
+                    // it (N·L = 1, exact for the fallback). Then all three thresholds at exactly
+                    // that value (`>` keeps the last band, `>=` at any threshold leaves it), or
+                    // threshold `tpick % 3` at it and the earlier ones above it.
+                    let nn = inkwash_math::common::normalize_or(n, [0.0, 0.0, 1.0]).map(f32::abs);
+                    let axes = [[1.0f32, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+                    let across: Vec<[f32; 3]> = axes
+                        .into_iter()
+                        .filter(|a| inkwash_math::common::dot3(*a, nn) == 0.0)
+                        .collect();
+                    let along = ulps == 2;
+                    light = if along {
+                        nn
+                    } else if n[0] > 1e14 {
+                        // Across the fallback, along the normal that normalize_or must refuse.
+                        [1.0, 0.0, 0.0]
+                    } else {
+                        across[tk % across.len()]
+                    };
+                    let v = if along { 1.0 } else { 0.0 };
+                    ink = ink && ulps == -2;
+                    let at = if tpick < 4 { 0 } else { usize::from(tpick % 3) };
+                    for (j, th) in thresholds.iter_mut().enumerate() {
+                        if j < at {
+                            *th = v + th.abs();
+                        } else if j == at || tpick < 4 {
+                            *th = v;
+                        }
+                    }
+                }
                 // Put one threshold at (or a few ULP from) the flat triangle's actual N·L,
                 // or at 0 / 1.
                 if let Some(n) = mesh.flat_normal {
@@ -421,13 +515,41 @@ fn normalize(v: [f32; 3]) -> Vec<[V; 3]> {
     if hi > 0.0 && lo < lim {
         let len = len2.sqrt();
         if len > 0.0 && len.is_finite() {
-            out.push(v.map(|c| V::exact(c / len).widen(16.0 * U)));
+            // 0 / len is exactly 0; the other components are within the normalisation's error.
+            out.push(v.map(|c| {
+                if c == 0.0 {
+                    V::exact(0.0)
+                } else {
+                    V::exact(c / len).widen(16.0 * U)
+                }
+            }));
         }
     }
     out
 }
 
+/// `a.x·b.x + a.y·b.y + a.z·b.z` as the WGSL `dot3` evaluates it, within `err`; exact when
+/// every product and partial sum of exact operands is an f32 (normal or zero), since
+/// Vulkan's f32 multiplication and addition are correctly rounded (and a fused
+/// multiply-add of exact values is exact too).
 fn dot(a: &[V; 3], b: &[f64; 3], err: f64) -> V {
+    // A product is exact when b is 0 (and a finite) or when both factors are exact.
+    let exact: Vec<Option<f64>> = (0..3)
+        .map(|k| {
+            if b[k] == 0.0 && !a[k].nan && a[k].lo.is_finite() && a[k].hi.is_finite() {
+                Some(0.0)
+            } else {
+                a[k].single().map(|x| x * b[k])
+            }
+        })
+        .collect();
+    if let [Some(p0), Some(p1), Some(p2)] = exact[..] {
+        let is_f32 = |v: f64| v == 0.0 || (f64::from(v as f32) == v && v.abs() >= f64::from(f32::MIN_POSITIVE));
+        let (s1, s2) = (p0 + p1, p0 + p1 + p2);
+        if [p0, p1, p2, s1, s2].iter().all(|&v| is_f32(v)) {
+            return V::exact(s2);
+        }
+    }
     let mid: f64 = (0..3).map(|k| 0.5 * (a[k].lo + a[k].hi) * b[k]).sum();
     let spread: f64 = (0..3).map(|k| 0.5 * (a[k].hi - a[k].lo) * b[k].abs()).sum();
     V::exact(mid).widen(spread + err)
@@ -437,7 +559,12 @@ fn dot_vv(a: &[V; 3], b: &[V; 3], err: f64) -> V {
     let mut lo = 0.0;
     let mut hi = 0.0;
     for k in 0..3 {
-        let p = [a[k].lo * b[k].lo, a[k].lo * b[k].hi, a[k].hi * b[k].lo, a[k].hi * b[k].hi];
+        let p = [
+            a[k].lo * b[k].lo,
+            a[k].lo * b[k].hi,
+            a[k].hi * b[k].lo,
+            a[k].hi * b[k].hi,
+        ];
         lo += p.iter().copied().fold(f64::INFINITY, f64::min);
         hi += p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     }
@@ -595,6 +722,12 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
                 continue;
             }
             covered += 1;
+            if g[3].to_bits() != 1f32.to_bits() && mm.extra.len() < 8 {
+                mm.extra.push(format!(
+                    "({x}, {y}): colour alpha = {:?} (a covered pixel is opaque: 1)",
+                    g[3]
+                ));
+            }
             let e32 = shade(n3, p3, case.vertex_color, &sp);
             let e64 = shade(
                 n3.map(f64::from),
@@ -607,8 +740,7 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
                 .iter()
                 .any(|c| (0..3).all(|k| super::value::accepts(&c[k], IntermediateFormat::Rgba32Float, e32[k])))
             {
-                mm.oracle
-                    .push(Texel::new(x, y, n3, e32, e64, &all, gpu3, case.format));
+                mm.oracle.push(Texel::new(x, y, n3, e32, e64, &all, gpu3, case.format));
             }
             let n = all.len();
             all.push(e32.map(|v| V::exact(f64::from(v))));

@@ -39,14 +39,26 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Result};
-use inkwash_gpu::{FusedKernel, GpuContext, GpuError, GpuRenderer, IntermediateFormat, PostPass, RenderOptions, Variant};
+use inkwash_gpu::{
+    EdgeNeighbours, FusedKernel, GpuContext, GpuError, GpuRenderer, IntermediateFormat, PostPass, RenderOptions,
+    Variant,
+};
 use proptest::strategy::BoxedStrategy;
 use proptest::test_runner::{Config as PtConfig, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
 
 use oracle::C3;
 
 /// Every property, in pipeline order (`frame` last).
-pub const PASSES: &[&str] = &["geometry", "wobble", "edge", "pigment", "pigment-object", "paper", "fused", "frame"];
+pub const PASSES: &[&str] = &[
+    "geometry",
+    "wobble",
+    "edge",
+    "pigment",
+    "pigment-object",
+    "paper",
+    "fused",
+    "frame",
+];
 
 /// Cases per pass under `cargo test` and `cargo xtask ci`.
 pub const CI_CASES: u32 = 256;
@@ -61,7 +73,7 @@ pub const FRAME_SIZE: (u32, u32) = (192, 144);
 pub struct Gpu {
     ctx: GpuContext,
     shader_dir: Option<PathBuf>,
-    renderers: Vec<((IntermediateFormat, Variant, FusedKernel), GpuRenderer)>,
+    renderers: Vec<((IntermediateFormat, Variant, FusedKernel, EdgeNeighbours), GpuRenderer)>,
 }
 
 impl Gpu {
@@ -101,7 +113,18 @@ impl Gpu {
         variant: Variant,
         kernel: FusedKernel,
     ) -> Result<&mut GpuRenderer, GpuError> {
-        let key = (format, variant, kernel);
+        self.renderer_full(format, variant, kernel, EdgeNeighbours::Eight)
+    }
+
+    /// The renderer for `(format, variant, kernel, edge measure)`, created on first use.
+    pub fn renderer_full(
+        &mut self,
+        format: IntermediateFormat,
+        variant: Variant,
+        kernel: FusedKernel,
+        edge: EdgeNeighbours,
+    ) -> Result<&mut GpuRenderer, GpuError> {
+        let key = (format, variant, kernel, edge);
         if let Some(i) = self.renderers.iter().position(|(k, _)| *k == key) {
             return Ok(&mut self.renderers[i].1);
         }
@@ -109,6 +132,7 @@ impl Gpu {
             intermediate_format: format,
             variant,
             fused_kernel: kernel,
+            edge_neighbours: edge,
             collect_passes: true,
             ..RenderOptions::default()
         };
@@ -376,7 +400,10 @@ impl PassResult {
                 "prop {}: {} cases passed ({} texels compared) in {t:.1} s",
                 self.pass, self.cases, self.texels
             ),
-            Status::Fail(_) => format!("prop {}: FAILED after {} passing cases ({t:.1} s)", self.pass, self.cases),
+            Status::Fail(_) => format!(
+                "prop {}: FAILED after {} passing cases ({t:.1} s)",
+                self.pass, self.cases
+            ),
             Status::Skipped(r) => format!("prop {}: SKIPPED ({r})", self.pass),
             Status::Error(e) => format!("prop {}: ERROR {e}", self.pass),
         }
@@ -407,7 +434,10 @@ impl Summary {
     }
     /// Passes skipped.
     pub fn skipped(&self) -> usize {
-        self.results.iter().filter(|r| matches!(r.status, Status::Skipped(_))).count()
+        self.results
+            .iter()
+            .filter(|r| matches!(r.status, Status::Skipped(_)))
+            .count()
     }
 }
 
@@ -459,7 +489,9 @@ fn replay_command(pass: &str, seed: u64, token: &str, shader_dir: &Option<PathBu
     if token.len() <= 3000 {
         return format!("cargo xtask prop{dir} --replay {token}");
     }
-    let path = crate::paths::target_dir().join("prop").join(format!("{pass}-{seed}.token"));
+    let path = crate::paths::target_dir()
+        .join("prop")
+        .join(format!("{pass}-{seed}.token"));
     let _ = std::fs::create_dir_all(path.parent().unwrap_or(&path));
     let _ = std::fs::write(&path, token);
     format!("cargo xtask prop{dir} --replay @{}", path.display())
@@ -545,7 +577,11 @@ fn run_prop<T: std::fmt::Debug + Clone>(
                 "rerun exactly this case: {}",
                 replay_command(name, cfg.seed, &token, &cfg.shader_dir)
             );
-            let dir = cfg.shader_dir.as_ref().map(|d| format!(" --shader-dir {}", d.display())).unwrap_or_default();
+            let dir = cfg
+                .shader_dir
+                .as_ref()
+                .map(|d| format!(" --shader-dir {}", d.display()))
+                .unwrap_or_default();
             let _ = writeln!(
                 s,
                 "rerun the search:        cargo xtask prop{dir} --pass {name} --seed {} --cases {}",
@@ -606,7 +642,10 @@ fn run_frame(cfg: &Config, gpu: &RefCell<Gpu>) -> PassResult {
         }
     }
     if cfg.verbose {
-        eprint!("prop frame (CPU reference vs GPU, {}×{}):\n{lines}", FRAME_SIZE.0, FRAME_SIZE.1);
+        eprint!(
+            "prop frame (CPU reference vs GPU, {}×{}):\n{lines}",
+            FRAME_SIZE.0, FRAME_SIZE.1
+        );
     }
     let status = if failures.is_empty() {
         Status::Pass
@@ -647,6 +686,15 @@ pub fn run_on(cfg: &Config, gpu: Gpu) -> Vec<PassResult> {
                 geometry::GeoCase::reductions,
             ),
             "frame" => run_frame(cfg, &gpu),
+            "pigment-object" => run_prop(
+                name,
+                cfg,
+                &gpu,
+                object::strategy(fmts.clone()),
+                object::check,
+                object::ObjectCase::encode,
+                object::ObjectCase::reductions,
+            ),
             other => match post_pass(other) {
                 Some(p) => run_prop(
                     name,
@@ -661,16 +709,10 @@ pub fn run_on(cfg: &Config, gpu: Gpu) -> Vec<PassResult> {
                     pass: other.to_string(),
                     cases: 0,
                     texels: 0,
-            "pigment-object" => run_prop(
-                name,
-                cfg,
-                &gpu,
-                object::strategy(fmts.clone()),
-                object::check,
-                object::ObjectCase::encode,
-                object::ObjectCase::reductions,
-            ),
-                    status: Status::Error(format!("unknown pass {other:?} (expected one of {})", PASSES.join(", "))),
+                    status: Status::Error(format!(
+                        "unknown pass {other:?} (expected one of {})",
+                        PASSES.join(", ")
+                    )),
                     elapsed: Duration::ZERO,
                     token: None,
                 },
@@ -697,7 +739,10 @@ pub fn context(require_gpu: bool) -> Result<Option<GpuContext>> {
         Ok(ctx) => Ok(Some(ctx)),
         Err(GpuError::NoAdapter { reason }) => {
             if require_gpu {
-                bail!("{}=1 but there is no GPU adapter: {reason}", crate::gpu::REQUIRE_GPU_ENV);
+                bail!(
+                    "{}=1 but there is no GPU adapter: {reason}",
+                    crate::gpu::REQUIRE_GPU_ENV
+                );
             }
             crate::gpu::skip_notice("cargo xtask prop (GPU vs CPU mirror properties)", &reason);
             Ok(None)
@@ -762,6 +807,9 @@ pub fn replay(token: &str, shader_dir: Option<PathBuf>, require_gpu: bool) -> Re
     let (debug, result) = if pass == "geometry" {
         let case = geometry::GeoCase::decode(&mut dec)?;
         (format!("{case:?}"), geometry::check(&mut gpu, &case))
+    } else if pass == "pigment-object" {
+        let case = object::ObjectCase::decode(&mut dec)?;
+        (format!("{case:?}"), object::check(&mut gpu, &case))
     } else if let Some(p) = post_pass(&pass) {
         let case = post::PostCase::decode(p, &mut dec)?;
         (format!("{case:?}"), post::check(&mut gpu, &case))
@@ -776,9 +824,6 @@ pub fn replay(token: &str, shader_dir: Option<PathBuf>, require_gpu: bool) -> Re
         Ok(n) => (Status::Pass, n as u64),
         Err(mm) => {
             s += &mm.render();
-    } else if pass == "pigment-object" {
-        let case = object::ObjectCase::decode(&mut dec)?;
-        (format!("{case:?}"), object::check(&mut gpu, &case))
             (Status::Fail(s.clone()), 0)
         }
     };

@@ -43,7 +43,7 @@
 use inkwash_math::image::Image;
 use inkwash_math::post::PostParams;
 
-use super::value::{V, U};
+use super::value::{U, V};
 
 /// One candidate colour: a set per channel.
 pub type C3 = [V; 3];
@@ -107,7 +107,9 @@ fn bilinear_box(px: V, py: V, chans: usize, tap: &dyn Fn(i32, i32) -> [f64; 3]) 
                         let v = lerp(lerp(t[0][k], t[1][k], fx), lerp(t[2][k], t[3][k], fx), fy);
                         let equal = t.iter().all(|tt| tt[k].to_bits() == t[0][k].to_bits());
                         let exact = equal || (fx == 0.0 && fy == 0.0);
-                        let m = t.iter().fold(0f64, |m, tt| if tt[k].is_finite() { m.max(tt[k].abs()) } else { m });
+                        let m = t
+                            .iter()
+                            .fold(0f64, |m, tt| if tt[k].is_finite() { m.max(tt[k].abs()) } else { m });
                         let mut s = V::exact(v);
                         if !exact {
                             // Rounding, plus the flush of a denormal intermediate in each of
@@ -434,7 +436,11 @@ pub fn paper_light(c: &C3, n: &C3, l: [f32; 3], s: f32) -> C3 {
     let l = l.map(f64::from);
     let diffuse = if len - half_diag <= 1e-30 {
         // The box reaches the zero vector: any direction (or the fallback) is possible.
-        V { lo: 0.0, hi: 1.0, nan: false }
+        V {
+            lo: 0.0,
+            hi: 1.0,
+            nan: false,
+        }
     } else {
         let d = (l[0] * mid[0] + l[1] * mid[1] + l[2] * mid[2]) / len;
         let e = 20.0 * U + 2.0 * half_diag / (len - half_diag);
@@ -493,12 +499,25 @@ fn neighbourhood(img: &Image<C3>, x: u32, y: u32) -> [[C3; 3]; 3] {
     n
 }
 
+/// The 4-neighbour measure as an 8-neighbour one: each corner replaced by an edge neighbour
+/// (up, right, left, down), so the eight differences are the four twice and their mean is the
+/// mean of the four; the 8-neighbour bounds cover the 4-term sum's rounding.
+fn four_as_eight(mut n: [[C3; 3]; 3]) -> [[C3; 3]; 3] {
+    n[0][0] = n[0][1];
+    n[0][2] = n[1][2];
+    n[2][0] = n[1][0];
+    n[2][2] = n[2][1];
+    n
+}
+
 /// The candidates of every texel of one post pass (or the fused chain) on exact inputs.
 pub enum Pass<'a> {
     /// `wobble.wgsl` on `input`.
     Wobble,
     /// `edge.wgsl` on `input`.
     Edge,
+    /// `edge.wgsl` with the 4-neighbour measure (`EDGE_FOUR`).
+    EdgeFour,
     /// `pigment.wgsl` on `input` with the wobbled image.
     Pigment(&'a Image<[f32; 3]>),
     /// `paper.wgsl` on `input`.
@@ -529,6 +548,7 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
     match pass {
         Pass::Wobble => per_texel(w, h, |x, y| vec![wobble_px(input, tex.paper, x, y, p)]),
         Pass::Edge => per_texel(w, h, |x, y| edge_from(&neighbourhood(&exact, x, y), p)),
+        Pass::EdgeFour => per_texel(w, h, |x, y| edge_from(&four_as_eight(neighbourhood(&exact, x, y)), p)),
         Pass::Pigment(wob) => per_texel(w, h, |x, y| {
             pigment_px(&exact.get(x, y), &input3(wob.get(x, y)), tex, x, y, p)
         }),

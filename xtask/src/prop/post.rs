@@ -5,7 +5,7 @@
 use std::fmt;
 
 use anyhow::{bail, Result};
-use inkwash_gpu::{FusedKernel, IntermediateFormat, PostPass};
+use inkwash_gpu::{EdgeNeighbours, FusedKernel, IntermediateFormat, PostPass, Variant};
 use inkwash_math::image::Image;
 use inkwash_math::post::PostParams;
 use inkwash_math::reference::Textures;
@@ -29,6 +29,9 @@ pub struct PostCase {
     pub format: IntermediateFormat,
     /// For [`PostPass::Fused`]: which implementation (compute or fragment).
     pub kernel: FusedKernel,
+    /// For [`PostPass::Edge`]: the 4-neighbour measure (`EdgeNeighbours::Four`, the
+    /// `EDGE_FOUR` override) instead of the 8-neighbour one.
+    pub four: bool,
     /// The input colour image.
     pub input: Image<[f32; 3]>,
     /// The pigment pass's wobbled image (same size); `None` for the other passes.
@@ -63,7 +66,12 @@ fn fmt_grey(img: &Image<u8>) -> String {
     if img.data.len() <= 32 {
         format!("{}×{} {:?}", img.width, img.height, img.data)
     } else {
-        format!("{}×{} (fnv {:016x})", img.width, img.height, inkwash_math::texture::fnv1a64(&img.data))
+        format!(
+            "{}×{} (fnv {:016x})",
+            img.width,
+            img.height,
+            inkwash_math::texture::fnv1a64(&img.data)
+        )
     }
 }
 
@@ -72,14 +80,15 @@ impl fmt::Debug for PostCase {
         let p = &self.params;
         writeln!(
             f,
-            "{} pass, {} target{}",
+            "{} pass, {} target{}{}",
             self.pass.name(),
             self.format.name(),
             if self.pass == PostPass::Fused {
                 format!(", {} kernel", self.kernel.name())
             } else {
                 String::new()
-            }
+            },
+            if self.four { ", 4-neighbour edge measure" } else { "" }
         )?;
         writeln!(
             f,
@@ -146,7 +155,11 @@ fn dec_image(d: &mut Dec) -> Result<Image<[f32; 3]>> {
     for _ in 0..w * h {
         data.push([d.f32()?, d.f32()?, d.f32()?]);
     }
-    Ok(Image { width: w, height: h, data })
+    Ok(Image {
+        width: w,
+        height: h,
+        data,
+    })
 }
 
 fn enc_bytes_image<T: Copy>(e: &mut Enc, img: &Image<T>, bytes: &[u8]) {
@@ -188,6 +201,7 @@ impl PostCase {
             e.f32(v);
         }
         e.u8(u8::from(p.wobble_centred));
+        e.u8(u8::from(self.four));
         let _ = pass_code(self.pass);
         e.token(self.pass.name())
     }
@@ -226,7 +240,11 @@ impl PostCase {
             if data.len() != (w * h) as usize || data.is_empty() {
                 bail!("replay token: bad texture");
             }
-            Ok(Image { width: w, height: h, data })
+            Ok(Image {
+                width: w,
+                height: h,
+                data,
+            })
         };
         let paper = grey(d)?;
         let turbulence = grey(d)?;
@@ -245,11 +263,13 @@ impl PostCase {
             *x = d.f32()?;
         }
         let centred = d.u8()? == 1;
+        let four = d.u8()? == 1;
         d.finish()?;
         Ok(PostCase {
             pass,
             format,
             kernel,
+            four,
             input,
             wobbled,
             tex: ProceduralTextures {
@@ -317,33 +337,50 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
                 (0..n, -2i32..=2, 0u8..4),
             )
         })
-        .prop_map(move |((format, kernel, input), (tex, post), wmask, (i, ulps, pick))| {
-            let threshold = (pick == 0).then(|| gen::near_measure(&input, i, ulps));
-            let wobbled = (pass == PostPass::Pigment).then(|| Image {
-                width: input.width,
-                height: input.height,
-                data: input
-                    .data
-                    .iter()
-                    .zip(&wmask)
-                    .map(|(&c, &(k, other))| match k {
-                        0 | 1 => c,
-                        2 => [1.0; 3],
-                        3 => [1.0, gen::ONE_MINUS_ULP32, 1.0],
-                        _ => other,
-                    })
-                    .collect(),
-            });
-            PostCase {
-                pass,
-                format,
-                kernel,
-                input,
-                wobbled,
-                tex,
-                params: with_post(&post, threshold),
-            }
-        })
+        .prop_map(
+            move |((format, kernel, input), (tex, mut post), wmask, (i, ulps, pick))| {
+                // The 4-neighbour measure for 2 in 5 edge cases (from a value already drawn, so
+                // that the other passes' cases stay as they were).
+                let four = pass == PostPass::Edge && ulps % 2 != 0;
+                let threshold = (pick == 0).then(|| {
+                    if four {
+                        gen::near_measure4(&input, i, ulps)
+                    } else {
+                        gen::near_measure(&input, i, ulps)
+                    }
+                });
+                // The fused kernels have separate paths for a wobble that is the identity
+                // (`fs_after_input` of the split kernel): half the fused cases take them.
+                if pass == PostPass::Fused && ulps >= 0 && post.wobble != 0.0 && i % 2 == 0 {
+                    post.wobble = 0.0;
+                }
+                let wobbled = (pass == PostPass::Pigment).then(|| Image {
+                    width: input.width,
+                    height: input.height,
+                    data: input
+                        .data
+                        .iter()
+                        .zip(&wmask)
+                        .map(|(&c, &(k, other))| match k {
+                            0 | 1 => c,
+                            2 => [1.0; 3],
+                            3 => [1.0, gen::ONE_MINUS_ULP32, 1.0],
+                            _ => other,
+                        })
+                        .collect(),
+                });
+                PostCase {
+                    pass,
+                    format,
+                    kernel,
+                    four,
+                    input,
+                    wobbled,
+                    tex,
+                    params: with_post(&post, threshold),
+                }
+            },
+        )
         .boxed()
 }
 
@@ -356,6 +393,7 @@ fn mirror<F: inkwash_math::Float>(case: &PostCase) -> Image<[F; 3]> {
     let p = PostParams::<F>::new(&case.params);
     match case.pass {
         PostPass::Wobble => inkwash_math::wobble::wobble(&input, &tex.paper, &p),
+        PostPass::Edge if case.four => edge4(&input, &p),
         PostPass::Edge => inkwash_math::edge::edge(&input, &p),
         PostPass::Pigment => {
             let w = conv(case.wobbled.as_ref().unwrap_or(&case.input));
@@ -375,10 +413,48 @@ fn mirror<F: inkwash_math::Float>(case: &PostCase) -> Image<[F; 3]> {
     }
 }
 
+/// The 4-neighbour edge measure of a 3×3 neighbourhood of intensities, as the `EDGE_FOUR`
+/// branch of `edge_measure` in `shaders/common.wgsl` computes it: the mean of
+/// |I_n − I_centre| over up, left, right, down, in that order. (The CPU reference has only
+/// the 8-neighbour measure; this is the mirror of the approximation.)
+pub fn edge_measure4<F: inkwash_math::Float>(n: [[F; 3]; 3]) -> F {
+    use inkwash_math::common::clamp01;
+    let centre = clamp01(n[1][1]);
+    let up = (clamp01(n[0][1]) - centre).abs();
+    let left = (clamp01(n[1][0]) - centre).abs();
+    let right = (clamp01(n[1][2]) - centre).abs();
+    let down = (clamp01(n[2][1]) - centre).abs();
+    (up + left + right + down) / F::from_f64(4.0)
+}
+
+/// Edge darkening with [`edge_measure4`] (otherwise `inkwash_math::edge::edge`).
+fn edge4<F: inkwash_math::Float>(input: &Image<[F; 3]>, p: &PostParams<F>) -> Image<[F; 3]> {
+    Image::from_fn(input.width, input.height, |x, y| {
+        let mut n = [[F::ZERO; 3]; 3];
+        for dy in -1i32..=1 {
+            for dx in -1i32..=1 {
+                n[(dy + 1) as usize][(dx + 1) as usize] =
+                    inkwash_math::intensity(input.load_clamped(x as i32 + dx, y as i32 + dy));
+            }
+        }
+        let c = input.get(x, y);
+        if edge_measure4(n) > p.edge_threshold {
+            inkwash_math::common::darken3(c, p.edge_density)
+        } else {
+            c
+        }
+    })
+}
+
 /// Runs one case and compares: `Ok(texels compared)` or the mismatches.
 pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
+    let edge = if case.four {
+        EdgeNeighbours::Four
+    } else {
+        EdgeNeighbours::Eight
+    };
     let r = gpu
-        .renderer(case.format, case.kernel)
+        .renderer_full(case.format, Variant::Multipass, case.kernel, edge)
         .map_err(|e| Mismatch::error(format!("renderer: {e:#}")))?;
     let t0 = std::time::Instant::now();
     let out = r
@@ -396,6 +472,7 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
     let p = PostParams::<f32>::new(&case.params);
     let opass = match case.pass {
         PostPass::Wobble => oracle::Pass::Wobble,
+        PostPass::Edge if case.four => oracle::Pass::EdgeFour,
         PostPass::Edge => oracle::Pass::Edge,
         PostPass::Pigment => oracle::Pass::Pigment(case.wobbled.as_ref().unwrap_or(&case.input)),
         PostPass::Paper => oracle::Pass::Paper,
@@ -404,13 +481,27 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
     let t1 = std::time::Instant::now();
     let cands = oracle::expected(&opass, &case.input, &tex, &p);
     if std::env::var_os("INKWASH_PROP_TIMING").is_some() {
-        eprintln!("gpu {:?} mirrors {:?} oracle {:?} ({}x{}, scale {})", t_gpu, t1 - t0 - t_gpu, t1.elapsed(), case.input.width, case.input.height, case.params.texture_scale);
+        eprintln!(
+            "gpu {:?} mirrors {:?} oracle {:?} ({}x{}, scale {})",
+            t_gpu,
+            t1 - t0 - t_gpu,
+            t1.elapsed(),
+            case.input.width,
+            case.input.height,
+            case.params.texture_scale
+        );
     }
     let mut mm = Mismatch::default();
     for y in 0..case.input.height {
         for x in 0..case.input.width {
             let g = out.get(x, y);
             let gpu3 = [g[0], g[1], g[2]];
+            // Every pass writes an opaque pixel (its alpha is part of the output a user can
+            // read back, e.g. `PassBuffer::to_rgba8`).
+            if g[3].to_bits() != 1f32.to_bits() && mm.extra.len() < 8 {
+                mm.extra
+                    .push(format!("({x}, {y}): alpha = {:?} (every pass writes exactly 1)", g[3]));
+            }
             let e32 = m32.get(x, y);
             let e64 = m64.get(x, y);
             let mut all: Vec<C3> = cands[(y * case.input.width + x) as usize].clone();
