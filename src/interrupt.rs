@@ -9,18 +9,19 @@ static IN_FLIGHT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 /// Installs the handler.
 ///
-/// A temporary file is registered just before it is created, so one registered an instant
-/// before Ctrl-C may not exist yet when the handler first looks: the handler removes what is
-/// registered, waits [`SETTLE`] for such a creation to happen, then removes again while
-/// holding the registry (so nothing new can be registered) and exits.
+/// The handler holds the registry of temporary files from its first step to the exit. Every
+/// write path registers its temporary file before creating it and forgets it before returning
+/// (on success or failure), so while the handler runs the main thread can neither start a new
+/// temporary file nor report an error that the removal caused (a rename of a file just
+/// removed): it waits, and the process exits with 130. A file registered an instant before
+/// Ctrl-C may not exist yet at the first removal, so the handler waits [`SETTLE`] for such a
+/// creation and removes again.
 pub fn install() {
     let _ = ctrlc::set_handler(|| {
-        remove_all(&IN_FLIGHT.lock().map(|v| v.clone()).unwrap_or_default());
+        let held = IN_FLIGHT.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        remove_all(&held);
         std::thread::sleep(SETTLE);
-        let held = IN_FLIGHT.lock();
-        if let Ok(files) = &held {
-            remove_all(files);
-        }
+        remove_all(&held);
         eprintln!("error: interrupted");
         std::process::exit(130);
     });
