@@ -99,7 +99,7 @@ pub struct CommonArgs {
     #[arg(long, default_value = "multipass", value_parser = parse_variant)]
     pub variant: inkwash_gpu::Variant,
     /// GPU intermediate format: rgba8unorm | rgba16float | rgba32float.
-    #[arg(long, default_value = "rgba16float", value_parser = parse_format)]
+    #[arg(long, default_value = "rgba32float", value_parser = parse_format)]
     pub intermediate_format: inkwash_gpu::IntermediateFormat,
 }
 

@@ -122,7 +122,7 @@ impl Default for EngineOptions {
         EngineOptions {
             backend: Backend::Auto,
             variant: Variant::Multipass,
-            intermediate_format: IntermediateFormat::Rgba16Float,
+            intermediate_format: IntermediateFormat::default(),
             collect_buffers: false,
             measure_copy_floor: false,
         }

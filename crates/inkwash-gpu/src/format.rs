@@ -6,17 +6,21 @@ use std::str::FromStr;
 /// Texel format of the intermediate images (the geometry colour and every post pass
 /// output). The final output is always `Rgba8Unorm`.
 ///
-/// The default is [`IntermediateFormat::Rgba16Float`]. The performance issue measures each;
+/// The default is [`IntermediateFormat::Rgba32Float`]: the only format with which the
+/// multipass chain stays within 1/255 of the f64 reference (rgba16float's rounding of the
+/// four intermediates adds up to just over one LSB, and flips edge decisions near the
+/// threshold; see the README's Performance section). The performance issue measures each;
 /// the GPU-vs-CPU tolerances of each are stated in `tests/passes.rs`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum IntermediateFormat {
     /// 8-bit unorm per channel: 1/255 quantisation after every pass.
     Rgba8Unorm,
-    /// Half float per channel (11-bit significand).
-    #[default]
+    /// Half float per channel (11-bit significand): half the memory and bandwidth of
+    /// rgba32float, about one LSB of error.
     Rgba16Float,
-    /// Single float per channel: the intermediates hold exactly what the shaders computed.
-    /// Needs the adapter to render to `rgba32float` (Vulkan does).
+    /// Single float per channel (the default): the intermediates hold exactly what the
+    /// shaders computed. Needs the adapter to render to `rgba32float` (Vulkan does).
+    #[default]
     Rgba32Float,
 }
 
@@ -212,6 +216,6 @@ mod tests {
             .unwrap_err()
             .contains("rgba16float"));
         assert!("single".parse::<Variant>().unwrap_err().contains("multipass"));
-        assert_eq!(IntermediateFormat::default(), IntermediateFormat::Rgba16Float);
+        assert_eq!(IntermediateFormat::default(), IntermediateFormat::Rgba32Float);
     }
 }

@@ -25,7 +25,7 @@ use wgpu::util::DeviceExt;
 pub struct RenderOptions {
     /// Multipass (default) or fused post chain.
     pub variant: Variant,
-    /// Format of the intermediate images (default `Rgba16Float`).
+    /// Format of the intermediate images (default `Rgba32Float`).
     pub intermediate_format: IntermediateFormat,
     /// Read back every intermediate into [`GpuFrame::passes`] (and write the geometry
     /// pass's G-buffer where the device can, see [`GpuRenderer::has_gbuffer`]). For
@@ -55,7 +55,7 @@ impl Default for RenderOptions {
     fn default() -> Self {
         RenderOptions {
             variant: Variant::Multipass,
-            intermediate_format: IntermediateFormat::Rgba16Float,
+            intermediate_format: IntermediateFormat::default(),
             collect_passes: false,
             skip_identity: true,
             painted_region: true,

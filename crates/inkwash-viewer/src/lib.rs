@@ -78,7 +78,7 @@ impl Default for ViewerConfig {
             scene: "teapot".into(),
             params: inkwash_math::Params::default(),
             variant: inkwash_gpu::Variant::Multipass,
-            intermediate_format: inkwash_gpu::IntermediateFormat::Rgba16Float,
+            intermediate_format: inkwash_gpu::IntermediateFormat::Rgba32Float,
             textures: TextureOverrides::default(),
             watch_shaders: false,
             shader_dir: None,
