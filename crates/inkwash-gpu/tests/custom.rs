@@ -52,7 +52,11 @@ fn user_passes_run_in_the_graph() {
         let again = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
         assert_eq!(plain.output, again.output);
     }
-    let r = GpuRenderer::new(&ctx, RenderOptions::default()).unwrap();
+    let half = RenderOptions {
+        intermediate_format: IntermediateFormat::Rgba16Float,
+        ..Default::default()
+    };
+    let r = GpuRenderer::new(&ctx, half).unwrap();
     let broken = CustomPass::new(&r, "broken", "//#include common.wgsl\nfn fs_main() -> f32 { return x; }\n");
     assert!(matches!(broken, Err(GpuError::Shader { .. })), "{broken:?}");
     if ctx.supports_format(IntermediateFormat::Rgba32Float) {

@@ -137,15 +137,21 @@ fn fused_falls_back_to_multipass_in_object_space() {
     let raster = common::camera(&mesh, w, h, true);
     let params = object_params(Style::Watercolour);
     let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, params.seed);
-    let multipass = GpuRenderer::new(&ctx, RenderOptions::default())
+    for format in [IntermediateFormat::Rgba16Float, IntermediateFormat::Rgba32Float] {
+        if !ctx.supports_format(format) {
+            continue;
+        }
+        let multipass = GpuRenderer::new(
+            &ctx,
+            RenderOptions {
+                intermediate_format: format,
+                ..Default::default()
+            },
+        )
         .unwrap()
         .render(common::triangles(&mesh), &raster, &params, &textures)
         .unwrap();
-    for kernel in inkwash_gpu::FusedKernel::ALL {
-        for format in [IntermediateFormat::Rgba16Float, IntermediateFormat::Rgba32Float] {
-            if !ctx.supports_format(format) {
-                continue;
-            }
+        for kernel in inkwash_gpu::FusedKernel::ALL {
             let opts = RenderOptions {
                 variant: Variant::Fused,
                 fused_kernel: kernel,
@@ -156,9 +162,7 @@ fn fused_falls_back_to_multipass_in_object_space() {
             let f = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
             assert!(f.report.ran.contains(&"pigment"), "{:?}", f.report.ran);
             assert!(!f.report.ran.contains(&"fused"), "{:?}", f.report.ran);
-            if format == IntermediateFormat::Rgba16Float {
-                assert_eq!(f.output, multipass.output, "{kernel:?}");
-            }
+            assert_eq!(f.output, multipass.output, "{kernel:?} {}", format.name());
         }
     }
 }
