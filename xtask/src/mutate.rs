@@ -530,6 +530,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("common.wgsl", "wobble_offset", "clamp_param(d, 0.0)", "clamp_param(d, 0.0)", "", HOST_CLAMPED),
     eq("common.wgsl", "wobble_offset", "clamp_param(d, 0.0)", "0.0", "", HOST_CLAMPED),
     eq("common.wgsl", "paper_light", "clamp_param(s, 0.0)", "", "", HOST_CLAMPED),
+    eq("common.wgsl", "wobble_offset", "clamp01(paper)", "clamp01(paper)", "",
+        "its only caller passes a bilinear sample of the Rgba8Unorm paper, a lerp of values in [0, 1], which correctly rounded arithmetic keeps in [0, 1]"),
     eq("common.wgsl", "edge_measure", "clamp01(n[1][1])", "clamp01(n[1][1])", "", INTENSITIES),
     eq("common.wgsl", "edge_measure", "clamp01(n[0][1])", "clamp01(n[0][1])", "", INTENSITIES),
     eq("common.wgsl", "edge_measure", "clamp01(n[1][0])", "clamp01(n[1][0])", "", INTENSITIES),

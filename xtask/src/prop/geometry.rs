@@ -337,6 +337,9 @@ fn axis() -> BoxedStrategy<Mesh> {
         [0.0; 3],
         [0.0; 3],
         [1.00025e15, 0.0, 0.0],
+        // |n|² is exactly f32(PARAM_LIMIT) (3637² + 64² + 55² = 13234890, times 2⁷⁶, every
+        // square and partial sum an f32): `len² < PARAM_LIMIT` is false, so the fallback.
+        [999730947555328.0, 17592186044416.0, 15118284881920.0],
     ])
     .prop_map(|n| {
         let q = [
@@ -505,6 +508,16 @@ fn normalize(v: [f32; 3]) -> Vec<[V; 3]> {
     let lim = inkwash_math::common::PARAM_LIMIT;
     if len2.is_nan() {
         return vec![fallback];
+    }
+    // Exact when every square and partial sum is an f32 (normal or zero): then the
+    // decisions `len² > 0`, `len² < PARAM_LIMIT` are too.
+    let is_f32 = |x: f64| x == 0.0 || (f64::from(x as f32) == x && x.abs() >= f64::from(f32::MIN_POSITIVE));
+    let sq = v.map(|c| c * c);
+    if sq.iter().all(|&x| is_f32(x)) && is_f32(sq[0] + sq[1]) && is_f32(len2) {
+        let lim32 = f64::from(lim as f32);
+        if len2 <= 0.0 || len2 >= lim32 {
+            return vec![fallback];
+        }
     }
     let (lo, hi) = (len2 * (1.0 - 4.0 * U), len2 * (1.0 + 4.0 * U));
     let mut out = Vec::new();

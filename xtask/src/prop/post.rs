@@ -342,6 +342,11 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
                 // The 4-neighbour measure for 2 in 5 edge cases (from a value already drawn, so
                 // that the other passes' cases stay as they were).
                 let four = pass == PostPass::Edge && ulps % 2 != 0;
+                // The fused kernels have separate paths for a wobble that is the identity
+                // (`fs_after_input` of the split kernel): half the fused cases take them.
+                if pass == PostPass::Fused && ulps >= 0 && post.wobble != 0.0 && i % 2 == 0 {
+                    post.wobble = 0.0;
+                }
                 let threshold = (pick == 0).then(|| {
                     if four {
                         gen::near_measure4(&input, i, ulps)
@@ -349,11 +354,6 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
                         gen::near_measure(&input, i, ulps)
                     }
                 });
-                // The fused kernels have separate paths for a wobble that is the identity
-                // (`fs_after_input` of the split kernel): half the fused cases take them.
-                if pass == PostPass::Fused && ulps >= 0 && post.wobble != 0.0 && i % 2 == 0 {
-                    post.wobble = 0.0;
-                }
                 let wobbled = (pass == PostPass::Pigment).then(|| Image {
                     width: input.width,
                     height: input.height,
