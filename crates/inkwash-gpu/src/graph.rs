@@ -939,7 +939,7 @@ impl FrameBuilder<'_> {
     /// The `i`-th user pass on `input` (see [`crate::custom`]): full screen, into the
     /// alternating custom slots. Reused when its input and shader are unchanged.
     pub fn custom(&mut self, input: Handle, pass: &crate::CustomPass, i: usize) -> Result<Handle, GpuError> {
-        let slot = if i % 2 == 0 { Slot::Custom0 } else { Slot::Custom1 };
+        let slot = if i.is_multiple_of(2) { Slot::Custom0 } else { Slot::Custom1 };
         let key = key_of(&[input.version, pass.id, i as u64, 0xc057]);
         if let Some(h) = self.lookup(slot, "custom", key) {
             return Ok(h);

@@ -71,7 +71,7 @@ pub fn flicker(prev: &FlickerFrame<'_>, next: &FlickerFrame<'_>, tolerance: f64)
             };
             let p = next.object.get(x, y).map(f64::from);
             let c = prev.view_proj * DVec4::new(p[0], p[1], p[2], 1.0);
-            if !(c.w > 0.0) {
+            if c.w.is_nan() || c.w <= 0.0 {
                 continue;
             }
             let xs = (c.x / c.w * 0.5 + 0.5) * wf - 0.5;
@@ -127,9 +127,10 @@ mod tests {
             [xn as f32, yn as f32, 0.0]
         };
         let surface = |p: [f32; 3]| 0.8 + 0.1 * (p[0] * 3.0).sin() * (p[1] * 2.0).cos();
-        let screen = |x: u32, y: u32| if (x + y) % 2 == 0 { 0.7 } else { 0.9 };
+        let screen = |x: u32, y: u32| if (x + y).is_multiple_of(2) { 0.7 } else { 0.9 };
         let covered = Image::filled(w, h, true);
-        let frames: Vec<(Image<[f32; 3]>, Image<Option<f32>>, Image<Option<f32>>)> = (0..2)
+        type Frame = (Image<[f32; 3]>, Image<Option<f32>>, Image<Option<f32>>);
+        let frames: Vec<Frame> = (0..2)
             .map(|t| {
                 let obj = Image::from_fn(w, h, |x, y| object_at(f64::from(t), x, y));
                 let surf = obj.map(|p| Some(surface(p)));
