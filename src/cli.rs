@@ -165,7 +165,7 @@ pub struct EffectArgs {
     #[arg(long, value_name = "PATH.toml")]
     pub preset: Option<PathBuf>,
     /// Paint colour R,G,B in [0, 1] (ink colour in the ink style).
-    #[arg(long, value_name = "R,G,B", value_parser = parse_vec3)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_vec3, allow_hyphen_values = true)]
     pub color: Option<[f32; 3]>,
     /// Light direction X,Y,Z in view space (x right, y up, z towards the viewer).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
@@ -224,7 +224,7 @@ pub struct EffectArgs {
     #[arg(long, value_name = "K", value_parser = parse_positive, allow_hyphen_values = true)]
     pub texture_scale: Option<f32>,
     /// Seed of the procedural textures.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub seed: Option<u64>,
 }
 
