@@ -628,7 +628,7 @@ impl Default for Options {
             shaders: crate::paths::root().join("shaders"),
             budget: None,
             filter: None,
-            cases: 48,
+            cases: 128,
             seed: crate::prop::DEFAULT_SEED,
             goldens: true,
             verbose: true,

@@ -347,7 +347,11 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
                 if pass == PostPass::Fused && ulps >= 0 && post.wobble != 0.0 && i % 2 == 0 {
                     post.wobble = 0.0;
                 }
-                let threshold = (pick == 0).then(|| {
+                // A threshold at (± 2 ULP) an edge measure of the input: in a quarter of the
+                // cases, and in half the fused ones with the wobble off (where the measure is
+                // the input's), whose neighbourhood loads are only seen through the decision.
+                let near = pick == 0 || (pass == PostPass::Fused && post.wobble == 0.0 && pick == 1);
+                let threshold = near.then(|| {
                     if four {
                         gen::near_measure4(&input, i, ulps)
                     } else {
