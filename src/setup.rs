@@ -170,38 +170,7 @@ pub fn build_params(style_flag: Option<Style>, effect: &EffectArgs) -> Result<Pa
 /// Rejects parameters that no render can use: non-finite values and a non-positive
 /// texture scale. (Flags are checked at parse time; this catches presets.)
 pub fn validate_params(p: &Params) -> Result<()> {
-    let scalars = [
-        ("silhouette_width", p.silhouette_width),
-        ("ink_darkness", p.ink_darkness),
-        ("wobble", p.wobble),
-        ("edge_threshold", p.edge_threshold),
-        ("edge_density", p.edge_density),
-        ("turbulence_beta", p.turbulence_beta),
-        ("dispersion_beta", p.dispersion_beta),
-        ("paper_strength", p.paper_strength),
-        ("texture_scale", p.texture_scale),
-    ];
-    for (name, v) in scalars {
-        if !v.is_finite() {
-            bail!("{name} = {v} is not a finite number");
-        }
-    }
-    let vectors: [(&str, &[f32]); 5] = [
-        ("color", &p.color),
-        ("light", &p.light),
-        ("cel_thresholds", &p.cel_thresholds),
-        ("cel_scales", &p.cel_scales),
-        ("paper_light", &p.paper_light),
-    ];
-    for (name, v) in vectors {
-        if v.iter().any(|x| !x.is_finite()) {
-            bail!("{name} = {v:?} has a non-finite component");
-        }
-    }
-    if p.texture_scale <= 0.0 {
-        bail!("texture_scale = {} must be greater than 0", p.texture_scale);
-    }
-    Ok(())
+    p.check().map_err(anyhow::Error::from)
 }
 
 /// Largest width and height of a user image (a texture or the `stylize` input): 16384, the

@@ -80,7 +80,71 @@ pub struct Params {
     pub seed: u64,
 }
 
+/// Why a [`Params`] cannot be rendered (see [`Params::check`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamError {
+    /// A parameter (named by its preset key) holds NaN or ±Inf.
+    NotFinite {
+        /// The preset key, e.g. `edge_density`.
+        key: &'static str,
+        /// Its value (one element for a scalar).
+        value: Vec<f32>,
+    },
+    /// `texture_scale` is zero or negative.
+    TextureScale(f32),
+}
+
+impl std::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ParamError::NotFinite { key, value } if value.len() == 1 => {
+                write!(f, "{key} = {} is not a finite number", value[0])
+            }
+            ParamError::NotFinite { key, value } => write!(f, "{key} = {value:?} has a non-finite component"),
+            ParamError::TextureScale(s) => write!(f, "texture_scale = {s} must be greater than 0"),
+        }
+    }
+}
+
+impl std::error::Error for ParamError {}
+
 impl Params {
+    /// Rejects what no render can use: a NaN or ±Inf in any parameter, or a
+    /// `texture_scale` ≤ 0. (The formulas themselves are total — the shaders and mirrors
+    /// sanitise — but a user who typed `nan` should hear about it rather than get the
+    /// identity.) Scalars are checked before vectors, in the preset's key order.
+    pub fn check(&self) -> Result<(), ParamError> {
+        let p = self;
+        let scalars = [
+            ("silhouette_width", p.silhouette_width),
+            ("ink_darkness", p.ink_darkness),
+            ("wobble", p.wobble),
+            ("edge_threshold", p.edge_threshold),
+            ("edge_density", p.edge_density),
+            ("turbulence_beta", p.turbulence_beta),
+            ("dispersion_beta", p.dispersion_beta),
+            ("paper_strength", p.paper_strength),
+            ("texture_scale", p.texture_scale),
+        ];
+        let vectors: [(&'static str, &[f32]); 5] = [
+            ("color", &p.color),
+            ("light", &p.light),
+            ("cel_thresholds", &p.cel_thresholds),
+            ("cel_scales", &p.cel_scales),
+            ("paper_light", &p.paper_light),
+        ];
+        let all = scalars.iter().map(|(k, v)| (*k, std::slice::from_ref(v))).chain(vectors);
+        for (key, value) in all {
+            if value.iter().any(|x| !x.is_finite()) {
+                return Err(ParamError::NotFinite { key, value: value.to_vec() });
+            }
+        }
+        if p.texture_scale <= 0.0 {
+            return Err(ParamError::TextureScale(p.texture_scale));
+        }
+        Ok(())
+    }
+
     /// The defaults of a style.
     ///
     /// Watercolour: a blue wash on cold-press paper. Ink: near-black ink with strong

@@ -61,39 +61,10 @@ pub fn parse(text: &str) -> Result<Preset, String> {
     Ok(p)
 }
 
-/// Rejects what no render can use: non-finite values, `texture_scale` ≤ 0.
+/// Rejects what no render can use: non-finite values, `texture_scale` ≤ 0 (see
+/// [`Params::check`], shared with `render --preset`).
 pub fn check(p: &Params) -> Result<(), String> {
-    let scalars = [
-        ("silhouette_width", p.silhouette_width),
-        ("ink_darkness", p.ink_darkness),
-        ("wobble", p.wobble),
-        ("edge_threshold", p.edge_threshold),
-        ("edge_density", p.edge_density),
-        ("turbulence_beta", p.turbulence_beta),
-        ("dispersion_beta", p.dispersion_beta),
-        ("paper_strength", p.paper_strength),
-        ("texture_scale", p.texture_scale),
-    ];
-    let vectors: [(&str, &[f32]); 5] = [
-        ("color", &p.color),
-        ("light", &p.light),
-        ("cel_thresholds", &p.cel_thresholds),
-        ("cel_scales", &p.cel_scales),
-        ("paper_light", &p.paper_light),
-    ];
-    for (name, v) in scalars
-        .iter()
-        .map(|(n, v)| (*n, std::slice::from_ref(v)))
-        .chain(vectors)
-    {
-        if v.iter().any(|x| !x.is_finite()) {
-            return Err(format!("{name} = {v:?} is not finite"));
-        }
-    }
-    if p.texture_scale <= 0.0 {
-        return Err(format!("texture_scale = {} must be greater than 0", p.texture_scale));
-    }
-    Ok(())
+    p.check().map_err(|e| e.to_string())
 }
 
 /// Reads and parses a preset file; errors name the file.
