@@ -182,7 +182,7 @@ mod tests {
         std::fs::write(&path, "texture_scale = 0\n").unwrap();
         assert!(load(&path).unwrap_err().to_string().contains("texture_scale"));
         std::fs::write(&path, "wobble = nan\n").unwrap();
-        assert!(load(&path).unwrap_err().to_string().contains("not finite"));
+        assert!(load(&path).unwrap_err().to_string().contains("finite"));
         let e = load(&dir.join("missing.toml")).unwrap_err().to_string();
         assert!(e.contains("cannot read preset"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
