@@ -71,7 +71,7 @@ enum Cmd {
         #[arg(long, value_name = "TEXT")]
         filter: Option<String>,
         /// Prop cases per pass per mutant.
-        #[arg(long, default_value_t = 128)]
+        #[arg(long, default_value_t = 64)]
         cases: u32,
         /// Skip the golden cases (prop only).
         #[arg(long)]

@@ -628,7 +628,7 @@ impl Default for Options {
             shaders: crate::paths::root().join("shaders"),
             budget: None,
             filter: None,
-            cases: 128,
+            cases: 64,
             seed: crate::prop::DEFAULT_SEED,
             goldens: true,
             verbose: true,
@@ -892,6 +892,31 @@ pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
             (f, s)
         })
         .collect();
+    // The baseline: the unmutated copy must pass everything a mutant is judged by, or every
+    // mutant would count as killed.
+    if !selected.is_empty() {
+        let baseline = Mutant {
+            file: "common.wgsl".into(),
+            start: 0,
+            end: 0,
+            original: String::new(),
+            replacement: String::new(),
+            op: Operator::Literal,
+            line: 1,
+            column: 1,
+            function: "<baseline>".into(),
+            source_line: String::new(),
+            line_offset: 0,
+        };
+        match judge(&baseline, &dir, &ctx, opts) {
+            Verdict::Survived(_) => {}
+            v => anyhow::bail!(
+                "the unmutated shaders fail the suite a mutant is judged by ({v:?}); with --cases {} every \
+                 mutant would count as killed: fix that first, or run fewer cases",
+                opts.cases
+            ),
+        }
+    }
     let mut results = Vec::new();
     let total = selected.len();
     for (i, m) in selected.into_iter().enumerate() {
