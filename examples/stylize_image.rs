@@ -27,7 +27,9 @@ pub fn run(input: &std::path::Path, out: &std::path::Path) -> anyhow::Result<()>
 #[allow(dead_code)]
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
-    let input = args.next().unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/goldens/inputs/landscape.png").into());
+    let input = args
+        .next()
+        .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/goldens/inputs/landscape.png").into());
     let out = args.next().unwrap_or_else(|| "stylized.png".into());
     run(input.as_ref(), out.as_ref())
 }

@@ -33,11 +33,7 @@ fn temp_beside(path: &Path) -> Result<PathBuf> {
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
     crate::interrupt::register_temp(&tmp);
     Ok(tmp)
 }
@@ -72,8 +68,7 @@ impl Animation {
     /// Starts an animated GIF, looping forever.
     pub fn gif(path: &Path) -> Result<Animation> {
         let tmp = temp_beside(path)?;
-        let file =
-            File::create(&tmp).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+        let file = File::create(&tmp).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
         let mut enc = image::codecs::gif::GifEncoder::new_with_speed(BufWriter::new(file), 10);
         if let Err(e) = enc.set_repeat(image::codecs::gif::Repeat::Infinite) {
             let _ = std::fs::remove_file(&tmp);
@@ -105,19 +100,14 @@ impl Animation {
     pub fn finish(self) -> Result<()> {
         let Animation { path, tmp, encoder } = self;
         let result = match encoder {
-            Encoder::Apng(w) => w
-                .finish()
-                .map_err(|e| anyhow!("cannot write {}: {e}", path.display())),
+            Encoder::Apng(w) => w.finish().map_err(|e| anyhow!("cannot write {}: {e}", path.display())),
             // The GIF trailer is written when the encoder is dropped.
             Encoder::Gif(g) => {
                 drop(g);
                 Ok(())
             }
         }
-        .and_then(|()| {
-            std::fs::rename(&tmp, &path)
-                .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
-        });
+        .and_then(|()| std::fs::rename(&tmp, &path).map_err(|e| anyhow!("cannot write {}: {e}", path.display())));
         if result.is_err() {
             let _ = std::fs::remove_file(&tmp);
         }
@@ -164,10 +154,7 @@ mod tests {
             frame_path(Path::new("f/%04d.png"), 7),
             Some(PathBuf::from("f/0007.png"))
         );
-        assert_eq!(
-            frame_path(Path::new("%d.png"), 12),
-            Some(PathBuf::from("12.png"))
-        );
+        assert_eq!(frame_path(Path::new("%d.png"), 12), Some(PathBuf::from("12.png")));
         assert_eq!(
             frame_path(Path::new("x%3d-y.png"), 5),
             Some(PathBuf::from("x005-y.png"))

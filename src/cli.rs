@@ -258,10 +258,7 @@ fn parse_size(s: &str) -> Result<u32, String> {
 
 /// A finite `f32`; NaN and infinities are rejected.
 pub fn parse_f32(s: &str) -> Result<f32, String> {
-    let v: f32 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("'{s}' is not a number"))?;
+    let v: f32 = s.trim().parse().map_err(|_| format!("'{s}' is not a number"))?;
     if !v.is_finite() {
         return Err(format!("'{s}' is not a finite number"));
     }
@@ -279,10 +276,7 @@ fn parse_positive(s: &str) -> Result<f32, String> {
 fn parse_list<const N: usize>(s: &str) -> Result<[f32; N], String> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != N {
-        return Err(format!(
-            "'{s}' needs {N} comma-separated numbers, got {}",
-            parts.len()
-        ));
+        return Err(format!("'{s}' needs {N} comma-separated numbers, got {}", parts.len()));
     }
     let mut out = [0.0; N];
     for (o, p) in out.iter_mut().zip(parts) {

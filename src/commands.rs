@@ -43,9 +43,21 @@ fn view(args: crate::cli::ViewArgs) -> Result<()> {
     let params = build_params(c.style, &args.effect)?;
     let e = &args.effect;
     let textures = inkwash_viewer::TextureOverrides {
-        paper: e.paper_texture.as_deref().map(crate::setup::read_grey_texture).transpose()?,
-        turbulence: e.turbulence_texture.as_deref().map(crate::setup::read_grey_texture).transpose()?,
-        normals: e.paper_normal.as_deref().map(crate::setup::read_normal_texture).transpose()?,
+        paper: e
+            .paper_texture
+            .as_deref()
+            .map(crate::setup::read_grey_texture)
+            .transpose()?,
+        turbulence: e
+            .turbulence_texture
+            .as_deref()
+            .map(crate::setup::read_grey_texture)
+            .transpose()?,
+        normals: e
+            .paper_normal
+            .as_deref()
+            .map(crate::setup::read_normal_texture)
+            .transpose()?,
     };
     inkwash_viewer::run(inkwash_viewer::ViewerConfig {
         scene: args.scene.clone().unwrap_or_else(|| "teapot".into()),
@@ -170,8 +182,7 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
             let r = engine.render(&scene, &scene.orbited(yaw), &params, &textures)?;
             if let Some(path) = frame_path(&args.out, i) {
                 if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    std::fs::create_dir_all(dir)
-                        .with_context(|| format!("cannot create {}", dir.display()))?;
+                    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
                 }
                 write_png_atomic(&path, &image::DynamicImage::ImageRgb8(r.output.clone()))?;
             }
@@ -228,8 +239,7 @@ struct Job {
 
 /// `render --batch jobs.toml`: every job in one process, with one engine.
 fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
-    let text = std::fs::read_to_string(batch)
-        .with_context(|| format!("cannot read {}", batch.display()))?;
+    let text = std::fs::read_to_string(batch).with_context(|| format!("cannot read {}", batch.display()))?;
     let file: BatchFile = toml::from_str(&text)
         .map_err(|e| anyhow::anyhow!("{}: {}", batch.display(), e.message().replace('\n', " ")))?;
     let base = batch.parent().unwrap_or(Path::new("."));
@@ -262,19 +272,18 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
                 bail!("{}: give exactly one of scene or input", ctx())
             }
             (Some(spec), None) => {
-                let spec = if inkwash_scene::BUILTIN_SCENES
-                    .contains(&spec.trim().to_ascii_lowercase().as_str())
-                {
+                let spec = if inkwash_scene::BUILTIN_SCENES.contains(&spec.trim().to_ascii_lowercase().as_str()) {
                     spec.clone()
                 } else {
                     resolve(Path::new(spec)).to_string_lossy().into_owned()
                 };
-                let (w, h) = (
-                    job.width.unwrap_or(args.width),
-                    job.height.unwrap_or(args.height),
-                );
+                let (w, h) = (job.width.unwrap_or(args.width), job.height.unwrap_or(args.height));
                 if w == 0 || h == 0 || w > crate::cli::MAX_SIZE || h > crate::cli::MAX_SIZE {
-                    bail!("{}: width and height must be 1 to {} pixels", ctx(), crate::cli::MAX_SIZE);
+                    bail!(
+                        "{}: width and height must be 1 to {} pixels",
+                        ctx(),
+                        crate::cli::MAX_SIZE
+                    );
                 }
                 crate::memory::check_frame_fits(w, h).with_context(ctx)?;
                 let scene = Scene::load(&spec, w, h)?;
@@ -288,10 +297,7 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
                 engine.stylize(&img, &params, tex)?
             }
         };
-        write_png_atomic(
-            &resolve(&job.out),
-            &image::DynamicImage::ImageRgb8(r.output),
-        )?;
+        write_png_atomic(&resolve(&job.out), &image::DynamicImage::ImageRgb8(r.output))?;
         bar.inc(1);
     }
     bar.finish_and_clear();

@@ -21,10 +21,7 @@ fn main() -> ExitCode {
             .location()
             .map(|l| format!(" at {}:{}", l.file(), l.line()))
             .unwrap_or_default();
-        eprintln!(
-            "error: internal error (please report): {}{loc}",
-            msg.replace('\n', " ")
-        );
+        eprintln!("error: internal error (please report): {}{loc}", msg.replace('\n', " "));
     }));
     let cli = match cli::Cli::try_parse() {
         Ok(cli) => cli,

@@ -10,16 +10,13 @@ use inkwash_math::reference::to_unorm8;
 /// Encodes `img` as PNG to `path` atomically (temporary file + rename).
 pub fn write_png_atomic(path: &Path, img: &image::DynamicImage) -> Result<()> {
     write_atomic_with(path, |w| {
-        img.write_to(w, image::ImageFormat::Png)
-            .map_err(|e| e.to_string())
+        img.write_to(w, image::ImageFormat::Png).map_err(|e| e.to_string())
     })
 }
 
 /// Writes `bytes` to `path` atomically (temporary file + rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    write_atomic_with(path, |w| {
-        std::io::Write::write_all(w, bytes).map_err(|e| e.to_string())
-    })
+    write_atomic_with(path, |w| std::io::Write::write_all(w, bytes).map_err(|e| e.to_string()))
 }
 
 /// Writes `path` atomically: `write` fills a temporary file beside it, which is synced and
@@ -35,15 +32,10 @@ fn write_atomic_with(
     let name = path
         .file_name()
         .with_context(|| format!("cannot write {}: not a file path", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
     crate::interrupt::register_temp(&tmp);
     let result = (|| -> Result<()> {
-        let file = std::fs::File::create(&tmp)
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+        let file = std::fs::File::create(&tmp).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         let mut w = std::io::BufWriter::new(file);
         write(&mut w).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         let file = w
@@ -51,8 +43,7 @@ fn write_atomic_with(
             .map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e.error()))?;
         file.sync_all()
             .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
-        std::fs::rename(&tmp, path)
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+        std::fs::rename(&tmp, path).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         Ok(())
     })();
     if result.is_err() {
@@ -94,36 +85,20 @@ impl Buffer {
         match (format, self) {
             (DumpFormat::Png, b) => b.to_8bit(),
             (DumpFormat::Png16, Buffer::Rgb(i)) => image::DynamicImage::ImageRgb16(
-                image::ImageBuffer::from_raw(
-                    i.width,
-                    i.height,
-                    i.data.iter().flat_map(|c| c.map(q16)).collect(),
-                )
-                .expect("size matches"),
+                image::ImageBuffer::from_raw(i.width, i.height, i.data.iter().flat_map(|c| c.map(q16)).collect())
+                    .expect("size matches"),
             ),
             (DumpFormat::Png16, Buffer::Grey(i)) => image::DynamicImage::ImageLuma16(
-                image::ImageBuffer::from_raw(
-                    i.width,
-                    i.height,
-                    i.data.iter().map(|&v| q16(v)).collect(),
-                )
-                .expect("size matches"),
+                image::ImageBuffer::from_raw(i.width, i.height, i.data.iter().map(|&v| q16(v)).collect())
+                    .expect("size matches"),
             ),
             (DumpFormat::Exr, Buffer::Rgb(i)) => image::DynamicImage::ImageRgb32F(
-                image::ImageBuffer::from_raw(
-                    i.width,
-                    i.height,
-                    i.data.iter().flatten().copied().collect(),
-                )
-                .expect("size matches"),
+                image::ImageBuffer::from_raw(i.width, i.height, i.data.iter().flatten().copied().collect())
+                    .expect("size matches"),
             ),
             (DumpFormat::Exr, Buffer::Grey(i)) => image::DynamicImage::ImageRgb32F(
-                image::ImageBuffer::from_raw(
-                    i.width,
-                    i.height,
-                    i.data.iter().flat_map(|&v| [v, v, v]).collect(),
-                )
-                .expect("size matches"),
+                image::ImageBuffer::from_raw(i.width, i.height, i.data.iter().flat_map(|&v| [v, v, v]).collect())
+                    .expect("size matches"),
             ),
         }
     }
@@ -171,17 +146,13 @@ impl DumpFormat {
 /// An RGB float image in \[0,1\] as 8-bit RGB (round to nearest, NaN → 0).
 pub fn rgb8(img: &Image<[f32; 3]>) -> image::DynamicImage {
     let data = img.data.iter().flat_map(|c| c.map(to_unorm8)).collect();
-    image::DynamicImage::ImageRgb8(
-        image::RgbImage::from_raw(img.width, img.height, data).expect("size matches"),
-    )
+    image::DynamicImage::ImageRgb8(image::RgbImage::from_raw(img.width, img.height, data).expect("size matches"))
 }
 
 /// A grey float image in \[0,1\] as 8-bit grey.
 pub fn grey8(img: &Image<f32>) -> image::DynamicImage {
     let data = img.data.iter().map(|&v| to_unorm8(v)).collect();
-    image::DynamicImage::ImageLuma8(
-        image::GrayImage::from_raw(img.width, img.height, data).expect("size matches"),
-    )
+    image::DynamicImage::ImageLuma8(image::GrayImage::from_raw(img.width, img.height, data).expect("size matches"))
 }
 
 /// Writes the named buffers into `dir` (created if missing) as `<name>.<ext>`, plus a
@@ -193,13 +164,13 @@ pub fn dump_passes(dir: &Path, buffers: &[(&str, Buffer)], format: DumpFormat) -
         let file = format!("{name}.{}", format.extension());
         let img = buf.encode(format);
         write_atomic_with(&dir.join(&file), |w| {
-            img.write_to(w, format.image_format())
-                .map_err(|e| e.to_string())
+            img.write_to(w, format.image_format()).map_err(|e| e.to_string())
         })?;
         let (w, h) = buf.size();
-        listing.push(serde_json::json!({ "name": name, "file": file, "width": w, "height": h, "format": format.describe(buf) }));
+        listing.push(
+            serde_json::json!({ "name": name, "file": file, "width": w, "height": h, "format": format.describe(buf) }),
+        );
     }
-    let json =
-        serde_json::to_string_pretty(&serde_json::json!({ "passes": listing })).expect("json");
+    let json = serde_json::to_string_pretty(&serde_json::json!({ "passes": listing })).expect("json");
     write_atomic(&dir.join("passes.json"), json.as_bytes())
 }

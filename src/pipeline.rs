@@ -5,10 +5,7 @@
 //! goldens), so the GPU pipelines, the uploaded mesh and the textures are reused.
 
 use anyhow::{Context, Result};
-use inkwash_gpu::{
-    GpuContext, GpuError, GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions, Timings,
-    Variant,
-};
+use inkwash_gpu::{GpuContext, GpuError, GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions, Timings, Variant};
 use inkwash_math::image::Image;
 use inkwash_math::raster::{RasterParams, Triangles};
 use inkwash_math::reference::{self, PostImages, Textures};
@@ -64,11 +61,7 @@ impl Scene {
             height,
             cull_back_faces: false,
         };
-        Scene {
-            mesh,
-            camera,
-            raster,
-        }
+        Scene { mesh, camera, raster }
     }
 
     /// The same scene with the camera orbited by `yaw` radians (turntables). The depth range
@@ -201,10 +194,7 @@ impl Engine {
                 let mut buffers = Vec::new();
                 if *collect {
                     buffers.push(("geometry_color", Buffer::Rgb(frame.geometry)));
-                    buffers.push((
-                        "normals",
-                        Buffer::Rgb(frame.gbuffer.normal.map(encode_normal)),
-                    ));
+                    buffers.push(("normals", Buffer::Rgb(frame.gbuffer.normal.map(encode_normal))));
                     buffers.push(("depth", Buffer::Grey(frame.gbuffer.depth)));
                     if params.pigment_space == inkwash_math::params::PigmentSpace::Object {
                         buffers.push(("object_position", Buffer::Rgb(frame.gbuffer.object_position)));

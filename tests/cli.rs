@@ -26,12 +26,7 @@ fn models_dir() -> PathBuf {
 }
 
 fn assert_ok(o: &Output) {
-    assert!(
-        o.status.success(),
-        "exit {:?}, stderr: {}",
-        o.status.code(),
-        stderr(o)
-    );
+    assert!(o.status.success(), "exit {:?}, stderr: {}", o.status.code(), stderr(o));
 }
 
 /// Asserts a failure with `code` and a single `error: …` line containing every `needle`.
@@ -44,10 +39,7 @@ fn assert_error(o: &Output, code: i32, needles: &[&str]) {
     for n in needles {
         assert!(lines[0].contains(n), "{:?} not in {:?}", n, lines[0]);
     }
-    assert!(
-        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
-        "{err}"
-    );
+    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
 }
 
 fn read_rgb(path: &Path) -> image::RgbImage {
@@ -59,10 +51,7 @@ fn read_rgb(path: &Path) -> image::RgbImage {
 /// The painted look: white paper present, painted pixels present, not one flat colour.
 fn assert_painted(img: &image::RgbImage) {
     let n = img.pixels().count();
-    let white = img
-        .pixels()
-        .filter(|p| p.0.iter().all(|&c| c >= 235))
-        .count();
+    let white = img.pixels().filter(|p| p.0.iter().all(|&c| c >= 235)).count();
     let dark = img
         .pixels()
         .filter(|p| p.0.iter().map(|&c| c as u32).sum::<u32>() < 600)
@@ -71,16 +60,9 @@ fn assert_painted(img: &image::RgbImage) {
         white > n / 10,
         "expected paper around the object: {white}/{n} light pixels"
     );
-    assert!(
-        dark > n / 50,
-        "expected a painted object: {dark}/{n} painted pixels"
-    );
+    assert!(dark > n / 50, "expected a painted object: {dark}/{n} painted pixels");
     let distinct: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
-    assert!(
-        distinct.len() > 50,
-        "only {} distinct colours",
-        distinct.len()
-    );
+    assert!(distinct.len() > 50, "only {} distinct colours", distinct.len());
 }
 
 fn tempdir() -> tempfile::TempDir {
@@ -106,13 +88,7 @@ fn render_with_no_arguments_writes_the_watercolour_teapot() {
 #[test]
 fn render_every_shared_model_in_both_styles() {
     let dir = tempdir();
-    for model in [
-        "spot.obj",
-        "stanford-bunny.obj",
-        "ogre.obj",
-        "fandisk.obj",
-        "beast.obj",
-    ] {
+    for model in ["spot.obj", "stanford-bunny.obj", "ogre.obj", "fandisk.obj", "beast.obj"] {
         for style in ["watercolour", "ink"] {
             let path = models_dir().join(model);
             let out = dir.path().join(format!("{model}-{style}.png"));
@@ -234,14 +210,7 @@ fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
             p.edge_density = 3.0
         }),
         (
-            &[
-                "--turbulence-beta",
-                "2.5",
-                "--dispersion-beta",
-                "0",
-                "--seed",
-                "42",
-            ],
+            &["--turbulence-beta", "2.5", "--dispersion-beta", "0", "--seed", "42"],
             |p| {
                 p.turbulence_beta = 2.5;
                 p.dispersion_beta = 0.0;
@@ -279,29 +248,14 @@ fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
         let img = Image {
             width: input.width(),
             height: input.height(),
-            data: input
-                .pixels()
-                .map(|p| p.0.map(|b| b as f32 / 255.0))
-                .collect(),
+            data: input.pixels().map(|p| p.0.map(|b| b as f32 / 255.0)).collect(),
         };
-        let tex = Textures::<f32>::from_procedural(&ProceduralTextures::generate(
-            img.width,
-            img.height,
-            params.seed,
-        ));
+        let tex = Textures::<f32>::from_procedural(&ProceduralTextures::generate(img.width, img.height, params.seed));
         let expected = post_process(&img, &tex, &params).paper;
-        let expected: Vec<u8> = expected
-            .data
-            .iter()
-            .flat_map(|c| c.map(to_unorm8))
-            .collect();
+        let expected: Vec<u8> = expected.data.iter().flat_map(|c| c.map(to_unorm8)).collect();
         assert_eq!(got.as_raw(), &expected, "case {i} ({flags:?})");
         if i > 0 {
-            assert_ne!(
-                got.as_raw(),
-                input.as_raw(),
-                "case {i} must change the image"
-            );
+            assert_ne!(got.as_raw(), input.as_raw(), "case {i} must change the image");
         }
     }
 }
@@ -339,7 +293,11 @@ fn stylize_with_identity_effects_returns_the_input() {
 fn preset_sets_parameters_and_flags_override_it() {
     let dir = tempdir();
     write_test_photo(&dir.path().join("in.png"), 30, 30);
-    std::fs::write(dir.path().join("p.toml"), "wobble = 0.0\nedge_density = 1.0\nturbulence_beta = 0.0\ndispersion_beta = 0.0\npaper_strength = 0.0\n").unwrap();
+    std::fs::write(
+        dir.path().join("p.toml"),
+        "wobble = 0.0\nedge_density = 1.0\nturbulence_beta = 0.0\ndispersion_beta = 0.0\npaper_strength = 0.0\n",
+    )
+    .unwrap();
     let o = inkwash(
         &[
             "stylize",
@@ -407,10 +365,7 @@ fn bad_input_gives_one_clear_error_line() {
         &["empty.obj"],
     );
     assert_error(
-        &inkwash(
-            &["stylize", "nope.png", "-o", "o.png", "--backend", "cpu"],
-            dir.path(),
-        ),
+        &inkwash(&["stylize", "nope.png", "-o", "o.png", "--backend", "cpu"], dir.path()),
         1,
         &["nope.png"],
     );
@@ -496,32 +451,16 @@ fn bad_input_gives_one_clear_error_line() {
     assert!(!dir.path().join("o.png").exists());
 
     // Usage errors: exit 2.
+    assert_error(&inkwash(&["render", "--width", "abc"], dir.path()), 2, &["--width"]);
+    assert_error(&inkwash(&["render", "--width", "0"], dir.path()), 2, &["--width"]);
     assert_error(
-        &inkwash(&["render", "--width", "abc"], dir.path()),
+        &inkwash(&["render", "--width", "100000"], dir.path()),
         2,
-        &["--width"],
+        &["--width", "16384"],
     );
-    assert_error(
-        &inkwash(&["render", "--width", "0"], dir.path()),
-        2,
-        &["--width"],
-    );
-    assert_error(&inkwash(&["render", "--width", "100000"], dir.path()), 2, &["--width", "16384"]);
-    assert_error(
-        &inkwash(&["render", "--style", "oil"], dir.path()),
-        2,
-        &["oil"],
-    );
-    assert_error(
-        &inkwash(&["render", "--color", "1,2"], dir.path()),
-        2,
-        &["--color"],
-    );
-    assert_error(
-        &inkwash(&["render", "--edge-density", "NaN"], dir.path()),
-        2,
-        &["NaN"],
-    );
+    assert_error(&inkwash(&["render", "--style", "oil"], dir.path()), 2, &["oil"]);
+    assert_error(&inkwash(&["render", "--color", "1,2"], dir.path()), 2, &["--color"]);
+    assert_error(&inkwash(&["render", "--edge-density", "NaN"], dir.path()), 2, &["NaN"]);
     assert_error(
         &inkwash(&["render", "--texture-scale", "-1"], dir.path()),
         2,
@@ -556,14 +495,7 @@ fn failed_write_keeps_the_earlier_file() {
     let before = std::fs::read(dir.path().join("keep.png")).unwrap();
     // A failing render (bad scene) must not touch the existing output.
     let o = inkwash(
-        &[
-            "render",
-            "missing.obj",
-            "--backend",
-            "cpu",
-            "-o",
-            "keep.png",
-        ],
+        &["render", "missing.obj", "--backend", "cpu", "-o", "keep.png"],
         dir.path(),
     );
     assert_eq!(o.status.code(), Some(1));
@@ -573,11 +505,7 @@ fn failed_write_keeps_the_earlier_file() {
 #[test]
 fn help_is_available_everywhere() {
     let dir = tempdir();
-    for args in [
-        &["--help"][..],
-        &["render", "--help"],
-        &["stylize", "--help"],
-    ] {
+    for args in [&["--help"][..], &["render", "--help"], &["stylize", "--help"]] {
         let o = inkwash(args, dir.path());
         assert_ok(&o);
         assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"));
@@ -588,8 +516,7 @@ fn help_is_available_everywhere() {
 /// rasterisation edges, `--timings` in the schema, `--repeat`, both variants.
 #[test]
 fn gpu_backend_matches_cpu_and_writes_timings() {
-    let Some(_ctx) = inkwash_gpu::test_context("cli: gpu_backend_matches_cpu_and_writes_timings")
-    else {
+    let Some(_ctx) = inkwash_gpu::test_context("cli: gpu_backend_matches_cpu_and_writes_timings") else {
         return;
     };
     let dir = tempdir();
@@ -609,15 +536,7 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
         gpu.extend_from_slice(&size);
         gpu.extend_from_slice(&["--repeat", "3", "--timings", "t.json"]);
         assert_ok(&inkwash(&gpu, dir.path()));
-        let mut cpu = vec![
-            "render",
-            "--style",
-            style,
-            "--backend",
-            "cpu",
-            "-o",
-            "cpu.png",
-        ];
+        let mut cpu = vec!["render", "--style", style, "--backend", "cpu", "-o", "cpu.png"];
         cpu.extend_from_slice(&size);
         assert_ok(&inkwash(&cpu, dir.path()));
         let (a, b) = (
@@ -635,8 +554,7 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
             differing * 50 < (a.width() * a.height()) as usize,
             "{variant}: {differing} pixels differ by > 2/255"
         );
-        let t: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(dir.path().join("t.json")).unwrap()).unwrap();
+        let t: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("t.json")).unwrap()).unwrap();
         assert_eq!(t["frames"], 3);
         assert_eq!(t["variant"], variant);
         assert_eq!(t["width"], 160);
@@ -644,9 +562,7 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
         assert!(t["copy_floor_median_ms"].as_f64().unwrap() > 0.0);
         assert!(t["frame_median_ms"].as_f64().unwrap() > 0.0);
         let passes = t["passes"].as_array().unwrap();
-        assert!(passes
-            .iter()
-            .any(|p| p["name"] == "geometry" && p["runs"] == 3));
+        assert!(passes.iter().any(|p| p["name"] == "geometry" && p["runs"] == 3));
     }
     // Identity parameters: every post pass is listed as skipped.
     let mut args = vec![
@@ -670,8 +586,7 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
     ];
     args.extend_from_slice(&size);
     assert_ok(&inkwash(&args, dir.path()));
-    let t: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.path().join("id.json")).unwrap()).unwrap();
+    let t: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("id.json")).unwrap()).unwrap();
     for pass in ["wobble", "edge", "pigment", "paper"] {
         let p = t["passes"]
             .as_array()
@@ -720,12 +635,7 @@ fn turntable_writes_frames_and_animations() {
     ))
     .unwrap();
     use image::AnimationDecoder;
-    let frames = decoder
-        .apng()
-        .unwrap()
-        .into_frames()
-        .collect_frames()
-        .unwrap();
+    let frames = decoder.apng().unwrap().into_frames().collect_frames().unwrap();
     assert_eq!(frames.len(), 4);
     let gif = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(
         std::fs::File::open(dir.path().join("t.gif")).unwrap(),
@@ -734,10 +644,7 @@ fn turntable_writes_frames_and_animations() {
     assert_eq!(gif.into_frames().collect_frames().unwrap().len(), 4);
     // Without a pattern or an animation it is an error.
     assert_error(
-        &inkwash(
-            &["render", "--turntable", "3", "--backend", "cpu"],
-            dir.path(),
-        ),
+        &inkwash(&["render", "--turntable", "3", "--backend", "cpu"], dir.path()),
         1,
         &["--turntable"],
     );
@@ -780,10 +687,7 @@ dispersion_beta = 0.0
     );
     std::fs::write(dir.path().join("bad.toml"), "[[job]]\nout = \"x.png\"\n").unwrap();
     assert_error(
-        &inkwash(
-            &["render", "--batch", "bad.toml", "--backend", "cpu"],
-            dir.path(),
-        ),
+        &inkwash(&["render", "--batch", "bad.toml", "--backend", "cpu"], dir.path()),
         1,
         &["bad.toml", "job 1"],
     );
@@ -811,10 +715,8 @@ fn dump_formats_round_trip() {
             dir.path(),
         );
         assert_ok(&o);
-        let listing: serde_json::Value = serde_json::from_slice(
-            &std::fs::read(dir.path().join(&out).join("passes.json")).unwrap(),
-        )
-        .unwrap();
+        let listing: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.path().join(&out).join("passes.json")).unwrap()).unwrap();
         let names: Vec<&str> = listing["passes"]
             .as_array()
             .unwrap()

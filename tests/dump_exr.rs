@@ -12,7 +12,16 @@ fn exr_dumps_round_trip_exactly() {
     let dir = tempfile::tempdir().unwrap();
     let (w, h) = (40u32, 30u32);
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_inkwash"))
-        .args(["render", "teapot", "--style", "ink", "--backend", "cpu", "--pigment-space", "object"])
+        .args([
+            "render",
+            "teapot",
+            "--style",
+            "ink",
+            "--backend",
+            "cpu",
+            "--pigment-space",
+            "object",
+        ])
         .args(["--width", &w.to_string(), "--height", &h.to_string()])
         .args(["--dump-passes", "d", "--format", "exr"])
         .current_dir(dir.path())
@@ -21,12 +30,30 @@ fn exr_dumps_round_trip_exactly() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let listing: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("d/passes.json")).unwrap()).unwrap();
-    let names: Vec<&str> = listing["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    let names: Vec<&str> = listing["passes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
     assert_eq!(
         names,
-        ["geometry_color", "normals", "depth", "object_position", "wobble", "edge", "pigment", "paper"]
+        [
+            "geometry_color",
+            "normals",
+            "depth",
+            "object_position",
+            "wobble",
+            "edge",
+            "pigment",
+            "paper"
+        ]
     );
-    assert!(listing["passes"].as_array().unwrap().iter().all(|p| p["format"] == "exr rgb32f"));
+    assert!(listing["passes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|p| p["format"] == "exr rgb32f"));
 
     let scene = Scene::load("teapot", w, h).unwrap();
     let params = Params {
@@ -40,7 +67,9 @@ fn exr_dumps_round_trip_exactly() {
         ("pigment", &frame.post.pigment),
         ("geometry_color", &frame.geometry),
     ] {
-        let img = image::open(dir.path().join(format!("d/{name}.exr"))).unwrap().to_rgb32f();
+        let img = image::open(dir.path().join(format!("d/{name}.exr")))
+            .unwrap()
+            .to_rgb32f();
         assert_eq!((img.width(), img.height()), (w, h), "{name}");
         for (p, q) in img.pixels().zip(&want.data) {
             assert_eq!(p.0.map(f32::to_bits), q.map(f32::to_bits), "{name}");

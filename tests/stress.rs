@@ -46,33 +46,46 @@ fn direction() -> impl Strategy<Value = [f32; 3]> {
 
 fn params() -> impl Strategy<Value = Params> {
     (
-        (any::<bool>(), direction(), prop::array::uniform3(-2.0f32..2.0), prop::array::uniform4(-2.0f32..3.0)),
+        (
+            any::<bool>(),
+            direction(),
+            prop::array::uniform3(-2.0f32..2.0),
+            prop::array::uniform4(-2.0f32..3.0),
+        ),
         (extreme(), extreme(), -10.0f32..10.0, any::<bool>()),
         (prop_oneof![0.0f32..1.0, Just(0.0f32), Just(1.0f32)], extreme()),
         (extreme(), extreme(), extreme(), direction()),
         (prop_oneof![Just(1.0f32), 0.01f32..8.0], 0u64..4),
     )
-        .prop_map(|((ink, light, thresholds, scales), (sw, darkness, wobble, centred), (et, ed), (tb, db, ps, pl), (ts, seed))| {
-            Params {
-                style: if ink { Style::Ink } else { Style::Watercolour },
-                light,
-                cel_thresholds: thresholds,
-                cel_scales: scales,
-                silhouette_width: sw,
-                ink_darkness: darkness,
-                wobble,
-                wobble_centred: centred,
-                edge_threshold: et,
-                edge_density: ed,
-                turbulence_beta: tb,
-                dispersion_beta: db,
-                paper_strength: ps,
-                paper_light: pl,
-                texture_scale: ts,
-                seed,
-                ..Params::default()
-            }
-        })
+        .prop_map(
+            |(
+                (ink, light, thresholds, scales),
+                (sw, darkness, wobble, centred),
+                (et, ed),
+                (tb, db, ps, pl),
+                (ts, seed),
+            )| {
+                Params {
+                    style: if ink { Style::Ink } else { Style::Watercolour },
+                    light,
+                    cel_thresholds: thresholds,
+                    cel_scales: scales,
+                    silhouette_width: sw,
+                    ink_darkness: darkness,
+                    wobble,
+                    wobble_centred: centred,
+                    edge_threshold: et,
+                    edge_density: ed,
+                    turbulence_beta: tb,
+                    dispersion_beta: db,
+                    paper_strength: ps,
+                    paper_light: pl,
+                    texture_scale: ts,
+                    seed,
+                    ..Params::default()
+                }
+            },
+        )
 }
 
 /// Camera placements: framed, inside the mesh, and along the axes.
@@ -103,8 +116,17 @@ fn scene(mesh: &str, (yaw, pitch, dist): (f32, f32, f32)) -> Scene {
 fn all_finite_unit(buffers: &[(&'static str, Buffer)]) -> Result<(), String> {
     for (name, b) in buffers {
         let bad = match b {
-            Buffer::Rgb(i) => i.data.iter().flatten().find(|v| !(v.is_finite() && (0.0..=1.0).contains(*v))).copied(),
-            Buffer::Grey(i) => i.data.iter().find(|v| !(v.is_finite() && (0.0..=1.0).contains(*v))).copied(),
+            Buffer::Rgb(i) => i
+                .data
+                .iter()
+                .flatten()
+                .find(|v| !(v.is_finite() && (0.0..=1.0).contains(*v)))
+                .copied(),
+            Buffer::Grey(i) => i
+                .data
+                .iter()
+                .find(|v| !(v.is_finite() && (0.0..=1.0).contains(*v)))
+                .copied(),
         };
         if let Some(v) = bad {
             return Err(format!("{name} holds {v}"));
@@ -160,10 +182,34 @@ proptest! {
 fn zero_and_nan_light_fall_back_to_the_viewer_direction() {
     let scene = scene("sphere", (0.5, 0.35, 1.0));
     let textures = ProceduralTextures::generate(W, H, 1);
-    let mut cpu = Engine::new(EngineOptions { backend: Backend::Cpu, ..EngineOptions::default() }).unwrap();
-    let towards_viewer = cpu.render(&scene, &scene.raster, &Params { light: [0.0, 0.0, 1.0], ..Params::default() }, &textures).unwrap();
+    let mut cpu = Engine::new(EngineOptions {
+        backend: Backend::Cpu,
+        ..EngineOptions::default()
+    })
+    .unwrap();
+    let towards_viewer = cpu
+        .render(
+            &scene,
+            &scene.raster,
+            &Params {
+                light: [0.0, 0.0, 1.0],
+                ..Params::default()
+            },
+            &textures,
+        )
+        .unwrap();
     for light in [[0.0f32; 3], [f32::NAN, 1.0, 0.0], [f32::INFINITY, 0.0, 0.0]] {
-        let r = cpu.render(&scene, &scene.raster, &Params { light, ..Params::default() }, &textures).unwrap();
+        let r = cpu
+            .render(
+                &scene,
+                &scene.raster,
+                &Params {
+                    light,
+                    ..Params::default()
+                },
+                &textures,
+            )
+            .unwrap();
         assert_eq!(r.output, towards_viewer.output, "light {light:?}");
     }
 }

@@ -95,4 +95,3 @@ pub fn run(opts: &Options) -> Result<[SpaceFlicker; 2]> {
     };
     Ok([measure(PigmentSpace::Screen), measure(PigmentSpace::Object)])
 }
-

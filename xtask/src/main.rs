@@ -293,7 +293,13 @@ fn prop(
     Ok(summary.failed() == 0)
 }
 
-fn mutate(budget: Option<usize>, filter: Option<String>, cases: u32, goldens: bool, list: bool) -> anyhow::Result<bool> {
+fn mutate(
+    budget: Option<usize>,
+    filter: Option<String>,
+    cases: u32,
+    goldens: bool,
+    list: bool,
+) -> anyhow::Result<bool> {
     let opts = xtask::mutate::Options {
         budget,
         filter,

@@ -66,8 +66,14 @@ impl Report {
 pub fn capability_sets() -> Vec<(&'static str, naga::valid::Capabilities)> {
     let mut sets: Vec<(&'static str, naga::valid::Capabilities)> = Vec::new();
     for (what, adapter) in [
-        ("requested by the pipeline on an adapter with every feature", wgpu::Features::all()),
-        ("requested by the pipeline on an adapter with no optional feature", wgpu::Features::empty()),
+        (
+            "requested by the pipeline on an adapter with every feature",
+            wgpu::Features::all(),
+        ),
+        (
+            "requested by the pipeline on an adapter with no optional feature",
+            wgpu::Features::empty(),
+        ),
     ] {
         let caps = shader::naga_capabilities(inkwash_gpu::context::requested_features(adapter));
         if !sets.iter().any(|(_, c)| *c == caps) {
@@ -124,10 +130,7 @@ fn variants(composed: &Composed) -> Vec<(String, Composed)> {
 
 /// Composes and validates one module file of `dir` under every [`capability_sets`] entry:
 /// the parsed module and its info (of the first set), or the rendered diagnostics.
-pub fn validate_file(
-    dir: &Path,
-    file: &str,
-) -> Result<(naga::Module, naga::valid::ModuleInfo), Vec<String>> {
+pub fn validate_file(dir: &Path, file: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), Vec<String>> {
     let composed = shader::compose_from_dir(dir, file).map_err(|e| vec![e.to_string()])?;
     let mut first = None;
     let mut problems = Vec::new();
@@ -215,9 +218,7 @@ fn naga_bindings(module: &naga::Module) -> Vec<(Binding, naga::Handle<naga::Glob
                     arrayed: false,
                     class: naga::ImageClass::Storage { format, access },
                 },
-            ) if *access == naga::StorageAccess::STORE => {
-                storage_kind(&format!("{format:?}").to_ascii_lowercase())
-            }
+            ) if *access == naga::StorageAccess::STORE => storage_kind(&format!("{format:?}").to_ascii_lowercase()),
             (space, inner) => format!("{space:?} {inner:?}"),
         };
         v.push((
@@ -283,7 +284,11 @@ struct Declared {
 
 fn declared_render(l: &PassLayout) -> Declared {
     let mut entries = vec![(l.vertex_entry, naga::ShaderStage::Vertex, None)];
-    entries.extend(l.fragment_entries.iter().map(|f| (*f, naga::ShaderStage::Fragment, None)));
+    entries.extend(
+        l.fragment_entries
+            .iter()
+            .map(|f| (*f, naga::ShaderStage::Fragment, None)),
+    );
     Declared {
         name: l.name,
         file: l.file,
@@ -466,9 +471,16 @@ pub fn run(root: &Path, shader_dir: &Path) -> Report {
                 format!(
                     "{} entry point(s) [{}], {} binding(s), capabilities {}",
                     m.entry_points.len(),
-                    m.entry_points.iter().map(|e| e.name.as_str()).collect::<Vec<_>>().join(", "),
+                    m.entry_points
+                        .iter()
+                        .map(|e| e.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", "),
                     m.global_variables.iter().filter(|(_, g)| g.binding.is_some()).count(),
-                    caps.iter().map(|(_, c)| format!("{c:?}")).collect::<Vec<_>>().join(" / ")
+                    caps.iter()
+                        .map(|(_, c)| format!("{c:?}"))
+                        .collect::<Vec<_>>()
+                        .join(" / ")
                 ),
                 vec![],
             ),
@@ -507,7 +519,11 @@ pub fn run(root: &Path, shader_dir: &Path) -> Report {
             d.bindings.len(),
             d.entries.iter().map(|e| e.0).collect::<Vec<_>>().join(", ")
         );
-        report.checks.push(CheckResult { name, summary, problems });
+        report.checks.push(CheckResult {
+            name,
+            summary,
+            problems,
+        });
     }
     let orphans: Vec<String> = modules
         .iter()

@@ -11,7 +11,13 @@ fn object_pigment_space_flickers_at_least_5x_less() {
         ..Default::default()
     };
     let [screen, object] = xtask::flicker::run(&opts).expect("flicker runs");
-    eprintln!("flicker screen {:.5}, object {:.5}, over {:.0} pixels", screen.mean, object.mean, screen.pixels);
-    assert!(screen.pixels > 1000.0 && object.pixels > 1000.0, "{screen:?} {object:?}");
+    eprintln!(
+        "flicker screen {:.5}, object {:.5}, over {:.0} pixels",
+        screen.mean, object.mean, screen.pixels
+    );
+    assert!(
+        screen.pixels > 1000.0 && object.pixels > 1000.0,
+        "{screen:?} {object:?}"
+    );
     assert!(screen.mean > 5.0 * object.mean, "screen {screen:?} object {object:?}");
 }

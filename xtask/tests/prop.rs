@@ -113,7 +113,10 @@ fn a_broken_darken_fails_with_a_shrunk_case_that_replays() {
     eprintln!("{report}");
     assert!(report.contains("minimal failing case (shrunk)"), "{report}");
     assert!(report.contains("texels outside the acceptance"), "{report}");
-    assert!(report.contains("expected (f32 mirror)") && report.contains("actual (GPU)"), "{report}");
+    assert!(
+        report.contains("expected (f32 mirror)") && report.contains("actual (GPU)"),
+        "{report}"
+    );
     assert!(report.contains("rerun exactly this case: cargo xtask prop"), "{report}");
     assert!(report.contains(&format!("--seed {}", cfg.seed)), "{report}");
     let token = r.token.clone().expect("a replay token");
@@ -125,7 +128,10 @@ fn a_broken_darken_fails_with_a_shrunk_case_that_replays() {
     let again = prop::replay(&token, Some(tmp.path().to_path_buf()), false).unwrap();
     assert!(matches!(again.status, Status::Fail(_)), "replay did not fail");
     let good = prop::replay(&token, None, false).unwrap();
-    assert!(matches!(good.status, Status::Pass), "the real shaders fail the replayed case");
+    assert!(
+        matches!(good.status, Status::Pass),
+        "the real shaders fail the replayed case"
+    );
 }
 
 #[test]

@@ -40,11 +40,16 @@ fn shaders_validate_and_match_the_rust_layouts() {
     // Every module validated, every Rust layout was checked, and the parity checks ran.
     let names: Vec<&str> = report.checks.iter().map(|c| c.name.as_str()).collect();
     for m in inkwash_gpu::shader::MODULE_FILES {
-        assert!(names.contains(&format!("naga shaders/{m}").as_str()), "{m} not validated: {names:?}");
+        assert!(
+            names.contains(&format!("naga shaders/{m}").as_str()),
+            "{m} not validated: {names:?}"
+        );
     }
     for l in inkwash_gpu::passes::LAYOUTS {
         assert!(
-            names.iter().any(|n| n.starts_with(&format!("layout {} ({})", l.name, l.file))),
+            names
+                .iter()
+                .any(|n| n.starts_with(&format!("layout {} ({})", l.name, l.file))),
             "layout {} not checked",
             l.name
         );
@@ -67,7 +72,9 @@ fn capabilities_are_those_of_the_requested_features() {
 #[test]
 fn a_type_error_in_common_is_a_rendered_diagnostic_in_common() {
     // Appended at the end of common.wgsl, so its line is known.
-    let dir = copy_with("common.wgsl", |t| format!("{t}\nfn broken_helper() -> f32 {{\n    return 1u;\n}}\n"));
+    let dir = copy_with("common.wgsl", |t| {
+        format!("{t}\nfn broken_helper() -> f32 {{\n    return 1u;\n}}\n")
+    });
     let text = std::fs::read_to_string(dir.path().join("common.wgsl")).unwrap();
     let line = text.lines().count() - 1; // the `return 1u;` line
     let p = problems(dir.path());
@@ -79,7 +86,8 @@ fn a_type_error_in_common_is_a_rendered_diagnostic_in_common() {
     // naga puts the primary label on the invalid function (its `fn` line) and a secondary
     // label on the `return`; either way the location is in common.wgsl, in the new function.
     assert!(
-        d.contains(&format!("shaders/common.wgsl:{line}:")) || d.contains(&format!("shaders/common.wgsl:{}:", line - 1)),
+        d.contains(&format!("shaders/common.wgsl:{line}:"))
+            || d.contains(&format!("shaders/common.wgsl:{}:", line - 1)),
         "no file:line:col of the error:\n{d}"
     );
     assert!(d.contains("return 1u;"), "no source line:\n{d}");
@@ -88,7 +96,9 @@ fn a_type_error_in_common_is_a_rendered_diagnostic_in_common() {
 
 #[test]
 fn a_syntax_error_in_a_pass_names_that_file() {
-    let dir = copy_with("paper.wgsl", |t| t.replacen("let pix = fragment_pixel(position);", "let pix = ;", 1));
+    let dir = copy_with("paper.wgsl", |t| {
+        t.replacen("let pix = fragment_pixel(position);", "let pix = ;", 1)
+    });
     let p = problems(dir.path());
     let d = p
         .iter()
@@ -109,15 +119,25 @@ fn a_binding_moved_in_the_wgsl_only_prints_both_sides() {
         .iter()
         .find(|p| p.contains("layout edge"))
         .unwrap_or_else(|| panic!("the edge layout should mismatch: {p:#?}"));
-    assert!(d.contains("naga reflection of the WGSL") && d.contains("Rust layout"), "{d}");
-    assert!(d.contains("0/3") && d.contains("0/1") && d.contains('≠'), "both bindings, marked:\n{d}");
+    assert!(
+        d.contains("naga reflection of the WGSL") && d.contains("Rust layout"),
+        "{d}"
+    );
+    assert!(
+        d.contains("0/3") && d.contains("0/1") && d.contains('≠'),
+        "both bindings, marked:\n{d}"
+    );
 }
 
 #[test]
 fn a_uniform_block_retyped_in_the_wgsl_only_prints_both_sides() {
     // One more field in PostUniforms: 16 bytes more in WGSL than the Rust block.
     let dir = copy_with("common.wgsl", |t| {
-        t.replacen("struct PostUniforms {", "struct PostUniforms {\n    extra_field: vec4<f32>,", 1)
+        t.replacen(
+            "struct PostUniforms {",
+            "struct PostUniforms {\n    extra_field: vec4<f32>,",
+            1,
+        )
     });
     let p = problems(dir.path());
     let d = p

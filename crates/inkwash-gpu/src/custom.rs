@@ -36,7 +36,10 @@ pub struct CustomPass {
 
 impl std::fmt::Debug for CustomPass {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("CustomPass").field("name", &self.name).field("format", &self.format).finish()
+        f.debug_struct("CustomPass")
+            .field("name", &self.name)
+            .field("format", &self.format)
+            .finish()
     }
 }
 

@@ -54,7 +54,13 @@ pub const PASS_DEPENDENCIES: &[(&str, &[&str])] = &[
     ("edge", &["edge_threshold", "edge_density"]),
     (
         "pigment",
-        &["turbulence_beta", "dispersion_beta", "pigment_space", "texture_scale", "textures"],
+        &[
+            "turbulence_beta",
+            "dispersion_beta",
+            "pigment_space",
+            "texture_scale",
+            "textures",
+        ],
     ),
     ("paper", &["paper_strength", "paper_light", "texture_scale", "textures"]),
 ];
@@ -939,7 +945,11 @@ impl FrameBuilder<'_> {
     /// The `i`-th user pass on `input` (see [`crate::custom`]): full screen, into the
     /// alternating custom slots. Reused when its input and shader are unchanged.
     pub fn custom(&mut self, input: Handle, pass: &crate::CustomPass, i: usize) -> Result<Handle, GpuError> {
-        let slot = if i.is_multiple_of(2) { Slot::Custom0 } else { Slot::Custom1 };
+        let slot = if i.is_multiple_of(2) {
+            Slot::Custom0
+        } else {
+            Slot::Custom1
+        };
         let key = key_of(&[input.version, pass.id, i as u64, 0xc057]);
         if let Some(h) = self.lookup(slot, "custom", key) {
             return Ok(h);
@@ -956,7 +966,16 @@ impl FrameBuilder<'_> {
         });
         let full = Some([0, 0, dst.width, dst.height]);
         self.rec.pass("custom", |enc, ts| {
-            passes::encode_fullscreen(enc, &pass.name, &pass.pipeline, &bg, &dst.view, wgpu::LoadOp::Load, full, ts);
+            passes::encode_fullscreen(
+                enc,
+                &pass.name,
+                &pass.pipeline,
+                &bg,
+                &dst.view,
+                wgpu::LoadOp::Load,
+                full,
+                ts,
+            );
             Ok(())
         })?;
         self.ran("custom");

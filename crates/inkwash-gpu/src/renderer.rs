@@ -789,7 +789,14 @@ impl GpuRenderer {
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<PassBuffer, GpuError> {
-        self.run_pass_with(PostPass::Pigment, input, wobbled, Some((object, frame)), params, textures)
+        self.run_pass_with(
+            PostPass::Pigment,
+            input,
+            wobbled,
+            Some((object, frame)),
+            params,
+            textures,
+        )
     }
 
     #[allow(clippy::type_complexity)]

@@ -57,7 +57,11 @@ fn user_passes_run_in_the_graph() {
         ..Default::default()
     };
     let r = GpuRenderer::new(&ctx, half).unwrap();
-    let broken = CustomPass::new(&r, "broken", "//#include common.wgsl\nfn fs_main() -> f32 { return x; }\n");
+    let broken = CustomPass::new(
+        &r,
+        "broken",
+        "//#include common.wgsl\nfn fs_main() -> f32 { return x; }\n",
+    );
     assert!(matches!(broken, Err(GpuError::Shader { .. })), "{broken:?}");
     if ctx.supports_format(IntermediateFormat::Rgba32Float) {
         let mut other = GpuRenderer::new(

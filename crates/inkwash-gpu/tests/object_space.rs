@@ -51,7 +51,16 @@ fn object_pigment_pass_matches_mirror() {
             };
             let post = PostParams::<f32>::new(&params);
             let frame = ObjectFrame::<f32>::new([-2.0, -1.0, -1.5], [2.0, 2.0, 0.5], 200, post.texture_scale, seed);
-            let cpu = pigment_object(&input, &wobbled, &ObjectInputs { position: &position, covered: &covered, frame }, &post);
+            let cpu = pigment_object(
+                &input,
+                &wobbled,
+                &ObjectInputs {
+                    position: &position,
+                    covered: &covered,
+                    frame,
+                },
+                &post,
+            );
             let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, seed);
             let mut r = GpuRenderer::new(
                 &ctx,
@@ -66,7 +75,12 @@ fn object_pigment_pass_matches_mirror() {
                 .unwrap()
                 .rgb();
             let d = compare(&gpu, &cpu, pass_tolerance(format), |_, _| false);
-            eprintln!("pigment object {} seed {seed}: max {:.2e}, {} over", format.name(), d.max, d.over);
+            eprintln!(
+                "pigment object {} seed {seed}: max {:.2e}, {} over",
+                format.name(),
+                d.max,
+                d.over
+            );
             assert_eq!(d.over, 0, "{} {d:?}", format.name());
         }
     }
@@ -88,7 +102,12 @@ fn object_space_frame_matches_cpu_reference() {
     for style in [Style::Watercolour, Style::Ink] {
         let params = object_params(style);
         let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, params.seed);
-        let cpu = render::<f32>(common::triangles(&mesh), &raster, &params, &Textures::from_procedural(&textures));
+        let cpu = render::<f32>(
+            common::triangles(&mesh),
+            &raster,
+            &params,
+            &Textures::from_procedural(&textures),
+        );
         let opts = RenderOptions {
             collect_passes: true,
             ..Default::default()
@@ -109,13 +128,21 @@ fn object_space_frame_matches_cpu_reference() {
                 }
             }
         }
-        eprintln!("{}: object positions on {both} pixels, max diff {max:.2e}", style.name());
+        eprintln!(
+            "{}: object positions on {both} pixels, max diff {max:.2e}",
+            style.name()
+        );
         assert!(both > (w * h / 8) as usize, "{both}");
         assert!(max < 1e-4, "object positions differ by {max}");
         let g = rgb_of(&frame.output);
         let d = compare(&g, cpu.output(), 2.0 / 255.0 + 1e-6, |_, _| false);
         let over = d.over as f64 / (3 * cpu.output().data.len()) as f64;
-        eprintln!("{}: object frame vs CPU mean {:.3} LSB, {:.3}% > 2 LSB", style.name(), d.mean * 255.0, 100.0 * over);
+        eprintln!(
+            "{}: object frame vs CPU mean {:.3} LSB, {:.3}% > 2 LSB",
+            style.name(),
+            d.mean * 255.0,
+            100.0 * over
+        );
         assert!(over < 0.01 && d.mean * 255.0 < 0.35, "{d:?}");
         // Object space really differs from screen space.
         let screen = r

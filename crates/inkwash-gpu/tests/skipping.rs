@@ -480,7 +480,9 @@ fn pass_dependencies_are_exact() {
         ("edge_density", |p| p.edge_density += 0.1),
         ("turbulence_beta", |p| p.turbulence_beta += 0.1),
         ("dispersion_beta", |p| p.dispersion_beta += 0.1),
-        ("pigment_space", |p| p.pigment_space = inkwash_math::params::PigmentSpace::Object),
+        ("pigment_space", |p| {
+            p.pigment_space = inkwash_math::params::PigmentSpace::Object
+        }),
         ("paper_strength", |p| p.paper_strength += 0.1),
         ("paper_light", |p| p.paper_light[0] += 0.2),
     ];

@@ -152,7 +152,10 @@ mod tests {
         assert!((c.mean - 0.2).abs() < 1e-6, "{c:?}");
         // Nothing covered: nothing measured.
         let none = Image::filled(w, h, false);
-        let empty = FlickerFrame { covered: &none, ..frame(1, true) };
+        let empty = FlickerFrame {
+            covered: &none,
+            ..frame(1, true)
+        };
         assert_eq!(flicker(&frame(0, true), &empty, 0.2).pixels, 0);
     }
 

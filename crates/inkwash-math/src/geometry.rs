@@ -111,7 +111,11 @@ pub fn shade<F: Float>(normal: [F; 3], position: [F; 3], vertex_color: [F; 4], p
     let fallback = DEFAULT_DIRECTION.map(F::from_f64);
     let n = normalize_or(normal, fallback);
     let n_dot_l = dot3(p.light, n);
-    let base = lerp3(p.color, [vertex_color[0], vertex_color[1], vertex_color[2]], clamp01(vertex_color[3]));
+    let base = lerp3(
+        p.color,
+        [vertex_color[0], vertex_color[1], vertex_color[2]],
+        clamp01(vertex_color[3]),
+    );
     match p.style {
         Style::Watercolour => cel(n_dot_l, base, p.cel_thresholds, p.cel_scales),
         Style::Ink => {

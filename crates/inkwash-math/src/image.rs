@@ -18,7 +18,11 @@ pub struct Image<T> {
 impl<T: Copy> Image<T> {
     /// An image filled with `value`.
     pub fn filled(width: u32, height: u32, value: T) -> Self {
-        Self { width, height, data: vec![value; width as usize * height as usize] }
+        Self {
+            width,
+            height,
+            data: vec![value; width as usize * height as usize],
+        }
     }
 
     /// An image whose texel `(x, y)` is `f(x, y)`.
@@ -68,7 +72,11 @@ impl<T: Copy> Image<T> {
 
     /// Applies `f` to every texel, producing a new image of the same size.
     pub fn map<U>(&self, f: impl Fn(T) -> U) -> Image<U> {
-        Image { width: self.width, height: self.height, data: self.data.iter().map(|&t| f(t)).collect() }
+        Image {
+            width: self.width,
+            height: self.height,
+            data: self.data.iter().map(|&t| f(t)).collect(),
+        }
     }
 
     /// True when the image has no texels.

@@ -21,7 +21,11 @@ use crate::post::PostParams;
 #[inline]
 pub fn paper_light<F: Float>(c: [F; 3], n_rgb: [F; 3], l_paper: [F; 3], s: F) -> [F; 3] {
     let two = F::from_f64(2.0);
-    let n = [two * n_rgb[0] - F::ONE, two * n_rgb[1] - F::ONE, two * n_rgb[2] - F::ONE];
+    let n = [
+        two * n_rgb[0] - F::ONE,
+        two * n_rgb[1] - F::ONE,
+        two * n_rgb[2] - F::ONE,
+    ];
     let n = normalize_or(n, DEFAULT_DIRECTION.map(F::from_f64));
     let diffuse = dot3(l_paper, n).max_(F::ZERO);
     let s = clamp_param(s, F::ZERO);
@@ -39,5 +43,7 @@ pub fn paper_pixel<F: Float>(c: [F; 3], normals: &Image<[F; 3]>, x: u32, y: u32,
 
 /// The paper pass over a whole image. See [`paper_pixel`].
 pub fn paper<F: Float>(input: &Image<[F; 3]>, normals: &Image<[F; 3]>, p: &PostParams<F>) -> Image<[F; 3]> {
-    Image::par_from_fn(input.width, input.height, |x, y| paper_pixel(input.get(x, y), normals, x, y, p))
+    Image::par_from_fn(input.width, input.height, |x, y| {
+        paper_pixel(input.get(x, y), normals, x, y, p)
+    })
 }

@@ -133,10 +133,16 @@ impl Params {
             ("cel_scales", &p.cel_scales),
             ("paper_light", &p.paper_light),
         ];
-        let all = scalars.iter().map(|(k, v)| (*k, std::slice::from_ref(v))).chain(vectors);
+        let all = scalars
+            .iter()
+            .map(|(k, v)| (*k, std::slice::from_ref(v)))
+            .chain(vectors);
         for (key, value) in all {
             if value.iter().any(|x| !x.is_finite()) {
-                return Err(ParamError::NotFinite { key, value: value.to_vec() });
+                return Err(ParamError::NotFinite {
+                    key,
+                    value: value.to_vec(),
+                });
             }
         }
         if p.texture_scale <= 0.0 {
@@ -189,7 +195,14 @@ impl Params {
     /// The identity parameters of every post pass (D = 0, d_edge = 1, β = 0, s = 0), keeping
     /// the shading parameters. With these the post chain returns its input.
     pub fn with_identity_post(self) -> Params {
-        Params { wobble: 0.0, edge_density: 1.0, turbulence_beta: 0.0, dispersion_beta: 0.0, paper_strength: 0.0, ..self }
+        Params {
+            wobble: 0.0,
+            edge_density: 1.0,
+            turbulence_beta: 0.0,
+            dispersion_beta: 0.0,
+            paper_strength: 0.0,
+            ..self
+        }
     }
 }
 
@@ -248,9 +261,24 @@ pub struct Preset {
 impl Preset {
     /// The TOML keys a preset accepts, for "did you mean" suggestions.
     pub const KEYS: &'static [&'static str] = &[
-        "style", "color", "light", "cel_thresholds", "cel_scales", "silhouette_width", "ink_darkness", "wobble",
-        "wobble_centred", "edge_threshold", "edge_density", "turbulence_beta", "dispersion_beta", "pigment_space",
-        "paper_strength", "paper_light", "texture_scale", "seed",
+        "style",
+        "color",
+        "light",
+        "cel_thresholds",
+        "cel_scales",
+        "silhouette_width",
+        "ink_darkness",
+        "wobble",
+        "wobble_centred",
+        "edge_threshold",
+        "edge_density",
+        "turbulence_beta",
+        "dispersion_beta",
+        "pigment_space",
+        "paper_strength",
+        "paper_light",
+        "texture_scale",
+        "seed",
     ];
 
     /// Overwrites the fields of `p` that this preset sets.
@@ -259,9 +287,24 @@ impl Preset {
             ($($f:ident),*) => { $( if let Some(v) = self.$f { p.$f = v; } )* };
         }
         set!(
-            style, color, light, cel_thresholds, cel_scales, silhouette_width, ink_darkness, wobble, wobble_centred,
-            edge_threshold, edge_density, turbulence_beta, dispersion_beta, pigment_space, paper_strength, paper_light,
-            texture_scale, seed
+            style,
+            color,
+            light,
+            cel_thresholds,
+            cel_scales,
+            silhouette_width,
+            ink_darkness,
+            wobble,
+            wobble_centred,
+            edge_threshold,
+            edge_density,
+            turbulence_beta,
+            dispersion_beta,
+            pigment_space,
+            paper_strength,
+            paper_light,
+            texture_scale,
+            seed
         );
     }
 

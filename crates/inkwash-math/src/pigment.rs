@@ -201,7 +201,11 @@ pub fn value_noise3<F: Float>(p: [F; 3], seed: u32) -> F {
     let mut i = [0i32; 3];
     let mut f = [F::ZERO; 3];
     for k in 0..3 {
-        let q = if p[k].is_nan() { F::ZERO } else { p[k].max_(-lim).min_(lim) };
+        let q = if p[k].is_nan() {
+            F::ZERO
+        } else {
+            p[k].max_(-lim).min_(lim)
+        };
         let fl = q.floor();
         i[k] = fl.to_i32();
         f[k] = fade(q - fl);

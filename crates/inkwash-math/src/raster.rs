@@ -349,12 +349,7 @@ pub fn mesh_bounds(tris: &Triangles<'_>) -> Option<([f32; 3], [f32; 3])> {
 /// Depth is not bounded: points beyond the far plane still count.
 ///
 /// See also: `shaders/geometry.wgsl`, [`rasterize`] (same viewport transform).
-pub fn projected_bounds(
-    points: &[DVec3],
-    view_proj: DMat4,
-    width: u32,
-    height: u32,
-) -> Option<[u32; 4]> {
+pub fn projected_bounds(points: &[DVec3], view_proj: DMat4, width: u32, height: u32) -> Option<[u32; 4]> {
     if width == 0 || height == 0 {
         return None;
     }
@@ -463,9 +458,7 @@ struct Ctx<F> {
 impl<F: Float> Ctx<F> {
     fn new(p: &RasterParams) -> Self {
         let to_f = |m: DMat4| m.to_cols_array_2d().map(|c| c.map(F::from_f64));
-        let n = normal_matrix(p.view)
-            .to_cols_array_2d()
-            .map(|c| c.map(F::from_f64));
+        let n = normal_matrix(p.view).to_cols_array_2d().map(|c| c.map(F::from_f64));
         Self {
             mvp: to_f(p.proj * p.view),
             view: to_f(p.view),
@@ -525,26 +518,14 @@ fn mul_point<F: Float>(m: &M4<F>, p: [F; 3]) -> [F; 4] {
 /// Primitive assembly, clipping and setup of source triangle `i`: up to two triangles.
 fn setup_triangle<F: Float>(tris: &Triangles<'_>, i: usize, ctx: &Ctx<F>) -> [Option<Setup<F>>; 2] {
     let mut out = [None, None];
-    let nv = tris
-        .positions
-        .len()
-        .min(tris.normals.len())
-        .min(tris.colors.len());
-    let idx = [
-        tris.indices[3 * i],
-        tris.indices[3 * i + 1],
-        tris.indices[3 * i + 2],
-    ];
+    let nv = tris.positions.len().min(tris.normals.len()).min(tris.colors.len());
+    let idx = [tris.indices[3 * i], tris.indices[3 * i + 1], tris.indices[3 * i + 2]];
     if idx.iter().any(|&k| k as usize >= nv) {
         return out;
     }
     let v = idx.map(|k| ClipVert {
         c: mul_point(&ctx.mvp, tris.positions[k as usize].map(F::from_f32)),
-        src: VSrc {
-            a: k,
-            b: k,
-            t: F::ZERO,
-        },
+        src: VSrc { a: k, b: k, t: F::ZERO },
     });
     if !v.iter().all(|cv| cv.c.iter().all(|&x| finite(x))) {
         return out;
@@ -614,10 +595,7 @@ fn setup_clipped<F: Float>(v: &[ClipVert<F>; 3], ctx: &Ctx<F>) -> Option<Setup<F
             return None;
         }
         let (xn, yn, zn) = (c[0] / w, c[1] / w, c[2] / w);
-        xy[k] = [
-            (xn * F::HALF + F::HALF) * ctx.w,
-            (F::HALF - yn * F::HALF) * ctx.h,
-        ];
+        xy[k] = [(xn * F::HALF + F::HALF) * ctx.w, (F::HALF - yn * F::HALF) * ctx.h];
         z[k] = zn;
         inv_w[k] = F::ONE / w;
         if !(finite(xy[k][0]) && finite(xy[k][1]) && finite(zn) && finite(inv_w[k])) {
@@ -632,12 +610,7 @@ fn setup_clipped<F: Float>(v: &[ClipVert<F>; 3], ctx: &Ctx<F>) -> Option<Setup<F
         return None; // clockwise in NDC = back face
     }
     // Pixel x is a candidate when min_x <= x + 0.5 <= max_x.
-    let (mut lo_x, mut hi_x, mut lo_y, mut hi_y) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
+    let (mut lo_x, mut hi_x, mut lo_y, mut hi_y) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for p in &xy {
         let (x, y) = (p[0].to_f64(), p[1].to_f64());
         lo_x = lo_x.min(x);
@@ -686,11 +659,7 @@ impl<F: Float> Edge<F> {
     #[inline]
     fn new(u: [F; 2], v: [F; 2], orient: F) -> Self {
         let swap = v[0] < u[0] || (v[0] == u[0] && v[1] < u[1]);
-        let (a, b, sign) = if swap {
-            (v, u, -orient)
-        } else {
-            (u, v, orient)
-        };
+        let (a, b, sign) = if swap { (v, u, -orient) } else { (u, v, orient) };
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         // Direction of the edge as the (oriented) triangle walks it.
         let (tdx, tdy) = (sign * dx, sign * dy);
@@ -718,11 +687,7 @@ impl<F: Float> Edge<F> {
     #[inline]
     fn eval(&self, px: F, py: F) -> F {
         let t = if self.x_major { px } else { py };
-        let r = if (t < self.mid) == self.a_low {
-            self.a
-        } else {
-            self.b
-        };
+        let r = if (t < self.mid) == self.a_low { self.a } else { self.b };
         self.sign * (self.dx * (py - r[1]) - self.dy * (px - r[0]))
     }
 
@@ -779,23 +744,12 @@ impl<F: Float> TriEdges<F> {
 
 #[inline]
 fn pixel_centre<F: Float>(x: u32, y: u32) -> (F, F) {
-    (
-        F::from_f64(f64::from(x) + 0.5),
-        F::from_f64(f64::from(y) + 0.5),
-    )
+    (F::from_f64(f64::from(x) + 0.5), F::from_f64(f64::from(y) + 0.5))
 }
 
 /// Depth-tests triangle `id` over rows `[y0, y1)` of a band (`depth`, `ids`: the band's
 /// pixels, row-major).
-fn raster_band<F: Float>(
-    s: &Setup<F>,
-    id: u32,
-    y0: u32,
-    y1: u32,
-    width: u32,
-    depth: &mut [F],
-    ids: &mut [u32],
-) {
+fn raster_band<F: Float>(s: &Setup<F>, id: u32, y0: u32, y1: u32, width: u32, depth: &mut [F], ids: &mut [u32]) {
     let Some(te) = tri_edges(&s.xy, false) else {
         return;
     };
@@ -1084,9 +1038,7 @@ mod tests {
             let ok = m.i.chunks(3).all(|t| {
                 let (a, b, c) = (s(t[0]), s(t[1]), s(t[2]));
                 let area2 = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
-                let len = |p: (f64, f64), q: (f64, f64)| {
-                    ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt()
-                };
+                let len = |p: (f64, f64), q: (f64, f64)| ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt();
                 let longest = len(a, b).max(len(b, c)).max(len(c, a));
                 area2 > 0.1 * longest
             });
@@ -1141,20 +1093,11 @@ mod tests {
     /// A fan around `centre` whose rim runs along a rectangle well outside the screen.
     fn covering_fan(rng: &mut Rng, w: u32, h: u32, centre: [f64; 2]) -> Mesh {
         let (wf, hf) = (f64::from(w), f64::from(h));
-        let (x0, x1, y0, y1) = (
-            -0.5 * wf - 3.0,
-            1.5 * wf + 3.0,
-            -0.5 * hf - 3.0,
-            1.5 * hf + 3.0,
-        );
+        let (x0, x1, y0, y1) = (-0.5 * wf - 3.0, 1.5 * wf + 3.0, -0.5 * hf - 3.0, 1.5 * hf + 3.0);
         // Rim points in order around the rectangle (top, right, bottom, left), including
         // the corners and points that make axis-aligned and diagonal spokes through the centre.
         let mut rim: Vec<[f64; 2]> = Vec::new();
-        let side = |rng: &mut Rng,
-                    a: [f64; 2],
-                    b: [f64; 2],
-                    special: Vec<[f64; 2]>,
-                    out: &mut Vec<[f64; 2]>| {
+        let side = |rng: &mut Rng, a: [f64; 2], b: [f64; 2], special: Vec<[f64; 2]>, out: &mut Vec<[f64; 2]>| {
             let mut pts: Vec<(f64, [f64; 2])> = Vec::new();
             for _ in 0..rng.below(4) {
                 let t = rng.f();
@@ -1207,13 +1150,7 @@ mod tests {
         let c = m.vertex(from_screen(cx, cy, 0.5, w, h), [0.0, 0.0, 1.0], [1.0; 4]);
         let rim_ids: Vec<u32> = rim
             .iter()
-            .map(|p| {
-                m.vertex(
-                    from_screen(p[0], p[1], 0.5, w, h),
-                    [0.0, 0.0, 1.0],
-                    [1.0; 4],
-                )
-            })
+            .map(|p| m.vertex(from_screen(p[0], p[1], 0.5, w, h), [0.0, 0.0, 1.0], [1.0; 4]))
             .collect();
         for k in 0..rim_ids.len() {
             // The rim runs clockwise on screen; (c, next, this) is counter-clockwise: front.
@@ -1259,10 +1196,7 @@ mod tests {
                     rng.below(u64::from(h)) as f64 + 0.5,
                 ],
                 // On a pixel corner.
-                1 => [
-                    rng.below(u64::from(w)) as f64,
-                    rng.below(u64::from(h)) as f64,
-                ],
+                1 => [rng.below(u64::from(w)) as f64, rng.below(u64::from(h)) as f64],
                 _ => [rng.range(0.0, f64::from(w)), rng.range(0.0, f64::from(h))],
             };
             let m = covering_fan(&mut rng, w, h, centre);
@@ -1285,19 +1219,9 @@ mod tests {
         let (w, h) = (16, 16);
         let mut ccw = Mesh::default();
         // CCW in NDC (y up): front.
-        ccw.tri(
-            [-0.8, -0.8, 0.5],
-            [0.8, -0.8, 0.5],
-            [0.0, 0.8, 0.5],
-            [1.0; 4],
-        );
+        ccw.tri([-0.8, -0.8, 0.5], [0.8, -0.8, 0.5], [0.0, 0.8, 0.5], [1.0; 4]);
         let mut cw = Mesh::default();
-        cw.tri(
-            [-0.8, -0.8, 0.5],
-            [0.0, 0.8, 0.5],
-            [0.8, -0.8, 0.5],
-            [1.0; 4],
-        );
+        cw.tri([-0.8, -0.8, 0.5], [0.0, 0.8, 0.5], [0.8, -0.8, 0.5], [1.0; 4]);
         let count = |m: &Mesh, cull: bool| {
             rasterize::<f64>(m.tris(), &ndc_params(w, h, cull))
                 .covered
@@ -1313,22 +1237,13 @@ mod tests {
         assert_eq!(count(&cw, true), 0);
         // Through a real camera: a quad facing the camera is front, seen from behind it is back.
         let mut quad = Mesh::default();
-        let ids: Vec<u32> = [
-            [-1.0, -1.0, 0.0],
-            [1.0, -1.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [-1.0, 1.0, 0.0],
-        ]
-        .iter()
-        .map(|&p| quad.vertex(p, [0.0, 0.0, 1.0], [1.0; 4]))
-        .collect();
-        quad.i
-            .extend([ids[0], ids[1], ids[2], ids[0], ids[2], ids[3]]);
+        let ids: Vec<u32> = [[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [1.0, 1.0, 0.0], [-1.0, 1.0, 0.0]]
+            .iter()
+            .map(|&p| quad.vertex(p, [0.0, 0.0, 1.0], [1.0; 4]))
+            .collect();
+        quad.i.extend([ids[0], ids[1], ids[2], ids[0], ids[2], ids[3]]);
         let proj = DMat4::perspective_rh(1.0, 1.0, 0.1, 100.0);
-        for (eye, visible) in [
-            (DVec3::new(0.0, 0.0, 3.0), true),
-            (DVec3::new(0.0, 0.0, -3.0), false),
-        ] {
+        for (eye, visible) in [(DVec3::new(0.0, 0.0, 3.0), true), (DVec3::new(0.0, 0.0, -3.0), false)] {
             let view = DMat4::look_at_rh(eye, DVec3::ZERO, DVec3::Y);
             let p = RasterParams {
                 view,
@@ -1348,11 +1263,7 @@ mod tests {
                 cull_back_faces: false,
                 ..p
             };
-            assert!(rasterize::<f32>(quad.tris(), &p)
-                .covered
-                .data
-                .iter()
-                .any(|&c| c));
+            assert!(rasterize::<f32>(quad.tris(), &p).covered.data.iter().any(|&c| c));
         }
     }
 
@@ -1474,13 +1385,7 @@ mod tests {
         .collect();
         m.i.extend([ids[0], ids[1], ids[2], ids[0], ids[2], ids[3]]);
         let tan = (fov / 2.0).tan();
-        let check = |g_pos: [f64; 3],
-                     g_col: [f64; 4],
-                     g_nrm: [f64; 3],
-                     g_depth: f64,
-                     x: u32,
-                     y: u32,
-                     tol: f64| {
+        let check = |g_pos: [f64; 3], g_col: [f64; 4], g_nrm: [f64; 3], g_depth: f64, x: u32, y: u32, tol: f64| {
             let nx = (f64::from(x) + 0.5) / f64::from(w) * 2.0 - 1.0;
             let ny = 1.0 - (f64::from(y) + 0.5) / f64::from(h) * 2.0;
             let d = DVec3::new(nx * tan, ny * tan, -1.0);
@@ -1488,20 +1393,11 @@ mod tests {
             let hit = d * t;
             let clip = proj * hit.extend(1.0);
             assert!(
-                (g_pos[0] - hit.x).abs() < tol
-                    && (g_pos[1] - hit.y).abs() < tol
-                    && (g_pos[2] - hit.z).abs() < tol,
+                (g_pos[0] - hit.x).abs() < tol && (g_pos[1] - hit.y).abs() < tol && (g_pos[2] - hit.z).abs() < tol,
                 "pos {g_pos:?} vs {hit}"
             );
-            assert!(
-                (g_col[0] - (1.0 - hit.x) / 2.0).abs() < tol,
-                "colour at ({x},{y})"
-            );
-            assert!(
-                (g_nrm[0] - hit.x).abs() < tol
-                    && (g_nrm[1] - hit.y).abs() < tol
-                    && (g_nrm[2] - 1.0).abs() < tol
-            );
+            assert!((g_col[0] - (1.0 - hit.x) / 2.0).abs() < tol, "colour at ({x},{y})");
+            assert!((g_nrm[0] - hit.x).abs() < tol && (g_nrm[1] - hit.y).abs() < tol && (g_nrm[2] - 1.0).abs() < tol);
             assert!((g_depth - clip.z / clip.w).abs() < tol, "depth");
             hit
         };
@@ -1549,9 +1445,7 @@ mod tests {
         assert!((g.color.get(16, 16)[0] - 0.5).abs() < 1e-12);
         let (xl, xr) = (-1.0 / (2.0 * tan), 1.0 / (4.0 * tan));
         let linear = 1.0 - (0.0 - xl) / (xr - xl);
-        assert!(
-            (linear - 1.0 / 3.0).abs() < 1e-12 && (g.color.get(16, 16)[0] - linear).abs() > 0.1
-        );
+        assert!((linear - 1.0 / 3.0).abs() < 1e-12 && (g.color.get(16, 16)[0] - linear).abs() > 0.1);
     }
 
     #[test]
@@ -1595,21 +1489,17 @@ mod tests {
                     let ny = 1.0 - (f64::from(y) + 0.5) / 16.0;
                     // Ray (nx, ny, −1) (tan 45° = 1) hits y = −1 at t = −1/ny when ny < 0.
                     let hit = (ny < 0.0).then(|| DVec3::new(nx, ny, -1.0) * (-1.0 / ny));
-                    let inside =
-                        hit.map(|p| bary(p.x, p.z).iter().all(|&l| l > 1e-3) && -p.z > near + 1e-3);
+                    let inside = hit.map(|p| bary(p.x, p.z).iter().all(|&l| l > 1e-3) && -p.z > near + 1e-3);
                     if g64.covered.get(x, y) {
                         let p = g64.position.get(x, y);
                         let hit = hit.unwrap();
                         assert!(
-                            (p[1] + 1.0).abs() < 1e-9
-                                && (DVec3::from(p) - hit).length() < 1e-9 * hit.length().max(1.0)
+                            (p[1] + 1.0).abs() < 1e-9 && (DVec3::from(p) - hit).length() < 1e-9 * hit.length().max(1.0)
                         );
                         assert!(p[2] <= -near + 1e-9);
                         assert!(bary(p[0], p[2]).iter().all(|&l| l > -1e-9));
                         let n = g64.normal.get(x, y);
-                        assert!(
-                            (n[1] - 1.0).abs() < 1e-12 && n[0].abs() < 1e-12 && n[2].abs() < 1e-12
-                        );
+                        assert!((n[1] - 1.0).abs() < 1e-12 && n[0].abs() < 1e-12 && n[2].abs() < 1e-12);
                         assert!((g64.color.get(x, y)[0] - 0.5).abs() < 1e-12);
                     }
                     if inside == Some(true) {
@@ -1629,11 +1519,7 @@ mod tests {
             height: h,
             cull_back_faces: true,
         };
-        assert!(!rasterize::<f64>(back.tris(), &params)
-            .covered
-            .data
-            .iter()
-            .any(|&c| c));
+        assert!(!rasterize::<f64>(back.tris(), &params).covered.data.iter().any(|&c| c));
         let params = RasterParams {
             cull_back_faces: false,
             ..params
@@ -1644,12 +1530,7 @@ mod tests {
         );
         // Entirely behind the camera: nothing.
         let mut behind = Mesh::default();
-        behind.tri(
-            [-1.0, -1.0, 1.0],
-            [1.0, -1.0, 1.0],
-            [0.0, 1.0, 1.0],
-            [1.0; 4],
-        );
+        behind.tri([-1.0, -1.0, 1.0], [1.0, -1.0, 1.0], [0.0, 1.0, 1.0], [1.0; 4]);
         let params = RasterParams {
             view: DMat4::IDENTITY,
             proj,
@@ -1657,11 +1538,7 @@ mod tests {
             height: h,
             cull_back_faces: false,
         };
-        assert!(!rasterize::<f64>(behind.tris(), &params)
-            .covered
-            .data
-            .iter()
-            .any(|&c| c));
+        assert!(!rasterize::<f64>(behind.tris(), &params).covered.data.iter().any(|&c| c));
     }
 
     /// A bumpy UV sphere with smooth normals and per-vertex colours.
@@ -1728,10 +1605,7 @@ mod tests {
             let mismatch = (0..a.covered.data.len())
                 .filter(|&k| a.covered.data[k] != b.covered.data[k])
                 .count();
-            assert!(
-                mismatch <= 5 + covered / 200,
-                "trial {trial}: {mismatch} of {covered}"
-            );
+            assert!(mismatch <= 5 + covered / 200, "trial {trial}: {mismatch} of {covered}");
             let mut far_off = 0;
             for k in 0..a.covered.data.len() {
                 if a.covered.data[k] && b.covered.data[k] {
@@ -1756,11 +1630,7 @@ mod tests {
         let mut rng = Rng(5);
         let mut m = Mesh::default();
         for _ in 0..3000 {
-            let (cx, cy, cz) = (
-                rng.range(-1.2, 1.2),
-                rng.range(-1.2, 1.2),
-                rng.range(0.0, 1.0),
-            );
+            let (cx, cy, cz) = (rng.range(-1.2, 1.2), rng.range(-1.2, 1.2), rng.range(0.0, 1.0));
             let s = rng.range(0.01, 0.5);
             let mut p = || {
                 [
@@ -1770,12 +1640,7 @@ mod tests {
                 ]
             };
             let (a, b, c) = (p(), p(), p());
-            m.tri(
-                a,
-                b,
-                c,
-                [rng.f() as f32, rng.f() as f32, rng.f() as f32, 1.0],
-            );
+            m.tri(a, b, c, [rng.f() as f32, rng.f() as f32, rng.f() as f32, 1.0]);
         }
         let params = ndc_params(123, 77, false);
         let g1 = rasterize::<f32>(m.tris(), &params);
@@ -1803,12 +1668,7 @@ mod tests {
         let mut m = Mesh::default();
         let good = [[-0.5f32, -0.5, -2.0], [0.5, -0.5, -2.0], [0.0, 0.5, -2.0]];
         m.tri(good[0], good[1], good[2], [1.0; 4]);
-        m.tri(
-            [f32::NAN, 0.0, -2.0],
-            [0.5, -0.5, -2.0],
-            [0.0, 0.5, -2.0],
-            [1.0; 4],
-        );
+        m.tri([f32::NAN, 0.0, -2.0], [0.5, -0.5, -2.0], [0.0, 0.5, -2.0], [1.0; 4]);
         m.tri(
             [f32::INFINITY, 0.0, -2.0],
             [0.5, -0.5, -2.0],
@@ -1821,36 +1681,17 @@ mod tests {
             [0.0, 0.5, f32::NAN],
             [1.0; 4],
         );
-        m.tri(
-            [1e30, 1e30, -2.0],
-            [-1e30, 1e30, -2.0],
-            [0.0, -1e30, -2.0],
-            [1.0; 4],
-        );
+        m.tri([1e30, 1e30, -2.0], [-1e30, 1e30, -2.0], [0.0, -1e30, -2.0], [1.0; 4]);
         m.tri(
             [3e38, -3e38, -1e-30],
             [-3e38, 3e38, 3e38],
             [0.0, -1e-38, -1e38],
             [1.0; 4],
         );
-        m.tri(
-            [0.0, 0.0, -1e-7],
-            [1e-7, 0.0, -1e-7],
-            [0.0, 1e-7, 1e-7],
-            [1.0; 4],
-        );
+        m.tri([0.0, 0.0, -1e-7], [1e-7, 0.0, -1e-7], [0.0, 1e-7, 1e-7], [1.0; 4]);
         // Degenerate (zero area) and a triangle with NaN normals and colours.
-        m.tri(
-            [0.0, 0.0, -2.0],
-            [0.1, 0.1, -2.0],
-            [0.2, 0.2, -2.0],
-            [1.0; 4],
-        );
-        let k = m.vertex(
-            [-0.5, 0.6, -3.0],
-            [f32::NAN, f32::INFINITY, 0.0],
-            [f32::NAN; 4],
-        );
+        m.tri([0.0, 0.0, -2.0], [0.1, 0.1, -2.0], [0.2, 0.2, -2.0], [1.0; 4]);
+        let k = m.vertex([-0.5, 0.6, -3.0], [f32::NAN, f32::INFINITY, 0.0], [f32::NAN; 4]);
         let k2 = m.vertex([0.5, 0.6, -3.0], [1e38, 1e38, 1e38], [f32::INFINITY; 4]);
         let k3 = m.vertex([0.0, 0.9, -3.0], [-1e38, 0.0, 0.0], [0.0; 4]);
         m.i.extend([k, k2, k3]);
@@ -1866,11 +1707,7 @@ mod tests {
         for cull in [false, true] {
             for (w, h) in [(40, 30), (1, 1), (1, 9), (9, 1)] {
                 let params = RasterParams {
-                    view: DMat4::look_at_rh(
-                        DVec3::new(0.0, 0.0, 0.5),
-                        DVec3::new(0.0, 0.0, -1.0),
-                        DVec3::Y,
-                    ),
+                    view: DMat4::look_at_rh(DVec3::new(0.0, 0.0, 0.5), DVec3::new(0.0, 0.0, -1.0), DVec3::Y),
                     proj: DMat4::perspective_rh(1.2, f64::from(w) / f64::from(h), 0.05, 50.0),
                     width: w,
                     height: h,
@@ -1894,11 +1731,7 @@ mod tests {
             height: 8,
             cull_back_faces: false,
         };
-        assert!(!rasterize::<f32>(m.tris(), &params)
-            .covered
-            .data
-            .iter()
-            .any(|&c| c));
+        assert!(!rasterize::<f32>(m.tris(), &params).covered.data.iter().any(|&c| c));
         let params = RasterParams {
             view: DMat4::ZERO,
             proj: DMat4::from_scale(DVec3::splat(1e300)),
@@ -1914,9 +1747,7 @@ mod tests {
         for (w, h) in [(0, 0), (0, 5), (5, 0)] {
             let g = rasterize::<f64>(m.tris(), &ndc_params(w, h, false));
             assert_eq!((g.width(), g.height()), (w, h));
-            assert!(
-                g.depth.data.is_empty() && g.covered.data.is_empty() && g.normal.data.is_empty()
-            );
+            assert!(g.depth.data.is_empty() && g.covered.data.is_empty() && g.normal.data.is_empty());
         }
         let empty = Mesh::default();
         let g = rasterize::<f32>(empty.tris(), &ndc_params(5, 3, false));
@@ -1962,11 +1793,7 @@ mod tests {
         let proj = DMat4::perspective_rh(1.0, f64::from(w) / f64::from(h), 0.1, 100.0);
         let mut rng = Rng(9);
         for _ in 0..20 {
-            let centre = DVec3::new(
-                rng.range(-3.0, 3.0),
-                rng.range(-2.0, 2.0),
-                rng.range(-1.0, 1.0),
-            );
+            let centre = DVec3::new(rng.range(-3.0, 3.0), rng.range(-2.0, 2.0), rng.range(-1.0, 1.0));
             let (m, corners) = cube(centre, rng.range(0.1, 1.0));
             let view = DMat4::look_at_rh(DVec3::new(0.0, 0.0, 6.0), DVec3::ZERO, DVec3::Y);
             let params = RasterParams {
@@ -2023,22 +1850,13 @@ mod tests {
         assert_eq!(projected_bounds(&with_nan, vp, w, h), Some([0, 0, w, h]));
         // Everything covered by a full-screen quad in NDC.
         let quad = [DVec3::new(-1.0, -1.0, 0.5), DVec3::new(1.0, 1.0, 0.5)];
-        assert_eq!(
-            projected_bounds(&quad, DMat4::IDENTITY, w, h),
-            Some([0, 0, w, h])
-        );
+        assert_eq!(projected_bounds(&quad, DMat4::IDENTITY, w, h), Some([0, 0, w, h]));
         // A single point on a pixel: a 1-pixel (or up to 2) rectangle.
         let p = [DVec3::new(0.0, 0.0, 0.5)];
         let b = projected_bounds(&p, DMat4::IDENTITY, w, h);
-        assert_eq!(
-            b, None,
-            "a zero-area point at a pixel corner is an empty rectangle"
-        );
+        assert_eq!(b, None, "a zero-area point at a pixel corner is an empty rectangle");
         let p = [DVec3::new(0.01, 0.01, 0.5)];
-        assert_eq!(
-            projected_bounds(&p, DMat4::IDENTITY, w, h),
-            Some([32, 23, 33, 24])
-        );
+        assert_eq!(projected_bounds(&p, DMat4::IDENTITY, w, h), Some([32, 23, 33, 24]));
     }
 
     #[test]

@@ -114,7 +114,13 @@ pub fn post_process_with<F: Float>(
         crate::paper::paper(&pigmented, &tex.normals, &p)
     };
     let paper = papered.map(clamp01_3);
-    PostImages { wobble: wobbled, edge: edged, pigment: pigmented, paper, skipped }
+    PostImages {
+        wobble: wobbled,
+        edge: edged,
+        pigment: pigmented,
+        paper,
+        skipped,
+    }
 }
 
 /// A whole rendered frame: the geometry buffers, the shaded colour and every post pass.
@@ -150,9 +156,17 @@ pub fn render<F: Float>(tris: Triangles<'_>, raster: &RasterParams, params: &Par
     let frame = object_frame(&tris, raster, params);
     let gbuffer = rasterize::<F>(tris, raster);
     let geometry = shade_gbuffer(&gbuffer, &ShadeParams::new(params));
-    let object = ObjectInputs { position: &gbuffer.object_position, covered: &gbuffer.covered, frame };
+    let object = ObjectInputs {
+        position: &gbuffer.object_position,
+        covered: &gbuffer.covered,
+        frame,
+    };
     let post = post_process_with(&geometry, Some(&object), tex, params);
-    Frame { gbuffer, geometry, post }
+    Frame {
+        gbuffer,
+        geometry,
+        post,
+    }
 }
 
 /// Converts a colour in \[0,1\] to 8-bit with round-to-nearest: `floor(clamp(c)·255 + 0.5)`,

@@ -358,10 +358,7 @@ impl Octave {
         let (iu, tu) = floor_split(u);
         let (iv, tv) = floor_split(v);
         let i = iv * self.stride + iu;
-        let (low, high) = (
-            &self.grads[i..i + 2],
-            &self.grads[i + self.stride..i + self.stride + 2],
-        );
+        let (low, high) = (&self.grads[i..i + 2], &self.grads[i + self.stride..i + self.stride + 2]);
         let (g00, g10, g01, g11) = (low[0], low[1], high[0], high[1]);
         let (tu1, tv1) = (tu - 1.0, tv - 1.0);
         let n00 = g00[0] * tu + g00[1] * tv;
@@ -377,13 +374,7 @@ impl Octave {
 
 /// Evaluates `Σ_k amp_k · g_k(noise_k(x, y))` for every texel (row-major), where `g_k` is
 /// `|·|` for folded octaves and the identity otherwise.
-fn fractal_field(
-    width: u32,
-    height: u32,
-    seed: u64,
-    stream_base: u64,
-    specs: &[OctaveSpec],
-) -> Vec<f64> {
+fn fractal_field(width: u32, height: u32, seed: u64, stream_base: u64, specs: &[OctaveSpec]) -> Vec<f64> {
     let octaves: Vec<Octave> = specs
         .par_iter()
         .enumerate()
@@ -438,18 +429,11 @@ fn normalise_to_bytes(width: u32, height: u32, field: &[f64]) -> Image<u8> {
     let sigma = var.sqrt();
     let data = if sigma > 1e-12 {
         let scale = 1.0 / (2.0 * NORMALISE_SIGMAS * sigma);
-        field
-            .par_iter()
-            .map(|&v| quantise(0.5 + (v - mean) * scale))
-            .collect()
+        field.par_iter().map(|&v| quantise(0.5 + (v - mean) * scale)).collect()
     } else {
         vec![128u8; field.len()]
     };
-    Image {
-        width,
-        height,
-        data,
-    }
+    Image { width, height, data }
 }
 
 /// The empty image of a degenerate size (`width` or `height` is 0).
@@ -530,9 +514,7 @@ fn turbulence_octaves(short: u32) -> Vec<OctaveSpec> {
     let mut cell = f64::from(short) * TURBULENCE_COARSEST;
     let mut amp = 1.0;
     let mut specs = Vec::new();
-    while specs.is_empty()
-        || (cell >= TURBULENCE_FINEST_CELL && specs.len() < TURBULENCE_MAX_OCTAVES)
-    {
+    while specs.is_empty() || (cell >= TURBULENCE_FINEST_CELL && specs.len() < TURBULENCE_MAX_OCTAVES) {
         const ROTATIONS: [(i64, i64); 4] = [(2, 1), (1, -2), (3, 1), (-1, 3)];
         let rot = ROTATIONS[specs.len() % ROTATIONS.len()];
         specs.push(octave(cell, cell, amp, true, rot));
@@ -613,11 +595,7 @@ pub fn paper_normals(grain: &Image<u8>) -> Image<[u8; 4]> {
             *out = lut[normal_lut_index(dx, dr)];
         }
     });
-    Image {
-        width,
-        height,
-        data,
-    }
+    Image { width, height, data }
 }
 
 /// The encoded normal for byte differences `dx = g[x+1] − g[x−1]` and
@@ -677,10 +655,7 @@ impl ProceduralTextures {
     /// `(width, height, seed)`; the two grey layers are generated in parallel, which does
     /// not affect the bytes.
     pub fn generate(width: u32, height: u32, seed: u64) -> Self {
-        let (paper, turbulence) = rayon::join(
-            || paper_grain(width, height, seed),
-            || turbulence(width, height, seed),
-        );
+        let (paper, turbulence) = rayon::join(|| paper_grain(width, height, seed), || turbulence(width, height, seed));
         let normals = paper_normals(&paper);
         ProceduralTextures {
             paper,
@@ -790,14 +765,8 @@ mod tests {
 
     #[test]
     fn independent_of_thread_count() {
-        let one = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        let three = rayon::ThreadPoolBuilder::new()
-            .num_threads(3)
-            .build()
-            .unwrap();
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let three = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
         let a = one.install(|| ProceduralTextures::generate(97, 61, 3));
         let b = three.install(|| ProceduralTextures::generate(97, 61, 3));
         assert_eq!(a, b);
@@ -832,30 +801,15 @@ mod tests {
         assert_eq!(odd, PINNED_257X129_SEED1);
     }
 
-    const PINNED_64X48_SEED7: [u64; 3] = [
-        0x4096_6d72_6a6f_29fe,
-        0xae82_648f_5a1c_2f2a,
-        0x853c_69d6_f12f_1dbf,
-    ];
-    const PINNED_257X129_SEED1: [u64; 3] = [
-        0xe3b1_b001_da73_3867,
-        0x1945_16dc_7e22_71a0,
-        0xe332_12d8_540d_ca91,
-    ];
+    const PINNED_64X48_SEED7: [u64; 3] = [0x4096_6d72_6a6f_29fe, 0xae82_648f_5a1c_2f2a, 0x853c_69d6_f12f_1dbf];
+    const PINNED_257X129_SEED1: [u64; 3] = [0xe3b1_b001_da73_3867, 0x1945_16dc_7e22_71a0, 0xe332_12d8_540d_ca91];
 
     #[test]
     fn tiles_seamlessly() {
-        for &(w, h, seed) in &[
-            (257u32, 129u32, 1u64),
-            (200, 150, 5),
-            (96, 320, 9),
-            (640, 360, 2),
-        ] {
+        for &(w, h, seed) in &[(257u32, 129u32, 1u64), (200, 150, 5), (96, 320, 9), (640, 360, 2)] {
             let t = ProceduralTextures::generate(w, h, seed);
             for (name, img) in [("paper", &t.paper), ("turbulence", &t.turbulence)] {
-                for (axis, (wrap, interior, far)) in
-                    [("cols", col_seam(img)), ("rows", row_seam(img))]
-                {
+                for (axis, (wrap, interior, far)) in [("cols", col_seam(img)), ("rows", row_seam(img))] {
                     let ratio = wrap / interior;
                     assert!(
                         (1.0 / 1.5..=1.5).contains(&ratio),
@@ -874,11 +828,7 @@ mod tests {
             for &(px, py) in &[(1i64, 1i64), (1, 7), (6, 4), (11, 6), (37, 21)] {
                 let (la, lb, lc) = period_lattice(a, b, px, py);
                 assert!(la > 0 && lb > 0 && (0..lb).contains(&lc));
-                assert_eq!(
-                    la * lb,
-                    (a * a + b * b) * px * py,
-                    "det for {a},{b} {px}x{py}"
-                );
+                assert_eq!(la * lb, (a * a + b * b) * px * py, "det for {a},{b} {px}x{py}");
                 for u in -9..9 {
                     for v in -9..9 {
                         let c = canonical(la, lb, lc, u, v);
@@ -894,11 +844,7 @@ mod tests {
 
     #[test]
     fn octave_tables_hold_the_canonical_gradients() {
-        for (k, &spec) in PAPER_OCTAVES
-            .iter()
-            .chain(&turbulence_octaves(33))
-            .enumerate()
-        {
+        for (k, &spec) in PAPER_OCTAVES.iter().chain(&turbulence_octaves(33)).enumerate() {
             let oct = Octave::new(spec, 47, 33, 5, k as u64);
             let (a, b) = spec.rot;
             let r = ((a * a + b * b) as f64).sqrt();
@@ -962,16 +908,10 @@ mod tests {
                 let (x_w, y_h) = (axis_coord(w, w, px, phx), axis_coord(h, h, py, phy));
                 let nr = |x, y| noise_ref(spec, px, py, key, x, y);
                 for &y in &oct.rows {
-                    assert!(
-                        (nr(x_w, y) - nr(oct.cols[0], y)).abs() < 1e-9,
-                        "{w}x{h} #{k}"
-                    );
+                    assert!((nr(x_w, y) - nr(oct.cols[0], y)).abs() < 1e-9, "{w}x{h} #{k}");
                 }
                 for &x in &oct.cols {
-                    assert!(
-                        (nr(x, y_h) - nr(x, oct.rows[0])).abs() < 1e-9,
-                        "{w}x{h} #{k}"
-                    );
+                    assert!((nr(x, y_h) - nr(x, oct.rows[0])).abs() < 1e-9, "{w}x{h} #{k}");
                 }
             }
         }
@@ -985,22 +925,13 @@ mod tests {
                 ("turbulence", turbulence(w, h, seed)),
             ] {
                 let (mean, sd) = stats(&img);
-                let (lo, hi) = (
-                    img.data.iter().min().unwrap(),
-                    img.data.iter().max().unwrap(),
-                );
-                assert!(
-                    (118.0..=138.0).contains(&mean),
-                    "{name} {w}x{h}: mean {mean}"
-                );
+                let (lo, hi) = (img.data.iter().min().unwrap(), img.data.iter().max().unwrap());
+                assert!((118.0..=138.0).contains(&mean), "{name} {w}x{h}: mean {mean}");
                 assert!(sd > 35.0, "{name} {w}x{h}: sd {sd}");
                 // Turbulence is skewed (Σ|n| ≥ 0 has a short lower tail): its creases
                 // bottom out around 30–50, while its blobs saturate.
                 let lo_max = if name == "paper" { 25 } else { 60 };
-                assert!(
-                    *lo < lo_max && *hi > 230,
-                    "{name} {w}x{h}: range {lo}..{hi}"
-                );
+                assert!(*lo < lo_max && *hi > 230, "{name} {w}x{h}: range {lo}..{hi}");
             }
         }
     }
@@ -1017,8 +948,7 @@ mod tests {
             assert!(n[2] > 0.0 && p[3] == 255, "{p:?}");
         }
         // The bumps are visible but not extreme.
-        let mean_z =
-            t.normals.data.iter().map(|&p| decode(p)[2]).sum::<f64>() / t.normals.data.len() as f64;
+        let mean_z = t.normals.data.iter().map(|&p| decode(p)[2]).sum::<f64>() / t.normals.data.len() as f64;
         assert!((0.9..0.995).contains(&mean_z), "mean z {mean_z}");
     }
 
@@ -1027,10 +957,7 @@ mod tests {
         for &(w, h) in &[(1u32, 1u32), (3, 7), (16, 9)] {
             for v in [0u8, 77, 255] {
                 let n = paper_normals(&Image::filled(w, h, v));
-                assert!(
-                    n.data.iter().all(|&p| p == [128, 128, 255, 255]),
-                    "{w}x{h} {v}"
-                );
+                assert!(n.data.iter().all(|&p| p == [128, 128, 255, 255]), "{w}x{h} {v}");
             }
         }
     }
@@ -1063,14 +990,7 @@ mod tests {
     #[test]
     fn normal_lut_is_the_formula() {
         let lut = normal_lut();
-        for (dx, dr) in [
-            (0, 0),
-            (-255, 255),
-            (255, -255),
-            (17, -3),
-            (-1, 1),
-            (100, 0),
-        ] {
+        for (dx, dr) in [(0, 0), (-255, 255), (255, -255), (17, -3), (-1, 1), (100, 0)] {
             assert_eq!(lut[normal_lut_index(dx, dr)], encode_normal(dx, dr));
         }
         assert_eq!(encode_normal(0, 0), [128, 128, 255, 255]);
@@ -1083,10 +1003,7 @@ mod tests {
         for &(w, h) in &[(1u32, 1u32), (1, 5), (5, 1), (2, 2), (3, 7), (7, 3)] {
             let t = ProceduralTextures::generate(w, h, 4);
             let n = (w * h) as usize;
-            assert_eq!(
-                (t.paper.width, t.paper.height, t.paper.data.len()),
-                (w, h, n)
-            );
+            assert_eq!((t.paper.width, t.paper.height, t.paper.data.len()), (w, h, n));
             assert_eq!(t.turbulence.data.len(), n);
             assert_eq!(t.normals.data.len(), n);
             assert_eq!(t, ProceduralTextures::generate(w, h, 4));

@@ -374,7 +374,11 @@ fn addressing_clamp_and_repeat() {
 fn bilinear_borders() {
     // A 2×1 image [0, 1]: halfway between the texel centres is 0.5; beyond the left edge
     // clamp-to-edge gives texel 0, repeat blends with the right texel.
-    let img = Image { width: 2, height: 1, data: vec![0.0f64, 1.0] };
+    let img = Image {
+        width: 2,
+        height: 1,
+        data: vec![0.0f64, 1.0],
+    };
     assert_eq!(bilinear_clamp(&img, [1.0, 0.5]), 0.5);
     assert_eq!(bilinear_clamp(&img, [0.25, 0.5]), 0.0);
     assert_eq!(bilinear_clamp(&img, [-100.0, 0.5]), 0.0);
@@ -386,7 +390,7 @@ fn bilinear_borders() {
     assert_eq!(bilinear_repeat(&img, [0.25, 0.5]), 0.25);
     assert_eq!(bilinear_repeat(&img, [2.5, 0.5]), 0.0); // wraps to texel 0
     assert_eq!(bilinear_repeat(&img, [-0.5, 0.5]), 1.0); // wraps to texel 1
-    // Vertical clamp on a 1-row image is exact.
+                                                         // Vertical clamp on a 1-row image is exact.
     assert_eq!(bilinear_clamp(&img, [1.5, 7.3]), 1.0);
 }
 
@@ -400,6 +404,9 @@ fn lerp_and_clamp01_edge_cases() {
     assert_eq!(darken3([0.0f32, 0.5, 1.0], 1.0), [0.0, 0.5, 1.0]);
     assert_eq!(normalize_or([0.0f32; 3], [0.0, 0.0, 1.0]), [0.0, 0.0, 1.0]);
     assert_eq!(normalize_or([f32::NAN, 0.0, 1.0], [0.0, 0.0, 1.0]), [0.0, 0.0, 1.0]);
-    assert_eq!(normalize_or([f32::INFINITY, 0.0, 0.0], [0.0, 0.0, 1.0]), [0.0, 0.0, 1.0]);
+    assert_eq!(
+        normalize_or([f32::INFINITY, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        [0.0, 0.0, 1.0]
+    );
     assert_eq!(normalize_or([3.0f64, 0.0, 4.0], [0.0, 0.0, 1.0]), [0.6, 0.0, 0.8]);
 }

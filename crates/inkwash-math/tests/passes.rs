@@ -30,7 +30,10 @@ fn textures(w: u32, h: u32) -> Textures<f32> {
 fn wobble_with_zero_d_is_an_exact_copy() {
     let img = test_image(23, 17);
     let tex = textures(23, 17);
-    let p = PostParams::<f32>::new(&Params { wobble: 0.0, ..Params::default() });
+    let p = PostParams::<f32>::new(&Params {
+        wobble: 0.0,
+        ..Params::default()
+    });
     assert_eq!(wobble::wobble(&img, &tex.paper, &p), img);
 }
 
@@ -40,14 +43,25 @@ fn wobble_samples_at_the_displaced_point() {
     // output at x is the input at x + 2 (clamped at the right edge).
     let img = Image::from_fn(8, 1, |x, _| [x as f64 / 7.0; 3]);
     let paper = Image::filled(4, 4, 1.0f64);
-    let p = PostParams::<f64>::new(&Params { wobble: 0.25, ..Params::default() });
+    let p = PostParams::<f64>::new(&Params {
+        wobble: 0.25,
+        ..Params::default()
+    });
     let out = wobble::wobble(&img, &paper, &p);
     for x in 0..8 {
         let expected = ((x + 2).min(7)) as f64 / 7.0;
-        assert!((out.get(x, 0)[0] - expected).abs() < 1e-12, "x={x}: {:?}", out.get(x, 0));
+        assert!(
+            (out.get(x, 0)[0] - expected).abs() < 1e-12,
+            "x={x}: {:?}",
+            out.get(x, 0)
+        );
     }
     // Centred with paper 1.0 moves by D/2 = 1 texel.
-    let p = PostParams::<f64>::new(&Params { wobble: 0.25, wobble_centred: true, ..Params::default() });
+    let p = PostParams::<f64>::new(&Params {
+        wobble: 0.25,
+        wobble_centred: true,
+        ..Params::default()
+    });
     let out = wobble::wobble(&img, &paper, &p);
     assert!((out.get(3, 0)[0] - 4.0 / 7.0).abs() < 1e-12);
 }
@@ -55,7 +69,11 @@ fn wobble_samples_at_the_displaced_point() {
 #[test]
 fn edge_darkens_exactly_the_pixels_above_threshold() {
     let img = test_image(16, 12);
-    let params = Params { edge_threshold: 0.02, edge_density: 1.75, ..Params::default() };
+    let params = Params {
+        edge_threshold: 0.02,
+        edge_density: 1.75,
+        ..Params::default()
+    };
     let p = PostParams::<f64>::new(&params);
     let img64 = img.map(|c| c.map(f64::from));
     let out = edge::edge(&img64, &p);
@@ -69,8 +87,11 @@ fn edge_darkens_exactly_the_pixels_above_threshold() {
                     sum += (intensity(img64.load_clamped(x as i32 + dx, y as i32 + dy)) - ic).abs();
                 }
             }
-            let expected =
-                if sum / 8.0 > p.edge_threshold { darken3(img64.get(x, y), 1.75) } else { img64.get(x, y) };
+            let expected = if sum / 8.0 > p.edge_threshold {
+                darken3(img64.get(x, y), 1.75)
+            } else {
+                img64.get(x, y)
+            };
             assert_eq!(out.get(x, y), expected, "pixel {x},{y}");
             if expected != img64.get(x, y) {
                 darkened += 1;
@@ -80,14 +101,27 @@ fn edge_darkens_exactly_the_pixels_above_threshold() {
     assert!(darkened > 10, "the test image must have edges ({darkened})");
     // Flat image: no edges at any threshold ≥ 0.
     let flat = Image::filled(5, 5, [0.3f64, 0.3, 0.3]);
-    assert_eq!(edge::edge(&flat, &PostParams::new(&Params { edge_threshold: 0.0, ..params })), flat);
+    assert_eq!(
+        edge::edge(
+            &flat,
+            &PostParams::new(&Params {
+                edge_threshold: 0.0,
+                ..params
+            })
+        ),
+        flat
+    );
 }
 
 #[test]
 fn pigment_leaves_paper_alone_and_follows_eq_3_2() {
     let img = test_image(20, 14).map(|c| c.map(f64::from));
     let tex = Textures::<f64>::from_procedural(&ProceduralTextures::generate(20, 14, 9));
-    let params = Params { turbulence_beta: 0.75, dispersion_beta: 0.625, ..Params::default() };
+    let params = Params {
+        turbulence_beta: 0.75,
+        dispersion_beta: 0.625,
+        ..Params::default()
+    };
     let p = PostParams::<f64>::new(&params);
     let out = pigment::pigment(&img, &img, &tex.turbulence, &tex.paper, &p);
     for y in 0..14 {
@@ -112,7 +146,10 @@ fn pigment_leaves_paper_alone_and_follows_eq_3_2() {
 fn paper_with_flat_normals_is_the_identity() {
     let img = test_image(9, 9).map(|c| c.map(f64::from));
     let flat = Image::filled(3, 3, [0.5f64, 0.5, 1.0]);
-    let p = PostParams::<f64>::new(&Params { paper_strength: 1.0, ..Params::default() });
+    let p = PostParams::<f64>::new(&Params {
+        paper_strength: 1.0,
+        ..Params::default()
+    });
     assert_eq!(paper::paper(&img, &flat, &p), img);
     // A tilted normal (1,0,1)/√2 under light (0,0,1) gives diffuse 1/√2.
     let tilted = Image::filled(3, 3, [1.0f64, 0.5, 1.0]);
@@ -147,7 +184,10 @@ fn default_chain_runs_every_pass_in_order() {
     let p = PostParams::<f32>::new(&params);
     assert_eq!(out.wobble, wobble::wobble(&img, &tex.paper, &p));
     assert_eq!(out.edge, edge::edge(&out.wobble, &p));
-    assert_eq!(out.pigment, pigment::pigment(&out.edge, &out.wobble, &tex.turbulence, &tex.paper, &p));
+    assert_eq!(
+        out.pigment,
+        pigment::pigment(&out.edge, &out.wobble, &tex.turbulence, &tex.paper, &p)
+    );
     assert_eq!(out.paper, paper::paper(&out.pigment, &tex.normals, &p));
     assert!(out.paper.data.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
     assert_ne!(out.paper, img, "default parameters must change the image");
@@ -157,7 +197,10 @@ fn default_chain_runs_every_pass_in_order() {
 fn f32_chain_agrees_with_f64_reference() {
     let img = test_image(48, 36);
     let pt = ProceduralTextures::generate(48, 36, 5);
-    let (t32, t64) = (Textures::<f32>::from_procedural(&pt), Textures::<f64>::from_procedural(&pt));
+    let (t32, t64) = (
+        Textures::<f32>::from_procedural(&pt),
+        Textures::<f64>::from_procedural(&pt),
+    );
     let params = Params::default();
     let a = post_process(&img, &t32, &params);
     let b = post_process(&img.map(|c| c.map(f64::from)), &t64, &params);
@@ -172,7 +215,10 @@ fn f32_chain_agrees_with_f64_reference() {
         }
         max_err = max_err.max(e);
     }
-    assert!(flips <= a.paper.data.len() / 200, "{flips} pixels differ by more than 1e-5");
+    assert!(
+        flips <= a.paper.data.len() / 200,
+        "{flips} pixels differ by more than 1e-5"
+    );
     if flips == 0 {
         assert!(max_err <= 1e-5, "max f32/f64 error {max_err}");
     }

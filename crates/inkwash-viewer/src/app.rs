@@ -416,7 +416,11 @@ impl Running {
         let limit = cfg.exit_after_frames;
         if let Some(n) = limit {
             if self.model.painter.last.is_none() && self.presented >= n.max(1) + 100 {
-                let why = self.model.render_error.clone().unwrap_or_else(|| "no reason given".into());
+                let why = self
+                    .model
+                    .render_error
+                    .clone()
+                    .unwrap_or_else(|| "no reason given".into());
                 return Err(anyhow!("--exit-after-frames {n}: no frame could be painted ({why})"));
             }
         }

@@ -271,7 +271,10 @@ impl Engines {
             let r = inkwash_gpu::GpuRenderer::with_shader_dir(&ctx, inkwash_gpu::RenderOptions::default(), dir)?;
             Ok(Engine::Gpu(Box::new(r)))
         })();
-        Engines { cpu: None, gpu: Some(gpu) }
+        Engines {
+            cpu: None,
+            gpu: Some(gpu),
+        }
     }
 
     /// The engine for `backend`, created on first use.

@@ -51,10 +51,7 @@ pub struct Dec {
 impl Dec {
     /// Splits a token into its pass name and a reader.
     pub fn parse(token: &str) -> Result<(String, Dec)> {
-        let (pass, hex) = token
-            .trim()
-            .split_once(':')
-            .context("a replay token is <pass>:<hex>")?;
+        let (pass, hex) = token.trim().split_once(':').context("a replay token is <pass>:<hex>")?;
         if hex.len() % 2 != 0 {
             bail!("replay token: odd number of hex digits");
         }

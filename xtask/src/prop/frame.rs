@@ -50,7 +50,10 @@ pub fn scenes(models: bool) -> Vec<(String, String)> {
             .unwrap_or_default();
         objs.sort();
         for p in objs {
-            let name = p.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+            let name = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_default();
             v.push((name, p.display().to_string()));
         }
     }
@@ -154,7 +157,11 @@ pub fn check_scene(gpu: &mut Gpu, name: &str, spec: &str, size: (u32, u32)) -> R
                 violations.push(format!("flip p99 {:.4} > {FLIP_P99_MAX}", metrics.flip_p99));
             }
             if over_2 > OVER_2_LSB_MAX {
-                violations.push(format!("{:.3}% of channel values > 2 LSB off (max {:.1}%)", 100.0 * over_2, 100.0 * OVER_2_LSB_MAX));
+                violations.push(format!(
+                    "{:.3}% of channel values > 2 LSB off (max {:.1}%)",
+                    100.0 * over_2,
+                    100.0 * OVER_2_LSB_MAX
+                ));
             }
             if over_32 > OVER_32_LSB_MAX {
                 violations.push(format!(

@@ -58,7 +58,13 @@ pub struct ObjectCase {
 impl fmt::Debug for ObjectCase {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let p = &self.params;
-        writeln!(f, "pigment-object pass, {} target, {}×{}", self.format.name(), self.input.width, self.input.height)?;
+        writeln!(
+            f,
+            "pigment-object pass, {} target, {}×{}",
+            self.format.name(),
+            self.input.width,
+            self.input.height
+        )?;
         writeln!(
             f,
             "  turbulence_beta {:?} dispersion_beta {:?} texture_scale {:?} seed {}",
@@ -66,7 +72,14 @@ impl fmt::Debug for ObjectCase {
         )?;
         writeln!(f, "  frame box {:?}..{:?} height {}", self.lo, self.hi, self.height)?;
         if self.input.data.len() <= 16 {
-            for (i, ((c, w), o)) in self.input.data.iter().zip(&self.wobbled.data).zip(&self.object.data).enumerate() {
+            for (i, ((c, w), o)) in self
+                .input
+                .data
+                .iter()
+                .zip(&self.wobbled.data)
+                .zip(&self.object.data)
+                .enumerate()
+            {
                 writeln!(f, "  texel {i}: input {c:?} wobbled {w:?} object {o:?}")?;
             }
         }
@@ -95,7 +108,11 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<ObjectCase> {
                 proptest::collection::vec((0u8..5, gen::colour(float)), n),
                 proptest::collection::vec((position(), position(), position(), 0u8..6), n),
                 (gen::beta(), gen::beta(), gen::texture_scale(), any::<u64>()),
-                ([-2.0f32..0.0, -2.0f32..0.0, -2.0f32..0.0], [0.0f32..2.0, 0.0f32..2.0, 0.0f32..2.0], 1u32..2000),
+                (
+                    [-2.0f32..0.0, -2.0f32..0.0, -2.0f32..0.0],
+                    [0.0f32..2.0, 0.0f32..2.0, 0.0f32..2.0],
+                    1u32..2000,
+                ),
             )
         })
         .prop_map(|(format, input, wmask, obj, (tb, db, scale, seed), (lo, hi, height))| {
@@ -118,7 +135,10 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<ObjectCase> {
             let object = Image {
                 width: w,
                 height: h,
-                data: obj.iter().map(|&(x, y, z, c)| [x, y, z, if c == 0 { 0.0 } else { 1.0 }]).collect(),
+                data: obj
+                    .iter()
+                    .map(|&(x, y, z, c)| [x, y, z, if c == 0 { 0.0 } else { 1.0 }])
+                    .collect(),
             };
             let params = Params {
                 turbulence_beta: tb,
@@ -128,7 +148,16 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<ObjectCase> {
                 pigment_space: PigmentSpace::Object,
                 ..Params::default()
             };
-            ObjectCase { format, input, wobbled, object, lo, hi, height, params }
+            ObjectCase {
+                format,
+                input,
+                wobbled,
+                object,
+                lo,
+                hi,
+                height,
+                params,
+            }
         })
         .boxed()
 }
@@ -143,14 +172,26 @@ impl ObjectCase {
         let conv = |img: &Image<[f32; 3]>| img.map(|c| c.map(F::from_f32));
         let position = self.object.map(|o| [o[0], o[1], o[2]].map(F::from_f32));
         let covered = self.object.map(|o| o[3] != 0.0);
-        let o = ObjectInputs { position: &position, covered: &covered, frame: self.frame::<F>() };
-        pigment_object(&conv(&self.input), &conv(&self.wobbled), &o, &PostParams::<F>::new(&self.params))
+        let o = ObjectInputs {
+            position: &position,
+            covered: &covered,
+            frame: self.frame::<F>(),
+        };
+        pigment_object(
+            &conv(&self.input),
+            &conv(&self.wobbled),
+            &o,
+            &PostParams::<F>::new(&self.params),
+        )
     }
 
     /// The replay token.
     pub fn encode(&self) -> String {
         let mut e = Enc::default();
-        e.u8(IntermediateFormat::ALL.iter().position(|f| *f == self.format).unwrap_or(0) as u8);
+        e.u8(IntermediateFormat::ALL
+            .iter()
+            .position(|f| *f == self.format)
+            .unwrap_or(0) as u8);
         e.u32(self.input.width);
         e.u32(self.input.height);
         for ((c, w), o) in self.input.data.iter().zip(&self.wobbled.data).zip(&self.object.data) {
@@ -159,7 +200,9 @@ impl ObjectCase {
         self.lo.iter().chain(&self.hi).for_each(|&v| e.f32(v));
         e.u32(self.height);
         let p = &self.params;
-        [p.turbulence_beta, p.dispersion_beta, p.texture_scale].iter().for_each(|&v| e.f32(v));
+        [p.turbulence_beta, p.dispersion_beta, p.texture_scale]
+            .iter()
+            .for_each(|&v| e.f32(v));
         e.f64(f64::from_bits(p.seed));
         e.token("pigment-object")
     }
@@ -181,12 +224,20 @@ impl ObjectCase {
         let (tb, db, scale) = (d.f32()?, d.f32()?, d.f32()?);
         let seed = d.f64()?.to_bits();
         d.finish()?;
-        let img = |data| Image { width: w, height: h, data };
+        let img = |data| Image {
+            width: w,
+            height: h,
+            data,
+        };
         Ok(ObjectCase {
             format,
             input: img(input),
             wobbled: img(wobbled),
-            object: Image { width: w, height: h, data: object },
+            object: Image {
+                width: w,
+                height: h,
+                data: object,
+            },
             lo,
             hi,
             height,
@@ -216,7 +267,10 @@ fn accepted(case: &ObjectCase, x: u32, y: u32, p: &PostParams<f32>, frame: &Obje
     let o = case.object.get(x, y);
     let (turb, grain) = if o[3] != 0.0 {
         let t = object_texel_position([o[0], o[1], o[2]], frame);
-        (turbulence_noise(t, frame.turbulence_seed), dispersion_noise(t, frame.dispersion_seed))
+        (
+            turbulence_noise(t, frame.turbulence_seed),
+            dispersion_noise(t, frame.dispersion_seed),
+        )
     } else {
         (0.5, 0.5)
     };
@@ -249,7 +303,14 @@ pub fn check(gpu: &mut Gpu, case: &ObjectCase) -> Result<usize, Mismatch> {
     let frame = case.frame::<f32>();
     let tex = inkwash_math::texture::ProceduralTextures::generate(1, 1, 1);
     let out = r
-        .run_pigment_object(&case.input, Some(&case.wobbled), &case.object, &frame, &case.params, &tex)
+        .run_pigment_object(
+            &case.input,
+            Some(&case.wobbled),
+            &case.object,
+            &frame,
+            &case.params,
+            &tex,
+        )
         .map_err(|e| Mismatch::error(format!("run_pigment_object: {e}")))?;
     let m32 = case.mirror::<f32>();
     let m64 = case.mirror::<f64>();
@@ -262,9 +323,20 @@ pub fn check(gpu: &mut Gpu, case: &ObjectCase) -> Result<usize, Mismatch> {
             let (e32, e64) = (m32.get(x, y), m64.get(x, y));
             let hull = accepted(case, x, y, &p, &frame);
             let all = [hull, e32.map(|v| V::exact(f64::from(v))), e64.map(V::exact)];
-            if !all.iter().any(|c| (0..3).all(|k| value::accepts(&c[k], case.format, gpu3[k]))) {
-                mm.texels
-                    .push(super::Texel::new(x, y, case.input.get(x, y), e32, e64, &[hull], gpu3, case.format));
+            if !all
+                .iter()
+                .any(|c| (0..3).all(|k| value::accepts(&c[k], case.format, gpu3[k])))
+            {
+                mm.texels.push(super::Texel::new(
+                    x,
+                    y,
+                    case.input.get(x, y),
+                    e32,
+                    e64,
+                    &[hull],
+                    gpu3,
+                    case.format,
+                ));
             }
         }
     }

@@ -65,7 +65,11 @@ impl V {
         if x.is_nan() {
             V::NAN
         } else {
-            V { lo: x, hi: x, nan: false }
+            V {
+                lo: x,
+                hi: x,
+                nan: false,
+            }
         }
     }
 
@@ -156,7 +160,10 @@ impl V {
     /// caller).
     pub fn map_monotone(self, f: impl Fn(f64) -> f64) -> V {
         if self.is_empty_range() {
-            return V { nan: self.nan, ..V::EMPTY };
+            return V {
+                nan: self.nan,
+                ..V::EMPTY
+            };
         }
         V {
             lo: f(self.lo),
