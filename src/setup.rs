@@ -89,41 +89,14 @@ fn check_preset(p: &Preset, text: &str) -> std::result::Result<(), String> {
         }
     };
     const WHY: &str = "NaN, inf and values beyond ±3.4e38 (the f32 range) are rejected";
-    let scalars = [
-        ("silhouette_width", p.silhouette_width),
-        ("ink_darkness", p.ink_darkness),
-        ("wobble", p.wobble),
-        ("edge_threshold", p.edge_threshold),
-        ("edge_density", p.edge_density),
-        ("turbulence_beta", p.turbulence_beta),
-        ("dispersion_beta", p.dispersion_beta),
-        ("paper_strength", p.paper_strength),
-        ("texture_scale", p.texture_scale),
-    ];
-    for (key, v) in scalars {
-        if let Some(v) = v.filter(|v| !v.is_finite()) {
-            return Err(at(key, format!("{key} = {v} is not a finite number ({WHY})")));
-        }
-    }
-    let vectors: [(&str, Option<&[f32]>); 5] = [
-        ("color", p.color.as_ref().map(|v| &v[..])),
-        ("light", p.light.as_ref().map(|v| &v[..])),
-        ("cel_thresholds", p.cel_thresholds.as_ref().map(|v| &v[..])),
-        ("cel_scales", p.cel_scales.as_ref().map(|v| &v[..])),
-        ("paper_light", p.paper_light.as_ref().map(|v| &v[..])),
-    ];
-    for (key, v) in vectors {
-        if let Some(v) = v.filter(|v| v.iter().any(|x| !x.is_finite())) {
-            return Err(at(key, format!("{key} = {v:?} has a non-finite component ({WHY})")));
-        }
-    }
-    if let Some(v) = p.texture_scale.filter(|&v| v <= 0.0) {
-        return Err(at(
-            "texture_scale",
-            format!("texture_scale = {v} must be greater than 0"),
-        ));
-    }
-    Ok(())
+    // Unset keys keep their (finite) defaults, so the first key `Params::check` names is
+    // one the preset set.
+    let mut params = Params::default();
+    p.apply(&mut params);
+    params.check().map_err(|e| match e {
+        inkwash_math::params::ParamError::NotFinite { .. } => at(e.key(), format!("{e} ({WHY})")),
+        inkwash_math::params::ParamError::TextureScale(_) => at(e.key(), e.to_string()),
+    })
 }
 
 /// The effective parameters: the style's defaults, then the preset, then the flags.

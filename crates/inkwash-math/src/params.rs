@@ -94,6 +94,16 @@ pub enum ParamError {
     TextureScale(f32),
 }
 
+impl ParamError {
+    /// The preset key of the offending parameter.
+    pub fn key(&self) -> &'static str {
+        match self {
+            ParamError::NotFinite { key, .. } => key,
+            ParamError::TextureScale(_) => "texture_scale",
+        }
+    }
+}
+
 impl std::fmt::Display for ParamError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
