@@ -158,3 +158,42 @@ fn replay_tokens_round_trip() {
         assert_eq!(prop::geometry::GeoCase::decode(&mut dec).unwrap().encode(), token);
     }
 }
+
+/// Known failures are data: each `tests/known-failures/*.token` is a case the suite fails on
+/// with correct shaders (an oracle bound too tight, or wrong), found by deeper runs than CI's.
+/// They are replayed here and must still fail; when a fix makes one pass, this test says so,
+/// and the token is deleted in the same commit as the fix.
+///
+/// - `wobble-oracle-rejects-mirror`: the oracle's set excludes the f32 mirror itself (GPU
+///   equals the mirror); texture_scale 0.0195, D −1.46, a 1×2 paper.
+/// - `fused-split-242-ulp`: the GPU is 242 ULP (1.4e-8 absolute) below the oracle's lower
+///   bound for the paper-lit red channel at paper strength −1.48.
+#[test]
+fn known_failures_still_fail() {
+    let dir = xtask::paths::root().join("xtask/tests/known-failures");
+    let mut tokens: Vec<_> = std::fs::read_dir(&dir)
+        .expect("xtask/tests/known-failures")
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "token"))
+        .collect();
+    tokens.sort();
+    assert!(!tokens.is_empty(), "no tokens in {}", dir.display());
+    for path in tokens {
+        let arg = format!("@{}", path.display());
+        let r = match prop::replay(&arg, None, xtask::gpu::required()) {
+            Ok(r) => r,
+            Err(e) if !xtask::gpu::required() && e.to_string().contains("no GPU adapter") => {
+                eprintln!("SKIPPED (no GPU adapter): {}", path.display());
+                continue;
+            }
+            Err(e) => panic!("{}: {e:#}", path.display()),
+        };
+        match &r.status {
+            Status::Fail(report) => eprintln!("{}: still fails, as recorded\n{report}", path.display()),
+            other => panic!(
+                "{} no longer fails ({other:?}): delete the token and its entry in this test's doc",
+                path.display()
+            ),
+        }
+    }
+}
