@@ -614,15 +614,43 @@ impl FrameBuilder<'_> {
         Ok(self.graph.commit(Slot::Paper, key))
     }
 
+    /// The effects the fused chain applies: those not at their identity, or all four
+    /// without `skip_identity`.
+    fn fused_bits(&self) -> u32 {
+        if self.skip_identity {
+            passes::enabled_bits(&self.post)
+        } else {
+            passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
+        }
+    }
+
+    /// The split kernel's first pass ("fused.wobble"): the wobble once per pixel into an
+    /// exact image and its intensities (white outside the region, as the wobble pass). With
+    /// the wobble off, the input itself and no intensities (`fs_after_input` reads both).
+    fn split_wobble(
+        &mut self,
+        src: GpuImage,
+        format: wgpu::TextureFormat,
+        bits_enabled: u32,
+    ) -> Result<(GpuImage, Option<GpuImage>), GpuError> {
+        if bits_enabled & passes::ENABLE_WOBBLE == 0 {
+            return Ok((src, None));
+        }
+        let (wob, inten) = self.graph.split_images(self.device, format);
+        let (pipes, ubo, pt) = (&mut *self.pipes, self.post_ubo, &self.tex.paper.view);
+        let (full, scissor) = (self.full, self.region);
+        self.rec.pass("fused.wobble", |enc, ts| {
+            let c = (&wob.view, wob.format);
+            wobble::encode_with_intensity(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
+        })?;
+        Ok((wob, Some(inten)))
+    }
+
     /// The fused post chain (wobble, edge, pigment, paper in one pass, with the same skips).
     /// Skipped entirely when all four are the identity.
     pub fn fused(&mut self, input: Handle) -> Result<Handle, GpuError> {
         let p = self.post;
-        let bits_enabled = if self.skip_identity {
-            passes::enabled_bits(&p)
-        } else {
-            passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
-        };
+        let bits_enabled = self.fused_bits();
         if bits_enabled == 0 {
             self.skip("fused");
             return Ok(input);
@@ -685,17 +713,9 @@ impl FrameBuilder<'_> {
             // The split kernel: the wobble once per pixel into an exact f32 image and its
             // intensities (white outside the region, as the wobble pass), then fused.wgsl's
             // fs_after_wobble on them. Timed as "fused.wobble" and "fused".
-            let full = self.full;
-            let (src, inten) = if bits_enabled & passes::ENABLE_WOBBLE != 0 {
-                let (wob, inten) = self.graph.split_images(self.device, split_format);
-                self.rec.pass("fused.wobble", |enc, ts| {
-                    let c = (&wob.view, wob.format);
-                    wobble::encode_with_intensity(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
-                })?;
-                (wob, Some(inten))
-            } else {
-                (src, None)
-            };
+            let (src, inten) = self.split_wobble(src, split_format, bits_enabled)?;
+            let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
+            let pipes = &mut *self.pipes;
             let entry = split_entry(bits_enabled);
             self.rec.pass("fused", |enc, ts| {
                 let t = Target {
@@ -734,12 +754,7 @@ impl FrameBuilder<'_> {
         let Some(split_format) = self.fused_split else {
             return Ok(None);
         };
-        let p = self.post;
-        let bits_enabled = if self.skip_identity {
-            passes::enabled_bits(&p)
-        } else {
-            passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
-        };
+        let bits_enabled = self.fused_bits();
         if bits_enabled == 0 {
             return Ok(None);
         }
@@ -757,19 +772,9 @@ impl FrameBuilder<'_> {
         let src = self.graph.image(input);
         let scissor = self.region;
         let ubo = self.post_ubo;
+        let (src, inten) = self.split_wobble(src, split_format, bits_enabled)?;
         let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
-        let full = self.full;
         let pipes = &mut *self.pipes;
-        let (src, inten) = if bits_enabled & passes::ENABLE_WOBBLE != 0 {
-            let (wob, inten) = self.graph.split_images(self.device, split_format);
-            self.rec.pass("fused.wobble", |enc, ts| {
-                let c = (&wob.view, wob.format);
-                wobble::encode_with_intensity(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
-            })?;
-            (wob, Some(inten))
-        } else {
-            (src, None)
-        };
         let entry = split_entry(bits_enabled);
         pipes.set_direct_output(true);
         let r = self.rec.pass("fused", |enc, ts| {

@@ -322,28 +322,14 @@ impl Recorder {
         name: &'static str,
         f: impl FnOnce(&mut wgpu::CommandEncoder, Option<wgpu::RenderPassTimestampWrites<'_>>) -> Result<R, GpuError>,
     ) -> Result<R, GpuError> {
-        let index = self.marks.len() as u32;
-        if let Some((qs, _, _)) = self.queries.as_ref().filter(|_| index < MAX_TIMED) {
-            let qs = qs.clone();
-            let ts = wgpu::RenderPassTimestampWrites {
-                query_set: &qs,
-                beginning_of_pass_write_index: Some(2 * index),
-                end_of_pass_write_index: Some(2 * index + 1),
-            };
-            let r = f(self.encoder(), Some(ts))?;
-            self.marks.push((name, index));
-            Ok(r)
-        } else if self.queries.is_some() {
-            f(self.encoder(), None) // out of query slots: untimed
-        } else {
-            let start = Instant::now();
-            let r = f(self.encoder(), None)?;
-            self.submit_and_wait()?;
-            let ms = start.elapsed().as_secs_f64() * 1e3;
-            self.wall.push((name, ms));
-            self.wall_frame_ms += ms;
-            Ok(r)
-        }
+        self.timed(name, |enc, slots| {
+            let ts = slots.map(|(query_set, begin, end)| wgpu::RenderPassTimestampWrites {
+                query_set,
+                beginning_of_pass_write_index: Some(begin),
+                end_of_pass_write_index: Some(end),
+            });
+            f(enc, ts)
+        })
     }
 
     /// Records one compute pass named `name`, as [`Recorder::pass`] does a render pass.
@@ -352,19 +338,32 @@ impl Recorder {
         name: &'static str,
         f: impl FnOnce(&mut wgpu::CommandEncoder, Option<wgpu::ComputePassTimestampWrites<'_>>) -> Result<R, GpuError>,
     ) -> Result<R, GpuError> {
+        self.timed(name, |enc, slots| {
+            let ts = slots.map(|(query_set, begin, end)| wgpu::ComputePassTimestampWrites {
+                query_set,
+                beginning_of_pass_write_index: Some(begin),
+                end_of_pass_write_index: Some(end),
+            });
+            f(enc, ts)
+        })
+    }
+
+    /// The timing of one pass of either kind: `f` gets the query set and the two
+    /// timestamp indices while slots remain (untimed once they run out); without
+    /// timestamp queries the pass is submitted alone and timed by the wall clock.
+    fn timed<R>(
+        &mut self,
+        name: &'static str,
+        f: impl FnOnce(&mut wgpu::CommandEncoder, Option<(&wgpu::QuerySet, u32, u32)>) -> Result<R, GpuError>,
+    ) -> Result<R, GpuError> {
         let index = self.marks.len() as u32;
         if let Some((qs, _, _)) = self.queries.as_ref().filter(|_| index < MAX_TIMED) {
             let qs = qs.clone();
-            let ts = wgpu::ComputePassTimestampWrites {
-                query_set: &qs,
-                beginning_of_pass_write_index: Some(2 * index),
-                end_of_pass_write_index: Some(2 * index + 1),
-            };
-            let r = f(self.encoder(), Some(ts))?;
+            let r = f(self.encoder(), Some((&qs, 2 * index, 2 * index + 1)))?;
             self.marks.push((name, index));
             Ok(r)
         } else if self.queries.is_some() {
-            f(self.encoder(), None)
+            f(self.encoder(), None) // out of query slots: untimed
         } else {
             let start = Instant::now();
             let r = f(self.encoder(), None)?;

@@ -310,12 +310,7 @@ impl Pipelines {
             label: Some(file),
             source: wgpu::ShaderSource::Wgsl(composed.source.into()),
         });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Shader {
-                file: format!("shaders/{file}"),
-                message: e.to_string(),
-            });
-        }
+        shader_scope(scope, file)?;
         self.compute_modules.insert((file, format), m.clone());
         Ok(m)
     }
@@ -412,12 +407,7 @@ impl Pipelines {
                 },
                 cache: None,
             });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Shader {
-                file: format!("shaders/{}", layout.file),
-                message: e.to_string(),
-            });
-        }
+        shader_scope(scope, layout.file)?;
         self.compute_pipelines.insert(key, p.clone());
         Ok(p)
     }
@@ -440,12 +430,7 @@ impl Pipelines {
             label: Some(file),
             source: wgpu::ShaderSource::Wgsl(composed.source.into()),
         });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Shader {
-                file: format!("shaders/{file}"),
-                message: e.to_string(),
-            });
-        }
+        shader_scope(scope, file)?;
         self.modules.insert(file, m.clone());
         Ok(m)
     }
@@ -571,14 +556,21 @@ impl Pipelines {
             multiview_mask: None,
             cache: None,
         });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Shader {
-                file: format!("shaders/{}", layout.file),
-                message: e.to_string(),
-            });
-        }
+        shader_scope(scope, layout.file)?;
         self.pipelines.insert(key, p.clone());
         Ok(p)
+    }
+}
+
+/// Pops a validation error scope pushed around creating a module or pipeline from
+/// `shaders/<file>`; an error in it becomes [`GpuError::Shader`] naming the file.
+fn shader_scope(scope: wgpu::ErrorScopeGuard, file: &str) -> Result<(), GpuError> {
+    match pollster::block_on(scope.pop()) {
+        Some(e) => Err(GpuError::Shader {
+            file: format!("shaders/{file}"),
+            message: e.to_string(),
+        }),
+        None => Ok(()),
     }
 }
 
