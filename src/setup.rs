@@ -422,7 +422,7 @@ mod tests {
         let start = out.len();
         out.extend(ty);
         out.extend(data);
-        let crc = crc32(&out[start..]);
+        let crc = crc32fast::hash(&out[start..]);
         out.extend(crc.to_be_bytes());
     }
 
@@ -443,27 +443,12 @@ mod tests {
         assert_eq!(grey_texture(&img).data, vec![7; 6]);
         let mut huge = bytes.clone();
         huge[16..24].copy_from_slice(&[0, 1, 0x86, 0xa0, 0, 1, 0x86, 0xa0]); // IHDR 100000×100000
-        let crc = crc32(&huge[12..29]);
+        let crc = crc32fast::hash(&huge[12..29]);
         huge[29..33].copy_from_slice(&crc.to_be_bytes());
         let e = decode_image_bytes("d.png", &huge).unwrap_err().to_string();
         assert_eq!(
             e,
             "d.png: image is too large (100000×100000, 9537 MiB decoded; at most 16384×16384 pixels and 512 MiB decoded)"
         );
-    }
-
-    fn crc32(data: &[u8]) -> u32 {
-        let mut crc = 0xffff_ffffu32;
-        for &b in data {
-            crc ^= b as u32;
-            for _ in 0..8 {
-                crc = if crc & 1 != 0 {
-                    (crc >> 1) ^ 0xedb8_8320
-                } else {
-                    crc >> 1
-                };
-            }
-        }
-        !crc
     }
 }
