@@ -21,49 +21,28 @@
 
 use crate::error::GpuError;
 use crate::passes::{
-    self, copy, edge, fused, paper, pigment, wobble, ComputeTarget, Pipelines, Rect, RegionUniforms, Target, WHITE,
+    self, copy, fused, paper, pigment, wobble, ComputeTarget, Pipelines, Rect, RegionUniforms, Target, WHITE,
 };
 use crate::resources::{GpuImage, GpuTextures};
 use crate::timing::Recorder;
 use inkwash_math::post::PostParams;
+use inkwash_math::registry::{self, Pass};
 use std::collections::{BTreeMap, HashMap};
 use std::hash::{Hash, Hasher};
 
 /// Which parameters each pass reads (besides its input images), the contract of the
-/// dependency tracking. `camera`, `mesh` and `size` are the geometry's non-`Params` inputs.
-pub const PASS_DEPENDENCIES: &[(&str, &[&str])] = &[
-    (
-        "geometry",
-        &[
-            "style",
-            "color",
-            "light",
-            "cel_thresholds",
-            "cel_scales",
-            "silhouette_width",
-            "ink_darkness",
-            "camera",
-            "mesh",
-            "size",
-            "cull_back_faces",
-            // Object space needs the geometry's object positions (another target).
-            "pigment_space",
-        ],
-    ),
-    ("wobble", &["wobble", "wobble_centred", "texture_scale", "textures"]),
-    ("edge", &["edge_threshold", "edge_density"]),
-    (
-        "pigment",
-        &[
-            "turbulence_beta",
-            "dispersion_beta",
-            "pigment_space",
-            "texture_scale",
-            "textures",
-        ],
-    ),
-    ("paper", &["paper_strength", "paper_light", "texture_scale", "textures"]),
-];
+/// dependency tracking: each pass's [`inkwash_math::registry::Pass::reads`]. `camera`,
+/// `mesh` and `size` are the geometry's non-`Params` inputs.
+pub const PASS_DEPENDENCIES: [(&str, &[&str]); inkwash_math::registry::PASSES.len()] = {
+    use inkwash_math::registry::PASSES;
+    let mut deps: [(&str, &[&str]); PASSES.len()] = [("", &[]); PASSES.len()];
+    let mut i = 0;
+    while i < PASSES.len() {
+        deps[i] = (PASSES[i].name, PASSES[i].reads);
+        i += 1;
+    }
+    deps
+};
 
 /// A pass output: which image slot holds it and the version written there.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -77,10 +56,8 @@ pub struct Handle {
 pub(crate) enum Slot {
     Geometry,
     Input,
-    Wobble,
-    Edge,
-    Pigment,
-    Paper,
+    /// The output of the post pass of this index in [`inkwash_math::registry::PASSES`].
+    Post(usize),
     Fused,
     /// User passes ([`crate::CustomPass`]), alternating between two images.
     Custom0,
@@ -442,113 +419,50 @@ impl FrameBuilder<'_> {
         Some(h)
     }
 
-    /// Wobble: `input` resampled at `uv + paper·D`. Identity when `D = 0`.
-    pub fn wobble(&mut self, input: Handle) -> Result<Handle, GpuError> {
-        let p = self.post;
-        if self.skip_identity && p.wobble_is_identity() {
-            self.skip("wobble");
-            return Ok(input);
+    /// Runs the declared post step `pass` on `inputs` (the handles of its declared
+    /// [`Pass::inputs`], in order): the identity skip (its first input's handle is its
+    /// output), the cache key from its declared [`Pass::reads`], the cached output, or the
+    /// pass recorded into its slot through its [`passes::step_encoder`]. Outside the painted
+    /// region the output is white for a pass that keeps white, and otherwise what
+    /// [`Self::paper_outside`] says.
+    pub fn post_step(&mut self, index: usize, pass: &'static Pass, inputs: &[Handle]) -> Result<Handle, GpuError> {
+        if self.skip_identity && (pass.is_identity)(&self.post) {
+            self.skip(pass.name);
+            return Ok(inputs[0]);
         }
-        let key = key_of(&[
-            input.version,
-            bits(p.wobble),
-            u64::from(p.wobble_centred),
-            bits(p.texture_scale),
-            self.tex.ids[0],
-            self.region_key(),
-        ]);
-        if let Some(h) = self.lookup(Slot::Wobble, "wobble", key) {
+        let slot = Slot::Post(index);
+        let key = self.step_key(pass, inputs);
+        if let Some(h) = self.lookup(slot, pass.name, key) {
             return Ok(h);
         }
-        let src = self.graph.image(input);
-        let dst = self.graph.slot_image(self.device, Slot::Wobble);
-        let (load, scissor, ubo) = (self.white_outside(), self.region, self.post_ubo);
-        let paper_tex = &self.tex.paper.view;
-        let pipes = &mut *self.pipes;
-        self.rec.pass("wobble", |enc, ts| {
-            let t = Target {
-                view: &dst.view,
-                format: dst.format,
-                load,
-                scissor,
-                timestamps: ts,
-            };
-            wobble::encode(enc, pipes, ubo, &src.view, paper_tex, t)
-        })?;
-        self.ran("wobble");
-        Ok(self.graph.commit(Slot::Wobble, key))
-    }
-
-    /// Edge darkening of the wobbled image. Identity when `edge_density = 1`.
-    pub fn edge(&mut self, input: Handle) -> Result<Handle, GpuError> {
-        let p = self.post;
-        if self.skip_identity && p.edge_is_identity() {
-            self.skip("edge");
-            return Ok(input);
-        }
-        let key = key_of(&[
-            input.version,
-            bits(p.edge_threshold),
-            bits(p.edge_density),
-            self.region_key(),
-        ]);
-        if let Some(h) = self.lookup(Slot::Edge, "edge", key) {
-            return Ok(h);
-        }
-        let src = self.graph.image(input);
-        let dst = self.graph.slot_image(self.device, Slot::Edge);
-        let (load, scissor, ubo) = (self.white_outside(), self.region, self.post_ubo);
-        let pipes = &mut *self.pipes;
-        self.rec.pass("edge", |enc, ts| {
-            let t = Target {
-                view: &dst.view,
-                format: dst.format,
-                load,
-                scissor,
-                timestamps: ts,
-            };
-            edge::encode(enc, pipes, ubo, &src.view, t)
-        })?;
-        self.ran("edge");
-        Ok(self.graph.commit(Slot::Edge, key))
-    }
-
-    /// Turbulence and dispersion of the edge output, leaving pixels whose `wobbled` colour
-    /// is pure white alone. Identity when both β = 0.
-    pub fn pigment(&mut self, input: Handle, wobbled: Handle) -> Result<Handle, GpuError> {
-        let p = self.post;
-        if self.skip_identity && p.pigment_is_identity() {
-            self.skip("pigment");
-            return Ok(input);
-        }
-        let key = key_of(&[
-            input.version,
-            wobbled.version,
-            bits(p.turbulence_beta),
-            bits(p.dispersion_beta),
-            bits(p.texture_scale),
-            self.tex.ids[0],
-            self.tex.ids[1],
-            self.region_key(),
-            u64::from(self.object_space),
-            self.object_key,
-        ]);
-        if let Some(h) = self.lookup(Slot::Pigment, "pigment", key) {
-            return Ok(h);
-        }
-        let src = self.graph.image(input);
-        let wob = self.graph.image(wobbled);
-        let dst = self.graph.slot_image(self.device, Slot::Pigment);
-        let (load, scissor, ubo) = (self.white_outside(), self.region, self.post_ubo);
-        let (turb, paper_tex) = (&self.tex.turbulence.view, &self.tex.paper.view);
-        let object_space = self.object_space;
-        let object_img = match (object_space, self.graph.object.clone()) {
+        let srcs: Vec<GpuImage> = inputs.iter().map(|h| self.graph.image(*h)).collect();
+        let dst = self.graph.slot_image(self.device, slot);
+        let load = if pass.keeps_white {
+            self.white_outside()
+        } else {
+            self.paper_outside(&dst)?
+        };
+        let object_img = match (self.object_space, self.graph.object.clone()) {
             (true, Some(o)) => o,
             _ => self.graph.placeholder_image(self.device),
         };
-        let object_ubo = self.object_ubo;
+        let scissor = self.region;
+        let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
+        let bindings = passes::StepBindings {
+            inputs: &views,
+            params: self.post_ubo,
+            paper: &self.tex.paper.view,
+            turbulence: &self.tex.turbulence.view,
+            normals: &self.tex.normals.view,
+            object: pigment::ObjectBinding {
+                object_space: self.object_space,
+                position: &object_img.view,
+                frame: self.object_ubo,
+            },
+        };
+        let encode = passes::step_encoder(pass.name);
         let pipes = &mut *self.pipes;
-        self.rec.pass("pigment", |enc, ts| {
+        self.rec.pass(pass.name, |enc, ts| {
             let t = Target {
                 view: &dst.view,
                 format: dst.format,
@@ -556,15 +470,29 @@ impl FrameBuilder<'_> {
                 scissor,
                 timestamps: ts,
             };
-            let object = pigment::ObjectBinding {
-                object_space,
-                position: &object_img.view,
-                frame: object_ubo,
-            };
-            pigment::encode(enc, pipes, ubo, &src.view, &wob.view, turb, paper_tex, object, t)
+            encode(enc, pipes, &bindings, t)
         })?;
-        self.ran("pigment");
-        Ok(self.graph.commit(Slot::Pigment, key))
+        self.ran(pass.name);
+        Ok(self.graph.commit(slot, key))
+    }
+
+    /// The cache key of a post step: its name, its inputs' versions, the values of its
+    /// declared reads, the region and whether the intermediates are whole.
+    fn step_key(&self, pass: &Pass, inputs: &[Handle]) -> u64 {
+        let mut parts: Vec<u64> = pass.name.bytes().map(u64::from).collect();
+        parts.extend(inputs.iter().map(|h| h.version));
+        for read in pass.reads {
+            let known = dependency_bits(
+                read,
+                &self.post,
+                (self.object_space, self.object_key),
+                &self.tex.ids,
+                &mut parts,
+            );
+            debug_assert!(known, "{}: no value for {read}", pass.name);
+        }
+        parts.extend([self.region_key(), u64::from(self.whole_intermediates)]);
+        key_of(&parts)
     }
 
     fn paper_key(&self) -> u64 {
@@ -579,48 +507,13 @@ impl FrameBuilder<'_> {
         ])
     }
 
-    /// Paper lighting. Identity when the strength is 0.
-    pub fn paper(&mut self, input: Handle) -> Result<Handle, GpuError> {
-        if self.skip_identity && self.post.paper_is_identity() {
-            self.skip("paper");
-            return Ok(input);
-        }
-        let key = key_of(&[
-            input.version,
-            self.paper_key(),
-            self.region_key(),
-            u64::from(self.whole_intermediates),
-        ]);
-        if let Some(h) = self.lookup(Slot::Paper, "paper", key) {
-            return Ok(h);
-        }
-        let src = self.graph.image(input);
-        let dst = self.graph.slot_image(self.device, Slot::Paper);
-        let load = self.paper_outside(&dst)?;
-        let (scissor, ubo) = (self.region, self.post_ubo);
-        let normals = &self.tex.normals.view;
-        let pipes = &mut *self.pipes;
-        self.rec.pass("paper", |enc, ts| {
-            let t = Target {
-                view: &dst.view,
-                format: dst.format,
-                load,
-                scissor,
-                timestamps: ts,
-            };
-            paper::encode(enc, pipes, ubo, &src.view, normals, t)
-        })?;
-        self.ran("paper");
-        Ok(self.graph.commit(Slot::Paper, key))
-    }
-
     /// The effects the fused chain applies: those not at their identity, or all four
     /// without `skip_identity`.
     fn fused_bits(&self) -> u32 {
         if self.skip_identity {
             passes::enabled_bits(&self.post)
         } else {
-            passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
+            inkwash_math::registry::all_enabled_bits()
         }
     }
 
@@ -1004,20 +897,32 @@ impl FrameBuilder<'_> {
         self.graph.commit(Slot::Input, key)
     }
 
-    /// The multipass post chain: wobble → edge (of the wobbled image) → pigment (with the
-    /// wobbled image for the white test) → paper, as `reference::post_process`.
+    /// The multipass post chain: every post pass of the registry in order, each on the
+    /// outputs of its declared inputs (wobble → edge of the wobbled image → pigment, with the
+    /// wobbled image for the white test → paper), as `reference::post_process`.
     pub fn multipass(&mut self, input: Handle) -> Result<PostHandles, GpuError> {
-        let wobble = self.wobble(input)?;
-        let edge = self.edge(wobble)?;
-        let pigment = self.pigment(edge, wobble)?;
-        let paper = self.paper(pigment)?;
-        let paper_ran = paper != pigment;
+        let mut outputs: Vec<(&'static str, Handle)> = vec![(registry::GEOMETRY.name, input)];
+        let mut lights_outside = false;
+        for (index, pass) in registry::PASSES.iter().enumerate().filter(|(_, p)| p.is_post()) {
+            let inputs: Vec<Handle> = pass
+                .inputs
+                .iter()
+                .map(|name| {
+                    outputs
+                        .iter()
+                        .find(|(n, _)| n == name)
+                        .expect("registry: inputs are earlier passes")
+                        .1
+                })
+                .collect();
+            let out = self.post_step(index, pass, &inputs)?;
+            lights_outside |= !pass.keeps_white && out != inputs[0];
+            outputs.push((pass.name, out));
+        }
+        outputs.remove(0);
         Ok(PostHandles {
-            wobble,
-            edge,
-            pigment,
-            paper,
-            paper_ran,
+            outputs,
+            paper_ran: lights_outside,
         })
     }
 }
@@ -1033,13 +938,64 @@ pub(crate) fn split_entry(bits_enabled: u32) -> &'static str {
 }
 
 /// The outputs of the multipass chain (a skipped pass's handle is its input's).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub(crate) struct PostHandles {
-    pub wobble: Handle,
-    pub edge: Handle,
-    pub pigment: Handle,
-    pub paper: Handle,
-    /// The paper pass ran (or was reused): the output needs the blank paper outside the
-    /// region.
+    /// Each post pass's output, in registry order.
+    pub outputs: Vec<(&'static str, Handle)>,
+    /// A pass that does not keep white (paper lighting) ran or was reused: the output needs
+    /// the blank paper outside the region.
     pub paper_ran: bool,
+}
+
+impl PostHandles {
+    /// The chain's last output.
+    pub fn last(&self) -> Handle {
+        self.outputs.last().expect("the registry has post passes").1
+    }
+}
+
+/// Appends the cache-key words of `read`, one of a post pass's declared
+/// [`Pass::reads`], to `out`; false for a name the frame graph has no value for (a test
+/// checks every registered post pass's reads).
+pub(crate) fn dependency_bits(
+    read: &str,
+    p: &PostParams<f32>,
+    (object_space, object_key): (bool, u64),
+    texture_ids: &[u64; 3],
+    out: &mut Vec<u64>,
+) -> bool {
+    match read {
+        "wobble" => out.push(bits(p.wobble)),
+        "wobble_centred" => out.push(u64::from(p.wobble_centred)),
+        "edge_threshold" => out.push(bits(p.edge_threshold)),
+        "edge_density" => out.push(bits(p.edge_density)),
+        "turbulence_beta" => out.push(bits(p.turbulence_beta)),
+        "dispersion_beta" => out.push(bits(p.dispersion_beta)),
+        "pigment_space" => out.extend([u64::from(object_space), object_key]),
+        "paper_strength" => out.push(bits(p.paper_strength)),
+        "paper_light" => out.extend(p.paper_light.map(bits)),
+        "texture_scale" => out.push(bits(p.texture_scale)),
+        "textures" => out.extend(texture_ids),
+        _ => return false,
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_post_pass_read_has_a_key_value() {
+        let p = PostParams::<f32>::new(&inkwash_math::Params::default());
+        for pass in registry::post_passes() {
+            for read in pass.reads {
+                assert!(
+                    dependency_bits(read, &p, (false, 0), &[0; 3], &mut Vec::new()),
+                    "{}: graph::dependency_bits has no value for {read}",
+                    pass.name
+                );
+            }
+        }
+    }
 }

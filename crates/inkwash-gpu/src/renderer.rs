@@ -119,12 +119,19 @@ impl PostPass {
 
     /// Its name (= its shader file's stem).
     pub fn name(self) -> &'static str {
+        self.registered().map_or("fused", |p| p.name)
+    }
+
+    /// Its declaration in the pass registry (`None` for the fused chain, which is a kernel
+    /// of the whole chain, not a pass).
+    pub fn registered(self) -> Option<&'static inkwash_math::registry::Pass> {
+        use inkwash_math::registry;
         match self {
-            PostPass::Wobble => "wobble",
-            PostPass::Edge => "edge",
-            PostPass::Pigment => "pigment",
-            PostPass::Paper => "paper",
-            PostPass::Fused => "fused",
+            PostPass::Wobble => Some(&registry::WOBBLE),
+            PostPass::Edge => Some(&registry::EDGE),
+            PostPass::Pigment => Some(&registry::PIGMENT),
+            PostPass::Paper => Some(&registry::PAPER),
+            PostPass::Fused => None,
         }
     }
 }
@@ -538,7 +545,7 @@ impl GpuRenderer {
         let enabled = if self.opts.skip_identity {
             passes::enabled_bits(&post)
         } else {
-            passes::ENABLE_WOBBLE | passes::ENABLE_EDGE | passes::ENABLE_PIGMENT | passes::ENABLE_PAPER
+            inkwash_math::registry::all_enabled_bits()
         };
         self.write_post_uniforms(&post, enabled);
         let full_rect = [0, 0, w, h];
@@ -594,13 +601,8 @@ impl GpuRenderer {
             let (mut last, paper_ran) = match variant {
                 Variant::Multipass => {
                     let p = fb.multipass(start)?;
-                    named.extend([
-                        ("wobble", p.wobble),
-                        ("edge", p.edge),
-                        ("pigment", p.pigment),
-                        ("paper", p.paper),
-                    ]);
-                    (p.paper, p.paper_ran)
+                    named.extend(p.outputs.iter().copied());
+                    (p.last(), p.paper_ran)
                 }
                 Variant::Fused if direct => {
                     if let Some(out) = fb.fused_to_output(start)? {
@@ -956,20 +958,24 @@ impl GpuRenderer {
                     scissor: Some([0, 0, w, h]),
                     timestamps: ts,
                 };
-                match pass {
-                    PostPass::Wobble => wobble::encode(enc, pipes, ubo, &src.view, &tex.paper.view, t),
-                    PostPass::Edge => edge::encode(enc, pipes, ubo, &src.view, t),
-                    PostPass::Pigment => {
-                        let object = pigment::ObjectBinding {
-                            object_space,
-                            position: &obj.view,
-                            frame: object_ubo,
+                let object = pigment::ObjectBinding {
+                    object_space,
+                    position: &obj.view,
+                    frame: object_ubo,
+                };
+                match pass.registered() {
+                    Some(step) => {
+                        let b = passes::StepBindings {
+                            inputs: &[&src.view, wv],
+                            params: ubo,
+                            paper: &tex.paper.view,
+                            turbulence: &tex.turbulence.view,
+                            normals: &tex.normals.view,
+                            object,
                         };
-                        let (tv, pv) = (&tex.turbulence.view, &tex.paper.view);
-                        pigment::encode(enc, pipes, ubo, &src.view, wv, tv, pv, object, t)
+                        passes::step_encoder(step.name)(enc, pipes, &b, t)
                     }
-                    PostPass::Paper => paper::encode(enc, pipes, ubo, &src.view, &tex.normals.view, t),
-                    PostPass::Fused => fused::encode(
+                    None => fused::encode(
                         enc,
                         pipes,
                         "fs_main",

@@ -107,19 +107,6 @@ impl Timings {
     }
 }
 
-/// Canonical order of the timed passes.
-pub(crate) const TIMED_PASSES: &[&str] = &[
-    "geometry",
-    "wobble",
-    "edge",
-    "pigment",
-    "paper",
-    "fused.wobble",
-    "fused",
-    "output",
-    "blank_paper",
-];
-
 #[derive(Default, Clone, Debug)]
 struct PassAcc {
     samples: Vec<f64>,
@@ -191,9 +178,8 @@ impl TimingAccumulator {
     }
 
     pub fn report(&self, adapter: &AdapterReport, variant: &str, format: &str, timer: &str) -> Timings {
-        let passes = TIMED_PASSES
-            .iter()
-            .filter_map(|&name| {
+        let passes = inkwash_math::registry::timed_steps()
+            .filter_map(|name| {
                 let a = self.passes.get(name)?;
                 let min = a.samples.iter().copied().fold(f64::INFINITY, f64::min);
                 let max = a.samples.iter().copied().fold(f64::NEG_INFINITY, f64::max);

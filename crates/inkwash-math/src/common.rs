@@ -23,6 +23,9 @@
 use crate::float::Float;
 use crate::image::Image;
 
+/// Fallback for a zero or NaN light direction or normal: (0, 0, 1), towards the viewer.
+pub const DEFAULT_DIRECTION: [f64; 3] = [0.0, 0.0, 1.0];
+
 /// Magnitude bound applied to free parameters (`d`, `β`, `D`, `s`) before use: `1e30`.
 ///
 /// Keeps every intermediate finite in f32 (`(1 − c)·(d − 1) ≤ 1e30`), so results are

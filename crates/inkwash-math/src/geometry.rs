@@ -10,8 +10,7 @@ use crate::image::Image;
 use crate::params::{Params, Style};
 use crate::raster::GBuffer;
 
-/// Fallback for a zero or NaN light direction or normal: (0, 0, 1), towards the viewer.
-pub const DEFAULT_DIRECTION: [f64; 3] = [0.0, 0.0, 1.0];
+pub use crate::common::DEFAULT_DIRECTION;
 
 /// Cel shading (DESIGN.md §1): four bands of `n_dot_l = dot(normalize(L), normalize(N))`.
 ///

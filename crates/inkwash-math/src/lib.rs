@@ -27,6 +27,7 @@ pub mod pigment;
 pub mod post;
 pub mod raster;
 pub mod reference;
+pub mod registry;
 pub mod texture;
 pub mod wobble;
 
@@ -39,6 +40,6 @@ pub use paper::paper_light;
 pub use params::{Params, Style};
 pub use wobble::wobble_uv;
 
-/// The names of the passes, in pipeline order. Each has `shaders/<name>.wgsl`, a module
-/// of this crate of the same name, and goldens.
-pub const PASSES: &[&str] = &["geometry", "wobble", "edge", "pigment", "paper"];
+/// The names of the passes, in pipeline order (derived from [`registry::PASSES`]). Each has
+/// `shaders/<name>.wgsl`, a module of this crate of the same name, and goldens.
+pub const PASSES: &[&str] = &registry::PASS_NAMES;

@@ -3,9 +3,9 @@
 //!
 //! Mirror of `shaders/paper.wgsl`.
 
+use crate::common::DEFAULT_DIRECTION;
 use crate::common::{bilinear_repeat, clamp01_3, clamp_param, dot3, normalize_or, pixel_centre, texture_position};
 use crate::float::Float;
-use crate::geometry::DEFAULT_DIRECTION;
 use crate::image::Image;
 use crate::post::PostParams;
 

@@ -1,7 +1,5 @@
 //! Every user-facing parameter, with the defaults of each style, and the TOML preset form.
 
-pub use crate::pigment::PigmentSpace;
-
 /// Which painting style the geometry pass shades with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -34,50 +32,310 @@ impl Style {
     }
 }
 
-/// Every effect parameter. Plain `f32`s, as uploaded to the GPU; the CPU reference converts
-/// them to its float type.
+/// Where the pigment pass's turbulence and dispersion noise lives.
 ///
-/// Directions (`light`, `paper_light`) are in view space: x right, y up, z towards the
-/// viewer. Colours are RGB in \[0,1\].
+/// `Screen` (the default, the thesis's form): the grey textures are sampled at the pixel.
+/// `Object`: a solid noise is evaluated at the object-space position the geometry pass
+/// wrote, so the pigment sticks to the surface in animation. The paper grain of the wobble
+/// and the paper lighting stay on the screen in both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum PigmentSpace {
+    /// Noise fixed to the screen (texture at the pixel centre).
+    #[default]
+    Screen,
+    /// Noise attached to the surface (solid noise at the object-space position).
+    Object,
+}
+
+impl PigmentSpace {
+    /// Parses `screen` or `object` (case-insensitive).
+    pub fn parse(s: &str) -> Option<PigmentSpace> {
+        match s.to_ascii_lowercase().as_str() {
+            "screen" => Some(PigmentSpace::Screen),
+            "object" => Some(PigmentSpace::Object),
+            _ => None,
+        }
+    }
+
+    /// The canonical name: `screen` or `object`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PigmentSpace::Screen => "screen",
+            PigmentSpace::Object => "object",
+        }
+    }
+}
+
+/// A value a parameter holds: its `f32` components, for the finiteness check and the
+/// bitwise comparison of cache keys.
+pub trait ParamValue: Copy + PartialEq {
+    /// The value's `f32` components; empty for a value that is not a number (a style, a
+    /// switch, the seed).
+    fn floats(&self) -> &[f32] {
+        &[]
+    }
+
+    /// True when `self` and `other` differ: bitwise for floats (so `-0.0` and `0.0` differ,
+    /// as the GPU's cache keys do), `!=` otherwise.
+    fn differs(&self, other: &Self) -> bool {
+        let (a, b) = (self.floats(), other.floats());
+        if a.is_empty() {
+            self != other
+        } else {
+            a.iter().zip(b).any(|(x, y)| x.to_bits() != y.to_bits())
+        }
+    }
+}
+
+impl ParamValue for f32 {
+    fn floats(&self) -> &[f32] {
+        std::slice::from_ref(self)
+    }
+}
+impl<const N: usize> ParamValue for [f32; N] {
+    fn floats(&self) -> &[f32] {
+        self
+    }
+}
+impl ParamValue for bool {}
+impl ParamValue for u64 {}
+impl ParamValue for Style {}
+impl ParamValue for PigmentSpace {}
+
+/// What the parameter table says of one parameter (one row of [`PARAMS`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
+pub struct ParamInfo {
+    /// Its key.
+    pub key: ParamKey,
+    /// The field of [`Params`], the preset key and (with `-` for `_`) the CLI flag.
+    pub name: &'static str,
+    /// The viewer's label.
+    pub label: &'static str,
+    /// The viewer's slider or drag range, for numeric parameters.
+    pub range: Option<(f32, f32)>,
+    /// What the control does, in a painter's words (the viewer's tooltip).
+    pub tooltip: &'static str,
+}
+
+/// Declares every parameter once; from the one table come [`Params`] (its fields and docs),
+/// [`ParamKey`], [`PARAMS`], the style defaults ([`Params::for_style`]), [`Params::check`],
+/// and [`Preset`] with its keys, `apply` and `from_params`.
+macro_rules! params {
+    ($(
+        $(#[doc = $doc:literal])*
+        $field:ident: $ty:ty = ($wc:expr, $ink:expr), $Key:ident,
+            label $label:literal, range $range:expr, tip $tip:literal;
+    )*) => {
+        /// Every effect parameter. Plain `f32`s, as uploaded to the GPU; the CPU reference
+        /// converts them to its float type.
+        ///
+        /// Directions (`light`, `paper_light`) are in view space: x right, y up, z towards
+        /// the viewer. Colours are RGB in \[0,1\]. Declared once, in the table of
+        /// `params.rs`, with [`ParamKey`] and [`PARAMS`].
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Params {
+            $( $(#[doc = $doc])* pub $field: $ty, )*
+        }
+
+        /// One user parameter (a field of [`Params`]).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum ParamKey {
+            $( $(#[doc = $doc])* $Key, )*
+        }
+
+        /// Every parameter, in the order of [`Params`]: the table the CLI, the presets and
+        /// the viewer's controls are checked against or built from.
+        pub const PARAMS: &[ParamInfo] = &[
+            $( ParamInfo {
+                key: ParamKey::$Key,
+                name: stringify!($field),
+                label: $label,
+                range: $range,
+                tooltip: $tip,
+            }, )*
+        ];
+
+        impl ParamKey {
+            /// Every parameter, in the order of [`Params`].
+            pub const ALL: &'static [ParamKey] = &[$(ParamKey::$Key),*];
+
+            /// The field name (= preset key).
+            pub fn name(self) -> &'static str {
+                self.info().name
+            }
+
+            /// Its row of [`PARAMS`].
+            pub fn info(self) -> &'static ParamInfo {
+                &PARAMS[self as usize]
+            }
+
+            /// Copies this field from `from` into `to`.
+            pub fn copy(self, from: &Params, to: &mut Params) {
+                match self {
+                    $( ParamKey::$Key => to.$field = from.$field, )*
+                }
+            }
+
+            /// True when this field differs between `a` and `b` (see [`ParamValue::differs`]).
+            pub fn differs(self, a: &Params, b: &Params) -> bool {
+                match self {
+                    $( ParamKey::$Key => a.$field.differs(&b.$field), )*
+                }
+            }
+
+            /// The field's `f32` components in `p` (empty for a non-numeric one).
+            pub fn floats(self, p: &Params) -> &[f32] {
+                match self {
+                    $( ParamKey::$Key => p.$field.floats(), )*
+                }
+            }
+
+            /// The key of the field called `name`.
+            pub fn from_name(name: &str) -> Option<ParamKey> {
+                PARAMS.iter().find(|i| i.name == name).map(|i| i.key)
+            }
+        }
+
+        impl Params {
+            /// The defaults of a style.
+            ///
+            /// Watercolour: a blue wash on cold-press paper. Ink: near-black ink with strong
+            /// edges and dispersion, the seed's "ink painting on watercolour paper".
+            pub fn for_style(style: Style) -> Params {
+                match style {
+                    Style::Watercolour => Params { $( $field: $wc, )* },
+                    Style::Ink => Params { $( $field: $ink, )* },
+                }
+            }
+        }
+
+        /// A partial [`Params`], as written in a TOML preset (`render --preset`, the
+        /// viewer's save/load). Keys are the field names of [`Params`]; a missing key keeps
+        /// its current value.
+        #[cfg(feature = "serde")]
+        #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        #[allow(missing_docs)]
+        pub struct Preset {
+            $(
+                #[serde(skip_serializing_if = "Option::is_none")]
+                pub $field: Option<$ty>,
+            )*
+        }
+
+        #[cfg(feature = "serde")]
+        impl Preset {
+            /// The TOML keys a preset accepts, for "did you mean" suggestions.
+            pub const KEYS: &'static [&'static str] = &[$( stringify!($field) ),*];
+
+            /// Overwrites the fields of `p` that this preset sets.
+            pub fn apply(&self, p: &mut Params) {
+                $( if let Some(v) = self.$field { p.$field = v; } )*
+            }
+
+            /// A preset that sets every field to `p`'s value (for saving).
+            pub fn from_params(p: &Params) -> Preset {
+                Preset { $( $field: Some(p.$field), )* }
+            }
+        }
+    };
+}
+
+params! {
     /// Shading style of the geometry pass.
-    pub style: Style,
+    style: Style = (Style::Watercolour, Style::Ink), Style,
+        label "style", range None,
+        tip "Watercolour: flat washes in four tones of one colour, like laying glazes. \
+             Ink (sumi-e): a dark brushed outline around the form, the body left in greys \
+             down to bare paper where the light falls.";
     /// Paint colour (watercolour) or ink colour (ink), for objects without an MTL `Kd`.
-    pub color: [f32; 3],
+    color: [f32; 3] = ([0.42, 0.62, 0.95], [0.06, 0.06, 0.08]), Color,
+        label "paint colour", range Some((0.0, 1.0)),
+        tip "The pigment on your brush. Objects whose material has its own colour keep it.";
     /// Light direction L, view space (normalised before use; zero or NaN → (0, 0, 1)).
-    pub light: [f32; 3],
+    light: [f32; 3] = ([-0.45, 0.6, 0.65], [-0.45, 0.6, 0.65]), Light,
+        label "light", range None,
+        tip "Where the light comes from (x right, y up, z toward you). The lit side gets \
+             the lightest wash, the far side the deepest.";
     /// Cel band thresholds on `N·L`, compared with strict `>` in order.
-    pub cel_thresholds: [f32; 3],
+    cel_thresholds: [f32; 3] = ([0.95, 0.5, 0.25], [0.95, 0.5, 0.25]), CelThresholds,
+        label "band edges", range Some((-1.0, 1.0)),
+        tip "Where one wash ends and the next begins, from the highlight down to the \
+             shadow. Raise them for more shadow, lower them for a brighter painting.";
     /// Cel band scales: above threshold 0, 1, 2, and below all.
-    pub cel_scales: [f32; 4],
+    cel_scales: [f32; 4] = ([1.0, 0.6, 0.4, 0.2], [1.0, 0.6, 0.4, 0.2]), CelScales,
+        label "tones", range Some((0.0, 2.0)),
+        tip "How much pigment each wash carries: 1 is the full colour, lower is darker. \
+             Brightest wash first, the deepest shadow last.";
     /// Ink: width of the dark silhouette band in `|N·V|` (0 < w).
-    pub silhouette_width: f32,
+    silhouette_width: f32 = (0.35, 0.35), SilhouetteWidth,
+        label "outline width", range Some((0.01, 1.0)),
+        tip "Ink: how wide the dark outline stroke is. Wider gives a heavier, bolder brush \
+             around the form.";
     /// Ink: how dark the unlit interior is (0 = white, 1 = full ink).
-    pub ink_darkness: f32,
+    ink_darkness: f32 = (0.75, 0.75), InkDarkness,
+        label "ink darkness", range Some((0.0, 1.0)),
+        tip "Ink: how much ink the shadowed body takes. 0 leaves it as bare paper, 1 \
+             fills the unlit side with full-strength ink.";
     /// Wobble distortion D in uv units; 0 is the identity.
-    pub wobble: f32,
+    wobble: f32 = (0.003, 0.002), Wobble,
+        label "distortion D", range Some((0.0, 0.03)),
+        tip "How much the wet paper pulls the paint off the drawn line: the edges of each \
+             wash wander with the paper's grain. 0 keeps the lines crisp.";
     /// Use the centred wobble `(paper − 0.5)·D` instead of `paper·D`.
-    pub wobble_centred: bool,
+    wobble_centred: bool = (false, false), WobbleCentred,
+        label "centred", range None,
+        tip "Let the wash wander both ways around the line, instead of drifting in one \
+             direction.";
     /// Edge measure above which a pixel counts as an edge.
-    pub edge_threshold: f32,
+    edge_threshold: f32 = (0.02, 0.03), EdgeThreshold,
+        label "threshold", range Some((0.0, 0.2)),
+        tip "How strong a change of tone must be before pigment gathers there. Lower \
+             catches softer transitions; higher keeps the dark rims to the boldest edges.";
     /// Edge darkening density `d_edge` for eq. 3.1; 1 is the identity.
-    pub edge_density: f32,
+    edge_density: f32 = (1.5, 2.0), EdgeDensity,
+        label "density", range Some((0.0, 4.0)),
+        tip "How much pigment collects at the rim of a wash as it dries (the dark \
+             'coffee-ring' edge). 1 is none; higher is darker.";
     /// Turbulence-flow β for eq. 3.2; 0 is the identity.
-    pub turbulence_beta: f32,
+    turbulence_beta: f32 = (0.6, 0.9), TurbulenceBeta,
+        label "turbulence β", range Some((0.0, 2.0)),
+        tip "Uneven pigment flow: low-frequency blotches where the wet paint pooled and \
+             thinned. 0 gives an even wash.";
     /// Pigment-dispersion β for eq. 3.2; 0 is the identity.
-    pub dispersion_beta: f32,
+    dispersion_beta: f32 = (0.5, 0.9), DispersionBeta,
+        label "dispersion β", range Some((0.0, 2.0)),
+        tip "Pigment settling into the paper's grain: fine speckle where particles caught \
+             in the tooth of the paper. 0 gives a smooth wash.";
     /// Where the turbulence and dispersion noise lives: on the screen (default) or on the
     /// surface (`object`, temporally coherent; see [`PigmentSpace`]).
-    pub pigment_space: PigmentSpace,
+    pigment_space: PigmentSpace = (PigmentSpace::Screen, PigmentSpace::Screen), PigmentSpace,
+        label "on the object", range None,
+        tip "Where the pooling and the speckle of the pigment live: on the screen (the \
+             thesis's way; in motion the object slides under them) or on the object \
+             itself, so they turn with it. The paper always stays on the screen.";
     /// Paper lighting strength s; 0 is the identity, 1 the seed's form.
-    pub paper_strength: f32,
+    paper_strength: f32 = (0.5, 0.7), PaperStrength,
+        label "strength", range Some((0.0, 1.5)),
+        tip "How much the paper's texture shows through, lit from the paper light: the \
+             feel of cold-press paper under the paint. 0 is a flat, smooth sheet.";
     /// Light direction for the paper normal map, view space.
-    pub paper_light: [f32; 3],
+    paper_light: [f32; 3] = ([0.0, 0.0, 1.0], [0.0, 0.0, 1.0]), PaperLight,
+        label "paper light", range None,
+        tip "Where the light grazing the paper comes from. A low, sideways light brings out \
+             the paper's tooth.";
     /// Texture tiling: one texture texel covers `texture_scale` output pixels.
-    pub texture_scale: f32,
+    texture_scale: f32 = (1.0, 1.0), TextureScale,
+        label "scale", range Some((0.25, 8.0)),
+        tip "The coarseness of the paper and of the pigment blotches: how many screen pixels \
+             one grain of paper covers. Higher is a rougher, larger-grained sheet.";
     /// Seed of the procedural textures.
-    pub seed: u64,
+    seed: u64 = (1, 1), Seed,
+        label "seed", range None,
+        tip "Picks a different sheet of paper and a different flow of pigment; the same \
+             number always gives the same sheet.";
 }
 
 /// Why a [`Params`] cannot be rendered (see [`Params::check`]).
@@ -122,84 +380,23 @@ impl Params {
     /// Rejects what no render can use: a NaN or ±Inf in any parameter, or a
     /// `texture_scale` ≤ 0. (The formulas themselves are total — the shaders and mirrors
     /// sanitise — but a user who typed `nan` should hear about it rather than get the
-    /// identity.) Scalars are checked before vectors, in the preset's key order.
+    /// identity.) Scalars are checked before vectors, each in the table's order.
     pub fn check(&self) -> Result<(), ParamError> {
-        let p = self;
-        let scalars = [
-            ("silhouette_width", p.silhouette_width),
-            ("ink_darkness", p.ink_darkness),
-            ("wobble", p.wobble),
-            ("edge_threshold", p.edge_threshold),
-            ("edge_density", p.edge_density),
-            ("turbulence_beta", p.turbulence_beta),
-            ("dispersion_beta", p.dispersion_beta),
-            ("paper_strength", p.paper_strength),
-            ("texture_scale", p.texture_scale),
-        ];
-        let vectors: [(&'static str, &[f32]); 5] = [
-            ("color", &p.color),
-            ("light", &p.light),
-            ("cel_thresholds", &p.cel_thresholds),
-            ("cel_scales", &p.cel_scales),
-            ("paper_light", &p.paper_light),
-        ];
-        let all = scalars
-            .iter()
-            .map(|(k, v)| (*k, std::slice::from_ref(v)))
-            .chain(vectors);
-        for (key, value) in all {
+        let scalars = ParamKey::ALL.iter().filter(|k| k.floats(self).len() == 1);
+        let vectors = ParamKey::ALL.iter().filter(|k| k.floats(self).len() > 1);
+        for key in scalars.chain(vectors) {
+            let value = key.floats(self);
             if value.iter().any(|x| !x.is_finite()) {
                 return Err(ParamError::NotFinite {
-                    key,
+                    key: key.name(),
                     value: value.to_vec(),
                 });
             }
         }
-        if p.texture_scale <= 0.0 {
-            return Err(ParamError::TextureScale(p.texture_scale));
+        if self.texture_scale <= 0.0 {
+            return Err(ParamError::TextureScale(self.texture_scale));
         }
         Ok(())
-    }
-
-    /// The defaults of a style.
-    ///
-    /// Watercolour: a blue wash on cold-press paper. Ink: near-black ink with strong
-    /// edges and dispersion, the seed's "ink painting on watercolour paper".
-    pub fn for_style(style: Style) -> Params {
-        let watercolour = Params {
-            style: Style::Watercolour,
-            color: [0.42, 0.62, 0.95],
-            light: [-0.45, 0.6, 0.65],
-            cel_thresholds: [0.95, 0.5, 0.25],
-            cel_scales: [1.0, 0.6, 0.4, 0.2],
-            silhouette_width: 0.35,
-            ink_darkness: 0.75,
-            wobble: 0.003,
-            wobble_centred: false,
-            edge_threshold: 0.02,
-            edge_density: 1.5,
-            turbulence_beta: 0.6,
-            dispersion_beta: 0.5,
-            pigment_space: PigmentSpace::Screen,
-            paper_strength: 0.5,
-            paper_light: [0.0, 0.0, 1.0],
-            texture_scale: 1.0,
-            seed: 1,
-        };
-        match style {
-            Style::Watercolour => watercolour,
-            Style::Ink => Params {
-                style: Style::Ink,
-                color: [0.06, 0.06, 0.08],
-                wobble: 0.002,
-                edge_threshold: 0.03,
-                edge_density: 2.0,
-                turbulence_beta: 0.9,
-                dispersion_beta: 0.9,
-                paper_strength: 0.7,
-                ..watercolour
-            },
-        }
     }
 
     /// The identity parameters of every post pass (D = 0, d_edge = 1, β = 0, s = 0), keeping
@@ -219,126 +416,5 @@ impl Params {
 impl Default for Params {
     fn default() -> Self {
         Params::for_style(Style::Watercolour)
-    }
-}
-
-/// A partial [`Params`], as written in a TOML preset (`render --preset`, the viewer's
-/// save/load). Keys are the field names of [`Params`]; a missing key keeps its current value.
-#[cfg(feature = "serde")]
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
-pub struct Preset {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub style: Option<Style>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub color: Option<[f32; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub light: Option<[f32; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cel_thresholds: Option<[f32; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cel_scales: Option<[f32; 4]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub silhouette_width: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub ink_darkness: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wobble: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wobble_centred: Option<bool>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub edge_threshold: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub edge_density: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub turbulence_beta: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub dispersion_beta: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub pigment_space: Option<PigmentSpace>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub paper_strength: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub paper_light: Option<[f32; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub texture_scale: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub seed: Option<u64>,
-}
-
-#[cfg(feature = "serde")]
-impl Preset {
-    /// The TOML keys a preset accepts, for "did you mean" suggestions.
-    pub const KEYS: &'static [&'static str] = &[
-        "style",
-        "color",
-        "light",
-        "cel_thresholds",
-        "cel_scales",
-        "silhouette_width",
-        "ink_darkness",
-        "wobble",
-        "wobble_centred",
-        "edge_threshold",
-        "edge_density",
-        "turbulence_beta",
-        "dispersion_beta",
-        "pigment_space",
-        "paper_strength",
-        "paper_light",
-        "texture_scale",
-        "seed",
-    ];
-
-    /// Overwrites the fields of `p` that this preset sets.
-    pub fn apply(&self, p: &mut Params) {
-        macro_rules! set {
-            ($($f:ident),*) => { $( if let Some(v) = self.$f { p.$f = v; } )* };
-        }
-        set!(
-            style,
-            color,
-            light,
-            cel_thresholds,
-            cel_scales,
-            silhouette_width,
-            ink_darkness,
-            wobble,
-            wobble_centred,
-            edge_threshold,
-            edge_density,
-            turbulence_beta,
-            dispersion_beta,
-            pigment_space,
-            paper_strength,
-            paper_light,
-            texture_scale,
-            seed
-        );
-    }
-
-    /// A preset that sets every field to `p`'s value (for saving).
-    pub fn from_params(p: &Params) -> Preset {
-        Preset {
-            style: Some(p.style),
-            color: Some(p.color),
-            light: Some(p.light),
-            cel_thresholds: Some(p.cel_thresholds),
-            cel_scales: Some(p.cel_scales),
-            silhouette_width: Some(p.silhouette_width),
-            ink_darkness: Some(p.ink_darkness),
-            wobble: Some(p.wobble),
-            wobble_centred: Some(p.wobble_centred),
-            edge_threshold: Some(p.edge_threshold),
-            edge_density: Some(p.edge_density),
-            turbulence_beta: Some(p.turbulence_beta),
-            dispersion_beta: Some(p.dispersion_beta),
-            pigment_space: Some(p.pigment_space),
-            paper_strength: Some(p.paper_strength),
-            paper_light: Some(p.paper_light),
-            texture_scale: Some(p.texture_scale),
-            seed: Some(p.seed),
-        }
     }
 }

@@ -58,41 +58,7 @@ pub fn pigment<F: Float>(
 // with the object instead of staying on the screen (the "shower door" effect).
 // ---------------------------------------------------------------------------------------
 
-/// Where the pigment pass's turbulence and dispersion noise lives.
-///
-/// `Screen` (the default, the thesis's form): the grey textures are sampled at the pixel.
-/// `Object`: a solid noise is evaluated at the object-space position the geometry pass
-/// wrote, so the pigment sticks to the surface in animation. The paper grain of the wobble
-/// and the paper lighting stay on the screen in both.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum PigmentSpace {
-    /// Noise fixed to the screen (texture at the pixel centre).
-    #[default]
-    Screen,
-    /// Noise attached to the surface (solid noise at the object-space position).
-    Object,
-}
-
-impl PigmentSpace {
-    /// Parses `screen` or `object` (case-insensitive).
-    pub fn parse(s: &str) -> Option<PigmentSpace> {
-        match s.to_ascii_lowercase().as_str() {
-            "screen" => Some(PigmentSpace::Screen),
-            "object" => Some(PigmentSpace::Object),
-            _ => None,
-        }
-    }
-
-    /// The canonical name: `screen` or `object`.
-    pub fn name(self) -> &'static str {
-        match self {
-            PigmentSpace::Screen => "screen",
-            PigmentSpace::Object => "object",
-        }
-    }
-}
+pub use crate::params::PigmentSpace;
 
 /// Octaves of the object-space turbulence noise: `(1 / cell, weight)` with the lattice cell
 /// in texels (powers of two, so `t · (1 / cell)` is exact). Broad flow, like the screen

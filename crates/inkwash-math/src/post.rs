@@ -1,8 +1,8 @@
 //! Post-pass parameters, converted to the computation's float type and sanitised once.
 
+use crate::common::DEFAULT_DIRECTION;
 use crate::common::{clamp_param, normalize_or, sanitize_texture_scale};
 use crate::float::Float;
-use crate::geometry::DEFAULT_DIRECTION;
 use crate::params::Params;
 
 /// The post passes' parameters in float type `F`, sanitised: free parameters clamped to

@@ -26,6 +26,7 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::shader;
 use inkwash_math::post::PostParams;
+use inkwash_math::registry;
 use std::collections::HashMap;
 
 /// What one binding of a pass's bind group 0 is.
@@ -80,13 +81,13 @@ pub const LAYOUTS: &[PassLayout] = &[
 ];
 
 /// `PostUniforms.enabled` bit: the wobble is not the identity. WGSL: `ENABLE_WOBBLE`.
-pub const ENABLE_WOBBLE: u32 = 1;
+pub const ENABLE_WOBBLE: u32 = registry::WOBBLE.enable_bit;
 /// `PostUniforms.enabled` bit: edge darkening is not the identity. WGSL: `ENABLE_EDGE`.
-pub const ENABLE_EDGE: u32 = 2;
+pub const ENABLE_EDGE: u32 = registry::EDGE.enable_bit;
 /// `PostUniforms.enabled` bit: pigment is not the identity. WGSL: `ENABLE_PIGMENT`.
-pub const ENABLE_PIGMENT: u32 = 4;
+pub const ENABLE_PIGMENT: u32 = registry::PIGMENT.enable_bit;
 /// `PostUniforms.enabled` bit: paper lighting is not the identity. WGSL: `ENABLE_PAPER`.
-pub const ENABLE_PAPER: u32 = 8;
+pub const ENABLE_PAPER: u32 = registry::PAPER.enable_bit;
 
 /// The post passes' uniform block (WGSL `PostUniforms` in `common.wgsl`, 48 bytes): exactly
 /// the sanitised [`PostParams<f32>`], plus the `enabled` bits.
@@ -133,22 +134,54 @@ impl PostUniforms {
     }
 }
 
-/// The `ENABLE_*` bits of the passes that are not the identity under `p`.
+/// The `ENABLE_*` bits of the passes that are not the identity under `p` (each pass's
+/// [`registry::Pass::is_identity`]).
 pub fn enabled_bits(p: &PostParams<f32>) -> u32 {
-    let mut bits = 0;
-    if !p.wobble_is_identity() {
-        bits |= ENABLE_WOBBLE;
-    }
-    if !p.edge_is_identity() {
-        bits |= ENABLE_EDGE;
-    }
-    if !p.pigment_is_identity() {
-        bits |= ENABLE_PIGMENT;
-    }
-    if !p.paper_is_identity() {
-        bits |= ENABLE_PAPER;
-    }
-    bits
+    registry::enabled_bits(p)
+}
+
+/// What a post step's encoder binds: its input images (in the order of the pass's declared
+/// [`registry::Pass::inputs`]), the post uniforms, the effect textures and the object-space
+/// pigment binding.
+pub(crate) struct StepBindings<'a> {
+    pub inputs: &'a [&'a wgpu::TextureView],
+    pub params: &'a wgpu::Buffer,
+    pub paper: &'a wgpu::TextureView,
+    pub turbulence: &'a wgpu::TextureView,
+    pub normals: &'a wgpu::TextureView,
+    pub object: pigment::ObjectBinding<'a>,
+}
+
+/// Records one post step into a target.
+pub(crate) type StepEncoder =
+    fn(&mut wgpu::CommandEncoder, &mut Pipelines, &StepBindings<'_>, Target<'_>) -> Result<(), GpuError>;
+
+/// The encoder of each post pass of the registry, by name: the one place the GPU crate
+/// names the post passes. `every_post_pass_has_an_encoder` checks it against
+/// [`registry::PASSES`].
+pub(crate) const STEP_ENCODERS: &[(&str, StepEncoder)] = &[
+    (registry::WOBBLE.name, |e, p, b, t| {
+        wobble::encode(e, p, b.params, b.inputs[0], b.paper, t)
+    }),
+    (registry::EDGE.name, |e, p, b, t| {
+        edge::encode(e, p, b.params, b.inputs[0], t)
+    }),
+    (registry::PIGMENT.name, |e, p, b, t| {
+        let (input, wobbled) = (b.inputs[0], b.inputs[1]);
+        pigment::encode(e, p, b.params, input, wobbled, b.turbulence, b.paper, b.object, t)
+    }),
+    (registry::PAPER.name, |e, p, b, t| {
+        paper::encode(e, p, b.params, b.inputs[0], b.normals, t)
+    }),
+];
+
+/// The encoder of post pass `name` (see [`STEP_ENCODERS`]).
+pub(crate) fn step_encoder(name: &str) -> StepEncoder {
+    STEP_ENCODERS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, e)| *e)
+        .unwrap_or_else(|| panic!("post pass {name} has no entry in passes::STEP_ENCODERS"))
 }
 
 /// Key of a render pipeline: module, fragment entry, target formats, culling, and the
@@ -850,6 +883,16 @@ pub(crate) const fn texture(binding: u32, name: &'static str) -> BindingLayout {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_post_pass_has_an_encoder() {
+        let names: Vec<_> = registry::post_passes().map(|p| p.name).collect();
+        let encoders: Vec<_> = STEP_ENCODERS.iter().map(|(n, _)| *n).collect();
+        assert_eq!(
+            names, encoders,
+            "passes::STEP_ENCODERS must list the registry's post passes, in order"
+        );
+    }
 
     #[test]
     fn uniform_sizes_match_wgsl() {

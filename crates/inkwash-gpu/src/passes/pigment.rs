@@ -67,6 +67,7 @@ impl ObjectUniforms {
 
 /// The object-space inputs of the pass: the object position image and the frame uniform.
 /// For the screen form (`fs_main`) any placeholder of the right kinds.
+#[derive(Clone, Copy)]
 pub(crate) struct ObjectBinding<'a> {
     /// `fs_object` (object space) instead of `fs_main`.
     pub object_space: bool,
