@@ -1,0 +1,100 @@
+use super::*;
+
+fn row(key: &str, t: f64, e: f64) -> Row {
+    Row {
+        key: key.into(),
+        default: false,
+        timing: TimingRow {
+            passes: vec![("edge".into(), t)],
+            post_ms: t,
+            output_ms: 0.0,
+            geometry_ms: 0.0,
+            frame_ms: t,
+            wall_ms: t,
+            floor_ms: 1.0,
+        },
+        error: ErrorRow {
+            max_lsb: e,
+            max_unambiguous_lsb: e,
+            ..Default::default()
+        },
+        pareto: false,
+    }
+}
+
+#[test]
+fn pareto_front_and_regressions() {
+    let mut rows = vec![
+        row("a", 2.0, 1.0),
+        row("b", 3.0, 0.5),
+        row("c", 3.0, 1.0),
+        row("d", 1.0, 2.0),
+    ];
+    mark_pareto(&mut rows);
+    let front: Vec<&str> = rows.iter().filter(|r| r.pareto).map(|r| r.key.as_str()).collect();
+    assert_eq!(front, ["a", "b", "d"]);
+    let report = |rows: Vec<Row>| Report {
+        adapter: String::new(),
+        quick: true,
+        frames: 1,
+        rows,
+        targets: vec![],
+        resolution: vec![],
+        triangles: vec![],
+        peer: None,
+        peer_skipped: Some("test".into()),
+        regressions: vec![],
+        baseline: None,
+    };
+    let old = report(vec![row("a", 2.0, 1.0)]);
+    let new = report(vec![row("a", 2.3, 1.0)]);
+    assert_eq!(regressions(&old, &new).len(), 1);
+    let same = report(vec![row("a", 2.1, 1.0)]);
+    assert!(regressions(&old, &same).is_empty());
+}
+
+/// The report writer on a made-up run (nothing is timed): a missed target says by how
+/// much, a skipped peer says why, and both plots are written.
+#[test]
+fn report_shows_misses_and_skipped_peer() {
+    let mut rows = vec![row("a", 4.5, 0.5), row("b", 6.0, 1.2)];
+    rows[1].default = true;
+    mark_pareto(&mut rows);
+    let point = |x: f64, label: &str| ScalePoint {
+        series: "multipass/rgba16float".into(),
+        x,
+        label: label.into(),
+        frame_ms: x / 1e4,
+        geometry_ms: x / 1e5,
+        floor_ms: x / 2e5,
+    };
+    let r = Report {
+        adapter: "test".into(),
+        quick: true,
+        frames: 1,
+        rows,
+        targets: vec![
+            Target::bounded("1", "≤ 3× floor", "4.50×".into(), 4.5, 3.0),
+            Target::bounded("3b", "≤ 35%", "25%".into(), 0.25, 0.35),
+        ],
+        resolution: vec![point(512.0 * 512.0, "512×512"), point(1920.0 * 1080.0, "1920×1080")],
+        triangles: vec![point(1e4, "10k"), point(1e5, "100k")],
+        peer: None,
+        peer_skipped: Some("OpenCV is missing".into()),
+        regressions: vec![],
+        baseline: None,
+    };
+    assert_eq!(r.targets[0].misses_by, Some(1.5));
+    assert!(r.targets[1].met && r.targets[1].misses_by.is_none());
+    let dir = tempfile::tempdir().unwrap();
+    write_report(&r, dir.path()).unwrap();
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(md.contains("**misses by 1.50×**"), "{md}");
+    assert!(md.contains("| **no** (1.50×) |"), "{md}");
+    assert!(md.contains("peer skipped: OpenCV is missing"), "{md}");
+    for png in ["time_vs_error.png", "scaling.png"] {
+        assert!(std::fs::metadata(dir.path().join(png)).unwrap().len() > 1000, "{png}");
+    }
+    let back: Report = serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap()).unwrap();
+    assert_eq!(back.targets[0].misses_by, Some(1.5));
+}
