@@ -1,0 +1,116 @@
+//! The known equivalent mutants ([`EQUIVALENT`]): survivors no observable output can tell
+//! from the original, each with the reason.
+
+use super::Mutant;
+
+/// A survivor known to be an equivalent mutant: no output of the pipeline can change.
+/// Matched by file, enclosing function, a span of the trimmed source line that covers the
+/// mutated text, the original and the replacement (not by line number, so it survives edits
+/// elsewhere in the file).
+pub struct Equivalent {
+    /// The file.
+    pub file: &'static str,
+    /// The enclosing function (empty = any).
+    pub function: &'static str,
+    /// A substring of the trimmed source line that contains the mutated text (empty = any).
+    pub at: &'static str,
+    /// The original text (empty = any).
+    pub original: &'static str,
+    /// The replacement (empty = any).
+    pub replacement: &'static str,
+    /// Why it is equivalent.
+    pub why: &'static str,
+}
+
+const fn eq(
+    file: &'static str,
+    function: &'static str,
+    at: &'static str,
+    original: &'static str,
+    replacement: &'static str,
+    why: &'static str,
+) -> Equivalent {
+    Equivalent {
+        file,
+        function,
+        at,
+        original,
+        replacement,
+        why,
+    }
+}
+
+const HOST_CLAMPED: &str = "the parameter is already clamped to ±PARAM_LIMIT (NaN replaced) on the host by PostParams::new, whose values are uploaded as they are";
+const INTENSITIES: &str = "every caller passes intensities, already in [0, 1] (intensity() clamps with clamp01_3; fs_after_wobble decodes them bit-exactly)";
+const MIRRORED: &str = "mirrors the 3×3 neighbourhood: the edge measure is symmetric, the same differences summed in another order (equal within rounding)";
+const LOOP_START: &str = "an extra first iteration at −2: wgpu's Restrict bounds checks keep its store inside the array, a later iteration overwrites it, its texture read is clamp-addressed";
+const EDGE_GUARD: &str = "(enabled & ENABLE_EDGE) is 0 or 2, so `!= 1u` is always true: the neighbourhood is also loaded when edge darkening is off, and then nothing reads it";
+const REPEAT_FIX: &str = "repeat_texel's second reduction and correction selects are reached only with an inexact f32 quotient (Vulkan allows 2.5 ULP); with correctly rounded division (lavapipe) r0 is already in [0, n). The CPU twin replays perturbed quotients (unit test repeat_texel_without_division_is_exact)";
+
+/// The known equivalent mutants (reviewed by hand; see the mutation section of the README).
+pub const EQUIVALENT: &[Equivalent] = &[
+    eq("common.wgsl", "clamp_param", "min_(max_(x, -PARAM_LIMIT), PARAM_LIMIT)", "", "",
+        "every argument is already within ±PARAM_LIMIT: D, d, β, s are clamped on the host (PostParams::new), darken's d is edge_density or density(), |1 + β(I − ½)| ≤ ½·10³⁰ + 1"),
+    eq("common.wgsl", "darken", "clamp_param(d, 1.0)", "", "",
+        "d is the host-clamped edge_density or a density() (finite, |d| ≤ ½·10³⁰ + 1): neither the clamp nor its NaN value is ever used"),
+    eq("common.wgsl", "density", "clamp_param(beta, 0.0)", "", "", HOST_CLAMPED),
+    eq("common.wgsl", "wobble_offset", "clamp_param(d, 0.0)", "clamp_param(d, 0.0)", "", HOST_CLAMPED),
+    eq("common.wgsl", "wobble_offset", "clamp_param(d, 0.0)", "0.0", "", HOST_CLAMPED),
+    eq("common.wgsl", "paper_light", "clamp_param(s, 0.0)", "", "", HOST_CLAMPED),
+    eq("common.wgsl", "wobble_offset", "clamp01(paper)", "clamp01(paper)", "",
+        "its only caller passes a bilinear sample of the Rgba8Unorm paper, a lerp of values in [0, 1], which correctly rounded arithmetic keeps in [0, 1]"),
+    eq("common.wgsl", "edge_measure", "clamp01(n[1][1])", "clamp01(n[1][1])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[0][1])", "clamp01(n[0][1])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[1][0])", "clamp01(n[1][0])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[1][2])", "clamp01(n[1][2])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[2][1])", "clamp01(n[2][1])", "", INTENSITIES),
+    eq("common.wgsl", "edge_measure", "clamp01(n[row][col])", "clamp01(n[row][col])", "", INTENSITIES),
+    eq("common.wgsl", "bilinear_clamp", "vec2<f32>(-1.0, -1.0)", "1.0", "",
+        "lower bound −1 → −1.001: for p in [−1.001, −1) both taps clamp to texel 0 and lerp(t, t, f) is t (NaN for a non-finite t), as at p = −1"),
+    eq("common.wgsl", "repeat_texel", "r0 - i32", "-", "+", REPEAT_FIX),
+    eq("common.wgsl", "repeat_texel", "(f32(r0) / f32(m))) * m", "*", "/", REPEAT_FIX),
+    eq("common.wgsl", "repeat_texel", "select(r1, r1 + m, r1 < 0)", "", "", REPEAT_FIX),
+    eq("common.wgsl", "repeat_texel", "r2 - m", "-", "+", REPEAT_FIX),
+    eq("common.wgsl", "repeat_texel", "r2 >= m", ">=", ">", REPEAT_FIX),
+    eq("common.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-", MIRRORED),
+    eq("common.wgsl", "edge_pixel", "i32(pix.y) + dy", "+", "-", MIRRORED),
+    eq("common.wgsl", "edge_pixel", "var dy = -1", "1", "2", LOOP_START),
+    eq("common.wgsl", "edge_pixel", "var dx = -1", "1", "2", LOOP_START),
+    eq("common.wgsl", "finish_output", "vec4<f32>(clamp01_3(c), 1.0)", "1.0", "",
+        "DIRECT_OUTPUT pipelines render only into the Rgba8Unorm output, which stores 1.001 as 1"),
+    eq("copy.wgsl", "fs_output", "vec4<f32>(clamp01_3(c), 1.0)", "1.0", "",
+        "fs_output renders only into the Rgba8Unorm output, which stores 1.001 as 1"),
+    eq("copy.wgsl", "fs_copy", "", "", "", "fs_copy is the benchmarks' copy floor: only timed, its output is never read"),
+    eq("wobble.wgsl", "fs_with_intensity", "vec4<f32>(w, 1.0)", "1.0", "",
+        "the split kernel's internal wobbled image: fs_after_wobble reads only its rgb"),
+    eq("fused.wgsl", "", "(params.enabled & ENABLE_EDGE) != 0u", "0u", "1u", EDGE_GUARD),
+    eq("fused_compute.wgsl", "", "(params.enabled & ENABLE_EDGE) != 0u", "0u", "1u", EDGE_GUARD),
+    eq("fused.wgsl", "", "i32(pix.x) + dx", "+", "-", MIRRORED),
+    eq("fused.wgsl", "", "i32(pix.y) + dy", "+", "-", MIRRORED),
+    eq("fused.wgsl", "", "var dy = -1", "1", "2", LOOP_START),
+    eq("fused.wgsl", "", "var dx = -1", "1", "2", LOOP_START),
+];
+
+fn covers(line: &str, at: &str, offset: usize, len: usize) -> bool {
+    if at.is_empty() {
+        return true;
+    }
+    line.match_indices(at)
+        .any(|(p, _)| p <= offset && offset + len <= p + at.len())
+}
+
+/// Why `m` is a known equivalent mutant (its [`EQUIVALENT`] entry), if it is one.
+pub fn equivalence(m: &Mutant) -> Option<&'static str> {
+    equivalent(m).map(|e| e.why)
+}
+
+/// The [`EQUIVALENT`] entry that excuses `m`, if any.
+pub(super) fn equivalent(m: &Mutant) -> Option<&'static Equivalent> {
+    EQUIVALENT.iter().find(|e| {
+        e.file == m.file
+            && (e.function.is_empty() || e.function == m.function)
+            && covers(&m.source_line, e.at, m.line_offset, m.original.len())
+            && (e.original.is_empty() || e.original == m.original)
+            && (e.replacement.is_empty() || e.replacement == m.replacement)
+    })
+}

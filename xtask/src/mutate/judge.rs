@@ -1,0 +1,249 @@
+//! Judging and the run loop: each mutant written into a temporary copy of the shaders and
+//! judged by validate, the prop suite and the GPU goldens, in that order.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+
+use super::equivalents::equivalent;
+use super::generate::mutants;
+use super::report::{Report, Verdict};
+use super::{Mutant, Operator};
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// The shaders to mutate (`<root>/shaders`); copied, never written.
+    pub shaders: PathBuf,
+    /// At most this many mutants (spread evenly over all of them); `None`: all.
+    pub budget: Option<usize>,
+    /// Only mutants whose description contains this.
+    pub filter: Option<String>,
+    /// Prop cases per pass per mutant.
+    pub cases: u32,
+    /// Seed of the prop suite.
+    pub seed: u64,
+    /// Also run the GPU golden cases on survivors of the prop suite.
+    pub goldens: bool,
+    /// Print one line per mutant.
+    pub verbose: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            shaders: crate::paths::root().join("shaders"),
+            budget: None,
+            filter: None,
+            cases: 64,
+            seed: crate::prop::DEFAULT_SEED,
+            goldens: true,
+            verbose: true,
+        }
+    }
+}
+
+/// The prop passes that can see a mutation of `file`: those whose shader modules include it.
+fn passes_for(file: &str) -> Vec<String> {
+    let v: &[&str] = match file {
+        "geometry.wgsl" => &["geometry", "frame"],
+        "wobble.wgsl" => &["wobble", "fused", "frame"],
+        "edge.wgsl" => &["edge", "frame"],
+        "pigment.wgsl" => &["pigment", "pigment-object", "frame"],
+        "paper.wgsl" => &["paper", "fused", "frame"],
+        "fused.wgsl" | "fused_compute.wgsl" => &["fused", "frame"],
+        "copy.wgsl" => &["frame"],
+        _ => crate::prop::PASSES,
+    };
+    v.iter().map(|s| s.to_string()).collect()
+}
+
+fn select_budget(all: Vec<Mutant>, budget: Option<usize>) -> Vec<Mutant> {
+    match budget {
+        Some(b) if b < all.len() => {
+            // Evenly spread, deterministic.
+            let n = all.len();
+            (0..b).map(|i| all[i * n / b].clone()).collect()
+        }
+        _ => all,
+    }
+}
+
+/// Copies the `.wgsl` files of `from` into `to`.
+fn copy_shaders(from: &Path, to: &Path) -> Result<()> {
+    for f in crate::validate::wgsl_files(from) {
+        std::fs::copy(from.join(&f), to.join(&f)).with_context(|| format!("copying {f}"))?;
+    }
+    Ok(())
+}
+
+/// Judges one mutant, already written into `dir`.
+fn judge(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) -> Verdict {
+    let invalid: Vec<(String, Vec<String>)> = crate::validate::naga_problems(dir)
+        .into_iter()
+        .filter(|(_, p)| !p.is_empty())
+        .collect();
+    if let Some((f, p)) = invalid.first() {
+        let first = p
+            .first()
+            .and_then(|d| d.lines().find(|l| l.starts_with("error")))
+            .unwrap_or("does not validate");
+        return Verdict::KilledByValidate(format!("{f}: {first}"));
+    }
+    let cfg = crate::prop::Config {
+        cases: opts.cases,
+        seed: opts.seed,
+        passes: passes_for(&m.file),
+        shader_dir: Some(dir.to_path_buf()),
+        formats: Some(vec![inkwash_gpu::IntermediateFormat::Rgba32Float]),
+        shrink: false,
+        models: false,
+        verbose: false,
+        require_gpu: true,
+    };
+    let results = crate::prop::run_on(&cfg, crate::prop::Gpu::new(ctx.clone(), Some(dir.to_path_buf())));
+    for r in &results {
+        match &r.status {
+            crate::prop::Status::Fail(report) => {
+                if report.contains("error: renderer:") {
+                    let line = report
+                        .lines()
+                        .find(|l| l.contains("error: renderer:"))
+                        .unwrap_or("renderer creation failed")
+                        .trim()
+                        .to_string();
+                    return Verdict::KilledByValidate(format!("wgpu: {line}"));
+                }
+                let what = report
+                    .lines()
+                    .find(|l| l.contains("texels outside") || l.starts_with("error") || l.contains("FAILED ("))
+                    .unwrap_or("")
+                    .trim()
+                    .to_string();
+                return Verdict::KilledByProp(format!("prop {}: {what}", r.pass));
+            }
+            crate::prop::Status::Error(e) => return Verdict::KilledByProp(format!("prop {}: {e}", r.pass)),
+            _ => {}
+        }
+    }
+    if opts.goldens {
+        let gopts = crate::golden::Options {
+            out: std::env::temp_dir().join(format!("inkwash-mutate-golden-{}", std::process::id())),
+            bless: false,
+            filter: None,
+            require_gpu: true,
+            verbose: false,
+            ..crate::golden::Options::default()
+        };
+        let engines = crate::golden::Engines::with_shader_dir(dir);
+        match crate::golden::run_with(&gopts, engines, &|c| c.backend == crate::golden::case::CaseBackend::Gpu) {
+            Ok(summary) => {
+                let _ = std::fs::remove_dir_all(&gopts.out);
+                if let Some(r) = summary.results.iter().find(|r| r.status.is_failure()) {
+                    return Verdict::KilledByGolden(format!("golden {}", r.case.name));
+                }
+            }
+            Err(e) => return Verdict::Error(format!("golden: {e:#}")),
+        }
+    }
+    Verdict::Survived(equivalent(m).map(|e| e.why))
+}
+
+/// Runs the mutants of `opts.shaders` selected by the filter and the budget.
+pub fn run(opts: &Options) -> Result<Report> {
+    let all = mutants(&opts.shaders)?;
+    let generated = all.len();
+    let all: Vec<Mutant> = match &opts.filter {
+        Some(f) => all.into_iter().filter(|m| m.describe().contains(f.as_str())).collect(),
+        None => all,
+    };
+    let mut r = run_mutants(opts, select_budget(all, opts.budget))?;
+    r.generated = generated;
+    Ok(r)
+}
+
+/// Runs the given mutants (of files in `opts.shaders`).
+pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
+    let start = Instant::now();
+    let generated = selected.len();
+    let ctx = crate::prop::context(true)?.context("mutation testing needs a GPU adapter")?;
+    // The copy: a fresh temporary directory, removed when `tmp` drops (also on panic). The
+    // tree's shaders/ is only ever read.
+    let tmp = tempfile::Builder::new()
+        .prefix("inkwash-mutate-")
+        .tempdir()
+        .context("creating a temporary directory")?;
+    let dir = tmp.path().to_path_buf();
+    copy_shaders(&opts.shaders, &dir)?;
+    let originals: Vec<(String, String)> = crate::validate::wgsl_files(&dir)
+        .into_iter()
+        .map(|f| {
+            let s = std::fs::read_to_string(dir.join(&f)).unwrap_or_default();
+            (f, s)
+        })
+        .collect();
+    // The baseline: the unmutated copy must pass everything a mutant is judged by, or every
+    // mutant would count as killed.
+    if !selected.is_empty() {
+        let baseline = Mutant {
+            file: "common.wgsl".into(),
+            start: 0,
+            end: 0,
+            original: String::new(),
+            replacement: String::new(),
+            op: Operator::Literal,
+            line: 1,
+            column: 1,
+            function: "<baseline>".into(),
+            source_line: String::new(),
+            line_offset: 0,
+        };
+        match judge(&baseline, &dir, &ctx, opts) {
+            Verdict::Survived(_) => {}
+            v => anyhow::bail!(
+                "the unmutated shaders fail the suite a mutant is judged by ({v:?}); with --cases {} every \
+                 mutant would count as killed: fix that first, or run fewer cases",
+                opts.cases
+            ),
+        }
+    }
+    let mut results = Vec::new();
+    let total = selected.len();
+    for (i, m) in selected.into_iter().enumerate() {
+        let t = Instant::now();
+        let src = originals
+            .iter()
+            .find(|(f, _)| *f == m.file)
+            .map(|(_, s)| s.clone())
+            .unwrap_or_default();
+        std::fs::write(dir.join(&m.file), m.apply(&src))
+            .with_context(|| format!("writing the mutant of {}", m.file))?;
+        let verdict = judge(&m, &dir, &ctx, opts);
+        std::fs::write(dir.join(&m.file), &src).with_context(|| format!("restoring {}", m.file))?;
+        let dt = t.elapsed();
+        if opts.verbose {
+            let v = match &verdict {
+                Verdict::KilledByValidate(w) => format!("killed by validate ({w})"),
+                Verdict::KilledByProp(w) => format!("killed ({w})"),
+                Verdict::KilledByGolden(w) => format!("killed ({w})"),
+                Verdict::Survived(Some(_)) => "SURVIVED (known equivalent)".to_string(),
+                Verdict::Survived(None) => "SURVIVED".to_string(),
+                Verdict::Error(e) => format!("ERROR {e}"),
+            };
+            eprintln!(
+                "mutant {}/{total} {}: {v} [{:.1} s]",
+                i + 1,
+                m.describe(),
+                dt.as_secs_f64()
+            );
+        }
+        results.push((m, verdict, dt));
+    }
+    drop(tmp);
+    Ok(Report {
+        results,
+        generated,
+        elapsed: start.elapsed(),
+    })
+}

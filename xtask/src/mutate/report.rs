@@ -1,0 +1,140 @@
+//! The outcome of a run: each mutant's [`Verdict`], the counts and the mutation score
+//! ([`Report::summary`]).
+
+use std::fmt::Write as _;
+use std::time::Duration;
+
+use super::Mutant;
+
+/// How a mutant ended.
+#[derive(Clone, Debug)]
+pub enum Verdict {
+    /// naga rejected it (or wgpu did when compiling the renderer): the first line of the
+    /// diagnostic.
+    KilledByValidate(String),
+    /// A property failed: which.
+    KilledByProp(String),
+    /// A golden case failed: which.
+    KilledByGolden(String),
+    /// Nothing noticed; `Some(reason)` if it is a known equivalent mutant.
+    Survived(Option<&'static str>),
+    /// The run itself failed.
+    Error(String),
+}
+
+/// The outcome of a run.
+pub struct Report {
+    /// Each mutant and its verdict.
+    pub results: Vec<(Mutant, Verdict, Duration)>,
+    /// Mutants generated before the budget.
+    pub generated: usize,
+    /// Wall time.
+    pub elapsed: Duration,
+}
+
+impl Report {
+    fn count(&self, f: impl Fn(&Verdict) -> bool) -> usize {
+        self.results.iter().filter(|(_, v, _)| f(v)).count()
+    }
+    /// Killed by a test (prop or golden).
+    pub fn killed_by_tests(&self) -> usize {
+        self.count(|v| matches!(v, Verdict::KilledByProp(_) | Verdict::KilledByGolden(_)))
+    }
+    /// Killed because they do not compile.
+    pub fn killed_by_validate(&self) -> usize {
+        self.count(|v| matches!(v, Verdict::KilledByValidate(_)))
+    }
+    /// Survivors known to be equivalent.
+    pub fn equivalent(&self) -> usize {
+        self.count(|v| matches!(v, Verdict::Survived(Some(_))))
+    }
+    /// Survivors that are missing tests.
+    pub fn missing(&self) -> usize {
+        self.count(|v| matches!(v, Verdict::Survived(None)))
+    }
+    /// Runs that failed.
+    pub fn errors(&self) -> usize {
+        self.count(|v| matches!(v, Verdict::Error(_)))
+    }
+    /// `killed / (mutants − equivalent)` over every mutant run, in percent.
+    pub fn score(&self) -> f64 {
+        let killed = self.killed_by_tests() + self.killed_by_validate();
+        let denom = self.results.len() - self.equivalent() - self.errors();
+        if denom == 0 {
+            100.0
+        } else {
+            100.0 * killed as f64 / denom as f64
+        }
+    }
+    /// The same over the mutants that compile (what the tests themselves achieve).
+    pub fn test_score(&self) -> f64 {
+        let denom = self.results.len() - self.equivalent() - self.errors() - self.killed_by_validate();
+        if denom == 0 {
+            100.0
+        } else {
+            100.0 * self.killed_by_tests() as f64 / denom as f64
+        }
+    }
+
+    /// The summary block `cargo xtask mutate` prints.
+    pub fn summary(&self) -> String {
+        let mut s = String::new();
+        let n = self.results.len();
+        let _ = writeln!(
+            s,
+            "mutate: {n} mutants run (of {} generated) in {:.0} s",
+            self.generated,
+            self.elapsed.as_secs_f64()
+        );
+        let by = |f: &dyn Fn(&Verdict) -> bool| self.count(f);
+        let _ = writeln!(
+            s,
+            "  killed by prop:      {}",
+            by(&|v| matches!(v, Verdict::KilledByProp(_)))
+        );
+        let _ = writeln!(
+            s,
+            "  killed by golden:    {}",
+            by(&|v| matches!(v, Verdict::KilledByGolden(_)))
+        );
+        let _ = writeln!(
+            s,
+            "  killed by validate:  {} (do not compile)",
+            self.killed_by_validate()
+        );
+        let _ = writeln!(
+            s,
+            "  survived:            {} ({} equivalent, {} missing a test)",
+            self.equivalent() + self.missing(),
+            self.equivalent(),
+            self.missing()
+        );
+        if self.errors() > 0 {
+            let _ = writeln!(s, "  errors:              {}", self.errors());
+        }
+        let raw = 100.0 * (self.killed_by_tests() + self.killed_by_validate()) as f64 / n.max(1) as f64;
+        let _ = writeln!(
+            s,
+            "mutation score: {:.1}% killed of non-equivalent mutants ({:.1}% of those that compile; raw {:.1}% of all)",
+            self.score(),
+            self.test_score(),
+            raw
+        );
+        let surv: Vec<&(Mutant, Verdict, Duration)> = self
+            .results
+            .iter()
+            .filter(|(_, v, _)| matches!(v, Verdict::Survived(_)))
+            .collect();
+        if !surv.is_empty() {
+            let _ = writeln!(s, "survivors:");
+            for (m, v, _) in surv {
+                let class = match v {
+                    Verdict::Survived(Some(why)) => format!("equivalent: {why}"),
+                    _ => "MISSING TEST".to_string(),
+                };
+                let _ = writeln!(s, "  {}\n      {}\n      [{class}]", m.describe(), m.source_line);
+            }
+        }
+        s
+    }
+}
