@@ -23,17 +23,24 @@
 //! Every case of a run shares one [`Gpu`] (one device, one renderer per intermediate format
 //! and fused kernel), so a case costs one small draw and readback. `cargo test` runs
 //! `xtask/tests/prop.rs` at [`CI_CASES`] cases per pass; `--cases 10000` is the deep run.
+//!
+//! A failing case's texels and their table are [`mismatch`]'s; one property under proptest
+//! (seeded per pass, shrunk, with the replay command) and the whole-frame check are run by
+//! the private `runner`; the geometry pass's shading oracle is [`shade`].
 
 pub mod codec;
 pub mod frame;
 pub mod gen;
 pub mod geometry;
+pub mod mismatch;
 pub mod object;
 pub mod oracle;
 pub mod post;
+mod runner;
+pub mod shade;
 pub mod value;
 
-use std::cell::{Cell, RefCell};
+use std::cell::RefCell;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -43,10 +50,9 @@ use inkwash_gpu::{
     EdgeNeighbours, FusedKernel, GpuContext, GpuError, GpuRenderer, IntermediateFormat, PostPass, RenderOptions,
     Variant,
 };
-use proptest::strategy::BoxedStrategy;
-use proptest::test_runner::{Config as PtConfig, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
 
-use oracle::C3;
+pub use mismatch::{Mismatch, Texel};
+use runner::{run_frame, run_prop};
 
 /// Every property, in pipeline order (`frame` last).
 pub const PASSES: &[&str] = &[
@@ -142,183 +148,6 @@ impl Gpu {
         };
         self.renderers.push((key, r));
         Ok(&mut self.renderers.last_mut().expect("just pushed").1)
-    }
-}
-
-/// One failing texel, for the table.
-#[derive(Clone, Debug)]
-pub struct Texel {
-    /// Position.
-    pub x: u32,
-    /// Position.
-    pub y: u32,
-    /// The input at this texel (the colour; for geometry, the GPU's normal).
-    pub input: [f32; 3],
-    /// The f32 CPU mirror.
-    pub e32: [f32; 3],
-    /// The f64 CPU mirror.
-    pub e64: [f64; 3],
-    /// The oracle's candidate boxes.
-    pub cands: Vec<String>,
-    /// The GPU's value.
-    pub gpu: [f32; 3],
-    /// The error against the f32 mirror, in the format's unit.
-    pub err: String,
-}
-
-fn err_units(e: f32, g: f32, format: IntermediateFormat) -> (f64, &'static str) {
-    let (e, g) = (f64::from(e), f64::from(g));
-    let d = g - e;
-    match format {
-        IntermediateFormat::Rgba32Float => (d / value::ulp32(e.abs().max(f64::from(f32::MIN_POSITIVE))), "ULP"),
-        IntermediateFormat::Rgba16Float => {
-            let a = e.abs().max(2f64.powi(-14));
-            (d / 2f64.powi(a.log2().floor() as i32 - 10), "f16 ULP")
-        }
-        IntermediateFormat::Rgba8Unorm => (d * 255.0, "LSB"),
-    }
-}
-
-impl Texel {
-    /// A row of the table.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        x: u32,
-        y: u32,
-        input: [f32; 3],
-        e32: [f32; 3],
-        e64: [f64; 3],
-        cands: &[C3],
-        gpu: [f32; 3],
-        format: IntermediateFormat,
-    ) -> Texel {
-        let mut worst: Option<(f64, &str)> = None;
-        let mut nan = false;
-        for k in 0..3 {
-            if e32[k].is_nan() != gpu[k].is_nan() {
-                nan = true;
-                continue;
-            }
-            if e32[k].is_nan() || (e32[k] == gpu[k]) {
-                continue;
-            }
-            let (d, unit) = err_units(e32[k], gpu[k], format);
-            if worst.is_none_or(|(w, _)| d.abs() > w.abs()) {
-                worst = Some((d, unit));
-            }
-        }
-        let err = match (worst, nan) {
-            (_, true) => "NaN vs number".to_string(),
-            (Some((d, unit)), _) => format!("{d:+.1} {unit}"),
-            (None, _) => "0".to_string(),
-        };
-        Texel {
-            x,
-            y,
-            input,
-            e32,
-            e64,
-            cands: cands
-                .iter()
-                .map(|c| format!("({}, {}, {})", c[0], c[1], c[2]))
-                .collect(),
-            gpu,
-            err,
-        }
-    }
-}
-
-/// What one case found wrong.
-#[derive(Clone, Debug, Default)]
-pub struct Mismatch {
-    /// Texels the GPU got outside the acceptance.
-    pub texels: Vec<Texel>,
-    /// Texels where the oracle rejects the f32 mirror itself: a bug of the oracle.
-    pub oracle: Vec<Texel>,
-    /// Other findings (one line each).
-    pub extra: Vec<String>,
-    /// The case could not run.
-    pub error: Option<String>,
-    /// Texels compared.
-    pub total: usize,
-}
-
-impl Mismatch {
-    /// A case that could not run.
-    pub fn error(msg: String) -> Mismatch {
-        Mismatch {
-            error: Some(msg),
-            ..Mismatch::default()
-        }
-    }
-
-    /// Nothing found.
-    pub fn is_empty(&self) -> bool {
-        self.texels.is_empty() && self.oracle.is_empty() && self.extra.is_empty() && self.error.is_none()
-    }
-
-    /// The table of failing texels (at most 12 rows each).
-    pub fn render(&self) -> String {
-        let total = self.total;
-        let mut s = String::new();
-        if let Some(e) = &self.error {
-            let _ = writeln!(s, "error: {e}");
-        }
-        let fmt3 = |c: [f32; 3]| format!("[{:?}, {:?}, {:?}]", c[0], c[1], c[2]);
-        let table = |s: &mut String, rows: &[Texel]| {
-            let _ = writeln!(
-                s,
-                "  {:<10} {:<40} {:<40} {:<40} {}",
-                "texel", "input", "expected (f32 mirror)", "actual (GPU)", "error"
-            );
-            for t in rows.iter().take(12) {
-                let _ = writeln!(
-                    s,
-                    "  {:<10} {:<40} {:<40} {:<40} {}",
-                    format!("({}, {})", t.x, t.y),
-                    fmt3(t.input),
-                    fmt3(t.e32),
-                    fmt3(t.gpu),
-                    t.err
-                );
-                let _ = writeln!(
-                    s,
-                    "  {:<10} f64 mirror [{:.9}, {:.9}, {:.9}]; accepted: {}",
-                    "",
-                    t.e64[0],
-                    t.e64[1],
-                    t.e64[2],
-                    if t.cands.is_empty() {
-                        "—".to_string()
-                    } else {
-                        t.cands.join(" or ")
-                    }
-                );
-            }
-            if rows.len() > 12 {
-                let _ = writeln!(s, "  … and {} more", rows.len() - 12);
-            }
-        };
-        if !self.texels.is_empty() {
-            let _ = writeln!(
-                s,
-                "{} of {total} texels outside the acceptance (GPU vs CPU mirror, see xtask/src/prop/oracle.rs):",
-                self.texels.len()
-            );
-            table(&mut s, &self.texels);
-        }
-        if !self.oracle.is_empty() {
-            let _ = writeln!(
-                s,
-                "ORACLE BUG: at {} texels the oracle rejects the f32 CPU mirror itself (xtask/src/prop/oracle.rs is wrong, not the shader):",
-                self.oracle.len()
-            );
-            table(&mut s, &self.oracle);
-        }
-        for e in &self.extra {
-            let _ = writeln!(s, "{e}");
-        }
-        s
     }
 }
 
@@ -441,172 +270,6 @@ impl Summary {
     }
 }
 
-fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
-fn rng_for(seed: u64, pass: &str) -> TestRng {
-    let mut s = seed;
-    for b in pass.bytes() {
-        s = mix(s ^ u64::from(b));
-    }
-    let mut bytes = [0u8; 32];
-    for (i, chunk) in bytes.chunks_mut(8).enumerate() {
-        chunk.copy_from_slice(&mix(s.wrapping_add(i as u64)).to_le_bytes());
-    }
-    TestRng::from_seed(RngAlgorithm::ChaCha, &bytes)
-}
-
-fn pt_config(cases: u32, shrink: bool) -> PtConfig {
-    PtConfig {
-        cases,
-        failure_persistence: None,
-        max_shrink_iters: if shrink { 1024 } else { 0 },
-        max_shrink_time: if shrink { 90_000 } else { 0 },
-        max_local_rejects: 65536,
-        max_global_rejects: 1024,
-        max_flat_map_regens: 1_000_000,
-        fork: false,
-        timeout: 0,
-        verbose: 0,
-        source_file: None,
-        test_name: None,
-        rng_algorithm: RngAlgorithm::ChaCha,
-        ..PtConfig::default()
-    }
-}
-
-/// A short token goes on the command line; a long one into `target/prop/<pass>-<seed>.token`
-/// (the command then reads it with `@FILE`).
-fn replay_command(pass: &str, seed: u64, token: &str, shader_dir: &Option<PathBuf>) -> String {
-    let dir = shader_dir
-        .as_ref()
-        .map(|d| format!(" --shader-dir {}", d.display()))
-        .unwrap_or_default();
-    if token.len() <= 3000 {
-        return format!("cargo xtask prop{dir} --replay {token}");
-    }
-    let path = crate::paths::target_dir()
-        .join("prop")
-        .join(format!("{pass}-{seed}.token"));
-    let _ = std::fs::create_dir_all(path.parent().unwrap_or(&path));
-    let _ = std::fs::write(&path, token);
-    format!("cargo xtask prop{dir} --replay @{}", path.display())
-}
-
-/// Runs the property of one pass with `cases` cases.
-#[allow(clippy::too_many_arguments)]
-fn run_prop<T: std::fmt::Debug + Clone>(
-    name: &str,
-    cfg: &Config,
-    gpu: &RefCell<Gpu>,
-    strategy: BoxedStrategy<T>,
-    check: fn(&mut Gpu, &T) -> Result<usize, Mismatch>,
-    encode: fn(&T) -> String,
-    reduce: fn(&T) -> Vec<T>,
-) -> PassResult {
-    let start = Instant::now();
-    let mut runner = TestRunner::new_with_rng(pt_config(cfg.cases, cfg.shrink), rng_for(cfg.seed, name));
-    let passed = Cell::new(0u32);
-    let texels = Cell::new(0u64);
-    let result = runner.run(&strategy, |case| {
-        let r = check(&mut gpu.borrow_mut(), &case);
-        match r {
-            Ok(n) => {
-                passed.set(passed.get() + 1);
-                texels.set(texels.get() + n as u64);
-                Ok(())
-            }
-            Err(mm) => Err(TestCaseError::fail(mm.render())),
-        }
-    });
-    let elapsed = start.elapsed();
-    // Counted once per successful case, including re-runs during shrinking; the run passes
-    // exactly `cases` on success.
-    let cases = if result.is_ok() { cfg.cases } else { passed.get() };
-    match result {
-        Ok(()) => PassResult {
-            pass: name.to_string(),
-            cases,
-            texels: texels.get(),
-            status: Status::Pass,
-            elapsed,
-            token: None,
-        },
-        Err(TestError::Fail(reason, minimal)) => {
-            // proptest's shrinking of a flat-mapped image keeps its size unless a fresh
-            // smaller image happens to fail too; finish with a greedy crop that keeps every
-            // texel's coordinates (so texture positions are unchanged).
-            let (minimal, reason) = if cfg.shrink {
-                let mut best = minimal;
-                let mut message = reason.message().to_string();
-                'outer: loop {
-                    for cand in reduce(&best) {
-                        if let Err(mm) = check(&mut gpu.borrow_mut(), &cand) {
-                            message = mm.render();
-                            best = cand;
-                            continue 'outer;
-                        }
-                    }
-                    break;
-                }
-                (best, message)
-            } else {
-                (minimal, reason.message().to_string())
-            };
-            let token = encode(&minimal);
-            let mut s = String::new();
-            let _ = writeln!(s, "prop {name}: FAILED (seed {})", cfg.seed);
-            let _ = writeln!(
-                s,
-                "minimal failing case{}:",
-                if cfg.shrink { " (shrunk)" } else { " (not shrunk)" }
-            );
-            for line in format!("{minimal:?}").lines() {
-                let _ = writeln!(s, "  {line}");
-            }
-            s += &reason;
-            if !s.ends_with('\n') {
-                s.push('\n');
-            }
-            let _ = writeln!(
-                s,
-                "rerun exactly this case: {}",
-                replay_command(name, cfg.seed, &token, &cfg.shader_dir)
-            );
-            let dir = cfg
-                .shader_dir
-                .as_ref()
-                .map(|d| format!(" --shader-dir {}", d.display()))
-                .unwrap_or_default();
-            let _ = writeln!(
-                s,
-                "rerun the search:        cargo xtask prop{dir} --pass {name} --seed {} --cases {}",
-                cfg.seed, cfg.cases
-            );
-            PassResult {
-                pass: name.to_string(),
-                cases: passed.get(),
-                texels: texels.get(),
-                status: Status::Fail(s),
-                elapsed,
-                token: Some(token),
-            }
-        }
-        Err(TestError::Abort(r)) => PassResult {
-            pass: name.to_string(),
-            cases,
-            texels: texels.get(),
-            status: Status::Error(format!("proptest aborted: {r}")),
-            elapsed,
-            token: None,
-        },
-    }
-}
-
 fn formats(cfg: &Config, gpu: &Gpu) -> Vec<IntermediateFormat> {
     let have = gpu.formats();
     match &cfg.formats {
@@ -617,55 +280,6 @@ fn formats(cfg: &Config, gpu: &Gpu) -> Vec<IntermediateFormat> {
 
 fn post_pass(name: &str) -> Option<PostPass> {
     PostPass::ALL.into_iter().find(|p| p.name() == name)
-}
-
-fn run_frame(cfg: &Config, gpu: &RefCell<Gpu>) -> PassResult {
-    let start = Instant::now();
-    let mut lines = String::new();
-    let mut failures = String::new();
-    let mut n = 0;
-    for (name, spec) in frame::scenes(cfg.models) {
-        match frame::check_scene(&mut gpu.borrow_mut(), &name, &spec, FRAME_SIZE) {
-            Ok(results) => {
-                for r in results {
-                    n += 1;
-                    let _ = writeln!(lines, "  {}", r.line());
-                    if !r.violations.is_empty() {
-                        let _ = writeln!(failures, "  {}: {}", r.name, r.violations.join("; "));
-                        let _ = writeln!(failures, "{}", r.histogram());
-                    }
-                }
-            }
-            Err(e) => {
-                let _ = writeln!(failures, "  {name}: {e}");
-            }
-        }
-    }
-    if cfg.verbose {
-        eprint!(
-            "prop frame (CPU reference vs GPU, {}×{}):\n{lines}",
-            FRAME_SIZE.0, FRAME_SIZE.1
-        );
-    }
-    let status = if failures.is_empty() {
-        Status::Pass
-    } else {
-        Status::Fail(format!(
-            "prop frame: FAILED (bounds: flip mean ≤ {}, p99 ≤ {}, > 2 LSB ≤ {}%, > 31 LSB ≤ {}%)\n{lines}{failures}",
-            frame::FLIP_MEAN_MAX,
-            frame::FLIP_P99_MAX,
-            100.0 * frame::OVER_2_LSB_MAX,
-            100.0 * frame::OVER_32_LSB_MAX
-        ))
-    };
-    PassResult {
-        pass: "frame".to_string(),
-        cases: n,
-        texels: u64::from(n) * u64::from(FRAME_SIZE.0 * FRAME_SIZE.1),
-        status,
-        elapsed: start.elapsed(),
-        token: None,
-    }
 }
 
 /// Runs the configured passes on an existing device (what `cargo xtask mutate` calls once
