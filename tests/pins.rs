@@ -62,11 +62,20 @@ fn check(backend: &str) {
             o.status.code(),
             String::from_utf8_lossy(&o.stderr)
         );
-        assert!(o.stdout.is_empty() && o.stderr.is_empty(), "{}: prints nothing", pin.name);
+        assert!(
+            o.stdout.is_empty() && o.stderr.is_empty(),
+            "{}: prints nothing",
+            pin.name
+        );
         let pinned = root().join("tests/pins").join(format!("{}-{backend}.png", pin.name));
         let (want, got) = (rgba(&pinned), rgba(&out));
         if want.dimensions() != got.dimensions() {
-            failures.push(format!("{}: size {:?}, pinned {:?}", pin.name, got.dimensions(), want.dimensions()));
+            failures.push(format!(
+                "{}: size {:?}, pinned {:?}",
+                pin.name,
+                got.dimensions(),
+                want.dimensions()
+            ));
             continue;
         }
         let differing = want.pixels().zip(got.pixels()).filter(|(a, b)| a != b).count();
