@@ -28,6 +28,16 @@ pub const CHECKS: &[Check] = &[
         run: pass_parity,
     },
     Check {
+        name: "registry-enable-bits",
+        what: "common.wgsl's ENABLE_<PASS> constants are exactly the registry's post passes and their enable bits",
+        run: registry_enable_bits,
+    },
+    Check {
+        name: "registry-gpu-lists",
+        what: "inkwash_gpu's embedded SHADER_FILES are exactly shaders/*.wgsl, and LAYOUTS has a layout for every registered pass",
+        run: registry_gpu_lists,
+    },
+    Check {
         name: "wgsl-duplicate-fn",
         what: "no WGSL function (other than entry points) is defined in more than one shaders/*.wgsl",
         run: wgsl_duplicate_fns,
@@ -116,6 +126,88 @@ pub fn pass_parity(root: &Path) -> Vec<String> {
         if cases.is_ok() && !exercised.contains_key(pass) {
             problems.push(format!(
                 "pass {pass}: no golden case exercises it (give a goldens/*.toml parameters that make {pass} not the identity)"
+            ));
+        }
+    }
+    problems
+}
+
+/// `const ENABLE_<PASS>: u32 = <bit>u;` in `shaders/common.wgsl` for exactly the registry's
+/// post passes, with their [`inkwash_math::registry::Pass::enable_bit`].
+pub fn registry_enable_bits(root: &Path) -> Vec<String> {
+    let path = root.join("shaders/common.wgsl");
+    let Ok(src) = std::fs::read_to_string(&path) else {
+        return vec![format!("{}: cannot read", rel(root, &path))];
+    };
+    let src = strip_wgsl_comments(&src);
+    let mut found: BTreeMap<String, u32> = BTreeMap::new();
+    let mut problems = Vec::new();
+    for line in src.lines() {
+        let Some(rest) = line.trim().strip_prefix("const ENABLE_") else {
+            continue;
+        };
+        let parsed = rest.split_once(':').and_then(|(name, v)| {
+            let v = v.split_once('=')?.1.trim().trim_end_matches(';').trim_end_matches('u');
+            Some((name.trim().to_ascii_lowercase(), v.trim().parse::<u32>().ok()?))
+        });
+        match parsed {
+            Some((name, bit)) => {
+                found.insert(name, bit);
+            }
+            None => problems.push(format!("shaders/common.wgsl: cannot parse `{}`", line.trim())),
+        }
+    }
+    for pass in inkwash_math::registry::post_passes() {
+        match found.remove(pass.name) {
+            Some(bit) if bit == pass.enable_bit => {}
+            Some(bit) => problems.push(format!(
+                "shaders/common.wgsl: ENABLE_{} = {bit}, the registry says {}",
+                pass.name.to_ascii_uppercase(),
+                pass.enable_bit
+            )),
+            None => problems.push(format!(
+                "shaders/common.wgsl: no `const ENABLE_{}: u32 = {}u;` for registered pass {}",
+                pass.name.to_ascii_uppercase(),
+                pass.enable_bit,
+                pass.name
+            )),
+        }
+    }
+    for name in found.keys() {
+        problems.push(format!(
+            "shaders/common.wgsl: ENABLE_{} names no registered post pass",
+            name.to_ascii_uppercase()
+        ));
+    }
+    problems
+}
+
+/// The embedded shader list is the directory, and every registered pass has a layout.
+pub fn registry_gpu_lists(root: &Path) -> Vec<String> {
+    let mut problems = Vec::new();
+    let on_disk: BTreeSet<String> = sorted_files(&root.join("shaders"), "wgsl")
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    let embedded: BTreeSet<String> = inkwash_gpu::shader::SHADER_FILES
+        .iter()
+        .map(|f| f.name.to_string())
+        .collect();
+    for f in on_disk.difference(&embedded) {
+        problems.push(format!(
+            "shaders/{f}: not in inkwash_gpu::shader::SHADER_FILES (crates/inkwash-gpu/src/shader.rs)"
+        ));
+    }
+    for f in embedded.difference(&on_disk) {
+        problems.push(format!(
+            "inkwash_gpu::shader::SHADER_FILES lists {f}, which is not in shaders/"
+        ));
+    }
+    for pass in inkwash_math::registry::PASSES {
+        if !inkwash_gpu::passes::LAYOUTS.iter().any(|l| l.name == pass.name) {
+            problems.push(format!(
+                "pass {}: no layout in inkwash_gpu::passes::LAYOUTS (crates/inkwash-gpu/src/passes/mod.rs)",
+                pass.name
             ));
         }
     }

@@ -18,6 +18,16 @@ fn pass_parity() {
 }
 
 #[test]
+fn registry_enable_bits() {
+    assert_clean("registry-enable-bits");
+}
+
+#[test]
+fn registry_gpu_lists() {
+    assert_clean("registry-gpu-lists");
+}
+
+#[test]
 fn wgsl_duplicate_fn() {
     assert_clean("wgsl-duplicate-fn");
 }
@@ -51,6 +61,8 @@ fn readme_ci_command() {
 fn every_check_has_a_test() {
     let tested = [
         "pass-parity",
+        "registry-enable-bits",
+        "registry-gpu-lists",
         "wgsl-duplicate-fn",
         "golden-pairs",
         "golden-passes",

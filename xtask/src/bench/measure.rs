@@ -39,9 +39,11 @@ impl TimingRow {
             .filter(|p| p.runs > 0)
             .map(|p| (p.name.clone(), p.median_ms))
             .collect();
-        let post_ms = ["wobble", "edge", "pigment", "paper", "fused.wobble", "fused"]
-            .iter()
-            .map(|n| get(n))
+        // The post chain: every post pass of the registry, and the fused kernels.
+        let post_ms = inkwash_math::registry::post_passes()
+            .map(|p| p.name)
+            .chain(["fused.wobble", "fused"])
+            .map(get)
             .sum();
         TimingRow {
             passes,

@@ -257,23 +257,17 @@ impl Case {
 /// The passes a `command` with `params` runs (see [`Case::exercised_passes`]).
 pub fn exercised_passes(command: Command, params: &Params) -> Vec<&'static str> {
     let post = PostParams::<f32>::new(params);
-    let mut passes = Vec::new();
-    if command == Command::Render {
-        passes.push("geometry");
-    }
-    if !post.wobble_is_identity() {
-        passes.push("wobble");
-    }
-    if !post.edge_is_identity() {
-        passes.push("edge");
-    }
-    if !post.pigment_is_identity() {
-        passes.push("pigment");
-    }
-    if !post.paper_is_identity() {
-        passes.push("paper");
-    }
-    passes
+    inkwash_math::registry::PASSES
+        .iter()
+        .filter(|p| {
+            if p.is_post() {
+                !(p.is_identity)(&post)
+            } else {
+                command == Command::Render
+            }
+        })
+        .map(|p| p.name)
+        .collect()
 }
 
 /// Every case in `dir` (`*.toml`), sorted by name. Any that fails to load is an error.

@@ -54,7 +54,9 @@ use inkwash_gpu::{
 pub use mismatch::{Mismatch, Texel};
 use runner::{run_frame, run_prop};
 
-/// Every property, in pipeline order (`frame` last).
+/// Every property, in pipeline order (`frame` last): one per pass of
+/// `inkwash_math::registry::PASSES` under its name (checked by
+/// `every_registered_pass_has_a_property`), plus `pigment-object`, `fused` and `frame`.
 pub const PASSES: &[&str] = &[
     "geometry",
     "wobble",
@@ -452,4 +454,18 @@ pub fn replay(token: &str, shader_dir: Option<PathBuf>, require_gpu: bool) -> Re
         elapsed: start.elapsed(),
         token: Some(token),
     })
+}
+
+#[cfg(test)]
+mod registry_tests {
+    #[test]
+    fn every_registered_pass_has_a_property() {
+        for pass in inkwash_math::registry::PASSES {
+            assert!(
+                super::PASSES.contains(&pass.name),
+                "prop has no property for pass {}",
+                pass.name
+            );
+        }
+    }
 }
