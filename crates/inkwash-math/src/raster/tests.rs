@@ -1,5 +1,5 @@
 use super::*;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 /// SplitMix64.
 struct Rng(u64);
