@@ -1,10 +1,12 @@
-// common.wgsl: every helper shared by the passes, composed into each pass by the
-// `//#include common.wgsl` line (see inkwash_gpu::shader).
+// common.wgsl: what every pass shares (constants, the uniform block, scalar helpers,
+// texel addressing, manual bilinear filtering, the full-screen triangle), composed into each
+// pass by an `//#include common.wgsl` line (see inkwash_gpu::shader). Each pass's own
+// functions live in `<pass>.lib.wgsl`, named like their `inkwash_math` module, so the fused
+// kernels can include them without the pass's bindings.
 //
 // THE CONTRACT: each function here mirrors the Rust function of the same name in
-// `inkwash_math` (common.rs, wobble.rs, edge.rs, pigment.rs, paper.rs), with the same
-// operation order, constants and loop shapes, so the GPU and the CPU mirror agree to float
-// precision. Conventions (texel centres, addressing, manual bilinear, NaN handling) are
+// `inkwash_math::common` (or `float`, `image`), with the same operation order, constants and
+// loop shapes, so the GPU and the CPU mirror agree to float precision. Conventions (texel centres, addressing, manual bilinear, NaN handling) are
 // documented in `inkwash_math::common`.
 //
 // Textures are read with `textureLoad` only; there are no samplers anywhere.
@@ -28,7 +30,7 @@ const ENABLE_PIGMENT: u32 = 4u;
 const ENABLE_PAPER: u32 = 8u;
 
 // Pipeline-overridable: true only in pipelines created for a sanitised texture scale of
-// exactly 1.0 (the host decides; `inkwash_gpu::passes::TextureScale`). Then every repeat-
+// exactly 1.0 (the host decides; `inkwash_gpu::passes::TEXTURE_SCALE_ONE`). Then every repeat-
 // addressed texture position is a texel centre, `bilinear_setup` gives weights of exactly 0,
 // and the bilinear result IS the texel t00 (lerp(a, b, 0) = a + (b − a)·0 = a for finite
 // texels), so the other three loads are skipped: the same value, bit for bit, with a quarter
@@ -270,157 +272,9 @@ fn is_white(c: vec3<f32>) -> bool {
 }
 
 // ---------------------------------------------------------------------------------------
-// Wobble (inkwash_math::wobble). Entry point: wobble.wgsl.
+// The f32 carrier of the split fused kernel's intensities (wobble.wgsl writes them,
+// fused.wgsl reads them)
 // ---------------------------------------------------------------------------------------
-
-// The wobble displacement in uv units: paper·D, or (paper − 0.5)·D when centred.
-fn wobble_offset(paper: f32, d: f32, centred: bool) -> f32 {
-    let g0 = clamp01(paper);
-    let g = select(g0, g0 - 0.5, centred);
-    return g * clamp_param(d, 0.0);
-}
-
-// One output pixel of the wobble pass: the paper grain at q / texture_scale gives the
-// offset, and the colour is sampled with clamp-to-edge at q + offset·size.
-fn wobble_pixel(input: texture_2d<f32>, paper: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
-    let q = pixel_centre(pix);
-    let g = bilinear_repeat(paper, texture_position(q, p.texture_scale));
-    let o = wobble_offset(g, p.wobble, p.wobble_centred != 0u);
-    let dims = textureDimensions(input);
-    let size = vec2<f32>(f32(dims.x), f32(dims.y));
-    return bilinear_clamp(input, vec2<f32>(q.x + o * size.x, q.y + o * size.y));
-}
-
-// ---------------------------------------------------------------------------------------
-// Edge darkening (inkwash_math::edge). Entry point: edge.wgsl.
-// ---------------------------------------------------------------------------------------
-
-// The mean of |I_n − I_centre| over the 8 neighbours of a 3×3 neighbourhood (row-major,
-// centre at [1][1]): the sum over all 9 (the centre adds exactly 0) divided by 8.
-fn edge_measure(i: array<array<f32, 3>, 3>) -> f32 {
-    var n = i;
-    let centre = clamp01(n[1][1]);
-    if EDGE_FOUR {
-        let up = abs(clamp01(n[0][1]) - centre);
-        let left = abs(clamp01(n[1][0]) - centre);
-        let right = abs(clamp01(n[1][2]) - centre);
-        let down = abs(clamp01(n[2][1]) - centre);
-        return (up + left + right + down) / 4.0;
-    }
-    var sum = 0.0;
-    for (var row = 0; row < 3; row++) {
-        for (var col = 0; col < 3; col++) {
-            sum = sum + abs(clamp01(n[row][col]) - centre);
-        }
-    }
-    return sum / 8.0;
-}
-
-// The edge rule of `edge_pixel`: `c` darkened at the edge density when the measure of its
-// neighbourhood of intensities exceeds the threshold (strict `>`; a NaN measure or
-// threshold is no edge), else `c` unchanged.
-fn edge_darken(c: vec3<f32>, i: array<array<f32, 3>, 3>, p: PostUniforms) -> vec3<f32> {
-    let m = edge_measure(i);
-    if !is_nan(m) && !is_nan(p.edge_threshold) && m > p.edge_threshold {
-        return darken3(c, p.edge_density);
-    }
-    return c;
-}
-
-// One output pixel of edge darkening: the 3×3 intensities around `pix`, read with
-// clamp-to-edge, then edge_darken.
-fn edge_pixel(input: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
-    let size = textureDimensions(input);
-    var n: array<array<f32, 3>, 3>;
-    var centre: vec3<f32>;
-    for (var dy = -1; dy <= 1; dy++) {
-        for (var dx = -1; dx <= 1; dx++) {
-            let c = load_clamped(input, size, i32(pix.x) + dx, i32(pix.y) + dy).rgb;
-            n[dy + 1][dx + 1] = intensity(c);
-            if dx == 0 && dy == 0 {
-                // The centre texel itself (clamp_texel of an in-image pixel is the pixel):
-                // loaded once, not twice.
-                centre = c;
-            }
-        }
-    }
-    return edge_darken(centre, n, p);
-}
-
-// ---------------------------------------------------------------------------------------
-// Pigment: turbulence flow and dispersion (inkwash_math::pigment). Entry: pigment.wgsl.
-// ---------------------------------------------------------------------------------------
-
-// One output pixel of the pigment pass. `c` is the edge-darkened colour, `wobbled` the
-// wobble pass's colour at the same pixel: where it is pure white the pixel is left alone.
-fn pigment_pixel(
-    c: vec3<f32>,
-    wobbled: vec3<f32>,
-    turbulence: texture_2d<f32>,
-    paper: texture_2d<f32>,
-    pix: vec2<u32>,
-    p: PostUniforms,
-) -> vec3<f32> {
-    if is_white(wobbled) {
-        return c;
-    }
-    let t = texture_position(pixel_centre(pix), p.texture_scale);
-    let c1 = darken3(c, density(bilinear_repeat(turbulence, t), p.turbulence_beta));
-    return darken3(c1, density(bilinear_repeat(paper, t), p.dispersion_beta));
-}
-
-// ---------------------------------------------------------------------------------------
-// Paper normal-map lighting (inkwash_math::paper). Entry point: paper.wgsl.
-// ---------------------------------------------------------------------------------------
-
-// c · (1 − s + s·max(dot(l_paper, normalize(2·n_rgb − 1)), 0)), clamped to [0,1].
-// Precondition: `l_paper` is normalised (on the host).
-fn paper_light(c: vec3<f32>, n_rgb: vec3<f32>, l_paper: vec3<f32>, s: f32) -> vec3<f32> {
-    let two = 2.0;
-    let n0 = vec3<f32>(two * n_rgb.x - 1.0, two * n_rgb.y - 1.0, two * n_rgb.z - 1.0);
-    let n = normalize_or(n0, vec3<f32>(0.0, 0.0, 1.0));
-    let diffuse = max_(dot3(l_paper, n), 0.0);
-    let ss = clamp_param(s, 0.0);
-    let k = 1.0 - ss + ss * diffuse;
-    return clamp01_3(vec3<f32>(c.x * k, c.y * k, c.z * k));
-}
-
-// One output pixel of the paper pass: the normal map sampled with repeat addressing at
-// q / texture_scale, then paper_light.
-fn paper_pixel(c: vec3<f32>, normals: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
-    let t = texture_position(pixel_centre(pix), p.texture_scale);
-    return paper_light(c, bilinear_repeat3(normals, t), p.paper_light, p.paper_strength);
-}
-
-// ---------------------------------------------------------------------------------------
-// The fused chain after the wobble (inkwash_math::reference::post_process). Used by both
-// fused implementations (fused.wgsl, fused_compute.wgsl), so they are one computation.
-// ---------------------------------------------------------------------------------------
-
-// Edge darkening, pigment and paper lighting of one pixel, given its wobbled colour `w` and
-// the intensities `n` of the wobbled 3×3 neighbourhood (clamp-addressed), with the skips of
-// the `enabled` bits: exactly the multipass chain after the wobble pass.
-fn post_after_wobble(
-    w: vec3<f32>,
-    n: array<array<f32, 3>, 3>,
-    turbulence: texture_2d<f32>,
-    paper: texture_2d<f32>,
-    normals: texture_2d<f32>,
-    pix: vec2<u32>,
-    p: PostUniforms,
-) -> vec3<f32> {
-    var c = w;
-    if (p.enabled & ENABLE_EDGE) != 0u {
-        c = edge_darken(w, n, p);
-    }
-    if (p.enabled & ENABLE_PIGMENT) != 0u {
-        c = pigment_pixel(c, w, turbulence, paper, pix, p);
-    }
-    if (p.enabled & ENABLE_PAPER) != 0u {
-        c = paper_pixel(c, normals, pix, p);
-    }
-    return c;
-}
 
 // An f32 carried exactly by an Rgba8Unorm texel: its four bytes, little-endian, each
 // written as (byte + 0.25) / 255 so that a float→unorm conversion rounding to nearest or
@@ -436,26 +290,6 @@ fn encode_f32_unorm8(x: f32) -> vec4<f32> {
 fn decode_f32_unorm8(t: vec4<f32>) -> f32 {
     let b = vec4<u32>(round(t * 255.0));
     return bitcast<f32>(b.x | (b.y << 8u) | (b.z << 16u) | (b.w << 24u));
-}
-
-// What a pass writes for colour `c`: `c` itself, or with DIRECT_OUTPUT what the output
-// conversion (copy.wgsl `fs_output`) makes of it: clamp01_3 (the Rgba8Unorm target then
-// rounds as the output pass's would). Used only where no rounding of an intermediate lies
-// in between: rgba32float holds `c` exactly, and an rgba8unorm intermediate rounds as the
-// output does (rounding to 8 bits twice is rounding once).
-fn finish_output(c: vec3<f32>) -> vec4<f32> {
-    if DIRECT_OUTPUT {
-        return vec4<f32>(clamp01_3(c), 1.0);
-    }
-    return vec4<f32>(c, 1.0);
-}
-
-// The wobble pass's output at `pix` (its input when the wobble is disabled).
-fn wobbled_or_input(input: texture_2d<f32>, paper: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
-    if (p.enabled & ENABLE_WOBBLE) != 0u {
-        return wobble_pixel(input, paper, pix, p);
-    }
-    return textureLoad(input, pix, 0).rgb;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -1,5 +1,5 @@
 // fused.wgsl: wobble → edge → pigment → paper in one pass, for comparison with the
-// multipass graph. Correct by construction: it calls the same common.wgsl functions as the
+// multipass graph. Correct by construction: it calls the same pass functions (the *.lib.wgsl files) as the
 // separate passes, and makes the same identity skips (the `enabled` bits).
 //
 // Edge darkening reads the 3×3 neighbourhood OF THE WOBBLED IMAGE, so the wobble is
@@ -7,7 +7,7 @@
 // pass would have read from the wobble pass's output.
 // Rust side: `inkwash_gpu::passes::fused`.
 
-//#include common.wgsl
+//#include fused.lib.wgsl
 
 @group(0) @binding(0) var<uniform> params: PostUniforms;
 // The geometry pass's colour image (or the stylize input).

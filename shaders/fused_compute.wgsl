@@ -1,6 +1,6 @@
 // fused_compute.wgsl: the fused post chain (wobble → edge → pigment → paper) as a compute
 // shader, the fast implementation of `Variant::Fused` where the device has compute shaders
-// and storage textures. Correct by construction, like fused.wgsl: the same common.wgsl
+// and storage textures. Correct by construction, like fused.wgsl: the same *.lib.wgsl
 // functions (`wobbled_or_input`, `intensity`, `post_after_wobble`) on the same values, with
 // the same identity skips, so it equals fused.wgsl (and the multipass chain in rgba32float)
 // bit for bit.
@@ -15,7 +15,7 @@
 // texture loads they save.
 // Rust side: `inkwash_gpu::passes::fused::COMPUTE_LAYOUT`.
 
-//#include common.wgsl
+//#include fused.lib.wgsl
 
 // Pixels per invocation: a BW × BH block.
 const BW: u32 = 4u;

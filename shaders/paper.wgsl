@@ -1,9 +1,9 @@
 // paper.wgsl: paper normal-map lighting, the colour multiplied by
 // 1 − s + s·max(dot(L, N), 0) with N from the paper normal map.
-// Mirror of `inkwash_math::paper::paper_pixel` (math in common.wgsl).
+// Mirror of `inkwash_math::paper::paper_pixel` (math in paper.lib.wgsl).
 // Rust side: `inkwash_gpu::passes::paper`.
 
-//#include common.wgsl
+//#include paper.lib.wgsl
 
 @group(0) @binding(0) var<uniform> params: PostUniforms;
 // The pigment pass's output.

@@ -1,12 +1,12 @@
 // pigment.wgsl: turbulence flow then pigment dispersion, each eq. 3.1 at the density of
 // eq. 3.2 from a grey texture; pixels whose WOBBLED colour is pure white are left alone.
-// Mirror of `inkwash_math::pigment::pigment_pixel` (math in common.wgsl); the object-space
+// Mirror of `inkwash_math::pigment::pigment_pixel` (math in pigment.lib.wgsl); the object-space
 // form (`fs_object`, `--pigment-space object`) mirrors `pigment_object_pixel`, with its
 // solid noise defined below (used by this pass only; the fused variants fall back to the
 // multipass chain in object space).
 // Rust side: `inkwash_gpu::passes::pigment`.
 
-//#include common.wgsl
+//#include pigment.lib.wgsl
 
 @group(0) @binding(0) var<uniform> params: PostUniforms;
 // The edge pass's output.

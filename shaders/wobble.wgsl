@@ -1,9 +1,9 @@
 // wobble.wgsl: paper wobble, the colour image resampled at uv + paper(uv)·D.
 // Mirror of `inkwash_math::wobble::wobble_pixel`; the math (`wobble_offset`,
-// `wobble_pixel`) lives in common.wgsl so the fused pass shares it.
+// `wobble_pixel`) lives in wobble.lib.wgsl so the fused pass shares it.
 // Rust side: `inkwash_gpu::passes::wobble`.
 
-//#include common.wgsl
+//#include wobble.lib.wgsl
 
 @group(0) @binding(0) var<uniform> params: PostUniforms;
 // The geometry pass's colour image (or the stylize input).

@@ -513,7 +513,7 @@ fn help_is_available_everywhere() {
 }
 
 /// The GPU backend through the CLI: same image as the CPU backend except along
-/// rasterisation edges, `--timings` in the schema, `--repeat`, both variants.
+/// rasterisation edges, `--timings` in its documented schema, `--repeat`, both variants.
 #[test]
 fn gpu_backend_matches_cpu_and_writes_timings() {
     let Some(_ctx) = inkwash_gpu::test_context("cli: gpu_backend_matches_cpu_and_writes_timings") else {

@@ -1,4 +1,4 @@
-//! The bad-input corpus (issue 7): every file in `tests/corpus/` goes through the real binary,
+//! The bad-input corpus: every file in `tests/corpus/` goes through the real binary,
 //! and gets the outcome `tests/corpus/expectations.toml` writes down for it.
 //!
 //! * `expect = "error"`: exit code 1 and exactly one `error: …` line (`notice:` lines aside)
@@ -585,7 +585,7 @@ fn corpus_flags() {
 }
 
 /// The corpus is all accounted for: every committed file is a case or a support file, every
-/// case's file exists, and the issue's minimum counts hold.
+/// case's file exists, and the minimum counts hold.
 #[test]
 fn corpus_is_complete() {
     let e = expectations();

@@ -1,4 +1,4 @@
-//! Faults (issue 7), through the real binary: no GPU adapter, write failures (permission,
+//! Faults, through the real binary: no GPU adapter, write failures (permission,
 //! not a directory, disk full), and Ctrl-C during a long render. Each outcome is exit code 1
 //! (130 for Ctrl-C) with one `error:` line, no partial or temporary file left behind, and no
 //! earlier file clobbered. (A lost GPU device is tested in `inkwash-gpu/tests/faults.rs`.)

@@ -10,7 +10,7 @@
 //!
 //! A step is a [`Step`]: a name and a function that runs it and returns its counts. All
 //! steps run even when one fails (so one run shows everything), and the command fails if
-//! any did. The order is issue 4's: `validate` (naga + layout reflection, then the parity
+//! any did. The order is the verification's own: `validate` (naga + layout reflection, then the parity
 //! checks of `tidy`), `prop` at CI size ([`crate::prop::CI_CASES`] cases per pass, plus the
 //! whole frame), then `golden`. To add a step, add its module and one entry to [`STEPS`].
 

@@ -1,5 +1,5 @@
 //! `cargo xtask flicker`: the flicker of the pigment layer over a turntable, screen against
-//! object pigment space (issue 8's measure of temporal coherence).
+//! object pigment space (the measure of temporal coherence).
 //!
 //! Renders `frames` turntable frames of a scene on the CPU reference renderer (f32; the GPU
 //! agrees with it to rounding), once per pigment space, and averages

@@ -2,7 +2,7 @@
 //! (`xtask/tests/tidy.rs`), so `cargo test` catches them.
 //!
 //! Each [`Check`] reads the tree and returns its problems, one line each, naming the file.
-//! Naga validation and layout reflection are `validate`'s job (issue 4 §1); these are the
+//! Naga validation and layout reflection are `validate`'s job; these are the
 //! checks that need no shader compiler.
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -41,6 +41,11 @@ pub const CHECKS: &[Check] = &[
         name: "wgsl-duplicate-fn",
         what: "no WGSL function (other than entry points) is defined in more than one shaders/*.wgsl",
         run: wgsl_duplicate_fns,
+    },
+    Check {
+        name: "wgsl-twins",
+        what: "every WGSL fn with a Rust twin of the same name in inkwash-math sits in a WGSL file named like the twin's module (<module>.wgsl or <module>.lib.wgsl)",
+        run: wgsl_twins,
     },
     Check {
         name: "golden-pairs",
@@ -311,6 +316,103 @@ pub fn wgsl_duplicate_fns(root: &Path) -> Vec<String> {
                 files.len(),
                 places.join(", ")
             ));
+        }
+    }
+    problems
+}
+
+/// The `inkwash-math` modules whose functions' WGSL twins live in a file of another name:
+/// the scalar and image helpers of `float` and `image` are in `common.wgsl`, the
+/// rasteriser's vertex stage (`raster`) is in `geometry.wgsl`.
+const TWIN_FILE_ALIASES: &[(&str, &str)] = &[("float", "common"), ("image", "common"), ("raster", "geometry")];
+
+/// The module a WGSL file is named for: its name up to the first `.` (`edge.lib.wgsl` and
+/// `edge.wgsl` are both `edge`).
+fn wgsl_module(file: &str) -> &str {
+    file.split('.').next().unwrap_or(file)
+}
+
+/// Every function defined in `crates/inkwash-math/src` (any `fn name`, methods included), with
+/// the modules that define it (`raster/setup.rs` is module `raster`).
+fn rust_functions(root: &Path) -> BTreeMap<String, BTreeSet<String>> {
+    let src = root.join("crates/inkwash-math/src");
+    let mut out: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let mut files: Vec<(String, std::path::PathBuf)> = sorted_files(&src, "rs")
+        .into_iter()
+        .map(|p| (String::new(), p))
+        .collect();
+    if let Ok(rd) = std::fs::read_dir(&src) {
+        for dir in rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_dir()) {
+            let module = dir
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            files.extend(sorted_files(&dir, "rs").into_iter().map(|p| (module.clone(), p)));
+        }
+    }
+    for (module, path) in files {
+        let module = if module.is_empty() {
+            path.file_stem()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        } else {
+            module
+        };
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            continue;
+        };
+        for line in text.lines() {
+            let t = line.trim_start();
+            let t = t
+                .strip_prefix("pub(crate) ")
+                .or_else(|| t.strip_prefix("pub "))
+                .unwrap_or(t);
+            let t = t.strip_prefix("const ").unwrap_or(t);
+            if let Some(rest) = t.strip_prefix("fn ") {
+                let name: String = rest
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                out.entry(name).or_default().insert(module.clone());
+            }
+        }
+    }
+    out
+}
+
+/// Each WGSL function with a Rust twin sits in a file named for one of the twin's modules.
+pub fn wgsl_twins(root: &Path) -> Vec<String> {
+    let rust = rust_functions(root);
+    let mut problems = Vec::new();
+    for path in sorted_files(&root.join("shaders"), "wgsl") {
+        let Ok(src) = std::fs::read_to_string(&path) else {
+            continue;
+        };
+        let file = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let module = wgsl_module(&file);
+        for (name, line, entry) in wgsl_functions(&src) {
+            let Some(modules) = rust.get(&name).filter(|_| !entry) else {
+                continue;
+            };
+            let ok = modules.iter().any(|m| {
+                let m = TWIN_FILE_ALIASES
+                    .iter()
+                    .find(|(r, _)| r == m)
+                    .map_or(m.as_str(), |(_, w)| w);
+                m == module
+            });
+            if !ok {
+                let homes: Vec<String> = modules.iter().map(|m| format!("{m}.rs")).collect();
+                problems.push(format!(
+                    "shaders/{file}:{line}: fn {name} mirrors inkwash-math's {}, so it belongs in shaders/{}.lib.wgsl (or {}.wgsl)",
+                    homes.join(" / "),
+                    modules.iter().next().map_or("?", |m| m.as_str()),
+                    modules.iter().next().map_or("?", |m| m.as_str()),
+                ));
+            }
         }
     }
     problems

@@ -1,5 +1,5 @@
 //! `cargo xtask flicker` under `cargo test`: on a short teapot turntable, object-space
-//! pigment flickers at least 5× less than screen-space pigment (issue 8's bar; the README's
+//! pigment flickers at least 5× less than screen-space pigment (the bar; the README's
 //! figure is the 36-frame, 256×256 run of `cargo xtask flicker`).
 
 #[test]

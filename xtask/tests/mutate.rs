@@ -155,7 +155,7 @@ fn equivalents_match_the_mutated_token() {
             })
             .collect()
     };
-    let loads = find("common.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-");
+    let loads = find("edge.lib.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-");
     assert_eq!(loads.len(), 2, "{loads:?}");
     assert!(loads.iter().all(|m| mutate::equivalence(m).is_some()));
     let index = find("fused.wgsl", "fs_after_input", "n[dy + 1][dx + 1]", "+", "-");

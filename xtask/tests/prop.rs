@@ -67,9 +67,11 @@ fn prop_frame() {
     run_pass("frame");
 }
 
+// CI's depth, checked when this file compiles.
+const _: () = assert!(prop::CI_CASES >= 256);
+
 #[test]
-fn ci_runs_at_least_256_cases_per_pass() {
-    assert!(prop::CI_CASES >= 256);
+fn the_default_config_runs_ci_depth() {
     assert_eq!(Config::default().cases, prop::CI_CASES);
 }
 

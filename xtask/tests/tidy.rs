@@ -33,6 +33,11 @@ fn wgsl_duplicate_fn() {
 }
 
 #[test]
+fn wgsl_twins() {
+    assert_clean("wgsl-twins");
+}
+
+#[test]
 fn golden_pairs() {
     assert_clean("golden-pairs");
 }
@@ -64,6 +69,7 @@ fn every_check_has_a_test() {
         "registry-enable-bits",
         "registry-gpu-lists",
         "wgsl-duplicate-fn",
+        "wgsl-twins",
         "golden-pairs",
         "golden-passes",
         "golden-tolerance-comments",

@@ -366,6 +366,8 @@ pub(crate) struct FrameBuilder<'a> {
     /// Run the fused chain as the split kernel, the wobbled image in this format.
     pub fused_split: Option<wgpu::TextureFormat>,
     pub post: PostParams<f32>,
+    /// The frame's parameters (`post` is their sanitised form).
+    pub params: inkwash_math::Params,
     /// Where post passes draw; `None` = nothing painted.
     pub region: Option<Rect>,
     /// The region is the whole image (no clearing outside it needed).
@@ -477,21 +479,25 @@ impl FrameBuilder<'_> {
     }
 
     /// The cache key of a post step: its name, its inputs' versions, the values of its
-    /// declared reads, the region and whether the intermediates are whole.
+    /// declared reads and the region (and, for a pass that does not keep white, whether the
+    /// intermediates are whole).
     fn step_key(&self, pass: &Pass, inputs: &[Handle]) -> u64 {
         let mut parts: Vec<u64> = pass.name.bytes().map(u64::from).collect();
         parts.extend(inputs.iter().map(|h| h.version));
+        let frame = registry::FrameWords {
+            textures: self.tex.ids,
+            object: (self.object_space, self.object_key),
+            ..Default::default()
+        };
         for read in pass.reads {
-            let known = dependency_bits(
-                read,
-                &self.post,
-                (self.object_space, self.object_key),
-                &self.tex.ids,
-                &mut parts,
-            );
+            let known = registry::dependency_words(read, &self.params, &self.post, &frame, &mut parts);
             debug_assert!(known, "{}: no value for {read}", pass.name);
         }
-        parts.extend([self.region_key(), u64::from(self.whole_intermediates)]);
+        parts.push(self.region_key());
+        if !pass.keeps_white {
+            // Its outside is the blank paper when the intermediates are whole, else left.
+            parts.push(u64::from(self.whole_intermediates));
+        }
         key_of(&parts)
     }
 
@@ -951,51 +957,5 @@ impl PostHandles {
     /// The chain's last output.
     pub fn last(&self) -> Handle {
         self.outputs.last().expect("the registry has post passes").1
-    }
-}
-
-/// Appends the cache-key words of `read`, one of a post pass's declared
-/// [`Pass::reads`], to `out`; false for a name the frame graph has no value for (a test
-/// checks every registered post pass's reads).
-pub(crate) fn dependency_bits(
-    read: &str,
-    p: &PostParams<f32>,
-    (object_space, object_key): (bool, u64),
-    texture_ids: &[u64; 3],
-    out: &mut Vec<u64>,
-) -> bool {
-    match read {
-        "wobble" => out.push(bits(p.wobble)),
-        "wobble_centred" => out.push(u64::from(p.wobble_centred)),
-        "edge_threshold" => out.push(bits(p.edge_threshold)),
-        "edge_density" => out.push(bits(p.edge_density)),
-        "turbulence_beta" => out.push(bits(p.turbulence_beta)),
-        "dispersion_beta" => out.push(bits(p.dispersion_beta)),
-        "pigment_space" => out.extend([u64::from(object_space), object_key]),
-        "paper_strength" => out.push(bits(p.paper_strength)),
-        "paper_light" => out.extend(p.paper_light.map(bits)),
-        "texture_scale" => out.push(bits(p.texture_scale)),
-        "textures" => out.extend(texture_ids),
-        _ => return false,
-    }
-    true
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_post_pass_read_has_a_key_value() {
-        let p = PostParams::<f32>::new(&inkwash_math::Params::default());
-        for pass in registry::post_passes() {
-            for read in pass.reads {
-                assert!(
-                    dependency_bits(read, &p, (false, 0), &[0; 3], &mut Vec::new()),
-                    "{}: graph::dependency_bits has no value for {read}",
-                    pass.name
-                );
-            }
-        }
     }
 }

@@ -584,6 +584,7 @@ impl GpuRenderer {
             fused_compute: self.fused_compute,
             fused_split: self.fused_split.map(IntermediateFormat::wgpu),
             post,
+            params: *params,
             region,
             full,
             skip_identity: self.opts.skip_identity,

@@ -38,10 +38,17 @@ macro_rules! shader_file {
     };
 }
 
-/// Every file of `shaders/`: `common.wgsl` (helpers, included by the others), one file per
-/// pass of [`inkwash_math::PASSES`], `copy.wgsl`, `fused.wgsl` and `fused_compute.wgsl`.
+/// Every file of `shaders/` (checked by `cargo xtask tidy`): `common.wgsl` (what every pass
+/// shares), one `<pass>.lib.wgsl` of functions per post pass and `fused.lib.wgsl` (included
+/// only), one file per pass of [`inkwash_math::PASSES`], `copy.wgsl`, `fused.wgsl` and
+/// `fused_compute.wgsl`.
 pub const SHADER_FILES: &[ShaderFile] = &[
     shader_file!("common.wgsl"),
+    shader_file!("wobble.lib.wgsl"),
+    shader_file!("edge.lib.wgsl"),
+    shader_file!("pigment.lib.wgsl"),
+    shader_file!("paper.lib.wgsl"),
+    shader_file!("fused.lib.wgsl"),
     shader_file!("geometry.wgsl"),
     shader_file!("wobble.wgsl"),
     shader_file!("edge.wgsl"),
@@ -52,8 +59,8 @@ pub const SHADER_FILES: &[ShaderFile] = &[
     shader_file!("fused_compute.wgsl"),
 ];
 
-/// The files that are compiled as shader modules (every file but `common.wgsl`, which is
-/// only included).
+/// The files that are compiled as shader modules (every file but `common.wgsl` and the
+/// `*.lib.wgsl` files, which are only included).
 pub const MODULE_FILES: &[&str] = &[
     "geometry.wgsl",
     "wobble.wgsl",

@@ -1,4 +1,4 @@
-//! Device faults (issue 7): a lost device is an error from the renderer, never a hang or a
+//! Device faults: a lost device is an error from the renderer, never a hang or a
 //! panic. The device is lost on purpose with `Device::destroy`, on a context of the test's own
 //! (the shared test context stays usable for the other tests).
 

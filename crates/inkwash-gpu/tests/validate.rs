@@ -15,14 +15,14 @@ fn every_shader_on_disk_validates_with_requested_capabilities() {
     let mut modules: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| n.ends_with(".wgsl") && n != "common.wgsl")
+        .filter(|n| n.ends_with(".wgsl") && n != "common.wgsl" && !n.ends_with(".lib.wgsl"))
         .collect();
     modules.sort();
     let mut expected: Vec<String> = MODULE_FILES.iter().map(|s| s.to_string()).collect();
     expected.sort();
     assert_eq!(
         modules, expected,
-        "every shader file is a known module (or common.wgsl)"
+        "every shader file is a known module (or common.wgsl, or an included *.lib.wgsl)"
     );
     let mut caps = vec![(
         "requested (no adapter)",
@@ -31,8 +31,15 @@ fn every_shader_on_disk_validates_with_requested_capabilities() {
     if let Ok(ctx) = inkwash_gpu::GpuContext::new() {
         caps.push(("device", naga_capabilities(ctx.device.features())));
     }
+    // The included-only files validate on their own too (each includes what it uses).
+    let libs: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".lib.wgsl"))
+        .collect();
+    assert!(!libs.is_empty(), "shaders/*.lib.wgsl");
     for (what, caps) in caps {
-        for m in &modules {
+        for m in modules.iter().chain(&libs) {
             let c = compose_from_dir(&dir, m).unwrap();
             if let Err(d) = validate(&c, caps) {
                 panic!("{m} ({what} capabilities):\n{}", d.rendered);

@@ -111,7 +111,7 @@ pub fn normalize_or<F: Float>(v: [F; 3], fallback: [F; 3]) -> [F; 3] {
     }
 }
 
-/// Pixel intensity `I = (r + g + b) / 3` (DESIGN.md §3), of the colour clamped to \[0,1\]
+/// Pixel intensity `I = (r + g + b) / 3` (the edge measure's intensity), of the colour clamped to \[0,1\]
 /// (NaN channels count as 0).
 ///
 /// WGSL twin: `intensity`.

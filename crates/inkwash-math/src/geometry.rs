@@ -12,7 +12,7 @@ use crate::raster::GBuffer;
 
 pub use crate::common::DEFAULT_DIRECTION;
 
-/// Cel shading (DESIGN.md §1): four bands of `n_dot_l = dot(normalize(L), normalize(N))`.
+/// Cel shading (the geometry pass of the thesis): four bands of `n_dot_l = dot(normalize(L), normalize(N))`.
 ///
 /// `scale = scales[0]` if `n_dot_l > thresholds[0]`, else `scales[1]` if `> thresholds[1]`,
 /// else `scales[2]` if `> thresholds[2]`, else `scales[3]`; the result is

@@ -77,6 +77,12 @@ pub trait ParamValue: Copy + PartialEq {
         &[]
     }
 
+    /// The value as cache-key words: the bits of each float, or one word for a value that
+    /// is not a number.
+    fn words(&self) -> Vec<u64> {
+        self.floats().iter().map(|x| u64::from(x.to_bits())).collect()
+    }
+
     /// True when `self` and `other` differ: bitwise for floats (so `-0.0` and `0.0` differ,
     /// as the GPU's cache keys do), `!=` otherwise.
     fn differs(&self, other: &Self) -> bool {
@@ -99,10 +105,26 @@ impl<const N: usize> ParamValue for [f32; N] {
         self
     }
 }
-impl ParamValue for bool {}
-impl ParamValue for u64 {}
-impl ParamValue for Style {}
-impl ParamValue for PigmentSpace {}
+impl ParamValue for bool {
+    fn words(&self) -> Vec<u64> {
+        vec![u64::from(*self)]
+    }
+}
+impl ParamValue for u64 {
+    fn words(&self) -> Vec<u64> {
+        vec![*self]
+    }
+}
+impl ParamValue for Style {
+    fn words(&self) -> Vec<u64> {
+        vec![*self as u64]
+    }
+}
+impl ParamValue for PigmentSpace {
+    fn words(&self) -> Vec<u64> {
+        vec![*self as u64]
+    }
+}
 
 /// What the parameter table says of one parameter (one row of [`PARAMS`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -182,6 +204,13 @@ macro_rules! params {
             pub fn differs(self, a: &Params, b: &Params) -> bool {
                 match self {
                     $( ParamKey::$Key => a.$field.differs(&b.$field), )*
+                }
+            }
+
+            /// The field's value in `p` as cache-key words (see [`ParamValue::words`]).
+            pub fn words(self, p: &Params) -> Vec<u64> {
+                match self {
+                    $( ParamKey::$Key => p.$field.words(), )*
                 }
             }
 

@@ -11,7 +11,9 @@
 //! Adding a post pass starts here: a `const` [`Pass`] and an entry in [`PASSES`] (see
 //! ARCHITECTURE.md, "Adding a pass").
 
+use crate::params::{ParamKey, Params, PigmentSpace};
 use crate::post::PostParams;
+use std::hash::{Hash, Hasher};
 
 /// One pass of the pipeline, declared once.
 #[derive(Clone, Copy, Debug)]
@@ -208,10 +210,213 @@ pub fn readers_of(input: &str) -> impl Iterator<Item = &'static Pass> + '_ {
     PASSES.iter().filter(move |p| p.reads.contains(&input))
 }
 
+/// The frame's inputs that are not parameters, as cache-key words (see
+/// [`dependency_words`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameWords {
+    /// The camera (view and projection).
+    pub camera: u64,
+    /// The mesh's identity.
+    pub mesh: u64,
+    /// The frame size.
+    pub size: u64,
+    /// Back-face culling.
+    pub cull_back_faces: u64,
+    /// The content ids of the paper, turbulence and normal-map textures.
+    pub textures: [u64; 3],
+    /// The pigment runs in object space, and the fingerprint of its noise frame.
+    pub object: (bool, u64),
+}
+
+/// Appends the cache-key words of `read`, one of a pass's declared [`Pass::reads`], to `out`:
+/// a post parameter as the sanitised value the GPU uniforms carry (`post`), any other
+/// parameter as its value in `params`, a frame input from `frame`. False for a name that is
+/// neither (a test checks every registered pass's reads). The frame graph keys each post
+/// step on these words, and [`plan`] predicts from the same words.
+pub fn dependency_words(
+    read: &str,
+    params: &Params,
+    post: &PostParams<f32>,
+    frame: &FrameWords,
+    out: &mut Vec<u64>,
+) -> bool {
+    let bits = |x: f32| u64::from(x.to_bits());
+    match read {
+        "wobble" => out.push(bits(post.wobble)),
+        "wobble_centred" => out.push(u64::from(post.wobble_centred)),
+        "edge_threshold" => out.push(bits(post.edge_threshold)),
+        "edge_density" => out.push(bits(post.edge_density)),
+        "turbulence_beta" => out.push(bits(post.turbulence_beta)),
+        "dispersion_beta" => out.push(bits(post.dispersion_beta)),
+        "pigment_space" => out.extend([u64::from(frame.object.0), frame.object.1]),
+        "paper_strength" => out.push(bits(post.paper_strength)),
+        "paper_light" => out.extend(post.paper_light.map(bits)),
+        "texture_scale" => out.push(bits(post.texture_scale)),
+        "textures" => out.extend(frame.textures),
+        "camera" => out.push(frame.camera),
+        "mesh" => out.push(frame.mesh),
+        "size" => out.push(frame.size),
+        "cull_back_faces" => out.push(frame.cull_back_faces),
+        other => match ParamKey::from_name(other) {
+            Some(key) => out.extend(key.words(params)),
+            None => return false,
+        },
+    }
+    true
+}
+
+fn hash_words(words: &[u64]) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    words.hash(&mut h);
+    h.finish()
+}
+
+/// Everything a frame depends on, for [`plan`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameInputs {
+    /// The parameters.
+    pub params: Params,
+    /// A hash of the camera (view and projection).
+    pub camera: u64,
+    /// The mesh's identity (changes when another mesh is loaded).
+    pub mesh: u64,
+    /// The frame size in pixels.
+    pub size: (u32, u32),
+    /// The post chain runs as the fused kernel (in object space the fused variant runs the
+    /// multipass chain, as the GPU renderer does).
+    pub fused: bool,
+}
+
+impl FrameInputs {
+    fn words(&self) -> FrameWords {
+        let size = (u64::from(self.size.0) << 32) | u64::from(self.size.1);
+        // The procedural textures are generated from the seed at the frame's size.
+        let textures = hash_words(&[self.params.seed, size]);
+        let object = self.params.pigment_space == PigmentSpace::Object;
+        FrameWords {
+            camera: self.camera,
+            mesh: self.mesh,
+            size,
+            cull_back_faces: 0,
+            textures: [textures; 3],
+            // The object-space noise frame follows the mesh and the camera.
+            object: (
+                object,
+                if object {
+                    hash_words(&[self.camera, self.mesh])
+                } else {
+                    0
+                },
+            ),
+        }
+    }
+}
+
+/// What a frame does with each step, as [`plan`] predicts it and as the GPU renderer
+/// reports it (`inkwash_gpu::FrameReport`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Plan {
+    /// Steps that run (their inputs or declared reads changed), in order.
+    pub ran: Vec<&'static str>,
+    /// Passes skipped because their parameters make them the identity.
+    pub skipped: Vec<&'static str>,
+    /// Steps whose cached output is reused.
+    pub reused: Vec<&'static str>,
+}
+
+impl Plan {
+    /// True when `step` runs.
+    pub fn runs(&self, step: &str) -> bool {
+        self.ran.contains(&step)
+    }
+}
+
+/// The cache key of each step (`None` for a skipped pass), computed as the frame graph
+/// computes it but from keys instead of versions: a step's key covers its declared reads,
+/// its inputs' keys and the painted region.
+fn step_keys(f: &FrameInputs) -> Vec<(&'static str, Option<u64>)> {
+    let post = PostParams::<f32>::new(&f.params);
+    let frame = f.words();
+    let words_of = |pass: &Pass| {
+        let mut w: Vec<u64> = pass.name.bytes().map(u64::from).collect();
+        for read in pass.reads {
+            dependency_words(read, &f.params, &post, &frame, &mut w);
+        }
+        w
+    };
+    // The painted region: the geometry's screen bounds grown by the wobble reach.
+    let region = hash_words(&[frame.camera, frame.mesh, frame.size, u64::from(post.wobble.to_bits())]);
+    let geometry = hash_words(&words_of(&GEOMETRY));
+    let mut out: Vec<(&'static str, Option<u64>)> = vec![(GEOMETRY.name, Some(geometry))];
+    if f.fused && !frame.object.0 {
+        // One step for the whole chain: the union of the post passes' reads.
+        let enabled = enabled_bits(&post);
+        let key = (enabled != 0).then(|| {
+            let mut w = vec![geometry, u64::from(enabled), region];
+            for pass in post_passes() {
+                w.extend(words_of(pass));
+            }
+            hash_words(&w)
+        });
+        out.push(("fused", key));
+        return out;
+    }
+    let mut handles: Vec<(&'static str, u64)> = vec![(GEOMETRY.name, geometry)];
+    for pass in post_passes() {
+        let inputs: Vec<u64> = pass
+            .inputs
+            .iter()
+            .map(|name| handles.iter().find(|(n, _)| n == name).map_or(0, |h| h.1))
+            .collect();
+        if (pass.is_identity)(&post) {
+            out.push((pass.name, None));
+            handles.push((pass.name, inputs[0]));
+            continue;
+        }
+        let mut w = words_of(pass);
+        w.extend(&inputs);
+        w.push(region);
+        let key = hash_words(&w);
+        out.push((pass.name, Some(key)));
+        handles.push((pass.name, key));
+    }
+    out
+}
+
+/// Predicts what the frame graph does when the inputs go from `previous` (the previous
+/// frame; `None` for the first frame or after the renderer was rebuilt) to `now`: which steps
+/// run, which passes are skipped as the identity, and which keep their cached output. GPU
+/// free; the viewer shows it, and the tests hold it to the GPU renderer's own report.
+///
+/// A slider drag on paper strength, for example, reruns only `paper`: the geometry and the
+/// other post passes are reused. (The final 8-bit conversion, `output`, follows whatever
+/// changed and is not listed.)
+pub fn plan(now: &FrameInputs, previous: Option<&FrameInputs>) -> Plan {
+    let before = previous.map(step_keys);
+    let mut plan = Plan::default();
+    for (i, (name, key)) in step_keys(now).into_iter().enumerate() {
+        match key {
+            None => plan.skipped.push(name),
+            Some(k) => {
+                let was = before
+                    .as_ref()
+                    .and_then(|b| b.get(i))
+                    .and_then(|(n, k)| (*n == name).then_some(*k));
+                if was == Some(Some(k)) {
+                    plan.reused.push(name);
+                } else {
+                    plan.ran.push(name);
+                }
+            }
+        }
+    }
+    plan
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::{ParamKey, Params, Style};
+    use crate::params::Style;
 
     #[test]
     fn names_are_unique_and_bits_distinct_powers_of_two() {
@@ -270,6 +475,51 @@ mod tests {
             let identity = PostParams::<f32>::new(&Params::for_style(style).with_identity_post());
             assert_eq!(enabled_bits(&identity), 0);
         }
+    }
+
+    #[test]
+    fn every_read_has_key_words() {
+        let p = Params::default();
+        let post = PostParams::<f32>::new(&p);
+        for pass in PASSES {
+            for read in pass.reads {
+                let known = dependency_words(read, &p, &post, &FrameWords::default(), &mut Vec::new());
+                assert!(known, "{}: dependency_words has no value for {read}", pass.name);
+            }
+        }
+    }
+
+    fn inputs(params: Params) -> FrameInputs {
+        FrameInputs {
+            params,
+            camera: 7,
+            mesh: 11,
+            size: (320, 240),
+            fused: false,
+        }
+    }
+
+    #[test]
+    fn plan_reruns_what_reads_a_change_and_what_is_downstream() {
+        let chain: Vec<&str> = PASSES.iter().map(|p| p.name).collect();
+        let a = inputs(Params::default());
+        assert_eq!(plan(&a, None).ran, chain, "first frame: everything runs");
+        assert_eq!(plan(&a, Some(&a)).reused, chain, "nothing changed: everything reused");
+        let mut b = a;
+        b.params.paper_strength = 0.8;
+        let p = plan(&b, Some(&a));
+        assert_eq!(p.ran, vec!["paper"]);
+        assert_eq!(p.reused, vec!["geometry", "wobble", "edge", "pigment"]);
+        let mut c = a;
+        c.params.edge_density = 1.0;
+        let p = plan(&c, Some(&a));
+        assert_eq!(p.skipped, vec!["edge"]);
+        assert_eq!(p.ran, vec!["pigment", "paper"], "downstream of the skipped edge pass");
+        let (mut f, mut g) = (a, a);
+        f.fused = true;
+        g.fused = true;
+        g.params.wobble = 0.01;
+        assert_eq!(plan(&g, Some(&f)).ran, vec!["fused"]);
     }
 
     #[test]

@@ -18,7 +18,7 @@ pub fn wobble_offset<F: Float>(paper: F, d: F, centred: bool) -> F {
     g * clamp_param(d, F::ZERO)
 }
 
-/// The wobbled texture coordinate `wobbleUV = uv + paper·D` (DESIGN.md §2), or
+/// The wobbled texture coordinate `wobbleUV = uv + paper·D` (the thesis's paper wobble), or
 /// `uv + (paper − 0.5)·D` when `centred`. `D = 0` is the identity. The same scalar offset is
 /// added to both components.
 ///

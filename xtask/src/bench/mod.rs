@@ -1,4 +1,4 @@
-//! `cargo xtask bench`: run time against error for every pipeline variant, the issue's
+//! `cargo xtask bench`: run time against error for every pipeline variant, the performance
 //! targets, scaling with resolution and triangle count, regression tracking against a saved
 //! baseline, and a peer (OpenCV's `cv2.stylization`) measured side by side.
 //!
@@ -30,7 +30,7 @@
 //! | [`config`] | the options and the configuration matrix (every pipeline variant of the table) |
 //! | [`measure`] | timing: the scene, frames round-robin, the scaling series |
 //! | [`error`] | error against the f64 reference, threshold-ambiguous texels, the synthetic images |
-//! | [`targets`] | the targets as a table ([`TARGETS`]), evaluated from the run's [`Figures`] |
+//! | [`targets`] | the performance targets as a table ([`TARGETS`]), evaluated from the run's [`Figures`] |
 //! | [`peers`] | the peer, OpenCV's `cv2.stylization` |
 //! | [`report`] | the rows, the Pareto front, regressions, `report.md` and `report.json` |
 //! | [`plots`] | `time_vs_error.png` and `scaling.png` |

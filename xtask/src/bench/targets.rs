@@ -1,4 +1,4 @@
-//! The performance targets, as a table ([`TARGETS`]): each target has its id, what it
+//! The performance targets, as a table ([`TARGETS`]): each target has its id, what it
 //! asks, what its figure measures, its bound, and the fn that evaluates it from the run's
 //! [`Figures`]. [`Figures::measure`] makes the runs the targets need beyond the
 //! time-vs-error table; [`super::run`] then evaluates every entry of the table in turn.
@@ -101,7 +101,7 @@ impl TargetSpec {
     }
 }
 
-/// The targets, in report order.
+/// The performance targets, in report order.
 pub static TARGETS: &[TargetSpec] = &[
     TargetSpec {
         id: "1",

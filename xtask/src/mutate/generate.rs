@@ -171,24 +171,22 @@ pub fn mutants_of(file: &str, src: &str) -> Vec<Mutant> {
     let mut k = 0;
     while k < n {
         // Attributes: @name(...) — skip the parenthesised arguments.
-        if toks[k].2 == Tok::Punct("@".into()) {
-            if k + 2 < n && toks[k + 2].2 == Tok::Punct("(".into()) {
-                let mut d = 0;
-                let mut j = k + 2;
-                while j < n {
-                    match &toks[j].2 {
-                        Tok::Punct(p) if p == "(" => d += 1,
-                        Tok::Punct(p) if p == ")" => {
-                            d -= 1;
-                            if d == 0 {
-                                break;
-                            }
+        if toks[k].2 == Tok::Punct("@".into()) && k + 2 < n && toks[k + 2].2 == Tok::Punct("(".into()) {
+            let mut d = 0;
+            let mut j = k + 2;
+            while j < n {
+                match &toks[j].2 {
+                    Tok::Punct(p) if p == "(" => d += 1,
+                    Tok::Punct(p) if p == ")" => {
+                        d -= 1;
+                        if d == 0 {
+                            break;
                         }
-                        _ => {}
                     }
-                    skip[j] = true;
-                    j += 1;
+                    _ => {}
                 }
+                skip[j] = true;
+                j += 1;
             }
         }
         // Type brackets: GENERIC '<' … '>' (nested).
@@ -225,10 +223,8 @@ pub fn mutants_of(file: &str, src: &str) -> Vec<Mutant> {
                     current_fn = name.clone();
                 }
             }
-            if id == "const" || id == "override" || id == "struct" {
-                if depth_brace == 0 {
-                    current_fn = "<global>".into();
-                }
+            if (id == "const" || id == "override" || id == "struct") && depth_brace == 0 {
+                current_fn = "<global>".into();
             }
         }
         match &toks[k].2 {

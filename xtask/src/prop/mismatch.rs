@@ -131,8 +131,8 @@ impl Mismatch {
         let table = |s: &mut String, rows: &[Texel]| {
             let _ = writeln!(
                 s,
-                "  {:<10} {:<40} {:<40} {:<40} {}",
-                "texel", "input", "expected (f32 mirror)", "actual (GPU)", "error"
+                "  {:<10} {:<40} {:<40} {:<40} error",
+                "texel", "input", "expected (f32 mirror)", "actual (GPU)"
             );
             for t in rows.iter().take(12) {
                 let _ = writeln!(

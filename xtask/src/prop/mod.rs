@@ -432,7 +432,7 @@ pub fn replay(token: &str, shader_dir: Option<PathBuf>, require_gpu: bool) -> Re
     } else {
         bail!("replay token for unknown pass {pass:?}");
     };
-    let mut s = format!("replayed case:\n");
+    let mut s = "replayed case:\n".to_string();
     for line in debug.lines() {
         let _ = writeln!(s, "  {line}");
     }

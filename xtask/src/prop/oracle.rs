@@ -38,7 +38,7 @@
 //! The f32 CPU mirror is one conforming evaluation, so it must lie inside the oracle's set:
 //! [`super`] checks that on every case (a violation is reported as a bug of this file, not of
 //! the shader). The f32 and f64 mirror results are also accepted directly (the f64 mirror
-//! takes the exact-arithmetic side of every decision), as issue 4 asks.
+//! takes the exact-arithmetic side of every decision).
 
 use inkwash_math::image::Image;
 use inkwash_math::post::PostParams;

@@ -134,6 +134,8 @@ pub fn shade_candidates(normal: [f32; 3], position: [f32; 3], vc: [f32; 4], sp: 
                 // A denormal threshold may be flushed to 0: [lo, hi] per threshold.
                 let t = sp.cel_thresholds.map(V::input);
                 let mut upper = f64::INFINITY; // x ≤ every earlier non-NaN threshold (its hi)
+                                               // The WGSL `cel`'s band order, by index (thresholds 0..3, then the last band).
+                #[allow(clippy::needless_range_loop)]
                 for band in 0..4 {
                     let lower = if band < 3 { t[band].lo } else { f64::NEG_INFINITY };
                     // Band `band` needs x > lower (not for NaN thresholds) and x ≤ upper.

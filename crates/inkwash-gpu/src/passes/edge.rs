@@ -1,6 +1,6 @@
 //! Edge darkening of the wobbled image.
 //!
-//! Shader: `shaders/edge.wgsl` (math in `common.wgsl`: `edge_measure`, `edge_darken`,
+//! Shader: `shaders/edge.wgsl` (math in `edge.lib.wgsl`: `edge_measure`, `edge_darken`,
 //! `edge_pixel`). CPU mirror: `inkwash_math::edge::edge_pixel`. Identity (skipped) when
 //! `edge_density = 1`.
 

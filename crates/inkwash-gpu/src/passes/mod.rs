@@ -312,7 +312,7 @@ impl Pipelines {
     }
 
     /// `true`: the pipelines handed out until reset write the final output directly (see
-    /// `finish_output` in `common.wgsl`).
+    /// `finish_output` in `fused.lib.wgsl`).
     pub(crate) fn set_direct_output(&mut self, direct: bool) {
         self.overrides.direct_output = direct;
     }

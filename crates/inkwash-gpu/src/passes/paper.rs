@@ -1,6 +1,6 @@
 //! Paper normal-map lighting.
 //!
-//! Shader: `shaders/paper.wgsl` (math in `common.wgsl`: `paper_light`, `paper_pixel`). CPU
+//! Shader: `shaders/paper.wgsl` (math in `paper.lib.wgsl`: `paper_light`, `paper_pixel`). CPU
 //! mirror: `inkwash_math::paper::paper_pixel`. Identity (skipped) when the strength is 0.
 
 use super::{post_pass, texture, PassLayout, Pipelines, Res, Target, POST_UNIFORMS};

@@ -1,6 +1,6 @@
 //! Pigment: turbulence flow then dispersion (eq. 3.1 at the density of eq. 3.2).
 //!
-//! Shader: `shaders/pigment.wgsl` (`fs_main`: screen space, math in `common.wgsl`:
+//! Shader: `shaders/pigment.wgsl` (`fs_main`: screen space, math in `pigment.lib.wgsl`:
 //! `pigment_pixel`; `fs_object`: object space, `pigment_object_pixel` and its solid noise
 //! in `pigment.wgsl`). CPU mirrors: `inkwash_math::pigment::pigment_pixel` and
 //! `pigment_object_pixel`. Identity (skipped) when both β are 0. It binds the wobble pass's

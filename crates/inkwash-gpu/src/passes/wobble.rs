@@ -1,6 +1,6 @@
 //! The wobble pass: the colour image resampled at `uv + paper(uv)·D`.
 //!
-//! Shader: `shaders/wobble.wgsl` (math in `common.wgsl`: `wobble_offset`, `wobble_pixel`).
+//! Shader: `shaders/wobble.wgsl` (math in `wobble.lib.wgsl`: `wobble_offset`, `wobble_pixel`).
 //! CPU mirror: `inkwash_math::wobble::wobble_pixel`. Identity (skipped) when `D = 0`.
 
 use super::{post_pass, texture, PassLayout, Pipelines, Res, Target, POST_UNIFORMS};

@@ -1,0 +1,28 @@
+// paper.lib.wgsl: the paper normal-map lighting functions.
+// The twin of `inkwash_math::paper`: the same names, operation order and constants.
+// Included by `paper.wgsl` and by the fused kernels (`fused.lib.wgsl`).
+
+//#include common.wgsl
+
+// ---------------------------------------------------------------------------------------
+// Paper normal-map lighting (inkwash_math::paper). Entry point: paper.wgsl.
+// ---------------------------------------------------------------------------------------
+
+// c · (1 − s + s·max(dot(l_paper, normalize(2·n_rgb − 1)), 0)), clamped to [0,1].
+// Precondition: `l_paper` is normalised (on the host).
+fn paper_light(c: vec3<f32>, n_rgb: vec3<f32>, l_paper: vec3<f32>, s: f32) -> vec3<f32> {
+    let two = 2.0;
+    let n0 = vec3<f32>(two * n_rgb.x - 1.0, two * n_rgb.y - 1.0, two * n_rgb.z - 1.0);
+    let n = normalize_or(n0, vec3<f32>(0.0, 0.0, 1.0));
+    let diffuse = max_(dot3(l_paper, n), 0.0);
+    let ss = clamp_param(s, 0.0);
+    let k = 1.0 - ss + ss * diffuse;
+    return clamp01_3(vec3<f32>(c.x * k, c.y * k, c.z * k));
+}
+
+// One output pixel of the paper pass: the normal map sampled with repeat addressing at
+// q / texture_scale, then paper_light.
+fn paper_pixel(c: vec3<f32>, normals: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
+    let t = texture_position(pixel_centre(pix), p.texture_scale);
+    return paper_light(c, bilinear_repeat3(normals, t), p.paper_light, p.paper_strength);
+}
