@@ -5,7 +5,7 @@
 
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::{CommandFactory, FromArgMatches};
 use inkwash::{cli, commands};
 
 fn main() -> ExitCode {
@@ -23,7 +23,15 @@ fn main() -> ExitCode {
             .unwrap_or_default();
         eprintln!("error: internal error (please report): {}{loc}", msg.replace('\n', " "));
     }));
-    let cli = match cli::Cli::try_parse() {
+    // The argument structs live in the engine crate, where clap's `about` would read the
+    // engine's package description; `--help` describes this binary's package, as before.
+    let mut command = cli::Cli::command()
+        .about(env!("CARGO_PKG_DESCRIPTION"))
+        .version(env!("CARGO_PKG_VERSION"));
+    let parsed = command
+        .try_get_matches_from_mut(std::env::args_os())
+        .and_then(|mut m| cli::Cli::from_arg_matches_mut(&mut m).map_err(|e| e.format(&mut command)));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;

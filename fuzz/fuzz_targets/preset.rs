@@ -8,13 +8,13 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    match inkwash::setup::parse_preset(text) {
+    match inkwash_engine::setup::parse_preset(text) {
         Ok(preset) => {
             // Whatever parse_preset accepts, the parameter check accepts too.
             for style in [inkwash_math::Style::Watercolour, inkwash_math::Style::Ink] {
                 let mut p = inkwash_math::Params::for_style(style);
                 preset.apply(&mut p);
-                if let Err(e) = inkwash::setup::validate_params(&p) {
+                if let Err(e) = inkwash_engine::setup::validate_params(&p) {
                     panic!("parse_preset accepted what validate_params rejects: {e:#}");
                 }
             }

@@ -9,7 +9,7 @@
 //! box's diagonal spans about the image height).
 
 use anyhow::Result;
-use inkwash::pipeline::Scene;
+use inkwash_engine::pipeline::Scene;
 use inkwash_math::flicker::{darkening_factor, flicker, FlickerFrame};
 use inkwash_math::params::{Params, PigmentSpace, Style};
 use inkwash_math::reference::{render, Textures};

@@ -26,7 +26,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use inkwash::cli::Backend;
+use inkwash_engine::cli::Backend;
 use inkwash_math::params::Preset;
 use inkwash_math::post::PostParams;
 use inkwash_math::{Params, Style};
@@ -179,7 +179,7 @@ impl Case {
         let mut params = Params::for_style(file.style);
         file.params.apply(&mut params);
         params.style = file.style;
-        inkwash::setup::validate_params(&params).with_context(|| format!("{shown}: [params]"))?;
+        inkwash_engine::setup::validate_params(&params).with_context(|| format!("{shown}: [params]"))?;
         let size = match (file.width, file.height) {
             (Some(w), Some(h)) => {
                 if w == 0 || h == 0 || w.max(h) > MAX_SIDE {

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
 use image::RgbImage;
-use inkwash::pipeline::{Engine, EngineOptions, Rendered, Scene};
+use inkwash_engine::pipeline::{Engine, EngineOptions, Rendered, Scene};
 use inkwash_math::texture::ProceduralTextures;
 
 use case::{Case, CaseBackend, Command};
@@ -443,7 +443,7 @@ pub fn render_case(case: &Case, engines: &mut Engines) -> Result<Rendered> {
         }
         Command::Stylize => {
             let path = case.input.as_ref().context("stylize case without an input")?;
-            let input = inkwash::setup::read_color_image(path)?;
+            let input = inkwash_engine::setup::read_color_image(path)?;
             if let Some((w, h)) = case.size {
                 if (w, h) != (input.width, input.height) {
                     bail!(
@@ -471,7 +471,7 @@ fn read_golden(path: &Path) -> Result<Option<RgbImage>> {
 
 /// Writes a PNG via a temporary file and a rename.
 pub fn write_png(path: &Path, img: &RgbImage) -> Result<()> {
-    inkwash::output::write_png_atomic(path, &image::DynamicImage::ImageRgb8(img.clone()))
+    inkwash_engine::output::write_png_atomic(path, &image::DynamicImage::ImageRgb8(img.clone()))
 }
 
 /// Writes the generated `stylize` inputs that are missing under `<goldens>/inputs/` (with

@@ -14,7 +14,7 @@
 
 use std::path::PathBuf;
 
-use inkwash::pipeline::Scene;
+use inkwash_engine::pipeline::Scene;
 use inkwash_gpu::{FusedKernel, IntermediateFormat, Variant};
 use inkwash_math::reference::{render, to_unorm8, Textures};
 use inkwash_math::texture::ProceduralTextures;

@@ -1,0 +1,272 @@
+//! The engine's subcommands: `render` (single frames, turntables, batches) and `stylize`.
+//! (`view` is the root `inkwash` crate's, which adds the viewer.)
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use inkwash_math::params::Preset;
+use inkwash_math::texture::ProceduralTextures;
+use inkwash_math::Style;
+
+use crate::animate::{frame_path, Animation};
+use crate::cli::{Backend, CommonArgs, RenderArgs, StylizeArgs};
+use crate::output::{dump_passes, write_atomic, write_png_atomic};
+use crate::pipeline::{Engine, EngineOptions, Rendered, Scene};
+use crate::setup::{build_params, build_textures, load_preset, read_color_image};
+
+/// `inkwash render`: a single frame, a turntable (`--turntable N`) or a batch (`--batch`),
+/// as the flags ask.
+pub fn render(args: &RenderArgs) -> Result<()> {
+    if let Some(batch) = &args.batch {
+        render_batch(args, batch)
+    } else if let Some(n) = args.turntable {
+        render_turntable(args, n)
+    } else {
+        render_frame(args)
+    }
+}
+
+fn engine(c: &CommonArgs) -> Result<Engine> {
+    if c.timings.is_some() && c.backend == Backend::Cpu {
+        bail!("--timings measures GPU passes; it needs --backend gpu or auto");
+    }
+    let engine = Engine::new(EngineOptions {
+        backend: c.backend,
+        variant: c.variant,
+        intermediate_format: c.intermediate_format,
+        collect_buffers: c.dump_passes.is_some(),
+        measure_copy_floor: c.timings.is_some(),
+    })?;
+    if c.timings.is_some() && engine.name() != "gpu" {
+        bail!("--timings measures GPU passes, but no GPU adapter is available");
+    }
+    Ok(engine)
+}
+
+fn scene_spec(args: &RenderArgs) -> &str {
+    args.scene.as_deref().unwrap_or("teapot")
+}
+
+fn render_frame(args: &RenderArgs) -> Result<()> {
+    if args.apng.is_some() || args.gif.is_some() {
+        bail!("--apng and --gif write turntables: add --turntable N");
+    }
+    let c = &args.common;
+    let params = build_params(c.style, &args.effect)?;
+    let scene = Scene::load(scene_spec(args), args.width, args.height)?;
+    crate::memory::check_frame_fits(args.width, args.height)?;
+    let textures = build_textures(args.width, args.height, &params, &args.effect)?;
+    let mut engine = engine(c)?;
+    let mut last = None;
+    for _ in 0..c.repeat {
+        last = Some(engine.render(&scene, &scene.raster, &params, &textures)?);
+    }
+    finish(c, &args.out, &engine, last.expect("repeat ≥ 1"))
+}
+
+/// `inkwash stylize`: the post passes applied to an image.
+pub fn stylize(args: StylizeArgs) -> Result<()> {
+    let c = &args.common;
+    let params = build_params(c.style, &args.effect)?;
+    let input = read_color_image(&args.input)?;
+    crate::memory::check_frame_fits(input.width, input.height)?;
+    let textures = build_textures(input.width, input.height, &params, &args.effect)?;
+    let mut engine = engine(c)?;
+    let mut last = None;
+    for _ in 0..c.repeat {
+        last = Some(engine.stylize(&input, &params, &textures)?);
+    }
+    finish(c, &args.out, &engine, last.expect("repeat ≥ 1"))
+}
+
+/// Writes the timings and pass dumps (if asked for) and then the output.
+fn finish(c: &CommonArgs, out: &Path, engine: &Engine, r: Rendered) -> Result<()> {
+    if let (Some(path), Some(t)) = (&c.timings, engine.timings()) {
+        write_atomic(path, t.to_json().as_bytes())?;
+    }
+    if let Some(dir) = &c.dump_passes {
+        dump_passes(dir, &r.buffers, c.format)?;
+    }
+    write_png_atomic(out, &image::DynamicImage::ImageRgb8(r.output))
+}
+
+/// A progress bar for `n` frames on stderr; indicatif hides it when stderr is not a terminal.
+fn progress(n: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(n);
+    let style = indicatif::ProgressStyle::with_template(&format!(
+        "{{bar:40}} {{pos}}/{{len}} {what}, {{per_sec}}, ETA {{eta}}"
+    ))
+    .expect("valid template");
+    bar.set_style(style);
+    bar
+}
+
+/// `render --turntable N`: N frames, one full orbit, reusing one engine (pipelines, mesh
+/// and textures are uploaded once).
+fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
+    let c = &args.common;
+    let patterned = frame_path(&args.out, 0).is_some();
+    if !patterned && args.apng.is_none() && args.gif.is_none() {
+        bail!(
+            "--turntable {n}: -o {} has no frame-number pattern (use e.g. frames/%04d.png) and no --apng/--gif was given",
+            args.out.display()
+        );
+    }
+    if c.dump_passes.is_some() {
+        bail!("--dump-passes writes one frame's buffers; it cannot be combined with --turntable");
+    }
+    let params = build_params(c.style, &args.effect)?;
+    let scene = Scene::load(scene_spec(args), args.width, args.height)?;
+    crate::memory::check_frame_fits(args.width, args.height)?;
+    let textures = build_textures(args.width, args.height, &params, &args.effect)?;
+    let mut engine = engine(c)?;
+    let mut anims = Vec::new();
+    if let Some(p) = &args.apng {
+        anims.push(Animation::apng(p, args.width, args.height, n)?);
+    }
+    if let Some(p) = &args.gif {
+        anims.push(Animation::gif(p)?);
+    }
+    let bar = progress(u64::from(n), "frames");
+    let result = (|| -> Result<()> {
+        for i in 0..n {
+            let yaw = std::f32::consts::TAU * i as f32 / n as f32;
+            let r = engine.render(&scene, &scene.orbited(yaw), &params, &textures)?;
+            if let Some(path) = frame_path(&args.out, i) {
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+                }
+                write_png_atomic(&path, &image::DynamicImage::ImageRgb8(r.output.clone()))?;
+            }
+            for a in &mut anims {
+                a.push(&r.output)?;
+            }
+            bar.inc(1);
+        }
+        Ok(())
+    })();
+    bar.finish_and_clear();
+    match result {
+        Ok(()) => {
+            for a in anims {
+                a.finish()?;
+            }
+            if let (Some(path), Some(t)) = (&c.timings, engine.timings()) {
+                write_atomic(path, t.to_json().as_bytes())?;
+            }
+            Ok(())
+        }
+        Err(e) => {
+            anims.into_iter().for_each(Animation::abandon);
+            Err(e)
+        }
+    }
+}
+
+/// A batch file: `[[job]]` tables.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BatchFile {
+    job: Vec<Job>,
+}
+
+/// One job of a batch. Paths are relative to the batch file. Its parameters start from the
+/// command line's (style defaults, `--preset`, flags), then its own `preset` file, then its
+/// `[job.params]` table.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Job {
+    /// A scene (an OBJ path or a built-in), for a render job.
+    scene: Option<String>,
+    /// An input image, for a stylize job.
+    input: Option<PathBuf>,
+    /// The output PNG.
+    out: PathBuf,
+    style: Option<Style>,
+    width: Option<u32>,
+    height: Option<u32>,
+    preset: Option<PathBuf>,
+    params: Option<Preset>,
+}
+
+/// `render --batch jobs.toml`: every job in one process, with one engine.
+fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
+    let text = std::fs::read_to_string(batch).with_context(|| format!("cannot read {}", batch.display()))?;
+    let file: BatchFile = toml::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("{}: {}", batch.display(), e.message().replace('\n', " ")))?;
+    let base = batch.parent().unwrap_or(Path::new("."));
+    let resolve = |p: &Path| {
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            base.join(p)
+        }
+    };
+    let c = &args.common;
+    let mut engine = engine(c)?;
+    let mut textures: HashMap<(u32, u32, u64), ProceduralTextures> = HashMap::new();
+    let bar = progress(file.job.len() as u64, "jobs");
+    for (i, job) in file.job.iter().enumerate() {
+        let ctx = || format!("{}: job {}", batch.display(), i + 1);
+        let mut params = build_params(job.style.or(c.style), &args.effect).with_context(ctx)?;
+        if let Some(p) = &job.preset {
+            load_preset(&resolve(p))?.apply(&mut params);
+        }
+        if let Some(p) = &job.params {
+            p.apply(&mut params);
+        }
+        if let Some(s) = job.style {
+            params.style = s;
+        }
+        crate::setup::validate_params(&params).with_context(ctx)?;
+        let r = match (&job.scene, &job.input) {
+            (Some(_), Some(_)) | (None, None) => {
+                bail!("{}: give exactly one of scene or input", ctx())
+            }
+            (Some(spec), None) => {
+                let spec = if inkwash_scene::BUILTIN_SCENES.contains(&spec.trim().to_ascii_lowercase().as_str()) {
+                    spec.clone()
+                } else {
+                    resolve(Path::new(spec)).to_string_lossy().into_owned()
+                };
+                let (w, h) = (job.width.unwrap_or(args.width), job.height.unwrap_or(args.height));
+                if w == 0 || h == 0 || w > crate::cli::MAX_SIZE || h > crate::cli::MAX_SIZE {
+                    bail!(
+                        "{}: width and height must be 1 to {} pixels",
+                        ctx(),
+                        crate::cli::MAX_SIZE
+                    );
+                }
+                crate::memory::check_frame_fits(w, h).with_context(ctx)?;
+                let scene = Scene::load(&spec, w, h)?;
+                let tex = cached_textures(&mut textures, w, h, &params, args)?;
+                engine.render(&scene, &scene.raster, &params, tex)?
+            }
+            (None, Some(input)) => {
+                let img = read_color_image(&resolve(input))?;
+                crate::memory::check_frame_fits(img.width, img.height).with_context(ctx)?;
+                let tex = cached_textures(&mut textures, img.width, img.height, &params, args)?;
+                engine.stylize(&img, &params, tex)?
+            }
+        };
+        write_png_atomic(&resolve(&job.out), &image::DynamicImage::ImageRgb8(r.output))?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(())
+}
+
+fn cached_textures<'a>(
+    cache: &'a mut HashMap<(u32, u32, u64), ProceduralTextures>,
+    w: u32,
+    h: u32,
+    params: &inkwash_math::Params,
+    args: &RenderArgs,
+) -> Result<&'a ProceduralTextures> {
+    let key = (w, h, params.seed);
+    if !cache.contains_key(&key) {
+        cache.insert(key, build_textures(w, h, params, &args.effect)?);
+    }
+    Ok(&cache[&key])
+}
