@@ -678,16 +678,14 @@ fn fonts() -> egui::FontDefinitions {
     defs
 }
 
-/// Writes a PNG through a temporary file and a rename.
+/// Writes an image as an RGB PNG (its directory created if missing) atomically, through the
+/// engine's [`inkwash_engine::output::write_png_atomic`] (a temporary file and a rename).
 fn write_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
-    let tmp = path.with_extension("png.tmp");
     let rgb = image::DynamicImage::ImageRgba8(img.clone()).into_rgb8();
-    rgb.save_with_format(&tmp, image::ImageFormat::Png)
-        .with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+    inkwash_engine::output::write_png_atomic(path, &image::DynamicImage::ImageRgb8(rgb))
 }
 
 fn reset_button(ui: &mut egui::Ui, state: &mut UiState, key: ParamKey) {

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use inkwash_math::params::Preset;
 use inkwash_math::Params;
 
@@ -34,51 +34,20 @@ pub const SHIPPED: &[Shipped] = &[
     },
 ];
 
-/// Largest preset file read (as the CLI: 1 MiB).
-const MAX_BYTES: u64 = 1 << 20;
+/// Parses preset text: the engine's parser ([`inkwash_engine::setup::parse_preset`]), the
+/// one `render --preset` uses. Unknown keys (with the closest valid key suggested),
+/// non-finite numbers and a `texture_scale` ≤ 0 are errors, one line each, with the line
+/// number where there is one.
+pub use inkwash_engine::setup::parse_preset as parse;
 
-/// Parses preset text. Unknown keys, non-finite numbers and a `texture_scale` ≤ 0 are
-/// errors (one line, with the TOML parser's line number where it has one), as for
-/// `render --preset`.
-pub fn parse(text: &str) -> Result<Preset, String> {
-    let p: Preset = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| {
-            text.as_bytes()[..s.start.min(text.len())]
-                .iter()
-                .filter(|&&b| b == b'\n')
-                .count()
-                + 1
-        });
-        let msg = e.message().replace('\n', " ");
-        match line {
-            Some(l) => format!("line {l}: {msg}"),
-            None => msg,
-        }
-    })?;
-    let mut params = Params::default();
-    p.apply(&mut params);
-    check(&params)?;
-    Ok(p)
-}
+/// Reads and parses a preset file; errors name the file: the engine's
+/// [`inkwash_engine::setup::load_preset`], as for `render --preset`.
+pub use inkwash_engine::setup::load_preset as load;
 
 /// Rejects what no render can use: non-finite values, `texture_scale` ≤ 0 (see
 /// [`Params::check`], shared with `render --preset`).
 pub fn check(p: &Params) -> Result<(), String> {
     p.check().map_err(|e| e.to_string())
-}
-
-/// Reads and parses a preset file; errors name the file.
-pub fn load(path: &Path) -> Result<Preset> {
-    use std::io::Read as _;
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_BYTES + 1).read_to_end(&mut bytes))
-        .with_context(|| format!("cannot read preset {}", path.display()))?;
-    if bytes.len() as u64 > MAX_BYTES {
-        bail!("{}: preset is larger than {} KiB", path.display(), MAX_BYTES >> 10);
-    }
-    let text = String::from_utf8(bytes).map_err(|_| anyhow::anyhow!("{}: not UTF-8 text", path.display()))?;
-    parse(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
 }
 
 /// The state a preset gives, as `render --preset` does: the preset's style (or the current
@@ -99,14 +68,13 @@ pub fn to_toml(state: &UiState) -> String {
     format!("{header}{body}")
 }
 
-/// Writes [`to_toml`] to `path` (through a temporary file and a rename).
+/// Writes [`to_toml`] to `path` (its directory created if missing) atomically, through the
+/// engine's [`inkwash_engine::output::write_atomic`] (a temporary file and a rename).
 pub fn save(path: &Path, state: &UiState) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
-    let tmp = path.with_extension("toml.tmp");
-    std::fs::write(&tmp, to_toml(state)).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+    inkwash_engine::output::write_atomic(path, to_toml(state).as_bytes())
 }
 
 /// Where the preset files live: `assets/presets` under the current directory if it exists,
@@ -176,7 +144,10 @@ mod tests {
         std::fs::write(&path, "edge_densty = 2\n").unwrap();
         let e = load(&path).unwrap_err().to_string();
         assert!(
-            e.contains("mine.toml") && e.contains("line 1") && e.contains("edge_densty"),
+            e.contains("mine.toml")
+                && e.contains("line 1")
+                && e.contains("edge_densty")
+                && e.contains("did you mean `edge_density`"),
             "{e}"
         );
         std::fs::write(&path, "texture_scale = 0\n").unwrap();
