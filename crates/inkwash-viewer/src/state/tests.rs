@@ -1,0 +1,217 @@
+//! Tests of the UI state and of the invalidation prediction.
+
+use super::*;
+use inkwash_gpu::graph::PASS_DEPENDENCIES;
+use inkwash_gpu::Variant;
+
+fn inputs(params: Params) -> FrameInputs {
+    FrameInputs {
+        params,
+        camera: 7,
+        mesh: 11,
+        size: (320, 240),
+        variant: Variant::Multipass,
+    }
+}
+
+/// A visible change of one parameter (non-identity before and after).
+fn perturb(key: ParamKey, p: &mut Params) {
+    match key {
+        ParamKey::Style => {
+            p.style = match p.style {
+                Style::Ink => Style::Watercolour,
+                Style::Watercolour => Style::Ink,
+            }
+        }
+        ParamKey::Color => p.color[1] += 0.1,
+        ParamKey::Light => p.light[0] += 0.1,
+        ParamKey::CelThresholds => p.cel_thresholds[1] += 0.05,
+        ParamKey::CelScales => p.cel_scales[2] += 0.05,
+        ParamKey::SilhouetteWidth => p.silhouette_width += 0.05,
+        ParamKey::InkDarkness => p.ink_darkness += 0.05,
+        ParamKey::Wobble => p.wobble += 0.001,
+        ParamKey::WobbleCentred => p.wobble_centred = !p.wobble_centred,
+        ParamKey::EdgeThreshold => p.edge_threshold += 0.01,
+        ParamKey::EdgeDensity => p.edge_density += 0.25,
+        ParamKey::TurbulenceBeta => p.turbulence_beta += 0.1,
+        ParamKey::DispersionBeta => p.dispersion_beta += 0.1,
+        ParamKey::PigmentSpace => {
+            p.pigment_space = match p.pigment_space {
+                inkwash_math::params::PigmentSpace::Screen => inkwash_math::params::PigmentSpace::Object,
+                inkwash_math::params::PigmentSpace::Object => inkwash_math::params::PigmentSpace::Screen,
+            }
+        }
+        ParamKey::PaperStrength => p.paper_strength += 0.1,
+        ParamKey::PaperLight => p.paper_light[0] += 0.3,
+        ParamKey::TextureScale => p.texture_scale += 1.0,
+        ParamKey::Seed => p.seed += 1,
+    }
+}
+
+const CHAIN: [&str; 5] = ["geometry", "wobble", "edge", "pigment", "paper"];
+
+#[test]
+fn paper_strength_reruns_only_the_paper_pass() {
+    let mut ui = UiState::new(Params::default());
+    let before = inputs(ui.effective());
+    ui.params.paper_strength = 0.8;
+    let after = inputs(ui.effective());
+    assert_eq!(changed_inputs(&before, &after), vec!["paper_strength"]);
+    let inv = predict(Some(&before), &after);
+    assert_eq!(inv.rerun, vec!["paper"]);
+    assert_eq!(inv.reused, vec!["geometry", "wobble", "edge", "pigment"]);
+    assert!(inv.skipped.is_empty());
+    // Nothing changed: everything is reused.
+    let same = predict(Some(&after), &after);
+    assert!(same.rerun.is_empty(), "{same:?}");
+    // First frame: everything runs.
+    assert_eq!(predict(None, &after).rerun, CHAIN.to_vec());
+}
+
+/// Each parameter reruns exactly the passes that read it (as the GPU's dependency table
+/// says) and every pass downstream of those; the passes upstream are reused.
+#[test]
+fn every_parameter_maps_to_the_graph_dependency_table() {
+    for style in [Style::Watercolour, Style::Ink] {
+        for key in ParamKey::ALL {
+            let base = Params::for_style(style);
+            let mut changed = base;
+            perturb(key, &mut changed);
+            let (a, b) = (inputs(base), inputs(changed));
+            let names = changed_inputs(&a, &b);
+            assert_eq!(names, vec![key.graph_input()], "{key:?}");
+            let first = CHAIN
+                .iter()
+                .position(|pass| {
+                    let deps = PASS_DEPENDENCIES.iter().find(|(p, _)| p == pass).unwrap().1;
+                    names.iter().any(|n| deps.contains(n))
+                })
+                .unwrap_or_else(|| panic!("{key:?} ({names:?}) is read by no pass"));
+            let inv = predict(Some(&a), &b);
+            assert_eq!(inv.rerun, CHAIN[first..].to_vec(), "{style:?} {key:?}");
+            assert_eq!(inv.reused, CHAIN[..first].to_vec(), "{style:?} {key:?}");
+        }
+    }
+    // The camera, the mesh and the size are geometry inputs: everything reruns.
+    let a = inputs(Params::default());
+    for b in [
+        FrameInputs { camera: 8, ..a },
+        FrameInputs { mesh: 12, ..a },
+        FrameInputs { size: (321, 240), ..a },
+    ] {
+        assert_eq!(predict(Some(&a), &b).rerun, CHAIN.to_vec());
+    }
+}
+
+#[test]
+fn disabled_effects_are_identity_and_skipped() {
+    let mut ui = UiState::new(Params::default());
+    let before = inputs(ui.effective());
+    ui.set_enabled(Effect::Paper, false);
+    let p = ui.effective();
+    assert_eq!(p.paper_strength, 0.0);
+    assert_eq!(ui.params.paper_strength, 0.5, "the slider keeps its value");
+    let inv = predict(Some(&before), &inputs(p));
+    assert_eq!(inv.skipped, vec!["paper"]);
+    assert!(inv.rerun.is_empty(), "{inv:?}");
+
+    // Switching pigment off skips pigment and reruns paper (its input changed).
+    let before = inputs(ui.effective());
+    ui.set_enabled(Effect::Paper, true);
+    ui.set_enabled(Effect::Turbulence, false);
+    ui.set_enabled(Effect::Dispersion, false);
+    let inv = predict(Some(&before), &inputs(ui.effective()));
+    assert_eq!(inv.skipped, vec!["pigment"]);
+    assert_eq!(inv.rerun, vec!["paper"]);
+
+    // Every effect off: the identity values the frame graph skips.
+    for e in Effect::ALL {
+        ui.set_enabled(e, false);
+    }
+    let p = ui.effective();
+    assert_eq!(p, Params::default().with_identity_post());
+    let inv = predict(None, &inputs(p));
+    assert_eq!(inv.skipped, vec!["wobble", "edge", "pigment", "paper"]);
+    assert_eq!(inv.rerun, vec!["geometry"]);
+    // Changing a disabled effect's slider changes nothing.
+    let before = inputs(ui.effective());
+    ui.params.edge_density = 3.0;
+    assert_eq!(
+        predict(Some(&before), &inputs(ui.effective())).rerun,
+        Vec::<&str>::new()
+    );
+
+    // Fused: one pass for the whole chain.
+    let mut f = inputs(Params::default());
+    f.variant = Variant::Fused;
+    let mut g = f;
+    g.params.paper_strength = 0.9;
+    assert_eq!(predict(Some(&f), &g).rerun, vec!["fused"]);
+    assert_eq!(predict(Some(&f), &g).reused, vec!["geometry"]);
+}
+
+#[test]
+fn new_state_switches_off_identity_effects() {
+    let p = Params {
+        wobble: 0.0,
+        edge_density: 1.0,
+        ..Params::default()
+    };
+    let ui = UiState::new(p);
+    assert!(!ui.is_enabled(Effect::Wobble) && !ui.is_enabled(Effect::Edge));
+    assert!(ui.is_enabled(Effect::Paper));
+    assert_eq!(ui.effective(), p);
+    // The sliders sit at the defaults, ready to be switched on.
+    assert_eq!(ui.params.wobble, Params::default().wobble);
+    let mut on = ui.clone();
+    on.set_enabled(Effect::Wobble, true);
+    assert_eq!(on.effective().wobble, Params::default().wobble);
+}
+
+#[test]
+fn reset_and_style_switch() {
+    let mut ui = UiState::new(Params::default());
+    ui.params.edge_density = 3.0;
+    ui.params.color = [1.0, 0.0, 0.0];
+    ui.set_enabled(Effect::Paper, false);
+    assert!(ui.is_modified(ParamKey::EdgeDensity));
+    assert!(ui.is_modified(ParamKey::PaperStrength));
+    assert!(!ui.is_modified(ParamKey::Wobble));
+    ui.reset(ParamKey::EdgeDensity);
+    ui.reset(ParamKey::PaperStrength);
+    assert!(!ui.is_modified(ParamKey::EdgeDensity));
+    assert!(ui.is_enabled(Effect::Paper));
+
+    // To ink: untouched parameters take the ink defaults, the user's colour stays.
+    ui.set_style(Style::Ink);
+    let ink = Params::for_style(Style::Ink);
+    assert_eq!(ui.params.style, Style::Ink);
+    assert_eq!(ui.params.color, [1.0, 0.0, 0.0]);
+    assert_eq!(ui.params.edge_density, ink.edge_density);
+    assert_eq!(ui.params.dispersion_beta, ink.dispersion_beta);
+    assert_eq!(ui.defaults(), ink);
+    ui.reset(ParamKey::Color);
+    assert_eq!(ui.effective(), ink);
+    ui.set_style(Style::Watercolour);
+    assert_eq!(ui.effective(), Params::default());
+    ui.params.seed = 9;
+    ui.reset_all();
+    assert_eq!(ui, UiState::new(Params::default()));
+}
+
+#[test]
+fn every_key_has_a_tooltip_and_copies() {
+    let a = Params::for_style(Style::Ink);
+    for key in ParamKey::ALL {
+        assert!(key.tooltip().len() > 40, "{key:?}");
+        let mut b = Params::default();
+        perturb(key, &mut b);
+        assert!(key.differs(&b, &Params::default()), "{key:?}");
+        let mut c = b;
+        key.copy(&Params::default(), &mut c);
+        assert_eq!(c, Params::default(), "{key:?}");
+        assert!(inkwash_math::params::Preset::KEYS.contains(&key.name()));
+    }
+    assert_eq!(ParamKey::ALL.len(), inkwash_math::params::Preset::KEYS.len());
+    let _ = a;
+}
