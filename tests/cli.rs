@@ -199,7 +199,8 @@ fn write_test_photo(path: &Path, w: u32, h: u32) -> image::RgbImage {
 fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
     let dir = tempdir();
     let input = write_test_photo(&dir.path().join("in.png"), 57, 41);
-    let cases: &[(&[&str], fn(&mut Params))] = &[
+    type Case<'a> = (&'a [&'a str], fn(&mut Params));
+    let cases: &[Case] = &[
         (&[], |_| {}),
         (&["--wobble", "0.01", "--wobble-centred"], |p| {
             p.wobble = 0.01;

@@ -48,6 +48,11 @@ pub const CHECKS: &[Check] = &[
         run: wgsl_twins,
     },
     Check {
+        name: "param-flags",
+        what: "the render, stylize and view flags and the parameter table (inkwash_math::params::PARAMS) match one to one",
+        run: param_flags,
+    },
+    Check {
         name: "golden-pairs",
         what: "every goldens/*.png has a .toml and vice versa, every case loads, every stylize input exists",
         run: golden_pairs,
@@ -411,6 +416,72 @@ pub fn wgsl_twins(root: &Path) -> Vec<String> {
                     homes.join(" / "),
                     modules.iter().next().map_or("?", |m| m.as_str()),
                     modules.iter().next().map_or("?", |m| m.as_str()),
+                ));
+            }
+        }
+    }
+    problems
+}
+
+/// The flags of `render`, `stylize` and `view` that set no parameter of the table.
+const NON_PARAMETER_FLAGS: &[&str] = &[
+    "preset",
+    "paper-texture",
+    "turbulence-texture",
+    "paper-normal",
+    "out",
+    "width",
+    "height",
+    "backend",
+    "dump-passes",
+    "format",
+    "repeat",
+    "timings",
+    "variant",
+    "intermediate-format",
+    "turntable",
+    "apng",
+    "gif",
+    "batch",
+    "watch-shaders",
+    "exit-after-frames",
+    "screenshot",
+    "screenshot-window",
+    "help",
+    "version",
+];
+
+/// Every parameter of the table is a flag (`_` as `-`) of each painting command, and every
+/// flag is a parameter or one of [`NON_PARAMETER_FLAGS`].
+pub fn param_flags(_root: &Path) -> Vec<String> {
+    use clap::CommandFactory;
+    let cli = inkwash_engine::cli::Cli::command();
+    let mut problems = Vec::new();
+    for name in ["render", "stylize", "view"] {
+        let Some(cmd) = cli.find_subcommand(name) else {
+            problems.push(format!("inkwash has no `{name}` subcommand"));
+            continue;
+        };
+        let flags: BTreeSet<String> = cmd
+            .get_arguments()
+            .filter_map(|a| a.get_long().map(String::from))
+            .collect();
+        for p in inkwash_math::params::PARAMS {
+            let flag = p.name.replace('_', "-");
+            if !flags.contains(&flag) {
+                problems.push(format!(
+                    "inkwash {name}: no --{flag} for parameter {} (crates/inkwash-engine/src/cli.rs)",
+                    p.name
+                ));
+            }
+        }
+        for flag in &flags {
+            let param = flag.replace('-', "_");
+            if inkwash_math::params::ParamKey::from_name(&param).is_none()
+                && !NON_PARAMETER_FLAGS.contains(&flag.as_str())
+            {
+                problems.push(format!(
+                    "inkwash {name}: --{flag} is neither a parameter of inkwash_math::params::PARAMS nor a listed non-parameter flag"
                 ));
             }
         }

@@ -38,6 +38,11 @@ fn wgsl_twins() {
 }
 
 #[test]
+fn param_flags() {
+    assert_clean("param-flags");
+}
+
+#[test]
 fn golden_pairs() {
     assert_clean("golden-pairs");
 }
@@ -70,6 +75,7 @@ fn every_check_has_a_test() {
         "registry-gpu-lists",
         "wgsl-duplicate-fn",
         "wgsl-twins",
+        "param-flags",
         "golden-pairs",
         "golden-passes",
         "golden-tolerance-comments",

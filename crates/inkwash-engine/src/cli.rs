@@ -104,11 +104,11 @@ pub struct CommonArgs {
 }
 
 fn parse_variant(s: &str) -> Result<inkwash_gpu::Variant, String> {
-    s.parse().map_err(|e| format!("{e}"))
+    s.parse::<inkwash_gpu::Variant>().map_err(|e| e.to_string())
 }
 
 fn parse_format(s: &str) -> Result<inkwash_gpu::IntermediateFormat, String> {
-    s.parse().map_err(|e| format!("{e}"))
+    s.parse::<inkwash_gpu::IntermediateFormat>().map_err(|e| e.to_string())
 }
 
 /// `inkwash stylize`.

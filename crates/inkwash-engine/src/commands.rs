@@ -264,9 +264,8 @@ fn cached_textures<'a>(
     params: &inkwash_math::Params,
     args: &RenderArgs,
 ) -> Result<&'a ProceduralTextures> {
-    let key = (w, h, params.seed);
-    if !cache.contains_key(&key) {
-        cache.insert(key, build_textures(w, h, params, &args.effect)?);
-    }
-    Ok(&cache[&key])
+    Ok(match cache.entry((w, h, params.seed)) {
+        std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+        std::collections::hash_map::Entry::Vacant(e) => e.insert(build_textures(w, h, params, &args.effect)?),
+    })
 }

@@ -251,18 +251,14 @@ impl Engine {
 fn gpu_rendered(frame: GpuFrame) -> Rendered {
     let mut buffers = Vec::new();
     for (name, buf) in &frame.passes {
-        let stable: &'static str = match name.as_str() {
-            "geometry" => "geometry_color",
-            "input" => "input",
-            "geometry.normal" => "normals",
-            "geometry.depth" => "depth",
-            "geometry.object" => "object_position",
-            "wobble" => "wobble",
-            "edge" => "edge",
-            "pigment" => "pigment",
-            "paper" => "paper",
-            "fused" => "fused",
-            _ => continue,
+        let stable: &'static str = match inkwash_math::registry::dump_name(name) {
+            Some(stable) => stable,
+            // User passes (`GpuRenderer::add_pass`) have no stable dump name.
+            None if name == "custom" => continue,
+            None => panic!(
+                "GPU frame image {name:?} has no dump name: declare it in inkwash_math::registry \
+                 (Pass::outputs or OTHER_OUTPUTS)"
+            ),
         };
         let img = match stable {
             "normals" => Buffer::Rgb(buf.rgb().map(encode_normal)),

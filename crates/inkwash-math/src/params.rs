@@ -188,6 +188,26 @@ macro_rules! params {
                 self.info().name
             }
 
+            /// The viewer's tooltip: what the control does, in a painter's words.
+            pub fn tooltip(self) -> &'static str {
+                self.info().tooltip
+            }
+
+            /// The viewer's label.
+            pub fn label(self) -> &'static str {
+                self.info().label
+            }
+
+            /// The name in the passes' declared reads (`registry::Pass::reads`) that this
+            /// parameter feeds: its own name, except the seed, which feeds the passes
+            /// through the procedural `textures`.
+            pub fn graph_input(self) -> &'static str {
+                match self {
+                    ParamKey::Seed => "textures",
+                    k => k.name(),
+                }
+            }
+
             /// Its row of [`PARAMS`].
             pub fn info(self) -> &'static ParamInfo {
                 &PARAMS[self as usize]

@@ -10,7 +10,7 @@
 //!   its default; per-effect switches set the identity value ([`state`]).
 //! - **Only what changed reruns**: the renderer keeps pass outputs between frames
 //!   (`RenderOptions::reuse_outputs`) and the frame graph reruns only the passes downstream of
-//!   a change; [`state::predict`] is the same mapping computed from the UI state, and the
+//!   a change; [`state::plan`] (`inkwash_math::registry::plan`) is the same mapping computed without a GPU, and the
 //!   tests check that the two agree ([`painter`]).
 //! - **HUD**: fps and per-pass times from the timestamp queries, skipped and cached passes
 //!   shown as such ([`hud`]).

@@ -4,7 +4,7 @@
 //! It renders only when something the frame depends on changed, with the frame graph's
 //! output reuse on (`RenderOptions::reuse_outputs`), so a parameter change reruns only the
 //! passes downstream of it; [`Painted::report`] says what ran and [`Painted::predicted`] what
-//! [`crate::state::predict`] expected.
+//! [`crate::state::plan`] expected.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -21,7 +21,7 @@ use inkwash_scene::Mesh;
 
 use crate::camera::CameraController;
 use crate::reload::{build_renderer, Reloadable};
-use crate::state::{camera_hash, predict, FrameInputs, Invalidation};
+use crate::state::{camera_hash, plan, FrameInputs, Plan};
 use crate::views::{to_display, View};
 
 /// User texture files that replace the procedural ones (the CLI's `--paper-texture`,
@@ -96,7 +96,7 @@ pub struct Painted {
     /// What the frame graph ran, skipped and reused.
     pub report: FrameReport,
     /// What the UI-state mapping predicted (for the HUD and the tests).
-    pub predicted: Invalidation,
+    pub predicted: Plan,
     /// This frame's per-pass timings.
     pub timings: Timings,
     /// Wall time of the render call (submission, GPU work and readback).
@@ -294,7 +294,7 @@ impl Painter {
             camera: camera_hash(&raster.view, &raster.proj),
             mesh: scene.id,
             size: (width, height),
-            variant: self.choice.variant,
+            fused: self.choice.variant == inkwash_gpu::Variant::Fused,
         };
         if self.last_inputs.as_ref() == Some(&inputs) {
             if let Some(last) = &mut self.last {
@@ -310,7 +310,7 @@ impl Painter {
                 }
             }
         }
-        let predicted = predict(self.last_inputs.as_ref(), &inputs);
+        let predicted = plan(&inputs, self.last_inputs.as_ref());
         let textures = self.textures(width, height, params.seed);
         let r = &mut self.reload.renderer;
         r.reset_timings();
@@ -403,7 +403,7 @@ mod tests {
         }
         assert_eq!(after.runs("paper"), before.runs("paper") + 1);
         let last = p.last.as_ref().unwrap();
-        assert_eq!(last.predicted.rerun, vec!["paper"]);
+        assert_eq!(last.predicted.ran, vec!["paper"]);
         assert!(last.report.ran.contains(&"paper"));
         assert!(!last.report.ran.contains(&"geometry"));
         let t = last.timings.pass("geometry").unwrap();
@@ -453,7 +453,7 @@ mod tests {
                     .filter(|n| !matches!(*n, "output" | "blank_paper"))
                     .collect()
             };
-            assert_eq!(main(&last.report.ran), last.predicted.rerun, "{what}: ran");
+            assert_eq!(main(&last.report.ran), last.predicted.ran, "{what}: ran");
             assert_eq!(main(&last.report.skipped), last.predicted.skipped, "{what}: skipped");
             assert_eq!(main(&last.report.reused), last.predicted.reused, "{what}: reused");
         }

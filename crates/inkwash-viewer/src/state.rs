@@ -8,7 +8,7 @@
 mod invalidation;
 mod keys;
 
-pub use invalidation::{camera_hash, changed_inputs, predict, FrameInputs, Invalidation};
+pub use invalidation::{camera_hash, changed_inputs, plan, FrameInputs, Plan};
 pub use keys::ParamKey;
 
 use inkwash_math::{Params, Style};

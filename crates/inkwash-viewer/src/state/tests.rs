@@ -1,8 +1,7 @@
-//! Tests of the UI state and of the invalidation prediction.
+//! Tests of the UI state and of the invalidation prediction (`registry::plan`).
 
 use super::*;
 use inkwash_gpu::graph::PASS_DEPENDENCIES;
-use inkwash_gpu::Variant;
 
 fn inputs(params: Params) -> FrameInputs {
     FrameInputs {
@@ -10,7 +9,7 @@ fn inputs(params: Params) -> FrameInputs {
         camera: 7,
         mesh: 11,
         size: (320, 240),
-        variant: Variant::Multipass,
+        fused: false,
     }
 }
 
@@ -57,15 +56,15 @@ fn paper_strength_reruns_only_the_paper_pass() {
     ui.params.paper_strength = 0.8;
     let after = inputs(ui.effective());
     assert_eq!(changed_inputs(&before, &after), vec!["paper_strength"]);
-    let inv = predict(Some(&before), &after);
-    assert_eq!(inv.rerun, vec!["paper"]);
+    let inv = plan(&after, Some(&before));
+    assert_eq!(inv.ran, vec!["paper"]);
     assert_eq!(inv.reused, vec!["geometry", "wobble", "edge", "pigment"]);
     assert!(inv.skipped.is_empty());
     // Nothing changed: everything is reused.
-    let same = predict(Some(&after), &after);
-    assert!(same.rerun.is_empty(), "{same:?}");
+    let same = plan(&after, Some(&after));
+    assert!(same.ran.is_empty(), "{same:?}");
     // First frame: everything runs.
-    assert_eq!(predict(None, &after).rerun, CHAIN.to_vec());
+    assert_eq!(plan(&after, None).ran, CHAIN.to_vec());
 }
 
 /// Each parameter reruns exactly the passes that read it (as the GPU's dependency table
@@ -76,7 +75,7 @@ fn every_parameter_maps_to_the_graph_dependency_table() {
         for key in ParamKey::ALL {
             let base = Params::for_style(style);
             let mut changed = base;
-            perturb(key, &mut changed);
+            perturb(*key, &mut changed);
             let (a, b) = (inputs(base), inputs(changed));
             let names = changed_inputs(&a, &b);
             assert_eq!(names, vec![key.graph_input()], "{key:?}");
@@ -87,8 +86,8 @@ fn every_parameter_maps_to_the_graph_dependency_table() {
                     names.iter().any(|n| deps.contains(n))
                 })
                 .unwrap_or_else(|| panic!("{key:?} ({names:?}) is read by no pass"));
-            let inv = predict(Some(&a), &b);
-            assert_eq!(inv.rerun, CHAIN[first..].to_vec(), "{style:?} {key:?}");
+            let inv = plan(&b, Some(&a));
+            assert_eq!(inv.ran, CHAIN[first..].to_vec(), "{style:?} {key:?}");
             assert_eq!(inv.reused, CHAIN[..first].to_vec(), "{style:?} {key:?}");
         }
     }
@@ -99,7 +98,7 @@ fn every_parameter_maps_to_the_graph_dependency_table() {
         FrameInputs { mesh: 12, ..a },
         FrameInputs { size: (321, 240), ..a },
     ] {
-        assert_eq!(predict(Some(&a), &b).rerun, CHAIN.to_vec());
+        assert_eq!(plan(&b, Some(&a)).ran, CHAIN.to_vec());
     }
 }
 
@@ -111,18 +110,18 @@ fn disabled_effects_are_identity_and_skipped() {
     let p = ui.effective();
     assert_eq!(p.paper_strength, 0.0);
     assert_eq!(ui.params.paper_strength, 0.5, "the slider keeps its value");
-    let inv = predict(Some(&before), &inputs(p));
+    let inv = plan(&inputs(p), Some(&before));
     assert_eq!(inv.skipped, vec!["paper"]);
-    assert!(inv.rerun.is_empty(), "{inv:?}");
+    assert!(inv.ran.is_empty(), "{inv:?}");
 
     // Switching pigment off skips pigment and reruns paper (its input changed).
     let before = inputs(ui.effective());
     ui.set_enabled(Effect::Paper, true);
     ui.set_enabled(Effect::Turbulence, false);
     ui.set_enabled(Effect::Dispersion, false);
-    let inv = predict(Some(&before), &inputs(ui.effective()));
+    let inv = plan(&inputs(ui.effective()), Some(&before));
     assert_eq!(inv.skipped, vec!["pigment"]);
-    assert_eq!(inv.rerun, vec!["paper"]);
+    assert_eq!(inv.ran, vec!["paper"]);
 
     // Every effect off: the identity values the frame graph skips.
     for e in Effect::ALL {
@@ -130,24 +129,21 @@ fn disabled_effects_are_identity_and_skipped() {
     }
     let p = ui.effective();
     assert_eq!(p, Params::default().with_identity_post());
-    let inv = predict(None, &inputs(p));
+    let inv = plan(&inputs(p), None);
     assert_eq!(inv.skipped, vec!["wobble", "edge", "pigment", "paper"]);
-    assert_eq!(inv.rerun, vec!["geometry"]);
+    assert_eq!(inv.ran, vec!["geometry"]);
     // Changing a disabled effect's slider changes nothing.
     let before = inputs(ui.effective());
     ui.params.edge_density = 3.0;
-    assert_eq!(
-        predict(Some(&before), &inputs(ui.effective())).rerun,
-        Vec::<&str>::new()
-    );
+    assert_eq!(plan(&inputs(ui.effective()), Some(&before)).ran, Vec::<&str>::new());
 
     // Fused: one pass for the whole chain.
     let mut f = inputs(Params::default());
-    f.variant = Variant::Fused;
+    f.fused = true;
     let mut g = f;
     g.params.paper_strength = 0.9;
-    assert_eq!(predict(Some(&f), &g).rerun, vec!["fused"]);
-    assert_eq!(predict(Some(&f), &g).reused, vec!["geometry"]);
+    assert_eq!(plan(&g, Some(&f)).ran, vec!["fused"]);
+    assert_eq!(plan(&g, Some(&f)).reused, vec!["geometry"]);
 }
 
 #[test]
@@ -205,7 +201,7 @@ fn every_key_has_a_tooltip_and_copies() {
     for key in ParamKey::ALL {
         assert!(key.tooltip().len() > 40, "{key:?}");
         let mut b = Params::default();
-        perturb(key, &mut b);
+        perturb(*key, &mut b);
         assert!(key.differs(&b, &Params::default()), "{key:?}");
         let mut c = b;
         key.copy(&Params::default(), &mut c);
