@@ -253,11 +253,10 @@ fn gpu_rendered(frame: GpuFrame) -> Rendered {
     for (name, buf) in &frame.passes {
         let stable: &'static str = match inkwash_math::registry::dump_name(name) {
             Some(stable) => stable,
-            // User passes (`GpuRenderer::add_pass`) have no stable dump name.
-            None if name == "custom" => continue,
+            None if inkwash_math::registry::UNDUMPED.contains(&name.as_str()) => continue,
             None => panic!(
                 "GPU frame image {name:?} has no dump name: declare it in inkwash_math::registry \
-                 (Pass::outputs or OTHER_OUTPUTS)"
+                 (Pass::outputs, OTHER_OUTPUTS or UNDUMPED)"
             ),
         };
         let img = match stable {

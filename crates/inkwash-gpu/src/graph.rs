@@ -465,13 +465,7 @@ impl FrameBuilder<'_> {
         let encode = passes::step_encoder(pass.name);
         let pipes = &mut *self.pipes;
         self.rec.pass(pass.name, |enc, ts| {
-            let t = Target {
-                view: &dst.view,
-                format: dst.format,
-                load,
-                scissor,
-                timestamps: ts,
-            };
+            let t = Target::of(&dst, load, scissor, ts);
             encode(enc, pipes, &bindings, t)
         })?;
         self.ran(pass.name);
@@ -612,30 +606,10 @@ impl FrameBuilder<'_> {
             // The split kernel: the wobble once per pixel into an exact f32 image and its
             // intensities (white outside the region, as the wobble pass), then fused.wgsl's
             // fs_after_wobble on them. Timed as "fused.wobble" and "fused".
-            let (src, inten) = self.split_wobble(src, split_format, bits_enabled)?;
-            let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
-            let pipes = &mut *self.pipes;
-            let entry = split_entry(bits_enabled);
-            self.rec.pass("fused", |enc, ts| {
-                let t = Target {
-                    view: &dst.view,
-                    format: dst.format,
-                    load,
-                    scissor,
-                    timestamps: ts,
-                };
-                let iv = inten.as_ref().map(|i| &i.view);
-                fused::encode(enc, pipes, entry, ubo, &src.view, pt, tt, nt, iv, t)
-            })?;
+            self.split_fused(src, &dst, load, split_format, bits_enabled, false)?;
         } else {
             self.rec.pass("fused", |enc, ts| {
-                let t = Target {
-                    view: &dst.view,
-                    format: dst.format,
-                    load,
-                    scissor,
-                    timestamps: ts,
-                };
+                let t = Target::of(&dst, load, scissor, ts);
                 fused::encode(enc, pipes, "fs_main", ubo, &src.view, pt, tt, nt, None, t)
             })?;
         }
@@ -658,42 +632,57 @@ impl FrameBuilder<'_> {
             return Ok(None);
         }
         let out = self.graph.output_image(self.device);
-        let paper_on = bits_enabled & passes::ENABLE_PAPER != 0;
-        let load = if self.full {
-            wgpu::LoadOp::Load
-        } else if paper_on {
-            let (_, blank) = self.blank_paper()?;
-            out.copy_from(self.rec.encoder(), &blank);
-            wgpu::LoadOp::Load
-        } else {
-            wgpu::LoadOp::Clear(WHITE)
-        };
+        let load = self.output_load(&out, bits_enabled & passes::ENABLE_PAPER != 0)?;
         let src = self.graph.image(input);
-        let scissor = self.region;
-        let ubo = self.post_ubo;
-        let (src, inten) = self.split_wobble(src, split_format, bits_enabled)?;
-        let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
-        let pipes = &mut *self.pipes;
-        let entry = split_entry(bits_enabled);
-        pipes.set_direct_output(true);
-        let r = self.rec.pass("fused", |enc, ts| {
-            let t = Target {
-                view: &out.view,
-                format: out.format,
-                load,
-                scissor,
-                timestamps: ts,
-            };
-            let iv = inten.as_ref().map(|i| &i.view);
-            fused::encode(enc, pipes, entry, ubo, &src.view, pt, tt, nt, iv, t)
-        });
-        pipes.set_direct_output(false);
-        r?;
+        self.split_fused(src, &out, load, split_format, bits_enabled, true)?;
         self.ran("fused");
         if let Some(o) = &mut self.graph.output {
             o.1 = None;
         }
         Ok(Some(out))
+    }
+
+    /// The split fused kernel, the one copy of it: the wobble once per pixel
+    /// ("fused.wobble", see [`Self::split_wobble`]), then `fused.wgsl`'s second pass on the
+    /// wobbled image and its intensities into `dst` ("fused"). With `direct` the pass applies
+    /// the output conversion's clamp itself (the `DIRECT_OUTPUT` override, for
+    /// [`Self::fused_to_output`]).
+    fn split_fused(
+        &mut self,
+        src: GpuImage,
+        dst: &GpuImage,
+        load: wgpu::LoadOp<wgpu::Color>,
+        split_format: wgpu::TextureFormat,
+        bits_enabled: u32,
+        direct: bool,
+    ) -> Result<(), GpuError> {
+        let (src, inten) = self.split_wobble(src, split_format, bits_enabled)?;
+        let (scissor, ubo) = (self.region, self.post_ubo);
+        let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
+        let pipes = &mut *self.pipes;
+        let entry = split_entry(bits_enabled);
+        pipes.set_direct_output(direct);
+        let r = self.rec.pass("fused", |enc, ts| {
+            let t = Target::of(dst, load, scissor, ts);
+            let iv = inten.as_ref().map(|i| &i.view);
+            fused::encode(enc, pipes, entry, ubo, &src.view, pt, tt, nt, iv, t)
+        });
+        pipes.set_direct_output(false);
+        r
+    }
+
+    /// How the 8-bit output starts outside the region: drawn everywhere (the region is the
+    /// whole image), the blank paper copied in when paper lighting ran, or white.
+    fn output_load(&mut self, out: &GpuImage, paper_lit: bool) -> Result<wgpu::LoadOp<wgpu::Color>, GpuError> {
+        Ok(if self.full {
+            wgpu::LoadOp::Load
+        } else if paper_lit {
+            let (_, blank) = self.blank_paper()?;
+            out.copy_from(self.rec.encoder(), &blank);
+            wgpu::LoadOp::Load
+        } else {
+            wgpu::LoadOp::Clear(WHITE)
+        })
     }
 
     /// How a paper-lit target starts outside the region: when the intermediates must be
@@ -779,26 +768,12 @@ impl FrameBuilder<'_> {
                 }
             }
         }
-        let load = if self.full {
-            wgpu::LoadOp::Load
-        } else if paper_ran {
-            let (_, blank) = self.blank_paper()?;
-            out.copy_from(self.rec.encoder(), &blank);
-            wgpu::LoadOp::Load
-        } else {
-            wgpu::LoadOp::Clear(WHITE)
-        };
+        let load = self.output_load(&out, paper_ran)?;
         let src = self.graph.image(input);
         let scissor = self.region;
         let pipes = &mut *self.pipes;
         self.rec.pass("output", |enc, ts| {
-            let t = Target {
-                view: &out.view,
-                format: out.format,
-                load,
-                scissor,
-                timestamps: ts,
-            };
+            let t = Target::of(&out, load, scissor, ts);
             copy::encode_output(enc, pipes, &src.view, t)
         })?;
         self.ran("output");

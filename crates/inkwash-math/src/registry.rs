@@ -166,6 +166,11 @@ pub const OTHER_STEPS: &[&str] = &["fused.wobble", "fused", "output", "blank_pap
 /// the `stylize` input and the fused chain's output.
 pub const OTHER_OUTPUTS: &[(&str, &str)] = &[("input", "input"), ("fused", "fused")];
 
+/// Images a GPU frame collects that `--dump-passes` does not write: the geometry's
+/// view-space positions (its G-buffer, read by the prop suite) and the user passes
+/// (`GpuRenderer::add_pass`), which have no stable name.
+pub const UNDUMPED: &[&str] = &["geometry.position", "custom"];
+
 /// The post passes ([`PASSES`] without the geometry pass), in order.
 pub fn post_passes() -> impl Iterator<Item = &'static Pass> {
     PASSES.iter().filter(|p| p.is_post())

@@ -28,22 +28,21 @@ impl std::fmt::Display for PassStatus {
 }
 
 /// The passes in display order.
-const ORDER: &[&str] = &[
-    "geometry",
-    "wobble",
-    "edge",
-    "pigment",
-    "paper",
-    "fused",
-    "blank_paper",
-    "output",
-];
+/// The HUD's rows after the registered passes: the fused chain, the blank paper and the
+/// 8-bit output (frame steps that are not passes of `inkwash_math::registry::PASSES`).
+const AFTER_PASSES: [&str; 3] = ["fused", "blank_paper", "output"];
 
+/// The HUD's row order: every pass of the registry, then [`AFTER_PASSES`].
+fn order() -> impl Iterator<Item = &'static str> {
+    inkwash_math::registry::PASSES
+        .iter()
+        .map(|p| p.name)
+        .chain(AFTER_PASSES)
+}
 /// One line per pass that took part in the frame: `(name, status)`.
 pub fn pass_lines(timings: &Timings, report: &FrameReport) -> Vec<(&'static str, PassStatus)> {
-    ORDER
-        .iter()
-        .filter_map(|&name| {
+    order()
+        .filter_map(|name| {
             let status = if report.skipped.contains(&name) {
                 PassStatus::Skipped
             } else if report.ran.contains(&name) {

@@ -194,18 +194,15 @@ mod tests {
     #[test]
     fn views_name_every_collected_buffer() {
         let names: Vec<_> = View::ALL.iter().filter_map(|v| v.buffer()).collect();
-        for n in [
-            "geometry",
-            "geometry.normal",
-            "geometry.position",
-            "geometry.depth",
-            "wobble",
-            "edge",
-            "pigment",
-            "paper",
-            "fused",
-        ] {
-            assert!(names.contains(&n), "{n}");
+        // Every image a registered pass writes (the object positions are raw coordinates,
+        // dumped as EXR but not viewed), the positions and the fused chain's output.
+        let collected = inkwash_math::registry::PASSES
+            .iter()
+            .flat_map(|p| p.outputs.iter().map(|o| o.0))
+            .filter(|n| *n != "geometry.object")
+            .chain(["geometry.position", "fused"]);
+        for n in collected {
+            assert!(names.contains(&n), "no debug view shows {n}");
         }
         assert!(View::Fused.exists_for(true) && !View::Fused.exists_for(false));
         assert!(View::Edge.exists_for(false) && !View::Edge.exists_for(true));

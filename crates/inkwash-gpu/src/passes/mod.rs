@@ -836,6 +836,24 @@ pub(crate) struct Target<'a> {
     pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
 
+impl<'a> Target<'a> {
+    /// The whole of `image` as the target, loaded with `load`, drawn inside `scissor`.
+    pub fn of(
+        image: &'a crate::resources::GpuImage,
+        load: wgpu::LoadOp<wgpu::Color>,
+        scissor: Option<Rect>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    ) -> Self {
+        Target {
+            view: &image.view,
+            format: image.format,
+            load,
+            scissor,
+            timestamps,
+        }
+    }
+}
+
 /// Records a full-screen post pass of `layout` (entry `fragment`) with `resources` bound in
 /// binding order.
 pub(crate) fn post_pass(
