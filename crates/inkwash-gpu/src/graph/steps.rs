@@ -1,0 +1,534 @@
+//! The frame graph's steps: the methods of [`FrameBuilder`] that record a frame — the
+//! generic post step, the fused chain (the one copy of the split kernel), the blank paper,
+//! the output, the geometry pass, user passes and the `stylize` input.
+
+use super::*;
+
+impl FrameBuilder<'_> {
+    fn skip(&mut self, name: &'static str) {
+        *self.graph.counters.skipped.entry(name).or_default() += 1;
+        self.report.skipped.push(name);
+    }
+
+    fn ran(&mut self, name: &'static str) {
+        *self.graph.counters.runs.entry(name).or_default() += 1;
+        self.report.ran.push(name);
+    }
+
+    fn reused(&mut self, name: &'static str) {
+        *self.graph.counters.reused.entry(name).or_default() += 1;
+        self.report.reused.push(name);
+    }
+
+    fn region_key(&self) -> u64 {
+        match self.region {
+            Some(r) => key_of(&r.map(u64::from)),
+            None => 0,
+        }
+    }
+
+    /// Load op of a pass whose result outside the region is white.
+    fn white_outside(&self) -> wgpu::LoadOp<wgpu::Color> {
+        if self.full {
+            wgpu::LoadOp::Load // every texel is drawn
+        } else {
+            wgpu::LoadOp::Clear(WHITE)
+        }
+    }
+
+    /// Looks up a cached result.
+    fn lookup(&mut self, slot: Slot, name: &'static str, key: u64) -> Option<Handle> {
+        if !self.reuse {
+            return None;
+        }
+        let h = self.graph.cached(slot, key)?;
+        self.reused(name);
+        Some(h)
+    }
+
+    /// Runs the declared post step `pass` on `inputs` (the handles of its declared
+    /// [`Pass::inputs`], in order): the identity skip (its first input's handle is its
+    /// output), the cache key from its declared [`Pass::reads`], the cached output, or the
+    /// pass recorded into its slot through its [`passes::step_encoder`]. Outside the painted
+    /// region the output is white for a pass that keeps white, and otherwise what
+    /// [`Self::paper_outside`] says.
+    pub fn post_step(&mut self, index: usize, pass: &'static Pass, inputs: &[Handle]) -> Result<Handle, GpuError> {
+        if self.skip_identity && (pass.is_identity)(&self.post) {
+            self.skip(pass.name);
+            return Ok(inputs[0]);
+        }
+        let slot = Slot::Post(index);
+        let key = self.step_key(pass, inputs);
+        if let Some(h) = self.lookup(slot, pass.name, key) {
+            return Ok(h);
+        }
+        let srcs: Vec<GpuImage> = inputs.iter().map(|h| self.graph.image(*h)).collect();
+        let dst = self.graph.slot_image(self.device, slot);
+        let load = if pass.keeps_white {
+            self.white_outside()
+        } else {
+            self.paper_outside(&dst)?
+        };
+        let object_img = match (self.object_space, self.graph.object.clone()) {
+            (true, Some(o)) => o,
+            _ => self.graph.placeholder_image(self.device),
+        };
+        let scissor = self.region;
+        let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
+        let bindings = passes::StepBindings {
+            inputs: &views,
+            params: self.post_ubo,
+            paper: &self.tex.paper.view,
+            turbulence: &self.tex.turbulence.view,
+            normals: &self.tex.normals.view,
+            object: pigment::ObjectBinding {
+                object_space: self.object_space,
+                position: &object_img.view,
+                frame: self.object_ubo,
+            },
+        };
+        let encode = passes::step_encoder(pass.name);
+        let pipes = &mut *self.pipes;
+        self.rec.pass(pass.name, |enc, ts| {
+            let t = Target::of(&dst, load, scissor, ts);
+            encode(enc, pipes, &bindings, t)
+        })?;
+        self.ran(pass.name);
+        Ok(self.graph.commit(slot, key))
+    }
+
+    /// The cache key of a post step: its name, its inputs' versions, the values of its
+    /// declared reads and the region (and, for a pass that does not keep white, whether the
+    /// intermediates are whole).
+    fn step_key(&self, pass: &Pass, inputs: &[Handle]) -> u64 {
+        let mut parts: Vec<u64> = pass.name.bytes().map(u64::from).collect();
+        parts.extend(inputs.iter().map(|h| h.version));
+        let frame = registry::FrameWords {
+            textures: self.tex.ids,
+            object: (self.object_space, self.object_key),
+            ..Default::default()
+        };
+        for read in pass.reads {
+            let known = registry::dependency_words(read, &self.params, &self.post, &frame, &mut parts);
+            debug_assert!(known, "{}: no value for {read}", pass.name);
+        }
+        parts.push(self.region_key());
+        if !pass.keeps_white {
+            // Its outside is the blank paper when the intermediates are whole, else left.
+            parts.push(u64::from(self.whole_intermediates));
+        }
+        key_of(&parts)
+    }
+
+    fn paper_key(&self) -> u64 {
+        let p = self.post;
+        key_of(&[
+            bits(p.paper_strength),
+            bits(p.paper_light[0]),
+            bits(p.paper_light[1]),
+            bits(p.paper_light[2]),
+            bits(p.texture_scale),
+            self.tex.ids[2],
+        ])
+    }
+
+    /// The effects the fused chain applies: those not at their identity, or all four
+    /// without `skip_identity`.
+    fn fused_bits(&self) -> u32 {
+        if self.skip_identity {
+            passes::enabled_bits(&self.post)
+        } else {
+            inkwash_math::registry::all_enabled_bits()
+        }
+    }
+
+    /// The split kernel's first pass ("fused.wobble"): the wobble once per pixel into an
+    /// exact image and its intensities (white outside the region, as the wobble pass). With
+    /// the wobble off, the input itself and no intensities (`fs_after_input` reads both).
+    fn split_wobble(
+        &mut self,
+        src: GpuImage,
+        format: wgpu::TextureFormat,
+        bits_enabled: u32,
+    ) -> Result<(GpuImage, Option<GpuImage>), GpuError> {
+        if bits_enabled & passes::ENABLE_WOBBLE == 0 {
+            return Ok((src, None));
+        }
+        let (wob, inten) = self.graph.split_images(self.device, format);
+        let (pipes, ubo, pt) = (&mut *self.pipes, self.post_ubo, &self.tex.paper.view);
+        let (full, scissor) = (self.full, self.region);
+        self.rec.pass("fused.wobble", |enc, ts| {
+            let c = (&wob.view, wob.format);
+            wobble::encode_with_intensity(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
+        })?;
+        Ok((wob, Some(inten)))
+    }
+
+    /// The fused post chain (wobble, edge, pigment, paper in one pass, with the same skips).
+    /// Skipped entirely when all four are the identity.
+    pub fn fused(&mut self, input: Handle) -> Result<Handle, GpuError> {
+        let p = self.post;
+        let bits_enabled = self.fused_bits();
+        if bits_enabled == 0 {
+            self.skip("fused");
+            return Ok(input);
+        }
+        let key = key_of(&[
+            input.version,
+            u64::from(bits_enabled),
+            bits(p.wobble),
+            u64::from(p.wobble_centred),
+            bits(p.edge_threshold),
+            bits(p.edge_density),
+            bits(p.turbulence_beta),
+            bits(p.dispersion_beta),
+            self.paper_key(),
+            self.tex.ids[0],
+            self.tex.ids[1],
+            self.region_key(),
+            u64::from(self.whole_intermediates),
+        ]);
+        if let Some(h) = self.lookup(Slot::Fused, "fused", key) {
+            return Ok(h);
+        }
+        let src = self.graph.image(input);
+        let dst = self.graph.slot_image(self.device, Slot::Fused);
+        let load = if bits_enabled & passes::ENABLE_PAPER != 0 {
+            self.paper_outside(&dst)?
+        } else {
+            self.white_outside()
+        };
+        let (scissor, ubo) = (self.region, self.post_ubo);
+        let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
+        let pipes = &mut *self.pipes;
+        if self.fused_compute {
+            // A compute pass has no load op: the outside of the region is cleared (white)
+            // or already holds what `paper_outside` put there.
+            if let wgpu::LoadOp::Clear(c) = load {
+                passes::clear(self.rec.encoder(), &dst.view, c);
+            }
+            let rect = scissor.unwrap_or([0, 0, 0, 0]);
+            self.queue.write_buffer(
+                self.region_ubo,
+                0,
+                bytemuck::bytes_of(&RegionUniforms {
+                    origin: [rect[0], rect[1]],
+                    end: [rect[2], rect[3]],
+                }),
+            );
+            let region_ubo = self.region_ubo;
+            self.rec.compute("fused", |enc, ts| {
+                let t = ComputeTarget {
+                    view: &dst.view,
+                    format: dst.format,
+                    rect,
+                    region_ubo,
+                    timestamps: ts,
+                };
+                fused::encode_compute(enc, pipes, ubo, &src.view, pt, tt, nt, t)
+            })?;
+        } else if let Some(split_format) = self.fused_split {
+            // The split kernel: the wobble once per pixel into an exact f32 image and its
+            // intensities (white outside the region, as the wobble pass), then fused.wgsl's
+            // fs_after_wobble on them. Timed as "fused.wobble" and "fused".
+            self.split_fused(src, &dst, load, split_format, bits_enabled, false)?;
+        } else {
+            self.rec.pass("fused", |enc, ts| {
+                let t = Target::of(&dst, load, scissor, ts);
+                fused::encode(enc, pipes, "fs_main", ubo, &src.view, pt, tt, nt, None, t)
+            })?;
+        }
+        self.ran("fused");
+        Ok(self.graph.commit(Slot::Fused, key))
+    }
+
+    /// The split fused kernel writing the final output directly (no fused intermediate, no
+    /// output pass): byte for byte what `fused` then `output` give (`finish_output` applies
+    /// the output conversion's clamp), for frames that neither collect intermediates nor
+    /// reuse outputs, with rgba8unorm or rgba32float intermediates (whose rounding is none,
+    /// or the output's own; see the renderer's `direct_output`). `None` when the chain is all identity (the
+    /// caller then runs the output pass on `input`).
+    pub fn fused_to_output(&mut self, input: Handle) -> Result<Option<GpuImage>, GpuError> {
+        let Some(split_format) = self.fused_split else {
+            return Ok(None);
+        };
+        let bits_enabled = self.fused_bits();
+        if bits_enabled == 0 {
+            return Ok(None);
+        }
+        let out = self.graph.output_image(self.device);
+        let load = self.output_load(&out, bits_enabled & passes::ENABLE_PAPER != 0)?;
+        let src = self.graph.image(input);
+        self.split_fused(src, &out, load, split_format, bits_enabled, true)?;
+        self.ran("fused");
+        if let Some(o) = &mut self.graph.output {
+            o.1 = None;
+        }
+        Ok(Some(out))
+    }
+
+    /// The split fused kernel, the one copy of it: the wobble once per pixel
+    /// ("fused.wobble", see [`Self::split_wobble`]), then `fused.wgsl`'s second pass on the
+    /// wobbled image and its intensities into `dst` ("fused"). With `direct` the pass applies
+    /// the output conversion's clamp itself (the `DIRECT_OUTPUT` override, for
+    /// [`Self::fused_to_output`]).
+    fn split_fused(
+        &mut self,
+        src: GpuImage,
+        dst: &GpuImage,
+        load: wgpu::LoadOp<wgpu::Color>,
+        split_format: wgpu::TextureFormat,
+        bits_enabled: u32,
+        direct: bool,
+    ) -> Result<(), GpuError> {
+        let (src, inten) = self.split_wobble(src, split_format, bits_enabled)?;
+        let (scissor, ubo) = (self.region, self.post_ubo);
+        let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
+        let pipes = &mut *self.pipes;
+        let entry = split_entry(bits_enabled);
+        pipes.set_direct_output(direct);
+        let r = self.rec.pass("fused", |enc, ts| {
+            let t = Target::of(dst, load, scissor, ts);
+            let iv = inten.as_ref().map(|i| &i.view);
+            fused::encode(enc, pipes, entry, ubo, &src.view, pt, tt, nt, iv, t)
+        });
+        pipes.set_direct_output(false);
+        r
+    }
+
+    /// How the 8-bit output starts outside the region: drawn everywhere (the region is the
+    /// whole image), the blank paper copied in when paper lighting ran, or white.
+    fn output_load(&mut self, out: &GpuImage, paper_lit: bool) -> Result<wgpu::LoadOp<wgpu::Color>, GpuError> {
+        Ok(if self.full {
+            wgpu::LoadOp::Load
+        } else if paper_lit {
+            let (_, blank) = self.blank_paper()?;
+            out.copy_from(self.rec.encoder(), &blank);
+            wgpu::LoadOp::Load
+        } else {
+            wgpu::LoadOp::Clear(WHITE)
+        })
+    }
+
+    /// How a paper-lit target starts outside the region: when the intermediates must be
+    /// whole, the blank paper is copied in (then `Load`); otherwise the outside is never
+    /// read (the output takes the blank paper instead) and is left as it is.
+    fn paper_outside(&mut self, dst: &GpuImage) -> Result<wgpu::LoadOp<wgpu::Color>, GpuError> {
+        if self.full {
+            return Ok(wgpu::LoadOp::Load);
+        }
+        if self.whole_intermediates {
+            let (blank, _) = self.blank_paper()?;
+            dst.copy_from(self.rec.encoder(), &blank);
+        }
+        Ok(wgpu::LoadOp::Load)
+    }
+
+    /// The blank paper: paper lighting of pure white over the whole image, in the
+    /// intermediate format and converted to rgba8. Rebuilt only when the paper parameters,
+    /// the normal map or the size change.
+    fn blank_paper(&mut self) -> Result<(GpuImage, GpuImage), GpuError> {
+        let key = key_of(&[self.paper_key(), u64::from(self.skip_identity)]);
+        if let Some((k, f, o)) = &self.graph.blank {
+            if *k == key {
+                return Ok((f.clone(), o.clone()));
+            }
+        }
+        let (w, h) = self.graph.size;
+        let format = self.graph.format;
+        let device = self.device;
+        let white = self
+            .graph
+            .white
+            .get_or_insert_with(|| GpuImage::target(device, "white", w, h, format))
+            .clone();
+        let (float, rgba8) = match self.graph.blank.take() {
+            Some((_, f, o)) => (f, o),
+            None => (
+                GpuImage::target(device, "blank paper", w, h, format),
+                GpuImage::target(device, "blank paper rgba8", w, h, wgpu::TextureFormat::Rgba8Unorm),
+            ),
+        };
+        let full = Some([0, 0, w, h]);
+        let ubo = self.post_ubo;
+        let normals = &self.tex.normals.view;
+        let pipes = &mut *self.pipes;
+        self.rec.pass("blank_paper", |enc, ts| {
+            // White everywhere (a clear), then paper lighting of it.
+            passes::clear(enc, &white.view, WHITE);
+            let t = Target {
+                view: &float.view,
+                format,
+                load: wgpu::LoadOp::Load,
+                scissor: full,
+                timestamps: ts,
+            };
+            paper::encode(enc, pipes, ubo, &white.view, normals, t)
+        })?;
+        self.rec.pass("blank_paper", |enc, ts| {
+            let t = Target {
+                view: &rgba8.view,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                load: wgpu::LoadOp::Load,
+                scissor: full,
+                timestamps: ts,
+            };
+            copy::encode_output(enc, pipes, &float.view, t)
+        })?;
+        self.ran("blank_paper");
+        self.graph.blank = Some((key, float.clone(), rgba8.clone()));
+        Ok((float, rgba8))
+    }
+
+    /// The final output: `clamp01_3` of `input` into the rgba8 output image, with the blank
+    /// paper (paper lit) or white (paper skipped) outside the region.
+    pub fn output(&mut self, input: Handle, paper_ran: bool) -> Result<GpuImage, GpuError> {
+        let key = key_of(&[input.version, u64::from(paper_ran), self.region_key(), self.paper_key()]);
+        let out = self.graph.output_image(self.device);
+        if self.reuse {
+            if let Some((_, Some(k))) = &self.graph.output {
+                if *k == key {
+                    self.reused("output");
+                    return Ok(out);
+                }
+            }
+        }
+        let load = self.output_load(&out, paper_ran)?;
+        let src = self.graph.image(input);
+        let scissor = self.region;
+        let pipes = &mut *self.pipes;
+        self.rec.pass("output", |enc, ts| {
+            let t = Target::of(&out, load, scissor, ts);
+            copy::encode_output(enc, pipes, &src.view, t)
+        })?;
+        self.ran("output");
+        if let Some(o) = &mut self.graph.output {
+            o.1 = Some(key);
+        }
+        Ok(out)
+    }
+}
+
+impl FrameBuilder<'_> {
+    /// The geometry pass: `mesh` rasterised and shaded into the geometry slot (and the
+    /// G-buffer when `gbuffer`, the object positions when `object`). `key` covers everything
+    /// it reads (mesh, camera, shading parameters, culling).
+    pub fn geometry(
+        &mut self,
+        mesh: &crate::passes::geometry::GpuMesh,
+        key: u64,
+        cull_back_faces: bool,
+        gbuffer: bool,
+        object: bool,
+    ) -> Result<Handle, GpuError> {
+        let key = key_of(&[key, u64::from(gbuffer), u64::from(object)]);
+        if let Some(h) = self.lookup(Slot::Geometry, "geometry", key) {
+            return Ok(h);
+        }
+        let color = self.graph.slot_image(self.device, Slot::Geometry);
+        let gb = gbuffer.then(|| self.graph.gbuffer_images(self.device));
+        let ob = object.then(|| self.graph.object_image(self.device));
+        let depth = self.graph.depth_image(self.device);
+        let geo_ubo = self.geo_ubo;
+        let pipes = &mut *self.pipes;
+        self.rec.pass("geometry", |enc, ts| {
+            let t = passes::geometry::GeometryTargets {
+                color: &color.view,
+                color_format: color.format,
+                gbuffer: gb.as_ref().map(|(n, p)| (&n.view, &p.view)),
+                object: ob.as_ref().map(|o| &o.view),
+                depth: &depth.view,
+                timestamps: ts,
+            };
+            passes::geometry::encode(enc, pipes, geo_ubo, mesh, cull_back_faces, t)
+        })?;
+        self.ran("geometry");
+        Ok(self.graph.commit(Slot::Geometry, key))
+    }
+
+    /// The `i`-th user pass on `input` (see [`crate::custom`]): full screen, into the
+    /// alternating custom slots. Reused when its input and shader are unchanged.
+    pub fn custom(&mut self, input: Handle, pass: &crate::CustomPass, i: usize) -> Result<Handle, GpuError> {
+        let slot = if i.is_multiple_of(2) {
+            Slot::Custom0
+        } else {
+            Slot::Custom1
+        };
+        let key = key_of(&[input.version, pass.id, i as u64, 0xc057]);
+        if let Some(h) = self.lookup(slot, "custom", key) {
+            return Ok(h);
+        }
+        let src = self.graph.image(input);
+        let dst = self.graph.slot_image(self.device, slot);
+        let bg = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(&pass.name),
+            layout: &pass.layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&src.view),
+            }],
+        });
+        let full = Some([0, 0, dst.width, dst.height]);
+        self.rec.pass("custom", |enc, ts| {
+            passes::encode_fullscreen(
+                enc,
+                &pass.name,
+                &pass.pipeline,
+                &bg,
+                &dst.view,
+                wgpu::LoadOp::Load,
+                full,
+                ts,
+            );
+            Ok(())
+        })?;
+        self.ran("custom");
+        Ok(self.graph.commit(slot, key))
+    }
+
+    /// True when `h` is the `stylize` input (not a geometry pass output).
+    pub fn is_input(&self, h: Handle) -> bool {
+        h.slot == Slot::Input
+    }
+
+    /// The `stylize` input: `img` written bit-exactly into the `Rgba32Float` input slot
+    /// (`id` is its content fingerprint). Not a pass: an upload.
+    pub fn input(&mut self, queue: &wgpu::Queue, img: &inkwash_math::image::Image<[f32; 3]>, id: u64) -> Handle {
+        let key = key_of(&[id, 0x1a9u64]);
+        if let Some(h) = self.graph.cached(Slot::Input, key) {
+            return h;
+        }
+        let dst = self.graph.slot_image(self.device, Slot::Input);
+        dst.write_rgb32(queue, img);
+        self.graph.commit(Slot::Input, key)
+    }
+
+    /// The multipass post chain: every post pass of the registry in order, each on the
+    /// outputs of its declared inputs (wobble → edge of the wobbled image → pigment, with the
+    /// wobbled image for the white test → paper), as `reference::post_process`.
+    pub fn multipass(&mut self, input: Handle) -> Result<PostHandles, GpuError> {
+        let mut outputs: Vec<(&'static str, Handle)> = vec![(registry::GEOMETRY.name, input)];
+        let mut lights_outside = false;
+        for (index, pass) in registry::PASSES.iter().enumerate().filter(|(_, p)| p.is_post()) {
+            let inputs: Vec<Handle> = pass
+                .inputs
+                .iter()
+                .map(|name| {
+                    outputs
+                        .iter()
+                        .find(|(n, _)| n == name)
+                        .expect("registry: inputs are earlier passes")
+                        .1
+                })
+                .collect();
+            let out = self.post_step(index, pass, &inputs)?;
+            lights_outside |= !pass.keeps_white && out != inputs[0];
+            outputs.push((pass.name, out));
+        }
+        outputs.remove(0);
+        Ok(PostHandles {
+            outputs,
+            paper_ran: lights_outside,
+        })
+    }
+}

@@ -1,0 +1,113 @@
+//! Building a [`GpuRenderer`]: the device checks, the pipelines warmed up front, the frame
+//! graph and the uniform buffers.
+
+use super::*;
+
+impl GpuRenderer {
+    pub(super) fn build(
+        ctx: &GpuContext,
+        opts: RenderOptions,
+        shader_dir: Option<std::path::PathBuf>,
+    ) -> Result<Self, GpuError> {
+        let fmt = opts.intermediate_format;
+        let unsupported = |what: String| GpuError::Unsupported {
+            adapter: ctx.adapter_report().name.clone(),
+            what,
+        };
+        if !ctx.supports_format(fmt) {
+            return Err(unsupported(format!(
+                "{} render targets (try --intermediate-format rgba16float)",
+                fmt.name()
+            )));
+        }
+        let gbuffer = opts.collect_passes && gbuffer_supported(ctx, fmt, 0);
+        let gbuffer_object = gbuffer && gbuffer_supported(ctx, fmt, 16);
+        let fused_compute = opts.fused_kernel == FusedKernel::Compute && compute_supported(ctx, fmt);
+        let fused_split =
+            opts.fused_kernel == FusedKernel::Split || (opts.fused_kernel == FusedKernel::Compute && !fused_compute);
+        let split_format = if ctx.supports_format(IntermediateFormat::Rgba32Float) {
+            IntermediateFormat::Rgba32Float
+        } else {
+            fmt
+        };
+        let ubo = |label: &str, size: usize| {
+            ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: &vec![0u8; size],
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            })
+        };
+        let mut r = GpuRenderer {
+            ctx: ctx.clone(),
+            opts,
+            pipes: Pipelines::new(ctx, shader_dir),
+            graph: FrameGraph::new(fmt.wgpu(), fused_compute),
+            rec: Recorder::new(ctx, ctx.has_timestamps()),
+            textures: TextureCache::default(),
+            procedural: ProceduralCache::default(),
+            mesh: None,
+            mesh_memos: Default::default(),
+            input_memo: FingerprintMemo::default(),
+            geo_ubo: ubo("geometry uniforms", std::mem::size_of::<geometry::GeometryUniforms>()),
+            post_ubo: ubo("post uniforms", std::mem::size_of::<passes::PostUniforms>()),
+            object_ubo: ubo("object uniforms", std::mem::size_of::<pigment::ObjectUniforms>()),
+            region_ubo: ubo("region uniforms", std::mem::size_of::<passes::RegionUniforms>()),
+            fused_compute,
+            fused_split: fused_split.then_some(split_format),
+            timings: TimingAccumulator::default(),
+            mesh_uploads: 0,
+            scratch: None,
+            gbuffer,
+            gbuffer_object,
+            custom: Vec::new(),
+        };
+        r.pipes.set_edge_four(opts.edge_neighbours == EdgeNeighbours::Four);
+        r.warm_pipelines()?;
+        Ok(r)
+    }
+
+    /// Creates the pipelines the options use, so shader errors surface here and the first
+    /// frame is not slowed by compilation.
+    fn warm_pipelines(&mut self) -> Result<(), GpuError> {
+        let f = self.opts.intermediate_format.wgpu();
+        let g = geometry::GBUFFER_FORMAT;
+        let geo_targets: &[wgpu::TextureFormat] = if self.gbuffer { &[f, g, g] } else { &[f] };
+        let geo_entry = if self.gbuffer { "fs_main" } else { "fs_color" };
+        self.pipes
+            .pipeline(&geometry::LAYOUT, geo_entry, geo_targets, true, true)?;
+        // The default texture scale (1) first; other scales compile on first use.
+        self.pipes.set_texture_scale(1.0);
+        let post: &[&passes::PassLayout] = match self.opts.variant {
+            Variant::Multipass => &[&wobble::LAYOUT, &edge::LAYOUT, &pigment::LAYOUT, &paper::LAYOUT],
+            Variant::Fused if self.fused_compute => &[&paper::LAYOUT],
+            Variant::Fused => &[&fused::LAYOUT, &paper::LAYOUT],
+        };
+        for l in post {
+            self.pipes.pipeline(l, "fs_main", &[f], false, false)?;
+        }
+        if let (Variant::Fused, Some(sf)) = (self.opts.variant, self.fused_split) {
+            let targets = [sf.wgpu(), wgpu::TextureFormat::Rgba8Unorm];
+            self.pipes
+                .pipeline(&wobble::LAYOUT, "fs_with_intensity", &targets, false, false)?;
+            let direct = self.direct_output();
+            let target = if direct { wgpu::TextureFormat::Rgba8Unorm } else { f };
+            self.pipes.set_direct_output(direct);
+            let r = self
+                .pipes
+                .pipeline(&fused::LAYOUT, "fs_after_wobble", &[target], false, false);
+            self.pipes.set_direct_output(false);
+            r?;
+        }
+        if self.opts.variant == Variant::Fused && self.fused_compute {
+            self.pipes.compute_pipeline(&fused::COMPUTE_LAYOUT, f)?;
+        }
+        self.pipes.pipeline(
+            &copy::LAYOUT,
+            "fs_output",
+            &[wgpu::TextureFormat::Rgba8Unorm],
+            false,
+            false,
+        )?;
+        Ok(())
+    }
+}
