@@ -75,35 +75,89 @@ fn bytes_per_texel(format: wgpu::TextureFormat) -> u32 {
 /// Records a copy of the whole of `image` into a new mappable buffer, rows padded to
 /// `COPY_BYTES_PER_ROW_ALIGNMENT`.
 pub(crate) fn copy_to_buffer(device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, image: &GpuImage) -> Pending {
-    let unpadded_row = image.width * bytes_per_texel(image.format);
+    copy_texture_to_buffer(device, encoder, &image.texture)
+}
+
+/// [`copy_to_buffer`] of any 2D texture (its whole first mip level and layer).
+fn copy_texture_to_buffer(
+    device: &wgpu::Device,
+    encoder: &mut wgpu::CommandEncoder,
+    texture: &wgpu::Texture,
+) -> Pending {
+    let (width, height, format) = (texture.width(), texture.height(), texture.format());
+    let unpadded_row = width * bytes_per_texel(format);
     let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let padded_row = unpadded_row.div_ceil(align) * align;
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
-        size: u64::from(padded_row) * u64::from(image.height),
+        size: u64::from(padded_row) * u64::from(height),
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
     encoder.copy_texture_to_buffer(
-        image.texture.as_image_copy(),
+        texture.as_image_copy(),
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
             layout: wgpu::TexelCopyBufferLayout {
                 offset: 0,
                 bytes_per_row: Some(padded_row),
-                rows_per_image: Some(image.height),
+                rows_per_image: Some(height),
             },
         },
-        image.size(),
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
     );
     Pending {
         buffer,
-        width: image.width,
-        height: image.height,
+        width,
+        height,
         padded_row,
         unpadded_row,
-        format: image.format,
+        format,
     }
+}
+
+/// Reads an 8-bit colour texture back as an opaque RGBA image: `Rgba8Unorm[Srgb]` as stored,
+/// `Bgra8Unorm[Srgb]` (the usual swapchain formats) with red and blue swapped; alpha is set to
+/// 255. The bytes are the stored ones (no sRGB decoding). Records, submits and waits.
+///
+/// For what is not a pass output, such as the viewer's whole-window capture; pass outputs come
+/// back through [`crate::GpuFrame`].
+///
+/// # Errors
+/// [`GpuError::InvalidInput`] for another format; [`GpuError::Device`] if the copy cannot be
+/// mapped.
+pub fn read_rgba8_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<image::RgbaImage, GpuError> {
+    use wgpu::TextureFormat as T;
+    let bgra = match texture.format() {
+        T::Rgba8Unorm | T::Rgba8UnormSrgb => false,
+        T::Bgra8Unorm | T::Bgra8UnormSrgb => true,
+        other => {
+            return Err(GpuError::InvalidInput(format!(
+                "read_rgba8_texture reads 8-bit RGBA or BGRA textures, not {other:?}"
+            )))
+        }
+    };
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("readback"),
+    });
+    let pending = copy_texture_to_buffer(device, &mut encoder, texture);
+    queue.submit([encoder.finish()]);
+    let mut bytes = map_all(device, &[&pending])?.remove(0);
+    for px in bytes.chunks_exact_mut(4) {
+        if bgra {
+            px.swap(0, 2);
+        }
+        px[3] = 255;
+    }
+    Ok(rgba8_image(pending.width, pending.height, bytes))
 }
 
 /// Maps every buffer (after the copies were submitted), waits once, and returns each
