@@ -19,38 +19,96 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomic_with(path, |w| std::io::Write::write_all(w, bytes).map_err(|e| e.to_string()))
 }
 
+/// A file being written atomically: a temporary file beside its target (registered with
+/// [`crate::interrupt`], so Ctrl-C removes it), synced and renamed over the target by
+/// [`AtomicFile::commit`], removed by [`AtomicFile::abandon`]. Until the commit the target is
+/// untouched. The one atomic write: [`write_atomic`], [`write_png_atomic`] and the streamed
+/// animations ([`crate::animate`]) all go through it.
+#[derive(Debug)]
+pub struct AtomicFile {
+    path: PathBuf,
+    tmp: PathBuf,
+}
+
+impl AtomicFile {
+    /// Creates the temporary file for `path` and a buffered writer to it.
+    ///
+    /// # Errors
+    /// `cannot write PATH: …` if `path` has no file name or the temporary cannot be created.
+    pub fn create(path: &Path) -> Result<(AtomicFile, std::io::BufWriter<std::fs::File>)> {
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let name = path
+            .file_name()
+            .with_context(|| format!("cannot write {}: not a file path", path.display()))?;
+        let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
+        crate::interrupt::register_temp(&tmp);
+        let file = AtomicFile {
+            path: path.to_path_buf(),
+            tmp,
+        };
+        match std::fs::File::create(&file.tmp) {
+            Ok(f) => Ok((file, std::io::BufWriter::new(f))),
+            Err(e) => {
+                let err = file.error(&e);
+                file.abandon();
+                Err(err)
+            }
+        }
+    }
+
+    /// The target path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// `cannot write PATH: e`, naming the target (never the temporary).
+    pub fn error(&self, e: &dyn std::fmt::Display) -> anyhow::Error {
+        anyhow::anyhow!("cannot write {}: {e}", self.path.display())
+    }
+
+    /// Syncs the (fully written and closed) temporary to disk and renames it over the target;
+    /// on failure removes it and leaves the target untouched.
+    ///
+    /// # Errors
+    /// `cannot write PATH: …` if the sync or the rename fails.
+    pub fn commit(self) -> Result<()> {
+        let result = std::fs::File::open(&self.tmp)
+            .and_then(|f| f.sync_all())
+            .and_then(|()| std::fs::rename(&self.tmp, &self.path))
+            .map_err(|e| self.error(&e));
+        if result.is_err() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+        crate::interrupt::unregister_temp(&self.tmp);
+        result
+    }
+
+    /// Removes the temporary; the target is untouched.
+    pub fn abandon(self) {
+        let _ = std::fs::remove_file(&self.tmp);
+        crate::interrupt::unregister_temp(&self.tmp);
+    }
+}
+
 /// Writes `path` atomically: `write` fills a temporary file beside it, which is synced and
 /// renamed over `path` only on success; on failure it is removed and `path` is untouched.
 fn write_atomic_with(
     path: &Path,
     write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::result::Result<(), String>,
 ) -> Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .with_context(|| format!("cannot write {}: not a file path", path.display()))?;
-    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
-    crate::interrupt::register_temp(&tmp);
-    let result = (|| -> Result<()> {
-        let file = std::fs::File::create(&tmp).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
-        let mut w = std::io::BufWriter::new(file);
-        write(&mut w).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
-        let file = w
-            .into_inner()
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e.error()))?;
-        file.sync_all()
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
-        std::fs::rename(&tmp, path).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let (file, mut w) = AtomicFile::create(path)?;
+    let written = write(&mut w).and_then(|()| w.into_inner().map(drop).map_err(|e| e.error().to_string()));
+    match written {
+        Ok(()) => file.commit(),
+        Err(e) => {
+            let err = file.error(&e);
+            file.abandon();
+            Err(err)
+        }
     }
-    crate::interrupt::unregister_temp(&tmp);
-    result
 }
 
 /// An intermediate buffer, in float, as the pipeline produced it.
