@@ -70,14 +70,35 @@ impl AtomicFile {
     }
 
     /// Syncs the (fully written and closed) temporary to disk and renames it over the target;
-    /// on failure removes it and leaves the target untouched.
+    /// on failure removes it and leaves the target untouched. For writers that consume their
+    /// file (the animation encoders); one that can hand the file back uses
+    /// [`AtomicFile::commit_file`].
     ///
     /// # Errors
     /// `cannot write PATH: …` if the sync or the rename fails.
     pub fn commit(self) -> Result<()> {
-        let result = std::fs::File::open(&self.tmp)
-            .and_then(|f| f.sync_all())
-            .and_then(|()| std::fs::rename(&self.tmp, &self.path))
+        match std::fs::File::open(&self.tmp) {
+            Ok(file) => self.commit_file(file),
+            Err(e) => {
+                let err = self.error(&e);
+                self.abandon();
+                Err(err)
+            }
+        }
+    }
+
+    /// [`AtomicFile::commit`] with the temporary's own (flushed) file handle, synced without
+    /// opening it again.
+    ///
+    /// # Errors
+    /// `cannot write PATH: …` if the sync or the rename fails.
+    pub fn commit_file(self, file: std::fs::File) -> Result<()> {
+        let result = file
+            .sync_all()
+            .and_then(|()| {
+                drop(file);
+                std::fs::rename(&self.tmp, &self.path)
+            })
             .map_err(|e| self.error(&e));
         if result.is_err() {
             let _ = std::fs::remove_file(&self.tmp);
@@ -100,9 +121,9 @@ fn write_atomic_with(
     write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::result::Result<(), String>,
 ) -> Result<()> {
     let (file, mut w) = AtomicFile::create(path)?;
-    let written = write(&mut w).and_then(|()| w.into_inner().map(drop).map_err(|e| e.error().to_string()));
+    let written = write(&mut w).and_then(|()| w.into_inner().map_err(|e| e.error().to_string()));
     match written {
-        Ok(()) => file.commit(),
+        Ok(handle) => file.commit_file(handle),
         Err(e) => {
             let err = file.error(&e);
             file.abandon();

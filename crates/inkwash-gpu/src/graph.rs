@@ -148,11 +148,6 @@ pub(crate) fn key_of(parts: &[u64]) -> u64 {
     h.finish()
 }
 
-/// The bits of an f32, for keys.
-pub(crate) fn bits(x: f32) -> u64 {
-    u64::from(x.to_bits())
-}
-
 impl FrameGraph {
     pub fn new(format: wgpu::TextureFormat, storage: bool) -> Self {
         FrameGraph {

@@ -103,15 +103,7 @@ impl FrameBuilder<'_> {
     fn step_key(&self, pass: &Pass, inputs: &[Handle]) -> u64 {
         let mut parts: Vec<u64> = pass.name.bytes().map(u64::from).collect();
         parts.extend(inputs.iter().map(|h| h.version));
-        let frame = registry::FrameWords {
-            textures: self.tex.ids,
-            object: (self.object_space, self.object_key),
-            ..Default::default()
-        };
-        for read in pass.reads {
-            let known = registry::dependency_words(read, &self.params, &self.post, &frame, &mut parts);
-            debug_assert!(known, "{}: no value for {read}", pass.name);
-        }
+        self.read_words(pass, &mut parts);
         parts.push(self.region_key());
         if !pass.keeps_white {
             // Its outside is the blank paper when the intermediates are whole, else left.
@@ -120,16 +112,25 @@ impl FrameBuilder<'_> {
         key_of(&parts)
     }
 
+    /// Appends the words of `pass`'s declared reads ([`registry::dependency_words`]).
+    fn read_words(&self, pass: &Pass, parts: &mut Vec<u64>) {
+        let frame = registry::FrameWords {
+            textures: self.tex.ids,
+            object: (self.object_space, self.object_key),
+            ..Default::default()
+        };
+        for read in pass.reads {
+            let known = registry::dependency_words(read, &self.params, &self.post, &frame, parts);
+            debug_assert!(known, "{}: no value for {read}", pass.name);
+        }
+    }
+
+    /// The key of what paper lighting reads (its declared reads), for the blank paper and
+    /// the output.
     fn paper_key(&self) -> u64 {
-        let p = self.post;
-        key_of(&[
-            bits(p.paper_strength),
-            bits(p.paper_light[0]),
-            bits(p.paper_light[1]),
-            bits(p.paper_light[2]),
-            bits(p.texture_scale),
-            self.tex.ids[2],
-        ])
+        let mut parts = Vec::new();
+        self.read_words(&registry::PAPER, &mut parts);
+        key_of(&parts)
     }
 
     /// The effects the fused chain applies: those not at their identity, or all four
@@ -167,27 +168,18 @@ impl FrameBuilder<'_> {
     /// The fused post chain (wobble, edge, pigment, paper in one pass, with the same skips).
     /// Skipped entirely when all four are the identity.
     pub fn fused(&mut self, input: Handle) -> Result<Handle, GpuError> {
-        let p = self.post;
         let bits_enabled = self.fused_bits();
         if bits_enabled == 0 {
             self.skip("fused");
             return Ok(input);
         }
-        let key = key_of(&[
-            input.version,
-            u64::from(bits_enabled),
-            bits(p.wobble),
-            u64::from(p.wobble_centred),
-            bits(p.edge_threshold),
-            bits(p.edge_density),
-            bits(p.turbulence_beta),
-            bits(p.dispersion_beta),
-            self.paper_key(),
-            self.tex.ids[0],
-            self.tex.ids[1],
-            self.region_key(),
-            u64::from(self.whole_intermediates),
-        ]);
+        // The fused chain reads what every post pass declares.
+        let mut parts = vec![input.version, u64::from(bits_enabled)];
+        for pass in registry::post_passes() {
+            self.read_words(pass, &mut parts);
+        }
+        parts.extend([self.region_key(), u64::from(self.whole_intermediates)]);
+        let key = key_of(&parts);
         if let Some(h) = self.lookup(Slot::Fused, "fused", key) {
             return Ok(h);
         }
