@@ -12,11 +12,13 @@ fn shader_dir() -> std::path::PathBuf {
 #[test]
 fn every_shader_on_disk_validates_with_requested_capabilities() {
     let dir = shader_dir();
-    let mut modules: Vec<String> = std::fs::read_dir(&dir)
+    let files: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| n.ends_with(".wgsl") && n != "common.wgsl" && !n.ends_with(".lib.wgsl"))
+        .filter(|n| n.ends_with(".wgsl") && n != "common.wgsl")
         .collect();
+    // The included-only files validate on their own too (each includes what it uses).
+    let (libs, mut modules): (Vec<String>, Vec<String>) = files.into_iter().partition(|n| n.ends_with(".lib.wgsl"));
     modules.sort();
     let mut expected: Vec<String> = MODULE_FILES.iter().map(|s| s.to_string()).collect();
     expected.sort();
@@ -31,12 +33,6 @@ fn every_shader_on_disk_validates_with_requested_capabilities() {
     if let Ok(ctx) = inkwash_gpu::GpuContext::new() {
         caps.push(("device", naga_capabilities(ctx.device.features())));
     }
-    // The included-only files validate on their own too (each includes what it uses).
-    let libs: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| n.ends_with(".lib.wgsl"))
-        .collect();
     assert!(!libs.is_empty(), "shaders/*.lib.wgsl");
     for (what, caps) in caps {
         for m in modules.iter().chain(&libs) {
