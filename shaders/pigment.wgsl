@@ -12,7 +12,7 @@
 // The edge pass's output.
 @group(0) @binding(1) var input: texture_2d<f32>;
 // The wobble pass's output (for the pure-white test).
-@group(0) @binding(2) var wobbled: texture_2d<f32>;
+@group(0) @binding(2) var wobble_out: texture_2d<f32>;
 // Grey Perlin turbulence (Rgba8Unorm, the grey in every colour channel), repeat addressing.
 @group(0) @binding(3) var turbulence_tex: texture_2d<f32>;
 // Grey paper grain (Rgba8Unorm, the grey in every colour channel), repeat addressing.
@@ -129,7 +129,7 @@ fn pigment_object_pixel(c: vec3<f32>, wobbled: vec3<f32>, object: vec4<f32>, p: 
 fn fs_object(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let pix = fragment_pixel(position);
     let c = textureLoad(input, pix, 0).rgb;
-    let w = textureLoad(wobbled, pix, 0).rgb;
+    let w = textureLoad(wobble_out, pix, 0).rgb;
     let object = textureLoad(object_tex, pix, 0);
     return vec4<f32>(pigment_object_pixel(c, w, object, params, object_frame), 1.0);
 }
@@ -138,6 +138,6 @@ fn fs_object(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
 fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let pix = fragment_pixel(position);
     let c = textureLoad(input, pix, 0).rgb;
-    let w = textureLoad(wobbled, pix, 0).rgb;
+    let w = textureLoad(wobble_out, pix, 0).rgb;
     return vec4<f32>(pigment_pixel(c, w, turbulence_tex, paper_tex, pix, params), 1.0);
 }

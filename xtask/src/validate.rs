@@ -346,11 +346,19 @@ fn declared_compute(l: &ComputeLayout) -> Declared {
     }
 }
 
-/// Every layout the Rust side creates.
+/// Every layout the Rust side creates; render layouts of one file with the same bindings
+/// (a post pass and the split fused kernel's first pass, both `wobble.wgsl`) are one, with
+/// the entries of both.
 fn declared_layouts() -> Vec<Declared> {
-    LAYOUTS
-        .iter()
-        .map(declared_render)
+    let mut render: Vec<Declared> = Vec::new();
+    for d in LAYOUTS.iter().map(declared_render) {
+        match render.iter_mut().find(|r| r.file == d.file && r.bindings == d.bindings) {
+            Some(r) => r.entries.extend(d.entries),
+            None => render.push(d),
+        }
+    }
+    render
+        .into_iter()
         .chain(COMPUTE_LAYOUTS.iter().map(declared_compute))
         .collect()
 }

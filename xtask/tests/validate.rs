@@ -45,7 +45,7 @@ fn shaders_validate_and_match_the_rust_layouts() {
             "{m} not validated: {names:?}"
         );
     }
-    for l in inkwash_gpu::passes::LAYOUTS {
+    for l in inkwash_gpu::passes::LAYOUTS.iter() {
         assert!(
             names
                 .iter()

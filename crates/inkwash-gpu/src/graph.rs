@@ -20,9 +20,7 @@
 //!    ran, was skipped and was reused.
 
 use crate::error::GpuError;
-use crate::passes::{
-    self, copy, fused, paper, pigment, wobble, ComputeTarget, Pipelines, Rect, RegionUniforms, Target, WHITE,
-};
+use crate::passes::{self, copy, fused, pigment, ComputeTarget, Pipelines, Rect, RegionUniforms, Target, WHITE};
 use crate::resources::{GpuImage, GpuTextures};
 use crate::timing::Recorder;
 use inkwash_math::post::PostParams;

@@ -4,7 +4,7 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::format::{EdgeNeighbours, FusedKernel, IntermediateFormat, Variant};
 use crate::graph::{key_of, painted_region, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle};
-use crate::passes::{self, copy, edge, fused, geometry, paper, pigment, wobble, Pipelines, Target};
+use crate::passes::{self, copy, fused, geometry, pigment, Pipelines, Target};
 use crate::readback::{self, PassBuffer, Pending};
 use crate::resources::{FingerprintMemo, GpuImage, ProceduralCache, TextureCache};
 use crate::timing::{Recorder, TimingAccumulator, Timings};

@@ -33,6 +33,14 @@ pub struct Pass {
     /// Its input images, by the name of the pass that writes them. A skipped pass's output
     /// is its first input's.
     pub inputs: &'static [&'static str],
+    /// What its shader binds after its input images, in binding order: the effect textures
+    /// `paper`, `turbulence` and `normals` (WGSL `<name>_tex`) and `object`, the geometry's
+    /// object positions and the object-space noise frame (`object_tex`, `object_frame`; the
+    /// entry `fs_object` is then used in object space). The GPU crate derives the pass's
+    /// bind group layout and its encoder from [`Pass::inputs`] and these: binding 0 is the
+    /// post uniforms `params`, binding 1 the first input `input`, then one
+    /// `<pass>_out` per further input.
+    pub binds: &'static [&'static str],
     /// The images it writes: `(GPU frame name, dump name)`, the dump name being the stable
     /// file name of `--dump-passes`.
     pub outputs: &'static [(&'static str, &'static str)],
@@ -77,6 +85,7 @@ pub const GEOMETRY: Pass = Pass {
         "pigment_space",
     ],
     inputs: &[],
+    binds: &[],
     outputs: &[
         ("geometry", "geometry_color"),
         ("geometry.normal", "normals"),
@@ -94,6 +103,7 @@ pub const WOBBLE: Pass = Pass {
     enable_bit: 1,
     reads: &["wobble", "wobble_centred", "texture_scale", "textures"],
     inputs: &["geometry"],
+    binds: &["paper"],
     outputs: &[("wobble", "wobble")],
     is_identity: PostParams::wobble_is_identity,
     keeps_white: true,
@@ -106,6 +116,7 @@ pub const EDGE: Pass = Pass {
     enable_bit: 2,
     reads: &["edge_threshold", "edge_density"],
     inputs: &["wobble"],
+    binds: &[],
     outputs: &[("edge", "edge")],
     is_identity: PostParams::edge_is_identity,
     keeps_white: true,
@@ -126,6 +137,7 @@ pub const PIGMENT: Pass = Pass {
     ],
     // The edge output, and the wobbled image for the paper-white test.
     inputs: &["edge", "wobble"],
+    binds: &["turbulence", "paper", "object"],
     outputs: &[("pigment", "pigment")],
     is_identity: PostParams::pigment_is_identity,
     keeps_white: true,
@@ -138,6 +150,7 @@ pub const PAPER: Pass = Pass {
     enable_bit: 8,
     reads: &["paper_strength", "paper_light", "texture_scale", "textures"],
     inputs: &["pigment"],
+    binds: &["normals"],
     outputs: &[("paper", "paper")],
     is_identity: PostParams::paper_is_identity,
     keeps_white: false,

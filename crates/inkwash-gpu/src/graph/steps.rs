@@ -4,6 +4,28 @@
 
 use super::*;
 
+impl<'a> FrameBuilder<'a> {
+    /// What a post step binds, with `inputs` as its input images.
+    fn bindings<'b>(&self, inputs: &'b [&'b wgpu::TextureView], object: &'b GpuImage) -> passes::post::StepBindings<'b>
+    where
+        'a: 'b,
+    {
+        let tex: &'a GpuTextures = self.tex;
+        passes::post::StepBindings {
+            inputs,
+            params: self.post_ubo,
+            paper: &tex.paper.view,
+            turbulence: &tex.turbulence.view,
+            normals: &tex.normals.view,
+            object: pigment::ObjectBinding {
+                object_space: self.object_space,
+                position: &object.view,
+                frame: self.object_ubo,
+            },
+        }
+    }
+}
+
 impl FrameBuilder<'_> {
     fn skip(&mut self, name: &'static str) {
         *self.graph.counters.skipped.entry(name).or_default() += 1;
@@ -49,7 +71,7 @@ impl FrameBuilder<'_> {
     /// Runs the declared post step `pass` on `inputs` (the handles of its declared
     /// [`Pass::inputs`], in order): the identity skip (its first input's handle is its
     /// output), the cache key from its declared [`Pass::reads`], the cached output, or the
-    /// pass recorded into its slot through its [`passes::step_encoder`]. Outside the painted
+    /// pass recorded into its slot by the one post encoder, [`passes::post::encode`]. Outside the painted
     /// region the output is white for a pass that keeps white, and otherwise what
     /// [`Self::paper_outside`] says.
     pub fn post_step(&mut self, index: usize, pass: &'static Pass, inputs: &[Handle]) -> Result<Handle, GpuError> {
@@ -69,32 +91,26 @@ impl FrameBuilder<'_> {
         } else {
             self.paper_outside(&dst)?
         };
-        let object_img = match (self.object_space, self.graph.object.clone()) {
-            (true, Some(o)) => o,
-            _ => self.graph.placeholder_image(self.device),
-        };
+        let object_img = self.object_image();
         let scissor = self.region;
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
-        let bindings = passes::StepBindings {
-            inputs: &views,
-            params: self.post_ubo,
-            paper: &self.tex.paper.view,
-            turbulence: &self.tex.turbulence.view,
-            normals: &self.tex.normals.view,
-            object: pigment::ObjectBinding {
-                object_space: self.object_space,
-                position: &object_img.view,
-                frame: self.object_ubo,
-            },
-        };
-        let encode = passes::step_encoder(pass.name);
+        let bindings = self.bindings(&views, &object_img);
         let pipes = &mut *self.pipes;
         self.rec.pass(pass.name, |enc, ts| {
             let t = Target::of(&dst, load, scissor, ts);
-            encode(enc, pipes, &bindings, t)
+            passes::post::encode(enc, pipes, pass, &bindings, t)
         })?;
         self.ran(pass.name);
         Ok(self.graph.commit(slot, key))
+    }
+
+    /// The object positions a post step binds: the geometry's in object space, else a
+    /// placeholder.
+    fn object_image(&mut self) -> GpuImage {
+        match (self.object_space, self.graph.object.clone()) {
+            (true, Some(o)) => o,
+            _ => self.graph.placeholder_image(self.device),
+        }
     }
 
     /// The cache key of a post step: its name, its inputs' versions, the values of its
@@ -160,7 +176,7 @@ impl FrameBuilder<'_> {
         let (full, scissor) = (self.full, self.region);
         self.rec.pass("fused.wobble", |enc, ts| {
             let c = (&wob.view, wob.format);
-            wobble::encode_with_intensity(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
+            fused::encode_split_wobble(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
         })?;
         Ok((wob, Some(inten)))
     }
@@ -342,8 +358,9 @@ impl FrameBuilder<'_> {
             ),
         };
         let full = Some([0, 0, w, h]);
-        let ubo = self.post_ubo;
-        let normals = &self.tex.normals.view;
+        let object_img = self.object_image();
+        let inputs = [&white.view];
+        let bindings = self.bindings(&inputs, &object_img);
         let pipes = &mut *self.pipes;
         self.rec.pass("blank_paper", |enc, ts| {
             // White everywhere (a clear), then paper lighting of it.
@@ -355,7 +372,7 @@ impl FrameBuilder<'_> {
                 scissor: full,
                 timestamps: ts,
             };
-            paper::encode(enc, pipes, ubo, &white.view, normals, t)
+            passes::post::encode(enc, pipes, &registry::PAPER, &bindings, t)
         })?;
         self.rec.pass("blank_paper", |enc, ts| {
             let t = Target {

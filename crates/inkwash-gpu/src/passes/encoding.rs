@@ -1,51 +1,7 @@
 //! Recording passes: bind groups, full-screen render passes and compute passes into a
-//! target, and the post passes' step encoders ([`STEP_ENCODERS`]).
+//! target (the post passes' one encoder is [`super::post::encode`]).
 
 use super::*;
-
-/// What a post step's encoder binds: its input images (in the order of the pass's declared
-/// [`registry::Pass::inputs`]), the post uniforms, the effect textures and the object-space
-/// pigment binding.
-pub(crate) struct StepBindings<'a> {
-    pub inputs: &'a [&'a wgpu::TextureView],
-    pub params: &'a wgpu::Buffer,
-    pub paper: &'a wgpu::TextureView,
-    pub turbulence: &'a wgpu::TextureView,
-    pub normals: &'a wgpu::TextureView,
-    pub object: pigment::ObjectBinding<'a>,
-}
-
-/// Records one post step into a target.
-pub(crate) type StepEncoder =
-    fn(&mut wgpu::CommandEncoder, &mut Pipelines, &StepBindings<'_>, Target<'_>) -> Result<(), GpuError>;
-
-/// The encoder of each post pass of the registry, by name: the one place the GPU crate
-/// names the post passes. `every_post_pass_has_an_encoder` checks it against
-/// [`registry::PASSES`].
-pub(crate) const STEP_ENCODERS: &[(&str, StepEncoder)] = &[
-    (registry::WOBBLE.name, |e, p, b, t| {
-        wobble::encode(e, p, b.params, b.inputs[0], b.paper, t)
-    }),
-    (registry::EDGE.name, |e, p, b, t| {
-        edge::encode(e, p, b.params, b.inputs[0], t)
-    }),
-    (registry::PIGMENT.name, |e, p, b, t| {
-        let (input, wobbled) = (b.inputs[0], b.inputs[1]);
-        pigment::encode(e, p, b.params, input, wobbled, b.turbulence, b.paper, b.object, t)
-    }),
-    (registry::PAPER.name, |e, p, b, t| {
-        paper::encode(e, p, b.params, b.inputs[0], b.normals, t)
-    }),
-];
-
-/// The encoder of post pass `name` (see [`STEP_ENCODERS`]).
-pub(crate) fn step_encoder(name: &str) -> StepEncoder {
-    STEP_ENCODERS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, e)| *e)
-        .unwrap_or_else(|| panic!("post pass {name} has no entry in passes::STEP_ENCODERS"))
-}
 
 /// A binding's resource for [`bind_group`].
 pub(crate) enum Res<'a> {

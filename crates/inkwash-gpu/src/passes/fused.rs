@@ -123,3 +123,98 @@ pub(crate) fn encode_compute(
         target,
     )
 }
+
+/// The split kernel's first pass: `wobble.wgsl` (the wobble pass's derived layout, see
+/// [`super::post`]) with its entry `fs_with_intensity`.
+pub fn split_wobble_layout() -> &'static PassLayout {
+    static LAYOUT: std::sync::LazyLock<PassLayout> = std::sync::LazyLock::new(|| PassLayout {
+        fragment_entries: &["fs_with_intensity"],
+        ..*super::post::layout(&inkwash_math::registry::WOBBLE)
+    });
+    &LAYOUT
+}
+
+/// Records `wobble.wgsl`'s entry `fs_with_intensity`, the split fused kernel's first pass: the wobbled colour
+/// into `color` (rgba32float) and its intensity, an f32 carried by an Rgba8Unorm texel, into
+/// `intensity`; both cleared to white outside `scissor` unless `load` is `Load` (white's
+/// intensity is 1).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn encode_split_wobble(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    params: &wgpu::Buffer,
+    input: &wgpu::TextureView,
+    paper: &wgpu::TextureView,
+    color: (&wgpu::TextureView, wgpu::TextureFormat),
+    intensity: &wgpu::TextureView,
+    full: bool,
+    scissor: Option<super::Rect>,
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> Result<(), GpuError> {
+    let layout = split_wobble_layout();
+    let pipeline = pipes.pipeline(
+        layout,
+        "fs_with_intensity",
+        &[color.1, wgpu::TextureFormat::Rgba8Unorm],
+        false,
+        false,
+    )?;
+    let bgl = pipes.bind_group_layout(layout);
+    let bg = super::bind_group(
+        &pipes.ctx.device,
+        &bgl,
+        layout,
+        &[Res::Buffer(params), Res::View(input), Res::View(paper)],
+    );
+    // White and its intensity 1.0 (bytes 00 00 80 3f, as encode_f32_unorm8 writes them).
+    let one = 1.0f32.to_bits().to_le_bytes().map(|b| (f64::from(b) + 0.25) / 255.0);
+    let clear = |c: wgpu::Color| {
+        if full {
+            wgpu::LoadOp::Load
+        } else {
+            wgpu::LoadOp::Clear(c)
+        }
+    };
+    let attachments = [
+        Some(wgpu::RenderPassColorAttachment {
+            view: color.0,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: clear(super::WHITE),
+                store: wgpu::StoreOp::Store,
+            },
+        }),
+        Some(wgpu::RenderPassColorAttachment {
+            view: intensity,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: clear(wgpu::Color {
+                    r: one[0],
+                    g: one[1],
+                    b: one[2],
+                    a: one[3],
+                }),
+                store: wgpu::StoreOp::Store,
+            },
+        }),
+    ];
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("fused wobble"),
+        color_attachments: &attachments,
+        depth_stencil_attachment: None,
+        timestamp_writes: timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    if let Some([x0, y0, x1, y1]) = scissor {
+        if x1 > x0 && y1 > y0 {
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &bg, &[]);
+            pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
+            pass.draw(0..3, 0..1);
+        }
+    }
+    Ok(())
+}

@@ -43,16 +43,15 @@ pub struct PassLayout {
     pub bindings: &'static [BindingLayout],
 }
 
-/// Every module's layout, in pipeline order.
-pub const LAYOUTS: &[PassLayout] = &[
-    geometry::LAYOUT,
-    wobble::LAYOUT,
-    edge::LAYOUT,
-    pigment::LAYOUT,
-    paper::LAYOUT,
-    fused::LAYOUT,
-    copy::LAYOUT,
-];
+/// Every module's layout, in pipeline order: the geometry pass, the post passes (derived
+/// from the registry, [`post::layout`]), the split fused kernel's first pass, the fused
+/// pass and the output copy.
+pub static LAYOUTS: std::sync::LazyLock<Vec<PassLayout>> = std::sync::LazyLock::new(|| {
+    let mut v = vec![geometry::LAYOUT];
+    v.extend(post::POST_LAYOUTS.iter().copied());
+    v.extend([*fused::split_wobble_layout(), fused::LAYOUT, copy::LAYOUT]);
+    v
+});
 
 /// A compute module's interface as the Rust side creates it: the entry point, the bindings
 /// of `@group(0)` read by it (uniforms, sampled textures) and its write-only storage

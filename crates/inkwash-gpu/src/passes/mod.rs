@@ -1,14 +1,14 @@
-//! The passes: one module per WGSL file, each with its bind group layout as data
-//! ([`PassLayout`]) and the uniform blocks as `#[repr(C)]` structs.
+//! The passes: the post passes derived from the pass registry ([`post`]: one layout
+//! convention, one encoder), the modules with code of their own (the geometry pass, the
+//! object-space pigment binding, the fused kernels, the output copy), the bind group layouts
+//! as data ([`PassLayout`]) and the uniform blocks as `#[repr(C)]` structs.
 //!
 //! | module | shader | CPU mirror |
 //! |---|---|---|
 //! | [`geometry`] | `shaders/geometry.wgsl` | `inkwash_math::geometry` (+ `raster`) |
-//! | [`wobble`] | `shaders/wobble.wgsl` | `inkwash_math::wobble` |
-//! | [`edge`] | `shaders/edge.wgsl` | `inkwash_math::edge` |
-//! | [`pigment`] | `shaders/pigment.wgsl` | `inkwash_math::pigment` |
-//! | [`paper`] | `shaders/paper.wgsl` | `inkwash_math::paper` |
-//! | [`fused`] | `shaders/fused.wgsl` | `inkwash_math::reference::post_process` |
+//! | [`post`] | `shaders/<pass>.wgsl` of every post pass of `inkwash_math::registry` | `inkwash_math::<pass>` |
+//! | [`pigment`] | (the object-space binding of `shaders/pigment.wgsl`) | `inkwash_math::pigment::ObjectFrame` |
+//! | [`fused`] | `shaders/fused.wgsl`, `fused_compute.wgsl` (and `wobble.wgsl`'s `fs_with_intensity`) | `inkwash_math::reference::post_process` |
 //! | [`copy`] | `shaders/copy.wgsl` | the final clamp of `post_process` / the copy floor |
 //!
 //! [`LAYOUTS`] lists every layout, so the verification tooling can check naga's reflection
@@ -16,16 +16,13 @@
 //!
 //! Beside the pass modules: `layouts` (the bind group layouts as data), `uniforms` (the
 //! uniform blocks and the `ENABLE_*` bits), `pipelines` (the pipeline cache and overrides)
-//! and `encoding` (bind groups, recording render and compute passes, the post passes' step
-//! encoders), all re-exported here.
+//! and `encoding` (bind groups, recording render and compute passes), all re-exported here.
 
 pub mod copy;
-pub mod edge;
 pub mod fused;
 pub mod geometry;
-pub mod paper;
 pub mod pigment;
-pub mod wobble;
+pub mod post;
 
 mod encoding;
 mod layouts;
@@ -53,16 +50,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_post_pass_has_an_encoder() {
-        let names: Vec<_> = registry::post_passes().map(|p| p.name).collect();
-        let encoders: Vec<_> = STEP_ENCODERS.iter().map(|(n, _)| *n).collect();
-        assert_eq!(
-            names, encoders,
-            "passes::STEP_ENCODERS must list the registry's post passes, in order"
-        );
-    }
-
-    #[test]
     fn uniform_sizes_match_wgsl() {
         assert_eq!(std::mem::size_of::<PostUniforms>(), 48);
         assert_eq!(std::mem::size_of::<geometry::GeometryUniforms>(), 240);
@@ -74,7 +61,7 @@ mod tests {
     #[test]
     fn layouts_match_naga_reflection() {
         let caps = shader::naga_capabilities(wgpu::Features::TIMESTAMP_QUERY);
-        for layout in LAYOUTS {
+        for layout in LAYOUTS.iter() {
             let c = shader::compose_builtin(layout.file).unwrap();
             let (module, _) = shader::validate(&c, caps).unwrap_or_else(|d| panic!("{}", d.rendered));
             let mut globals: Vec<(u32, String, bool)> = module

@@ -1,39 +1,14 @@
-//! Pigment: turbulence flow then dispersion (eq. 3.1 at the density of eq. 3.2).
-//!
-//! Shader: `shaders/pigment.wgsl` (`fs_main`: screen space, math in `pigment.lib.wgsl`:
-//! `pigment_pixel`; `fs_object`: object space, `pigment_object_pixel` and its solid noise
-//! in `pigment.wgsl`). CPU mirrors: `inkwash_math::pigment::pigment_pixel` and
-//! `pigment_object_pixel`. Identity (skipped) when both β are 0. It binds the wobble pass's
-//! output too: pixels whose *wobbled* colour is pure white are left alone.
+//! The pigment pass's object-space binding: the noise frame uniform ([`ObjectUniforms`],
+//! WGSL `ObjectUniforms` in `shaders/pigment.wgsl`) and the object positions bound with it.
+//! The pass itself (turbulence flow then dispersion, eq. 3.1 at the density of eq. 3.2) is
+//! derived from the registry like every post pass ([`super::post`]): `fs_main` in screen
+//! space (`pigment.lib.wgsl`'s `pigment_pixel`), `fs_object` in object space
+//! (`pigment_object_pixel` and its solid noise in `pigment.wgsl`). CPU mirrors:
+//! `inkwash_math::pigment::pigment_pixel` and `pigment_object_pixel`. Identity (skipped)
+//! when both β are 0. It binds the wobble pass's output too (`wobble_out`): pixels whose
+//! *wobbled* colour is pure white are left alone.
 
-use super::{post_pass, texture, BindingKind, BindingLayout, PassLayout, Pipelines, Res, Target, POST_UNIFORMS};
-use crate::error::GpuError;
 use inkwash_math::pigment::ObjectFrame;
-
-/// Bindings: `params`, `input` (edge output), `wobbled` (wobble output), `turbulence_tex`,
-/// `paper_tex`, `object_tex` (the geometry's object positions, `fs_object` only) and
-/// `object_frame` (the [`ObjectUniforms`] block).
-pub const LAYOUT: PassLayout = PassLayout {
-    name: "pigment",
-    file: "pigment.wgsl",
-    vertex_entry: "vs_fullscreen",
-    fragment_entries: &["fs_main", "fs_object"],
-    bindings: &[
-        POST_UNIFORMS,
-        texture(1, "input"),
-        texture(2, "wobbled"),
-        texture(3, "turbulence_tex"),
-        texture(4, "paper_tex"),
-        texture(5, "object_tex"),
-        BindingLayout {
-            binding: 6,
-            name: "object_frame",
-            kind: BindingKind::Uniform {
-                size: std::mem::size_of::<ObjectUniforms>() as u64,
-            },
-        },
-    ],
-};
 
 /// The object-space noise frame (WGSL `ObjectUniforms` in `pigment.wgsl`, 32 bytes):
 /// exactly [`ObjectFrame<f32>`].
@@ -73,35 +48,4 @@ pub(crate) struct ObjectBinding<'a> {
     pub object_space: bool,
     pub position: &'a wgpu::TextureView,
     pub frame: &'a wgpu::Buffer,
-}
-
-/// Records the pass.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn encode(
-    encoder: &mut wgpu::CommandEncoder,
-    pipes: &mut Pipelines,
-    params: &wgpu::Buffer,
-    input: &wgpu::TextureView,
-    wobbled: &wgpu::TextureView,
-    turbulence: &wgpu::TextureView,
-    paper: &wgpu::TextureView,
-    object: ObjectBinding<'_>,
-    target: Target<'_>,
-) -> Result<(), GpuError> {
-    post_pass(
-        encoder,
-        pipes,
-        &LAYOUT,
-        if object.object_space { "fs_object" } else { "fs_main" },
-        &[
-            Res::Buffer(params),
-            Res::View(input),
-            Res::View(wobbled),
-            Res::View(turbulence),
-            Res::View(paper),
-            Res::View(object.position),
-            Res::Buffer(object.frame),
-        ],
-        target,
-    )
 }

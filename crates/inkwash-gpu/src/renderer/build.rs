@@ -77,18 +77,25 @@ impl GpuRenderer {
             .pipeline(&geometry::LAYOUT, geo_entry, geo_targets, true, true)?;
         // The default texture scale (1) first; other scales compile on first use.
         self.pipes.set_texture_scale(1.0);
-        let post: &[&passes::PassLayout] = match self.opts.variant {
-            Variant::Multipass => &[&wobble::LAYOUT, &edge::LAYOUT, &pigment::LAYOUT, &paper::LAYOUT],
-            Variant::Fused if self.fused_compute => &[&paper::LAYOUT],
-            Variant::Fused => &[&fused::LAYOUT, &paper::LAYOUT],
+        // The fused variants run paper lighting alone for the blank paper.
+        let paper = passes::post::layout(&inkwash_math::registry::PAPER);
+        let post: Vec<&passes::PassLayout> = match self.opts.variant {
+            Variant::Multipass => passes::post::POST_LAYOUTS.iter().collect(),
+            Variant::Fused if self.fused_compute => vec![paper],
+            Variant::Fused => vec![&fused::LAYOUT, paper],
         };
         for l in post {
             self.pipes.pipeline(l, "fs_main", &[f], false, false)?;
         }
         if let (Variant::Fused, Some(sf)) = (self.opts.variant, self.fused_split) {
             let targets = [sf.wgpu(), wgpu::TextureFormat::Rgba8Unorm];
-            self.pipes
-                .pipeline(&wobble::LAYOUT, "fs_with_intensity", &targets, false, false)?;
+            self.pipes.pipeline(
+                fused::split_wobble_layout(),
+                "fs_with_intensity",
+                &targets,
+                false,
+                false,
+            )?;
             let direct = self.direct_output();
             let target = if direct { wgpu::TextureFormat::Rgba8Unorm } else { f };
             self.pipes.set_direct_output(direct);

@@ -154,7 +154,7 @@ impl GpuRenderer {
                 let paper_tex = &tex.paper.view;
                 self.rec.pass("pass", |enc, ts| {
                     let c = (&wimg.view, wimg.format);
-                    wobble::encode_with_intensity(enc, pipes, ubo, &src.view, paper_tex, c, &iimg.view, true, full, ts)
+                    fused::encode_split_wobble(enc, pipes, ubo, &src.view, paper_tex, c, &iimg.view, true, full, ts)
                 })?;
             }
             let from = if wobble_on { &wimg.view } else { &src.view };
@@ -217,15 +217,15 @@ impl GpuRenderer {
                 };
                 match pass.registered() {
                     Some(step) => {
-                        let b = passes::StepBindings {
-                            inputs: &[&src.view, wv],
+                        let b = passes::post::StepBindings {
+                            inputs: &[&src.view, wv][..step.inputs.len()],
                             params: ubo,
                             paper: &tex.paper.view,
                             turbulence: &tex.turbulence.view,
                             normals: &tex.normals.view,
                             object,
                         };
-                        passes::step_encoder(step.name)(enc, pipes, &b, t)
+                        passes::post::encode(enc, pipes, step, &b, t)
                     }
                     None => fused::encode(
                         enc,

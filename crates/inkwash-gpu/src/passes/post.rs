@@ -1,0 +1,140 @@
+//! The post passes, derived from the pass registry: each registered post pass's bind group
+//! layout ([`layout`]) and its one encoder ([`encode`]). No post pass has code of its own
+//! here; adding one to `inkwash_math::registry` with a `shaders/<name>.wgsl` that follows
+//! the binding convention is enough (`layouts_match_naga_reflection` and `cargo xtask
+//! validate` check the shader against the derived layout).
+//!
+//! The convention (see [`registry::Pass::binds`]): binding 0 is the post uniforms `params`,
+//! binding 1 the pass's first input `input`, then `<pass>_out` for each further input (the
+//! output of the pass of that name), then what the pass binds: `<name>_tex` for the effect
+//! textures `paper`, `turbulence` and `normals`, and for `object` the geometry's object
+//! positions `object_tex` and the noise frame `object_frame` ([`pigment::ObjectUniforms`]).
+//! The entry point is `fs_main`, or `fs_object` in object space for a pass that binds
+//! `object`.
+
+use super::*;
+use inkwash_math::registry::Pass;
+use std::sync::LazyLock;
+
+/// What a post step binds: its input images (in the order of the pass's declared
+/// [`registry::Pass::inputs`]), the post uniforms, the effect textures and the object-space
+/// binding.
+pub(crate) struct StepBindings<'a> {
+    pub inputs: &'a [&'a wgpu::TextureView],
+    pub params: &'a wgpu::Buffer,
+    pub paper: &'a wgpu::TextureView,
+    pub turbulence: &'a wgpu::TextureView,
+    pub normals: &'a wgpu::TextureView,
+    pub object: pigment::ObjectBinding<'a>,
+}
+
+/// The object-space binding's two resources (binding names and kinds).
+const OBJECT_BINDINGS: [(&str, BindingKind); 2] = [
+    ("object_tex", BindingKind::Texture),
+    (
+        "object_frame",
+        BindingKind::Uniform {
+            size: std::mem::size_of::<pigment::ObjectUniforms>() as u64,
+        },
+    ),
+];
+
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
+/// The bind group layout the convention gives `pass` (see the module docs).
+fn derive(pass: &Pass) -> PassLayout {
+    let mut bindings = vec![POST_UNIFORMS];
+    let mut push = |name: &'static str, kind: BindingKind| {
+        let binding = bindings.len() as u32;
+        bindings.push(BindingLayout { binding, name, kind });
+    };
+    for (i, input) in pass.inputs.iter().enumerate() {
+        push(
+            if i == 0 { "input" } else { leak(format!("{input}_out")) },
+            BindingKind::Texture,
+        );
+    }
+    let mut entries = vec!["fs_main"];
+    for bind in pass.binds {
+        if *bind == "object" {
+            OBJECT_BINDINGS.iter().for_each(|&(n, k)| push(n, k));
+            entries.push("fs_object");
+        } else {
+            push(leak(format!("{bind}_tex")), BindingKind::Texture);
+        }
+    }
+    PassLayout {
+        name: pass.name,
+        file: leak(format!("{}.wgsl", pass.name)),
+        vertex_entry: "vs_fullscreen",
+        fragment_entries: Vec::leak(entries),
+        bindings: Vec::leak(bindings),
+    }
+}
+
+/// Every post pass's derived layout, in registry order (built once).
+pub(crate) static POST_LAYOUTS: LazyLock<Vec<PassLayout>> =
+    LazyLock::new(|| registry::post_passes().map(derive).collect());
+
+/// The derived layout of post pass `pass`.
+pub fn layout(pass: &Pass) -> &'static PassLayout {
+    POST_LAYOUTS
+        .iter()
+        .find(|l| l.name == pass.name)
+        .unwrap_or_else(|| panic!("{} is not a registered post pass", pass.name))
+}
+
+/// The fragment entry `pass` runs: `fs_object` in object space for a pass that binds
+/// `object`, else `fs_main`.
+pub(crate) fn entry(pass: &Pass, object_space: bool) -> &'static str {
+    if object_space && pass.binds.contains(&"object") {
+        "fs_object"
+    } else {
+        "fs_main"
+    }
+}
+
+/// Records post pass `pass` with `b` into `target`: the resources bound in the order of its
+/// derived [`layout`].
+pub(crate) fn encode(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    pass: &Pass,
+    b: &StepBindings<'_>,
+    target: Target<'_>,
+) -> Result<(), GpuError> {
+    debug_assert_eq!(b.inputs.len(), pass.inputs.len(), "{}", pass.name);
+    let mut resources = vec![Res::Buffer(b.params)];
+    resources.extend(b.inputs.iter().map(|v| Res::View(v)));
+    for bind in pass.binds {
+        match *bind {
+            "paper" => resources.push(Res::View(b.paper)),
+            "turbulence" => resources.push(Res::View(b.turbulence)),
+            "normals" => resources.push(Res::View(b.normals)),
+            "object" => resources.extend([Res::View(b.object.position), Res::Buffer(b.object.frame)]),
+            other => panic!("{}: unknown binding {other:?} in registry::Pass::binds", pass.name),
+        }
+    }
+    let entry = entry(pass, b.object.object_space);
+    post_pass(encoder, pipes, layout(pass), entry, &resources, target)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_bind_is_known() {
+        for pass in registry::post_passes() {
+            for bind in pass.binds {
+                assert!(
+                    ["paper", "turbulence", "normals", "object"].contains(bind),
+                    "{}: unknown bind {bind:?}",
+                    pass.name
+                );
+            }
+        }
+    }
+}
