@@ -64,7 +64,7 @@ fn exr_dumps_round_trip_exactly() {
     let frame = render::<f32>(scene.triangles(), &scene.raster, &params, &tex);
     for (name, want) in [
         ("object_position", &frame.gbuffer.object_position),
-        ("pigment", &frame.post.pigment),
+        ("pigment", frame.post.get("pigment")),
         ("geometry_color", &frame.geometry),
     ] {
         let img = image::open(dir.path().join(format!("d/{name}.exr")))

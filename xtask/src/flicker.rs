@@ -70,7 +70,7 @@ pub fn run(opts: &Options) -> Result<[SpaceFlicker; 2]> {
             .map(|i| {
                 let raster = scene.orbited(std::f32::consts::TAU * i as f32 / n as f32);
                 let f = render::<f32>(scene.triangles(), &raster, &params, &tex);
-                let k = darkening_factor(&f.post.edge, &f.post.pigment);
+                let k = darkening_factor(f.post.get("edge"), f.post.get("pigment"));
                 (f, k, raster.proj * raster.view)
             })
             .collect();

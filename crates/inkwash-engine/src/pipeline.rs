@@ -227,7 +227,7 @@ impl Engine {
             Engine::Cpu { collect } => {
                 let tex = Textures::<f32>::from_procedural(textures);
                 let post = reference::post_process(input, &tex, params);
-                let output = rgb8(&post.paper).into_rgb8();
+                let output = rgb8(&post.output).into_rgb8();
                 let mut buffers = Vec::new();
                 if *collect {
                     buffers.push(("input", Buffer::Rgb(input.clone())));
@@ -312,11 +312,13 @@ pub fn encode_normal(n: [f32; 3]) -> [f32; 3] {
     n.map(|v| v * 0.5 + 0.5)
 }
 
+/// Each post pass's image under its dump name, the last pass's being the clamped final
+/// image ([`PostImages::get`]).
 fn post_buffers(post: PostImages<f32>) -> Vec<(&'static str, Buffer)> {
-    vec![
-        ("wobble", Buffer::Rgb(post.wobble)),
-        ("edge", Buffer::Rgb(post.edge)),
-        ("pigment", Buffer::Rgb(post.pigment)),
-        ("paper", Buffer::Rgb(post.paper)),
-    ]
+    inkwash_math::registry::post_passes()
+        .map(|p| {
+            let dump = p.outputs[0].1;
+            (dump, Buffer::Rgb(post.get(p.name).clone()))
+        })
+        .collect()
 }

@@ -178,7 +178,7 @@ fn stylize_matches_cpu_post_process() {
                 let frame = r.stylize(&input, &params, &textures).unwrap();
                 assert_eq!(frame.passes[0].0, "input");
                 assert_eq!(frame.passes[0].1.rgb(), input, "the input is uploaded bit-exactly");
-                let s = stats(&frame.output, &cpu.paper);
+                let s = stats(&frame.output, &cpu.output);
                 eprintln!(
                     "stylize {:<11} {:<9} {:<11}: max {:.2} LSB mean {:.3} LSB, {:.3}% > 2 LSB",
                     style.name(),

@@ -64,7 +64,7 @@ fn fused_kernels_match_the_cpu_and_each_other() {
                         .run_pass(PostPass::Fused, &input, None, &params, &textures)
                         .unwrap()
                         .rgb();
-                    let d = compare(&gpu, &cpu.paper, tol, |_, _| false);
+                    let d = compare(&gpu, &cpu.output, tol, |_, _| false);
                     eprintln!(
                         "{w}x{h} {:<11} {:<8} {set:<15} max {:.2e} ({} over)",
                         format.name(),

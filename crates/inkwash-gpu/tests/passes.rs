@@ -216,8 +216,9 @@ fn fused_pass_matches_cpu_post_process() {
                 .rgb();
             let p = PostParams::<f32>::new(&params);
             // Edge decisions near the threshold are taken on the wobbled image.
-            let near = near_edge_threshold(&cpu.wobble, &p, 1e-5);
-            let d = compare(&gpu, &cpu.paper, tol, |x, y| !p.edge_is_identity() && near.get(x, y));
+            let near = near_edge_threshold(cpu.get("wobble"), &p, 1e-5);
+            let edge_on = !inkwash_math::registry::EDGE.is_identity(&p);
+            let d = compare(&gpu, &cpu.output, tol, |x, y| edge_on && near.get(x, y));
             eprintln!(
                 "{:<12} fused    {:<12} max {:.3e} mean {:.3e}",
                 format.name(),

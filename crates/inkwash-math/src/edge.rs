@@ -7,6 +7,7 @@ use crate::common::{clamp01, darken3, intensity};
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
+use crate::registry::StepArgs;
 
 /// The edge measure of a 3×3 neighbourhood of intensities (row-major, centre at `[1][1]`):
 /// the mean of the 8 values `|I_n − I_centre|`.
@@ -50,4 +51,10 @@ pub fn edge_pixel<F: Float>(input: &Image<[F; 3]>, x: u32, y: u32, p: &PostParam
 /// Edge darkening over a whole image (the wobbled image). See [`edge_pixel`].
 pub fn edge<F: Float>(input: &Image<[F; 3]>, p: &PostParams<F>) -> Image<[F; 3]> {
     Image::par_from_fn(input.width, input.height, |x, y| edge_pixel(input, x, y, p))
+}
+
+/// Edge darkening as a step of the reference chain ([`crate::registry::Pass::cpu`]):
+/// [`edge`] of the first input.
+pub fn step<F: Float>(a: &StepArgs<'_, F>) -> Image<[F; 3]> {
+    edge(a.inputs[0], a.post)
 }

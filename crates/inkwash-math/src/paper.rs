@@ -8,6 +8,7 @@ use crate::common::{bilinear_repeat, clamp01_3, clamp_param, dot3, normalize_or,
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
+use crate::registry::StepArgs;
 
 /// Paper lighting of one colour:
 /// `c · (1 − s + s · max(dot(normalize(l_paper), normalize(2·n_rgb − 1)), 0))`, clamped to
@@ -46,4 +47,10 @@ pub fn paper<F: Float>(input: &Image<[F; 3]>, normals: &Image<[F; 3]>, p: &PostP
     Image::par_from_fn(input.width, input.height, |x, y| {
         paper_pixel(input.get(x, y), normals, x, y, p)
     })
+}
+
+/// Paper lighting as a step of the reference chain ([`crate::registry::Pass::cpu`]):
+/// [`paper`] of the first input with the paper normal map.
+pub fn step<F: Float>(a: &StepArgs<'_, F>) -> Image<[F; 3]> {
+    paper(a.inputs[0], &a.tex.normals, a.post)
 }

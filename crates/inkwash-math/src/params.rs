@@ -1,5 +1,8 @@
 //! Every user-facing parameter, with the defaults of each style, and the TOML preset form.
 
+use crate::common::{clamp_param, normalize_or, sanitize_texture_scale, DEFAULT_DIRECTION};
+use crate::float::Float;
+
 /// Which painting style the geometry pass shades with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -141,6 +144,132 @@ pub struct ParamInfo {
     pub tooltip: &'static str,
 }
 
+/// The post passes' parameters, from the rows of the [`params!`] table that have a `post`
+/// form (a tt-muncher: it keeps those rows, with their sanitised type, and drops the
+/// `post -` ones). The forms: `(clamp v)` a free parameter clamped to `±PARAM_LIMIT`, NaN →
+/// `v`, and `v` is the identity value of the passes that read it; `raw` converted as it is
+/// (NaN stays NaN); `switch` a boolean; `direction` normalised (zero or NaN → the default
+/// direction); `scale` the sanitised texture scale.
+macro_rules! post_params {
+    ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; -) $($rest:tt)*) => {
+        post_params! { [$($kept)*] $($rest)* }
+    };
+    ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; (clamp $v:expr)) $($rest:tt)*) => {
+        post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [F]; (clamp $v))] $($rest)* }
+    };
+    ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; raw) $($rest:tt)*) => {
+        post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [F]; raw)] $($rest)* }
+    };
+    ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; switch) $($rest:tt)*) => {
+        post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [bool]; switch)] $($rest)* }
+    };
+    ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; direction) $($rest:tt)*) => {
+        post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [[F; 3]]; direction)] $($rest)* }
+    };
+    ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; scale) $($rest:tt)*) => {
+        post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [F]; scale)] $($rest)* }
+    };
+    ([$( ($(#[doc = $doc:literal])*; $field:ident; [$($ty:tt)*]; $kind:tt) )*]) => {
+        /// The post passes' parameters in float type `F`, sanitised once, declared by the
+        /// `post` forms of the parameter table: free parameters clamped to `±PARAM_LIMIT`
+        /// (NaN → identity value), the paper light normalised (zero/NaN → (0,0,1)), the
+        /// texture scale sanitised. The GPU uniform blocks carry exactly these values.
+        #[derive(Clone, Copy, Debug)]
+        pub struct PostParams<F> {
+            $( $(#[doc = $doc])* pub $field: $($ty)*, )*
+        }
+
+        impl<F: Float> PostParams<F> {
+            /// Converts and sanitises `p`.
+            pub fn new(p: &Params) -> Self {
+                PostParams { $( $field: post_value!($kind, p.$field), )* }
+            }
+
+            /// Whether the post parameter `name` is at its identity value; `None` for one
+            /// that has none (a threshold, a switch, a direction, the texture scale).
+            pub fn at_identity(&self, name: &str) -> Option<bool> {
+                $( if name == stringify!($field) {
+                    return post_at_identity!($kind, self.$field);
+                } )*
+                None
+            }
+        }
+
+        impl PostParams<f32> {
+            /// Appends the cache-key words of the post parameter `name` (its sanitised
+            /// value's bits, in `f32`); false when `name` is not a post parameter.
+            pub fn words(&self, name: &str, out: &mut Vec<u64>) -> bool {
+                $( if name == stringify!($field) {
+                    post_words!($kind, self.$field, out);
+                    return true;
+                } )*
+                false
+            }
+        }
+
+        impl Params {
+            /// The identity parameters of every post pass (each `(clamp v)` parameter at
+            /// its `v`: D = 0, d_edge = 1, β = 0, s = 0), keeping the shading parameters.
+            /// With these the post chain returns its input.
+            pub fn with_identity_post(self) -> Params {
+                let mut p = self;
+                $( post_identity!($kind, p, $field); )*
+                p
+            }
+        }
+    };
+}
+
+/// The sanitised value of a `post` form (see [`post_params!`]).
+macro_rules! post_value {
+    ((clamp $v:expr), $x:expr) => {
+        clamp_param(F::from_f32($x), F::from_f64($v))
+    };
+    (raw, $x:expr) => {
+        F::from_f32($x)
+    };
+    (switch, $x:expr) => {
+        $x
+    };
+    (direction, $x:expr) => {
+        normalize_or($x.map(F::from_f32), DEFAULT_DIRECTION.map(F::from_f64))
+    };
+    (scale, $x:expr) => {
+        sanitize_texture_scale(F::from_f32($x))
+    };
+}
+
+/// Whether a `post` form's value is at its identity (`None`: the form has none).
+macro_rules! post_at_identity {
+    ((clamp $v:expr), $x:expr) => {
+        Some($x == F::from_f64($v))
+    };
+    ($kind:ident, $x:expr) => {
+        None
+    };
+}
+
+/// Sets a `(clamp v)` parameter to its identity value `v`; nothing for the other forms.
+macro_rules! post_identity {
+    ((clamp $v:expr), $p:ident, $field:ident) => {
+        $p.$field = $v;
+    };
+    ($kind:ident, $p:ident, $field:ident) => {};
+}
+
+/// The cache-key words of a `post` form's value.
+macro_rules! post_words {
+    (switch, $x:expr, $out:ident) => {
+        $out.push(u64::from($x))
+    };
+    (direction, $x:expr, $out:ident) => {
+        $out.extend($x.map(|c| u64::from(c.to_bits())))
+    };
+    ($kind:tt, $x:expr, $out:ident) => {
+        $out.push(u64::from($x.to_bits()))
+    };
+}
+
 /// Declares every parameter once; from the one table come [`Params`] (its fields and docs),
 /// [`ParamKey`], [`PARAMS`], the style defaults ([`Params::for_style`]), [`Params::check`],
 /// and [`Preset`] with its keys, `apply` and `from_params`.
@@ -148,8 +277,10 @@ macro_rules! params {
     ($(
         $(#[doc = $doc:literal])*
         $field:ident: $ty:ty = ($wc:expr, $ink:expr), $Key:ident,
-            label $label:literal, range $range:expr, tip $tip:literal;
+            label $label:literal, range $range:expr, post $post:tt, tip $tip:literal;
     )*) => {
+        post_params! { [] $( ($(#[doc = $doc])*; $field; $post) )* }
+
         /// Every effect parameter. Plain `f32`s, as uploaded to the GPU; the CPU reference
         /// converts them to its float type.
         ///
@@ -295,94 +426,94 @@ macro_rules! params {
 params! {
     /// Shading style of the geometry pass.
     style: Style = (Style::Watercolour, Style::Ink), Style,
-        label "style", range None,
+        label "style", range None, post -,
         tip "Watercolour: flat washes in four tones of one colour, like laying glazes. \
              Ink (sumi-e): a dark brushed outline around the form, the body left in greys \
              down to bare paper where the light falls.";
     /// Paint colour (watercolour) or ink colour (ink), for objects without an MTL `Kd`.
     color: [f32; 3] = ([0.42, 0.62, 0.95], [0.06, 0.06, 0.08]), Color,
-        label "paint colour", range Some((0.0, 1.0)),
+        label "paint colour", range Some((0.0, 1.0)), post -,
         tip "The pigment on your brush. Objects whose material has its own colour keep it.";
     /// Light direction L, view space (normalised before use; zero or NaN → (0, 0, 1)).
     light: [f32; 3] = ([-0.45, 0.6, 0.65], [-0.45, 0.6, 0.65]), Light,
-        label "light", range None,
+        label "light", range None, post -,
         tip "Where the light comes from (x right, y up, z toward you). The lit side gets \
              the lightest wash, the far side the deepest.";
     /// Cel band thresholds on `N·L`, compared with strict `>` in order.
     cel_thresholds: [f32; 3] = ([0.95, 0.5, 0.25], [0.95, 0.5, 0.25]), CelThresholds,
-        label "band edges", range Some((-1.0, 1.0)),
+        label "band edges", range Some((-1.0, 1.0)), post -,
         tip "Where one wash ends and the next begins, from the highlight down to the \
              shadow. Raise them for more shadow, lower them for a brighter painting.";
     /// Cel band scales: above threshold 0, 1, 2, and below all.
     cel_scales: [f32; 4] = ([1.0, 0.6, 0.4, 0.2], [1.0, 0.6, 0.4, 0.2]), CelScales,
-        label "tones", range Some((0.0, 2.0)),
+        label "tones", range Some((0.0, 2.0)), post -,
         tip "How much pigment each wash carries: 1 is the full colour, lower is darker. \
              Brightest wash first, the deepest shadow last.";
     /// Ink: width of the dark silhouette band in `|N·V|` (0 < w).
     silhouette_width: f32 = (0.35, 0.35), SilhouetteWidth,
-        label "outline width", range Some((0.01, 1.0)),
+        label "outline width", range Some((0.01, 1.0)), post -,
         tip "Ink: how wide the dark outline stroke is. Wider gives a heavier, bolder brush \
              around the form.";
     /// Ink: how dark the unlit interior is (0 = white, 1 = full ink).
     ink_darkness: f32 = (0.75, 0.75), InkDarkness,
-        label "ink darkness", range Some((0.0, 1.0)),
+        label "ink darkness", range Some((0.0, 1.0)), post -,
         tip "Ink: how much ink the shadowed body takes. 0 leaves it as bare paper, 1 \
              fills the unlit side with full-strength ink.";
     /// Wobble distortion D in uv units; 0 is the identity.
     wobble: f32 = (0.003, 0.002), Wobble,
-        label "distortion D", range Some((0.0, 0.03)),
+        label "distortion D", range Some((0.0, 0.03)), post (clamp 0.0),
         tip "How much the wet paper pulls the paint off the drawn line: the edges of each \
              wash wander with the paper's grain. 0 keeps the lines crisp.";
     /// Use the centred wobble `(paper − 0.5)·D` instead of `paper·D`.
     wobble_centred: bool = (false, false), WobbleCentred,
-        label "centred", range None,
+        label "centred", range None, post switch,
         tip "Let the wash wander both ways around the line, instead of drifting in one \
              direction.";
     /// Edge measure above which a pixel counts as an edge.
     edge_threshold: f32 = (0.02, 0.03), EdgeThreshold,
-        label "threshold", range Some((0.0, 0.2)),
+        label "threshold", range Some((0.0, 0.2)), post raw,
         tip "How strong a change of tone must be before pigment gathers there. Lower \
              catches softer transitions; higher keeps the dark rims to the boldest edges.";
     /// Edge darkening density `d_edge` for eq. 3.1; 1 is the identity.
     edge_density: f32 = (1.5, 2.0), EdgeDensity,
-        label "density", range Some((0.0, 4.0)),
+        label "density", range Some((0.0, 4.0)), post (clamp 1.0),
         tip "How much pigment collects at the rim of a wash as it dries (the dark \
              'coffee-ring' edge). 1 is none; higher is darker.";
     /// Turbulence-flow β for eq. 3.2; 0 is the identity.
     turbulence_beta: f32 = (0.6, 0.9), TurbulenceBeta,
-        label "turbulence β", range Some((0.0, 2.0)),
+        label "turbulence β", range Some((0.0, 2.0)), post (clamp 0.0),
         tip "Uneven pigment flow: low-frequency blotches where the wet paint pooled and \
              thinned. 0 gives an even wash.";
     /// Pigment-dispersion β for eq. 3.2; 0 is the identity.
     dispersion_beta: f32 = (0.5, 0.9), DispersionBeta,
-        label "dispersion β", range Some((0.0, 2.0)),
+        label "dispersion β", range Some((0.0, 2.0)), post (clamp 0.0),
         tip "Pigment settling into the paper's grain: fine speckle where particles caught \
              in the tooth of the paper. 0 gives a smooth wash.";
     /// Where the turbulence and dispersion noise lives: on the screen (default) or on the
     /// surface (`object`, temporally coherent; see [`PigmentSpace`]).
     pigment_space: PigmentSpace = (PigmentSpace::Screen, PigmentSpace::Screen), PigmentSpace,
-        label "on the object", range None,
+        label "on the object", range None, post -,
         tip "Where the pooling and the speckle of the pigment live: on the screen (the \
              thesis's way; in motion the object slides under them) or on the object \
              itself, so they turn with it. The paper always stays on the screen.";
     /// Paper lighting strength s; 0 is the identity, 1 the seed's form.
     paper_strength: f32 = (0.5, 0.7), PaperStrength,
-        label "strength", range Some((0.0, 1.5)),
+        label "strength", range Some((0.0, 1.5)), post (clamp 0.0),
         tip "How much the paper's texture shows through, lit from the paper light: the \
              feel of cold-press paper under the paint. 0 is a flat, smooth sheet.";
     /// Light direction for the paper normal map, view space.
     paper_light: [f32; 3] = ([0.0, 0.0, 1.0], [0.0, 0.0, 1.0]), PaperLight,
-        label "paper light", range None,
+        label "paper light", range None, post direction,
         tip "Where the light grazing the paper comes from. A low, sideways light brings out \
              the paper's tooth.";
     /// Texture tiling: one texture texel covers `texture_scale` output pixels.
     texture_scale: f32 = (1.0, 1.0), TextureScale,
-        label "scale", range Some((0.25, 8.0)),
+        label "scale", range Some((0.25, 8.0)), post scale,
         tip "The coarseness of the paper and of the pigment blotches: how many screen pixels \
              one grain of paper covers. Higher is a rougher, larger-grained sheet.";
     /// Seed of the procedural textures.
     seed: u64 = (1, 1), Seed,
-        label "seed", range None,
+        label "seed", range None, post -,
         tip "Picks a different sheet of paper and a different flow of pigment; the same \
              number always gives the same sheet.";
 }
@@ -446,19 +577,6 @@ impl Params {
             return Err(ParamError::TextureScale(self.texture_scale));
         }
         Ok(())
-    }
-
-    /// The identity parameters of every post pass (D = 0, d_edge = 1, β = 0, s = 0), keeping
-    /// the shading parameters. With these the post chain returns its input.
-    pub fn with_identity_post(self) -> Params {
-        Params {
-            wobble: 0.0,
-            edge_density: 1.0,
-            turbulence_beta: 0.0,
-            dispersion_beta: 0.0,
-            paper_strength: 0.0,
-            ..self
-        }
     }
 }
 

@@ -7,6 +7,7 @@ use crate::common::{bilinear_repeat, darken3, density, is_white, pixel_centre, t
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
+use crate::registry::StepArgs;
 
 /// One output pixel of the pigment pass.
 ///
@@ -293,6 +294,16 @@ pub fn pigment_object<F: Float>(
             &object.frame,
         )
     })
+}
+
+/// The pigment pass as a step of the reference chain ([`crate::registry::Pass::cpu`]): on
+/// the edge output with the wobbled image for the white test, [`pigment_object`] in object
+/// space, else [`pigment`] with the turbulence and paper textures.
+pub fn step<F: Float>(a: &StepArgs<'_, F>) -> Image<[F; 3]> {
+    match a.object {
+        Some(o) => pigment_object(a.inputs[0], a.inputs[1], o, a.post),
+        None => pigment(a.inputs[0], a.inputs[1], &a.tex.turbulence, &a.tex.paper, a.post),
+    }
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ use crate::params::{Params, PigmentSpace};
 use crate::pigment::{ObjectFrame, ObjectInputs};
 use crate::post::PostParams;
 use crate::raster::{rasterize, GBuffer, RasterParams, Triangles};
+use crate::registry::{self, CpuFloat, StepArgs};
 use crate::texture::ProceduralTextures;
 
 /// The three effect textures converted to float, as the GPU's `textureLoad` of the
@@ -53,72 +54,95 @@ impl<F: Float> Textures<F> {
 /// The output of every post pass, in pass order. A skipped pass's image is its input's.
 #[derive(Clone, Debug)]
 pub struct PostImages<F> {
-    /// After wobble.
-    pub wobble: Image<[F; 3]>,
-    /// After edge darkening.
-    pub edge: Image<[F; 3]>,
-    /// After turbulence and dispersion.
-    pub pigment: Image<[F; 3]>,
-    /// After paper lighting, clamped to \[0,1\]: the final image.
-    pub paper: Image<[F; 3]>,
+    /// Each post pass's output, by pass name, in [`registry::PASSES`] order.
+    pub images: Vec<(&'static str, Image<[F; 3]>)>,
+    /// The last pass's output clamped to \[0,1\]: the final image.
+    pub output: Image<[F; 3]>,
     /// Names of the passes that were skipped because their parameters are the identity.
     pub skipped: Vec<&'static str>,
 }
 
+impl<F> PostImages<F> {
+    /// The output of post pass `name`; for the last pass, the clamped final image (what
+    /// `--dump-passes` writes and the GPU's output pass reads back).
+    ///
+    /// # Panics
+    /// If `name` is not a post pass of the registry.
+    pub fn get(&self, name: &str) -> &Image<[F; 3]> {
+        let i = self
+            .images
+            .iter()
+            .position(|(n, _)| *n == name)
+            .unwrap_or_else(|| panic!("{name} is not a post pass"));
+        if i + 1 == self.images.len() {
+            &self.output
+        } else {
+            &self.images[i].1
+        }
+    }
+}
+
 /// Runs the post chain on a colour image (the geometry pass's output, or a `stylize` input):
-/// wobble → edge darkening (on the wobbled image) → turbulence → dispersion → paper
-/// lighting, then a final clamp to \[0,1\].
+/// every post pass of the registry in order, each on the outputs of its declared inputs
+/// (wobble → edge darkening of the wobbled image → turbulence and dispersion, with the
+/// wobbled image for the white test → paper lighting), then a final clamp to \[0,1\].
 ///
 /// The pigment noise is in screen space here (an image has no object-space positions; a
 /// `stylize` with `pigment_space = object` is the screen form). See [`post_process_with`].
-pub fn post_process<F: Float>(input: &Image<[F; 3]>, tex: &Textures<F>, params: &Params) -> PostImages<F> {
+pub fn post_process<F: CpuFloat>(input: &Image<[F; 3]>, tex: &Textures<F>, params: &Params) -> PostImages<F> {
     post_process_with(input, None, tex, params)
 }
 
 /// [`post_process`] with the geometry's object-space positions: when
-/// `params.pigment_space` is [`PigmentSpace::Object`] and `object` is given, the pigment
-/// pass is [`crate::pigment::pigment_object`] (solid noise on the surface) instead of the
-/// screen-space [`crate::pigment::pigment`]. Every other pass is unchanged.
-pub fn post_process_with<F: Float>(
+/// `params.pigment_space` is [`PigmentSpace::Object`] and `object` is given, the passes that
+/// bind `object` (the pigment pass: [`crate::pigment::pigment_object`], solid noise on the
+/// surface) run their object-space form. Every other pass is unchanged.
+///
+/// Each pass is a plain `if`: a pass whose parameters are its identity returns its first
+/// input; otherwise its registered CPU step ([`registry::Pass::cpu`]) runs.
+pub fn post_process_with<F: CpuFloat>(
     input: &Image<[F; 3]>,
     object: Option<&ObjectInputs<'_, F>>,
     tex: &Textures<F>,
     params: &Params,
 ) -> PostImages<F> {
     let p = PostParams::<F>::new(params);
+    let object = object.filter(|_| params.pigment_space == PigmentSpace::Object);
     let mut skipped = Vec::new();
-    let wobbled = if p.wobble_is_identity() {
-        skipped.push("wobble");
-        input.clone()
-    } else {
-        crate::wobble::wobble(input, &tex.paper, &p)
-    };
-    let edged = if p.edge_is_identity() {
-        skipped.push("edge");
-        wobbled.clone()
-    } else {
-        crate::edge::edge(&wobbled, &p)
-    };
-    let pigmented = if p.pigment_is_identity() {
-        skipped.push("pigment");
-        edged.clone()
-    } else if let (PigmentSpace::Object, Some(o)) = (params.pigment_space, object) {
-        crate::pigment::pigment_object(&edged, &wobbled, o, &p)
-    } else {
-        crate::pigment::pigment(&edged, &wobbled, &tex.turbulence, &tex.paper, &p)
-    };
-    let papered = if p.paper_is_identity() {
-        skipped.push("paper");
-        pigmented.clone()
-    } else {
-        crate::paper::paper(&pigmented, &tex.normals, &p)
-    };
-    let paper = papered.map(clamp01_3);
+    let mut images: Vec<(&'static str, Image<[F; 3]>)> = Vec::new();
+    for pass in registry::post_passes() {
+        let inputs: Vec<&Image<[F; 3]>> = pass
+            .inputs
+            .iter()
+            .map(|name| match images.iter().find(|(n, _)| n == name) {
+                Some((_, img)) => img,
+                None => input, // the geometry pass's output
+            })
+            .collect();
+        let out = match pass.cpu {
+            Some(cpu) if !pass.is_identity(&p) => {
+                let args = StepArgs {
+                    inputs,
+                    tex,
+                    object,
+                    post: &p,
+                };
+                F::step(&cpu)(&args)
+            }
+            _ => {
+                skipped.push(pass.name);
+                inputs[0].clone()
+            }
+        };
+        images.push((pass.name, out));
+    }
+    let output = images
+        .last()
+        .map_or_else(|| input.clone(), |(_, img)| img.clone())
+        .map(clamp01_3);
     PostImages {
-        wobble: wobbled,
-        edge: edged,
-        pigment: pigmented,
-        paper,
+        images,
+        output,
         skipped,
     }
 }
@@ -137,7 +161,7 @@ pub struct Frame<F> {
 impl<F: Float> Frame<F> {
     /// The final image.
     pub fn output(&self) -> &Image<[F; 3]> {
-        &self.post.paper
+        &self.post.output
     }
 }
 
@@ -152,7 +176,7 @@ pub fn object_frame<F: Float>(tris: &Triangles<'_>, raster: &RasterParams, param
 
 /// Renders a frame on the CPU: [`rasterize`], [`shade_gbuffer`], [`post_process_with`]
 /// (with the G-buffer's object positions, for `pigment_space = object`).
-pub fn render<F: Float>(tris: Triangles<'_>, raster: &RasterParams, params: &Params, tex: &Textures<F>) -> Frame<F> {
+pub fn render<F: CpuFloat>(tris: Triangles<'_>, raster: &RasterParams, params: &Params, tex: &Textures<F>) -> Frame<F> {
     let frame = object_frame(&tris, raster, params);
     let gbuffer = rasterize::<F>(tris, raster);
     let geometry = shade_gbuffer(&gbuffer, &ShadeParams::new(params));

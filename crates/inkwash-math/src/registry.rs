@@ -11,9 +11,20 @@
 //! Adding a post pass starts here: a `const` [`Pass`] and an entry in [`PASSES`] (see
 //! ARCHITECTURE.md, "Adding a pass").
 
+use crate::float::Float;
+use crate::image::Image;
 use crate::params::{ParamKey, Params, PigmentSpace};
+use crate::pigment::ObjectInputs;
 use crate::post::PostParams;
+use crate::reference::Textures;
 use std::hash::{Hash, Hasher};
+
+/// `cpu!(module::step)`: the [`Cpu`] of a generic step function.
+macro_rules! cpu {
+    ($step:path) => {
+        Cpu { f32: $step, f64: $step }
+    };
+}
 
 /// One pass of the pipeline, declared once.
 #[derive(Clone, Copy, Debug)]
@@ -44,9 +55,11 @@ pub struct Pass {
     /// The images it writes: `(GPU frame name, dump name)`, the dump name being the stable
     /// file name of `--dump-passes`.
     pub outputs: &'static [(&'static str, &'static str)],
-    /// True when the pass is its identity under these parameters: it is then skipped, and
-    /// skipping is byte-identical to running it. Never true for the geometry pass.
-    pub is_identity: fn(&PostParams<f32>) -> bool,
+    /// The CPU mirror as a step of the reference chain (`None` for the geometry pass, which
+    /// `reference::render` runs itself): `<pass>::step`, a function of the pass's input
+    /// images, the textures, the object-space inputs and the sanitised parameters
+    /// ([`StepArgs`]). `reference::post_process` runs the registered passes through it.
+    pub cpu: Option<Cpu>,
     /// Pure white (blank paper) is a fixed point of the pass, so outside the painted region
     /// its output is white. False for paper lighting, which lights the blank paper too
     /// (the frame graph then takes the outside from the cached blank paper).
@@ -58,10 +71,22 @@ impl Pass {
     pub fn is_post(&self) -> bool {
         self.enable_bit != 0
     }
-}
 
-fn never(_: &PostParams<f32>) -> bool {
-    false
+    /// True when the pass is its identity under `p`: it reads at least one parameter with an
+    /// identity value (a `(clamp v)` row of the parameter table) and every such parameter is
+    /// at it (D = 0; d_edge = 1; both β = 0; s = 0). It is then skipped, and skipping is
+    /// byte-identical to running it. Never true for the geometry pass.
+    pub fn is_identity<F: Float>(&self, p: &PostParams<F>) -> bool {
+        let mut any = false;
+        for read in self.reads {
+            match p.at_identity(read) {
+                Some(false) => return false,
+                Some(true) => any = true,
+                None => {}
+            }
+        }
+        any
+    }
 }
 
 /// Rasterises and shades the mesh (cel or ink): `shaders/geometry.wgsl`, [`crate::geometry`].
@@ -86,13 +111,13 @@ pub const GEOMETRY: Pass = Pass {
     ],
     inputs: &[],
     binds: &[],
+    cpu: None,
     outputs: &[
         ("geometry", "geometry_color"),
         ("geometry.normal", "normals"),
         ("geometry.depth", "depth"),
         ("geometry.object", "object_position"),
     ],
-    is_identity: never,
     keeps_white: true,
 };
 
@@ -104,8 +129,8 @@ pub const WOBBLE: Pass = Pass {
     reads: &["wobble", "wobble_centred", "texture_scale", "textures"],
     inputs: &["geometry"],
     binds: &["paper"],
+    cpu: Some(cpu!(crate::wobble::step)),
     outputs: &[("wobble", "wobble")],
-    is_identity: PostParams::wobble_is_identity,
     keeps_white: true,
 };
 
@@ -117,8 +142,8 @@ pub const EDGE: Pass = Pass {
     reads: &["edge_threshold", "edge_density"],
     inputs: &["wobble"],
     binds: &[],
+    cpu: Some(cpu!(crate::edge::step)),
     outputs: &[("edge", "edge")],
-    is_identity: PostParams::edge_is_identity,
     keeps_white: true,
 };
 
@@ -138,8 +163,8 @@ pub const PIGMENT: Pass = Pass {
     // The edge output, and the wobbled image for the paper-white test.
     inputs: &["edge", "wobble"],
     binds: &["turbulence", "paper", "object"],
+    cpu: Some(cpu!(crate::pigment::step)),
     outputs: &[("pigment", "pigment")],
-    is_identity: PostParams::pigment_is_identity,
     keeps_white: true,
 };
 
@@ -151,8 +176,8 @@ pub const PAPER: Pass = Pass {
     reads: &["paper_strength", "paper_light", "texture_scale", "textures"],
     inputs: &["pigment"],
     binds: &["normals"],
+    cpu: Some(cpu!(crate::paper::step)),
     outputs: &[("paper", "paper")],
-    is_identity: PostParams::paper_is_identity,
     keeps_white: false,
 };
 
@@ -203,7 +228,7 @@ pub fn all_enabled_bits() -> u32 {
 /// `enabled` field of `PostUniforms`.
 pub fn enabled_bits(p: &PostParams<f32>) -> u32 {
     post_passes()
-        .filter(|pass| !(pass.is_identity)(p))
+        .filter(|pass| !pass.is_identity(p))
         .fold(0, |bits, pass| bits | pass.enable_bit)
 }
 
@@ -258,18 +283,11 @@ pub fn dependency_words(
     frame: &FrameWords,
     out: &mut Vec<u64>,
 ) -> bool {
-    let bits = |x: f32| u64::from(x.to_bits());
+    if post.words(read, out) {
+        return true;
+    }
     match read {
-        "wobble" => out.push(bits(post.wobble)),
-        "wobble_centred" => out.push(u64::from(post.wobble_centred)),
-        "edge_threshold" => out.push(bits(post.edge_threshold)),
-        "edge_density" => out.push(bits(post.edge_density)),
-        "turbulence_beta" => out.push(bits(post.turbulence_beta)),
-        "dispersion_beta" => out.push(bits(post.dispersion_beta)),
         "pigment_space" => out.extend([u64::from(frame.object.0), frame.object.1]),
-        "paper_strength" => out.push(bits(post.paper_strength)),
-        "paper_light" => out.extend(post.paper_light.map(bits)),
-        "texture_scale" => out.push(bits(post.texture_scale)),
         "textures" => out.extend(frame.textures),
         "camera" => out.push(frame.camera),
         "mesh" => out.push(frame.mesh),
@@ -281,6 +299,56 @@ pub fn dependency_words(
         },
     }
     true
+}
+
+/// What a pass's CPU step reads: its input images (in the order of [`Pass::inputs`]), the
+/// effect textures, the object-space inputs (`Some` only in object space) and the sanitised
+/// parameters.
+pub struct StepArgs<'a, F> {
+    /// The input images.
+    pub inputs: Vec<&'a Image<[F; 3]>>,
+    /// The effect textures.
+    pub tex: &'a Textures<F>,
+    /// The geometry's object positions and noise frame, in object space.
+    pub object: Option<&'a ObjectInputs<'a, F>>,
+    /// The sanitised post parameters.
+    pub post: &'a PostParams<F>,
+}
+
+/// A CPU step in one float type.
+pub type StepFn<F> = for<'a, 'b> fn(&'b StepArgs<'a, F>) -> Image<[F; 3]>;
+
+/// A pass's CPU step in both float types (see [`Pass::cpu`]; made by `cpu!(module::step)`).
+#[derive(Clone, Copy)]
+pub struct Cpu {
+    /// In `f32`, as the GPU computes.
+    pub f32: StepFn<f32>,
+    /// In `f64`, the reference that error is measured against.
+    pub f64: StepFn<f64>,
+}
+
+impl std::fmt::Debug for Cpu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Cpu")
+    }
+}
+
+/// The float types the CPU reference runs in: picks a [`Cpu`] step's instance.
+pub trait CpuFloat: Float {
+    /// The step in `Self`.
+    fn step(cpu: &Cpu) -> StepFn<Self>;
+}
+
+impl CpuFloat for f32 {
+    fn step(cpu: &Cpu) -> StepFn<f32> {
+        cpu.f32
+    }
+}
+
+impl CpuFloat for f64 {
+    fn step(cpu: &Cpu) -> StepFn<f64> {
+        cpu.f64
+    }
 }
 
 fn hash_words(words: &[u64]) -> u64 {
@@ -386,7 +454,7 @@ fn step_keys(f: &FrameInputs) -> Vec<(&'static str, Option<u64>)> {
             .iter()
             .map(|name| handles.iter().find(|(n, _)| n == name).map_or(0, |h| h.1))
             .collect();
-        if (pass.is_identity)(&post) {
+        if pass.is_identity(&post) {
             out.push((pass.name, None));
             handles.push((pass.name, inputs[0]));
             continue;

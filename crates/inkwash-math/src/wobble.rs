@@ -6,6 +6,7 @@ use crate::common::{bilinear_clamp, bilinear_repeat, clamp01, clamp_param, pixel
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
+use crate::registry::StepArgs;
 
 /// The wobble displacement in uv units: `paper·D`, or `(paper − 0.5)·D` when `centred`.
 ///
@@ -49,4 +50,10 @@ pub fn wobble_pixel<F: Float>(input: &Image<[F; 3]>, paper: &Image<F>, x: u32, y
 /// The wobble pass over a whole image. See [`wobble_pixel`].
 pub fn wobble<F: Float>(input: &Image<[F; 3]>, paper: &Image<F>, p: &PostParams<F>) -> Image<[F; 3]> {
     Image::par_from_fn(input.width, input.height, |x, y| wobble_pixel(input, paper, x, y, p))
+}
+
+/// The wobble pass as a step of the reference chain ([`crate::registry::Pass::cpu`]):
+/// [`wobble`] of the first input with the paper grain.
+pub fn step<F: Float>(a: &StepArgs<'_, F>) -> Image<[F; 3]> {
+    wobble(a.inputs[0], &a.tex.paper, a.post)
 }

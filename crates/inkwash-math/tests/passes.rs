@@ -164,7 +164,7 @@ fn identity_parameters_skip_every_pass_and_return_the_input() {
     let params = Params::default().with_identity_post();
     let out = post_process(&img, &tex, &params);
     assert_eq!(out.skipped, vec!["wobble", "edge", "pigment", "paper"]);
-    assert_eq!(out.paper, img);
+    assert_eq!(out.output, img);
     // Running the identity passes without skipping gives the same image.
     let p = PostParams::<f32>::new(&params);
     let w = wobble::wobble(&img, &tex.paper, &p);
@@ -182,15 +182,15 @@ fn default_chain_runs_every_pass_in_order() {
     let out = post_process(&img, &tex, &params);
     assert!(out.skipped.is_empty());
     let p = PostParams::<f32>::new(&params);
-    assert_eq!(out.wobble, wobble::wobble(&img, &tex.paper, &p));
-    assert_eq!(out.edge, edge::edge(&out.wobble, &p));
+    assert_eq!(*out.get("wobble"), wobble::wobble(&img, &tex.paper, &p));
+    assert_eq!(*out.get("edge"), edge::edge(out.get("wobble"), &p));
     assert_eq!(
-        out.pigment,
-        pigment::pigment(&out.edge, &out.wobble, &tex.turbulence, &tex.paper, &p)
+        *out.get("pigment"),
+        pigment::pigment(out.get("edge"), out.get("wobble"), &tex.turbulence, &tex.paper, &p)
     );
-    assert_eq!(out.paper, paper::paper(&out.pigment, &tex.normals, &p));
-    assert!(out.paper.data.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
-    assert_ne!(out.paper, img, "default parameters must change the image");
+    assert_eq!(out.output, paper::paper(out.get("pigment"), &tex.normals, &p));
+    assert!(out.output.data.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
+    assert_ne!(out.output, img, "default parameters must change the image");
 }
 
 #[test]
@@ -206,7 +206,7 @@ fn f32_chain_agrees_with_f64_reference() {
     let b = post_process(&img.map(|c| c.map(f64::from)), &t64, &params);
     let mut max_err = 0.0f64;
     let mut flips = 0;
-    for (x, y) in a.paper.data.iter().zip(&b.paper.data) {
+    for (x, y) in a.output.data.iter().zip(&b.output.data) {
         let e = (0..3).map(|k| (x[k] as f64 - y[k]).abs()).fold(0.0, f64::max);
         // An edge decision can flip where the measure is within rounding of the threshold;
         // count those separately (they are few, and bounded by the darkening itself).
@@ -216,7 +216,7 @@ fn f32_chain_agrees_with_f64_reference() {
         max_err = max_err.max(e);
     }
     assert!(
-        flips <= a.paper.data.len() / 200,
+        flips <= a.output.data.len() / 200,
         "{flips} pixels differ by more than 1e-5"
     );
     if flips == 0 {
@@ -230,5 +230,5 @@ fn parallel_passes_are_deterministic() {
     let tex = textures(64, 48);
     let a = post_process(&img, &tex, &Params::default());
     let b = post_process(&img, &tex, &Params::default());
-    assert_eq!(a.paper, b.paper);
+    assert_eq!(a.output, b.output);
 }

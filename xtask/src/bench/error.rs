@@ -125,7 +125,7 @@ fn compare(
 ) {
     for y in 0..cpu.height {
         for x in 0..cpu.width {
-            let ambiguous = !p.edge_is_identity() && {
+            let ambiguous = !inkwash_math::registry::EDGE.is_identity(p) && {
                 let mut n = [[0f64; 3]; 3];
                 for dy in -1i32..=1 {
                     for dx in -1i32..=1 {
@@ -199,8 +199,8 @@ pub(super) fn references(quick: bool) -> Vec<Reference> {
                 input,
                 params,
                 textures,
-                out64: post.paper,
-                wobbled64: post.wobble,
+                wobbled64: post.get("wobble").clone(),
+                out64: post.output,
             }
         })
         .collect()

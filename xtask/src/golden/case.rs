@@ -261,7 +261,7 @@ pub fn exercised_passes(command: Command, params: &Params) -> Vec<&'static str> 
         .iter()
         .filter(|p| {
             if p.is_post() {
-                !(p.is_identity)(&post)
+                !p.is_identity(&post)
             } else {
                 command == Command::Render
             }

@@ -554,22 +554,22 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
         }),
         Pass::Paper => per_texel(w, h, |x, y| vec![paper_px(&exact.get(x, y), tex, x, y, p)]),
         Pass::Fused => {
-            let wob = if p.wobble_is_identity() {
+            let wob = if inkwash_math::registry::WOBBLE.is_identity(p) {
                 exact.clone()
             } else {
                 Image::from_fn(w, h, |x, y| wobble_px(input, tex.paper, x, y, p))
             };
             per_texel(w, h, |x, y| {
                 let wc = wob.get(x, y);
-                let mut cands = if p.edge_is_identity() {
+                let mut cands = if inkwash_math::registry::EDGE.is_identity(p) {
                     vec![wc]
                 } else {
                     edge_from(&neighbourhood(&wob, x, y), p)
                 };
-                if !p.pigment_is_identity() {
+                if !inkwash_math::registry::PIGMENT.is_identity(p) {
                     cands = cands.iter().flat_map(|c| pigment_px(c, &wc, tex, x, y, p)).collect();
                 }
-                if !p.paper_is_identity() {
+                if !inkwash_math::registry::PAPER.is_identity(p) {
                     cands = cands.iter().map(|c| paper_px(c, tex, x, y, p)).collect();
                 }
                 cands

@@ -390,7 +390,7 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
 
 /// The CPU mirror of the case's pass in `F`, as `run_pass` defines its output: the pass's
 /// whole-image function, or for fused `post_process` before its final clamp.
-fn mirror<F: inkwash_math::Float>(case: &PostCase) -> Image<[F; 3]> {
+fn mirror<F: inkwash_math::registry::CpuFloat>(case: &PostCase) -> Image<[F; 3]> {
     let conv = |img: &Image<[f32; 3]>| img.map(|c| c.map(F::from_f32));
     let input = conv(&case.input);
     let tex = Textures::<F>::from_procedural(&case.tex);
@@ -405,14 +405,10 @@ fn mirror<F: inkwash_math::Float>(case: &PostCase) -> Image<[F; 3]> {
         }
         PostPass::Paper => inkwash_math::paper::paper(&input, &tex.normals, &p),
         PostPass::Fused => {
-            let post = inkwash_math::reference::post_process(&input, &tex, &case.params);
+            let mut post = inkwash_math::reference::post_process(&input, &tex, &case.params);
             // post_process clamps at the end; the fused pass leaves that to the output
-            // conversion. paper_light clamps itself, so only a skipped paper pass differs.
-            if p.paper_is_identity() {
-                post.pigment
-            } else {
-                post.paper
-            }
+            // conversion: the last pass's unclamped image.
+            post.images.pop().expect("post passes").1
         }
     }
 }

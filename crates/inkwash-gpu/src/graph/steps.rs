@@ -75,7 +75,7 @@ impl FrameBuilder<'_> {
     /// region the output is white for a pass that keeps white, and otherwise what
     /// [`Self::paper_outside`] says.
     pub fn post_step(&mut self, index: usize, pass: &'static Pass, inputs: &[Handle]) -> Result<Handle, GpuError> {
-        if self.skip_identity && (pass.is_identity)(&self.post) {
+        if self.skip_identity && pass.is_identity(&self.post) {
             self.skip(pass.name);
             return Ok(inputs[0]);
         }
