@@ -21,13 +21,9 @@ const PARAM_LIMIT: f32 = 1e30;
 // Rust: `COORD_LIMIT`.
 const COORD_LIMIT: f32 = 8388608.0;
 
-// Bits of `PostUniforms.enabled`: which post passes are not the identity. The multipass
-// graph skips disabled passes; the fused pass tests the same bits, so both variants make
-// exactly the skips of `inkwash_math::reference::post_process`.
-const ENABLE_WOBBLE: u32 = 1u;
-const ENABLE_EDGE: u32 = 2u;
-const ENABLE_PIGMENT: u32 = 4u;
-const ENABLE_PAPER: u32 = 8u;
+// The `ENABLE_*` bits of `PostUniforms.enabled` and `struct PostUniforms` itself, generated
+// from the pass registry and the parameter table (inkwash_gpu::passes::post_uniforms_wgsl).
+//#include post_uniforms.wgsl
 
 // Pipeline-overridable: true only in pipelines created for a sanitised texture scale of
 // exactly 1.0 (the host decides; `inkwash_gpu::passes::TEXTURE_SCALE_ONE`). Then every repeat-
@@ -46,21 +42,6 @@ override EDGE_FOUR: bool = false;
 // Pipeline-overridable, for the fused split kernel writing the final Rgba8Unorm output
 // directly (`finish_output`): the pass applies the output conversion's clamp itself.
 override DIRECT_OUTPUT: bool = false;
-
-// The post passes' uniform block: exactly `inkwash_math::post::PostParams::<f32>::new`
-// (sanitised on the host). Rust side: `inkwash_gpu::passes::PostUniforms` (48 bytes).
-struct PostUniforms {
-    wobble: f32,
-    wobble_centred: u32,
-    edge_threshold: f32,
-    edge_density: f32,
-    turbulence_beta: f32,
-    dispersion_beta: f32,
-    paper_strength: f32,
-    texture_scale: f32,
-    paper_light: vec3<f32>,
-    enabled: u32,
-}
 
 // ---------------------------------------------------------------------------------------
 // Scalar helpers (inkwash_math::common, inkwash_math::float)

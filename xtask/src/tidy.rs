@@ -35,7 +35,7 @@ pub const CHECKS: &[Check] = &[
     },
     Check {
         name: "registry-enable-bits",
-        what: "common.wgsl's ENABLE_<PASS> constants are exactly the registry's post passes and their enable bits",
+        what: "common.wgsl's ENABLE_<PASS> constants (as composed, with the generated post_uniforms.wgsl) are exactly the registry's post passes and their enable bits",
         run: registry_enable_bits,
     },
     Check {
@@ -148,12 +148,13 @@ pub fn pass_parity(root: &Path) -> Vec<String> {
     problems
 }
 
-/// `const ENABLE_<PASS>: u32 = <bit>u;` in `shaders/common.wgsl` for exactly the registry's
-/// post passes, with their [`inkwash_math::registry::Pass::enable_bit`].
+/// `const ENABLE_<PASS>: u32 = <bit>u;` in `shaders/common.wgsl` as composed (with the
+/// generated `post_uniforms.wgsl` it includes) for exactly the registry's post passes, with
+/// their [`inkwash_math::registry::Pass::enable_bit`].
 pub fn registry_enable_bits(root: &Path) -> Vec<String> {
-    let path = root.join("shaders/common.wgsl");
-    let Ok(src) = std::fs::read_to_string(&path) else {
-        return vec![format!("{}: cannot read", rel(root, &path))];
+    let src = match inkwash_gpu::shader::compose_from_dir(&root.join("shaders"), "common.wgsl") {
+        Ok(c) => c.source,
+        Err(e) => return vec![format!("shaders/common.wgsl: {e}")],
     };
     let src = strip_wgsl_comments(&src);
     let mut found: BTreeMap<String, u32> = BTreeMap::new();

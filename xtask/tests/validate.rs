@@ -132,19 +132,21 @@ fn a_binding_moved_in_the_wgsl_only_prints_both_sides() {
 #[test]
 fn a_uniform_block_retyped_in_the_wgsl_only_prints_both_sides() {
     // One more field in PostUniforms: 16 bytes more in WGSL than the Rust block.
+    // The block is generated: put the generated text in its place, with the extra field.
+    let generated = inkwash_gpu::passes::post_uniforms_wgsl().replacen(
+        "struct PostUniforms {",
+        "struct PostUniforms {\n    extra_field: vec4<f32>,",
+        1,
+    );
     let dir = copy_with("common.wgsl", |t| {
-        t.replacen(
-            "struct PostUniforms {",
-            "struct PostUniforms {\n    extra_field: vec4<f32>,",
-            1,
-        )
+        t.replacen("//#include post_uniforms.wgsl", &generated, 1)
     });
     let p = problems(dir.path());
     let d = p
         .iter()
         .find(|p| p.contains("layout edge"))
         .unwrap_or_else(|| panic!("the edge layout should mismatch: {p:#?}"));
-    let rust = std::mem::size_of::<inkwash_gpu::passes::PostUniforms>();
+    let rust = inkwash_gpu::passes::POST_UNIFORMS_SIZE;
     assert!(d.contains(&format!("uniform, {rust} bytes")), "{d}");
     assert!(d.contains(&format!("uniform, {} bytes", rust + 16)), "{d}");
 }

@@ -615,11 +615,9 @@ impl GpuRenderer {
 
     /// Writes the post uniforms.
     fn write_post_uniforms(&self, post: &PostParams<f32>, enabled: u32) {
-        self.ctx.queue.write_buffer(
-            &self.post_ubo,
-            0,
-            bytemuck::bytes_of(&passes::PostUniforms::new(post, enabled)),
-        );
+        self.ctx
+            .queue
+            .write_buffer(&self.post_ubo, 0, passes::PostUniforms::new(post, enabled).bytes());
     }
 
     /// Times one full-screen `textureLoad` copy of `src` into a scratch image of the

@@ -138,7 +138,9 @@ fn compose_into(
     if c.files.iter().any(|(n, _)| n == name) {
         return Ok(()); // included once already
     }
-    let text = lookup(name).ok_or_else(|| GpuError::Shader {
+    // The generated uniform block (not a file: see passes::post_uniforms_wgsl).
+    let generated = (name == crate::passes::POST_UNIFORMS_FILE).then(crate::passes::post_uniforms_wgsl);
+    let text = generated.or_else(|| lookup(name)).ok_or_else(|| GpuError::Shader {
         file: format!("shaders/{}", stack.last().map_or(name, |s| s.as_str())),
         message: format!("cannot find shaders/{name}"),
     })?;

@@ -195,7 +195,18 @@ macro_rules! post_params {
             }
         }
 
+        /// The post parameters as the GPU's uniform block carries them, in table order:
+        /// `(name, kind)` (the GPU crate lays them out and writes the WGSL struct).
+        pub const POST_UNIFORM_FIELDS: &[(&str, UniformKind)] = &[
+            $( (stringify!($field), post_uniform_kind!($kind)), )*
+        ];
+
         impl PostParams<f32> {
+            /// The values of [`POST_UNIFORM_FIELDS`], in its order.
+            pub fn uniform_values(&self) -> Vec<UniformValue> {
+                vec![ $( post_uniform!($kind, self.$field), )* ]
+            }
+
             /// Appends the cache-key words of the post parameter `name` (its sanitised
             /// value's bits, in `f32`); false when `name` is not a post parameter.
             pub fn words(&self, name: &str, out: &mut Vec<u64>) -> bool {
@@ -217,6 +228,54 @@ macro_rules! post_params {
                 p
             }
         }
+    };
+}
+
+/// The WGSL type of a post parameter in the uniform block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UniformKind {
+    /// `f32`.
+    F32,
+    /// `u32` (a switch: 0 or 1).
+    U32,
+    /// `vec3<f32>`.
+    Vec3,
+}
+
+/// A post parameter's value in the uniform block (see [`UniformKind`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum UniformValue {
+    /// An `f32`.
+    F32(f32),
+    /// A `u32`.
+    U32(u32),
+    /// A `vec3<f32>`.
+    Vec3([f32; 3]),
+}
+
+/// The uniform kind of a `post` form.
+macro_rules! post_uniform_kind {
+    (switch) => {
+        UniformKind::U32
+    };
+    (direction) => {
+        UniformKind::Vec3
+    };
+    ($kind:tt) => {
+        UniformKind::F32
+    };
+}
+
+/// The uniform value of a `post` form's sanitised `f32` value.
+macro_rules! post_uniform {
+    (switch, $x:expr) => {
+        UniformValue::U32(u32::from($x))
+    };
+    (direction, $x:expr) => {
+        UniformValue::Vec3($x)
+    };
+    ($kind:tt, $x:expr) => {
+        UniformValue::F32($x)
     };
 }
 

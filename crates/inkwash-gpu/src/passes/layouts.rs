@@ -84,7 +84,7 @@ pub(crate) const POST_UNIFORMS: BindingLayout = BindingLayout {
     binding: 0,
     name: "params",
     kind: BindingKind::Uniform {
-        size: std::mem::size_of::<PostUniforms>() as u64,
+        size: POST_UNIFORMS_SIZE,
     },
 };
 

@@ -51,7 +51,11 @@ mod tests {
 
     #[test]
     fn uniform_sizes_match_wgsl() {
-        assert_eq!(std::mem::size_of::<PostUniforms>(), 48);
+        assert_eq!(POST_UNIFORMS_SIZE, 48);
+        let p = PostParams::<f32>::new(&inkwash_math::Params::default());
+        assert_eq!(PostUniforms::new(&p, 0).bytes().len(), 48);
+        let offsets: Vec<u32> = post_uniform_layout().iter().map(|&(_, o)| o).collect();
+        assert_eq!(offsets, [0, 4, 8, 12, 16, 20, 24, 28, 32, 44]);
         assert_eq!(std::mem::size_of::<geometry::GeometryUniforms>(), 240);
     }
 

@@ -2,6 +2,7 @@
 //! `ENABLE_*` bits (from the pass registry).
 
 use super::*;
+use inkwash_math::params::{UniformKind, UniformValue, POST_UNIFORM_FIELDS};
 
 /// `PostUniforms.enabled` bit: the wobble is not the identity. WGSL: `ENABLE_WOBBLE`.
 pub const ENABLE_WOBBLE: u32 = registry::WOBBLE.enable_bit;
@@ -12,49 +13,130 @@ pub const ENABLE_PIGMENT: u32 = registry::PIGMENT.enable_bit;
 /// `PostUniforms.enabled` bit: paper lighting is not the identity. WGSL: `ENABLE_PAPER`.
 pub const ENABLE_PAPER: u32 = registry::PAPER.enable_bit;
 
-/// The post passes' uniform block (WGSL `PostUniforms` in `common.wgsl`, 48 bytes): exactly
-/// the sanitised [`PostParams<f32>`], plus the `enabled` bits.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+/// The post passes' uniform block: exactly the sanitised [`PostParams<f32>`] (every
+/// parameter with a `post` form in the parameter table), plus the `enabled` bits. Its WGSL
+/// twin, `struct PostUniforms` and the `ENABLE_*` constants, is generated from the same
+/// declarations ([`post_uniforms_wgsl`], the virtual file `post_uniforms.wgsl` that
+/// `common.wgsl` includes), so the two cannot disagree.
+///
+/// Layout ([`post_uniform_layout`]): the scalars (`f32`, `u32`) in table order, then the
+/// `vec3<f32>`s, then `enabled: u32`, at WGSL's uniform offsets (scalars 4-aligned, `vec3`
+/// 16-aligned and 12 bytes), the size rounded up to 16.
+#[derive(Clone, Debug, PartialEq)]
 pub struct PostUniforms {
-    /// D.
-    pub wobble: f32,
-    /// 1 when centred.
-    pub wobble_centred: u32,
-    /// Edge threshold.
-    pub edge_threshold: f32,
-    /// Edge density.
-    pub edge_density: f32,
-    /// Turbulence β.
-    pub turbulence_beta: f32,
-    /// Dispersion β.
-    pub dispersion_beta: f32,
-    /// Paper strength s.
-    pub paper_strength: f32,
-    /// Sanitised texture scale.
-    pub texture_scale: f32,
-    /// Normalised paper light.
-    pub paper_light: [f32; 3],
-    /// `ENABLE_*` bits: which post passes run (the fused pass tests them).
-    pub enabled: u32,
+    bytes: Vec<u8>,
 }
 
 impl PostUniforms {
     /// The block for `p` with the given `ENABLE_*` bits.
     pub fn new(p: &PostParams<f32>, enabled: u32) -> Self {
-        PostUniforms {
-            wobble: p.wobble,
-            wobble_centred: u32::from(p.wobble_centred),
-            edge_threshold: p.edge_threshold,
-            edge_density: p.edge_density,
-            turbulence_beta: p.turbulence_beta,
-            dispersion_beta: p.dispersion_beta,
-            paper_strength: p.paper_strength,
-            texture_scale: p.texture_scale,
-            paper_light: p.paper_light,
-            enabled,
+        let values = p.uniform_values();
+        let mut bytes = vec![0u8; POST_UNIFORMS_SIZE as usize];
+        for (i, offset) in post_uniform_layout() {
+            let at = offset as usize;
+            match values.get(i) {
+                Some(UniformValue::F32(x)) => bytes[at..at + 4].copy_from_slice(&x.to_le_bytes()),
+                Some(UniformValue::U32(x)) => bytes[at..at + 4].copy_from_slice(&x.to_le_bytes()),
+                Some(UniformValue::Vec3(v)) => {
+                    for (k, c) in v.iter().enumerate() {
+                        bytes[at + 4 * k..at + 4 * k + 4].copy_from_slice(&c.to_le_bytes());
+                    }
+                }
+                None => bytes[at..at + 4].copy_from_slice(&enabled.to_le_bytes()),
+            }
         }
+        PostUniforms { bytes }
     }
+
+    /// The block's bytes, as uploaded.
+    pub fn bytes(&self) -> &[u8] {
+        &self.bytes
+    }
+}
+
+/// The block's fields in layout order: `(index into POST_UNIFORM_FIELDS, byte offset)`, the
+/// `enabled` bits last with index `POST_UNIFORM_FIELDS.len()`.
+pub fn post_uniform_layout() -> Vec<(usize, u32)> {
+    let order = post_uniform_order();
+    let mut out = Vec::with_capacity(order.len());
+    let mut offset = 0u32;
+    for i in order {
+        let vec3 = POST_UNIFORM_FIELDS.get(i).is_some_and(|f| f.1 == UniformKind::Vec3);
+        if vec3 {
+            offset = offset.next_multiple_of(16);
+        }
+        out.push((i, offset));
+        offset += if vec3 { 12 } else { 4 };
+    }
+    out
+}
+
+/// The indices of the fields in layout order (scalars, then `vec3`s, then `enabled`).
+fn post_uniform_order() -> Vec<usize> {
+    let n = POST_UNIFORM_FIELDS.len();
+    let is_vec3 = |i: &usize| POST_UNIFORM_FIELDS[*i].1 == UniformKind::Vec3;
+    let scalars = (0..n).filter(|i| !is_vec3(i));
+    let vec3s = (0..n).filter(is_vec3);
+    scalars.chain(vec3s).chain([n]).collect()
+}
+
+/// The block's size in bytes: the fields at their offsets ([`post_uniform_layout`]), rounded
+/// up to 16 (computed at compile time with the same rules).
+pub const POST_UNIFORMS_SIZE: u64 = {
+    let (mut offset, mut pass) = (0u32, 0);
+    // Scalars first (pass 0), then vec3s (pass 1), then `enabled`.
+    while pass < 2 {
+        let mut i = 0;
+        while i < POST_UNIFORM_FIELDS.len() {
+            let vec3 = matches!(POST_UNIFORM_FIELDS[i].1, UniformKind::Vec3);
+            if vec3 && pass == 1 {
+                offset = offset.next_multiple_of(16) + 12;
+            } else if !vec3 && pass == 0 {
+                offset += 4;
+            }
+            i += 1;
+        }
+        pass += 1;
+    }
+    (offset + 4).next_multiple_of(16) as u64
+};
+
+/// The name of the generated WGSL file `common.wgsl` includes: [`post_uniforms_wgsl`].
+pub const POST_UNIFORMS_FILE: &str = "post_uniforms.wgsl";
+
+/// The WGSL of the post uniforms, generated from the pass registry and the parameter table:
+/// one `const ENABLE_<PASS>: u32` per post pass, and `struct PostUniforms` with the fields
+/// of [`PostUniforms`] in its layout order.
+pub fn post_uniforms_wgsl() -> String {
+    let mut s = String::from(
+        "// post_uniforms.wgsl: generated by inkwash_gpu::passes::post_uniforms_wgsl from the pass\n\
+         // registry and the parameter table (not a file on disk).\n\n\
+         // Bits of `PostUniforms.enabled`: which post passes are not the identity. The multipass\n\
+         // graph skips disabled passes; the fused pass tests the same bits.\n",
+    );
+    for p in registry::post_passes() {
+        s.push_str(&format!(
+            "const ENABLE_{}: u32 = {}u;\n",
+            p.name.to_uppercase(),
+            p.enable_bit
+        ));
+    }
+    s.push_str(
+        "\n// The post passes' uniform block: exactly `inkwash_math::post::PostParams::<f32>::new`\n\
+         // (sanitised on the host). Rust side: `inkwash_gpu::passes::PostUniforms`.\n\
+         struct PostUniforms {\n",
+    );
+    for (i, _) in post_uniform_layout() {
+        let (name, ty) = match POST_UNIFORM_FIELDS.get(i) {
+            Some((name, UniformKind::F32)) => (*name, "f32"),
+            Some((name, UniformKind::U32)) => (*name, "u32"),
+            Some((name, UniformKind::Vec3)) => (*name, "vec3<f32>"),
+            None => ("enabled", "u32"),
+        };
+        s.push_str(&format!("    {name}: {ty},\n"));
+    }
+    s.push_str("}\n");
+    s
 }
 
 /// The `ENABLE_*` bits of the passes that are not the identity under `p` (each pass's

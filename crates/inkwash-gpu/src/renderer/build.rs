@@ -49,7 +49,7 @@ impl GpuRenderer {
             mesh_memos: Default::default(),
             input_memo: FingerprintMemo::default(),
             geo_ubo: ubo("geometry uniforms", std::mem::size_of::<geometry::GeometryUniforms>()),
-            post_ubo: ubo("post uniforms", std::mem::size_of::<passes::PostUniforms>()),
+            post_ubo: ubo("post uniforms", passes::POST_UNIFORMS_SIZE as usize),
             object_ubo: ubo("object uniforms", std::mem::size_of::<pigment::ObjectUniforms>()),
             region_ubo: ubo("region uniforms", std::mem::size_of::<passes::RegionUniforms>()),
             fused_compute,
