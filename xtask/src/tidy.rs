@@ -278,7 +278,7 @@ pub fn param_flags(_root: &Path) -> Vec<String> {
             let flag = p.name.replace('_', "-");
             if !flags.contains(&flag) {
                 problems.push(format!(
-                    "inkwash {name}: no --{flag} for parameter {} (crates/inkwash-engine/src/cli.rs)",
+                    "inkwash {name}: no --{flag} for parameter {} (its `flag` in the params! table of crates/inkwash-math/src/params.rs, or a flag of crates/inkwash-engine/src/cli.rs)",
                     p.name
                 ));
             }

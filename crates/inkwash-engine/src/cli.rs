@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::output::DumpFormat;
+use inkwash_math::params::{Flag, ParamInfo, ParamKey, Preset, PARAMS};
 
 /// inkwash: render 3D scenes as watercolour or Chinese-ink paintings.
 #[derive(Parser, Debug)]
@@ -164,53 +165,9 @@ pub struct EffectArgs {
     /// TOML preset with any of the parameters below (keys are the flag names with `_`).
     #[arg(long, value_name = "PATH.toml")]
     pub preset: Option<PathBuf>,
-    /// Paint colour R,G,B in [0, 1] (ink colour in the ink style).
-    #[arg(long, value_name = "R,G,B", value_parser = parse_vec3, allow_hyphen_values = true)]
-    pub color: Option<[f32; 3]>,
-    /// Light direction X,Y,Z in view space (x right, y up, z towards the viewer).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
-    pub light: Option<[f32; 3]>,
-    /// Cel band thresholds on N·L, strict `>`, in order.
-    #[arg(long, value_name = "A,B,C", value_parser = parse_vec3, allow_hyphen_values = true)]
-    pub cel_thresholds: Option<[f32; 3]>,
-    /// Cel band colour scales, brightest band first.
-    #[arg(long, value_name = "A,B,C,D", value_parser = parse_vec4, allow_hyphen_values = true)]
-    pub cel_scales: Option<[f32; 4]>,
-    /// Ink: width of the dark silhouette band in |N·V|.
-    #[arg(long, value_name = "W", value_parser = parse_f32, allow_hyphen_values = true)]
-    pub silhouette_width: Option<f32>,
-    /// Ink: darkness of the unlit interior, 0 (white) to 1 (full ink).
-    #[arg(long, value_name = "K", value_parser = parse_f32, allow_hyphen_values = true)]
-    pub ink_darkness: Option<f32>,
-    /// Wobble distortion D in uv units (0 = off).
-    #[arg(long, value_name = "D", value_parser = parse_f32, allow_hyphen_values = true)]
-    pub wobble: Option<f32>,
-    /// Use the centred wobble (paper − 0.5)·D.
-    #[arg(long)]
-    pub wobble_centred: bool,
-    /// Edge measure above which a pixel is an edge.
-    #[arg(long, value_name = "T", value_parser = parse_f32, allow_hyphen_values = true)]
-    pub edge_threshold: Option<f32>,
-    /// Edge darkening density (1 = off).
-    #[arg(long, value_name = "D", value_parser = parse_f32, allow_hyphen_values = true)]
-    pub edge_density: Option<f32>,
-    /// Turbulence-flow β (0 = off).
-    #[arg(long, value_name = "B", value_parser = parse_f32, allow_hyphen_values = true)]
-    pub turbulence_beta: Option<f32>,
-    /// Pigment-dispersion β (0 = off).
-    #[arg(long, value_name = "B", value_parser = parse_f32, allow_hyphen_values = true)]
-    pub dispersion_beta: Option<f32>,
-    /// Where the turbulence and dispersion noise lives: `screen` (fixed to the image, the
-    /// thesis's form) or `object` (attached to the surface, so it moves with the object in a
-    /// turntable; no "shower door"). The paper grain and paper lighting stay on the screen.
-    #[arg(long, value_name = "SPACE", value_parser = parse_pigment_space)]
-    pub pigment_space: Option<inkwash_math::params::PigmentSpace>,
-    /// Paper lighting strength (0 = off, 1 = full).
-    #[arg(long, value_name = "S", value_parser = parse_f32, allow_hyphen_values = true)]
-    pub paper_strength: Option<f32>,
-    /// Light direction for the paper normal map, view space.
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
-    pub paper_light: Option<[f32; 3]>,
+    /// The parameters' flags, one per row of the parameter table.
+    #[command(flatten)]
+    pub params: ParamFlags,
     /// Grey paper texture PNG (read as luma), replacing the procedural grain.
     #[arg(long, value_name = "PNG")]
     pub paper_texture: Option<PathBuf>,
@@ -220,22 +177,84 @@ pub struct EffectArgs {
     /// Paper normal-map PNG (rgb = normal·0.5 + 0.5), replacing the one derived from the grain.
     #[arg(long, value_name = "PNG")]
     pub paper_normal: Option<PathBuf>,
-    /// Texture tiling: one texture texel covers K output pixels.
-    #[arg(long, value_name = "K", value_parser = parse_positive, allow_hyphen_values = true)]
-    pub texture_scale: Option<f32>,
-    /// Seed of the procedural textures.
-    #[arg(long, value_name = "N", allow_hyphen_values = true)]
-    pub seed: Option<u64>,
 }
 
-fn parse_pigment_space(s: &str) -> Result<inkwash_math::params::PigmentSpace, String> {
-    inkwash_math::params::PigmentSpace::parse(s)
-        .ok_or_else(|| format!("unknown pigment space '{s}' (expected screen or object)"))
+/// The parameters set on the command line, as a partial [`Preset`]: one flag per row of the
+/// parameter table with a [`ParamInfo::flag`], `--<name with - for _>`, its value parsed
+/// as the field's type ([`Preset::parse_field`]). Built from the table, so a new parameter
+/// needs no edit here.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ParamFlags(pub Preset);
+
+/// The rows of the parameter table that have a flag, with the flag's long name.
+fn param_flags() -> impl Iterator<Item = (&'static ParamInfo, Flag, &'static str)> {
+    static LONGS: std::sync::LazyLock<Vec<String>> =
+        std::sync::LazyLock::new(|| PARAMS.iter().map(|i| i.name.replace('_', "-")).collect());
+    PARAMS
+        .iter()
+        .zip(LONGS.iter())
+        .filter_map(|(info, long)| Some((info, info.flag?, long.as_str())))
+}
+
+impl clap::FromArgMatches for ParamFlags {
+    fn from_arg_matches(m: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let mut flags = ParamFlags::default();
+        flags.update_from_arg_matches(m)?;
+        Ok(flags)
+    }
+
+    fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+        for (info, flag, _) in param_flags() {
+            let text = match flag.value {
+                None => m.get_flag(info.name).then_some("true"),
+                Some(_) => m.get_one::<String>(info.name).map(String::as_str),
+            };
+            if let Some(text) = text {
+                self.0
+                    .parse_field(info.key, text)
+                    .map_err(|e| clap::Error::raw(clap::error::ErrorKind::ValueValidation, e))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl clap::Args for ParamFlags {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        cmd.args(param_flags().map(|(info, flag, long)| {
+            let help = flag.help.strip_suffix('.').unwrap_or(flag.help);
+            let arg = clap::Arg::new(info.name).long(long).help(help);
+            match flag.value {
+                None => arg.action(clap::ArgAction::SetTrue),
+                Some(value_name) => {
+                    let key = info.key;
+                    arg.value_name(value_name)
+                        .allow_hyphen_values(true)
+                        .value_parser(move |s: &str| check_flag(key, flag, s))
+                }
+            }
+        }))
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
+}
+
+/// A flag's value as clap validates it (a usage error, exit code 2, when it is not a value
+/// of the parameter's type, or not > 0 for a `positive` flag); the text itself is kept and
+/// parsed again into the preset.
+fn check_flag(key: ParamKey, flag: Flag, s: &str) -> Result<String, String> {
+    let mut scratch = Preset::default();
+    scratch.parse_field(key, s)?;
+    if flag.positive && parse_f32(s)? <= 0.0 {
+        return Err(format!("'{s}' must be greater than 0"));
+    }
+    Ok(s.to_string())
 }
 
 fn parse_style(s: &str) -> Result<inkwash_math::Style, String> {
-    inkwash_math::Style::parse(s)
-        .ok_or_else(|| format!("unknown style '{s}' (expected watercolour, watercolor or ink)"))
+    <inkwash_math::Style as inkwash_math::params::ParamValue>::parse_text(s)
 }
 
 /// The largest output side: the 2D texture-size limit of common GPUs and of lavapipe; a CPU
@@ -256,39 +275,5 @@ fn parse_size(s: &str) -> Result<u32, String> {
     Ok(v)
 }
 
-/// A finite `f32`; NaN and infinities are rejected.
-pub fn parse_f32(s: &str) -> Result<f32, String> {
-    let v: f32 = s.trim().parse().map_err(|_| format!("'{s}' is not a number"))?;
-    if !v.is_finite() {
-        return Err(format!("'{s}' is not a finite number"));
-    }
-    Ok(v)
-}
-
-fn parse_positive(s: &str) -> Result<f32, String> {
-    let v = parse_f32(s)?;
-    if v <= 0.0 {
-        return Err(format!("'{s}' must be greater than 0"));
-    }
-    Ok(v)
-}
-
-fn parse_list<const N: usize>(s: &str) -> Result<[f32; N], String> {
-    let parts: Vec<&str> = s.split(',').collect();
-    if parts.len() != N {
-        return Err(format!("'{s}' needs {N} comma-separated numbers, got {}", parts.len()));
-    }
-    let mut out = [0.0; N];
-    for (o, p) in out.iter_mut().zip(parts) {
-        *o = parse_f32(p)?;
-    }
-    Ok(out)
-}
-
-fn parse_vec3(s: &str) -> Result<[f32; 3], String> {
-    parse_list::<3>(s)
-}
-
-fn parse_vec4(s: &str) -> Result<[f32; 4], String> {
-    parse_list::<4>(s)
-}
+/// A finite `f32`; NaN and infinities are rejected (see [`inkwash_math::params::parse_f32`]).
+pub use inkwash_math::params::parse_f32;

@@ -109,30 +109,7 @@ pub fn build_params(style_flag: Option<Style>, effect: &EffectArgs) -> Result<Pa
     let mut p = Params::for_style(style);
     preset.apply(&mut p);
     p.style = style;
-    macro_rules! flag {
-        ($($f:ident),*) => { $( if let Some(v) = effect.$f { p.$f = v; } )* };
-    }
-    flag!(
-        color,
-        light,
-        cel_thresholds,
-        cel_scales,
-        silhouette_width,
-        ink_darkness,
-        wobble,
-        edge_threshold,
-        edge_density,
-        turbulence_beta,
-        dispersion_beta,
-        pigment_space,
-        paper_strength,
-        paper_light,
-        texture_scale,
-        seed
-    );
-    if effect.wobble_centred {
-        p.wobble_centred = true;
-    }
+    effect.params.0.apply(&mut p);
     validate_params(&p).with_context(|| match &effect.preset {
         Some(path) => format!("invalid parameters (from flags or preset {})", path.display()),
         None => "invalid parameters".to_string(),

@@ -73,7 +73,14 @@ impl PigmentSpace {
 
 /// A value a parameter holds: its `f32` components, for the finiteness check and the
 /// bitwise comparison of cache keys.
-pub trait ParamValue: Copy + PartialEq {
+pub trait ParamValue: Copy + PartialEq + Sized {
+    /// Parses the value from its command-line text: a finite number, `N` comma-separated
+    /// finite numbers, a whole number, a name.
+    ///
+    /// # Errors
+    /// Why `s` is not such a value, in one line.
+    fn parse_text(s: &str) -> Result<Self, String>;
+
     /// The value's `f32` components; empty for a value that is not a number (a style, a
     /// switch, the seed).
     fn floats(&self) -> &[f32] {
@@ -98,32 +105,72 @@ pub trait ParamValue: Copy + PartialEq {
     }
 }
 
+/// A finite `f32`; NaN and infinities are rejected.
+///
+/// # Errors
+/// `'<s>' is not a number` or `… is not a finite number`.
+pub fn parse_f32(s: &str) -> Result<f32, String> {
+    let v: f32 = s.trim().parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if !v.is_finite() {
+        return Err(format!("'{s}' is not a finite number"));
+    }
+    Ok(v)
+}
+
 impl ParamValue for f32 {
+    fn parse_text(s: &str) -> Result<Self, String> {
+        parse_f32(s)
+    }
     fn floats(&self) -> &[f32] {
         std::slice::from_ref(self)
     }
 }
 impl<const N: usize> ParamValue for [f32; N] {
+    fn parse_text(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(',').collect();
+        if parts.len() != N {
+            return Err(format!("'{s}' needs {N} comma-separated numbers, got {}", parts.len()));
+        }
+        let mut out = [0.0; N];
+        for (o, p) in out.iter_mut().zip(parts) {
+            *o = parse_f32(p)?;
+        }
+        Ok(out)
+    }
     fn floats(&self) -> &[f32] {
         self
     }
 }
 impl ParamValue for bool {
+    fn parse_text(s: &str) -> Result<Self, String> {
+        s.trim().parse().map_err(|_| format!("'{s}' is neither true nor false"))
+    }
     fn words(&self) -> Vec<u64> {
         vec![u64::from(*self)]
     }
 }
 impl ParamValue for u64 {
+    fn parse_text(s: &str) -> Result<Self, String> {
+        s.trim()
+            .parse()
+            .map_err(|_| format!("'{s}' is not a whole number from 0 to {}", u64::MAX))
+    }
     fn words(&self) -> Vec<u64> {
         vec![*self]
     }
 }
 impl ParamValue for Style {
+    fn parse_text(s: &str) -> Result<Self, String> {
+        Style::parse(s).ok_or_else(|| format!("unknown style '{s}' (expected watercolour, watercolor or ink)"))
+    }
     fn words(&self) -> Vec<u64> {
         vec![*self as u64]
     }
 }
 impl ParamValue for PigmentSpace {
+    fn parse_text(s: &str) -> Result<Self, String> {
+        PigmentSpace::parse(s).ok_or_else(|| format!("unknown pigment space '{s}' (expected screen or object)"))
+    }
     fn words(&self) -> Vec<u64> {
         vec![*self as u64]
     }
@@ -140,6 +187,9 @@ pub struct ParamInfo {
     pub label: &'static str,
     /// The viewer's slider or drag range, for numeric parameters.
     pub range: Option<(f32, f32)>,
+    /// Its command-line flag `--<name with - for _>` (`None`: not a flag of the effect
+    /// arguments; the style has its own `--style`).
+    pub flag: Option<Flag>,
     /// What the control does, in a painter's words (the viewer's tooltip).
     pub tooltip: &'static str,
 }
@@ -329,6 +379,46 @@ macro_rules! post_words {
     };
 }
 
+/// A parameter's command-line flag (see [`ParamInfo::flag`]): `inkwash_engine::cli` builds
+/// the clap arguments of `render`, `stylize` and `view` from these.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Flag {
+    /// The value's placeholder in `--help` (`D`, `R,G,B`); `None` for a switch, which takes
+    /// no value and sets the parameter to true.
+    pub value: Option<&'static str>,
+    /// The flag's `--help` line.
+    pub help: &'static str,
+    /// The value must be greater than 0 (a usage error otherwise).
+    pub positive: bool,
+}
+
+/// A flag taking a value shown as `value` in `--help`.
+const fn value(value: &'static str, help: &'static str) -> Option<Flag> {
+    Some(Flag {
+        value: Some(value),
+        help,
+        positive: false,
+    })
+}
+
+/// A flag taking a value that must be greater than 0.
+const fn positive(value: &'static str, help: &'static str) -> Option<Flag> {
+    Some(Flag {
+        value: Some(value),
+        help,
+        positive: true,
+    })
+}
+
+/// A switch: no value, sets the parameter to true.
+const fn switch(help: &'static str) -> Option<Flag> {
+    Some(Flag {
+        value: None,
+        help,
+        positive: false,
+    })
+}
+
 /// Declares every parameter once; from the one table come [`Params`] (its fields and docs),
 /// [`ParamKey`], [`PARAMS`], the style defaults ([`Params::for_style`]), [`Params::check`],
 /// and [`Preset`] with its keys, `apply` and `from_params`.
@@ -336,7 +426,8 @@ macro_rules! params {
     ($(
         $(#[doc = $doc:literal])*
         $field:ident: $ty:ty = ($wc:expr, $ink:expr), $Key:ident,
-            label $label:literal, range $range:expr, post $post:tt, tip $tip:literal;
+            label $label:literal, range $range:expr, post $post:tt, flag $flag:expr,
+            tip $tip:literal;
     )*) => {
         post_params! { [] $( ($(#[doc = $doc])*; $field; $post) )* }
 
@@ -365,6 +456,7 @@ macro_rules! params {
                 name: stringify!($field),
                 label: $label,
                 range: $range,
+                flag: $flag,
                 tooltip: $tip,
             }, )*
         ];
@@ -469,6 +561,18 @@ macro_rules! params {
             /// The TOML keys a preset accepts, for "did you mean" suggestions.
             pub const KEYS: &'static [&'static str] = &[$( stringify!($field) ),*];
 
+            /// Sets field `key` from its command-line text (see [`ParamValue::parse_text`]);
+            /// a switch's text is `true`.
+            ///
+            /// # Errors
+            /// Why the text is not a value of the field, in one line.
+            pub fn parse_field(&mut self, key: ParamKey, text: &str) -> Result<(), String> {
+                match key {
+                    $( ParamKey::$Key => self.$field = Some(<$ty as ParamValue>::parse_text(text)?), )*
+                }
+                Ok(())
+            }
+
             /// Overwrites the fields of `p` that this preset sets.
             pub fn apply(&self, p: &mut Params) {
                 $( if let Some(v) = self.$field { p.$field = v; } )*
@@ -486,93 +590,116 @@ params! {
     /// Shading style of the geometry pass.
     style: Style = (Style::Watercolour, Style::Ink), Style,
         label "style", range None, post -,
+        flag None,
         tip "Watercolour: flat washes in four tones of one colour, like laying glazes. \
              Ink (sumi-e): a dark brushed outline around the form, the body left in greys \
              down to bare paper where the light falls.";
     /// Paint colour (watercolour) or ink colour (ink), for objects without an MTL `Kd`.
     color: [f32; 3] = ([0.42, 0.62, 0.95], [0.06, 0.06, 0.08]), Color,
         label "paint colour", range Some((0.0, 1.0)), post -,
+        flag value("R,G,B", "Paint colour R,G,B in [0, 1] (ink colour in the ink style)."),
         tip "The pigment on your brush. Objects whose material has its own colour keep it.";
     /// Light direction L, view space (normalised before use; zero or NaN → (0, 0, 1)).
     light: [f32; 3] = ([-0.45, 0.6, 0.65], [-0.45, 0.6, 0.65]), Light,
         label "light", range None, post -,
+        flag value("X,Y,Z", "Light direction X,Y,Z in view space (x right, y up, z towards the viewer)."),
         tip "Where the light comes from (x right, y up, z toward you). The lit side gets \
              the lightest wash, the far side the deepest.";
     /// Cel band thresholds on `N·L`, compared with strict `>` in order.
     cel_thresholds: [f32; 3] = ([0.95, 0.5, 0.25], [0.95, 0.5, 0.25]), CelThresholds,
         label "band edges", range Some((-1.0, 1.0)), post -,
+        flag value("A,B,C", "Cel band thresholds on N·L, strict `>`, in order."),
         tip "Where one wash ends and the next begins, from the highlight down to the \
              shadow. Raise them for more shadow, lower them for a brighter painting.";
     /// Cel band scales: above threshold 0, 1, 2, and below all.
     cel_scales: [f32; 4] = ([1.0, 0.6, 0.4, 0.2], [1.0, 0.6, 0.4, 0.2]), CelScales,
         label "tones", range Some((0.0, 2.0)), post -,
+        flag value("A,B,C,D", "Cel band colour scales, brightest band first."),
         tip "How much pigment each wash carries: 1 is the full colour, lower is darker. \
              Brightest wash first, the deepest shadow last.";
     /// Ink: width of the dark silhouette band in `|N·V|` (0 < w).
     silhouette_width: f32 = (0.35, 0.35), SilhouetteWidth,
         label "outline width", range Some((0.01, 1.0)), post -,
+        flag value("W", "Ink: width of the dark silhouette band in |N·V|."),
         tip "Ink: how wide the dark outline stroke is. Wider gives a heavier, bolder brush \
              around the form.";
     /// Ink: how dark the unlit interior is (0 = white, 1 = full ink).
     ink_darkness: f32 = (0.75, 0.75), InkDarkness,
         label "ink darkness", range Some((0.0, 1.0)), post -,
+        flag value("K", "Ink: darkness of the unlit interior, 0 (white) to 1 (full ink)."),
         tip "Ink: how much ink the shadowed body takes. 0 leaves it as bare paper, 1 \
              fills the unlit side with full-strength ink.";
     /// Wobble distortion D in uv units; 0 is the identity.
     wobble: f32 = (0.003, 0.002), Wobble,
         label "distortion D", range Some((0.0, 0.03)), post (clamp 0.0),
+        flag value("D", "Wobble distortion D in uv units (0 = off)."),
         tip "How much the wet paper pulls the paint off the drawn line: the edges of each \
              wash wander with the paper's grain. 0 keeps the lines crisp.";
     /// Use the centred wobble `(paper − 0.5)·D` instead of `paper·D`.
     wobble_centred: bool = (false, false), WobbleCentred,
         label "centred", range None, post switch,
+        flag switch("Use the centred wobble (paper − 0.5)·D."),
         tip "Let the wash wander both ways around the line, instead of drifting in one \
              direction.";
     /// Edge measure above which a pixel counts as an edge.
     edge_threshold: f32 = (0.02, 0.03), EdgeThreshold,
         label "threshold", range Some((0.0, 0.2)), post raw,
+        flag value("T", "Edge measure above which a pixel is an edge."),
         tip "How strong a change of tone must be before pigment gathers there. Lower \
              catches softer transitions; higher keeps the dark rims to the boldest edges.";
     /// Edge darkening density `d_edge` for eq. 3.1; 1 is the identity.
     edge_density: f32 = (1.5, 2.0), EdgeDensity,
         label "density", range Some((0.0, 4.0)), post (clamp 1.0),
+        flag value("D", "Edge darkening density (1 = off)."),
         tip "How much pigment collects at the rim of a wash as it dries (the dark \
              'coffee-ring' edge). 1 is none; higher is darker.";
     /// Turbulence-flow β for eq. 3.2; 0 is the identity.
     turbulence_beta: f32 = (0.6, 0.9), TurbulenceBeta,
         label "turbulence β", range Some((0.0, 2.0)), post (clamp 0.0),
+        flag value("B", "Turbulence-flow β (0 = off)."),
         tip "Uneven pigment flow: low-frequency blotches where the wet paint pooled and \
              thinned. 0 gives an even wash.";
     /// Pigment-dispersion β for eq. 3.2; 0 is the identity.
     dispersion_beta: f32 = (0.5, 0.9), DispersionBeta,
         label "dispersion β", range Some((0.0, 2.0)), post (clamp 0.0),
+        flag value("B", "Pigment-dispersion β (0 = off)."),
         tip "Pigment settling into the paper's grain: fine speckle where particles caught \
              in the tooth of the paper. 0 gives a smooth wash.";
     /// Where the turbulence and dispersion noise lives: on the screen (default) or on the
     /// surface (`object`, temporally coherent; see [`PigmentSpace`]).
     pigment_space: PigmentSpace = (PigmentSpace::Screen, PigmentSpace::Screen), PigmentSpace,
         label "on the object", range None, post -,
+        flag value(
+            "SPACE",
+            "Where the turbulence and dispersion noise lives: `screen` (fixed to the image, the \
+             thesis's form) or `object` (attached to the surface, so it moves with the object in a \
+             turntable; no \"shower door\"). The paper grain and paper lighting stay on the screen.",
+        ),
         tip "Where the pooling and the speckle of the pigment live: on the screen (the \
              thesis's way; in motion the object slides under them) or on the object \
              itself, so they turn with it. The paper always stays on the screen.";
     /// Paper lighting strength s; 0 is the identity, 1 the seed's form.
     paper_strength: f32 = (0.5, 0.7), PaperStrength,
         label "strength", range Some((0.0, 1.5)), post (clamp 0.0),
+        flag value("S", "Paper lighting strength (0 = off, 1 = full)."),
         tip "How much the paper's texture shows through, lit from the paper light: the \
              feel of cold-press paper under the paint. 0 is a flat, smooth sheet.";
     /// Light direction for the paper normal map, view space.
     paper_light: [f32; 3] = ([0.0, 0.0, 1.0], [0.0, 0.0, 1.0]), PaperLight,
         label "paper light", range None, post direction,
+        flag value("X,Y,Z", "Light direction for the paper normal map, view space."),
         tip "Where the light grazing the paper comes from. A low, sideways light brings out \
              the paper's tooth.";
     /// Texture tiling: one texture texel covers `texture_scale` output pixels.
     texture_scale: f32 = (1.0, 1.0), TextureScale,
         label "scale", range Some((0.25, 8.0)), post scale,
+        flag positive("K", "Texture tiling: one texture texel covers K output pixels."),
         tip "The coarseness of the paper and of the pigment blotches: how many screen pixels \
              one grain of paper covers. Higher is a rougher, larger-grained sheet.";
     /// Seed of the procedural textures.
     seed: u64 = (1, 1), Seed,
         label "seed", range None, post -,
+        flag value("N", "Seed of the procedural textures."),
         tip "Picks a different sheet of paper and a different flow of pigment; the same \
              number always gives the same sheet.";
 }
