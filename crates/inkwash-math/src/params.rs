@@ -71,6 +71,19 @@ impl PigmentSpace {
     }
 }
 
+/// A parameter's value as a generic editor sees it ([`ParamKey::value_mut`]).
+#[derive(Debug)]
+pub enum ParamMut<'a> {
+    /// A number.
+    F32(&'a mut f32),
+    /// Three numbers (a direction or a colour).
+    Vec3(&'a mut [f32; 3]),
+    /// A switch.
+    Bool(&'a mut bool),
+    /// Anything else (a style, a space, a seed, four numbers).
+    Other,
+}
+
 /// A value a parameter holds: its `f32` components, for the finiteness check and the
 /// bitwise comparison of cache keys.
 pub trait ParamValue: Copy + PartialEq + Sized {
@@ -80,6 +93,11 @@ pub trait ParamValue: Copy + PartialEq + Sized {
     /// # Errors
     /// Why `s` is not such a value, in one line.
     fn parse_text(s: &str) -> Result<Self, String>;
+
+    /// The value for an editor; [`ParamMut::Other`] for one without a generic editor.
+    fn editor(&mut self) -> ParamMut<'_> {
+        ParamMut::Other
+    }
 
     /// The value's `f32` components; empty for a value that is not a number (a style, a
     /// switch, the seed).
@@ -118,6 +136,9 @@ pub fn parse_f32(s: &str) -> Result<f32, String> {
 }
 
 impl ParamValue for f32 {
+    fn editor(&mut self) -> ParamMut<'_> {
+        ParamMut::F32(self)
+    }
     fn parse_text(s: &str) -> Result<Self, String> {
         parse_f32(s)
     }
@@ -126,6 +147,12 @@ impl ParamValue for f32 {
     }
 }
 impl<const N: usize> ParamValue for [f32; N] {
+    fn editor(&mut self) -> ParamMut<'_> {
+        match self.as_mut_slice().try_into() {
+            Ok(v3) => ParamMut::Vec3(v3),
+            Err(_) => ParamMut::Other,
+        }
+    }
     fn parse_text(s: &str) -> Result<Self, String> {
         let parts: Vec<&str> = s.split(',').collect();
         if parts.len() != N {
@@ -142,6 +169,9 @@ impl<const N: usize> ParamValue for [f32; N] {
     }
 }
 impl ParamValue for bool {
+    fn editor(&mut self) -> ParamMut<'_> {
+        ParamMut::Bool(self)
+    }
     fn parse_text(s: &str) -> Result<Self, String> {
         s.trim().parse().map_err(|_| format!("'{s}' is neither true nor false"))
     }
@@ -187,6 +217,9 @@ pub struct ParamInfo {
     pub label: &'static str,
     /// The viewer's slider or drag range, for numeric parameters.
     pub range: Option<(f32, f32)>,
+    /// The value that makes the passes reading it their identity (its `post` form is
+    /// `(clamp v)`): the viewer's effect switch sets it while the effect is off.
+    pub identity: Option<f32>,
     /// Its command-line flag `--<name with - for _>` (`None`: not a flag of the effect
     /// arguments; the style has its own `--style`).
     pub flag: Option<Flag>,
@@ -301,6 +334,16 @@ pub enum UniformValue {
     U32(u32),
     /// A `vec3<f32>`.
     Vec3([f32; 3]),
+}
+
+/// The identity value of a `post` form (`Some(v)` for `(clamp v)`).
+macro_rules! identity_of {
+    ((clamp $v:expr)) => {
+        Some($v)
+    };
+    ($other:tt) => {
+        None
+    };
 }
 
 /// The uniform kind of a `post` form.
@@ -456,6 +499,7 @@ macro_rules! params {
                 name: stringify!($field),
                 label: $label,
                 range: $range,
+                identity: identity_of!($post),
                 flag: $flag,
                 tooltip: $tip,
             }, )*
@@ -520,6 +564,13 @@ macro_rules! params {
             pub fn floats(self, p: &Params) -> &[f32] {
                 match self {
                     $( ParamKey::$Key => p.$field.floats(), )*
+                }
+            }
+
+            /// The field in `p`, for an editor (see [`ParamMut`]).
+            pub fn value_mut(self, p: &mut Params) -> ParamMut<'_> {
+                match self {
+                    $( ParamKey::$Key => p.$field.editor(), )*
                 }
             }
 

@@ -425,15 +425,21 @@ mod tests {
             ("edge density", Box::new(|u, _| u.params.edge_density = 2.5)),
             ("turbulence", Box::new(|u, _| u.params.turbulence_beta = 1.2)),
             ("wobble", Box::new(|u, _| u.params.wobble = 0.006)),
-            ("paper off", Box::new(|u, _| u.set_enabled(Effect::Paper, false))),
+            (
+                "paper off",
+                Box::new(|u, _| u.set_enabled(Effect(crate::state::ParamKey::PaperStrength), false)),
+            ),
             (
                 "pigment off",
                 Box::new(|u, _| {
-                    u.set_enabled(Effect::Turbulence, false);
-                    u.set_enabled(Effect::Dispersion, false);
+                    u.set_enabled(Effect(crate::state::ParamKey::TurbulenceBeta), false);
+                    u.set_enabled(Effect(crate::state::ParamKey::DispersionBeta), false);
                 }),
             ),
-            ("paper on", Box::new(|u, _| u.set_enabled(Effect::Paper, true))),
+            (
+                "paper on",
+                Box::new(|u, _| u.set_enabled(Effect(crate::state::ParamKey::PaperStrength), true)),
+            ),
             ("light", Box::new(|u, _| u.params.light = [0.3, 0.5, 0.8])),
             ("seed", Box::new(|u, _| u.params.seed = 5)),
             ("ink", Box::new(|u, _| u.set_style(inkwash_math::Style::Ink))),

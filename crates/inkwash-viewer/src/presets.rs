@@ -117,14 +117,14 @@ mod tests {
             ui.params.wobble_centred = true;
             ui.params.texture_scale = 2.5;
             ui.params.seed = 12345678901;
-            ui.set_enabled(Effect::Dispersion, false);
+            ui.set_enabled(Effect(crate::state::ParamKey::DispersionBeta), false);
             let text = to_toml(&ui);
             let back = apply(&UiState::new(Params::default()), &parse(&text).unwrap());
             assert_eq!(back.effective(), ui.effective(), "{text}");
             // Bit-exact floats through TOML.
             assert_eq!(back.effective().wobble.to_bits(), 0.0071f32.to_bits());
             // A disabled effect is saved as its identity and loads switched off.
-            assert!(!back.is_enabled(Effect::Dispersion));
+            assert!(!back.is_enabled(Effect(crate::state::ParamKey::DispersionBeta)));
             assert!(text.contains("dispersion_beta = 0.0"), "{text}");
             // And saving again gives the same file.
             assert_eq!(to_toml(&back), text);

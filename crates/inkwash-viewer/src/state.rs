@@ -13,80 +13,55 @@ pub use keys::ParamKey;
 
 use inkwash_math::{Params, Style};
 
-/// A post effect that can be switched off, and the parameter that switches it (set to its
-/// identity value while the effect is off).
+/// A post effect that can be switched off: a parameter with an identity value in the
+/// parameter table (a `(clamp v)` row: D, d_edge, both β, s, and whatever a new pass
+/// declares), set to that value while the effect is off.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Effect {
-    /// Wobble: D = 0.
-    Wobble,
-    /// Edge darkening: d_edge = 1.
-    Edge,
-    /// Turbulence flow: β = 0.
-    Turbulence,
-    /// Pigment dispersion: β = 0.
-    Dispersion,
-    /// Paper lighting: s = 0.
-    Paper,
-}
+pub struct Effect(pub ParamKey);
 
 impl Effect {
-    /// Every effect, in pipeline order.
-    pub const ALL: [Effect; 5] = [
-        Effect::Wobble,
-        Effect::Edge,
-        Effect::Turbulence,
-        Effect::Dispersion,
-        Effect::Paper,
-    ];
+    /// Every effect, in table order.
+    pub fn all() -> impl Iterator<Item = Effect> {
+        inkwash_math::params::PARAMS
+            .iter()
+            .filter(|i| i.identity.is_some())
+            .map(|i| Effect(i.key))
+    }
 
     /// The parameter that is set to its identity value while the effect is off.
     pub fn key(self) -> ParamKey {
-        match self {
-            Effect::Wobble => ParamKey::Wobble,
-            Effect::Edge => ParamKey::EdgeDensity,
-            Effect::Turbulence => ParamKey::TurbulenceBeta,
-            Effect::Dispersion => ParamKey::DispersionBeta,
-            Effect::Paper => ParamKey::PaperStrength,
-        }
+        self.0
     }
 
     /// The identity value of [`Effect::key`] (the value that makes the pass a no-op, which the
     /// frame graph then skips).
     pub fn identity(self) -> f32 {
-        match self {
-            Effect::Edge => 1.0,
-            _ => 0.0,
-        }
-    }
-
-    fn slot(self, p: &mut Params) -> &mut f32 {
-        match self {
-            Effect::Wobble => &mut p.wobble,
-            Effect::Edge => &mut p.edge_density,
-            Effect::Turbulence => &mut p.turbulence_beta,
-            Effect::Dispersion => &mut p.dispersion_beta,
-            Effect::Paper => &mut p.paper_strength,
-        }
+        self.0.info().identity.unwrap_or(0.0)
     }
 
     fn value(self, p: &Params) -> f32 {
-        let mut q = *p;
-        *self.slot(&mut q)
+        self.0.floats(p).first().copied().unwrap_or(0.0)
     }
 
-    /// Checkbox label.
+    fn set(self, p: &mut Params, v: f32) {
+        if let inkwash_math::params::ParamMut::F32(x) = self.0.value_mut(p) {
+            *x = v;
+        }
+    }
+
+    /// Checkbox label: the pass the parameter switches, or the parameter's own label when
+    /// the pass has several effects (the pigment's two β).
     pub fn label(self) -> &'static str {
-        match self {
-            Effect::Wobble => "wobble",
-            Effect::Edge => "edge darkening",
-            Effect::Turbulence => "turbulence flow",
-            Effect::Dispersion => "pigment dispersion",
-            Effect::Paper => "paper",
+        let name = self.0.name();
+        let mut readers = inkwash_math::registry::readers_of(name).filter(|p| p.is_post());
+        match readers.next() {
+            Some(pass) if Effect::all().filter(|e| pass.reads.contains(&e.0.name())).count() == 1 => pass.name,
+            _ => self.0.label(),
         }
     }
 
     fn index(self) -> usize {
-        self as usize
+        Effect::all().position(|e| e == self).expect("an effect of the table")
     }
 }
 
@@ -95,8 +70,8 @@ impl Effect {
 pub struct UiState {
     /// The slider values (a disabled effect keeps its value here, so re-enabling restores it).
     pub params: Params,
-    /// Per-effect switches, indexed like [`Effect::ALL`].
-    pub enabled: [bool; 5],
+    /// Per-effect switches, indexed like [`Effect::all`].
+    pub enabled: Vec<bool>,
 }
 
 impl UiState {
@@ -106,14 +81,14 @@ impl UiState {
     pub fn new(params: Params) -> UiState {
         let mut s = UiState {
             params,
-            enabled: [true; 5],
+            enabled: vec![true; Effect::all().count()],
         };
         let defaults = Params::for_style(params.style);
-        for e in Effect::ALL {
+        for e in Effect::all() {
             if e.value(&params) == e.identity() {
                 s.enabled[e.index()] = false;
                 let d = e.value(&defaults);
-                *e.slot(&mut s.params) = if d == e.identity() { e.identity() } else { d };
+                e.set(&mut s.params, if d == e.identity() { e.identity() } else { d });
             }
         }
         s
@@ -123,9 +98,9 @@ impl UiState {
     /// value.
     pub fn effective(&self) -> Params {
         let mut p = self.params;
-        for e in Effect::ALL {
+        for e in Effect::all() {
             if !self.enabled[e.index()] {
-                *e.slot(&mut p) = e.identity();
+                e.set(&mut p, e.identity());
             }
         }
         p
@@ -157,7 +132,7 @@ impl UiState {
     pub fn reset(&mut self, key: ParamKey) {
         let d = self.defaults();
         key.copy(&d, &mut self.params);
-        if let Some(e) = Effect::ALL.into_iter().find(|e| e.key() == key) {
+        if let Some(e) = Effect::all().find(|e| e.key() == key) {
             self.enabled[e.index()] = true;
         }
     }

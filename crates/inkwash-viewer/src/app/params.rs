@@ -1,12 +1,38 @@
 //! The parameter controls of the panel: every effect parameter, grouped, each with its
 //! tooltip and a reset to the style's default, and the per-effect switches.
+//!
+//! The thesis's passes have hand-laid groups; every parameter of the table that they do not
+//! draw (a new pass's) gets a generic control in a group named for the pass that reads it
+//! ([`generic_groups`]): its label, range and tooltip from the table, an effect switch when
+//! it has an identity value. So a new parameter needs no edit here.
 
+use inkwash_math::params::{ParamMut, PARAMS};
 use inkwash_math::Style;
 
 use super::Model;
 use crate::state::{Effect, ParamKey, UiState};
 
-fn reset_button(ui: &mut egui::Ui, state: &mut UiState, key: ParamKey) {
+/// The state being edited and the parameters drawn so far this frame.
+struct Panel<'a> {
+    state: &'a mut UiState,
+    drawn: Vec<ParamKey>,
+}
+
+impl std::ops::Deref for Panel<'_> {
+    type Target = UiState;
+    fn deref(&self) -> &UiState {
+        self.state
+    }
+}
+
+impl std::ops::DerefMut for Panel<'_> {
+    fn deref_mut(&mut self) -> &mut UiState {
+        self.state
+    }
+}
+
+fn reset_button(ui: &mut egui::Ui, state: &mut Panel<'_>, key: ParamKey) {
+    state.drawn.push(key);
     let live = state.is_modified(key);
     if ui
         .add_enabled(live, egui::Button::new("↺").small())
@@ -20,7 +46,7 @@ fn reset_button(ui: &mut egui::Ui, state: &mut UiState, key: ParamKey) {
 /// A labelled control row: reset button, label, widget; the tooltip on label and widget.
 fn row(
     ui: &mut egui::Ui,
-    state: &mut UiState,
+    state: &mut Panel<'_>,
     key: ParamKey,
     label: &str,
     add: impl FnOnce(&mut egui::Ui, &mut inkwash_math::Params) -> egui::Response,
@@ -73,9 +99,52 @@ fn effect_toggle(ui: &mut egui::Ui, state: &mut UiState, e: Effect, what: &str) 
     }
 }
 
+/// A control for every parameter of the table the hand-laid groups did not draw, grouped by
+/// the post pass that reads it (the others under "other"), with an effect switch for each
+/// parameter that has an identity value.
+fn generic_groups(ui: &mut egui::Ui, s: &mut Panel<'_>) {
+    let left: Vec<ParamKey> = PARAMS.iter().map(|i| i.key).filter(|k| !s.drawn.contains(k)).collect();
+    let mut groups: Vec<(&str, &str, Vec<ParamKey>)> = Vec::new();
+    for key in left {
+        let pass = inkwash_math::registry::readers_of(key.graph_input()).find(|p| p.is_post());
+        let (name, summary) = pass.map_or(("other", ""), |p| (p.name, p.summary));
+        match groups.iter_mut().find(|g| g.0 == name) {
+            Some(g) => g.2.push(key),
+            None => groups.push((name, summary, vec![key])),
+        }
+    }
+    for (name, summary, keys) in groups {
+        egui::CollapsingHeader::new(name).default_open(true).show(ui, |ui| {
+            for key in keys {
+                let effect = Effect(key);
+                let is_effect = Effect::all().any(|e| e == effect);
+                if is_effect {
+                    effect_toggle(ui, s, effect, summary);
+                }
+                let on = !is_effect || s.is_enabled(effect);
+                ui.add_enabled_ui(on, |ui| {
+                    row(ui, s, key, key.label(), |ui, p| match key.value_mut(p) {
+                        ParamMut::F32(v) => {
+                            let (lo, hi) = key.info().range.unwrap_or((0.0, 1.0));
+                            ui.add(slider(v, lo..=hi))
+                        }
+                        ParamMut::Vec3(v) => vec3(ui, v, 0.01),
+                        ParamMut::Bool(v) => ui.checkbox(v, ""),
+                        ParamMut::Other => ui.label("(set it in a preset)"),
+                    });
+                });
+            }
+        });
+    }
+}
+
 impl Model {
     pub(super) fn params_ui(&mut self, ui: &mut egui::Ui) {
-        let s = &mut self.ui;
+        let mut panel = Panel {
+            state: &mut self.ui,
+            drawn: Vec::new(),
+        };
+        let s = &mut panel;
         egui::CollapsingHeader::new("style").default_open(true).show(ui, |ui| {
             ui.horizontal(|ui| {
                 reset_button(ui, s, ParamKey::Style);
@@ -108,6 +177,13 @@ impl Model {
             row(ui, s, ParamKey::Light, "light", |ui, p| vec3(ui, &mut p.light, 0.01));
         });
         let ink = s.params.style == Style::Ink;
+        // Both shading groups' parameters are the hand-laid panel's, shown or not.
+        s.drawn.extend([
+            ParamKey::SilhouetteWidth,
+            ParamKey::InkDarkness,
+            ParamKey::CelThresholds,
+            ParamKey::CelScales,
+        ]);
         egui::CollapsingHeader::new(if ink { "ink shading" } else { "cel shading" })
             .default_open(true)
             .show(ui, |ui| {
@@ -141,10 +217,10 @@ impl Model {
             effect_toggle(
                 ui,
                 s,
-                Effect::Wobble,
+                Effect(ParamKey::Wobble),
                 "Crisp lines, exactly where the geometry put them.",
             );
-            ui.add_enabled_ui(s.is_enabled(Effect::Wobble), |ui| {
+            ui.add_enabled_ui(s.is_enabled(Effect(ParamKey::Wobble)), |ui| {
                 row(ui, s, ParamKey::Wobble, "distortion D", |ui, p| {
                     ui.add(slider(&mut p.wobble, 0.0..=0.03).max_decimals(4))
                 });
@@ -156,8 +232,8 @@ impl Model {
         egui::CollapsingHeader::new("edge darkening")
             .default_open(true)
             .show(ui, |ui| {
-                effect_toggle(ui, s, Effect::Edge, "No dark rims where washes meet.");
-                ui.add_enabled_ui(s.is_enabled(Effect::Edge), |ui| {
+                effect_toggle(ui, s, Effect(ParamKey::EdgeDensity), "No dark rims where washes meet.");
+                ui.add_enabled_ui(s.is_enabled(Effect(ParamKey::EdgeDensity)), |ui| {
                     row(ui, s, ParamKey::EdgeThreshold, "threshold", |ui, p| {
                         ui.add(slider(&mut p.edge_threshold, 0.0..=0.2).max_decimals(3))
                     });
@@ -169,14 +245,19 @@ impl Model {
         egui::CollapsingHeader::new("pigment")
             .default_open(true)
             .show(ui, |ui| {
-                effect_toggle(ui, s, Effect::Turbulence, "An even wash, no pooling.");
-                ui.add_enabled_ui(s.is_enabled(Effect::Turbulence), |ui| {
+                effect_toggle(ui, s, Effect(ParamKey::TurbulenceBeta), "An even wash, no pooling.");
+                ui.add_enabled_ui(s.is_enabled(Effect(ParamKey::TurbulenceBeta)), |ui| {
                     row(ui, s, ParamKey::TurbulenceBeta, "turbulence β", |ui, p| {
                         ui.add(slider(&mut p.turbulence_beta, 0.0..=2.0))
                     });
                 });
-                effect_toggle(ui, s, Effect::Dispersion, "No granulation in the paper's grain.");
-                ui.add_enabled_ui(s.is_enabled(Effect::Dispersion), |ui| {
+                effect_toggle(
+                    ui,
+                    s,
+                    Effect(ParamKey::DispersionBeta),
+                    "No granulation in the paper's grain.",
+                );
+                ui.add_enabled_ui(s.is_enabled(Effect(ParamKey::DispersionBeta)), |ui| {
                     row(ui, s, ParamKey::DispersionBeta, "dispersion β", |ui, p| {
                         ui.add(slider(&mut p.dispersion_beta, 0.0..=2.0))
                     });
@@ -193,8 +274,8 @@ impl Model {
                 });
             });
         egui::CollapsingHeader::new("paper").default_open(true).show(ui, |ui| {
-            effect_toggle(ui, s, Effect::Paper, "A flat, untextured sheet.");
-            ui.add_enabled_ui(s.is_enabled(Effect::Paper), |ui| {
+            effect_toggle(ui, s, Effect(ParamKey::PaperStrength), "A flat, untextured sheet.");
+            ui.add_enabled_ui(s.is_enabled(Effect(ParamKey::PaperStrength)), |ui| {
                 row(ui, s, ParamKey::PaperStrength, "strength", |ui, p| {
                     ui.add(slider(&mut p.paper_strength, 0.0..=1.5))
                 });
@@ -222,5 +303,6 @@ impl Model {
                     r | n
                 });
             });
+        generic_groups(ui, s);
     }
 }

@@ -106,7 +106,7 @@ fn every_parameter_maps_to_the_graph_dependency_table() {
 fn disabled_effects_are_identity_and_skipped() {
     let mut ui = UiState::new(Params::default());
     let before = inputs(ui.effective());
-    ui.set_enabled(Effect::Paper, false);
+    ui.set_enabled(Effect(ParamKey::PaperStrength), false);
     let p = ui.effective();
     assert_eq!(p.paper_strength, 0.0);
     assert_eq!(ui.params.paper_strength, 0.5, "the slider keeps its value");
@@ -116,15 +116,15 @@ fn disabled_effects_are_identity_and_skipped() {
 
     // Switching pigment off skips pigment and reruns paper (its input changed).
     let before = inputs(ui.effective());
-    ui.set_enabled(Effect::Paper, true);
-    ui.set_enabled(Effect::Turbulence, false);
-    ui.set_enabled(Effect::Dispersion, false);
+    ui.set_enabled(Effect(ParamKey::PaperStrength), true);
+    ui.set_enabled(Effect(ParamKey::TurbulenceBeta), false);
+    ui.set_enabled(Effect(ParamKey::DispersionBeta), false);
     let inv = plan(&inputs(ui.effective()), Some(&before));
     assert_eq!(inv.skipped, vec!["pigment"]);
     assert_eq!(inv.ran, vec!["paper"]);
 
     // Every effect off: the identity values the frame graph skips.
-    for e in Effect::ALL {
+    for e in Effect::all() {
         ui.set_enabled(e, false);
     }
     let p = ui.effective();
@@ -154,13 +154,13 @@ fn new_state_switches_off_identity_effects() {
         ..Params::default()
     };
     let ui = UiState::new(p);
-    assert!(!ui.is_enabled(Effect::Wobble) && !ui.is_enabled(Effect::Edge));
-    assert!(ui.is_enabled(Effect::Paper));
+    assert!(!ui.is_enabled(Effect(ParamKey::Wobble)) && !ui.is_enabled(Effect(ParamKey::EdgeDensity)));
+    assert!(ui.is_enabled(Effect(ParamKey::PaperStrength)));
     assert_eq!(ui.effective(), p);
     // The sliders sit at the defaults, ready to be switched on.
     assert_eq!(ui.params.wobble, Params::default().wobble);
     let mut on = ui.clone();
-    on.set_enabled(Effect::Wobble, true);
+    on.set_enabled(Effect(ParamKey::Wobble), true);
     assert_eq!(on.effective().wobble, Params::default().wobble);
 }
 
@@ -169,14 +169,14 @@ fn reset_and_style_switch() {
     let mut ui = UiState::new(Params::default());
     ui.params.edge_density = 3.0;
     ui.params.color = [1.0, 0.0, 0.0];
-    ui.set_enabled(Effect::Paper, false);
+    ui.set_enabled(Effect(ParamKey::PaperStrength), false);
     assert!(ui.is_modified(ParamKey::EdgeDensity));
     assert!(ui.is_modified(ParamKey::PaperStrength));
     assert!(!ui.is_modified(ParamKey::Wobble));
     ui.reset(ParamKey::EdgeDensity);
     ui.reset(ParamKey::PaperStrength);
     assert!(!ui.is_modified(ParamKey::EdgeDensity));
-    assert!(ui.is_enabled(Effect::Paper));
+    assert!(ui.is_enabled(Effect(ParamKey::PaperStrength)));
 
     // To ink: untouched parameters take the ink defaults, the user's colour stays.
     ui.set_style(Style::Ink);
