@@ -505,16 +505,28 @@ impl GpuRenderer {
                     named.extend(p.outputs.iter().copied());
                     (p.last(), p.paper_ran)
                 }
-                Variant::Fused if direct => {
-                    if let Some(out) = fb.fused_to_output(start)? {
-                        return Ok::<_, GpuError>((named, out));
-                    }
-                    (start, false)
-                }
                 Variant::Fused => {
-                    let f = fb.fused(start)?;
-                    named.push(("fused", f));
-                    (f, f != start && (enabled & passes::ENABLE_PAPER) != 0)
+                    // The passes outside the kernel run as their own steps around it.
+                    let (before, after) = inkwash_math::registry::around_fused();
+                    let mut outs = vec![(inkwash_math::registry::GEOMETRY.name, start)];
+                    let mut lit = fb.steps(&mut outs, &before)?;
+                    named.extend(outs[1..].iter().copied());
+                    let s = outs.last().expect("the start").1;
+                    if direct && fb.all_skipped(&after) {
+                        if let Some(out) = fb.fused_to_output(s)? {
+                            return Ok::<_, GpuError>((named, out));
+                        }
+                        (s, lit)
+                    } else {
+                        let f = fb.fused(s)?;
+                        named.push(("fused", f));
+                        lit |= f != s && (enabled & passes::ENABLE_PAPER) != 0;
+                        outs.extend(inkwash_math::registry::fused_passes().map(|p| (p.name, f)));
+                        let n = outs.len();
+                        lit |= fb.steps(&mut outs, &after)?;
+                        named.extend(outs[n..].iter().copied());
+                        (outs.last().expect("the fused output").1, lit)
+                    }
                 }
             };
             for (i, pass) in custom.iter().enumerate() {

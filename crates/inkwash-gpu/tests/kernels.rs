@@ -8,7 +8,7 @@ mod common;
 
 use common::{compare, pass_tolerance, resample_allowance, test_image};
 use inkwash_gpu::{FusedKernel, GpuRenderer, IntermediateFormat, PostPass, RenderOptions, Variant};
-use inkwash_math::reference::{post_process, Textures};
+use inkwash_math::reference::{post_chain, Textures};
 use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::{Params, Style};
 
@@ -56,7 +56,8 @@ fn fused_kernels_match_the_cpu_and_each_other() {
                     },
                 ),
             ] {
-                let cpu = post_process(&input, &tex, &params);
+                // The fused kernel alone: the chain of its passes.
+                let cpu = post_chain(&input, None, &tex, &params, |p| p.fused);
                 let mut outs = Vec::new();
                 for kernel in FusedKernel::ALL {
                     let mut r = GpuRenderer::new(&ctx, opts(kernel, format)).unwrap();

@@ -9,7 +9,7 @@ use common::{compare, pass_tolerance, resample_allowance, test_image};
 use inkwash_gpu::{GpuRenderer, IntermediateFormat, PostPass, RenderOptions};
 use inkwash_math::image::Image;
 use inkwash_math::post::PostParams;
-use inkwash_math::reference::{post_process, Textures};
+use inkwash_math::reference::{post_chain, Textures};
 use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::{Params, Style};
 
@@ -209,7 +209,8 @@ fn fused_pass_matches_cpu_post_process() {
             },
         ));
         for (set, params) in sets {
-            let cpu = post_process(&input, &tex, &params);
+            // The fused kernel alone: the chain of its passes.
+            let cpu = post_chain(&input, None, &tex, &params, |p| p.fused);
             let gpu = r
                 .run_pass(PostPass::Fused, &input, None, &params, &textures)
                 .unwrap()

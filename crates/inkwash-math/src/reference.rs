@@ -106,11 +106,23 @@ pub fn post_process_with<F: CpuFloat>(
     tex: &Textures<F>,
     params: &Params,
 ) -> PostImages<F> {
+    post_chain(input, object, tex, params, |_| true)
+}
+
+/// [`post_process_with`] over the post passes `keep` accepts only (the others are left
+/// out, as if absent): `|p| p.fused` is what the fused kernel alone computes.
+pub fn post_chain<F: CpuFloat>(
+    input: &Image<[F; 3]>,
+    object: Option<&ObjectInputs<'_, F>>,
+    tex: &Textures<F>,
+    params: &Params,
+    keep: impl Fn(&registry::Pass) -> bool,
+) -> PostImages<F> {
     let p = PostParams::<F>::new(params);
     let object = object.filter(|_| params.pigment_space == PigmentSpace::Object);
     let mut skipped = Vec::new();
     let mut images: Vec<(&'static str, Image<[F; 3]>)> = Vec::new();
-    for pass in registry::post_passes() {
+    for pass in registry::post_passes().filter(|p| keep(p)) {
         let inputs: Vec<&Image<[F; 3]>> = pass
             .inputs
             .iter()

@@ -55,6 +55,11 @@ pub struct Pass {
     /// The images it writes: `(GPU frame name, dump name)`, the dump name being the stable
     /// file name of `--dump-passes`.
     pub outputs: &'static [(&'static str, &'static str)],
+    /// The pass is part of the fused kernel (`fused.wgsl`, `fused_compute.wgsl`), which
+    /// computes these passes in one go for `--variant fused`. The fused passes are
+    /// contiguous in [`PASSES`]; a post pass outside the kernel runs as its own step before
+    /// or after it, in both variants alike.
+    pub fused: bool,
     /// The CPU mirror as a step of the reference chain (`None` for the geometry pass, which
     /// `reference::render` runs itself): `<pass>::step`, a function of the pass's input
     /// images, the textures, the object-space inputs and the sanitised parameters
@@ -111,6 +116,7 @@ pub const GEOMETRY: Pass = Pass {
     ],
     inputs: &[],
     binds: &[],
+    fused: false,
     cpu: None,
     outputs: &[
         ("geometry", "geometry_color"),
@@ -129,6 +135,7 @@ pub const WOBBLE: Pass = Pass {
     reads: &["wobble", "wobble_centred", "texture_scale", "textures"],
     inputs: &["geometry"],
     binds: &["paper"],
+    fused: true,
     cpu: Some(cpu!(crate::wobble::step)),
     outputs: &[("wobble", "wobble")],
     keeps_white: true,
@@ -142,6 +149,7 @@ pub const EDGE: Pass = Pass {
     reads: &["edge_threshold", "edge_density"],
     inputs: &["wobble"],
     binds: &[],
+    fused: true,
     cpu: Some(cpu!(crate::edge::step)),
     outputs: &[("edge", "edge")],
     keeps_white: true,
@@ -163,6 +171,7 @@ pub const PIGMENT: Pass = Pass {
     // The edge output, and the wobbled image for the paper-white test.
     inputs: &["edge", "wobble"],
     binds: &["turbulence", "paper", "object"],
+    fused: true,
     cpu: Some(cpu!(crate::pigment::step)),
     outputs: &[("pigment", "pigment")],
     keeps_white: true,
@@ -176,6 +185,7 @@ pub const PAPER: Pass = Pass {
     reads: &["paper_strength", "paper_light", "texture_scale", "textures"],
     inputs: &["pigment"],
     binds: &["normals"],
+    fused: true,
     cpu: Some(cpu!(crate::paper::step)),
     outputs: &[("paper", "paper")],
     keeps_white: false,
@@ -212,6 +222,34 @@ pub const UNDUMPED: &[&str] = &["geometry.position", "custom"];
 /// The post passes ([`PASSES`] without the geometry pass), in order.
 pub fn post_passes() -> impl Iterator<Item = &'static Pass> {
     PASSES.iter().filter(|p| p.is_post())
+}
+
+/// The passes of the fused kernel ([`Pass::fused`]), in order.
+pub fn fused_passes() -> impl Iterator<Item = &'static Pass> {
+    post_passes().filter(|p| p.fused)
+}
+
+/// The post passes that run as their own steps before the fused kernel (`before`) and after
+/// it (`after`) in `--variant fused`: those outside the kernel, on either side of it.
+pub fn around_fused() -> (Vec<&'static Pass>, Vec<&'static Pass>) {
+    let first = post_passes().position(|p| p.fused).unwrap_or(0);
+    post_passes()
+        .enumerate()
+        .filter(|(_, p)| !p.fused)
+        .map(|(i, p)| (i < first, p))
+        .fold((Vec::new(), Vec::new()), |(mut b, mut a), (before, p)| {
+            if before {
+                b.push(p);
+            } else {
+                a.push(p);
+            }
+            (b, a)
+        })
+}
+
+/// The enable bits of the fused kernel's passes.
+pub fn fused_bits() -> u32 {
+    fused_passes().fold(0, |bits, p| bits | p.enable_bit)
 }
 
 /// The pass called `name`.
@@ -434,38 +472,52 @@ fn step_keys(f: &FrameInputs) -> Vec<(&'static str, Option<u64>)> {
     let region = hash_words(&[frame.camera, frame.mesh, frame.size, u64::from(post.wobble.to_bits())]);
     let geometry = hash_words(&words_of(&GEOMETRY));
     let mut out: Vec<(&'static str, Option<u64>)> = vec![(GEOMETRY.name, Some(geometry))];
+    let mut handles: Vec<(&'static str, u64)> = vec![(GEOMETRY.name, geometry)];
+    // Each post pass of `passes` on the handles of its declared inputs (the last handle for
+    // an input the kernel computed), as the frame graph's `post_step`.
+    let steps = |passes: &[&'static Pass], out: &mut Vec<_>, handles: &mut Vec<(&'static str, u64)>| {
+        for pass in passes {
+            let inputs: Vec<u64> = pass
+                .inputs
+                .iter()
+                .map(|name| handles.iter().rfind(|(n, _)| n == name).map_or(0, |h| h.1))
+                .collect();
+            if pass.is_identity(&post) {
+                out.push((pass.name, None));
+                handles.push((pass.name, inputs[0]));
+                continue;
+            }
+            let mut w = words_of(pass);
+            w.extend(&inputs);
+            w.push(region);
+            let key = hash_words(&w);
+            out.push((pass.name, Some(key)));
+            handles.push((pass.name, key));
+        }
+    };
     if f.fused && !frame.object.0 {
-        // One step for the whole chain: the union of the post passes' reads.
-        let enabled = enabled_bits(&post);
+        // The passes outside the kernel as their own steps, and one step for the kernel:
+        // the union of its passes' reads.
+        let (before, after) = around_fused();
+        steps(&before, &mut out, &mut handles);
+        let start = handles.last().map_or(0, |h| h.1);
+        let enabled = enabled_bits(&post) & fused_bits();
         let key = (enabled != 0).then(|| {
-            let mut w = vec![geometry, u64::from(enabled), region];
-            for pass in post_passes() {
+            let mut w = vec![start, u64::from(enabled), region];
+            for pass in fused_passes() {
                 w.extend(words_of(pass));
             }
             hash_words(&w)
         });
         out.push(("fused", key));
+        for pass in fused_passes() {
+            handles.push((pass.name, key.unwrap_or(start)));
+        }
+        steps(&after, &mut out, &mut handles);
         return out;
     }
-    let mut handles: Vec<(&'static str, u64)> = vec![(GEOMETRY.name, geometry)];
-    for pass in post_passes() {
-        let inputs: Vec<u64> = pass
-            .inputs
-            .iter()
-            .map(|name| handles.iter().find(|(n, _)| n == name).map_or(0, |h| h.1))
-            .collect();
-        if pass.is_identity(&post) {
-            out.push((pass.name, None));
-            handles.push((pass.name, inputs[0]));
-            continue;
-        }
-        let mut w = words_of(pass);
-        w.extend(&inputs);
-        w.push(region);
-        let key = hash_words(&w);
-        out.push((pass.name, Some(key)));
-        handles.push((pass.name, key));
-    }
+    let all: Vec<&'static Pass> = post_passes().collect();
+    steps(&all, &mut out, &mut handles);
     out
 }
 
@@ -514,6 +566,23 @@ mod tests {
             assert!(a.enable_bit == 0 || a.enable_bit.is_power_of_two(), "{}", a.name);
         }
         assert_eq!(PASSES.iter().filter(|p| !p.is_post()).count(), 1, "one geometry pass");
+    }
+
+    #[test]
+    fn fused_passes_are_contiguous_and_read_only_earlier_fused_or_outside_images() {
+        let post: Vec<&Pass> = post_passes().collect();
+        let first = post.iter().position(|p| p.fused).expect("a fused kernel");
+        let last = post.iter().rposition(|p| p.fused).unwrap();
+        assert!(
+            post[first..=last].iter().all(|p| p.fused),
+            "the fused kernel's passes must be contiguous in PASSES"
+        );
+        const { assert!(!GEOMETRY.fused) };
+        // The blank paper outside the painted region is the paper pass's lighting of white:
+        // it is the only pass whose outside is not white.
+        for p in post_passes() {
+            assert_eq!(p.keeps_white, p.name != PAPER.name, "{}", p.name);
+        }
     }
 
     #[test]

@@ -405,7 +405,7 @@ fn mirror<F: inkwash_math::registry::CpuFloat>(case: &PostCase) -> Image<[F; 3]>
         }
         PostPass::Paper => inkwash_math::paper::paper(&input, &tex.normals, &p),
         PostPass::Fused => {
-            let mut post = inkwash_math::reference::post_process(&input, &tex, &case.params);
+            let mut post = inkwash_math::reference::post_chain(&input, None, &tex, &case.params, |p| p.fused);
             // post_process clamps at the end; the fused pass leaves that to the output
             // conversion: the last pass's unclamped image.
             post.images.pop().expect("post passes").1

@@ -149,14 +149,15 @@ impl FrameBuilder<'_> {
         key_of(&parts)
     }
 
-    /// The effects the fused chain applies: those not at their identity, or all four
-    /// without `skip_identity`.
+    /// The effects the fused chain applies: those of its passes not at their identity, or
+    /// all of them without `skip_identity`.
     fn fused_bits(&self) -> u32 {
-        if self.skip_identity {
+        let bits = if self.skip_identity {
             passes::enabled_bits(&self.post)
         } else {
             inkwash_math::registry::all_enabled_bits()
-        }
+        };
+        bits & registry::fused_bits()
     }
 
     /// The split kernel's first pass ("fused.wobble"): the wobble once per pixel into an
@@ -189,9 +190,9 @@ impl FrameBuilder<'_> {
             self.skip("fused");
             return Ok(input);
         }
-        // The fused chain reads what every post pass declares.
+        // The fused chain reads what every pass of the kernel declares.
         let mut parts = vec![input.version, u64::from(bits_enabled)];
-        for pass in registry::post_passes() {
+        for pass in registry::fused_passes() {
             self.read_words(pass, &mut parts);
         }
         parts.extend([self.region_key(), u64::from(self.whole_intermediates)]);
@@ -512,20 +513,30 @@ impl FrameBuilder<'_> {
         self.graph.commit(Slot::Input, key)
     }
 
-    /// The multipass post chain: every post pass of the registry in order, each on the
-    /// outputs of its declared inputs (wobble → edge of the wobbled image → pigment, with the
-    /// wobbled image for the white test → paper), as `reference::post_process`.
-    pub fn multipass(&mut self, input: Handle) -> Result<PostHandles, GpuError> {
-        let mut outputs: Vec<(&'static str, Handle)> = vec![(registry::GEOMETRY.name, input)];
+    /// Runs `passes` (post passes of the registry, in order), each on the outputs of its
+    /// declared inputs, looked up last-first in `outputs` (which holds the geometry's or the
+    /// input's handle under the geometry pass's name, and after the fused kernel its handle
+    /// under each of its passes' names); each pass's output is appended. True when a pass
+    /// that does not keep white ran or was reused (the output then needs the blank paper
+    /// outside the region).
+    pub fn steps(
+        &mut self,
+        outputs: &mut Vec<(&'static str, Handle)>,
+        passes: &[&'static Pass],
+    ) -> Result<bool, GpuError> {
         let mut lights_outside = false;
-        for (index, pass) in registry::PASSES.iter().enumerate().filter(|(_, p)| p.is_post()) {
+        for pass in passes {
+            let index = registry::PASSES
+                .iter()
+                .position(|p| p.name == pass.name)
+                .expect("a registered pass");
             let inputs: Vec<Handle> = pass
                 .inputs
                 .iter()
                 .map(|name| {
                     outputs
                         .iter()
-                        .find(|(n, _)| n == name)
+                        .rfind(|(n, _)| n == name)
                         .expect("registry: inputs are earlier passes")
                         .1
                 })
@@ -534,10 +545,22 @@ impl FrameBuilder<'_> {
             lights_outside |= !pass.keeps_white && out != inputs[0];
             outputs.push((pass.name, out));
         }
+        Ok(lights_outside)
+    }
+
+    /// The multipass post chain: every post pass of the registry in order, each on the
+    /// outputs of its declared inputs (wobble → edge of the wobbled image → pigment, with the
+    /// wobbled image for the white test → paper), as `reference::post_process`.
+    pub fn multipass(&mut self, input: Handle) -> Result<PostHandles, GpuError> {
+        let mut outputs: Vec<(&'static str, Handle)> = vec![(registry::GEOMETRY.name, input)];
+        let all: Vec<&'static Pass> = registry::post_passes().collect();
+        let paper_ran = self.steps(&mut outputs, &all)?;
         outputs.remove(0);
-        Ok(PostHandles {
-            outputs,
-            paper_ran: lights_outside,
-        })
+        Ok(PostHandles { outputs, paper_ran })
+    }
+
+    /// True when every pass of `passes` is skipped as its identity in this frame.
+    pub fn all_skipped(&self, passes: &[&'static Pass]) -> bool {
+        self.skip_identity && passes.iter().all(|p| p.is_identity(&self.post))
     }
 }
