@@ -124,7 +124,8 @@ fn a_broken_darken_fails_with_a_shrunk_case_that_replays() {
     let token = r.token.clone().expect("a replay token");
     // Shrunk: the image is small.
     let (_, mut dec) = prop::codec::Dec::parse(&token).unwrap();
-    let case = prop::post::PostCase::decode(inkwash_gpu::PostPass::Edge, &mut dec).unwrap();
+    let case =
+        prop::post::PostCase::decode(inkwash_gpu::PostPass::Step(&inkwash_math::registry::EDGE), &mut dec).unwrap();
     assert!(case.input.data.len() <= 16, "not shrunk: {case:?}");
     // The token replays exactly that failure, and the real shaders pass it.
     let again = prop::replay(&token, Some(tmp.path().to_path_buf()), false).unwrap();
@@ -141,7 +142,7 @@ fn replay_tokens_round_trip() {
     use proptest::strategy::{Strategy, ValueTree};
     use proptest::test_runner::TestRunner;
     let mut runner = TestRunner::deterministic();
-    for pass in inkwash_gpu::PostPass::ALL {
+    for pass in inkwash_gpu::PostPass::all() {
         let s = prop::post::strategy(pass, inkwash_gpu::IntermediateFormat::ALL.to_vec());
         for _ in 0..8 {
             let case = s.new_tree(&mut runner).unwrap().current();

@@ -83,7 +83,7 @@ fn passes(c: &mut Criterion) {
             },
         )
         .unwrap();
-        for pass in PostPass::ALL {
+        for pass in PostPass::all() {
             if kernel == FusedKernel::Compute && pass != PostPass::Fused {
                 continue;
             }

@@ -95,30 +95,43 @@ impl GpuFrame {
     }
 }
 
-/// One post pass, for [`GpuRenderer::run_pass`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// One post pass, for [`GpuRenderer::run_pass`]: a post pass of the registry, or the fused
+/// kernel. Equal when the names are.
+#[derive(Clone, Copy, Debug)]
 pub enum PostPass {
-    /// `wobble.wgsl`.
-    Wobble,
-    /// `edge.wgsl`.
-    Edge,
-    /// `pigment.wgsl` (needs the wobbled image too).
-    Pigment,
-    /// `paper.wgsl`.
-    Paper,
-    /// `fused.wgsl`: the whole chain, with the identity skips of the parameters.
+    /// `shaders/<pass>.wgsl` of a registered post pass.
+    Step(&'static inkwash_math::registry::Pass),
+    /// `fused.wgsl`: the fused kernel's passes, with the identity skips of the parameters.
     Fused,
 }
 
+impl PartialEq for PostPass {
+    fn eq(&self, other: &Self) -> bool {
+        self.name() == other.name()
+    }
+}
+
+impl Eq for PostPass {}
+
+impl std::hash::Hash for PostPass {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        self.name().hash(h);
+    }
+}
+
 impl PostPass {
-    /// Every post pass.
-    pub const ALL: [PostPass; 5] = [
-        PostPass::Wobble,
-        PostPass::Edge,
-        PostPass::Pigment,
-        PostPass::Paper,
-        PostPass::Fused,
-    ];
+    /// Every post pass of the registry, then the fused kernel.
+    pub fn all() -> Vec<PostPass> {
+        inkwash_math::registry::post_passes()
+            .map(PostPass::Step)
+            .chain([PostPass::Fused])
+            .collect()
+    }
+
+    /// The post pass (or `fused`) called `name`.
+    pub fn named(name: &str) -> Option<PostPass> {
+        PostPass::all().into_iter().find(|p| p.name() == name)
+    }
 
     /// Its name (= its shader file's stem).
     pub fn name(self) -> &'static str {
@@ -128,12 +141,8 @@ impl PostPass {
     /// Its declaration in the pass registry (`None` for the fused chain, which is a kernel
     /// of the whole chain, not a pass).
     pub fn registered(self) -> Option<&'static inkwash_math::registry::Pass> {
-        use inkwash_math::registry;
         match self {
-            PostPass::Wobble => Some(&registry::WOBBLE),
-            PostPass::Edge => Some(&registry::EDGE),
-            PostPass::Pigment => Some(&registry::PIGMENT),
-            PostPass::Paper => Some(&registry::PAPER),
+            PostPass::Step(p) => Some(p),
             PostPass::Fused => None,
         }
     }

@@ -126,27 +126,34 @@ fn every_post_pass_matches_its_cpu_mirror() {
             let wobbled_cpu = inkwash_math::wobble::wobble(&input, &tex.paper, &p);
             // The pigment pass's "wobbled" input: the wobble of the input, with some white.
             let expected: Vec<(PostPass, Image<[f32; 3]>)> = vec![
-                (PostPass::Wobble, wobbled_cpu.clone()),
-                (PostPass::Edge, inkwash_math::edge::edge(&input, &p)),
+                (PostPass::Step(&inkwash_math::registry::WOBBLE), wobbled_cpu.clone()),
                 (
-                    PostPass::Pigment,
+                    PostPass::Step(&inkwash_math::registry::EDGE),
+                    inkwash_math::edge::edge(&input, &p),
+                ),
+                (
+                    PostPass::Step(&inkwash_math::registry::PIGMENT),
                     inkwash_math::pigment::pigment(&input, &wobbled_cpu, &tex.turbulence, &tex.paper, &p),
                 ),
-                (PostPass::Paper, inkwash_math::paper::paper(&input, &tex.normals, &p)),
+                (
+                    PostPass::Step(&inkwash_math::registry::PAPER),
+                    inkwash_math::paper::paper(&input, &tex.normals, &p),
+                ),
             ];
             let near = near_edge_threshold(&input, &p, 1e-5);
             let neutral = near_neutral_density(w, h, &tex, &p, 1e-6);
             for (pass, cpu) in expected {
-                let wob = (pass == PostPass::Pigment).then_some(&wobbled_cpu);
+                let wob = (pass == PostPass::Step(&inkwash_math::registry::PIGMENT)).then_some(&wobbled_cpu);
                 let tol = pass_tolerance(format)
-                    + if pass == PostPass::Wobble {
+                    + if pass == PostPass::Step(&inkwash_math::registry::WOBBLE) {
                         resample_allowance(w, h)
                     } else {
                         0.0
                     };
                 let gpu = r.run_pass(pass, &input, wob, &params, &textures).unwrap().rgb();
                 let excl = |x, y| {
-                    (pass == PostPass::Edge && near.get(x, y)) || (pass == PostPass::Pigment && neutral.get(x, y))
+                    (pass == PostPass::Step(&inkwash_math::registry::EDGE) && near.get(x, y))
+                        || (pass == PostPass::Step(&inkwash_math::registry::PIGMENT) && neutral.get(x, y))
                 };
                 let d = compare(&gpu, &cpu, tol, excl);
                 report.push(format!(

@@ -281,7 +281,7 @@ fn formats(cfg: &Config, gpu: &Gpu) -> Vec<IntermediateFormat> {
 }
 
 fn post_pass(name: &str) -> Option<PostPass> {
-    PostPass::ALL.into_iter().find(|p| p.name() == name)
+    PostPass::all().into_iter().find(|p| p.name() == name)
 }
 
 /// Runs the configured passes on an existing device (what `cargo xtask mutate` calls once

@@ -524,7 +524,15 @@ pub enum Pass<'a> {
     Paper,
     /// The fused chain with its identity skips.
     Fused,
+    /// A pass without an interval oracle of its own (a new pass, until it has one): the hull
+    /// of its f32 and f64 mirrors' values widened by [`MIRROR_ROUNDOFF`] units of roundoff.
+    /// Not sound the way the interval oracles are: it bounds a short per-pixel formula
+    /// evaluated in another order, not every rounding of every decision.
+    Mirror(&'a Image<[f32; 3]>, &'a Image<[f64; 3]>),
 }
+
+/// Units of roundoff around the mirrors that [`Pass::Mirror`] admits.
+pub const MIRROR_ROUNDOFF: f64 = 16.0;
 
 /// Row-major, one list per texel.
 fn per_texel(w: u32, h: u32, mut f: impl FnMut(u32, u32) -> Vec<C3>) -> Vec<Vec<C3>> {
@@ -553,6 +561,10 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
             pigment_px(&exact.get(x, y), &input3(wob.get(x, y)), tex, x, y, p)
         }),
         Pass::Paper => per_texel(w, h, |x, y| vec![paper_px(&exact.get(x, y), tex, x, y, p)]),
+        Pass::Mirror(m32, m64) => per_texel(w, h, |x, y| {
+            let (a, b) = (m32.get(x, y), m64.get(x, y));
+            vec![[0, 1, 2].map(|k| V::of([f64::from(a[k]), b[k]]).widen_rel(MIRROR_ROUNDOFF, 1.0))]
+        }),
         Pass::Fused => {
             let wob = if inkwash_math::registry::WOBBLE.is_identity(p) {
                 exact.clone()

@@ -29,7 +29,7 @@ pub struct PostCase {
     pub format: IntermediateFormat,
     /// For [`PostPass::Fused`]: which implementation (compute or fragment).
     pub kernel: FusedKernel,
-    /// For [`PostPass::Edge`]: the 4-neighbour measure (`EdgeNeighbours::Four`, the
+    /// For [`PostPass::Step(&inkwash_math::registry::EDGE)`]: the 4-neighbour measure (`EdgeNeighbours::Four`, the
     /// `EDGE_FOUR` override) instead of the 8-neighbour one.
     pub four: bool,
     /// The input colour image.
@@ -125,7 +125,7 @@ impl fmt::Debug for PostCase {
 }
 
 fn pass_code(p: PostPass) -> u8 {
-    PostPass::ALL.iter().position(|q| *q == p).unwrap_or(0) as u8
+    PostPass::all().iter().position(|q| *q == p).unwrap_or(0) as u8
 }
 
 fn format_code(f: IntermediateFormat) -> u8 {
@@ -341,7 +341,7 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
             move |((format, kernel, input), (tex, mut post), wmask, (i, ulps, pick))| {
                 // The 4-neighbour measure for 2 in 5 edge cases (from a value already drawn, so
                 // that the other passes' cases stay as they were).
-                let four = pass == PostPass::Edge && ulps % 2 != 0;
+                let four = pass == PostPass::Step(&inkwash_math::registry::EDGE) && ulps % 2 != 0;
                 // The fused kernels have separate paths for a wobble that is the identity
                 // (`fs_after_input` of the split kernel): half the fused cases take them.
                 if pass == PostPass::Fused && ulps >= 0 && post.wobble != 0.0 && i % 2 == 0 {
@@ -358,7 +358,7 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
                         gen::near_measure(&input, i, ulps)
                     }
                 });
-                let wobbled = (pass == PostPass::Pigment).then(|| Image {
+                let wobbled = (pass == PostPass::Step(&inkwash_math::registry::PIGMENT)).then(|| Image {
                     width: input.width,
                     height: input.height,
                     data: input
@@ -396,14 +396,21 @@ fn mirror<F: inkwash_math::registry::CpuFloat>(case: &PostCase) -> Image<[F; 3]>
     let tex = Textures::<F>::from_procedural(&case.tex);
     let p = PostParams::<F>::new(&case.params);
     match case.pass {
-        PostPass::Wobble => inkwash_math::wobble::wobble(&input, &tex.paper, &p),
-        PostPass::Edge if case.four => edge4(&input, &p),
-        PostPass::Edge => inkwash_math::edge::edge(&input, &p),
-        PostPass::Pigment => {
-            let w = conv(case.wobbled.as_ref().unwrap_or(&case.input));
-            inkwash_math::pigment::pigment(&input, &w, &tex.turbulence, &tex.paper, &p)
+        PostPass::Step(pass) if pass.name == "edge" && case.four => edge4(&input, &p),
+        PostPass::Step(pass) => {
+            // The pass's registered CPU step, on the case's inputs: the input, and for a
+            // second declared input (the pigment's wobbled image) the case's image.
+            let second = conv(case.wobbled.as_ref().unwrap_or(&case.input));
+            let inputs = [&input, &second][..pass.inputs.len()].to_vec();
+            let cpu = pass.cpu.expect("a post pass has a CPU step");
+            let args = inkwash_math::registry::StepArgs {
+                inputs,
+                tex: &tex,
+                object: None,
+                post: &p,
+            };
+            F::step(&cpu)(&args)
         }
-        PostPass::Paper => inkwash_math::paper::paper(&input, &tex.normals, &p),
         PostPass::Fused => {
             let mut post = inkwash_math::reference::post_chain(&input, None, &tex, &case.params, |p| p.fused);
             // post_process clamps at the end; the fused pass leaves that to the output
@@ -471,11 +478,15 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
     };
     let p = PostParams::<f32>::new(&case.params);
     let opass = match case.pass {
-        PostPass::Wobble => oracle::Pass::Wobble,
-        PostPass::Edge if case.four => oracle::Pass::EdgeFour,
-        PostPass::Edge => oracle::Pass::Edge,
-        PostPass::Pigment => oracle::Pass::Pigment(case.wobbled.as_ref().unwrap_or(&case.input)),
-        PostPass::Paper => oracle::Pass::Paper,
+        PostPass::Step(pass) => match pass.name {
+            "wobble" => oracle::Pass::Wobble,
+            "edge" if case.four => oracle::Pass::EdgeFour,
+            "edge" => oracle::Pass::Edge,
+            "pigment" => oracle::Pass::Pigment(case.wobbled.as_ref().unwrap_or(&case.input)),
+            "paper" => oracle::Pass::Paper,
+            // A pass without an interval oracle of its own: its f32 and f64 mirrors.
+            _ => oracle::Pass::Mirror(&m32, &m64),
+        },
         PostPass::Fused => oracle::Pass::Fused,
     };
     let t1 = std::time::Instant::now();

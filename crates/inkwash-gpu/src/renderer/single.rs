@@ -44,7 +44,7 @@ impl GpuRenderer {
         textures: &ProceduralTextures,
     ) -> Result<PassBuffer, GpuError> {
         self.run_pass_with(
-            PostPass::Pigment,
+            PostPass::Step(&inkwash_math::registry::PIGMENT),
             input,
             wobbled,
             Some((object, frame)),
