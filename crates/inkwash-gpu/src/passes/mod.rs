@@ -51,12 +51,46 @@ mod tests {
 
     #[test]
     fn uniform_sizes_match_wgsl() {
-        assert_eq!(POST_UNIFORMS_SIZE, 48);
-        let p = PostParams::<f32>::new(&inkwash_math::Params::default());
-        assert_eq!(PostUniforms::new(&p, 0).bytes().len(), 48);
-        let offsets: Vec<u32> = post_uniform_layout().iter().map(|&(_, o)| o).collect();
-        assert_eq!(offsets, [0, 4, 8, 12, 16, 20, 24, 28, 32, 44]);
         assert_eq!(std::mem::size_of::<geometry::GeometryUniforms>(), 240);
+    }
+
+    /// The post uniform block's Rust layout is naga's layout of the generated WGSL struct:
+    /// the same members in the same order at the same offsets, and the same size; and the
+    /// bytes written for each member are its value.
+    #[test]
+    fn post_uniform_layout_is_nagas() {
+        let c = shader::compose_builtin("edge.wgsl").unwrap();
+        let caps = shader::naga_capabilities(wgpu::Features::empty());
+        let (module, _) = shader::validate(&c, caps).unwrap_or_else(|d| panic!("{}", d.rendered));
+        let (members, span) = module
+            .types
+            .iter()
+            .find_map(|(_, t)| match (&t.name, &t.inner) {
+                (Some(n), naga::TypeInner::Struct { members, span }) if n == "PostUniforms" => {
+                    Some((members.clone(), *span))
+                }
+                _ => None,
+            })
+            .expect("struct PostUniforms");
+        assert_eq!(u64::from(span), POST_UNIFORMS_SIZE);
+        let layout = post_uniform_layout();
+        assert_eq!(members.len(), layout.len());
+        for (m, (i, offset)) in members.iter().zip(layout) {
+            let name = inkwash_math::params::POST_UNIFORM_FIELDS.get(i).map_or("enabled", |f| f.0);
+            assert_eq!((m.name.as_deref(), m.offset), (Some(name), offset));
+        }
+        let p = PostParams::<f32>::new(&inkwash_math::Params::default());
+        let bytes = PostUniforms::new(&p, 0xabcd).bytes().to_vec();
+        assert_eq!(bytes.len() as u64, POST_UNIFORMS_SIZE);
+        let word = |o: u32| u32::from_le_bytes(bytes[o as usize..o as usize + 4].try_into().unwrap());
+        let (_, enabled_at) = *post_uniform_layout().last().unwrap();
+        assert_eq!(word(enabled_at), 0xabcd);
+        let fields = inkwash_math::params::POST_UNIFORM_FIELDS;
+        let (_, at) = post_uniform_layout()
+            .into_iter()
+            .find(|&(i, _)| fields.get(i).is_some_and(|f| f.0 == "wobble"))
+            .expect("the wobble D");
+        assert_eq!(f32::from_bits(word(at)), p.wobble);
     }
 
     /// The reflection check in miniature: every binding the Rust side creates exists in the
