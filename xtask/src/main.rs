@@ -46,7 +46,7 @@ enum Cmd {
         /// Seed (each pass derives its own from it).
         #[arg(long, default_value_t = xtask::prop::DEFAULT_SEED)]
         seed: u64,
-        /// Only this pass (repeatable): geometry, wobble, edge, pigment, pigment-object, paper, fused, frame.
+        /// Only this pass (repeatable): geometry, any post pass of the registry (wobble, edge, …), pigment-object, fused, frame.
         #[arg(long = "pass", value_name = "NAME")]
         passes: Vec<String>,
         /// Only this intermediate format (repeatable): rgba8unorm, rgba16float, rgba32float.

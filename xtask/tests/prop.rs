@@ -67,6 +67,26 @@ fn prop_frame() {
     run_pass("frame");
 }
 
+/// The properties with a test of their own above.
+const OWN_TESTS: &[&str] = &[
+    "geometry",
+    "wobble",
+    "edge",
+    "pigment",
+    "pigment-object",
+    "paper",
+    "fused",
+    "frame",
+];
+
+/// Every other property of the registry's passes (a pass added since: `granulation`, …).
+#[test]
+fn prop_every_other_registered_pass() {
+    for pass in prop::PASSES.iter().filter(|p| !OWN_TESTS.contains(p)) {
+        run_pass(pass);
+    }
+}
+
 // CI's depth, checked when this file compiles.
 const _: () = assert!(prop::CI_CASES >= 256);
 

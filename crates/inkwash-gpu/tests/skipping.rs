@@ -378,6 +378,9 @@ fn changing_one_parameter_reruns_only_downstream_passes() {
             .collect();
         assert_eq!(ran, expect, "{name}: passes rerun");
         for pass in inkwash_math::PASSES {
+            if frame.report.skipped.contains(pass) {
+                continue; // its identity under these parameters (off by default)
+            }
             let rerun = expect.contains(pass);
             assert_eq!(r.counters().runs(pass), u64::from(rerun), "{name}: {pass}");
             assert_eq!(r.counters().reused(pass), u64::from(!rerun), "{name}: {pass} reused");
@@ -403,7 +406,7 @@ fn repeated_frames_upload_once_and_run_in_full() {
     let mesh = common::sphere_mesh();
     let (w, h) = (96, 64);
     let raster = common::camera(&mesh, w, h, true);
-    let params = Params::default();
+    let params = common::every_pass_on(Params::default());
     let mut r = renderer(&ctx, RenderOptions::default());
     let textures = r.procedural_textures(w, h, params.seed);
     let first = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
@@ -463,7 +466,7 @@ fn pass_dependencies_are_exact() {
     let mesh = common::sphere_mesh();
     let (w, h) = (80, 60);
     let raster = common::camera(&mesh, w, h, true);
-    let p0 = Params::default();
+    let p0 = common::every_pass_on(Params::default());
     type Perturb = fn(&mut Params);
     let fields: Vec<(&str, Perturb)> = vec![
         ("style", |p| p.style = Style::Ink),
@@ -525,5 +528,10 @@ fn pass_dependencies_are_exact() {
         .copied()
         .filter(|n| inkwash_math::PASSES.contains(n))
         .collect();
-    assert_eq!(ran, ["wobble", "edge", "pigment", "paper"]);
+    let first = inkwash_math::registry::PASSES
+        .iter()
+        .position(|p| p.reads.contains(&"textures"))
+        .unwrap();
+    let downstream: Vec<&str> = inkwash_math::registry::PASSES[first..].iter().map(|p| p.name).collect();
+    assert_eq!(ran, downstream);
 }

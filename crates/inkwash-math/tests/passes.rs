@@ -163,15 +163,26 @@ fn identity_parameters_skip_every_pass_and_return_the_input() {
     let tex = textures(31, 19);
     let params = Params::default().with_identity_post();
     let out = post_process(&img, &tex, &params);
-    assert_eq!(out.skipped, vec!["wobble", "edge", "pigment", "paper"]);
+    let every: Vec<&str> = inkwash_math::registry::post_passes().map(|p| p.name).collect();
+    assert_eq!(out.skipped, every);
     assert_eq!(out.output, img);
-    // Running the identity passes without skipping gives the same image.
+    // Running each identity pass without skipping gives the same image.
     let p = PostParams::<f32>::new(&params);
-    let w = wobble::wobble(&img, &tex.paper, &p);
-    let e = edge::edge(&w, &p);
-    let g = pigment::pigment(&e, &w, &tex.turbulence, &tex.paper, &p);
-    let f = paper::paper(&g, &tex.normals, &p);
-    assert_eq!(f, img);
+    for pass in inkwash_math::registry::post_passes() {
+        let args = inkwash_math::registry::StepArgs {
+            inputs: vec![&img; pass.inputs.len()],
+            tex: &tex,
+            object: None,
+            post: &p,
+        };
+        let step = pass.cpu.expect("a CPU step");
+        assert_eq!(
+            <f32 as inkwash_math::registry::CpuFloat>::step(&step)(&args),
+            img,
+            "{}",
+            pass.name
+        );
+    }
 }
 
 #[test]
@@ -180,9 +191,19 @@ fn default_chain_runs_every_pass_in_order() {
     let tex = textures(40, 30);
     let params = Params::default();
     let out = post_process(&img, &tex, &params);
-    assert!(out.skipped.is_empty());
     let p = PostParams::<f32>::new(&params);
-    assert_eq!(*out.get("wobble"), wobble::wobble(&img, &tex.paper, &p));
+    // Every pass of the thesis runs (a pass that is off by default is skipped).
+    let off: Vec<&str> = inkwash_math::registry::post_passes()
+        .filter(|q| q.is_identity(&p))
+        .map(|q| q.name)
+        .collect();
+    assert_eq!(out.skipped, off);
+    assert!(inkwash_math::registry::fused_passes().all(|q| !off.contains(&q.name)));
+    let wobble_in = match inkwash_math::registry::WOBBLE.inputs[0] {
+        "geometry" => &img,
+        name => out.get(name),
+    };
+    assert_eq!(*out.get("wobble"), wobble::wobble(wobble_in, &tex.paper, &p));
     assert_eq!(*out.get("edge"), edge::edge(out.get("wobble"), &p));
     assert_eq!(
         *out.get("pigment"),

@@ -476,7 +476,7 @@ mod tests {
         p.paint(&scene, &cam, size, &params, View::Final).unwrap();
         let final_image = p.last.as_ref().unwrap().output.clone();
         let frames = p.frames;
-        for view in View::ALL
+        for view in View::all()
             .into_iter()
             .filter(|v| v.exists_for(false) && *v != View::Final)
         {
@@ -491,7 +491,7 @@ mod tests {
                 "{view:?}"
             );
             assert_eq!(last.image.dimensions(), size);
-            if view != View::Paper {
+            if view != View::Post(&inkwash_math::registry::PAPER) {
                 assert_ne!(last.image, final_image, "{view:?} differs from the painting");
             }
         }

@@ -1,9 +1,10 @@
 //! Debug views: any intermediate buffer of the frame, shown in place of the painting.
 
 use inkwash_gpu::PassBuffer;
+use inkwash_math::registry::{self, Pass};
 
 /// What the viewport shows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[derive(Clone, Copy, Debug, Default)]
 pub enum View {
     /// The finished painting.
     #[default]
@@ -16,32 +17,37 @@ pub enum View {
     Position,
     /// The depth buffer, near dark and far light, normalised to the visible range.
     Depth,
-    /// The wobble pass's output.
-    Wobble,
-    /// The edge-darkening pass's output.
-    Edge,
-    /// The pigment pass's output (turbulence and dispersion).
-    Pigment,
-    /// The paper pass's output.
-    Paper,
+    /// A post pass's output (one view per post pass of the registry).
+    Post(&'static Pass),
     /// The fused pass's output (fused variant).
     Fused,
 }
 
+impl PartialEq for View {
+    fn eq(&self, other: &Self) -> bool {
+        std::mem::discriminant(self) == std::mem::discriminant(other) && self.buffer() == other.buffer()
+    }
+}
+
+impl Eq for View {}
+
+impl std::hash::Hash for View {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        std::mem::discriminant(self).hash(h);
+        self.buffer().hash(h);
+    }
+}
+
 impl View {
-    /// Every view, in pipeline order.
-    pub const ALL: [View; 10] = [
-        View::Final,
-        View::Geometry,
-        View::Normals,
-        View::Position,
-        View::Depth,
-        View::Wobble,
-        View::Edge,
-        View::Pigment,
-        View::Paper,
-        View::Fused,
-    ];
+    /// Every view, in pipeline order: the painting, the geometry's buffers, each post pass
+    /// of the registry, the fused kernel's output.
+    pub fn all() -> Vec<View> {
+        [View::Final, View::Geometry, View::Normals, View::Position, View::Depth]
+            .into_iter()
+            .chain(registry::post_passes().map(View::Post))
+            .chain([View::Fused])
+            .collect()
+    }
 
     /// The buffer's name in `GpuFrame::passes` (`None` for the final painting).
     pub fn buffer(self) -> Option<&'static str> {
@@ -51,27 +57,21 @@ impl View {
             View::Normals => "geometry.normal",
             View::Position => "geometry.position",
             View::Depth => "geometry.depth",
-            View::Wobble => "wobble",
-            View::Edge => "edge",
-            View::Pigment => "pigment",
-            View::Paper => "paper",
+            View::Post(p) => p.outputs[0].0,
             View::Fused => "fused",
         })
     }
 
     /// The menu label.
-    pub fn label(self) -> &'static str {
+    pub fn label(self) -> String {
         match self {
-            View::Final => "final painting",
-            View::Geometry => "geometry colour",
-            View::Normals => "normals",
-            View::Position => "position",
-            View::Depth => "depth",
-            View::Wobble => "after wobble",
-            View::Edge => "after edge darkening",
-            View::Pigment => "after pigment",
-            View::Paper => "after paper",
-            View::Fused => "after fused pass",
+            View::Final => "final painting".into(),
+            View::Geometry => "geometry colour".into(),
+            View::Normals => "normals".into(),
+            View::Position => "position".into(),
+            View::Depth => "depth".into(),
+            View::Post(p) => format!("after {}", p.name),
+            View::Fused => "after fused pass".into(),
         }
     }
 
@@ -80,10 +80,11 @@ impl View {
         matches!(self, View::Normals | View::Position | View::Depth)
     }
 
-    /// Whether the view exists for the post-chain variant (`fused` has no per-pass images).
+    /// Whether the view exists for the post-chain variant (`fused` has no images of the
+    /// kernel's own passes; the passes outside it run as steps in both).
     pub fn exists_for(self, fused: bool) -> bool {
         match self {
-            View::Wobble | View::Edge | View::Pigment | View::Paper => !fused,
+            View::Post(p) => !fused || !p.fused,
             View::Fused => fused,
             _ => true,
         }
@@ -188,12 +189,15 @@ mod tests {
         assert_eq!(img.get_pixel(0, 0).0, [0, 0, 0, 255]);
         assert_eq!(img.get_pixel(1, 0).0, [255, 255, 255, 255]);
         let c = buf(vec![[0.5, 2.0, -1.0, 1.0]]);
-        assert_eq!(to_display(View::Edge, &c).get_pixel(0, 0).0, [128, 255, 0, 255]);
+        assert_eq!(
+            to_display(View::Post(&registry::EDGE), &c).get_pixel(0, 0).0,
+            [128, 255, 0, 255]
+        );
     }
 
     #[test]
     fn views_name_every_collected_buffer() {
-        let names: Vec<_> = View::ALL.iter().filter_map(|v| v.buffer()).collect();
+        let names: Vec<_> = View::all().iter().filter_map(|v| v.buffer()).collect();
         // Every image a registered pass writes (the object positions are raw coordinates,
         // dumped as EXR but not viewed), the positions and the fused chain's output.
         let collected = inkwash_math::registry::PASSES
@@ -205,6 +209,6 @@ mod tests {
             assert!(names.contains(&n), "no debug view shows {n}");
         }
         assert!(View::Fused.exists_for(true) && !View::Fused.exists_for(false));
-        assert!(View::Edge.exists_for(false) && !View::Edge.exists_for(true));
+        assert!(View::Post(&registry::EDGE).exists_for(false) && !View::Post(&registry::EDGE).exists_for(true));
     }
 }

@@ -54,7 +54,7 @@ fn passes_for(file: &str) -> Vec<String> {
         "paper.wgsl" => &["paper", "fused", "frame"],
         "fused.wgsl" | "fused_compute.wgsl" => &["fused", "frame"],
         "copy.wgsl" => &["frame"],
-        _ => crate::prop::PASSES,
+        _ => &crate::prop::PASSES,
     };
     v.iter().map(|s| s.to_string()).collect()
 }

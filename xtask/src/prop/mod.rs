@@ -55,18 +55,19 @@ pub use mismatch::{Mismatch, Texel};
 use runner::{run_frame, run_prop};
 
 /// Every property, in pipeline order (`frame` last): one per pass of
-/// `inkwash_math::registry::PASSES` under its name (checked by
-/// `every_registered_pass_has_a_property`), plus `pigment-object`, `fused` and `frame`.
-pub const PASSES: &[&str] = &[
-    "geometry",
-    "wobble",
-    "edge",
-    "pigment",
-    "pigment-object",
-    "paper",
-    "fused",
-    "frame",
-];
+/// `inkwash_math::registry::PASSES` under its name (a post pass through its registered CPU
+/// step, see [`post`]), `pigment-object` after `pigment`, then `fused` and `frame`.
+pub static PASSES: std::sync::LazyLock<Vec<&'static str>> = std::sync::LazyLock::new(|| {
+    let mut v = Vec::new();
+    for pass in inkwash_math::registry::PASSES {
+        v.push(pass.name);
+        if pass.name == "pigment" {
+            v.push("pigment-object");
+        }
+    }
+    v.extend(["fused", "frame"]);
+    v
+});
 
 /// Cases per pass under `cargo test` and `cargo xtask ci`.
 pub const CI_CASES: u32 = 256;

@@ -76,7 +76,9 @@ mod tests {
         let layout = post_uniform_layout();
         assert_eq!(members.len(), layout.len());
         for (m, (i, offset)) in members.iter().zip(layout) {
-            let name = inkwash_math::params::POST_UNIFORM_FIELDS.get(i).map_or("enabled", |f| f.0);
+            let name = inkwash_math::params::POST_UNIFORM_FIELDS
+                .get(i)
+                .map_or("enabled", |f| f.0);
             assert_eq!((m.name.as_deref(), m.offset), (Some(name), offset));
         }
         let p = PostParams::<f32>::new(&inkwash_math::Params::default());

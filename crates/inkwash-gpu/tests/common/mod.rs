@@ -180,3 +180,18 @@ pub fn save_rgb(img: &Image<[f32; 3]>, path: &str) {
     });
     let _ = out.save(path);
 }
+
+/// `p` with every post pass on: each parameter with an identity value that is at it (a
+/// pass off by default, such as granulation) moved to the middle of its range.
+pub fn every_pass_on(mut p: inkwash_math::Params) -> inkwash_math::Params {
+    use inkwash_math::params::{ParamMut, PARAMS};
+    for info in PARAMS {
+        if let (Some(id), ParamMut::F32(v)) = (info.identity, info.key.value_mut(&mut p)) {
+            if *v == id {
+                let (lo, hi) = info.range.unwrap_or((0.0, 1.0));
+                *v = 0.5 * (lo + hi);
+            }
+        }
+    }
+    p
+}

@@ -150,7 +150,7 @@ impl Model {
             egui::ComboBox::from_id_salt("view")
                 .selected_text(self.view.label())
                 .show_ui(ui, |ui| {
-                    for v in View::ALL.into_iter().filter(|v| v.exists_for(fused)) {
+                    for v in View::all().into_iter().filter(|v| v.exists_for(fused)) {
                         let enabled = !v.is_gbuffer() || gbuffer;
                         ui.add_enabled_ui(enabled, |ui| ui.selectable_value(&mut self.view, v, v.label()));
                     }

@@ -13,8 +13,10 @@ fn inputs(params: Params) -> FrameInputs {
     }
 }
 
-/// A visible change of one parameter (non-identity before and after).
+/// A visible change of one parameter: a number or a vector's first component up by 0.1, a
+/// switch flipped; the style, the pigment space, the seed and the four cel scales by hand.
 fn perturb(key: ParamKey, p: &mut Params) {
+    use inkwash_math::params::{ParamMut, PigmentSpace};
     match key {
         ParamKey::Style => {
             p.style = match p.style {
@@ -22,32 +24,37 @@ fn perturb(key: ParamKey, p: &mut Params) {
                 Style::Watercolour => Style::Ink,
             }
         }
-        ParamKey::Color => p.color[1] += 0.1,
-        ParamKey::Light => p.light[0] += 0.1,
-        ParamKey::CelThresholds => p.cel_thresholds[1] += 0.05,
-        ParamKey::CelScales => p.cel_scales[2] += 0.05,
-        ParamKey::SilhouetteWidth => p.silhouette_width += 0.05,
-        ParamKey::InkDarkness => p.ink_darkness += 0.05,
-        ParamKey::Wobble => p.wobble += 0.001,
-        ParamKey::WobbleCentred => p.wobble_centred = !p.wobble_centred,
-        ParamKey::EdgeThreshold => p.edge_threshold += 0.01,
-        ParamKey::EdgeDensity => p.edge_density += 0.25,
-        ParamKey::TurbulenceBeta => p.turbulence_beta += 0.1,
-        ParamKey::DispersionBeta => p.dispersion_beta += 0.1,
         ParamKey::PigmentSpace => {
             p.pigment_space = match p.pigment_space {
-                inkwash_math::params::PigmentSpace::Screen => inkwash_math::params::PigmentSpace::Object,
-                inkwash_math::params::PigmentSpace::Object => inkwash_math::params::PigmentSpace::Screen,
+                PigmentSpace::Screen => PigmentSpace::Object,
+                PigmentSpace::Object => PigmentSpace::Screen,
             }
         }
-        ParamKey::PaperStrength => p.paper_strength += 0.1,
-        ParamKey::PaperLight => p.paper_light[0] += 0.3,
-        ParamKey::TextureScale => p.texture_scale += 1.0,
         ParamKey::Seed => p.seed += 1,
+        ParamKey::CelScales => p.cel_scales[2] += 0.05,
+        _ => match key.value_mut(p) {
+            ParamMut::F32(v) => *v += 0.1,
+            ParamMut::Vec3(v) => v[0] += 0.1,
+            ParamMut::Bool(v) => *v = !*v,
+            ParamMut::Other => panic!("{key:?}: no generic perturbation"),
+        },
     }
 }
 
-const CHAIN: [&str; 5] = ["geometry", "wobble", "edge", "pigment", "paper"];
+/// The steps that run in the first frame of `p`: the geometry and every post pass that is
+/// not its identity, in order.
+fn chain(p: Params) -> Vec<&'static str> {
+    plan(&inputs(p), None).ran
+}
+
+/// The post passes that are their identity under `p`.
+fn identities(p: &Params) -> Vec<&'static str> {
+    let post = inkwash_math::post::PostParams::<f32>::new(p);
+    inkwash_math::registry::post_passes()
+        .filter(|pass| pass.is_identity(&post))
+        .map(|pass| pass.name)
+        .collect()
+}
 
 #[test]
 fn paper_strength_reruns_only_the_paper_pass() {
@@ -58,13 +65,15 @@ fn paper_strength_reruns_only_the_paper_pass() {
     assert_eq!(changed_inputs(&before, &after), vec!["paper_strength"]);
     let inv = plan(&after, Some(&before));
     assert_eq!(inv.ran, vec!["paper"]);
-    assert_eq!(inv.reused, vec!["geometry", "wobble", "edge", "pigment"]);
-    assert!(inv.skipped.is_empty());
+    let c = chain(ui.effective());
+    assert_eq!(inv.reused, c[..c.len() - 1].to_vec());
+    assert_eq!(inv.skipped, identities(&ui.effective()));
     // Nothing changed: everything is reused.
     let same = plan(&after, Some(&after));
     assert!(same.ran.is_empty(), "{same:?}");
     // First frame: everything runs.
-    assert_eq!(plan(&after, None).ran, CHAIN.to_vec());
+    assert_eq!(plan(&after, None).ran, c);
+    assert_eq!(c.last(), Some(&"paper"));
 }
 
 /// Each parameter reruns exactly the passes that read it (as the GPU's dependency table
@@ -79,7 +88,8 @@ fn every_parameter_maps_to_the_graph_dependency_table() {
             let (a, b) = (inputs(base), inputs(changed));
             let names = changed_inputs(&a, &b);
             assert_eq!(names, vec![key.graph_input()], "{key:?}");
-            let first = CHAIN
+            let c = chain(changed);
+            let first = c
                 .iter()
                 .position(|pass| {
                     let deps = PASS_DEPENDENCIES.iter().find(|(p, _)| p == pass).unwrap().1;
@@ -87,8 +97,8 @@ fn every_parameter_maps_to_the_graph_dependency_table() {
                 })
                 .unwrap_or_else(|| panic!("{key:?} ({names:?}) is read by no pass"));
             let inv = plan(&b, Some(&a));
-            assert_eq!(inv.ran, CHAIN[first..].to_vec(), "{style:?} {key:?}");
-            assert_eq!(inv.reused, CHAIN[..first].to_vec(), "{style:?} {key:?}");
+            assert_eq!(inv.ran, c[first..].to_vec(), "{style:?} {key:?}");
+            assert_eq!(inv.reused, c[..first].to_vec(), "{style:?} {key:?}");
         }
     }
     // The camera, the mesh and the size are geometry inputs: everything reruns.
@@ -98,7 +108,7 @@ fn every_parameter_maps_to_the_graph_dependency_table() {
         FrameInputs { mesh: 12, ..a },
         FrameInputs { size: (321, 240), ..a },
     ] {
-        assert_eq!(plan(&b, Some(&a)).ran, CHAIN.to_vec());
+        assert_eq!(plan(&b, Some(&a)).ran, chain(a.params));
     }
 }
 
@@ -111,7 +121,8 @@ fn disabled_effects_are_identity_and_skipped() {
     assert_eq!(p.paper_strength, 0.0);
     assert_eq!(ui.params.paper_strength, 0.5, "the slider keeps its value");
     let inv = plan(&inputs(p), Some(&before));
-    assert_eq!(inv.skipped, vec!["paper"]);
+    assert!(inv.skipped.contains(&"paper"));
+    assert_eq!(inv.skipped, identities(&p));
     assert!(inv.ran.is_empty(), "{inv:?}");
 
     // Switching pigment off skips pigment and reruns paper (its input changed).
@@ -120,7 +131,8 @@ fn disabled_effects_are_identity_and_skipped() {
     ui.set_enabled(Effect(ParamKey::TurbulenceBeta), false);
     ui.set_enabled(Effect(ParamKey::DispersionBeta), false);
     let inv = plan(&inputs(ui.effective()), Some(&before));
-    assert_eq!(inv.skipped, vec!["pigment"]);
+    assert!(inv.skipped.contains(&"pigment") && !inv.skipped.contains(&"paper"));
+    assert_eq!(inv.skipped, identities(&ui.effective()));
     assert_eq!(inv.ran, vec!["paper"]);
 
     // Every effect off: the identity values the frame graph skips.
@@ -130,7 +142,8 @@ fn disabled_effects_are_identity_and_skipped() {
     let p = ui.effective();
     assert_eq!(p, Params::default().with_identity_post());
     let inv = plan(&inputs(p), None);
-    assert_eq!(inv.skipped, vec!["wobble", "edge", "pigment", "paper"]);
+    let every: Vec<&str> = inkwash_math::registry::post_passes().map(|p| p.name).collect();
+    assert_eq!(inv.skipped, every);
     assert_eq!(inv.ran, vec!["geometry"]);
     // Changing a disabled effect's slider changes nothing.
     let before = inputs(ui.effective());
