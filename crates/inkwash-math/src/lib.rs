@@ -6,7 +6,7 @@
 //! Every function here is generic over [`Float`] (`f32`, what the GPU computes; `f64`, the
 //! reference that error is measured against) and has a WGSL twin of the same name in
 //! `shaders/`. The modules are named like the passes: [`geometry`] ↔ `geometry.wgsl`,
-//! [`wobble`] ↔ `wobble.wgsl`, [`edge`] ↔ `edge.wgsl`, [`pigment`] ↔ `pigment.wgsl`,
+//! [`granulation`] ↔ `granulation.wgsl`, [`wobble`] ↔ `wobble.wgsl`, [`edge`] ↔ `edge.wgsl`, [`pigment`] ↔ `pigment.wgsl`,
 //! [`paper`] ↔ `paper.wgsl`, and [`common`] ↔ `common.wgsl`.
 //!
 //! **Architecture Invariant:** this crate never depends on wgpu. It depends on glam and
@@ -20,6 +20,7 @@ pub mod edge;
 pub mod flicker;
 pub mod float;
 pub mod geometry;
+pub mod granulation;
 pub mod image;
 pub mod paper;
 pub mod params;

@@ -680,6 +680,13 @@ params! {
         flag value("K", "Ink: darkness of the unlit interior, 0 (white) to 1 (full ink)."),
         tip "Ink: how much ink the shadowed body takes. 0 leaves it as bare paper, 1 \
              fills the unlit side with full-strength ink.";
+    /// Granulation G: how much pigment settles in the paper's valleys; 0 is the identity.
+    granulation: f32 = (0.0, 0.0), Granulation,
+        label "granulation", range Some((0.0, 4.0)), post (clamp 0.0),
+        flag value("G", "Granulation G: pigment settles in the paper's valleys (0 = off)."),
+        tip "Pigment that settles into the low spots of the paper as the wash dries, a \
+             mottled darkening that follows the grain; strongest in the lighter washes. \
+             0 gives a smooth wash.";
     /// Wobble distortion D in uv units; 0 is the identity.
     wobble: f32 = (0.003, 0.002), Wobble,
         label "distortion D", range Some((0.0, 0.03)), post (clamp 0.0),

@@ -127,13 +127,29 @@ pub const GEOMETRY: Pass = Pass {
     keeps_white: true,
 };
 
+/// Granulation, pigment settling in the paper's valleys (eq. 3.1 at `d = 1 + G·(1 − h)·I`),
+/// on the geometry colour before the wobble: `shaders/granulation.wgsl`,
+/// [`crate::granulation`]. Outside the fused kernel.
+pub const GRANULATION: Pass = Pass {
+    name: "granulation",
+    summary: "darken the paint in the paper's valleys, eq. 3.1 at d = 1 + G·(1 − h)·I (G = 0: identity)",
+    enable_bit: 16,
+    reads: &["granulation", "texture_scale", "textures"],
+    inputs: &["geometry"],
+    binds: &["paper"],
+    fused: false,
+    cpu: Some(cpu!(crate::granulation::step)),
+    outputs: &[("granulation", "granulation")],
+    keeps_white: true,
+};
+
 /// Paper wobble, `uv + paper·D`: `shaders/wobble.wgsl`, [`crate::wobble`].
 pub const WOBBLE: Pass = Pass {
     name: "wobble",
     summary: "resample the colour at uv + paper·D (D = 0: identity)",
     enable_bit: 1,
     reads: &["wobble", "wobble_centred", "texture_scale", "textures"],
-    inputs: &["geometry"],
+    inputs: &["granulation"],
     binds: &["paper"],
     fused: true,
     cpu: Some(cpu!(crate::wobble::step)),
@@ -192,7 +208,7 @@ pub const PAPER: Pass = Pass {
 };
 
 /// Every pass, in pipeline order: the geometry pass, then the post passes.
-pub const PASSES: &[Pass] = &[GEOMETRY, WOBBLE, EDGE, PIGMENT, PAPER];
+pub const PASSES: &[Pass] = &[GEOMETRY, GRANULATION, WOBBLE, EDGE, PIGMENT, PAPER];
 
 /// The names of [`PASSES`], in order.
 pub const PASS_NAMES: [&str; PASSES.len()] = {
@@ -623,9 +639,9 @@ mod tests {
         for style in [Style::Watercolour, Style::Ink] {
             let defaults = PostParams::<f32>::new(&Params::for_style(style));
             assert_eq!(
-                enabled_bits(&defaults),
-                all_enabled_bits(),
-                "{style:?} defaults enable every pass"
+                enabled_bits(&defaults) & fused_bits(),
+                fused_bits(),
+                "{style:?} defaults enable every pass of the thesis (the fused kernel's)"
             );
             let identity = PostParams::<f32>::new(&Params::for_style(style).with_identity_post());
             assert_eq!(enabled_bits(&identity), 0);
@@ -656,7 +672,12 @@ mod tests {
 
     #[test]
     fn plan_reruns_what_reads_a_change_and_what_is_downstream() {
-        let chain: Vec<&str> = PASSES.iter().map(|p| p.name).collect();
+        let post = PostParams::<f32>::new(&Params::default());
+        let chain: Vec<&str> = PASSES
+            .iter()
+            .filter(|p| !p.is_identity(&post))
+            .map(|p| p.name)
+            .collect();
         let a = inputs(Params::default());
         assert_eq!(plan(&a, None).ran, chain, "first frame: everything runs");
         assert_eq!(plan(&a, Some(&a)).reused, chain, "nothing changed: everything reused");
@@ -664,11 +685,15 @@ mod tests {
         b.params.paper_strength = 0.8;
         let p = plan(&b, Some(&a));
         assert_eq!(p.ran, vec!["paper"]);
-        assert_eq!(p.reused, vec!["geometry", "wobble", "edge", "pigment"]);
+        assert_eq!(p.reused, chain[..chain.len() - 1].to_vec());
         let mut c = a;
         c.params.edge_density = 1.0;
         let p = plan(&c, Some(&a));
-        assert_eq!(p.skipped, vec!["edge"]);
+        let skipped: Vec<&str> = post_passes()
+            .filter(|q| q.name == "edge" || q.is_identity(&post))
+            .map(|q| q.name)
+            .collect();
+        assert_eq!(p.skipped, skipped);
         assert_eq!(p.ran, vec!["pigment", "paper"], "downstream of the skipped edge pass");
         let (mut f, mut g) = (a, a);
         f.fused = true;
