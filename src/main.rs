@@ -9,6 +9,7 @@ use clap::{CommandFactory, FromArgMatches};
 use inkwash::{cli, commands};
 
 fn main() -> ExitCode {
+    quiet_vulkan_device_select();
     // A panic is a bug, but the user still gets one line and exit code 1.
     std::panic::set_hook(Box::new(|info| {
         let msg = info
@@ -57,5 +58,19 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
         Err(_) => ExitCode::from(1),
+    }
+}
+
+/// Mesa's implicit Vulkan layer `VK_LAYER_MESA_device_select` connects to a Wayland display
+/// while the adapters are enumerated, and libwayland prints "error: XDG_RUNTIME_DIR is
+/// invalid or not set in the environment." when there is no runtime directory (a headless
+/// run, CI, a cron job). The layer only reorders adapters, and inkwash picks its adapter
+/// itself (`WGPU_ADAPTER_NAME`), so without a runtime directory the layer is switched off
+/// through the switch its manifest declares (`NODEVICE_SELECT=1`) unless the user set it.
+/// Called first thing in `main`, before any thread exists.
+fn quiet_vulkan_device_select() {
+    let runtime_dir = std::env::var_os("XDG_RUNTIME_DIR").filter(|d| std::path::Path::new(d).is_dir());
+    if runtime_dir.is_none() && std::env::var_os("NODEVICE_SELECT").is_none() {
+        std::env::set_var("NODEVICE_SELECT", "1");
     }
 }

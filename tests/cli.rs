@@ -515,6 +515,37 @@ fn help_is_available_everywhere() {
 
 /// The GPU backend through the CLI: same image as the CPU backend except along
 /// rasterisation edges, `--timings` in its documented schema, `--repeat`, both variants.
+/// A headless GPU render prints nothing on success, even without `XDG_RUNTIME_DIR` (Mesa's
+/// device-select layer would make libwayland complain about it; see `main.rs`).
+#[test]
+fn headless_gpu_render_prints_nothing_without_a_runtime_dir() {
+    let Some(_ctx) = inkwash_gpu::test_context("cli: headless_gpu_render_prints_nothing_without_a_runtime_dir") else {
+        return;
+    };
+    let dir = tempdir();
+    let o = Command::new(env!("CARGO_BIN_EXE_inkwash"))
+        .args([
+            "render",
+            "--backend",
+            "gpu",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "-o",
+            "q.png",
+        ])
+        .current_dir(dir.path())
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .output()
+        .expect("the binary runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "", "a successful headless render prints nothing");
+    assert!(o.stdout.is_empty());
+    assert!(dir.path().join("q.png").is_file());
+}
+
 #[test]
 fn gpu_backend_matches_cpu_and_writes_timings() {
     let Some(_ctx) = inkwash_gpu::test_context("cli: gpu_backend_matches_cpu_and_writes_timings") else {
@@ -724,18 +755,10 @@ fn dump_formats_round_trip() {
             .iter()
             .map(|p| p["name"].as_str().unwrap())
             .collect();
-        assert_eq!(
-            names,
-            [
-                "geometry_color",
-                "normals",
-                "depth",
-                "wobble",
-                "edge",
-                "pigment",
-                "paper"
-            ]
-        );
+        // The geometry's buffers, then every post pass under its dump name.
+        let post = inkwash_math::registry::post_passes().map(|p| p.outputs[0].1);
+        let want: Vec<&str> = ["geometry_color", "normals", "depth"].into_iter().chain(post).collect();
+        assert_eq!(names, want);
         let img = image::open(dir.path().join(&out).join(format!("paper.{ext}"))).unwrap();
         assert_eq!((img.width(), img.height()), (24, 16));
         // The float dump decodes to the same picture as the 8-bit output, within rounding.

@@ -36,19 +36,14 @@ fn exr_dumps_round_trip_exactly() {
         .iter()
         .map(|p| p["name"].as_str().unwrap())
         .collect();
-    assert_eq!(
-        names,
-        [
-            "geometry_color",
-            "normals",
-            "depth",
-            "object_position",
-            "wobble",
-            "edge",
-            "pigment",
-            "paper"
-        ]
-    );
+    // The geometry's buffers (with the object positions in object space), then every post
+    // pass under its dump name.
+    let post = inkwash_math::registry::post_passes().map(|p| p.outputs[0].1);
+    let want: Vec<&str> = ["geometry_color", "normals", "depth", "object_position"]
+        .into_iter()
+        .chain(post)
+        .collect();
+    assert_eq!(names, want);
     assert!(listing["passes"]
         .as_array()
         .unwrap()

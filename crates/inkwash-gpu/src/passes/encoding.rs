@@ -153,6 +153,17 @@ pub(crate) fn encode_fullscreen(
         occlusion_query_set: None,
         multiview_mask: None,
     });
+    draw_in(&mut pass, pipeline, bind_group, scissor);
+}
+
+/// Draws the full-screen triangle of `pipeline` with `bind_group` inside `scissor` (nothing
+/// for `None` or an empty rectangle).
+pub(crate) fn draw_in(
+    pass: &mut wgpu::RenderPass<'_>,
+    pipeline: &wgpu::RenderPipeline,
+    bind_group: &wgpu::BindGroup,
+    scissor: Option<Rect>,
+) {
     if let Some([x0, y0, x1, y1]) = scissor {
         if x1 > x0 && y1 > y0 {
             pass.set_pipeline(pipeline);

@@ -208,13 +208,6 @@ pub(crate) fn encode_split_wobble(
         occlusion_query_set: None,
         multiview_mask: None,
     });
-    if let Some([x0, y0, x1, y1]) = scissor {
-        if x1 > x0 && y1 > y0 {
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bg, &[]);
-            pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
-            pass.draw(0..3, 0..1);
-        }
-    }
+    super::draw_in(&mut pass, &pipeline, &bg, scissor);
     Ok(())
 }
