@@ -98,6 +98,11 @@ impl Dec {
         }
         Ok(self.take(n)?.to_vec())
     }
+    /// True when every byte has been read.
+    pub fn at_end(&self) -> bool {
+        self.pos == self.bytes.len()
+    }
+
     /// Fails unless everything was read.
     pub fn finish(&self) -> Result<()> {
         if self.pos != self.bytes.len() {

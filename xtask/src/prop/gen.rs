@@ -258,7 +258,7 @@ pub fn texture_scale() -> BoxedStrategy<f32> {
 }
 
 /// The post parameters (the shading ones stay at their defaults).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Post {
     /// D.
     pub wobble: f32,
@@ -278,6 +278,30 @@ pub struct Post {
     pub light: [f32; 3],
     /// Texture scale.
     pub scale: f32,
+    /// The other post parameters ([`other_post_params`]: those of passes added since these
+    /// fields), in that order, each drawn like a β ([`others_for`]); empty: their defaults.
+    pub others: Vec<f32>,
+}
+
+/// The numeric post parameters that [`Post`] has no field of its own for (a pass added to the
+/// registry since, such as granulation): the `f32` fields of the uniform block, in table order.
+pub fn other_post_params() -> Vec<&'static str> {
+    const OWN: &[&str] = &[
+        "wobble",
+        "wobble_centred",
+        "edge_threshold",
+        "edge_density",
+        "turbulence_beta",
+        "dispersion_beta",
+        "paper_strength",
+        "paper_light",
+        "texture_scale",
+    ];
+    inkwash_math::params::POST_UNIFORM_FIELDS
+        .iter()
+        .filter(|(n, k)| *k == inkwash_math::params::UniformKind::F32 && !OWN.contains(n))
+        .map(|(n, _)| *n)
+        .collect()
 }
 
 /// Every post parameter.
@@ -297,9 +321,21 @@ pub fn post() -> BoxedStrategy<Post> {
                 strength,
                 light,
                 scale,
+                others: Vec::new(),
             },
         )
         .boxed()
+}
+
+/// Values for [`other_post_params`], each drawn like a β, for a pass that reads one of them;
+/// nothing (no randomness drawn, so the other passes' cases stay as they were) otherwise.
+pub fn others_for(reads: &[&str]) -> BoxedStrategy<Vec<f32>> {
+    let names = other_post_params();
+    if names.iter().any(|n| reads.contains(n)) {
+        proptest::collection::vec(beta(), names.len()).boxed()
+    } else {
+        Just(Vec::new()).boxed()
+    }
 }
 
 /// As [`near_measure`], for the 4-neighbour measure (`post::edge_measure4`).

@@ -420,6 +420,43 @@ pub fn pigment_px(c: &C3, w: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<
     out
 }
 
+/// `granulation_density(h, i, g) = 1 + g·(1 − h)·i` for every paper grain `h` and intensity
+/// `i` in the sets: `1 − h` one rounding, the two products two more (or one fused), the sum
+/// one; each bounded relative to its magnitude.
+pub fn granulation_density(h: V, i: V, g: f32) -> V {
+    let g = f64::from(g);
+    if g == 0.0 {
+        return V::exact(1.0); // 1 + 0·(1 − h)·i = 1 exactly for finite h, i
+    }
+    // The grain is an Rgba8Unorm texel: lavapipe converts it as byte·(1/255), which is not
+    // correctly rounded (±1 ULP of byte/255). Harmless where the grain is used as it is,
+    // but 1 − h cancels (h = 254/255 leaves 1/255), so that ULP is kept here.
+    let h = h.widen_rel(1.0, 0.0);
+    let depth = V::of([1.0 - h.lo, 1.0 - h.hi]).widen_rel(1.0, 0.0);
+    let corners = [depth.lo, depth.hi]
+        .into_iter()
+        .flat_map(|a| [i.lo, i.hi].map(move |b| g * a * b));
+    let prod = V::of(corners).widen_rel(3.0, 0.0);
+    V::of([1.0 + prod.lo, 1.0 + prod.hi]).widen_rel(1.0, 1.0)
+}
+
+/// Granulation of one pixel of colour `c`: one candidate per possible outcome of the
+/// `is_white(c)` test (a pure-white pixel is left alone).
+pub fn granulation_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> Vec<C3> {
+    let white_possible = c.iter().all(|v| v.contains(1.0));
+    let other_possible = c.iter().any(|v| v.single() != Some(1.0));
+    let mut out = Vec::new();
+    if white_possible {
+        out.push(*c);
+    }
+    if other_possible {
+        let t = texture_position(x, y, p.texture_scale);
+        let d = granulation_density(grey_sample(tex.paper, t), intensity(c), p.granulation);
+        out.push(darken3(c, d));
+    }
+    out
+}
+
 /// `paper_light(c, n_rgb, l, s)` for every normal in the box `n`.
 pub fn paper_light(c: &C3, n: &C3, l: [f32; 3], s: f32) -> C3 {
     let s = f64::from(s);
@@ -522,6 +559,8 @@ pub enum Pass<'a> {
     Pigment(&'a Image<[f32; 3]>),
     /// `paper.wgsl` on `input`.
     Paper,
+    /// `granulation.wgsl` on `input`.
+    Granulation,
     /// The fused chain with its identity skips.
     Fused,
     /// A pass without an interval oracle of its own (a new pass, until it has one): the hull
@@ -529,6 +568,29 @@ pub enum Pass<'a> {
     /// Not sound the way the interval oracles are: it bounds a short per-pixel formula
     /// evaluated in another order, not every rounding of every decision.
     Mirror(&'a Image<[f32; 3]>, &'a Image<[f64; 3]>),
+}
+
+impl<'a> Pass<'a> {
+    /// The oracle of the registered post pass `name` (`four`: the 4-neighbour edge measure;
+    /// `wobbled`: the pigment pass's second input); [`Pass::Mirror`] of `m32` and `m64` for
+    /// a pass that has none yet.
+    pub fn of(
+        name: &str,
+        four: bool,
+        wobbled: &'a Image<[f32; 3]>,
+        m32: &'a Image<[f32; 3]>,
+        m64: &'a Image<[f64; 3]>,
+    ) -> Pass<'a> {
+        match name {
+            "wobble" => Pass::Wobble,
+            "edge" if four => Pass::EdgeFour,
+            "edge" => Pass::Edge,
+            "pigment" => Pass::Pigment(wobbled),
+            "paper" => Pass::Paper,
+            "granulation" => Pass::Granulation,
+            _ => Pass::Mirror(m32, m64),
+        }
+    }
 }
 
 /// Units of roundoff around the mirrors that [`Pass::Mirror`] admits.
@@ -561,6 +623,7 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
             pigment_px(&exact.get(x, y), &input3(wob.get(x, y)), tex, x, y, p)
         }),
         Pass::Paper => per_texel(w, h, |x, y| vec![paper_px(&exact.get(x, y), tex, x, y, p)]),
+        Pass::Granulation => per_texel(w, h, |x, y| granulation_px(&exact.get(x, y), tex, x, y, p)),
         Pass::Mirror(m32, m64) => per_texel(w, h, |x, y| {
             let (a, b) = (m32.get(x, y), m64.get(x, y));
             vec![[0, 1, 2].map(|k| V::of([f64::from(a[k]), b[k]]).widen_rel(MIRROR_ROUNDOFF, 1.0))]

@@ -202,6 +202,11 @@ impl PostCase {
         }
         e.u8(u8::from(p.wobble_centred));
         e.u8(u8::from(self.four));
+        // The other post parameters (gen::other_post_params), in order.
+        for name in gen::other_post_params() {
+            let key = inkwash_math::params::ParamKey::from_name(name).expect("a parameter");
+            e.f32(key.floats(p)[0]);
+        }
         let _ = pass_code(self.pass);
         e.token(self.pass.name())
     }
@@ -264,6 +269,15 @@ impl PostCase {
         }
         let centred = d.u8()? == 1;
         let four = d.u8()? == 1;
+        // The other post parameters; a token made before they existed ends here (defaults).
+        let others = if d.at_end() {
+            Vec::new()
+        } else {
+            gen::other_post_params()
+                .iter()
+                .map(|_| d.f32())
+                .collect::<Result<Vec<f32>>>()?
+        };
         d.finish()?;
         Ok(PostCase {
             pass,
@@ -288,6 +302,7 @@ impl PostCase {
                     strength: v[5],
                     light: [v[6], v[7], v[8]],
                     scale: v[9],
+                    others,
                 },
                 None,
             ),
@@ -298,7 +313,7 @@ impl PostCase {
 /// `Params::default()` with the post parameters of `p` (and `threshold` instead of
 /// `p.threshold` when given).
 pub fn with_post(p: &gen::Post, threshold: Option<f32>) -> Params {
-    Params {
+    let mut params = Params {
         wobble: p.wobble,
         wobble_centred: p.centred,
         edge_threshold: threshold.unwrap_or(p.threshold),
@@ -309,7 +324,14 @@ pub fn with_post(p: &gen::Post, threshold: Option<f32>) -> Params {
         paper_light: p.light,
         texture_scale: p.scale,
         ..Params::default()
+    };
+    for (name, v) in gen::other_post_params().into_iter().zip(&p.others) {
+        let key = inkwash_math::params::ParamKey::from_name(name).expect("a parameter");
+        if let inkwash_math::params::ParamMut::F32(x) = key.value_mut(&mut params) {
+            *x = *v;
+        }
     }
+    params
 }
 
 /// The cases of `pass` on the given formats.
@@ -318,6 +340,11 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
         FusedKernel::ALL.to_vec()
     } else {
         vec![FusedKernel::default()]
+    };
+    // The parameters the pass reads (for the fused kernel: its passes').
+    let reads: &'static [&'static str] = match pass.registered() {
+        Some(p) => p.reads,
+        None => &[],
     };
     (select(formats), select(kernels))
         .prop_flat_map(|(format, kernel)| {
@@ -329,7 +356,7 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
             let float = format != IntermediateFormat::Rgba8Unorm;
             (
                 Just((format, kernel, input)),
-                (gen::textures(), gen::post()),
+                (gen::textures(), gen::post(), gen::others_for(reads)),
                 // The pigment pass's wobbled image: the input's pixel, pure white, white but
                 // 1 − 1 ULP in one channel, or another colour.
                 proptest::collection::vec((0u8..5, gen::colour(float)), n),
@@ -338,7 +365,8 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
             )
         })
         .prop_map(
-            move |((format, kernel, input), (tex, mut post), wmask, (i, ulps, pick))| {
+            move |((format, kernel, input), (tex, mut post, others), wmask, (i, ulps, pick))| {
+                post.others = others;
                 // The 4-neighbour measure for 2 in 5 edge cases (from a value already drawn, so
                 // that the other passes' cases stay as they were).
                 let four = pass == PostPass::Step(&inkwash_math::registry::EDGE) && ulps % 2 != 0;
@@ -478,15 +506,13 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
     };
     let p = PostParams::<f32>::new(&case.params);
     let opass = match case.pass {
-        PostPass::Step(pass) => match pass.name {
-            "wobble" => oracle::Pass::Wobble,
-            "edge" if case.four => oracle::Pass::EdgeFour,
-            "edge" => oracle::Pass::Edge,
-            "pigment" => oracle::Pass::Pigment(case.wobbled.as_ref().unwrap_or(&case.input)),
-            "paper" => oracle::Pass::Paper,
-            // A pass without an interval oracle of its own: its f32 and f64 mirrors.
-            _ => oracle::Pass::Mirror(&m32, &m64),
-        },
+        PostPass::Step(pass) => oracle::Pass::of(
+            pass.name,
+            case.four,
+            case.wobbled.as_ref().unwrap_or(&case.input),
+            &m32,
+            &m64,
+        ),
         PostPass::Fused => oracle::Pass::Fused,
     };
     let t1 = std::time::Instant::now();
