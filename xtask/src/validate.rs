@@ -294,22 +294,13 @@ fn declared_render(l: &PassLayout) -> Declared {
         file: l.file,
         compute: false,
         entries,
-        bindings: l
-            .bindings
-            .iter()
-            .map(|b| Binding {
-                group: 0,
-                binding: b.binding,
-                name: b.name.to_string(),
-                kind: rust_kind(b.kind),
-            })
-            .collect(),
+        bindings: declared_bindings(l.bindings),
     }
 }
 
-fn declared_compute(l: &ComputeLayout) -> Declared {
-    let mut bindings: Vec<Binding> = l
-        .bindings
+/// The Rust side's bindings of group 0, as compared with naga's.
+fn declared_bindings(bindings: &[inkwash_gpu::passes::BindingLayout]) -> Vec<Binding> {
+    bindings
         .iter()
         .map(|b| Binding {
             group: 0,
@@ -317,7 +308,11 @@ fn declared_compute(l: &ComputeLayout) -> Declared {
             name: b.name.to_string(),
             kind: rust_kind(b.kind),
         })
-        .collect();
+        .collect()
+}
+
+fn declared_compute(l: &ComputeLayout) -> Declared {
+    let mut bindings = declared_bindings(l.bindings);
     // Declared in the file with the placeholder format the renderer substitutes.
     let declared = inkwash_gpu::passes::DECLARED_STORAGE_FORMAT;
     let format = declared

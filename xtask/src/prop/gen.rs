@@ -340,28 +340,17 @@ pub fn others_for(reads: &[&str]) -> BoxedStrategy<Vec<f32>> {
 
 /// As [`near_measure`], for the 4-neighbour measure (`post::edge_measure4`).
 pub fn near_measure4(img: &Image<[f32; 3]>, i: usize, ulps: i32) -> f32 {
-    let (x, y) = ((i as u32) % img.width, (i as u32) / img.width);
-    let mut n = [[0f32; 3]; 3];
-    for dy in -1i32..=1 {
-        for dx in -1i32..=1 {
-            n[(dy + 1) as usize][(dx + 1) as usize] =
-                inkwash_math::intensity(img.load_clamped(x as i32 + dx, y as i32 + dy));
-        }
-    }
-    let mut m = super::post::edge_measure4(n);
-    for _ in 0..ulps.unsigned_abs() {
-        m = if ulps > 0 {
-            super::value::next_up32(m)
-        } else {
-            super::value::next_down32(m)
-        };
-    }
-    m
+    near(img, i, ulps, super::post::edge_measure4)
 }
 
 /// The f32 edge measure of pixel `i` of `img` (as the CPU mirror computes it), moved by
 /// `ulps` ULPs: a threshold on which the decision is within rounding.
 pub fn near_measure(img: &Image<[f32; 3]>, i: usize, ulps: i32) -> f32 {
+    near(img, i, ulps, inkwash_math::edge_measure)
+}
+
+/// `measure` of the 3×3 intensities around pixel `i` (clamp-addressed), moved by `ulps`.
+fn near(img: &Image<[f32; 3]>, i: usize, ulps: i32, measure: fn([[f32; 3]; 3]) -> f32) -> f32 {
     let (x, y) = ((i as u32) % img.width, (i as u32) / img.width);
     let mut n = [[0f32; 3]; 3];
     for dy in -1i32..=1 {
@@ -370,7 +359,7 @@ pub fn near_measure(img: &Image<[f32; 3]>, i: usize, ulps: i32) -> f32 {
                 inkwash_math::intensity(img.load_clamped(x as i32 + dx, y as i32 + dy));
         }
     }
-    let mut m = inkwash_math::edge_measure(n);
+    let mut m = measure(n);
     for _ in 0..ulps.unsigned_abs() {
         m = if ulps > 0 {
             super::value::next_up32(m)

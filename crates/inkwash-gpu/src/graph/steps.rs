@@ -244,7 +244,7 @@ impl FrameBuilder<'_> {
         } else {
             self.rec.pass("fused", |enc, ts| {
                 let t = Target::of(&dst, load, scissor, ts);
-                fused::encode(enc, pipes, "fs_main", ubo, &src.view, pt, tt, nt, None, t)
+                fused::encode(enc, pipes, "fs_main", ubo, &src.view, pt, tt, nt, None, false, t)
             })?;
         }
         self.ran("fused");
@@ -295,14 +295,11 @@ impl FrameBuilder<'_> {
         let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
         let pipes = &mut *self.pipes;
         let entry = split_entry(bits_enabled);
-        pipes.set_direct_output(direct);
-        let r = self.rec.pass("fused", |enc, ts| {
+        self.rec.pass("fused", |enc, ts| {
             let t = Target::of(dst, load, scissor, ts);
             let iv = inten.as_ref().map(|i| &i.view);
-            fused::encode(enc, pipes, entry, ubo, &src.view, pt, tt, nt, iv, t)
-        });
-        pipes.set_direct_output(false);
-        r
+            fused::encode(enc, pipes, entry, ubo, &src.view, pt, tt, nt, iv, direct, t)
+        })
     }
 
     /// How the 8-bit output starts outside the region: drawn everywhere (the region is the

@@ -9,16 +9,9 @@ pub(crate) enum Res<'a> {
     View(&'a wgpu::TextureView),
 }
 
-/// Creates group 0 of `layout` from resources in binding order.
-pub(crate) fn bind_group(
-    device: &wgpu::Device,
-    bgl: &wgpu::BindGroupLayout,
-    layout: &PassLayout,
-    resources: &[Res<'_>],
-) -> wgpu::BindGroup {
-    debug_assert_eq!(resources.len(), layout.bindings.len(), "{}", layout.name);
-    let entries: Vec<wgpu::BindGroupEntry<'_>> = layout
-        .bindings
+/// The bind group entries of `bindings` holding `resources`, pairwise.
+fn entries<'a>(bindings: &[BindingLayout], resources: &'a [Res<'a>]) -> Vec<wgpu::BindGroupEntry<'a>> {
+    bindings
         .iter()
         .zip(resources)
         .map(|(b, r)| wgpu::BindGroupEntry {
@@ -28,7 +21,18 @@ pub(crate) fn bind_group(
                 Res::View(v) => wgpu::BindingResource::TextureView(v),
             },
         })
-        .collect();
+        .collect()
+}
+
+/// Creates group 0 of `layout` from resources in binding order.
+pub(crate) fn bind_group(
+    device: &wgpu::Device,
+    bgl: &wgpu::BindGroupLayout,
+    layout: &PassLayout,
+    resources: &[Res<'_>],
+) -> wgpu::BindGroup {
+    debug_assert_eq!(resources.len(), layout.bindings.len(), "{}", layout.name);
+    let entries = entries(layout.bindings, resources);
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some(layout.name),
         layout: bgl,
@@ -47,18 +51,7 @@ pub(crate) fn compute_bind_group(
 ) -> wgpu::BindGroup {
     debug_assert_eq!(resources.len(), layout.bindings.len(), "{}", layout.name);
     debug_assert_eq!(storage.len(), layout.storage_textures.len(), "{}", layout.name);
-    let mut entries: Vec<wgpu::BindGroupEntry<'_>> = layout
-        .bindings
-        .iter()
-        .zip(resources)
-        .map(|(b, r)| wgpu::BindGroupEntry {
-            binding: b.binding,
-            resource: match r {
-                Res::Buffer(buf) => buf.as_entire_binding(),
-                Res::View(v) => wgpu::BindingResource::TextureView(v),
-            },
-        })
-        .collect();
+    let mut entries = entries(layout.bindings, resources);
     entries.extend(
         layout
             .storage_textures
@@ -240,7 +233,21 @@ pub(crate) fn post_pass(
     resources: &[Res<'_>],
     target: Target<'_>,
 ) -> Result<(), GpuError> {
-    let pipeline = pipes.pipeline(layout, fragment, &[target.format], false, false)?;
+    let overrides = pipes.overrides_now();
+    post_pass_with(encoder, pipes, layout, fragment, resources, target, overrides)
+}
+
+/// [`post_pass`] with explicit pipeline `overrides` (the split fused kernel's direct output).
+pub(crate) fn post_pass_with(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    layout: &PassLayout,
+    fragment: &'static str,
+    resources: &[Res<'_>],
+    target: Target<'_>,
+    overrides: Overrides,
+) -> Result<(), GpuError> {
+    let pipeline = pipes.pipeline_with(layout, fragment, &[target.format], false, false, overrides)?;
     let bgl = pipes.bind_group_layout(layout);
     let bg = bind_group(&pipes.ctx.device, &bgl, layout, resources);
     encode_fullscreen(

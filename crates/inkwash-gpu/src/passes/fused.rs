@@ -16,7 +16,7 @@
 //! CPU mirror: `inkwash_math::reference::post_process` (before its final clamp).
 
 use super::{
-    compute_pass, post_pass, texture, BindingKind, BindingLayout, ComputeLayout, ComputeTarget, PassLayout, Pipelines,
+    compute_pass, texture, BindingKind, BindingLayout, ComputeLayout, ComputeTarget, PassLayout, Pipelines,
     RegionUniforms, Res, Target, POST_UNIFORMS,
 };
 use crate::error::GpuError;
@@ -53,9 +53,14 @@ pub(crate) fn encode(
     turbulence: &wgpu::TextureView,
     normals: &wgpu::TextureView,
     intensity: Option<&wgpu::TextureView>,
+    direct: bool,
     target: Target<'_>,
 ) -> Result<(), GpuError> {
-    post_pass(
+    let overrides = super::Overrides {
+        direct_output: direct,
+        ..pipes.overrides_now()
+    };
+    super::post_pass_with(
         encoder,
         pipes,
         &LAYOUT,
@@ -69,6 +74,7 @@ pub(crate) fn encode(
             Res::View(intensity.unwrap_or(input)),
         ],
         target,
+        overrides,
     )
 }
 

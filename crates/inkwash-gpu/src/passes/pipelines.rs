@@ -73,7 +73,7 @@ pub struct Pipelines {
     compute_layouts: HashMap<(&'static str, wgpu::TextureFormat), (wgpu::BindGroupLayout, wgpu::PipelineLayout)>,
     compute_pipelines: HashMap<(&'static str, wgpu::TextureFormat, Overrides), wgpu::ComputePipeline>,
     /// The overrides of the pipelines handed out now: the texture scale of the frame being
-    /// recorded, the renderer's edge measure, and (set around one pass) the direct output.
+    /// recorded and the renderer's edge measure (the direct output is passed explicitly).
     overrides: Overrides,
 }
 
@@ -103,12 +103,6 @@ impl Pipelines {
     /// Selects the 4-neighbour (`true`) or the 8-neighbour edge measure.
     pub fn set_edge_four(&mut self, four: bool) {
         self.overrides.edge_four = four;
-    }
-
-    /// `true`: the pipelines handed out until reset write the final output directly (see
-    /// `finish_output` in `fused.lib.wgsl`).
-    pub(crate) fn set_direct_output(&mut self, direct: bool) {
-        self.overrides.direct_output = direct;
     }
 
     fn overrides(&self) -> Vec<(&'static str, f64)> {
@@ -302,7 +296,7 @@ impl Pipelines {
 
     /// The render pipeline of `layout`'s `fragment` entry writing `targets`, with a
     /// `Depth32Float` depth test (`Less`) when `depth`, culling back faces (front = CCW) when
-    /// `cull_back_faces`.
+    /// `cull_back_faces`, under the frame's overrides ([`Pipelines::overrides_now`]).
     ///
     /// # Errors
     /// [`GpuError::Shader`] if the module fails to compose or validate, or wgpu rejects it.
@@ -314,13 +308,37 @@ impl Pipelines {
         depth: bool,
         cull_back_faces: bool,
     ) -> Result<wgpu::RenderPipeline, GpuError> {
+        let overrides = self.overrides;
+        self.pipeline_with(layout, fragment, targets, depth, cull_back_faces, overrides)
+    }
+
+    /// The frame's overrides: the texture scale's and the renderer's edge measure (the
+    /// direct output is off; a caller that wants it passes it to
+    /// [`Pipelines::pipeline_with`]).
+    pub fn overrides_now(&self) -> Overrides {
+        self.overrides
+    }
+
+    /// [`Pipelines::pipeline`] with explicit `overrides`.
+    ///
+    /// # Errors
+    /// As [`Pipelines::pipeline`].
+    pub fn pipeline_with(
+        &mut self,
+        layout: &PassLayout,
+        fragment: &'static str,
+        targets: &[wgpu::TextureFormat],
+        depth: bool,
+        cull_back_faces: bool,
+        overrides: Overrides,
+    ) -> Result<wgpu::RenderPipeline, GpuError> {
         let key = PipelineKey {
             file: layout.file,
             fragment,
             targets: targets.to_vec(),
             depth,
             cull_back_faces,
-            overrides: self.overrides,
+            overrides,
         };
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(p.clone());
@@ -342,7 +360,7 @@ impl Pipelines {
         } else {
             Vec::new()
         };
-        let constants = self.overrides();
+        let constants = overrides.constants();
         let compilation_options = wgpu::PipelineCompilationOptions {
             constants: &constants,
             zero_initialize_workgroup_memory: true,

@@ -98,12 +98,12 @@ impl GpuRenderer {
             )?;
             let direct = self.direct_output();
             let target = if direct { wgpu::TextureFormat::Rgba8Unorm } else { f };
-            self.pipes.set_direct_output(direct);
-            let r = self
-                .pipes
-                .pipeline(&fused::LAYOUT, "fs_after_wobble", &[target], false, false);
-            self.pipes.set_direct_output(false);
-            r?;
+            let overrides = passes::Overrides {
+                direct_output: direct,
+                ..self.pipes.overrides_now()
+            };
+            self.pipes
+                .pipeline_with(&fused::LAYOUT, "fs_after_wobble", &[target], false, false, overrides)?;
         }
         if self.opts.variant == Variant::Fused && self.fused_compute {
             self.pipes.compute_pipeline(&fused::COMPUTE_LAYOUT, f)?;

@@ -177,6 +177,7 @@ impl GpuRenderer {
                     &tex.turbulence.view,
                     &tex.normals.view,
                     wobble_on.then_some(&iimg.view),
+                    false,
                     t,
                 )
             })?;
@@ -237,6 +238,7 @@ impl GpuRenderer {
                         &tex.turbulence.view,
                         &tex.normals.view,
                         None,
+                        false,
                         t,
                     ),
                 }
