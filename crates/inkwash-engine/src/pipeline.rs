@@ -86,12 +86,17 @@ impl Scene {
 
     /// The mesh as borrowed triangle arrays.
     pub fn triangles(&self) -> Triangles<'_> {
-        Triangles {
-            positions: &self.mesh.positions,
-            normals: &self.mesh.normals,
-            colors: &self.mesh.colors,
-            indices: &self.mesh.indices,
-        }
+        mesh_triangles(&self.mesh)
+    }
+}
+
+/// A loaded mesh as the renderers' borrowed triangle arrays.
+pub fn mesh_triangles(mesh: &inkwash_scene::Mesh) -> Triangles<'_> {
+    Triangles {
+        positions: &mesh.positions,
+        normals: &mesh.normals,
+        colors: &mesh.colors,
+        indices: &mesh.indices,
     }
 }
 

@@ -66,12 +66,7 @@ impl SceneMesh {
 
     /// The mesh as borrowed triangle arrays.
     pub fn triangles(&self) -> Triangles<'_> {
-        Triangles {
-            positions: &self.mesh.positions,
-            normals: &self.mesh.normals,
-            colors: &self.mesh.colors,
-            indices: &self.mesh.indices,
-        }
+        inkwash_engine::pipeline::mesh_triangles(&self.mesh)
     }
 }
 

@@ -94,12 +94,7 @@ impl Scene {
 
     /// Its triangles.
     pub fn triangles(&self) -> Triangles<'_> {
-        Triangles {
-            positions: &self.mesh.positions,
-            normals: &self.mesh.normals,
-            colors: &self.mesh.colors,
-            indices: &self.mesh.indices,
-        }
+        inkwash_engine::pipeline::mesh_triangles(&self.mesh)
     }
 
     /// Triangle count.
