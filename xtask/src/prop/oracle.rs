@@ -404,18 +404,24 @@ pub fn density(g: V, beta: f32) -> V {
 /// Pigment of one pixel with edge-darkened colour `c` and wobbled colour `w`: one candidate
 /// per possible outcome of the `is_white(w)` test.
 pub fn pigment_px(c: &C3, w: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> Vec<C3> {
-    let white_possible = w.iter().all(|v| v.contains(1.0));
-    let other_possible = w.iter().any(|v| v.single() != Some(1.0));
-    let mut out = Vec::new();
-    if white_possible {
-        out.push(*c);
-    }
-    if other_possible {
+    unless_white(w, c, || {
         let t = texture_position(x, y, p.texture_scale);
         let d1 = density(grey_sample(tex.turbulence, t), p.turbulence_beta);
         let c1 = darken3(c, d1);
         let d2 = density(grey_sample(tex.paper, t), p.dispersion_beta);
-        out.push(darken3(&c1, d2));
+        darken3(&c1, d2)
+    })
+}
+
+/// The candidates of a pass that leaves a pixel alone where `w` is pure white: `c` when `w`
+/// may be white, `paint()` when it may be anything else.
+fn unless_white(w: &C3, c: &C3, paint: impl FnOnce() -> C3) -> Vec<C3> {
+    let mut out = Vec::new();
+    if w.iter().all(|v| v.contains(1.0)) {
+        out.push(*c);
+    }
+    if w.iter().any(|v| v.single() != Some(1.0)) {
+        out.push(paint());
     }
     out
 }
@@ -443,18 +449,11 @@ pub fn granulation_density(h: V, i: V, g: f32) -> V {
 /// Granulation of one pixel of colour `c`: one candidate per possible outcome of the
 /// `is_white(c)` test (a pure-white pixel is left alone).
 pub fn granulation_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> Vec<C3> {
-    let white_possible = c.iter().all(|v| v.contains(1.0));
-    let other_possible = c.iter().any(|v| v.single() != Some(1.0));
-    let mut out = Vec::new();
-    if white_possible {
-        out.push(*c);
-    }
-    if other_possible {
+    unless_white(c, c, || {
         let t = texture_position(x, y, p.texture_scale);
         let d = granulation_density(grey_sample(tex.paper, t), intensity(c), p.granulation);
-        out.push(darken3(c, d));
-    }
-    out
+        darken3(c, d)
+    })
 }
 
 /// `paper_light(c, n_rgb, l, s)` for every normal in the box `n`.

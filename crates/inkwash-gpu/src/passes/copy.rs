@@ -24,7 +24,7 @@ pub(crate) fn encode_output(
     input: &wgpu::TextureView,
     target: Target<'_>,
 ) -> Result<(), GpuError> {
-    post_pass(encoder, pipes, &LAYOUT, "fs_output", &[Res::View(input)], target)
+    post_pass(encoder, pipes, &LAYOUT, "fs_output", &[Res::View(input)], target, None)
 }
 
 /// Records the copy floor: `input` copied texel for texel into `target`.
@@ -34,5 +34,5 @@ pub(crate) fn encode_copy(
     input: &wgpu::TextureView,
     target: Target<'_>,
 ) -> Result<(), GpuError> {
-    post_pass(encoder, pipes, &LAYOUT, "fs_copy", &[Res::View(input)], target)
+    post_pass(encoder, pipes, &LAYOUT, "fs_copy", &[Res::View(input)], target, None)
 }

@@ -224,7 +224,7 @@ impl<'a> Target<'a> {
 }
 
 /// Records a full-screen post pass of `layout` (entry `fragment`) with `resources` bound in
-/// binding order.
+/// binding order, under `overrides` (`None`: the frame's).
 pub(crate) fn post_pass(
     encoder: &mut wgpu::CommandEncoder,
     pipes: &mut Pipelines,
@@ -232,22 +232,9 @@ pub(crate) fn post_pass(
     fragment: &'static str,
     resources: &[Res<'_>],
     target: Target<'_>,
+    overrides: Option<Overrides>,
 ) -> Result<(), GpuError> {
-    let overrides = pipes.overrides_now();
-    post_pass_with(encoder, pipes, layout, fragment, resources, target, overrides)
-}
-
-/// [`post_pass`] with explicit pipeline `overrides` (the split fused kernel's direct output).
-pub(crate) fn post_pass_with(
-    encoder: &mut wgpu::CommandEncoder,
-    pipes: &mut Pipelines,
-    layout: &PassLayout,
-    fragment: &'static str,
-    resources: &[Res<'_>],
-    target: Target<'_>,
-    overrides: Overrides,
-) -> Result<(), GpuError> {
-    let pipeline = pipes.pipeline_with(layout, fragment, &[target.format], false, false, overrides)?;
+    let pipeline = pipes.pipeline(layout, fragment, &[target.format], false, false, overrides)?;
     let bgl = pipes.bind_group_layout(layout);
     let bg = bind_group(&pipes.ctx.device, &bgl, layout, resources);
     encode_fullscreen(

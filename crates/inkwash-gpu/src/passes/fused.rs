@@ -60,7 +60,7 @@ pub(crate) fn encode(
         direct_output: direct,
         ..pipes.overrides_now()
     };
-    super::post_pass_with(
+    super::post_pass(
         encoder,
         pipes,
         &LAYOUT,
@@ -74,7 +74,7 @@ pub(crate) fn encode(
             Res::View(intensity.unwrap_or(input)),
         ],
         target,
-        overrides,
+        Some(overrides),
     )
 }
 
@@ -164,6 +164,7 @@ pub(crate) fn encode_split_wobble(
         &[color.1, wgpu::TextureFormat::Rgba8Unorm],
         false,
         false,
+        None,
     )?;
     let bgl = pipes.bind_group_layout(layout);
     let bg = super::bind_group(

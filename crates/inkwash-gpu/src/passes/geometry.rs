@@ -241,7 +241,7 @@ pub(crate) fn encode(
         (false, true) => ("fs_object", vec![t.color_format, g]),
         (true, true) => ("fs_main_object", vec![t.color_format, g, g, g]),
     };
-    let pipeline = pipes.pipeline(&LAYOUT, fragment, &formats, true, cull_back_faces)?;
+    let pipeline = pipes.pipeline(&LAYOUT, fragment, &formats, true, cull_back_faces, None)?;
     let bgl = pipes.bind_group_layout(&LAYOUT);
     let bg = super::bind_group(&pipes.ctx.device, &bgl, &LAYOUT, &[Res::Buffer(uniforms)]);
     let attach = |view, clear| {

@@ -294,9 +294,17 @@ impl Pipelines {
         (bgl, pl)
     }
 
+    /// The frame's overrides: the texture scale's and the renderer's edge measure (the
+    /// direct output is off; a caller that wants it passes its own to
+    /// [`Pipelines::pipeline`]).
+    pub fn overrides_now(&self) -> Overrides {
+        self.overrides
+    }
+
     /// The render pipeline of `layout`'s `fragment` entry writing `targets`, with a
     /// `Depth32Float` depth test (`Less`) when `depth`, culling back faces (front = CCW) when
-    /// `cull_back_faces`, under the frame's overrides ([`Pipelines::overrides_now`]).
+    /// `cull_back_faces`, under `overrides` (`None`: the frame's,
+    /// [`Pipelines::overrides_now`]).
     ///
     /// # Errors
     /// [`GpuError::Shader`] if the module fails to compose or validate, or wgpu rejects it.
@@ -307,31 +315,9 @@ impl Pipelines {
         targets: &[wgpu::TextureFormat],
         depth: bool,
         cull_back_faces: bool,
+        overrides: Option<Overrides>,
     ) -> Result<wgpu::RenderPipeline, GpuError> {
-        let overrides = self.overrides;
-        self.pipeline_with(layout, fragment, targets, depth, cull_back_faces, overrides)
-    }
-
-    /// The frame's overrides: the texture scale's and the renderer's edge measure (the
-    /// direct output is off; a caller that wants it passes it to
-    /// [`Pipelines::pipeline_with`]).
-    pub fn overrides_now(&self) -> Overrides {
-        self.overrides
-    }
-
-    /// [`Pipelines::pipeline`] with explicit `overrides`.
-    ///
-    /// # Errors
-    /// As [`Pipelines::pipeline`].
-    pub fn pipeline_with(
-        &mut self,
-        layout: &PassLayout,
-        fragment: &'static str,
-        targets: &[wgpu::TextureFormat],
-        depth: bool,
-        cull_back_faces: bool,
-        overrides: Overrides,
-    ) -> Result<wgpu::RenderPipeline, GpuError> {
+        let overrides = overrides.unwrap_or(self.overrides);
         let key = PipelineKey {
             file: layout.file,
             fragment,

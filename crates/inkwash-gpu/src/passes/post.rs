@@ -118,7 +118,7 @@ pub(crate) fn encode(
         }
     }
     let entry = entry(pass, b.object.object_space);
-    post_pass(encoder, pipes, layout(pass), entry, &resources, target)
+    post_pass(encoder, pipes, layout(pass), entry, &resources, target, None)
 }
 
 #[cfg(test)]

@@ -74,7 +74,7 @@ impl GpuRenderer {
         let geo_targets: &[wgpu::TextureFormat] = if self.gbuffer { &[f, g, g] } else { &[f] };
         let geo_entry = if self.gbuffer { "fs_main" } else { "fs_color" };
         self.pipes
-            .pipeline(&geometry::LAYOUT, geo_entry, geo_targets, true, true)?;
+            .pipeline(&geometry::LAYOUT, geo_entry, geo_targets, true, true, None)?;
         // The default texture scale (1) first; other scales compile on first use.
         self.pipes.set_texture_scale(1.0);
         // The fused variants run paper lighting alone for the blank paper.
@@ -85,7 +85,7 @@ impl GpuRenderer {
             Variant::Fused => vec![&fused::LAYOUT, paper],
         };
         for l in post {
-            self.pipes.pipeline(l, "fs_main", &[f], false, false)?;
+            self.pipes.pipeline(l, "fs_main", &[f], false, false, None)?;
         }
         if let (Variant::Fused, Some(sf)) = (self.opts.variant, self.fused_split) {
             let targets = [sf.wgpu(), wgpu::TextureFormat::Rgba8Unorm];
@@ -95,6 +95,7 @@ impl GpuRenderer {
                 &targets,
                 false,
                 false,
+                None,
             )?;
             let direct = self.direct_output();
             let target = if direct { wgpu::TextureFormat::Rgba8Unorm } else { f };
@@ -102,8 +103,14 @@ impl GpuRenderer {
                 direct_output: direct,
                 ..self.pipes.overrides_now()
             };
-            self.pipes
-                .pipeline_with(&fused::LAYOUT, "fs_after_wobble", &[target], false, false, overrides)?;
+            self.pipes.pipeline(
+                &fused::LAYOUT,
+                "fs_after_wobble",
+                &[target],
+                false,
+                false,
+                Some(overrides),
+            )?;
         }
         if self.opts.variant == Variant::Fused && self.fused_compute {
             self.pipes.compute_pipeline(&fused::COMPUTE_LAYOUT, f)?;
@@ -114,6 +121,7 @@ impl GpuRenderer {
             &[wgpu::TextureFormat::Rgba8Unorm],
             false,
             false,
+            None,
         )?;
         Ok(())
     }
