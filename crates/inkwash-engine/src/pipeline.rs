@@ -287,12 +287,7 @@ pub fn render_scene(
     backend: Backend,
     collect_buffers: bool,
 ) -> Result<Rendered> {
-    let mut engine = Engine::new(EngineOptions {
-        backend,
-        collect_buffers,
-        ..EngineOptions::default()
-    })?;
-    engine.render(scene, &scene.raster, params, textures)
+    one_off(backend, collect_buffers)?.render(scene, &scene.raster, params, textures)
 }
 
 /// Stylizes `input` on a one-off engine for `backend`.
@@ -303,12 +298,16 @@ pub fn stylize_image(
     backend: Backend,
     collect_buffers: bool,
 ) -> Result<Rendered> {
-    let mut engine = Engine::new(EngineOptions {
+    one_off(backend, collect_buffers)?.stylize(input, params, textures)
+}
+
+/// An engine for one image on `backend`.
+fn one_off(backend: Backend, collect_buffers: bool) -> Result<Engine> {
+    Engine::new(EngineOptions {
         backend,
         collect_buffers,
         ..EngineOptions::default()
-    })?;
-    engine.stylize(input, params, textures)
+    })
 }
 
 /// A view-space normal as a colour: `n·0.5 + 0.5` of the normalised normal (zero stays grey).

@@ -255,7 +255,7 @@ impl Model {
                     ui,
                     s,
                     Effect(ParamKey::DispersionBeta),
-                    "No granulation in the paper's grain.",
+                    "No speckle in the paper's grain.",
                 );
                 ui.add_enabled_ui(s.is_enabled(Effect(ParamKey::DispersionBeta)), |ui| {
                     row(ui, s, ParamKey::DispersionBeta, "dispersion β", |ui, p| {
