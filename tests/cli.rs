@@ -1,32 +1,27 @@
 //! End-to-end tests of the `inkwash` binary: the main job, every shared model, `stylize`,
 //! presets, pass dumps, and bad input (each checked for its exit code and message).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use common::{argv, assert_ok, pass_names, passes, read_json, stderr, tempdir, write_test_photo};
 use inkwash_math::reference::{post_process, to_unorm8, Textures};
 use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::{Image, Params};
 
 fn inkwash(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_inkwash"))
-        .args(args)
-        .current_dir(cwd)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::command(args, cwd).output().expect("the binary runs")
 }
 
 fn models_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models")
 }
 
-fn assert_ok(o: &Output) {
-    assert!(o.status.success(), "exit {:?}, stderr: {}", o.status.code(), stderr(o));
+/// Runs the command line `line` (see [`argv`]) in `cwd` and asserts that it succeeds.
+fn run_ok(cwd: &Path, line: &str) {
+    assert_ok(&inkwash(&argv(line), cwd));
 }
 
 /// Asserts a failure with `code` and a single `error: …` line containing every `needle`.
@@ -42,10 +37,22 @@ fn assert_error(o: &Output, code: i32, needles: &[&str]) {
     assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
 }
 
+/// [`assert_error`] with `code` for each command line (see [`argv`]) and its needles, run in `cwd`.
+fn assert_errors(cwd: &Path, code: i32, cases: &[(&str, &[&str])]) {
+    for (line, needles) in cases {
+        assert_error(&inkwash(&argv(line), cwd), code, needles);
+    }
+}
+
 fn read_rgb(path: &Path) -> image::RgbImage {
     image::open(path)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .to_rgb8()
+}
+
+/// [`read_rgb`] of the file `name` in `dir`.
+fn read_rgb_in(dir: &Path, name: &str) -> image::RgbImage {
+    read_rgb(&dir.join(name))
 }
 
 /// The painted look: white paper present, painted pixels present, not one flat colour.
@@ -65,16 +72,19 @@ fn assert_painted(img: &image::RgbImage) {
     assert!(distinct.len() > 50, "only {} distinct colours", distinct.len());
 }
 
-fn tempdir() -> tempfile::TempDir {
-    tempfile::tempdir().expect("temp dir")
-}
+/// The flags that make every post pass an identity.
+const IDENTITY: &str = "--wobble 0 --edge-density 1 --turbulence-beta 0 --dispersion-beta 0 --paper-strength 0";
+
+/// The same parameters as a preset file.
+const IDENTITY_PRESET: &str =
+    "wobble = 0.0\nedge_density = 1.0\nturbulence_beta = 0.0\ndispersion_beta = 0.0\npaper_strength = 0.0\n";
 
 #[test]
 fn render_with_no_arguments_writes_the_watercolour_teapot() {
     let dir = tempdir();
     let o = inkwash(&["render", "--backend", "cpu"], dir.path());
     assert_ok(&o);
-    let img = read_rgb(&dir.path().join("inkwash.png"));
+    let img = read_rgb_in(dir.path(), "inkwash.png");
     assert_eq!(img.dimensions(), (1280, 720));
     assert_painted(&img);
     // No temporary files are left behind.
@@ -92,24 +102,14 @@ fn render_every_shared_model_in_both_styles() {
         for style in ["watercolour", "ink"] {
             let path = models_dir().join(model);
             let out = dir.path().join(format!("{model}-{style}.png"));
-            let o = inkwash(
-                &[
-                    "render",
-                    path.to_str().unwrap(),
-                    "--style",
-                    style,
-                    "--width",
-                    "320",
-                    "--height",
-                    "240",
-                    "--backend",
-                    "cpu",
-                    "-o",
-                    out.to_str().unwrap(),
-                ],
-                dir.path(),
-            );
-            assert_ok(&o);
+            let flags = format!("--style {style} --width 320 --height 240 --backend cpu -o");
+            let args = [
+                &["render", path.to_str().unwrap()][..],
+                &argv(&flags),
+                &[out.to_str().unwrap()],
+            ]
+            .concat();
+            assert_ok(&inkwash(&args, dir.path()));
             let img = read_rgb(&out);
             assert_eq!(img.dimensions(), (320, 240), "{model} {style}");
             assert_painted(&img);
@@ -121,46 +121,19 @@ fn render_every_shared_model_in_both_styles() {
 fn builtin_primitives_render_and_watercolor_spelling_is_accepted() {
     let dir = tempdir();
     for scene in ["sphere", "torus", "teapot"] {
-        let o = inkwash(
-            &[
-                "render",
-                scene,
-                "--style",
-                "watercolor",
-                "--width",
-                "96",
-                "--height",
-                "64",
-                "--backend",
-                "cpu",
-                "-o",
-                "x.png",
-            ],
-            dir.path(),
-        );
-        assert_ok(&o);
-        assert_painted(&read_rgb(&dir.path().join("x.png")));
+        let line = format!("render {scene} --style watercolor --width 96 --height 64 --backend cpu -o x.png");
+        run_ok(dir.path(), &line);
+        assert_painted(&read_rgb_in(dir.path(), "x.png"));
     }
 }
 
 #[test]
 fn dump_passes_writes_every_buffer() {
     let dir = tempdir();
-    let o = inkwash(
-        &[
-            "render",
-            "--width",
-            "64",
-            "--height",
-            "48",
-            "--backend",
-            "cpu",
-            "--dump-passes",
-            "passes",
-        ],
+    run_ok(
         dir.path(),
+        "render --width 64 --height 48 --backend cpu --dump-passes passes",
     );
-    assert_ok(&o);
     for name in [
         "geometry_color",
         "normals",
@@ -170,80 +143,50 @@ fn dump_passes_writes_every_buffer() {
         "pigment",
         "paper",
     ] {
-        let img = read_rgb(&dir.path().join("passes").join(format!("{name}.png")));
+        let img = read_rgb_in(dir.path(), &format!("passes/{name}.png"));
         assert_eq!(img.dimensions(), (64, 48), "{name}");
     }
     // The last pass is the output.
     assert_eq!(
-        read_rgb(&dir.path().join("passes/paper.png")),
-        read_rgb(&dir.path().join("inkwash.png"))
+        read_rgb_in(dir.path(), "passes/paper.png"),
+        read_rgb_in(dir.path(), "inkwash.png")
     );
-}
-
-/// A deterministic photo-like test image with flat regions, gradients and pure white.
-fn write_test_photo(path: &Path, w: u32, h: u32) -> image::RgbImage {
-    let img = image::RgbImage::from_fn(w, h, |x, y| {
-        if y < h / 4 {
-            image::Rgb([255, 255, 255])
-        } else if (x / 8 + y / 8) % 3 == 0 {
-            image::Rgb([40, 90, 200])
-        } else {
-            image::Rgb([(x * 255 / w) as u8, (y * 255 / h) as u8, 128])
-        }
-    });
-    img.save(path).unwrap();
-    img
 }
 
 #[test]
 fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
     let dir = tempdir();
     let input = write_test_photo(&dir.path().join("in.png"), 57, 41);
-    type Case<'a> = (&'a [&'a str], fn(&mut Params));
+    type Case<'a> = (&'a str, fn(&mut Params));
     let cases: &[Case] = &[
-        (&[], |_| {}),
-        (&["--wobble", "0.01", "--wobble-centred"], |p| {
+        ("", |_| {}),
+        ("--wobble 0.01 --wobble-centred", |p| {
             p.wobble = 0.01;
             p.wobble_centred = true
         }),
-        (&["--edge-threshold", "0.05", "--edge-density", "3"], |p| {
+        ("--edge-threshold 0.05 --edge-density 3", |p| {
             p.edge_threshold = 0.05;
             p.edge_density = 3.0
         }),
-        (
-            &["--turbulence-beta", "2.5", "--dispersion-beta", "0", "--seed", "42"],
-            |p| {
-                p.turbulence_beta = 2.5;
-                p.dispersion_beta = 0.0;
-                p.seed = 42
-            },
-        ),
-        (
-            &[
-                "--paper-strength",
-                "1",
-                "--paper-light",
-                "0.3,0.2,1",
-                "--texture-scale",
-                "2",
-            ],
-            |p| {
-                p.paper_strength = 1.0;
-                p.paper_light = [0.3, 0.2, 1.0];
-                p.texture_scale = 2.0
-            },
-        ),
-        (&["--style", "ink"], |p| {
-            *p = Params::for_style(inkwash_math::Style::Ink)
+        ("--turbulence-beta 2.5 --dispersion-beta 0 --seed 42", |p| {
+            p.turbulence_beta = 2.5;
+            p.dispersion_beta = 0.0;
+            p.seed = 42
         }),
+        ("--paper-strength 1 --paper-light 0.3,0.2,1 --texture-scale 2", |p| {
+            p.paper_strength = 1.0;
+            p.paper_light = [0.3, 0.2, 1.0];
+            p.texture_scale = 2.0
+        }),
+        ("--style ink", |p| *p = Params::for_style(inkwash_math::Style::Ink)),
     ];
     for (i, (flags, edit)) in cases.iter().enumerate() {
         let out = format!("out{i}.png");
         let mut args = vec!["stylize", "in.png", "-o", &out, "--backend", "cpu"];
-        args.extend_from_slice(flags);
+        args.extend(argv(flags));
         let o = inkwash(&args, dir.path());
         assert_ok(&o);
-        let got = read_rgb(&dir.path().join(&out));
+        let got = read_rgb_in(dir.path(), &out);
         let mut params = Params::default();
         edit(&mut params);
         let img = Image {
@@ -265,240 +208,97 @@ fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
 fn stylize_with_identity_effects_returns_the_input() {
     let dir = tempdir();
     let input = write_test_photo(&dir.path().join("in.png"), 33, 20);
-    let o = inkwash(
-        &[
-            "stylize",
-            "in.png",
-            "-o",
-            "out.png",
-            "--backend",
-            "cpu",
-            "--wobble",
-            "0",
-            "--edge-density",
-            "1",
-            "--turbulence-beta",
-            "0",
-            "--dispersion-beta",
-            "0",
-            "--paper-strength",
-            "0",
-        ],
-        dir.path(),
-    );
-    assert_ok(&o);
-    assert_eq!(read_rgb(&dir.path().join("out.png")), input);
+    let line = format!("stylize in.png -o out.png --backend cpu {IDENTITY}");
+    run_ok(dir.path(), &line);
+    assert_eq!(read_rgb_in(dir.path(), "out.png"), input);
 }
 
 #[test]
 fn preset_sets_parameters_and_flags_override_it() {
     let dir = tempdir();
     write_test_photo(&dir.path().join("in.png"), 30, 30);
-    std::fs::write(
-        dir.path().join("p.toml"),
-        "wobble = 0.0\nedge_density = 1.0\nturbulence_beta = 0.0\ndispersion_beta = 0.0\npaper_strength = 0.0\n",
-    )
-    .unwrap();
-    let o = inkwash(
-        &[
-            "stylize",
-            "in.png",
-            "-o",
-            "a.png",
-            "--backend",
-            "cpu",
-            "--preset",
-            "p.toml",
-        ],
+    std::fs::write(dir.path().join("p.toml"), IDENTITY_PRESET).unwrap();
+    run_ok(dir.path(), "stylize in.png -o a.png --backend cpu --preset p.toml");
+    assert_eq!(read_rgb_in(dir.path(), "a.png"), read_rgb_in(dir.path(), "in.png"));
+    run_ok(
         dir.path(),
+        "stylize in.png -o b.png --backend cpu --preset p.toml --paper-strength 1",
     );
-    assert_ok(&o);
-    assert_eq!(
-        read_rgb(&dir.path().join("a.png")),
-        read_rgb(&dir.path().join("in.png"))
-    );
-    let o = inkwash(
-        &[
-            "stylize",
-            "in.png",
-            "-o",
-            "b.png",
-            "--backend",
-            "cpu",
-            "--preset",
-            "p.toml",
-            "--paper-strength",
-            "1",
-        ],
-        dir.path(),
-    );
-    assert_ok(&o);
-    assert_ne!(
-        read_rgb(&dir.path().join("b.png")),
-        read_rgb(&dir.path().join("in.png"))
-    );
+    assert_ne!(read_rgb_in(dir.path(), "b.png"), read_rgb_in(dir.path(), "in.png"));
 }
 
 #[test]
 fn bad_input_gives_one_clear_error_line() {
     let dir = tempdir();
-    std::fs::write(dir.path().join("bad.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
-    std::fs::write(dir.path().join("empty.obj"), "").unwrap();
-    std::fs::write(dir.path().join("notpng.png"), "this is not a png").unwrap();
-    std::fs::write(dir.path().join("typo.toml"), "wobbel = 0.1\n").unwrap();
-    std::fs::write(dir.path().join("wrongtype.toml"), "seed = \"abc\"\n").unwrap();
+    for (name, contents) in [
+        ("bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2 9\n"),
+        ("empty.obj", ""),
+        ("notpng.png", "this is not a png"),
+        ("typo.toml", "wobbel = 0.1\n"),
+        ("wrongtype.toml", "seed = \"abc\"\n"),
+    ] {
+        std::fs::write(dir.path().join(name), contents).unwrap();
+    }
     write_test_photo(&dir.path().join("in.png"), 8, 8);
 
     // Input errors: exit 1, the file named.
-    assert_error(
-        &inkwash(&["render", "missing.obj", "--backend", "cpu"], dir.path()),
+    assert_errors(
+        dir.path(),
         1,
-        &["missing.obj"],
-    );
-    assert_error(
-        &inkwash(&["render", "bad.obj", "--backend", "cpu"], dir.path()),
-        1,
-        &["bad.obj"],
-    );
-    assert_error(
-        &inkwash(&["render", "empty.obj", "--backend", "cpu"], dir.path()),
-        1,
-        &["empty.obj"],
-    );
-    assert_error(
-        &inkwash(&["stylize", "nope.png", "-o", "o.png", "--backend", "cpu"], dir.path()),
-        1,
-        &["nope.png"],
-    );
-    assert_error(
-        &inkwash(
-            &["stylize", "notpng.png", "-o", "o.png", "--backend", "cpu"],
-            dir.path(),
-        ),
-        1,
-        &["notpng.png"],
-    );
-    assert_error(
-        &inkwash(
-            &[
-                "stylize",
-                "in.png",
-                "-o",
-                "o.png",
-                "--backend",
-                "cpu",
-                "--paper-texture",
-                "notpng.png",
-            ],
-            dir.path(),
-        ),
-        1,
-        &["notpng.png"],
-    );
-    assert_error(
-        &inkwash(
-            &[
-                "stylize",
-                "in.png",
-                "-o",
-                "o.png",
-                "--backend",
-                "cpu",
-                "--preset",
-                "typo.toml",
-            ],
-            dir.path(),
-        ),
-        1,
-        &["typo.toml", "line 1", "wobbel", "did you mean `wobble`"],
-    );
-    assert_error(
-        &inkwash(
-            &[
-                "stylize",
-                "in.png",
-                "-o",
-                "o.png",
-                "--backend",
-                "cpu",
-                "--preset",
-                "wrongtype.toml",
-            ],
-            dir.path(),
-        ),
-        1,
-        &["wrongtype.toml", "line 1"],
-    );
-    assert_error(
-        &inkwash(
-            &[
-                "render",
-                "sphere",
-                "--width",
-                "8",
-                "--height",
-                "8",
-                "--backend",
-                "cpu",
-                "-o",
-                "no/such/dir/o.png",
-            ],
-            dir.path(),
-        ),
-        1,
-        &["no/such/dir/o.png"],
+        &[
+            ("render missing.obj --backend cpu", &["missing.obj"]),
+            ("render bad.obj --backend cpu", &["bad.obj"]),
+            ("render empty.obj --backend cpu", &["empty.obj"]),
+            ("stylize nope.png -o o.png --backend cpu", &["nope.png"]),
+            ("stylize notpng.png -o o.png --backend cpu", &["notpng.png"]),
+            (
+                "stylize in.png -o o.png --backend cpu --paper-texture notpng.png",
+                &["notpng.png"],
+            ),
+            (
+                "stylize in.png -o o.png --backend cpu --preset typo.toml",
+                &["typo.toml", "line 1", "wobbel", "did you mean `wobble`"],
+            ),
+            (
+                "stylize in.png -o o.png --backend cpu --preset wrongtype.toml",
+                &["wrongtype.toml", "line 1"],
+            ),
+            (
+                "render sphere --width 8 --height 8 --backend cpu -o no/such/dir/o.png",
+                &["no/such/dir/o.png"],
+            ),
+        ],
     );
     // Nothing was written by any failing command.
     assert!(!dir.path().join("o.png").exists());
 
     // Usage errors: exit 2.
-    assert_error(&inkwash(&["render", "--width", "abc"], dir.path()), 2, &["--width"]);
-    assert_error(&inkwash(&["render", "--width", "0"], dir.path()), 2, &["--width"]);
-    assert_error(
-        &inkwash(&["render", "--width", "100000"], dir.path()),
+    assert_errors(
+        dir.path(),
         2,
-        &["--width", "16384"],
-    );
-    assert_error(&inkwash(&["render", "--style", "oil"], dir.path()), 2, &["oil"]);
-    assert_error(&inkwash(&["render", "--color", "1,2"], dir.path()), 2, &["--color"]);
-    assert_error(&inkwash(&["render", "--edge-density", "NaN"], dir.path()), 2, &["NaN"]);
-    assert_error(
-        &inkwash(&["render", "--texture-scale", "-1"], dir.path()),
-        2,
-        &["--texture-scale"],
-    );
-    assert_error(
-        &inkwash(&["render", "--no-such-flag"], dir.path()),
-        2,
-        &["--no-such-flag"],
+        &[
+            ("render --width abc", &["--width"]),
+            ("render --width 0", &["--width"]),
+            ("render --width 100000", &["--width", "16384"]),
+            ("render --style oil", &["oil"]),
+            ("render --color 1,2", &["--color"]),
+            ("render --edge-density NaN", &["NaN"]),
+            ("render --texture-scale -1", &["--texture-scale"]),
+            ("render --no-such-flag", &["--no-such-flag"]),
+        ],
     );
 }
 
 #[test]
 fn failed_write_keeps_the_earlier_file() {
     let dir = tempdir();
-    let o = inkwash(
-        &[
-            "render",
-            "sphere",
-            "--width",
-            "16",
-            "--height",
-            "16",
-            "--backend",
-            "cpu",
-            "-o",
-            "keep.png",
-        ],
+    run_ok(
         dir.path(),
+        "render sphere --width 16 --height 16 --backend cpu -o keep.png",
     );
-    assert_ok(&o);
     let before = std::fs::read(dir.path().join("keep.png")).unwrap();
     // A failing render (bad scene) must not touch the existing output.
-    let o = inkwash(
-        &["render", "missing.obj", "--backend", "cpu", "-o", "keep.png"],
-        dir.path(),
-    );
+    let o = inkwash(&argv("render missing.obj --backend cpu -o keep.png"), dir.path());
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(std::fs::read(dir.path().join("keep.png")).unwrap(), before);
 }
@@ -523,18 +323,8 @@ fn headless_gpu_render_prints_nothing_without_a_runtime_dir() {
         return;
     };
     let dir = tempdir();
-    let o = Command::new(env!("CARGO_BIN_EXE_inkwash"))
-        .args([
-            "render",
-            "--backend",
-            "gpu",
-            "--width",
-            "64",
-            "--height",
-            "48",
-            "-o",
-            "q.png",
-        ])
+    let o = Command::new(common::EXE)
+        .args(argv("render --backend gpu --width 64 --height 48 -o q.png"))
         .current_dir(dir.path())
         .env_remove("XDG_RUNTIME_DIR")
         .env_remove("NODEVICE_SELECT")
@@ -552,29 +342,15 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
         return;
     };
     let dir = tempdir();
-    let size = ["--width", "160", "--height", "120"];
+    let size = "--width 160 --height 120";
     for (variant, style) in [("multipass", "watercolour"), ("fused", "ink")] {
-        let mut gpu = vec![
-            "render",
-            "--style",
-            style,
-            "--backend",
-            "gpu",
-            "-o",
-            "gpu.png",
-            "--variant",
-            variant,
-        ];
-        gpu.extend_from_slice(&size);
-        gpu.extend_from_slice(&["--repeat", "3", "--timings", "t.json"]);
-        assert_ok(&inkwash(&gpu, dir.path()));
-        let mut cpu = vec!["render", "--style", style, "--backend", "cpu", "-o", "cpu.png"];
-        cpu.extend_from_slice(&size);
-        assert_ok(&inkwash(&cpu, dir.path()));
-        let (a, b) = (
-            read_rgb(&dir.path().join("gpu.png")),
-            read_rgb(&dir.path().join("cpu.png")),
+        let gpu = format!(
+            "render --style {style} --backend gpu -o gpu.png --variant {variant} {size} --repeat 3 --timings t.json"
         );
+        run_ok(dir.path(), &gpu);
+        let cpu = format!("render --style {style} --backend cpu -o cpu.png {size}");
+        run_ok(dir.path(), &cpu);
+        let (a, b) = (read_rgb_in(dir.path(), "gpu.png"), read_rgb_in(dir.path(), "cpu.png"));
         let differing = a
             .pixels()
             .zip(b.pixels())
@@ -586,46 +362,21 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
             differing * 50 < (a.width() * a.height()) as usize,
             "{variant}: {differing} pixels differ by > 2/255"
         );
-        let t: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("t.json")).unwrap()).unwrap();
+        let t = read_json(&dir.path().join("t.json"));
         assert_eq!(t["frames"], 3);
         assert_eq!(t["variant"], variant);
         assert_eq!(t["width"], 160);
         assert!(t["adapter"]["name"].as_str().is_some_and(|n| !n.is_empty()));
         assert!(t["copy_floor_median_ms"].as_f64().unwrap() > 0.0);
         assert!(t["frame_median_ms"].as_f64().unwrap() > 0.0);
-        let passes = t["passes"].as_array().unwrap();
-        assert!(passes.iter().any(|p| p["name"] == "geometry" && p["runs"] == 3));
+        assert!(passes(&t).iter().any(|p| p["name"] == "geometry" && p["runs"] == 3));
     }
     // Identity parameters: every post pass is listed as skipped.
-    let mut args = vec![
-        "render",
-        "--backend",
-        "gpu",
-        "-o",
-        "id.png",
-        "--timings",
-        "id.json",
-        "--wobble",
-        "0",
-        "--edge-density",
-        "1",
-        "--turbulence-beta",
-        "0",
-        "--dispersion-beta",
-        "0",
-        "--paper-strength",
-        "0",
-    ];
-    args.extend_from_slice(&size);
-    assert_ok(&inkwash(&args, dir.path()));
-    let t: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("id.json")).unwrap()).unwrap();
+    let identity = format!("render --backend gpu -o id.png --timings id.json {IDENTITY} {size}");
+    run_ok(dir.path(), &identity);
+    let t = read_json(&dir.path().join("id.json"));
     for pass in ["wobble", "edge", "pigment", "paper"] {
-        let p = t["passes"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|p| p["name"] == pass)
-            .expect(pass);
+        let p = passes(&t).iter().find(|p| p["name"] == pass).expect(pass);
         assert_eq!(p["skipped"], true, "{pass}");
     }
 }
@@ -633,31 +384,14 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
 #[test]
 fn turntable_writes_frames_and_animations() {
     let dir = tempdir();
-    let o = inkwash(
-        &[
-            "render",
-            "sphere",
-            "--turntable",
-            "4",
-            "--width",
-            "40",
-            "--height",
-            "30",
-            "--backend",
-            "cpu",
-            "-o",
-            "frames/%03d.png",
-            "--apng",
-            "t.png",
-            "--gif",
-            "t.gif",
-        ],
+    run_ok(
         dir.path(),
+        "render sphere --turntable 4 --width 40 --height 30 --backend cpu \
+         -o frames/%03d.png --apng t.png --gif t.gif",
     );
-    assert_ok(&o);
     for i in 0..4 {
         assert_eq!(
-            read_rgb(&dir.path().join(format!("frames/{i:03}.png"))).dimensions(),
+            read_rgb_in(dir.path(), &format!("frames/{i:03}.png")).dimensions(),
             (40, 30)
         );
     }
@@ -675,10 +409,10 @@ fn turntable_writes_frames_and_animations() {
     .unwrap();
     assert_eq!(gif.into_frames().collect_frames().unwrap().len(), 4);
     // Without a pattern or an animation it is an error.
-    assert_error(
-        &inkwash(&["render", "--turntable", "3", "--backend", "cpu"], dir.path()),
+    assert_errors(
+        dir.path(),
         1,
-        &["--turntable"],
+        &[("render --turntable 3 --backend cpu", &["--turntable"])],
     );
 }
 
@@ -708,20 +442,14 @@ dispersion_beta = 0.0
 "#,
     )
     .unwrap();
-    assert_ok(&inkwash(
-        &["render", "--batch", "jobs.toml", "--backend", "cpu"],
-        dir.path(),
-    ));
-    assert_eq!(read_rgb(&dir.path().join("a.png")).dimensions(), (48, 32));
-    assert_eq!(
-        read_rgb(&dir.path().join("b.png")),
-        read_rgb(&dir.path().join("in.png"))
-    );
+    run_ok(dir.path(), "render --batch jobs.toml --backend cpu");
+    assert_eq!(read_rgb_in(dir.path(), "a.png").dimensions(), (48, 32));
+    assert_eq!(read_rgb_in(dir.path(), "b.png"), read_rgb_in(dir.path(), "in.png"));
     std::fs::write(dir.path().join("bad.toml"), "[[job]]\nout = \"x.png\"\n").unwrap();
-    assert_error(
-        &inkwash(&["render", "--batch", "bad.toml", "--backend", "cpu"], dir.path()),
+    assert_errors(
+        dir.path(),
         1,
-        &["bad.toml", "job 1"],
+        &[("render --batch bad.toml --backend cpu", &["bad.toml", "job 1"])],
     );
 }
 
@@ -730,40 +458,18 @@ fn dump_formats_round_trip() {
     let dir = tempdir();
     for (format, ext) in [("png16", "png"), ("exr", "exr")] {
         let out = format!("d-{format}");
-        let o = inkwash(
-            &[
-                "render",
-                "--width",
-                "24",
-                "--height",
-                "16",
-                "--backend",
-                "cpu",
-                "--dump-passes",
-                &out,
-                "--format",
-                format,
-            ],
-            dir.path(),
-        );
-        assert_ok(&o);
-        let listing: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(dir.path().join(&out).join("passes.json")).unwrap()).unwrap();
-        let names: Vec<&str> = listing["passes"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|p| p["name"].as_str().unwrap())
-            .collect();
+        let line = format!("render --width 24 --height 16 --backend cpu --dump-passes {out} --format {format}");
+        run_ok(dir.path(), &line);
+        let listing = read_json(&dir.path().join(&out).join("passes.json"));
         // The geometry's buffers, then every post pass under its dump name.
         let post = inkwash_math::registry::post_passes().map(|p| p.outputs[0].1);
         let want: Vec<&str> = ["geometry_color", "normals", "depth"].into_iter().chain(post).collect();
-        assert_eq!(names, want);
+        assert_eq!(pass_names(&listing), want);
         let img = image::open(dir.path().join(&out).join(format!("paper.{ext}"))).unwrap();
         assert_eq!((img.width(), img.height()), (24, 16));
         // The float dump decodes to the same picture as the 8-bit output, within rounding.
         let a = img.to_rgb32f();
-        let b = read_rgb(&dir.path().join("inkwash.png"));
+        let b = read_rgb_in(dir.path(), "inkwash.png");
         let worst = a
             .pixels()
             .zip(b.pixels())

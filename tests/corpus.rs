@@ -19,11 +19,13 @@
 //! All runs use `--backend cpu`, so the corpus does not depend on a GPU, except the GPU run of
 //! the two-million-triangle case (`backend = "gpu"`).
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::io::{Read as _, Write as _};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
@@ -191,22 +193,12 @@ struct Run {
 
 /// Runs the binary with `args` in `cwd`, with a time limit, sampling its peak memory.
 fn run(args: &[String], cwd: &Path, max_memory_mib: Option<u64>) -> Run {
-    let exe = env!("CARGO_BIN_EXE_inkwash");
     let mut cmd = match max_memory_mib {
-        Some(mib) => {
-            let mut c = Command::new("sh");
-            c.arg("-c")
-                .arg(format!("ulimit -v {} && exec \"$0\" \"$@\"", mib * 1024))
-                .arg(exe);
-            c
-        }
-        None => Command::new(exe),
+        Some(mib) => common::command_after(&format!("ulimit -v {}", mib * 1024), args, cwd),
+        None => common::command(args, cwd),
     };
     let start = Instant::now();
     let mut child = cmd
-        .args(args)
-        .current_dir(cwd)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
         .env_remove("RUST_BACKTRACE")
         .stdin(Stdio::null())
         .stdout(Stdio::null())
@@ -262,16 +254,7 @@ fn ctx() -> &'static Ctx {
     C.get_or_init(|| {
         let dir = tempfile::tempdir().expect("temp dir");
         // A photo-like base for `stylize`: paper white above, paint below, a gradient.
-        let img = image::RgbImage::from_fn(W, H, |x, y| {
-            if y < H / 4 {
-                image::Rgb([255, 255, 255])
-            } else if (x / 8 + y / 8) % 3 == 0 {
-                image::Rgb([40, 90, 200])
-            } else {
-                image::Rgb([(x * 255 / W) as u8, (y * 255 / H) as u8, 128])
-            }
-        });
-        img.save(dir.path().join("base.png")).unwrap();
+        common::write_test_photo(&dir.path().join("base.png"), W, H);
         Ctx {
             dir,
             generated: Mutex::new(BTreeMap::new()),

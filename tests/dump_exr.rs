@@ -2,6 +2,9 @@
 //! exr` of a CPU render holds exactly the f32 values of the CPU reference renderer, including
 //! the `object_position` buffer of `--pigment-space object`.
 
+mod common;
+
+use common::{argv, assert_ok, pass_names, passes, read_json, tempdir};
 use inkwash::pipeline::Scene;
 use inkwash_math::params::{Params, PigmentSpace, Style};
 use inkwash_math::reference::{render, Textures};
@@ -9,33 +12,19 @@ use inkwash_math::texture::ProceduralTextures;
 
 #[test]
 fn exr_dumps_round_trip_exactly() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let (w, h) = (40u32, 30u32);
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_inkwash"))
-        .args([
-            "render",
-            "teapot",
-            "--style",
-            "ink",
-            "--backend",
-            "cpu",
-            "--pigment-space",
-            "object",
-        ])
-        .args(["--width", &w.to_string(), "--height", &h.to_string()])
-        .args(["--dump-passes", "d", "--format", "exr"])
+    let line = format!(
+        "render teapot --style ink --backend cpu --pigment-space object \
+         --width {w} --height {h} --dump-passes d --format exr"
+    );
+    let out = std::process::Command::new(common::EXE)
+        .args(argv(&line))
         .current_dir(dir.path())
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let listing: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.path().join("d/passes.json")).unwrap()).unwrap();
-    let names: Vec<&str> = listing["passes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["name"].as_str().unwrap())
-        .collect();
+    assert_ok(&out);
+    let listing = read_json(&dir.path().join("d/passes.json"));
     // The geometry's buffers (with the object positions in object space), then every post
     // pass under its dump name.
     let post = inkwash_math::registry::post_passes().map(|p| p.outputs[0].1);
@@ -43,12 +32,8 @@ fn exr_dumps_round_trip_exactly() {
         .into_iter()
         .chain(post)
         .collect();
-    assert_eq!(names, want);
-    assert!(listing["passes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .all(|p| p["format"] == "exr rgb32f"));
+    assert_eq!(pass_names(&listing), want);
+    assert!(passes(&listing).iter().all(|p| p["format"] == "exr rgb32f"));
 
     let scene = Scene::load("teapot", w, h).unwrap();
     let params = Params {

@@ -3,26 +3,21 @@
 //! (130 for Ctrl-C) with one `error:` line, no partial or temporary file left behind, and no
 //! earlier file clobbered. (A lost GPU device is tested in `inkwash-gpu/tests/faults.rs`.)
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const EXE: &str = env!("CARGO_BIN_EXE_inkwash");
+use common::{argv, assert_ok, command, command_after, stderr, tempdir};
 
 fn inkwash(args: &[&str], cwd: &Path, env: &[(&str, &str)]) -> Output {
-    Command::new(EXE)
-        .args(args)
-        .current_dir(cwd)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+    command(args, cwd)
         .env_remove("RUST_BACKTRACE")
         .envs(env.iter().copied())
         .stdin(Stdio::null())
         .output()
         .expect("the binary starts")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Exit code 1 and exactly one line on stderr, an `error:` containing every needle.
@@ -47,10 +42,6 @@ fn temp_files(dir: &Path) -> Vec<String> {
         .collect()
 }
 
-fn tempdir() -> tempfile::TempDir {
-    tempfile::tempdir().unwrap()
-}
-
 /// Environments with no adapter: the Vulkan loader pointed at no driver, and a backend that
 /// does not exist on Linux.
 const NO_ADAPTER: [&[(&str, &str)]; 2] = [
@@ -62,26 +53,16 @@ const NO_ADAPTER: [&[(&str, &str)]; 2] = [
     &[("WGPU_BACKEND", "metal")],
 ];
 
+/// The command line of a small render of the sphere on `backend` to `out`.
+fn small_sphere(backend: &str, out: &str) -> String {
+    format!("render sphere --width 32 --height 24 --backend {backend} -o {out}")
+}
+
 #[test]
 fn no_adapter_auto_falls_back_to_the_cpu_with_a_notice() {
     for env in NO_ADAPTER {
         let dir = tempdir();
-        let o = inkwash(
-            &[
-                "render",
-                "sphere",
-                "--width",
-                "32",
-                "--height",
-                "24",
-                "--backend",
-                "auto",
-                "-o",
-                "a.png",
-            ],
-            dir.path(),
-            env,
-        );
+        let o = inkwash(&argv(&small_sphere("auto", "a.png")), dir.path(), env);
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(0), "{env:?}: {err}");
         let lines: Vec<&str> = err.lines().collect();
@@ -91,23 +72,8 @@ fn no_adapter_auto_falls_back_to_the_cpu_with_a_notice() {
             "{env:?}: {err}"
         );
         // The same image as an explicit CPU render.
-        let cpu = inkwash(
-            &[
-                "render",
-                "sphere",
-                "--width",
-                "32",
-                "--height",
-                "24",
-                "--backend",
-                "cpu",
-                "-o",
-                "c.png",
-            ],
-            dir.path(),
-            &[],
-        );
-        assert_eq!(cpu.status.code(), Some(0), "{}", stderr(&cpu));
+        let cpu = inkwash(&argv(&small_sphere("cpu", "c.png")), dir.path(), &[]);
+        assert_ok(&cpu);
         assert_eq!(
             std::fs::read(dir.path().join("a.png")).unwrap(),
             std::fs::read(dir.path().join("c.png")).unwrap()
@@ -119,17 +85,9 @@ fn no_adapter_auto_falls_back_to_the_cpu_with_a_notice() {
 fn no_adapter_gpu_exits_1_saying_how_to_get_one() {
     for env in NO_ADAPTER {
         let dir = tempdir();
-        let o = inkwash(
-            &["render", "sphere", "--backend", "gpu", "-o", "g.png"],
-            dir.path(),
-            env,
-        );
+        let o = inkwash(&argv("render sphere --backend gpu -o g.png"), dir.path(), env);
         assert_one_error(&o, &["--backend gpu", "no GPU adapter", "mesa-vulkan-drivers"]);
-        let o = inkwash(
-            &["stylize", "in.png", "--backend", "gpu", "-o", "g.png"],
-            dir.path(),
-            env,
-        );
+        let o = inkwash(&argv("stylize in.png --backend gpu -o g.png"), dir.path(), env);
         assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
         assert!(!dir.path().join("g.png").exists());
     }
@@ -140,13 +98,7 @@ fn no_adapter_gpu_exits_1_saying_how_to_get_one() {
 fn with_file_size_limit(kib: u64, args: &[&str], cwd: &Path) -> Output {
     // `ulimit -f` counts 512-byte blocks in POSIX sh (dash); bash counts KiB. Either way the
     // limit is far below a 256×256 PNG and far above zero.
-    Command::new("sh")
-        .arg("-c")
-        .arg(format!("trap '' XFSZ; ulimit -f {kib} && exec \"$0\" \"$@\""))
-        .arg(EXE)
-        .args(args)
-        .current_dir(cwd)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+    command_after(&format!("trap '' XFSZ; ulimit -f {kib}"), args, cwd)
         .stdin(Stdio::null())
         .output()
         .expect("sh starts")
@@ -155,36 +107,13 @@ fn with_file_size_limit(kib: u64, args: &[&str], cwd: &Path) -> Output {
 #[test]
 fn a_failed_write_leaves_no_partial_file_and_clobbers_nothing() {
     let dir = tempdir();
-    let small = [
-        "render",
-        "sphere",
-        "--width",
-        "16",
-        "--height",
-        "16",
-        "--backend",
-        "cpu",
-    ];
-    let keep = |args: &[&str]| {
-        let o = inkwash(&[&small[..], args].concat(), dir.path(), &[]);
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    };
+    let small = argv("render sphere --width 16 --height 16 --backend cpu");
+    let keep = |args: &[&str]| assert_ok(&inkwash(&[&small[..], args].concat(), dir.path(), &[]));
     keep(&["-o", "keep.png"]);
     let before = std::fs::read(dir.path().join("keep.png")).unwrap();
 
     // Disk full (EFBIG under a file-size limit): the earlier file survives, no temp file.
-    let big = [
-        "render",
-        "sphere",
-        "--width",
-        "256",
-        "--height",
-        "256",
-        "--backend",
-        "cpu",
-        "-o",
-        "keep.png",
-    ];
+    let big = argv("render sphere --width 256 --height 256 --backend cpu -o keep.png");
     let o = with_file_size_limit(4, &big, dir.path());
     assert_one_error(&o, &["cannot write keep.png"]);
     assert_eq!(std::fs::read(dir.path().join("keep.png")).unwrap(), before);
@@ -195,26 +124,10 @@ fn a_failed_write_leaves_no_partial_file_and_clobbers_nothing() {
     let anim_before = std::fs::read(dir.path().join("anim.png")).unwrap();
     std::fs::create_dir(dir.path().join("frames")).unwrap();
     for flag in ["--apng", "--gif"] {
-        let o = with_file_size_limit(
-            8,
-            &[
-                "render",
-                "sphere",
-                "--turntable",
-                "12",
-                "--width",
-                "96",
-                "--height",
-                "96",
-                "--backend",
-                "cpu",
-                "-o",
-                "frames/%02d.png",
-                flag,
-                "anim.png",
-            ],
-            dir.path(),
+        let line = format!(
+            "render sphere --turntable 12 --width 96 --height 96 --backend cpu -o frames/%02d.png {flag} anim.png"
         );
+        let o = with_file_size_limit(8, &argv(&line), dir.path());
         assert_one_error(&o, &["cannot write"]);
         assert_eq!(
             std::fs::read(dir.path().join("anim.png")).unwrap(),
@@ -247,27 +160,9 @@ fn ctrl_c_during_a_long_render_exits_promptly_and_cleans_up() {
     std::fs::create_dir(dir.path().join("frames")).unwrap();
     std::fs::write(dir.path().join("anim.png"), b"an earlier file").unwrap();
     // Thousands of frames: minutes of work, interrupted after the first few frames.
-    let mut child = Command::new(EXE)
-        .args([
-            "render",
-            "sphere",
-            "--turntable",
-            "5000",
-            "--width",
-            "128",
-            "--height",
-            "96",
-            "--backend",
-            "cpu",
-            "-o",
-            "frames/%04d.png",
-            "--apng",
-            "anim.png",
-            "--gif",
-            "anim.gif",
-        ])
-        .current_dir(dir.path())
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+    let long = "render sphere --turntable 5000 --width 128 --height 96 --backend cpu \
+                -o frames/%04d.png --apng anim.png --gif anim.gif";
+    let mut child = command(&argv(long), dir.path())
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -326,19 +221,13 @@ fn ctrl_c_during_a_long_render_exits_promptly_and_cleans_up() {
 fn a_frame_too_big_for_memory_is_refused_up_front() {
     let dir = tempdir();
     let limited = |args: &[&str]| {
-        Command::new("sh")
-            .arg("-c")
-            .arg("ulimit -v 2097152 && exec \"$0\" \"$@\"")
-            .arg(EXE)
-            .args(args)
-            .current_dir(dir.path())
-            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        command_after("ulimit -v 2097152", args, dir.path())
             .env_remove("RUST_BACKTRACE")
             .stdin(Stdio::null())
             .output()
             .expect("sh starts")
     };
-    let huge = ["render", "sphere", "--width", "16384", "--height", "16384"];
+    let huge = argv("render sphere --width 16384 --height 16384");
     for backend in ["cpu", "gpu", "auto"] {
         let o = limited(&[&huge[..], &["--backend", backend, "-o", "huge.png"]].concat());
         assert_one_error(
@@ -363,19 +252,8 @@ fn a_frame_too_big_for_memory_is_refused_up_front() {
     let o = inkwash(&["render", "--batch", "jobs.toml", "--backend", "cpu"], dir.path(), &[]);
     assert_one_error(&o, &["jobs.toml: job 1", "1 to 16384 pixels"]);
     // Small frames still render under the same limit.
-    let o = limited(&[
-        "render",
-        "sphere",
-        "--width",
-        "256",
-        "--height",
-        "256",
-        "--backend",
-        "cpu",
-        "-o",
-        "ok.png",
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = limited(&argv("render sphere --width 256 --height 256 --backend cpu -o ok.png"));
+    assert_ok(&o);
     assert_eq!(temp_files(dir.path()), Vec::<String>::new());
     assert!(!dir.path().join("huge.png").exists() && !dir.path().join("j.png").exists());
 }
