@@ -4,7 +4,8 @@
 
 mod common;
 
-use inkwash_gpu::{CustomPass, GpuError, GpuRenderer, IntermediateFormat, RenderOptions};
+use inkwash_gpu::{CustomPass, GpuError, IntermediateFormat, RenderOptions};
+use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::{Params, Style};
 
 const COPY: &str = "//#include common.wgsl
@@ -32,31 +33,30 @@ fn user_passes_run_in_the_graph() {
     let mesh = common::teapot_mesh();
     let (w, h) = (120, 90);
     let raster = common::camera(&mesh, w, h, true);
-    for style in [Style::Watercolour, Style::Ink] {
-        let params = Params::for_style(style);
-        let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, params.seed);
-        let mut r = GpuRenderer::new(&ctx, RenderOptions::default()).unwrap();
-        let plain = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+    for params in [Style::Watercolour, Style::Ink].map(Params::for_style) {
+        let textures = ProceduralTextures::generate(w, h, params.seed);
+        let mut r = common::renderer(&ctx, RenderOptions::default());
+        let plain = common::render(&mut r, &mesh, &raster, &params, &textures);
         r.add_pass(CustomPass::new(&r, "copy", COPY).unwrap()).unwrap();
-        let copied = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+        let copied = common::render(&mut r, &mesh, &raster, &params, &textures);
         assert_eq!(copied.report.ran.iter().filter(|n| **n == "custom").count(), 1);
         assert_eq!(plain.output, copied.output, "an identity user pass changes nothing");
         r.add_pass(CustomPass::new(&r, "invert", INVERT).unwrap()).unwrap();
-        let inverted = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+        let inverted = common::render(&mut r, &mesh, &raster, &params, &textures);
         for (p, q) in plain.output.pixels().zip(inverted.output.pixels()) {
             for k in 0..3 {
                 assert!((i32::from(p[k]) + i32::from(q[k]) - 255).abs() <= 1, "{p:?} {q:?}");
             }
         }
         r.clear_passes();
-        let again = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+        let again = common::render(&mut r, &mesh, &raster, &params, &textures);
         assert_eq!(plain.output, again.output);
     }
     let half = RenderOptions {
         intermediate_format: IntermediateFormat::Rgba16Float,
         ..Default::default()
     };
-    let r = GpuRenderer::new(&ctx, half).unwrap();
+    let r = common::renderer(&ctx, half);
     let broken = CustomPass::new(
         &r,
         "broken",
@@ -64,14 +64,7 @@ fn user_passes_run_in_the_graph() {
     );
     assert!(matches!(broken, Err(GpuError::Shader { .. })), "{broken:?}");
     if ctx.supports_format(IntermediateFormat::Rgba32Float) {
-        let mut other = GpuRenderer::new(
-            &ctx,
-            RenderOptions {
-                intermediate_format: IntermediateFormat::Rgba32Float,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+        let mut other = common::format_renderer(&ctx, IntermediateFormat::Rgba32Float);
         let pass = CustomPass::new(&r, "copy", COPY).unwrap();
         assert!(matches!(other.add_pass(pass), Err(GpuError::InvalidInput(_))));
     }

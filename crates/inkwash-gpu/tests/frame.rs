@@ -4,9 +4,9 @@
 mod common;
 
 use common::{compare, rgb_of};
-use inkwash_gpu::{GpuRenderer, IntermediateFormat, RenderOptions, Variant};
+use inkwash_gpu::{IntermediateFormat, RenderOptions, Variant};
 use inkwash_math::image::Image;
-use inkwash_math::reference::{post_process, render, Textures};
+use inkwash_math::reference::{post_process, Textures};
 use inkwash_math::{Params, Style};
 
 /// Error statistics of an 8-bit output against a float reference, in LSBs (1/255).
@@ -15,6 +15,16 @@ struct Stats {
     mean: f64,
     /// Fraction of channel values more than 2 LSB off.
     over_2lsb: f64,
+}
+
+/// The options of `variant` with `intermediate_format`, collecting the intermediates or not.
+fn opts(variant: Variant, intermediate_format: IntermediateFormat, collect_passes: bool) -> RenderOptions {
+    RenderOptions {
+        variant,
+        intermediate_format,
+        collect_passes,
+        ..Default::default()
+    }
 }
 
 fn stats(gpu: &image::RgbaImage, cpu: &Image<[f32; 3]>) -> Stats {
@@ -44,34 +54,17 @@ fn teapot_frame_matches_cpu_reference() {
     let mesh = common::teapot_mesh();
     let (w, h) = (240, 160);
     let raster = common::camera(&mesh, w, h, true);
-    for style in [Style::Watercolour, Style::Ink] {
-        let params = Params::for_style(style);
-        let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, params.seed);
-        let cpu32 = render::<f32>(
-            common::triangles(&mesh),
-            &raster,
-            &params,
-            &Textures::from_procedural(&textures),
-        );
-        let cpu64 = render::<f64>(
-            common::triangles(&mesh),
-            &raster,
-            &params,
-            &Textures::from_procedural(&textures),
-        );
+    for (style, params, textures) in common::styles(w, h, Params::for_style) {
+        let cpu32 = common::cpu_render::<f32>(&mesh, &raster, &params, &textures);
+        let cpu64 = common::cpu_render::<f64>(&mesh, &raster, &params, &textures);
         let cpu64_as32 = cpu64.output().map(|c| c.map(|v| v as f32));
         for variant in Variant::ALL {
             for format in IntermediateFormat::ALL {
                 if !ctx.supports_format(format) {
                     continue;
                 }
-                let opts = RenderOptions {
-                    variant,
-                    intermediate_format: format,
-                    ..Default::default()
-                };
-                let mut r = GpuRenderer::new(&ctx, opts).unwrap();
-                let frame = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+                let mut r = common::renderer(&ctx, opts(variant, format, false));
+                let frame = common::render(&mut r, &mesh, &raster, &params, &textures);
                 if style == Style::Watercolour
                     && variant == Variant::Multipass
                     && format == IntermediateFormat::Rgba16Float
@@ -123,14 +116,8 @@ fn fused_equals_multipass() {
         let params = Params::for_style(style);
         let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, 3);
         let run = |variant| {
-            let opts = RenderOptions {
-                variant,
-                intermediate_format: format,
-                collect_passes: true,
-                ..Default::default()
-            };
-            let mut r = GpuRenderer::new(&ctx, opts).unwrap();
-            r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap()
+            let mut r = common::renderer(&ctx, opts(variant, format, true));
+            common::render(&mut r, &mesh, &raster, &params, &textures)
         };
         let (m, f) = (run(Variant::Multipass), run(Variant::Fused));
         let d = compare(
@@ -168,13 +155,7 @@ fn stylize_matches_cpu_post_process() {
                 let params = Params::for_style(style);
                 let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, 9);
                 let cpu = post_process(&input, &Textures::<f32>::from_procedural(&textures), &params);
-                let opts = RenderOptions {
-                    variant,
-                    intermediate_format: format,
-                    collect_passes: true,
-                    ..Default::default()
-                };
-                let mut r = GpuRenderer::new(&ctx, opts).unwrap();
+                let mut r = common::renderer(&ctx, opts(variant, format, true));
                 let frame = r.stylize(&input, &params, &textures).unwrap();
                 assert_eq!(frame.passes[0].0, "input");
                 assert_eq!(frame.passes[0].1.rgb(), input, "the input is uploaded bit-exactly");

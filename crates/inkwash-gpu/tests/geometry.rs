@@ -8,9 +8,10 @@ use common::{compare, pass_tolerance};
 use inkwash_gpu::{GpuFrame, GpuRenderer, IntermediateFormat, PassBuffer, RenderOptions};
 use inkwash_math::geometry::{shade, ShadeParams};
 use inkwash_math::image::Image;
-use inkwash_math::raster::{rasterize, RasterParams, Triangles};
+use inkwash_math::raster::{rasterize, GBuffer, RasterParams, Triangles};
 use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::{Params, Style};
+use inkwash_scene::Mesh;
 
 /// The test context, if it can write the G-buffer (two `Rgba32Float` targets); a loud skip
 /// otherwise. Vulkan (CI's lavapipe) must have it.
@@ -58,6 +59,26 @@ fn render_collect(
     assert!(r.has_gbuffer());
     let tex = ProceduralTextures::generate(16, 16, 1);
     r.render(tris, raster, params, &tex).unwrap()
+}
+
+/// `mesh` framed at `w × h` (back faces culled): the GPU frame with its rgba32float G-buffer
+/// collected, and the CPU rasteriser's buffers.
+fn gpu_and_cpu_gbuffers(
+    ctx: &inkwash_gpu::GpuContext,
+    mesh: &Mesh,
+    w: u32,
+    h: u32,
+    params: &Params,
+) -> (GpuFrame, GBuffer<f32>) {
+    let raster = common::camera(mesh, w, h, true);
+    let frame = render_collect(
+        ctx,
+        IntermediateFormat::Rgba32Float,
+        common::triangles(mesh),
+        &raster,
+        params,
+    );
+    (frame, rasterize::<f32>(common::triangles(mesh), &raster))
 }
 
 /// Tolerance of the re-shade check: the pass tolerance of the colour target plus 1e-5 for
@@ -206,18 +227,8 @@ fn geometry_buffers_agree_with_cpu_rasteriser() {
     let Some(ctx) = gbuffer_context("geometry_buffers_agree_with_cpu_rasteriser") else {
         return;
     };
-    let mesh = common::sphere_mesh();
     let (w, h) = (128, 96);
-    let raster = common::camera(&mesh, w, h, true);
-    let params = Params::default();
-    let frame = render_collect(
-        &ctx,
-        IntermediateFormat::Rgba32Float,
-        common::triangles(&mesh),
-        &raster,
-        &params,
-    );
-    let g = rasterize::<f32>(common::triangles(&mesh), &raster);
+    let (frame, g) = gpu_and_cpu_gbuffers(&ctx, &common::sphere_mesh(), w, h, &Params::default());
     let (normal, position) = (
         frame.pass("geometry.normal").unwrap(),
         frame.pass("geometry.position").unwrap(),
@@ -333,18 +344,9 @@ fn geometry_colour_compares_with_cpu_shading_of_cpu_rasteriser() {
     let Some(ctx) = gbuffer_context("geometry_colour_compares_with_cpu_shading_of_cpu_rasteriser") else {
         return;
     };
-    let mesh = common::teapot_mesh();
     let (w, h) = (200, 140);
-    let raster = common::camera(&mesh, w, h, true);
     let params = Params::for_style(Style::Ink);
-    let frame = render_collect(
-        &ctx,
-        IntermediateFormat::Rgba32Float,
-        common::triangles(&mesh),
-        &raster,
-        &params,
-    );
-    let g = rasterize::<f32>(common::triangles(&mesh), &raster);
+    let (frame, g) = gpu_and_cpu_gbuffers(&ctx, &common::teapot_mesh(), w, h, &params);
     let cpu = inkwash_math::geometry::shade_gbuffer(&g, &ShadeParams::new(&params));
     let gpu = frame.pass("geometry").unwrap().rgb();
     let d = compare(&gpu, &cpu, 1e-3, |_, _| false);

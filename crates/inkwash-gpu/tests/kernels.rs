@@ -6,11 +6,13 @@
 
 mod common;
 
-use common::{compare, pass_tolerance, resample_allowance, test_image};
-use inkwash_gpu::{FusedKernel, GpuRenderer, IntermediateFormat, PostPass, RenderOptions, Variant};
-use inkwash_math::reference::{post_chain, Textures};
+use common::{compare, pass_tolerance, renderer, resample_allowance, PostInputs};
+use inkwash_gpu::{FusedKernel, IntermediateFormat, PostPass, RenderOptions, Variant};
+use inkwash_math::raster::RasterParams;
+use inkwash_math::reference::post_chain;
 use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::{Params, Style};
+use inkwash_scene::Mesh;
 
 fn opts(kernel: FusedKernel, format: IntermediateFormat) -> RenderOptions {
     RenderOptions {
@@ -22,6 +24,17 @@ fn opts(kernel: FusedKernel, format: IntermediateFormat) -> RenderOptions {
     }
 }
 
+/// The whole-frame scene: the teapot, `w × h` textures of `seed`, and two views of it,
+/// framed and small (far away).
+fn teapot_views(w: u32, h: u32, seed: u64) -> (Mesh, ProceduralTextures, [(&'static str, RasterParams); 2]) {
+    let mesh = common::teapot_mesh();
+    let views = [
+        ("framed", common::camera(&mesh, w, h, true)),
+        ("small", common::far_camera(&mesh, w, h, 3.0)),
+    ];
+    (mesh, ProceduralTextures::generate(w, h, seed), views)
+}
+
 #[test]
 fn fused_kernels_match_the_cpu_and_each_other() {
     let Some(ctx) = inkwash_gpu::test_context("fused_kernels_match_the_cpu_and_each_other") else {
@@ -29,9 +42,7 @@ fn fused_kernels_match_the_cpu_and_each_other() {
     };
     // Odd sizes: partial 4×4 blocks and partial 8×8 workgroups.
     for (w, h) in [(41, 19), (70, 33)] {
-        let input = test_image(w, h, 5);
-        let textures = ProceduralTextures::generate(23, 31, 5);
-        let tex = Textures::<f32>::from_procedural(&textures);
+        let PostInputs { input, textures, tex } = PostInputs::new(w, h, 5, (23, 31), 5);
         for format in IntermediateFormat::ALL {
             if !ctx.supports_format(format) {
                 continue;
@@ -60,7 +71,7 @@ fn fused_kernels_match_the_cpu_and_each_other() {
                 let cpu = post_chain(&input, None, &tex, &params, |p| p.fused);
                 let mut outs = Vec::new();
                 for kernel in FusedKernel::ALL {
-                    let mut r = GpuRenderer::new(&ctx, opts(kernel, format)).unwrap();
+                    let mut r = renderer(&ctx, opts(kernel, format));
                     let gpu = r
                         .run_pass(PostPass::Fused, &input, None, &params, &textures)
                         .unwrap()
@@ -94,23 +105,15 @@ fn fused_kernels_render_identical_frames() {
     let Some(ctx) = inkwash_gpu::test_context("fused_kernels_render_identical_frames") else {
         return;
     };
-    let mesh = common::teapot_mesh();
-    let (w, h) = (150, 100);
-    let textures = ProceduralTextures::generate(w, h, 3);
-    for (cam, raster) in [
-        ("framed", common::camera(&mesh, w, h, true)),
-        ("small", common::far_camera(&mesh, w, h, 3.0)),
-    ] {
+    let (mesh, textures, views) = teapot_views(150, 100, 3);
+    for (cam, raster) in views {
         for style in [Style::Watercolour, Style::Ink] {
             let params = Params::for_style(style);
             let frames: Vec<_> = FusedKernel::ALL
                 .into_iter()
                 .map(|k| {
-                    let mut r = GpuRenderer::new(&ctx, opts(k, IntermediateFormat::Rgba32Float)).unwrap();
-                    (
-                        k,
-                        r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap(),
-                    )
+                    let mut r = renderer(&ctx, opts(k, IntermediateFormat::Rgba32Float));
+                    (k, common::render(&mut r, &mesh, &raster, &params, &textures))
                 })
                 .collect();
             let base = frames[0].1.pass("fused").unwrap().rgb();
@@ -139,18 +142,13 @@ fn direct_output_equals_the_output_pass() {
     let Some(ctx) = inkwash_gpu::test_context("direct_output_equals_the_output_pass") else {
         return;
     };
-    let mesh = common::teapot_mesh();
-    let (w, h) = (160, 100);
-    let textures = ProceduralTextures::generate(w, h, 6);
+    let (mesh, textures, views) = teapot_views(160, 100, 6);
     let wc = Params::for_style(Style::Watercolour);
     for format in IntermediateFormat::ALL {
         if !ctx.supports_format(format) {
             continue;
         }
-        for (cam, raster) in [
-            ("framed", common::camera(&mesh, w, h, true)),
-            ("small", common::far_camera(&mesh, w, h, 3.0)),
-        ] {
+        for (cam, raster) in views {
             for (set, params) in [
                 ("watercolour", wc),
                 ("ink", Params::for_style(Style::Ink)),
@@ -164,21 +162,16 @@ fn direct_output_equals_the_output_pass() {
                 ("no wobble", Params { wobble: 0.0, ..wc }),
                 ("identity", wc.with_identity_post()),
             ] {
-                let mut direct = GpuRenderer::new(
+                let mut direct = renderer(
                     &ctx,
                     RenderOptions {
                         collect_passes: false,
                         ..opts(FusedKernel::Split, format)
                     },
-                )
-                .unwrap();
-                let mut kept = GpuRenderer::new(&ctx, opts(FusedKernel::Split, format)).unwrap();
-                let a = direct
-                    .render(common::triangles(&mesh), &raster, &params, &textures)
-                    .unwrap();
-                let b = kept
-                    .render(common::triangles(&mesh), &raster, &params, &textures)
-                    .unwrap();
+                );
+                let mut kept = renderer(&ctx, opts(FusedKernel::Split, format));
+                let a = common::render(&mut direct, &mesh, &raster, &params, &textures);
+                let b = common::render(&mut kept, &mesh, &raster, &params, &textures);
                 let diffs: Vec<(u32, u32, [u8; 4], [u8; 4])> = a
                     .output
                     .enumerate_pixels()

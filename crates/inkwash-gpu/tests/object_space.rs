@@ -6,11 +6,10 @@
 mod common;
 
 use common::{compare, pass_tolerance, rgb_of};
-use inkwash_gpu::{GpuRenderer, IntermediateFormat, RenderOptions, Variant};
+use inkwash_gpu::{IntermediateFormat, RenderOptions, Variant};
 use inkwash_math::image::Image;
 use inkwash_math::pigment::{pigment_object, ObjectFrame, ObjectInputs, PigmentSpace};
 use inkwash_math::post::PostParams;
-use inkwash_math::reference::{render, Textures};
 use inkwash_math::{Params, Style};
 
 fn object_params(style: Style) -> Params {
@@ -30,8 +29,7 @@ fn object_pigment_pass_matches_mirror() {
         return;
     };
     let (w, h) = (73, 41);
-    let input = common::test_image(w, h, 5);
-    let wobbled = common::test_image(w, h, 6);
+    let [input, wobbled] = [5, 6].map(|seed| common::test_image(w, h, seed));
     let mut rng = common::Rng::new(17);
     let object: Image<[f32; 4]> = Image::from_fn(w, h, |x, y| {
         let cov = if (x * 7 + y) % 13 == 0 { 0.0 } else { 1.0 };
@@ -62,14 +60,7 @@ fn object_pigment_pass_matches_mirror() {
                 &post,
             );
             let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, seed);
-            let mut r = GpuRenderer::new(
-                &ctx,
-                RenderOptions {
-                    intermediate_format: format,
-                    ..Default::default()
-                },
-            )
-            .unwrap();
+            let mut r = common::format_renderer(&ctx, format);
             let gpu = r
                 .run_pigment_object(&input, Some(&wobbled), &object, &frame, &params, &textures)
                 .unwrap()
@@ -99,21 +90,14 @@ fn object_space_frame_matches_cpu_reference() {
     let mesh = common::teapot_mesh();
     let (w, h) = (200, 140);
     let raster = common::camera(&mesh, w, h, true);
-    for style in [Style::Watercolour, Style::Ink] {
-        let params = object_params(style);
-        let textures = inkwash_math::texture::ProceduralTextures::generate(w, h, params.seed);
-        let cpu = render::<f32>(
-            common::triangles(&mesh),
-            &raster,
-            &params,
-            &Textures::from_procedural(&textures),
-        );
+    for (style, params, textures) in common::styles(w, h, object_params) {
+        let cpu = common::cpu_render::<f32>(&mesh, &raster, &params, &textures);
         let opts = RenderOptions {
             collect_passes: true,
             ..Default::default()
         };
-        let mut r = GpuRenderer::new(&ctx, opts).unwrap();
-        let frame = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+        let mut r = common::renderer(&ctx, opts);
+        let frame = common::render(&mut r, &mesh, &raster, &params, &textures);
         let obj = frame.pass("geometry.object").expect("object positions collected");
         let (mut both, mut max) = (0usize, 0f32);
         for y in 0..h {
@@ -145,9 +129,7 @@ fn object_space_frame_matches_cpu_reference() {
         );
         assert!(over < 0.01 && d.mean * 255.0 < 0.35, "{d:?}");
         // Object space really differs from screen space.
-        let screen = r
-            .render(common::triangles(&mesh), &raster, &Params::for_style(style), &textures)
-            .unwrap();
+        let screen = common::render(&mut r, &mesh, &raster, &Params::for_style(style), &textures);
         assert_ne!(screen.output, frame.output);
     }
 }
@@ -168,16 +150,8 @@ fn fused_falls_back_to_multipass_in_object_space() {
         if !ctx.supports_format(format) {
             continue;
         }
-        let multipass = GpuRenderer::new(
-            &ctx,
-            RenderOptions {
-                intermediate_format: format,
-                ..Default::default()
-            },
-        )
-        .unwrap()
-        .render(common::triangles(&mesh), &raster, &params, &textures)
-        .unwrap();
+        let mut m = common::format_renderer(&ctx, format);
+        let multipass = common::render(&mut m, &mesh, &raster, &params, &textures);
         for kernel in inkwash_gpu::FusedKernel::ALL {
             let opts = RenderOptions {
                 variant: Variant::Fused,
@@ -185,8 +159,8 @@ fn fused_falls_back_to_multipass_in_object_space() {
                 intermediate_format: format,
                 ..Default::default()
             };
-            let mut r = GpuRenderer::new(&ctx, opts).unwrap();
-            let f = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+            let mut r = common::renderer(&ctx, opts);
+            let f = common::render(&mut r, &mesh, &raster, &params, &textures);
             assert!(f.report.ran.contains(&"pigment"), "{:?}", f.report.ran);
             assert!(!f.report.ran.contains(&"fused"), "{:?}", f.report.ran);
             assert_eq!(f.output, multipass.output, "{kernel:?} {}", format.name());

@@ -5,12 +5,11 @@
 
 mod common;
 
-use common::{compare, pass_tolerance, resample_allowance, test_image};
-use inkwash_gpu::{GpuRenderer, IntermediateFormat, PostPass, RenderOptions};
+use common::{compare, format_renderer, pass_tolerance, resample_allowance, PostInputs};
+use inkwash_gpu::{IntermediateFormat, PostPass};
 use inkwash_math::image::Image;
 use inkwash_math::post::PostParams;
 use inkwash_math::reference::{post_chain, Textures};
-use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::{Params, Style};
 
 /// The parameter sets every pass is checked with: both styles' defaults and extremes.
@@ -106,21 +105,12 @@ fn every_post_pass_matches_its_cpu_mirror() {
     let Some(ctx) = inkwash_gpu::test_context("every_post_pass_matches_its_cpu_mirror") else {
         return;
     };
-    let (w, h) = (37, 23);
-    let input = test_image(w, h, 7);
-    // Textures of another, odd size, so repeat addressing and tiling are exercised.
-    let textures = ProceduralTextures::generate(29, 17, 11);
-    let tex = Textures::<f32>::from_procedural(&textures);
     let mut report = Vec::new();
+    let (w, h) = (37, 23);
+    // Textures of another, odd size, so repeat addressing and tiling are exercised.
+    let PostInputs { input, textures, tex } = PostInputs::new(w, h, 7, (29, 17), 11);
     for format in formats(&ctx) {
-        let mut r = GpuRenderer::new(
-            &ctx,
-            RenderOptions {
-                intermediate_format: format,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+        let mut r = format_renderer(&ctx, format);
         for (set, params) in param_sets() {
             let p = PostParams::<f32>::new(&params);
             let wobbled_cpu = inkwash_math::wobble::wobble(&input, &tex.paper, &p);
@@ -189,19 +179,10 @@ fn fused_pass_matches_cpu_post_process() {
         return;
     };
     let (w, h) = (41, 19);
-    let input = test_image(w, h, 3);
-    let textures = ProceduralTextures::generate(23, 31, 5);
-    let tex = Textures::<f32>::from_procedural(&textures);
+    let PostInputs { input, textures, tex } = PostInputs::new(w, h, 3, (23, 31), 5);
     for format in formats(&ctx) {
         let tol = pass_tolerance(format) + resample_allowance(w, h);
-        let mut r = GpuRenderer::new(
-            &ctx,
-            RenderOptions {
-                intermediate_format: format,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+        let mut r = format_renderer(&ctx, format);
         let mut sets = param_sets();
         sets.push(("identity", Params::default().with_identity_post()));
         sets.push((

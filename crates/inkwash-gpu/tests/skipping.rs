@@ -5,13 +5,61 @@
 
 mod common;
 
-use inkwash_gpu::{GpuRenderer, IntermediateFormat, RenderOptions, Variant};
+use common::renderer;
+use inkwash_gpu::{GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions, Variant};
 use inkwash_math::raster::RasterParams;
 use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::{Params, Style};
+use inkwash_scene::Mesh;
 
-fn renderer(ctx: &inkwash_gpu::GpuContext, opts: RenderOptions) -> GpuRenderer {
-    GpuRenderer::new(ctx, opts).unwrap()
+/// A renderer that reuses the outputs of passes whose inputs did not change.
+fn reusing_renderer(ctx: &inkwash_gpu::GpuContext) -> GpuRenderer {
+    renderer(
+        ctx,
+        RenderOptions {
+            reuse_outputs: true,
+            ..Default::default()
+        },
+    )
+}
+
+/// The renderers of `base` and of `base` changed by `other`.
+fn renderer_pair(
+    ctx: &inkwash_gpu::GpuContext,
+    base: RenderOptions,
+    other: fn(RenderOptions) -> RenderOptions,
+) -> [GpuRenderer; 2] {
+    [renderer(ctx, base), renderer(ctx, other(base))]
+}
+
+/// One frame of the same scene from each renderer.
+fn render_each(
+    rs: &mut [GpuRenderer; 2],
+    mesh: &Mesh,
+    raster: &RasterParams,
+    params: &Params,
+    textures: &ProceduralTextures,
+) -> [GpuFrame; 2] {
+    rs.each_mut().map(|r| common::render(r, mesh, raster, params, textures))
+}
+
+/// The post passes (`inkwash_math::PASSES`) that ran for `frame`, in order.
+fn post_passes_ran(frame: &GpuFrame) -> Vec<&'static str> {
+    frame
+        .report
+        .ran
+        .iter()
+        .copied()
+        .filter(|p| inkwash_math::PASSES.contains(p))
+        .collect()
+}
+
+/// `o` without the painted region (every post pass full-screen).
+fn full_screen(o: RenderOptions) -> RenderOptions {
+    RenderOptions {
+        painted_region: false,
+        ..o
+    }
 }
 
 fn identity_variants() -> Vec<(&'static str, Params)> {
@@ -64,20 +112,12 @@ fn identity_passes_are_skipped_and_the_output_is_identical() {
                     collect_passes: true,
                     ..Default::default()
                 };
-                let mut skip = renderer(&ctx, base);
-                let mut force = renderer(
-                    &ctx,
-                    RenderOptions {
-                        skip_identity: false,
-                        ..base
-                    },
-                );
-                let a = skip
-                    .render(common::triangles(&mesh), &raster, &params, &textures)
-                    .unwrap();
-                let b = force
-                    .render(common::triangles(&mesh), &raster, &params, &textures)
-                    .unwrap();
+                let mut rs = renderer_pair(&ctx, base, |o| RenderOptions {
+                    skip_identity: false,
+                    ..o
+                });
+                let [a, b] = render_each(&mut rs, &mesh, &raster, &params, &textures);
+                let [skip, force] = &rs;
                 assert!(
                     a.output == b.output,
                     "{variant} {format} {name}: skipped output differs from forced"
@@ -167,20 +207,8 @@ fn painted_region_output_is_identical_to_full_screen() {
                         collect_passes: true,
                         ..Default::default()
                     };
-                    let mut region = renderer(&ctx, base);
-                    let mut full = renderer(
-                        &ctx,
-                        RenderOptions {
-                            painted_region: false,
-                            ..base
-                        },
-                    );
-                    let a = region
-                        .render(common::triangles(&mesh), &raster, &params, &textures)
-                        .unwrap();
-                    let b = full
-                        .render(common::triangles(&mesh), &raster, &params, &textures)
-                        .unwrap();
+                    let mut rs = renderer_pair(&ctx, base, full_screen);
+                    let [a, b] = render_each(&mut rs, &mesh, &raster, &params, &textures);
                     let r = a.report.region.expect("something is painted");
                     let frac = f64::from((r[2] - r[0]) * (r[3] - r[1])) / f64::from(w * h);
                     if cam == "small" {
@@ -214,32 +242,17 @@ fn painted_region_fast_path_is_identical() {
     let textures = ProceduralTextures::generate(w, h, 8);
     for variant in Variant::ALL {
         let params = Params::default();
-        let mut region = renderer(
-            &ctx,
-            RenderOptions {
-                variant,
-                ..Default::default()
-            },
-        );
-        let mut full = renderer(
-            &ctx,
-            RenderOptions {
-                variant,
-                painted_region: false,
-                ..Default::default()
-            },
-        );
+        let base = RenderOptions {
+            variant,
+            ..Default::default()
+        };
+        let mut rs = renderer_pair(&ctx, base, full_screen);
         for _ in 0..2 {
-            let a = region
-                .render(common::triangles(&mesh), &raster, &params, &textures)
-                .unwrap();
-            let b = full
-                .render(common::triangles(&mesh), &raster, &params, &textures)
-                .unwrap();
+            let [a, b] = render_each(&mut rs, &mesh, &raster, &params, &textures);
             assert!(a.output == b.output, "{variant}");
         }
         // The blank paper was built once and reused by the second frame.
-        assert_eq!(region.counters().runs("blank_paper"), 1);
+        assert_eq!(rs[0].counters().runs("blank_paper"), 1);
     }
 }
 
@@ -251,19 +264,17 @@ fn empty_view_is_blank_paper() {
     };
     let mesh = common::sphere_mesh();
     let (w, h) = (64, 48);
-    let mut raster = common::camera(&mesh, w, h, true);
-    raster.view = glam::DMat4::from_translation(glam::DVec3::new(0.0, 0.0, 50.0)) * raster.view; // behind the eye
+    let raster = common::camera(&mesh, w, h, true);
+    let raster = RasterParams {
+        view: glam::DMat4::from_translation(glam::DVec3::new(0.0, 0.0, 50.0)) * raster.view, // behind the eye
+        ..raster
+    };
     let params = Params::default();
     let textures = ProceduralTextures::generate(w, h, 2);
     let mut r = renderer(&ctx, RenderOptions::default());
-    let a = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+    let a = common::render(&mut r, &mesh, &raster, &params, &textures);
     assert_eq!(a.report.region, None);
-    let cpu = inkwash_math::reference::render::<f32>(
-        common::triangles(&mesh),
-        &raster,
-        &params,
-        &inkwash_math::reference::Textures::from_procedural(&textures),
-    );
+    let cpu = common::cpu_render::<f32>(&mesh, &raster, &params, &textures);
     // The blank paper passes through the rgba16float intermediate, then rgba8: two roundings.
     let d = common::compare(&common::rgb_of(&a.output), cpu.output(), 1.0 / 255.0 + 1e-6, |_, _| {
         false
@@ -283,12 +294,18 @@ fn changing_one_parameter_reruns_only_downstream_passes() {
     let mesh = common::teapot_mesh();
     let (w, h) = (160, 100);
     let raster = common::camera(&mesh, w, h, true);
-    let textures = ProceduralTextures::generate(w, h, 1);
     let p0 = Params::default();
+    let textures = ProceduralTextures::generate(w, h, 1);
     let moved = common::far_camera(&mesh, w, h, 1.3);
     type Step = (&'static str, Params, bool, &'static [&'static str]);
+    let everything = &["geometry", "wobble", "edge", "pigment", "paper"];
+    // A new paint colour, then the same with the camera moved.
+    let cel = Params {
+        color: [0.8, 0.3, 0.2],
+        ..p0
+    };
     let steps: Vec<Step> = vec![
-        ("first", p0, false, &["geometry", "wobble", "edge", "pigment", "paper"]),
+        ("first", p0, false, everything),
         ("unchanged", p0, false, &[]),
         (
             "paper_strength",
@@ -339,44 +356,15 @@ fn changing_one_parameter_reruns_only_downstream_passes() {
             false,
             &["wobble", "edge", "pigment", "paper"],
         ),
-        (
-            "cel colour",
-            Params {
-                color: [0.8, 0.3, 0.2],
-                ..p0
-            },
-            false,
-            &["geometry", "wobble", "edge", "pigment", "paper"],
-        ),
-        (
-            "camera",
-            Params {
-                color: [0.8, 0.3, 0.2],
-                ..p0
-            },
-            true,
-            &["geometry", "wobble", "edge", "pigment", "paper"],
-        ),
+        ("cel colour", cel, false, everything),
+        ("camera", cel, true, everything),
     ];
-    let mut r = renderer(
-        &ctx,
-        RenderOptions {
-            reuse_outputs: true,
-            ..Default::default()
-        },
-    );
+    let mut r = reusing_renderer(&ctx);
     for (name, params, move_camera, expect) in steps {
         let cam = if move_camera { &moved } else { &raster };
         r.reset_counters();
-        let frame = r.render(common::triangles(&mesh), cam, &params, &textures).unwrap();
-        let ran: Vec<&str> = frame
-            .report
-            .ran
-            .iter()
-            .copied()
-            .filter(|p| inkwash_math::PASSES.contains(p))
-            .collect();
-        assert_eq!(ran, expect, "{name}: passes rerun");
+        let frame = common::render(&mut r, &mesh, cam, &params, &textures);
+        assert_eq!(post_passes_ran(&frame), expect, "{name}: passes rerun");
         for pass in inkwash_math::PASSES {
             if frame.report.skipped.contains(pass) {
                 continue; // its identity under these parameters (off by default)
@@ -386,7 +374,7 @@ fn changing_one_parameter_reruns_only_downstream_passes() {
             assert_eq!(r.counters().reused(pass), u64::from(!rerun), "{name}: {pass} reused");
         }
         let mut fresh = renderer(&ctx, RenderOptions::default());
-        let want = fresh.render(common::triangles(&mesh), cam, &params, &textures).unwrap();
+        let want = common::render(&mut fresh, &mesh, cam, &params, &textures);
         assert!(
             frame.output == want.output,
             "{name}: reused output differs from a fresh render"
@@ -409,9 +397,9 @@ fn repeated_frames_upload_once_and_run_in_full() {
     let params = common::every_pass_on(Params::default());
     let mut r = renderer(&ctx, RenderOptions::default());
     let textures = r.procedural_textures(w, h, params.seed);
-    let first = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+    let first = common::render(&mut r, &mesh, &raster, &params, &textures);
     for _ in 0..3 {
-        let again = r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
+        let again = common::render(&mut r, &mesh, &raster, &params, &textures);
         assert!(again.output == first.output);
     }
     assert_eq!(r.mesh_uploads(), 1);
@@ -422,11 +410,10 @@ fn repeated_frames_upload_once_and_run_in_full() {
     // New data is noticed.
     let mut moved = mesh.clone();
     moved.positions.iter_mut().for_each(|p| p[0] += 0.25);
-    r.render(common::triangles(&moved), &raster, &params, &textures)
-        .unwrap();
+    common::render(&mut r, &moved, &raster, &params, &textures);
     assert_eq!(r.mesh_uploads(), 2);
     let other = r.procedural_textures(w, h, params.seed + 1);
-    r.render(common::triangles(&moved), &raster, &params, &other).unwrap();
+    common::render(&mut r, &moved, &raster, &params, &other);
     assert_eq!(r.texture_uploads(), 6);
 }
 
@@ -466,7 +453,6 @@ fn pass_dependencies_are_exact() {
     let mesh = common::sphere_mesh();
     let (w, h) = (80, 60);
     let raster = common::camera(&mesh, w, h, true);
-    let p0 = common::every_pass_on(Params::default());
     type Perturb = fn(&mut Params);
     let fields: Vec<(&str, Perturb)> = vec![
         ("style", |p| p.style = Style::Ink),
@@ -489,14 +475,9 @@ fn pass_dependencies_are_exact() {
         ("paper_strength", |p| p.paper_strength += 0.1),
         ("paper_light", |p| p.paper_light[0] += 0.2),
     ];
+    let p0 = common::every_pass_on(Params::default());
     let deps = inkwash_gpu::graph::PASS_DEPENDENCIES;
-    let mut r = renderer(
-        &ctx,
-        RenderOptions {
-            reuse_outputs: true,
-            ..Default::default()
-        },
-    );
+    let mut r = reusing_renderer(&ctx);
     let textures = r.procedural_textures(w, h, p0.seed);
     for (field, perturb) in fields {
         let first = deps
@@ -504,30 +485,16 @@ fn pass_dependencies_are_exact() {
             .position(|(_, d)| d.contains(&field))
             .unwrap_or_else(|| panic!("{field} undeclared"));
         let expect: Vec<&str> = deps[first..].iter().map(|(n, _)| *n).collect();
-        r.render(common::triangles(&mesh), &raster, &p0, &textures).unwrap();
+        common::render(&mut r, &mesh, &raster, &p0, &textures);
         let mut p = p0;
         perturb(&mut p);
-        let frame = r.render(common::triangles(&mesh), &raster, &p, &textures).unwrap();
-        let ran: Vec<&str> = frame
-            .report
-            .ran
-            .iter()
-            .copied()
-            .filter(|n| inkwash_math::PASSES.contains(n))
-            .collect();
-        assert_eq!(ran, expect, "changing {field}");
+        let frame = common::render(&mut r, &mesh, &raster, &p, &textures);
+        assert_eq!(post_passes_ran(&frame), expect, "changing {field}");
     }
     // The textures (a new seed): every pass that reads them, and downstream.
-    r.render(common::triangles(&mesh), &raster, &p0, &textures).unwrap();
+    common::render(&mut r, &mesh, &raster, &p0, &textures);
     let other = r.procedural_textures(w, h, p0.seed + 7);
-    let frame = r.render(common::triangles(&mesh), &raster, &p0, &other).unwrap();
-    let ran: Vec<&str> = frame
-        .report
-        .ran
-        .iter()
-        .copied()
-        .filter(|n| inkwash_math::PASSES.contains(n))
-        .collect();
+    let ran = post_passes_ran(&common::render(&mut r, &mesh, &raster, &p0, &other));
     let first = inkwash_math::registry::PASSES
         .iter()
         .position(|p| p.reads.contains(&"textures"))

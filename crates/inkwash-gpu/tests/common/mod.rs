@@ -2,10 +2,14 @@
 //! tolerances.
 #![allow(dead_code, missing_docs)]
 
-use inkwash_gpu::IntermediateFormat;
+use inkwash_gpu::{GpuContext, GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions};
 use inkwash_math::image::Image;
 use inkwash_math::raster::{RasterParams, Triangles};
-use inkwash_scene::Mesh;
+use inkwash_math::reference::{Frame, Textures};
+use inkwash_math::registry::CpuFloat;
+use inkwash_math::texture::ProceduralTextures;
+use inkwash_math::{Params, Style};
+use inkwash_scene::{Mesh, OrbitCamera};
 
 /// A deterministic xorshift generator for fixed test inputs.
 pub struct Rng(u64);
@@ -136,17 +140,21 @@ pub fn triangles(m: &Mesh) -> Triangles<'_> {
     }
 }
 
-/// A framed camera (3/4 view) for `mesh` at `width × height`.
-pub fn camera(mesh: &Mesh, width: u32, height: u32, cull: bool) -> RasterParams {
-    let aspect = width as f32 / height as f32;
-    let cam = inkwash_scene::framed_camera(mesh, aspect);
+/// The raster parameters of `cam` at `width × height`.
+fn raster_params(cam: &OrbitCamera, aspect: f32, width: u32, height: u32, cull_back_faces: bool) -> RasterParams {
     RasterParams {
         view: cam.view().as_dmat4(),
         proj: cam.proj(aspect).as_dmat4(),
         width,
         height,
-        cull_back_faces: cull,
+        cull_back_faces,
     }
+}
+
+/// A framed camera (3/4 view) for `mesh` at `width × height`.
+pub fn camera(mesh: &Mesh, width: u32, height: u32, cull: bool) -> RasterParams {
+    let aspect = width as f32 / height as f32;
+    raster_params(&inkwash_scene::framed_camera(mesh, aspect), aspect, width, height, cull)
 }
 
 /// A camera that shows `mesh` small (about `fraction` of the screen's width).
@@ -155,12 +163,75 @@ pub fn far_camera(mesh: &Mesh, width: u32, height: u32, distance_factor: f32) ->
     let mut cam = inkwash_scene::framed_camera(mesh, aspect);
     cam.distance *= distance_factor;
     cam.far *= distance_factor;
-    RasterParams {
-        view: cam.view().as_dmat4(),
-        proj: cam.proj(aspect).as_dmat4(),
-        width,
-        height,
-        cull_back_faces: true,
+    raster_params(&cam, aspect, width, height, true)
+}
+
+/// The renderer with `opts` (which must be valid on `ctx`).
+pub fn renderer(ctx: &GpuContext, opts: RenderOptions) -> GpuRenderer {
+    GpuRenderer::new(ctx, opts).unwrap()
+}
+
+/// The default renderer but for its intermediate format.
+pub fn format_renderer(ctx: &GpuContext, format: IntermediateFormat) -> GpuRenderer {
+    renderer(
+        ctx,
+        RenderOptions {
+            intermediate_format: format,
+            ..Default::default()
+        },
+    )
+}
+
+/// One GPU frame of `mesh` (which must render).
+pub fn render(
+    r: &mut GpuRenderer,
+    mesh: &Mesh,
+    raster: &RasterParams,
+    params: &Params,
+    textures: &ProceduralTextures,
+) -> GpuFrame {
+    r.render(triangles(mesh), raster, params, textures).unwrap()
+}
+
+/// The CPU reference frame of `mesh` in `F`, with the same textures as the GPU's.
+pub fn cpu_render<F: CpuFloat>(
+    mesh: &Mesh,
+    raster: &RasterParams,
+    params: &Params,
+    textures: &ProceduralTextures,
+) -> Frame<F> {
+    inkwash_math::reference::render::<F>(triangles(mesh), raster, params, &Textures::from_procedural(textures))
+}
+
+/// Both styles, each with the parameters `params_of` gives it and `width × height` textures
+/// of their seed.
+pub fn styles(width: u32, height: u32, params_of: fn(Style) -> Params) -> Vec<(Style, Params, ProceduralTextures)> {
+    [Style::Watercolour, Style::Ink]
+        .into_iter()
+        .map(|style| {
+            let params = params_of(style);
+            (style, params, ProceduralTextures::generate(width, height, params.seed))
+        })
+        .collect()
+}
+
+/// The fixed inputs of a post pass: a `width × height` test image and procedural textures
+/// (as generated and as the CPU mirror reads them).
+pub struct PostInputs {
+    pub input: Image<[f32; 3]>,
+    pub textures: ProceduralTextures,
+    pub tex: Textures<f32>,
+}
+
+impl PostInputs {
+    /// `test_image(width, height, seed)` and textures of `texture_size` from `texture_seed`.
+    pub fn new(width: u32, height: u32, seed: u64, texture_size: (u32, u32), texture_seed: u64) -> Self {
+        let textures = ProceduralTextures::generate(texture_size.0, texture_size.1, texture_seed);
+        PostInputs {
+            input: test_image(width, height, seed),
+            tex: Textures::from_procedural(&textures),
+            textures,
+        }
     }
 }
 
