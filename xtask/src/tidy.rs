@@ -103,6 +103,17 @@ fn rel(root: &Path, path: &Path) -> String {
     path.strip_prefix(root).unwrap_or(path).display().to_string()
 }
 
+/// A problem for each name of `a` not in `b` (`only_a`) and of `b` not in `a` (`only_b`).
+fn unmatched(
+    problems: &mut Vec<String>,
+    (a, b): (&BTreeSet<String>, &BTreeSet<String>),
+    only_a: impl Fn(&str) -> String,
+    only_b: impl Fn(&str) -> String,
+) {
+    problems.extend(a.difference(b).map(|n| only_a(n)));
+    problems.extend(b.difference(a).map(|n| only_b(n)));
+}
+
 fn sorted_files(dir: &Path, ext: &str) -> Vec<std::path::PathBuf> {
     let mut v: Vec<_> = std::fs::read_dir(dir)
         .map(|rd| {
@@ -210,16 +221,12 @@ pub fn registry_gpu_lists(root: &Path) -> Vec<String> {
         .iter()
         .map(|f| f.name.to_string())
         .collect();
-    for f in on_disk.difference(&embedded) {
-        problems.push(format!(
-            "shaders/{f}: not in inkwash_gpu::shader::SHADER_FILES (crates/inkwash-gpu/src/shader.rs)"
-        ));
-    }
-    for f in embedded.difference(&on_disk) {
-        problems.push(format!(
-            "inkwash_gpu::shader::SHADER_FILES lists {f}, which is not in shaders/"
-        ));
-    }
+    unmatched(
+        &mut problems,
+        (&on_disk, &embedded),
+        |f| format!("shaders/{f}: not in inkwash_gpu::shader::SHADER_FILES (crates/inkwash-gpu/src/shader.rs)"),
+        |f| format!("inkwash_gpu::shader::SHADER_FILES lists {f}, which is not in shaders/"),
+    );
     for pass in inkwash_math::registry::PASSES {
         if !inkwash_gpu::passes::LAYOUTS.iter().any(|l| l.name == pass.name) {
             problems.push(format!(

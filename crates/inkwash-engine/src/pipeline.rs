@@ -206,11 +206,7 @@ impl Engine {
                     }
                     buffers.extend(post_buffers(frame.post));
                 }
-                Ok(Rendered {
-                    output,
-                    buffers,
-                    backend: "cpu",
-                })
+                Ok(cpu_rendered(output, buffers))
             }
             Engine::Gpu(r) => {
                 let frame = r
@@ -238,11 +234,7 @@ impl Engine {
                     buffers.push(("input", Buffer::Rgb(input.clone())));
                     buffers.extend(post_buffers(post));
                 }
-                Ok(Rendered {
-                    output,
-                    buffers,
-                    backend: "cpu",
-                })
+                Ok(cpu_rendered(output, buffers))
             }
             Engine::Gpu(r) => {
                 let frame = r.stylize(input, params, textures).context("GPU stylize")?;
@@ -276,6 +268,15 @@ fn gpu_rendered(frame: GpuFrame) -> Rendered {
         output,
         buffers,
         backend: "gpu",
+    }
+}
+
+/// The CPU backend's result.
+fn cpu_rendered(output: image::RgbImage, buffers: Vec<(&'static str, Buffer)>) -> Rendered {
+    Rendered {
+        output,
+        buffers,
+        backend: "cpu",
     }
 }
 

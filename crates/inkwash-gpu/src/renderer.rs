@@ -659,13 +659,7 @@ impl GpuRenderer {
         let pipes = &mut self.pipes;
         let start = Instant::now();
         self.rec.pass("copy", |enc, ts| {
-            let t = Target {
-                view: &scratch.view,
-                format: fmt,
-                load: wgpu::LoadOp::Load,
-                scissor: full,
-                timestamps: ts,
-            };
+            let t = Target::of(&scratch, wgpu::LoadOp::Load, full, ts);
             copy::encode_copy(enc, pipes, &srcimg.view, t)
         })?;
         let m = self.rec.finish()?;

@@ -125,18 +125,19 @@ pub(crate) struct TimingAccumulator {
     region: Option<[u32; 4]>,
 }
 
-fn median(v: &[f64]) -> f64 {
+/// The median of `v` (the mean of the middle two for an even count); `None` for none.
+pub fn median(v: &[f64]) -> Option<f64> {
     if v.is_empty() {
-        return 0.0;
+        return None;
     }
     let mut s = v.to_vec();
     s.sort_by(f64::total_cmp);
     let n = s.len();
-    if n % 2 == 1 {
+    Some(if n % 2 == 1 {
         s[n / 2]
     } else {
         0.5 * (s[n / 2 - 1] + s[n / 2])
-    }
+    })
 }
 
 impl TimingAccumulator {
@@ -185,7 +186,7 @@ impl TimingAccumulator {
                 let max = a.samples.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 Some(PassTiming {
                     name: name.to_string(),
-                    median_ms: median(&a.samples),
+                    median_ms: median(&a.samples).unwrap_or(0.0),
                     min_ms: if a.samples.is_empty() { 0.0 } else { min },
                     max_ms: if a.samples.is_empty() { 0.0 } else { max },
                     runs: a.samples.len() as u32,
@@ -205,8 +206,8 @@ impl TimingAccumulator {
             frames: self.frames,
             variant: variant.to_string(),
             passes,
-            frame_median_ms: median(&self.frame),
-            copy_floor_median_ms: (!self.copy_floor.is_empty()).then(|| median(&self.copy_floor)),
+            frame_median_ms: median(&self.frame).unwrap_or(0.0),
+            copy_floor_median_ms: median(&self.copy_floor),
             intermediate_format: format.to_string(),
             timer: timer.to_string(),
             painted_region: self.region.map(|r| {

@@ -152,19 +152,9 @@ pub fn measure_interleaved(
         .collect())
 }
 
-/// The median (NaN for none).
+/// The median (NaN for none); see [`inkwash_gpu::timing::median`].
 pub(super) fn median(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    let n = s.len();
-    if n % 2 == 1 {
-        s[n / 2]
-    } else {
-        0.5 * (s[n / 2 - 1] + s[n / 2])
-    }
+    inkwash_gpu::timing::median(v).unwrap_or(f64::NAN)
 }
 
 /// Frame time against resolution: the default configuration `default_cfg` and the fused

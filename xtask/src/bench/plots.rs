@@ -87,69 +87,76 @@ pub(super) fn plots(r: &Report, out: &Path) -> Result<()> {
             s.dedup();
             s
         };
-        let xmax = r.resolution.iter().map(|p| p.x / 1e6).fold(1.0f64, f64::max) * 1.1;
-        let ymax = r.resolution.iter().map(|p| p.frame_ms).fold(1.0f64, f64::max) * 1.1;
-        let mut chart = ChartBuilder::on(&left)
-            .caption("frame time against resolution", ("sans-serif", 20))
-            .margin(15)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
-            .build_cartesian_2d(0.0..xmax, 0.0..ymax)?;
-        chart
-            .configure_mesh()
-            .x_desc("megapixels")
-            .y_desc("GPU frame ms")
-            .draw()?;
-        for (i, s) in series.iter().enumerate() {
-            let pts: Vec<(f64, f64)> = r
-                .resolution
-                .iter()
-                .filter(|p| &p.series == s)
-                .map(|p| (p.x / 1e6, p.frame_ms))
-                .collect();
-            let c = colors[i % colors.len()];
-            chart
-                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))?
-                .label(s.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
-            chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, c.filled())))?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()?;
-        let xmax = r.triangles.iter().map(|p| p.x / 1e3).fold(1.0f64, f64::max) * 1.1;
-        let ymax = r.triangles.iter().map(|p| p.frame_ms).fold(1.0f64, f64::max) * 1.1;
-        let mut chart = ChartBuilder::on(&right)
-            .caption("frame time against triangles (1280×720)", ("sans-serif", 20))
-            .margin(15)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
-            .build_cartesian_2d(0.0..xmax, 0.0..ymax)?;
-        chart
-            .configure_mesh()
-            .x_desc("thousand triangles")
-            .y_desc("GPU ms")
-            .draw()?;
-        let frame: Vec<(f64, f64)> = r.triangles.iter().map(|p| (p.x / 1e3, p.frame_ms)).collect();
-        let geo: Vec<(f64, f64)> = r.triangles.iter().map(|p| (p.x / 1e3, p.geometry_ms)).collect();
-        chart
-            .draw_series(LineSeries::new(frame.clone(), RED.stroke_width(2)))?
-            .label("frame")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-        chart.draw_series(frame.into_iter().map(|p| Circle::new(p, 4, RED.filled())))?;
-        chart
-            .draw_series(LineSeries::new(geo.clone(), BLUE.stroke_width(2)))?
-            .label("geometry pass")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-        chart.draw_series(geo.into_iter().map(|p| Circle::new(p, 4, BLUE.filled())))?;
-        chart
-            .configure_series_labels()
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()?;
+        let by_resolution = series
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let pts = r
+                    .resolution
+                    .iter()
+                    .filter(|p| &p.series == s)
+                    .map(|p| (p.x / 1e6, p.frame_ms))
+                    .collect();
+                (s.clone(), pts, colors[i % colors.len()])
+            })
+            .collect();
+        line_chart(
+            &left,
+            "frame time against resolution",
+            ("megapixels", "GPU frame ms"),
+            by_resolution,
+        )?;
+        let of = |ms: fn(&super::measure::ScalePoint) -> f64| r.triangles.iter().map(|p| (p.x / 1e3, ms(p))).collect();
+        line_chart(
+            &right,
+            "frame time against triangles (1280×720)",
+            ("thousand triangles", "GPU ms"),
+            vec![
+                ("frame".to_string(), of(|p| p.frame_ms), RED),
+                ("geometry pass".to_string(), of(|p| p.geometry_ms), BLUE),
+            ],
+        )?;
         root.present()?;
     }
+    Ok(())
+}
+
+/// A labelled series of points in one colour.
+type Series = (String, Vec<(f64, f64)>, plotters::style::RGBColor);
+
+/// One line chart on `area`: each series a labelled line with dots, axes from 0 to 1.1× the
+/// largest value (at least 1).
+fn line_chart<DB: plotters::prelude::DrawingBackend>(
+    area: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    caption: &str,
+    (x_desc, y_desc): (&str, &str),
+    series: Vec<Series>,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::prelude::*;
+    let all = || series.iter().flat_map(|s| s.1.iter());
+    let xmax = all().map(|p| p.0).fold(1.0f64, f64::max) * 1.1;
+    let ymax = all().map(|p| p.1).fold(1.0f64, f64::max) * 1.1;
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0.0..xmax, 0.0..ymax)?;
+    chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw()?;
+    for (label, pts, c) in series {
+        chart
+            .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+        chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, c.filled())))?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE)
+        .border_style(BLACK)
+        .draw()?;
     Ok(())
 }

@@ -338,6 +338,32 @@ pub fn others_for(reads: &[&str]) -> BoxedStrategy<Vec<f32>> {
     }
 }
 
+/// A mask for [`wobbled`] over `n` pixels.
+pub fn white_mask(n: usize, float_format: bool) -> BoxedStrategy<Vec<(u8, [f32; 3])>> {
+    proptest::collection::vec((0u8..5, colour(float_format)), n).boxed()
+}
+
+/// The wobble pass's output for a pigment case: `input` where the mask says 0 or 1, paper
+/// white (2), white but for 1 − 1 ULP in green (3), or the mask's free colour otherwise, so
+/// the pigment's white test sees exact and nearly white pixels.
+pub fn wobbled(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<[f32; 3]> {
+    Image {
+        width: input.width,
+        height: input.height,
+        data: input
+            .data
+            .iter()
+            .zip(mask)
+            .map(|(&c, &(k, other))| match k {
+                0 | 1 => c,
+                2 => [1.0; 3],
+                3 => [1.0, ONE_MINUS_ULP32, 1.0],
+                _ => other,
+            })
+            .collect(),
+    }
+}
+
 /// As [`near_measure`], for the 4-neighbour measure (`post::edge_measure4`).
 pub fn near_measure4(img: &Image<[f32; 3]>, i: usize, ulps: i32) -> f32 {
     near(img, i, ulps, super::post::edge_measure4)

@@ -239,6 +239,21 @@ struct Mesh {
     axis: Option<[f32; 3]>,
 }
 
+impl Mesh {
+    /// An empty mesh in NDC (identity view and projection), with `axis` as [`Mesh::axis`].
+    fn ndc(axis: Option<[f32; 3]>) -> Mesh {
+        Mesh {
+            positions: Vec::new(),
+            normals: Vec::new(),
+            indices: Vec::new(),
+            view: DMat4::IDENTITY,
+            proj: DMat4::IDENTITY,
+            flat_normal: None,
+            axis,
+        }
+    }
+}
+
 fn normal() -> BoxedStrategy<[f32; 3]> {
     let dir = (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0);
     prop_oneof![
@@ -263,15 +278,7 @@ fn soup() -> BoxedStrategy<Mesh> {
     );
     proptest::collection::vec(tri, 1..=6)
         .prop_map(|tris| {
-            let mut m = Mesh {
-                positions: Vec::new(),
-                normals: Vec::new(),
-                indices: Vec::new(),
-                view: DMat4::IDENTITY,
-                proj: DMat4::IDENTITY,
-                flat_normal: None,
-                axis: None,
-            };
+            let mut m = Mesh::ndc(None);
             for (k, (ps, flat, ns)) in tris.into_iter().enumerate() {
                 for j in 0..3 {
                     m.indices.push(m.positions.len() as u32);
@@ -337,15 +344,7 @@ fn axis() -> BoxedStrategy<Mesh> {
             [-1.0, 1.0, 0.5],
         ];
         let tris: [[usize; 3]; 4] = [[0, 1, 2], [0, 2, 3], [0, 2, 1], [0, 3, 2]];
-        let mut m = Mesh {
-            positions: Vec::new(),
-            normals: Vec::new(),
-            indices: Vec::new(),
-            view: DMat4::IDENTITY,
-            proj: DMat4::IDENTITY,
-            flat_normal: None,
-            axis: Some(n),
-        };
+        let mut m = Mesh::ndc(Some(n));
         for t in tris {
             for j in t {
                 m.indices.push(m.positions.len() as u32);

@@ -96,6 +96,18 @@ fn position() -> BoxedStrategy<f32> {
     .boxed()
 }
 
+/// Object-space pigment parameters with the case's β's, texture scale and seed.
+fn object_params(turbulence_beta: f32, dispersion_beta: f32, texture_scale: f32, seed: u64) -> Params {
+    Params {
+        turbulence_beta,
+        dispersion_beta,
+        texture_scale,
+        seed,
+        pigment_space: PigmentSpace::Object,
+        ..Params::default()
+    }
+}
+
 /// The cases on the given formats.
 pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<ObjectCase> {
     (select(formats), gen::size())
@@ -105,7 +117,7 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<ObjectCase> {
             (
                 Just(format),
                 gen::image_of(w, h, float),
-                proptest::collection::vec((0u8..5, gen::colour(float)), n),
+                gen::white_mask(n, float),
                 proptest::collection::vec((position(), position(), position(), 0u8..6), n),
                 (gen::beta(), gen::beta(), gen::texture_scale(), any::<u64>()),
                 (
@@ -117,21 +129,7 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<ObjectCase> {
         })
         .prop_map(|(format, input, wmask, obj, (tb, db, scale, seed), (lo, hi, height))| {
             let (w, h) = (input.width, input.height);
-            let wobbled = Image {
-                width: w,
-                height: h,
-                data: input
-                    .data
-                    .iter()
-                    .zip(&wmask)
-                    .map(|(&c, &(k, other))| match k {
-                        0 | 1 => c,
-                        2 => [1.0; 3],
-                        3 => [1.0, gen::ONE_MINUS_ULP32, 1.0],
-                        _ => other,
-                    })
-                    .collect(),
-            };
+            let wobbled = gen::wobbled(&input, &wmask);
             let object = Image {
                 width: w,
                 height: h,
@@ -140,14 +138,7 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<ObjectCase> {
                     .map(|&(x, y, z, c)| [x, y, z, if c == 0 { 0.0 } else { 1.0 }])
                     .collect(),
             };
-            let params = Params {
-                turbulence_beta: tb,
-                dispersion_beta: db,
-                texture_scale: scale,
-                seed,
-                pigment_space: PigmentSpace::Object,
-                ..Params::default()
-            };
+            let params = object_params(tb, db, scale, seed);
             ObjectCase {
                 format,
                 input,
@@ -241,14 +232,7 @@ impl ObjectCase {
             lo,
             hi,
             height,
-            params: Params {
-                turbulence_beta: tb,
-                dispersion_beta: db,
-                texture_scale: scale,
-                seed,
-                pigment_space: PigmentSpace::Object,
-                ..Params::default()
-            },
+            params: object_params(tb, db, scale, seed),
         })
     }
 

@@ -357,9 +357,8 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
             (
                 Just((format, kernel, input)),
                 (gen::textures(), gen::post(), gen::others_for(reads)),
-                // The pigment pass's wobbled image: the input's pixel, pure white, white but
-                // 1 − 1 ULP in one channel, or another colour.
-                proptest::collection::vec((0u8..5, gen::colour(float)), n),
+                // The pigment pass's wobbled image ([`gen::wobbled`]).
+                gen::white_mask(n, float),
                 // A threshold at an actual edge measure of the image (± 2 ULP), sometimes.
                 (0..n, -2i32..=2, 0u8..4),
             )
@@ -386,21 +385,8 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
                         gen::near_measure(&input, i, ulps)
                     }
                 });
-                let wobbled = (pass == PostPass::Step(&inkwash_math::registry::PIGMENT)).then(|| Image {
-                    width: input.width,
-                    height: input.height,
-                    data: input
-                        .data
-                        .iter()
-                        .zip(&wmask)
-                        .map(|(&c, &(k, other))| match k {
-                            0 | 1 => c,
-                            2 => [1.0; 3],
-                            3 => [1.0, gen::ONE_MINUS_ULP32, 1.0],
-                            _ => other,
-                        })
-                        .collect(),
-                });
+                let wobbled =
+                    (pass == PostPass::Step(&inkwash_math::registry::PIGMENT)).then(|| gen::wobbled(&input, &wmask));
                 PostCase {
                     pass,
                     format,

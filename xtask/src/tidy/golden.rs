@@ -13,16 +13,14 @@ pub fn golden_pairs(root: &Path) -> Vec<String> {
             .collect()
     };
     let (pngs, tomls) = (stems("png"), stems("toml"));
-    for name in pngs.difference(&tomls) {
-        problems.push(format!(
-            "goldens/{name}.png has no goldens/{name}.toml (a golden without a case: delete it)"
-        ));
-    }
-    for name in tomls.difference(&pngs) {
-        problems.push(format!(
-            "goldens/{name}.toml has no goldens/{name}.png (run `cargo xtask golden --bless --filter {name}`)"
-        ));
-    }
+    unmatched(
+        &mut problems,
+        (&pngs, &tomls),
+        |name| format!("goldens/{name}.png has no goldens/{name}.toml (a golden without a case: delete it)"),
+        |name| {
+            format!("goldens/{name}.toml has no goldens/{name}.png (run `cargo xtask golden --bless --filter {name}`)")
+        },
+    );
     for path in sorted_files(&dir, "toml") {
         match Case::load(&path) {
             Ok(c) => {

@@ -363,23 +363,11 @@ impl FrameBuilder<'_> {
         self.rec.pass("blank_paper", |enc, ts| {
             // White everywhere (a clear), then paper lighting of it.
             passes::clear(enc, &white.view, WHITE);
-            let t = Target {
-                view: &float.view,
-                format,
-                load: wgpu::LoadOp::Load,
-                scissor: full,
-                timestamps: ts,
-            };
+            let t = Target::of(&float, wgpu::LoadOp::Load, full, ts);
             passes::post::encode(enc, pipes, &registry::PAPER, &bindings, t)
         })?;
         self.rec.pass("blank_paper", |enc, ts| {
-            let t = Target {
-                view: &rgba8.view,
-                format: wgpu::TextureFormat::Rgba8Unorm,
-                load: wgpu::LoadOp::Load,
-                scissor: full,
-                timestamps: ts,
-            };
+            let t = Target::of(&rgba8, wgpu::LoadOp::Load, full, ts);
             copy::encode_output(enc, pipes, &float.view, t)
         })?;
         self.ran("blank_paper");

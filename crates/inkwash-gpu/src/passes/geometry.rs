@@ -38,34 +38,19 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Vertex buffers: positions (`vec3<f32>`, location 0), normals (location 1) and colours
 /// (`vec4<f32>`, location 2), one buffer each, as `Triangles` holds them.
 pub(crate) const VERTEX_BUFFERS: [wgpu::VertexBufferLayout<'static>; 3] = [
-    wgpu::VertexBufferLayout {
-        array_stride: 12,
-        step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &[wgpu::VertexAttribute {
-            format: wgpu::VertexFormat::Float32x3,
-            offset: 0,
-            shader_location: 0,
-        }],
-    },
-    wgpu::VertexBufferLayout {
-        array_stride: 12,
-        step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &[wgpu::VertexAttribute {
-            format: wgpu::VertexFormat::Float32x3,
-            offset: 0,
-            shader_location: 1,
-        }],
-    },
-    wgpu::VertexBufferLayout {
-        array_stride: 16,
-        step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &[wgpu::VertexAttribute {
-            format: wgpu::VertexFormat::Float32x4,
-            offset: 0,
-            shader_location: 2,
-        }],
-    },
+    vertex_buffer(&wgpu::vertex_attr_array![0 => Float32x3]),
+    vertex_buffer(&wgpu::vertex_attr_array![1 => Float32x3]),
+    vertex_buffer(&wgpu::vertex_attr_array![2 => Float32x4]),
 ];
+
+/// A per-vertex buffer holding the one attribute `attribute`, tightly packed.
+const fn vertex_buffer(attribute: &'static [wgpu::VertexAttribute; 1]) -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: attribute[0].format.size(),
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: attribute,
+    }
+}
 
 /// The geometry pass's uniform block (WGSL `GeometryUniforms`, 240 bytes).
 #[repr(C)]

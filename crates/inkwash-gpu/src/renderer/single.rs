@@ -160,13 +160,7 @@ impl GpuRenderer {
             let from = if wobble_on { &wimg.view } else { &src.view };
             let entry = crate::graph::split_entry(enabled);
             self.rec.pass("pass", |enc, ts| {
-                let t = Target {
-                    view: &dst.view,
-                    format: fmt,
-                    load: wgpu::LoadOp::Load,
-                    scissor: full,
-                    timestamps: ts,
-                };
+                let t = Target::of(&dst, wgpu::LoadOp::Load, full, ts);
                 fused::encode(
                     enc,
                     pipes,
@@ -204,13 +198,7 @@ impl GpuRenderer {
             })?;
         } else {
             self.rec.pass("pass", |enc, ts| {
-                let t = Target {
-                    view: &dst.view,
-                    format: fmt,
-                    load: wgpu::LoadOp::Load,
-                    scissor: Some([0, 0, w, h]),
-                    timestamps: ts,
-                };
+                let t = Target::of(&dst, wgpu::LoadOp::Load, Some([0, 0, w, h]), ts);
                 let object = pigment::ObjectBinding {
                     object_space,
                     position: &obj.view,
