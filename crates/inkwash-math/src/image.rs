@@ -101,3 +101,33 @@ impl<T: Copy + Send + Sync + Default> Image<T> {
         Self { width, height, data }
     }
 }
+
+/// A test and benchmark image, `width × height`, deterministic in `seed`: by `(x + 3y) mod 11`
+/// exact black, exact (paper) white, magenta, two classes of smooth gradient, and xorshift
+/// noise otherwise (a tenth of it with an exact 1 in blue), so flat regions, edges and the
+/// blank-paper test all occur.
+///
+/// The noise is xorshift64 (13, 7, 17) from `seed · 0x9e3779b97f4a7c15 | 1`, its top 24
+/// bits as a float in \[0, 1).
+pub fn test_pattern(width: u32, height: u32, seed: u64) -> Image<[f32; 3]> {
+    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    let mut rnd = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 40) as f32 / (1u64 << 24) as f32
+    };
+    Image::from_fn(width, height, |x, y| {
+        let r = rnd();
+        match (x + 3 * y) % 11 {
+            0 => [0.0, 0.0, 0.0],
+            1 => [1.0, 1.0, 1.0],
+            2 => [1.0, 0.0, 1.0],
+            3 | 4 => {
+                let v = (x as f32 / width as f32 + y as f32 / height as f32) * 0.5;
+                [v, 0.5 * v, 1.0 - v]
+            }
+            _ => [r, rnd(), if r > 0.9 { 1.0 } else { rnd() }],
+        }
+    })
+}

@@ -30,28 +30,10 @@ pub struct ErrorRow {
     pub ambiguous_fraction: f64,
 }
 
-/// A prop-style image: exact 0s and 1s, pure white, magenta, gradients and noise.
+/// A prop-style image: exact 0s and 1s, pure white, magenta, gradients and noise
+/// ([`inkwash_math::image::test_pattern`]).
 pub fn prop_image(width: u32, height: u32, seed: u64) -> Image<[f32; 3]> {
-    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
-    let mut rnd = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 40) as f32 / (1u64 << 24) as f32
-    };
-    Image::from_fn(width, height, |x, y| {
-        let r = rnd();
-        match (x + 3 * y) % 11 {
-            0 => [0.0, 0.0, 0.0],
-            1 => [1.0, 1.0, 1.0],
-            2 => [1.0, 0.0, 1.0],
-            3 | 4 => {
-                let v = (x as f32 / width as f32 + y as f32 / height as f32) * 0.5;
-                [v, 0.5 * v, 1.0 - v]
-            }
-            _ => [r, rnd(), if r > 0.9 { 1.0 } else { rnd() }],
-        }
-    })
+    inkwash_math::image::test_pattern(width, height, seed)
 }
 
 /// A photo-like image: a sky gradient, soft hills, a sun, a few shapes with shading, and

@@ -33,22 +33,9 @@ impl Rng {
 }
 
 /// A random-ish colour image with exact 0s, exact 1s, pure white pixels and smooth areas
-/// (so edges are both present and absent).
+/// (so edges are both present and absent): [`inkwash_math::image::test_pattern`].
 pub fn test_image(width: u32, height: u32, seed: u64) -> Image<[f32; 3]> {
-    let mut rng = Rng::new(seed);
-    Image::from_fn(width, height, |x, y| {
-        let r = rng.f32();
-        match (x + 3 * y) % 11 {
-            0 => [0.0, 0.0, 0.0],
-            1 => [1.0, 1.0, 1.0],
-            2 => [1.0, 0.0, 1.0],
-            3 | 4 => {
-                let v = (x as f32 / width as f32 + y as f32 / height as f32) * 0.5;
-                [v, 0.5 * v, 1.0 - v]
-            }
-            _ => [r, rng.f32(), if r > 0.9 { 1.0 } else { rng.f32() }],
-        }
-    })
+    inkwash_math::image::test_pattern(width, height, seed)
 }
 
 /// The tolerance of one GPU pass's output against the f32 CPU mirror on identical inputs,
