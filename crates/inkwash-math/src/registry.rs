@@ -143,13 +143,30 @@ pub const GRANULATION: Pass = Pass {
     keeps_white: true,
 };
 
+/// Dry brush, the paper showing through where its grain is low (`C·(1 − k) + k`,
+/// `k = saturate((B − h)·15)`), on the colour before the wobble: `shaders/dry_brush.wgsl`,
+/// [`crate::dry_brush`]. Outside the fused kernel.
+pub const DRY_BRUSH: Pass = Pass {
+    name: "dry_brush",
+    summary:
+        "let the paper show where its grain is below B, C·(1 − k) + k with k = saturate((B − h)·15) (B = 0: identity)",
+    enable_bit: 32,
+    reads: &["dry_brush", "texture_scale", "textures"],
+    inputs: &["granulation"],
+    binds: &["paper"],
+    fused: false,
+    cpu: Some(cpu!(crate::dry_brush::step)),
+    outputs: &[("dry_brush", "dry_brush")],
+    keeps_white: true,
+};
+
 /// Paper wobble, `uv + paper·D`: `shaders/wobble.wgsl`, [`crate::wobble`].
 pub const WOBBLE: Pass = Pass {
     name: "wobble",
     summary: "resample the colour at uv + paper·D (D = 0: identity)",
     enable_bit: 1,
     reads: &["wobble", "wobble_centred", "texture_scale", "textures"],
-    inputs: &["granulation"],
+    inputs: &["dry_brush"],
     binds: &["paper"],
     fused: true,
     cpu: Some(cpu!(crate::wobble::step)),
@@ -208,7 +225,7 @@ pub const PAPER: Pass = Pass {
 };
 
 /// Every pass, in pipeline order: the geometry pass, then the post passes.
-pub const PASSES: &[Pass] = &[GEOMETRY, GRANULATION, WOBBLE, EDGE, PIGMENT, PAPER];
+pub const PASSES: &[Pass] = &[GEOMETRY, GRANULATION, DRY_BRUSH, WOBBLE, EDGE, PIGMENT, PAPER];
 
 /// The names of [`PASSES`], in order.
 pub const PASS_NAMES: [&str; PASSES.len()] = {

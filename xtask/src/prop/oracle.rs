@@ -436,8 +436,9 @@ pub fn granulation_density(h: V, i: V, g: f32) -> V {
     }
     // The grain is an Rgba8Unorm texel: lavapipe converts it as byte·(1/255), which is not
     // correctly rounded (±1 ULP of byte/255). Harmless where the grain is used as it is,
-    // but 1 − h cancels (h = 254/255 leaves 1/255), so that ULP is kept here.
-    let h = h.widen_rel(1.0, 0.0);
+    // but 1 − h cancels (h = 254/255 leaves 1/255), so that ULP (up to 2u relative) is
+    // kept here.
+    let h = h.widen_rel(2.0, 0.0);
     let depth = V::of([1.0 - h.lo, 1.0 - h.hi]).widen_rel(1.0, 0.0);
     let corners = [depth.lo, depth.hi]
         .into_iter()
@@ -453,6 +454,49 @@ pub fn granulation_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>
         let t = texture_position(x, y, p.texture_scale);
         let d = granulation_density(grey_sample(tex.paper, t), intensity(c), p.granulation);
         darken3(c, d)
+    })
+}
+
+/// `dry_brush_share(h, b) = clamp01((b − h)·15)` for every paper grain `h` in the set: the
+/// difference one rounding, the product by 15 one (or one fused rounding for both), then the
+/// clamp, which is monotone.
+pub fn dry_brush_share(h: V, b: f32) -> V {
+    let b = f64::from(b);
+    // As for the granulation, the Rgba8Unorm grain keeps lavapipe's ±1 ULP conversion (one
+    // ULP is up to 2u relative): the difference b − h cancels near the threshold and 15
+    // amplifies it.
+    let h = h.widen_rel(2.0, 0.0);
+    let sharp = f64::from(inkwash_math::dry_brush::DRY_BRUSH_SHARPNESS);
+    let diff = V::of([b - h.hi, b - h.lo]).widen_rel(1.0, 0.0);
+    clamp01(V::of([diff.lo * sharp, diff.hi * sharp]).widen_rel(1.0, 0.0))
+}
+
+/// Dry brush of one pixel of colour `c`: `c·(1 − k) + k` per channel for every share `k`,
+/// `1 − k` one rounding, the product and the sum one each (or one fused). The expression is
+/// monotone in `c` (for `k ≤ 1`) and in `k` (for `c ≤ 1`), so its corners bound it; a
+/// non-finite `c` gives NaN as in f32 (`±∞·(1 − k) + k` is ±∞ or NaN: the corners carry it).
+pub fn dry_brush_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> C3 {
+    let t = texture_position(x, y, p.texture_scale);
+    let k = dry_brush_share(grey_sample(tex.paper, t), p.dry_brush);
+    // 1 − k for k in [0, 1] rounds into [0, 1]: clamping the widened bounds keeps the exact
+    // 0 (k = 1), where ±∞·0 is NaN.
+    let keep = V::of([1.0 - k.hi, 1.0 - k.lo]).widen_rel(1.0, 0.0);
+    let keep = V::of([keep.lo.max(0.0), keep.hi.min(1.0)]);
+    c.map(|ch| {
+        if ch.is_empty_range() {
+            return ch; // NaN only: NaN·(1 − k) + k is NaN
+        }
+        let mut out = V::of(
+            [ch.lo, ch.hi]
+                .into_iter()
+                .flat_map(|a| [keep.lo, keep.hi].map(move |q| a * q))
+                .flat_map(|prod| [prod + k.lo, prod + k.hi]),
+        )
+        .widen_rel(3.0, 1.0);
+        if ch.nan {
+            out = out.join(V::NAN);
+        }
+        out
     })
 }
 
@@ -560,6 +604,8 @@ pub enum Pass<'a> {
     Paper,
     /// `granulation.wgsl` on `input`.
     Granulation,
+    /// `dry_brush.wgsl` on `input`.
+    DryBrush,
     /// The fused chain with its identity skips.
     Fused,
     /// A pass without an interval oracle of its own (a new pass, until it has one): the hull
@@ -587,6 +633,7 @@ impl<'a> Pass<'a> {
             "pigment" => Pass::Pigment(wobbled),
             "paper" => Pass::Paper,
             "granulation" => Pass::Granulation,
+            "dry_brush" => Pass::DryBrush,
             _ => Pass::Mirror(m32, m64),
         }
     }
@@ -623,6 +670,7 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
         }),
         Pass::Paper => per_texel(w, h, |x, y| vec![paper_px(&exact.get(x, y), tex, x, y, p)]),
         Pass::Granulation => per_texel(w, h, |x, y| granulation_px(&exact.get(x, y), tex, x, y, p)),
+        Pass::DryBrush => per_texel(w, h, |x, y| vec![dry_brush_px(&exact.get(x, y), tex, x, y, p)]),
         Pass::Mirror(m32, m64) => per_texel(w, h, |x, y| {
             let (a, b) = (m32.get(x, y), m64.get(x, y));
             vec![[0, 1, 2].map(|k| V::of([f64::from(a[k]), b[k]]).widen_rel(MIRROR_ROUNDOFF, 1.0))]
