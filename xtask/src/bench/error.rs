@@ -168,11 +168,12 @@ pub(super) struct Reference {
     wobbled64: Image<[f64; 3]>,
 }
 
-/// The f64 references of every error input.
-pub(super) fn references(quick: bool) -> Vec<Reference> {
+/// The f64 references of every error input, its parameters changed by `tweak`.
+pub(super) fn references(quick: bool, tweak: impl Fn(&mut Params)) -> Vec<Reference> {
     error_inputs(quick)
         .into_iter()
-        .map(|(name, input, params)| {
+        .map(|(name, input, mut params)| {
+            tweak(&mut params);
             let textures = ProceduralTextures::generate(input.width, input.height, params.seed);
             let input64 = input.map(|c| c.map(f64::from));
             let post = post_process::<f64>(&input64, &Textures::from_procedural(&textures), &params);

@@ -4,7 +4,8 @@
 //!
 //! Writes `target/bench/`:
 //! - `report.md`, `report.json`: the adapter, the time-vs-error table (Pareto front marked),
-//!   the targets with their measured figures, the scaling tables, the peer ratio;
+//!   the effects off by default, each switched on (its cost and error), the targets with
+//!   their measured figures, the scaling tables, the peer ratio;
 //! - `time_vs_error.png`: ratio to the copy floor against max error, one point per variant;
 //! - `scaling.png`: frame time against resolution, and against triangle count;
 //! - `baselines/NAME.json` with `--save-baseline NAME`.
@@ -29,6 +30,7 @@
 //! |---|---|
 //! | [`config`] | the options and the configuration matrix (every pipeline variant of the table) |
 //! | [`measure`] | timing: the scene, frames round-robin, the scaling series |
+//! | [`effects`] | the effects off by default, each switched on: its pass's cost and the error |
 //! | [`error`] | error against the f64 reference, threshold-ambiguous texels, the synthetic images |
 //! | [`targets`] | the performance targets as a table ([`TARGETS`]), evaluated from the run's [`Figures`] |
 //! | [`peers`] | the peer, OpenCV's `cv2.stylization` |
@@ -36,6 +38,7 @@
 //! | [`plots`] | `time_vs_error.png` and `scaling.png` |
 
 pub mod config;
+pub mod effects;
 pub mod error;
 pub mod measure;
 pub mod peers;
@@ -81,6 +84,7 @@ pub fn run(opts: &Options) -> Result<Report> {
     let (ordered, rows, inputs) = table(&ctx, &configs, &teapot, &wc, frames, opts.quick)?;
     let figures = Figures::measure(&ctx, rows, &ordered, inputs, &teapot, &wc, frames)?;
     let targets: Vec<Target> = TARGETS.iter().map(|t| t.evaluate(&figures)).collect();
+    let effects = effects::effects(&ctx, &figures.default_cfg, &teapot, &wc, frames, opts.quick)?;
 
     // Scaling.
     eprintln!("bench: scaling");
@@ -106,6 +110,7 @@ pub fn run(opts: &Options) -> Result<Report> {
         quick: opts.quick,
         frames,
         rows: figures.rows,
+        effects,
         targets,
         resolution,
         triangles,
@@ -178,7 +183,7 @@ fn table(
         )
         .collect();
     eprintln!("bench: errors against the f64 reference");
-    let refs = references(quick);
+    let refs = references(quick, |_| {});
     let mut rows = Vec::new();
     for (cfg, timing) in ordered.iter().zip(timings) {
         let error = error_of(ctx, cfg, &refs)?;

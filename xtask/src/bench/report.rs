@@ -41,6 +41,9 @@ pub struct Report {
     pub frames: u32,
     /// The table.
     pub rows: Vec<Row>,
+    /// The effects off by default, each switched on (none in reports from before them).
+    #[serde(default)]
+    pub effects: Vec<super::effects::EffectRow>,
     /// The targets.
     pub targets: Vec<Target>,
     /// Scaling with resolution.
@@ -153,7 +156,23 @@ pub fn write_report(r: &Report, out: &Path) -> Result<()> {
                 .join(", ")
         );
     }
-    md += "\n![time vs error](time_vs_error.png)\n\n## Targets\n\n| # | target | measured | met |\n|---|---|---|:-:|\n";
+    md += "\n![time vs error](time_vs_error.png)\n\n## Effects off by default\n\n";
+    md += "Each post pass that is the identity at the watercolour defaults, switched on at the middle of its parameters' ranges, on the default path: teapot, 1920×1080; error as in the table, on the same inputs with the effect on.\n\n";
+    md += "| pass | setting | pass ms | pass ×floor | post ×floor | floor ms | max err, unambiguous | mean err |\n|---|---|---:|---:|---:|---:|---:|---:|\n";
+    for e in &r.effects {
+        md += &format!(
+            "| {} | {} | {:.1} | {:.2} | {:.2} | {:.1} | {} | {:.3} |\n",
+            e.pass,
+            e.setting,
+            e.pass_ms,
+            e.pass_ratio(),
+            e.timing.post_ratio(),
+            e.timing.floor_ms,
+            fmt_lsb(e.error.max_unambiguous_lsb),
+            e.error.mean_lsb
+        );
+    }
+    md += "\n## Targets\n\n| # | target | measured | met |\n|---|---|---|:-:|\n";
     for t in &r.targets {
         md += &format!(
             "| {} | {} | {} | {} |\n",

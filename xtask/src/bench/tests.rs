@@ -38,6 +38,7 @@ fn pareto_front_and_regressions() {
         quick: true,
         frames: 1,
         rows,
+        effects: vec![],
         targets: vec![],
         resolution: vec![],
         triangles: vec![],
@@ -73,6 +74,13 @@ fn report_shows_misses_and_skipped_peer() {
         quick: true,
         frames: 1,
         rows,
+        effects: vec![effects::EffectRow {
+            pass: "dry_brush".into(),
+            setting: "dry_brush = 0.5".into(),
+            timing: row("e", 3.0, 0.0).timing,
+            pass_ms: 1.5,
+            error: ErrorRow::default(),
+        }],
         targets: vec![
             Target::bounded("1", "≤ 3× floor", "4.50×".into(), 4.5, 3.0),
             Target::bounded("3b", "≤ 35%", "25%".into(), 0.25, 0.35),
@@ -92,9 +100,31 @@ fn report_shows_misses_and_skipped_peer() {
     assert!(md.contains("**misses by 1.50×**"), "{md}");
     assert!(md.contains("| **no** (1.50×) |"), "{md}");
     assert!(md.contains("peer skipped: OpenCV is missing"), "{md}");
+    assert!(
+        md.contains("| dry_brush | dry_brush = 0.5 | 1.5 | 1.50 | 3.00 | 1.0 |"),
+        "{md}"
+    );
     for png in ["time_vs_error.png", "scaling.png"] {
         assert!(std::fs::metadata(dir.path().join(png)).unwrap().len() > 1000, "{png}");
     }
     let back: Report = serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap()).unwrap();
     assert_eq!(back.targets[0].misses_by, Some(1.5));
+}
+
+/// Every effect that is off at the defaults is switched on by the middle of its ranges (the
+/// bench fails at run time otherwise), and none is forgotten: each reads a ranged parameter.
+#[test]
+fn every_effect_off_by_default_is_switched_on() {
+    let wc = Params::for_style(Style::Watercolour);
+    let off = effects::off_by_default(&wc);
+    assert!(off.iter().any(|p| p.name == "granulation") && off.iter().any(|p| p.name == "dry_brush"));
+    for pass in off {
+        let (on, setting) = effects::switched_on(pass, &wc);
+        assert!(!setting.is_empty(), "{}", pass.name);
+        assert!(
+            !pass.is_identity(&inkwash_math::post::PostParams::<f32>::new(&on)),
+            "{}: {setting}",
+            pass.name
+        );
+    }
 }
