@@ -56,6 +56,9 @@ pub struct Handle {
 pub(crate) enum Slot {
     Geometry,
     Input,
+    /// A second given image ([`GpuRenderer::run_pass`](crate::GpuRenderer::run_pass)'s
+    /// `wobbled`), `Rgba32Float` like `Input`.
+    Given,
     /// The output of the post pass of this index in [`inkwash_math::registry::PASSES`].
     Post(usize),
     Fused,
@@ -209,11 +212,11 @@ impl FrameGraph {
         self.format
     }
 
-    /// The image of slot `slot`, created on first use (`Input` is `Rgba32Float`, the others
+    /// The image of slot `slot`, created on first use (`Input` and `Given` are `Rgba32Float`, the others
     /// the intermediate format).
     pub fn slot_image(&mut self, device: &wgpu::Device, slot: Slot) -> GpuImage {
         let (w, h) = self.size;
-        let (format, usage) = if slot == Slot::Input {
+        let (format, usage) = if matches!(slot, Slot::Input | Slot::Given) {
             (wgpu::TextureFormat::Rgba32Float, crate::resources::INPUT_USAGE)
         } else if self.storage {
             (self.format, crate::resources::STORAGE_TARGET_USAGE)

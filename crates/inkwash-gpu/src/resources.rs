@@ -102,21 +102,6 @@ impl GpuImage {
         encoder.copy_texture_to_texture(src.texture.as_image_copy(), self.texture.as_image_copy(), self.size());
     }
 
-    /// Uploads an RGB float image as `Rgba32Float` (alpha 1), bit-exact: the pass inputs of
-    /// `stylize` and of the per-pass checks see exactly the CPU's values.
-    pub fn upload_rgb32(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, img: &Image<[f32; 3]>) -> Self {
-        let g = Self::new(
-            device,
-            label,
-            img.width,
-            img.height,
-            wgpu::TextureFormat::Rgba32Float,
-            INPUT_USAGE,
-        );
-        g.write_rgb32(queue, img);
-        g
-    }
-
     /// Writes an RGB float image into this `Rgba32Float` image of the same size.
     pub fn write_rgb32(&self, queue: &wgpu::Queue, img: &Image<[f32; 3]>) {
         let texels: Vec<[f32; 4]> = img.data.iter().map(|c| [c[0], c[1], c[2], 1.0]).collect();

@@ -498,6 +498,15 @@ impl FrameBuilder<'_> {
         self.graph.commit(Slot::Input, key)
     }
 
+    /// A second given image for a step restricted to itself (the pigment pass's wobbled
+    /// image in [`crate::GpuRenderer::run_pass`]): `img` written bit-exactly into the
+    /// `Rgba32Float` slot `Given`. Never cached.
+    pub fn given(&mut self, queue: &wgpu::Queue, img: &inkwash_math::image::Image<[f32; 3]>) -> Handle {
+        let dst = self.graph.slot_image(self.device, Slot::Given);
+        dst.write_rgb32(queue, img);
+        self.graph.commit(Slot::Given, key_of(&[0x9e1u64]))
+    }
+
     /// Runs `passes` (post passes of the registry, in order), each on the outputs of its
     /// declared inputs, looked up last-first in `outputs` (which holds the geometry's or the
     /// input's handle under the geometry pass's name, and after the fused kernel its handle

@@ -1,6 +1,10 @@
 //! One pass alone on given inputs, for the differential tests: [`GpuRenderer::run_pass`]
-//! and [`GpuRenderer::run_pigment_object`].
+//! and [`GpuRenderer::run_pigment_object`]. Each is the frame graph restricted to that one
+//! step: the inputs are written into the graph's input slots and the step is the graph's own
+//! ([`FrameBuilder::post_step`] or [`FrameBuilder::fused`]), so the property tests exercise
+//! the code that `render` runs.
 
+use super::frame::FrameSettings;
 use super::*;
 
 impl GpuRenderer {
@@ -87,152 +91,57 @@ impl GpuRenderer {
             .textures
             .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
         let post = PostParams::<f32>::new(params);
-        let enabled = passes::enabled_bits(&post);
-        self.write_post_uniforms(&post, enabled);
+        self.write_post_uniforms(&post, passes::enabled_bits(&post));
         self.pipes.set_texture_scale(post.texture_scale);
-        let fused_compute = pass == PostPass::Fused && self.fused_compute;
-        if fused_compute {
-            queue.write_buffer(
-                &self.region_ubo,
-                0,
-                bytemuck::bytes_of(&passes::RegionUniforms {
-                    origin: [0, 0],
-                    end: [w, h],
-                }),
-            );
+        // Nothing of an earlier frame is reused: every input is written afresh.
+        self.graph.ensure_size(w, h);
+        self.graph.invalidate();
+        if let Some((o, f)) = object {
+            self.graph
+                .object_image(&dev)
+                .write(&queue, bytemuck::cast_slice(&o.data), 16);
+            let block = pigment::ObjectUniforms::new(f);
+            queue.write_buffer(&self.object_ubo, 0, bytemuck::bytes_of(&block));
         }
-        let src = GpuImage::upload_rgb32(&dev, &queue, "pass input", input);
-        let wob = wobbled.map(|wb| GpuImage::upload_rgb32(&dev, &queue, "pass wobbled", wb));
-        let obj = match object {
-            Some((o, f)) => {
-                let img = GpuImage::new(
-                    &dev,
-                    "pass object",
-                    w,
-                    h,
-                    wgpu::TextureFormat::Rgba32Float,
-                    crate::resources::INPUT_USAGE,
-                );
-                img.write(&queue, bytemuck::cast_slice(&o.data), 16);
-                let block = pigment::ObjectUniforms::new(f);
-                queue.write_buffer(&self.object_ubo, 0, bytemuck::bytes_of(&block));
-                img
-            }
-            None => GpuImage::new(
-                &dev,
-                "pass object placeholder",
-                1,
-                1,
-                wgpu::TextureFormat::Rgba32Float,
-                crate::resources::INPUT_USAGE,
-            ),
-        };
-        let object_space = object.is_some();
-        let object_ubo = &self.object_ubo;
-        let fmt = self.opts.intermediate_format.wgpu();
-        let usage = if fused_compute {
-            crate::resources::STORAGE_TARGET_USAGE
-        } else {
-            crate::resources::TARGET_USAGE
-        };
-        let dst = GpuImage::new(&dev, pass.name(), w, h, fmt, usage);
+        let full = [0, 0, w, h];
         let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
         self.rec.begin();
-        let pipes = &mut self.pipes;
-        let ubo = &self.post_ubo;
-        let wv = wob.as_ref().map_or(&src.view, |i| &i.view);
-        let split = (pass == PostPass::Fused && !fused_compute)
-            .then_some(self.fused_split)
-            .flatten()
-            .map(|f| (f, enabled & passes::ENABLE_WOBBLE != 0));
-        if let Some((split_format, wobble_on)) = split {
-            // The split fused kernel, as the graph runs it.
-            let full = Some([0, 0, w, h]);
-            let wimg = GpuImage::target(&dev, "pass fused wobble", w, h, split_format.wgpu());
-            let iimg = GpuImage::target(&dev, "pass fused intensity", w, h, wgpu::TextureFormat::Rgba8Unorm);
-            if wobble_on {
-                let paper_tex = &tex.paper.view;
-                self.rec.pass("pass", |enc, ts| {
-                    let c = (&wimg.view, wimg.format);
-                    fused::encode_split_wobble(enc, pipes, ubo, &src.view, paper_tex, c, &iimg.view, true, full, ts)
-                })?;
-            }
-            let from = if wobble_on { &wimg.view } else { &src.view };
-            let entry = crate::graph::split_entry(enabled);
-            self.rec.pass("pass", |enc, ts| {
-                let t = Target::of(&dst, wgpu::LoadOp::Load, full, ts);
-                fused::encode(
-                    enc,
-                    pipes,
-                    entry,
-                    ubo,
-                    from,
-                    &tex.paper.view,
-                    &tex.turbulence.view,
-                    &tex.normals.view,
-                    wobble_on.then_some(&iimg.view),
-                    false,
-                    t,
-                )
-            })?;
-        } else if fused_compute {
-            let region_ubo = &self.region_ubo;
-            self.rec.compute("pass", |enc, ts| {
-                let t = passes::ComputeTarget {
-                    view: &dst.view,
-                    format: fmt,
-                    rect: [0, 0, w, h],
-                    region_ubo,
-                    timestamps: ts,
-                };
-                fused::encode_compute(
-                    enc,
-                    pipes,
-                    ubo,
-                    &src.view,
-                    &tex.paper.view,
-                    &tex.turbulence.view,
-                    &tex.normals.view,
-                    t,
-                )
-            })?;
-        } else {
-            self.rec.pass("pass", |enc, ts| {
-                let t = Target::of(&dst, wgpu::LoadOp::Load, Some([0, 0, w, h]), ts);
-                let object = pigment::ObjectBinding {
-                    object_space,
-                    position: &obj.view,
-                    frame: object_ubo,
-                };
-                match pass.registered() {
-                    Some(step) => {
-                        let b = passes::post::StepBindings {
-                            inputs: &[&src.view, wv][..step.inputs.len()],
-                            params: ubo,
-                            paper: &tex.paper.view,
-                            turbulence: &tex.turbulence.view,
-                            normals: &tex.normals.view,
-                            object,
-                        };
-                        passes::post::encode(enc, pipes, step, &b, t)
+        let settings = FrameSettings {
+            object: object.map(|_| 0),
+            region: Some(full),
+            full: true,
+            // A step runs even at its identity; the fused kernel makes post_process's skips.
+            skip_identity: pass == PostPass::Fused,
+            reuse: false,
+            whole_intermediates: true,
+        };
+        let mut fb = self.builder(&tex, post, params, settings);
+        let built = {
+            let first = fb.input(&queue, input, 0);
+            match pass {
+                PostPass::Step(step) => {
+                    let mut inputs = vec![first];
+                    if step.inputs.len() > 1 {
+                        inputs.push(fb.given(&queue, wobbled.unwrap_or(input)));
                     }
-                    None => fused::encode(
-                        enc,
-                        pipes,
-                        "fs_main",
-                        ubo,
-                        &src.view,
-                        &tex.paper.view,
-                        &tex.turbulence.view,
-                        &tex.normals.view,
-                        None,
-                        false,
-                        t,
-                    ),
+                    let index = inkwash_math::registry::PASSES
+                        .iter()
+                        .position(|p| p.name == step.name)
+                        .expect("a registered pass");
+                    fb.post_step(index, step, &inputs)
                 }
-            })?;
-        }
-        let p = readback::copy_to_buffer(&dev, self.rec.encoder(), &dst);
+                PostPass::Fused => fb.fused(first),
+            }
+        };
+        drop(fb);
+        let out = match built {
+            Ok(h) => self.graph.image(h),
+            Err(e) => {
+                self.rec.submit();
+                return Err(e);
+            }
+        };
+        let p = readback::copy_to_buffer(&dev, self.rec.encoder(), &out);
         self.rec.finish()?;
         let bytes = readback::map_all(&dev, &[&p])?;
         if let Some(e) = pollster::block_on(scope.pop()) {

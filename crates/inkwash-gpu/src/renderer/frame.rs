@@ -1,0 +1,249 @@
+//! Recording a frame: [`GpuRenderer::frame`], the shared body of `render` and `stylize`
+//! (the graph's steps, the readbacks, the timings), and [`GpuRenderer::builder`], the
+//! [`FrameBuilder`] every frame and every restricted step ([`super::single`]) records with.
+
+use super::*;
+
+/// How a frame is recorded ([`GpuRenderer::builder`]).
+pub(super) struct FrameSettings {
+    /// The pigment runs in object space, with this fingerprint of its frame uniform.
+    pub(super) object: Option<u64>,
+    /// Where the post passes draw; `None`: nothing is painted.
+    pub(super) region: Option<passes::Rect>,
+    /// The region is the whole image.
+    pub(super) full: bool,
+    /// Identity passes are skipped.
+    pub(super) skip_identity: bool,
+    /// Cached outputs are reused.
+    pub(super) reuse: bool,
+    /// Every intermediate is valid over the whole image (for reading them back).
+    pub(super) whole_intermediates: bool,
+}
+
+impl GpuRenderer {
+    /// The shared body of `render` and `stylize`: `first` produces the colour image the post
+    /// chain starts from. `object`: the pigment runs in object space (the geometry writes the
+    /// object positions), with this fingerprint of the frame uniform.
+    ///
+    /// In object space [`Variant::Fused`] falls back to the multipass chain for the frame
+    /// (the fused shaders have no object-space pigment); the output is the multipass one.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn frame(
+        &mut self,
+        w: u32,
+        h: u32,
+        params: &Params,
+        textures: &ProceduralTextures,
+        bounds: Option<passes::Rect>,
+        object: Option<u64>,
+        first: impl FnOnce(&mut FrameBuilder<'_>) -> Result<Handle, GpuError>,
+    ) -> Result<GpuFrame, GpuError> {
+        let wall = Instant::now();
+        let max = self.ctx.max_texture_dimension();
+        let tex = self.textures.get(&self.ctx.device, &self.ctx.queue, textures, max)?;
+        self.graph.ensure_size(w, h);
+        let post = PostParams::<f32>::new(params);
+        let enabled = if self.opts.skip_identity {
+            passes::enabled_bits(&post)
+        } else {
+            inkwash_math::registry::all_enabled_bits()
+        };
+        self.write_post_uniforms(&post, enabled);
+        let full_rect = [0, 0, w, h];
+        let region = if self.opts.painted_region && self.custom.is_empty() {
+            painted_region(bounds, post.wobble, w, h)
+        } else {
+            Some(full_rect)
+        };
+        let full = region == Some(full_rect);
+        self.pipes.set_texture_scale(post.texture_scale);
+
+        let variant = if object.is_some() {
+            Variant::Multipass
+        } else {
+            self.opts.variant
+        };
+        let direct = self.direct_output() && variant == Variant::Fused && self.custom.is_empty();
+        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        self.rec.begin();
+        let collect = self.opts.collect_passes;
+        let custom = std::mem::take(&mut self.custom);
+        let settings = FrameSettings {
+            object,
+            region,
+            full,
+            skip_identity: self.opts.skip_identity,
+            reuse: self.opts.reuse_outputs,
+            whole_intermediates: collect,
+        };
+        let mut fb = self.builder(&tex, post, params, settings);
+        let built = (|| {
+            let start = first(&mut fb)?;
+            let mut named: Vec<(&'static str, Handle)> =
+                vec![(if fb.is_input(start) { "input" } else { "geometry" }, start)];
+            let (mut last, paper_ran) = match variant {
+                Variant::Multipass => {
+                    let p = fb.multipass(start)?;
+                    named.extend(p.outputs.iter().copied());
+                    (p.last(), p.paper_ran)
+                }
+                Variant::Fused => {
+                    // The passes outside the kernel run as their own steps around it.
+                    let (before, after) = inkwash_math::registry::around_fused();
+                    let mut outs = vec![(inkwash_math::registry::GEOMETRY.name, start)];
+                    let mut lit = fb.steps(&mut outs, &before)?;
+                    named.extend(outs[1..].iter().copied());
+                    let s = outs.last().expect("the start").1;
+                    if direct && fb.all_skipped(&after) {
+                        if let Some(out) = fb.fused_to_output(s)? {
+                            return Ok::<_, GpuError>((named, out));
+                        }
+                        (s, lit)
+                    } else {
+                        let f = fb.fused(s)?;
+                        named.push(("fused", f));
+                        lit |= f != s && (enabled & passes::ENABLE_PAPER) != 0;
+                        outs.extend(inkwash_math::registry::fused_passes().map(|p| (p.name, f)));
+                        let n = outs.len();
+                        lit |= fb.steps(&mut outs, &after)?;
+                        named.extend(outs[n..].iter().copied());
+                        (outs.last().expect("the fused output").1, lit)
+                    }
+                }
+            };
+            for (i, pass) in custom.iter().enumerate() {
+                last = fb.custom(last, pass, i)?;
+                named.push(("custom", last));
+            }
+            let out = fb.output(last, paper_ran)?;
+            Ok::<_, GpuError>((named, out))
+        })();
+        let report = std::mem::take(&mut fb.report);
+        drop(fb);
+        self.custom = custom;
+        let (named, out) = match built {
+            Ok(v) => v,
+            Err(e) => {
+                self.rec.submit();
+                return Err(e);
+            }
+        };
+
+        // Readbacks, recorded into the same submission.
+        let mut pending: Vec<(String, Pending)> = Vec::new();
+        let device = self.ctx.device.clone();
+        let enc = self.rec.encoder();
+        let out_pending = readback::copy_to_buffer(&device, enc, &out);
+        if collect {
+            let is_geometry = named[0].0 == "geometry";
+            let mut images: Vec<(String, GpuImage)> = vec![(named[0].0.to_string(), self.graph.image(named[0].1))];
+            if is_geometry {
+                if let (Some((n, p)), Some(d)) = (self.graph.gbuffer.clone(), self.graph.depth.clone()) {
+                    images.push(("geometry.normal".into(), n));
+                    images.push(("geometry.position".into(), p));
+                    images.push(("geometry.depth".into(), d));
+                }
+                if let (true, Some(o)) = (object.is_some(), self.graph.object.clone()) {
+                    images.push(("geometry.object".into(), o));
+                }
+            }
+            for (name, hnd) in &named[1..] {
+                images.push((name.to_string(), self.graph.image(*hnd)));
+            }
+            let enc = self.rec.encoder();
+            for (name, img) in images {
+                pending.push((name, readback::copy_to_buffer(&device, enc, &img)));
+            }
+        }
+        // A failure from here on (a map that fails) is usually the symptom of an error the
+        // scopes caught (a texture that could not be allocated): report that cause.
+        let measured = match self.rec.finish() {
+            Ok(m) => m,
+            Err(e) => return Err(frame_error(&self.ctx, oom, scope, e)),
+        };
+        let mut all: Vec<&Pending> = vec![&out_pending];
+        all.extend(pending.iter().map(|(_, p)| p));
+        let bytes = match readback::map_all(&device, &all) {
+            Ok(b) => b,
+            Err(e) => return Err(frame_error(&self.ctx, oom, scope, e)),
+        };
+        let mut bytes = bytes.into_iter();
+        let output = readback::rgba8_image(w, h, bytes.next().expect("output readback"));
+        let passes_out: Vec<(String, PassBuffer)> = pending
+            .iter()
+            .zip(bytes)
+            .map(|((n, p), b)| (n.clone(), p.decode(&b)))
+            .collect();
+
+        let copy_floor = if self.opts.measure_copy_floor {
+            Some(self.copy_floor(named[0].1)?)
+        } else {
+            None
+        };
+        if let Some(e) = pollster::block_on(oom.pop()) {
+            return Err(GpuError::Device(e.to_string()));
+        }
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Device(e.to_string()));
+        }
+        let frame_ms = if self.ctx.has_timestamps() {
+            measured.frame_ms
+        } else {
+            wall.elapsed().as_secs_f64() * 1e3
+        };
+        self.timings.add_frame(
+            (w, h),
+            &measured.durations,
+            &report.skipped,
+            &report.reused,
+            frame_ms,
+            copy_floor,
+        );
+        self.timings.set_region(report.region);
+        Ok(GpuFrame {
+            output,
+            passes: passes_out,
+            skipped: report.skipped.clone(),
+            report,
+        })
+    }
+
+    /// A frame being recorded over this renderer's graph, pipelines and recorder, with
+    /// `post` (the sanitised `params`) and `settings`.
+    pub(super) fn builder<'a>(
+        &'a mut self,
+        tex: &'a crate::resources::GpuTextures,
+        post: PostParams<f32>,
+        params: &Params,
+        settings: FrameSettings,
+    ) -> FrameBuilder<'a> {
+        FrameBuilder {
+            device: &self.ctx.device,
+            graph: &mut self.graph,
+            pipes: &mut self.pipes,
+            rec: &mut self.rec,
+            tex,
+            post_ubo: &self.post_ubo,
+            geo_ubo: &self.geo_ubo,
+            object_ubo: &self.object_ubo,
+            object_space: settings.object.is_some(),
+            object_key: settings.object.unwrap_or(0),
+            region_ubo: &self.region_ubo,
+            queue: &self.ctx.queue,
+            fused_compute: self.fused_compute,
+            fused_split: self.fused_split.map(IntermediateFormat::wgpu),
+            post,
+            params: *params,
+            region: settings.region,
+            full: settings.full,
+            skip_identity: settings.skip_identity,
+            reuse: settings.reuse,
+            whole_intermediates: settings.whole_intermediates,
+            report: FrameReport {
+                region: settings.region,
+                ..Default::default()
+            },
+        }
+    }
+}
