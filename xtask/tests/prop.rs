@@ -182,25 +182,35 @@ fn replay_tokens_round_trip() {
     }
 }
 
-/// Known failures are data: each `tests/known-failures/*.token` is a case the suite fails on
-/// with correct shaders (an oracle bound too tight, or wrong), found by deeper runs than CI's.
-/// They are replayed here and must still fail; when a fix makes one pass, this test says so,
-/// and the token is deleted in the same commit as the fix.
+/// Former failures are data: each `tests/regressions/*.token` is a case that deeper runs
+/// than CI's found the oracle wrong on (with correct shaders), replayed here and required to
+/// pass now that the oracle is fixed, so the fix cannot quietly come undone.
 ///
-/// - `wobble-oracle-rejects-mirror`: the oracle's set excludes the f32 mirror itself (GPU
-///   equals the mirror); texture_scale 0.0195, D −1.46, a 1×2 paper.
-/// - `fused-split-242-ulp`: the GPU is 242 ULP (1.4e-8 absolute) below the oracle's lower
-///   bound for the paper-lit red channel at paper strength −1.48.
+/// - `wobble-oracle-rejected-mirror`: the oracle's set excluded the f32 mirror itself (GPU
+///   equal to the mirror); texture_scale 0.0195, D −1.46, a 1×2 paper.
+/// - `wobble-nan-tap-cell-boundary`: a sample position spanning a cell boundary whose upper
+///   cell has a NaN tap; the oracle evaluated the boundary only in the upper cell and lost
+///   the lower cell's limit (`axis_points` now takes both).
+/// - `wobble-centred-grain-ulp`: the centred wobble's `g − ½` cancels the ±1 ULP of
+///   lavapipe's unorm8 conversion of the grain, 12 ULP at the output (`UNORM8_TAP`).
+/// - `fused-split-242-ulp`: the GPU was 242 ULP (1.4e-8 absolute) below the oracle's lower
+///   bound for the paper-lit red channel at paper strength −1.48 (the normal map's `2n − 1`
+///   cancels the same conversion ULP).
 #[test]
-fn known_failures_still_fail() {
-    let dir = xtask::paths::root().join("xtask/tests/known-failures");
+fn former_failures_pass() {
+    let dir = xtask::paths::root().join("xtask/tests/regressions");
     let mut tokens: Vec<_> = std::fs::read_dir(&dir)
-        .expect("xtask/tests/known-failures")
+        .expect("xtask/tests/regressions")
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "token"))
         .collect();
     tokens.sort();
-    assert!(!tokens.is_empty(), "no tokens in {}", dir.display());
+    assert_eq!(
+        tokens.len(),
+        4,
+        "the tokens listed in this test's doc, in {}",
+        dir.display()
+    );
     for path in tokens {
         let arg = format!("@{}", path.display());
         let r = match prop::replay(&arg, None, xtask::gpu::required()) {
@@ -212,11 +222,9 @@ fn known_failures_still_fail() {
             Err(e) => panic!("{}: {e:#}", path.display()),
         };
         match &r.status {
-            Status::Fail(report) => eprintln!("{}: still fails, as recorded\n{report}", path.display()),
-            other => panic!(
-                "{} no longer fails ({other:?}): delete the token and its entry in this test's doc",
-                path.display()
-            ),
+            Status::Pass => {}
+            Status::Skipped(why) if !xtask::gpu::required() => eprintln!("SKIPPED: {}: {why}", path.display()),
+            other => panic!("{} fails again: {other:?}", path.display()),
         }
     }
 }

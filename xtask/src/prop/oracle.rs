@@ -64,24 +64,31 @@ pub fn clamp01(v: V) -> V {
     r
 }
 
-/// The points where a piecewise-bilinear function of one coordinate in `[lo, hi]` can take
-/// its extremes: the ends and every integer (cell boundary) between; `None` when the range
+/// The points, as `(cell, fraction)`, where a piecewise-bilinear function of one coordinate
+/// in `[lo, hi]` can take its extremes: the ends, and at every integer (cell boundary) `k`
+/// between both the limit of the cell below (`(k − 1, 1)`) and the start of the cell above
+/// (`(k, 0)`). They differ where a tap is not finite (a NaN or ∞ tap of the cell above
+/// poisons its start but not the cell below), so both are evaluated. `None` when the range
 /// spans more than a few cells (then the hull of the taps is used).
-fn axis_points(lo: f64, hi: f64) -> Option<Vec<f64>> {
+fn axis_points(lo: f64, hi: f64) -> Option<Vec<(f64, f64)>> {
+    let at = |x: f64| (x.floor(), x - x.floor());
     if lo == hi {
-        return Some(vec![lo]);
+        return Some(vec![at(lo)]);
     }
     let (a, b) = (lo.floor(), hi.floor());
     if b - a > 4.0 {
         return None;
     }
-    let mut v = vec![lo];
+    let mut v = vec![at(lo)];
     let mut k = a + 1.0;
-    while k < hi {
-        v.push(k);
+    while k <= hi {
+        v.push((k - 1.0, 1.0));
+        v.push((k, 0.0));
         k += 1.0;
     }
-    v.push(hi);
+    if hi != b {
+        v.push(at(hi));
+    }
     Some(v)
 }
 
@@ -97,10 +104,8 @@ fn bilinear_box(px: V, py: V, chans: usize, tap: &dyn Fn(i32, i32) -> [f64; 3]) 
     let (xs, ys) = (axis_points(px.lo, px.hi), axis_points(py.lo, py.hi));
     match (xs, ys) {
         (Some(xs), Some(ys)) => {
-            for &x in &xs {
-                for &y in &ys {
-                    let (ix, iy) = (x.floor(), y.floor());
-                    let (fx, fy) = (x - ix, y - iy);
+            for &(ix, fx) in &xs {
+                for &(iy, fy) in &ys {
                     let (ix, iy) = (ix as i32, iy as i32);
                     let t = [tap(ix, iy), tap(ix + 1, iy), tap(ix, iy + 1), tap(ix + 1, iy + 1)];
                     for (k, o) in out.iter_mut().enumerate().take(chans) {
@@ -229,17 +234,26 @@ pub struct Tex<'a> {
     pub normals: &'a Image<[f32; 3]>,
 }
 
+/// How far a texture tap may be from `byte / 255`: every texture is `Rgba8Unorm`, and
+/// lavapipe converts a texel byte as `byte · (1/255)`, which is not correctly rounded (±1
+/// ULP of `byte / 255`, at most `u` for a value below 1; 255 gives exactly 1). A bilinear
+/// sample is a convex combination of its taps, so it moves by at most the same. Harmless
+/// where a sample is used as it is, but `g − ½` (the centred wobble), `1 − h` (granulation),
+/// `B − h` (dry brush) and `2n − 1` (the normals) cancel, so it is kept for every sample,
+/// here and only here.
+const UNORM8_TAP: f64 = U;
+
 fn grey_sample(img: &Image<f32>, q: [V; 2]) -> V {
     let f = |x: u32, y: u32| {
         let v = f64::from(img.get(x, y));
         [v, v, v]
     };
-    sample_repeat(&f, (img.width, img.height), 1, q)[0]
+    sample_repeat(&f, (img.width, img.height), 1, q)[0].widen(UNORM8_TAP)
 }
 
 fn rgb_sample(img: &Image<[f32; 3]>, q: [V; 2]) -> C3 {
     let f = |x: u32, y: u32| img.get(x, y).map(f64::from);
-    sample_repeat(&f, (img.width, img.height), 3, q)
+    sample_repeat(&f, (img.width, img.height), 3, q).map(|v| v.widen(UNORM8_TAP))
 }
 
 /// `wobble_offset(paper, d, centred)`.
@@ -434,11 +448,7 @@ pub fn granulation_density(h: V, i: V, g: f32) -> V {
     if g == 0.0 {
         return V::exact(1.0); // 1 + 0·(1 − h)·i = 1 exactly for finite h, i
     }
-    // The grain is an Rgba8Unorm texel: lavapipe converts it as byte·(1/255), which is not
-    // correctly rounded (±1 ULP of byte/255). Harmless where the grain is used as it is,
-    // but 1 − h cancels (h = 254/255 leaves 1/255), so that ULP (up to 2u relative) is
-    // kept here.
-    let h = h.widen_rel(2.0, 0.0);
+    // `h` carries the unorm8 conversion's ULP (UNORM8_TAP), which 1 − h amplifies.
     let depth = V::of([1.0 - h.lo, 1.0 - h.hi]).widen_rel(1.0, 0.0);
     let corners = [depth.lo, depth.hi]
         .into_iter()
@@ -462,10 +472,8 @@ pub fn granulation_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>
 /// clamp, which is monotone.
 pub fn dry_brush_share(h: V, b: f32) -> V {
     let b = f64::from(b);
-    // As for the granulation, the Rgba8Unorm grain keeps lavapipe's ±1 ULP conversion (one
-    // ULP is up to 2u relative): the difference b − h cancels near the threshold and 15
-    // amplifies it.
-    let h = h.widen_rel(2.0, 0.0);
+    // `h` carries the unorm8 conversion's ULP (UNORM8_TAP): b − h cancels near the
+    // threshold and 15 amplifies it.
     let sharp = f64::from(inkwash_math::dry_brush::DRY_BRUSH_SHARPNESS);
     let diff = V::of([b - h.hi, b - h.lo]).widen_rel(1.0, 0.0);
     clamp01(V::of([diff.lo * sharp, diff.hi * sharp]).widen_rel(1.0, 0.0))
