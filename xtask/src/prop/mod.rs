@@ -213,6 +213,9 @@ pub struct PassResult {
     pub pass: String,
     /// Cases that passed.
     pub cases: u32,
+    /// Of those, how many per kind of case (intermediate format, and kernel for the fused
+    /// pass), in name order.
+    pub by_kind: Vec<(String, u32)>,
     /// Texels compared over those cases.
     pub texels: u64,
     /// The outcome.
@@ -229,8 +232,14 @@ impl PassResult {
         let t = self.elapsed.as_secs_f64();
         match &self.status {
             Status::Pass => format!(
-                "prop {}: {} cases passed ({} texels compared) in {t:.1} s",
-                self.pass, self.cases, self.texels
+                "prop {}: {} cases passed ({} texels compared{}) in {t:.1} s",
+                self.pass,
+                self.cases,
+                self.texels,
+                self.by_kind
+                    .iter()
+                    .map(|(k, n)| format!("; {k} {n}"))
+                    .collect::<String>()
             ),
             Status::Fail(_) => format!(
                 "prop {}: FAILED after {} passing cases ({t:.1} s)",
@@ -301,6 +310,7 @@ pub fn run_on(cfg: &Config, gpu: Gpu) -> Vec<PassResult> {
                 geometry::check,
                 geometry::GeoCase::encode,
                 geometry::GeoCase::reductions,
+                |c| c.format.name().to_string(),
             ),
             "frame" => run_frame(cfg, &gpu),
             "pigment-object" => run_prop(
@@ -311,6 +321,7 @@ pub fn run_on(cfg: &Config, gpu: Gpu) -> Vec<PassResult> {
                 object::check,
                 object::ObjectCase::encode,
                 object::ObjectCase::reductions,
+                |c| c.format.name().to_string(),
             ),
             other => match post_pass(other) {
                 Some(p) => run_prop(
@@ -321,10 +332,12 @@ pub fn run_on(cfg: &Config, gpu: Gpu) -> Vec<PassResult> {
                     post::check,
                     post::PostCase::encode,
                     post::PostCase::reductions,
+                    post::PostCase::kind,
                 ),
                 None => PassResult {
                     pass: other.to_string(),
                     cases: 0,
+                    by_kind: Vec::new(),
                     texels: 0,
                     status: Status::Error(format!(
                         "unknown pass {other:?} (expected one of {})",
@@ -379,6 +392,7 @@ pub fn run(cfg: &Config) -> Result<Summary> {
                 .map(|p| PassResult {
                     pass: p.clone(),
                     cases: 0,
+                    by_kind: Vec::new(),
                     texels: 0,
                     status: Status::Skipped("no GPU adapter".to_string()),
                     elapsed: Duration::ZERO,
@@ -450,6 +464,7 @@ pub fn replay(token: &str, shader_dir: Option<PathBuf>, require_gpu: bool) -> Re
     Ok(PassResult {
         pass,
         cases: u32::from(matches!(status, Status::Pass)),
+        by_kind: Vec::new(),
         texels,
         status,
         elapsed: start.elapsed(),

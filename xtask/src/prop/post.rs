@@ -467,6 +467,18 @@ fn edge4<F: inkwash_math::Float>(input: &Image<[F; 3]>, p: &PostParams<F>) -> Im
     })
 }
 
+impl PostCase {
+    /// The kind of case, for the per-kind counts: its intermediate format, and for the fused
+    /// pass its kernel too (`split/rgba16float`).
+    pub fn kind(&self) -> String {
+        if self.pass == PostPass::Fused {
+            format!("{}/{}", self.kernel.name(), self.format.name())
+        } else {
+            self.format.name().to_string()
+        }
+    }
+}
+
 /// Runs one case and compares: `Ok(texels compared)` or the mismatches.
 pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
     let edge = if case.four {

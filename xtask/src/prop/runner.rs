@@ -77,16 +77,19 @@ pub(super) fn run_prop<T: std::fmt::Debug + Clone>(
     check: fn(&mut Gpu, &T) -> Result<usize, Mismatch>,
     encode: fn(&T) -> String,
     reduce: fn(&T) -> Vec<T>,
+    kind: fn(&T) -> String,
 ) -> PassResult {
     let start = Instant::now();
     let mut runner = TestRunner::new_with_rng(pt_config(cfg.cases, cfg.shrink), rng_for(cfg.seed, name));
     let passed = Cell::new(0u32);
     let texels = Cell::new(0u64);
+    let by_kind = std::cell::RefCell::new(std::collections::BTreeMap::<String, u32>::new());
     let result = runner.run(&strategy, |case| {
         let r = check(&mut gpu.borrow_mut(), &case);
         match r {
             Ok(n) => {
                 passed.set(passed.get() + 1);
+                *by_kind.borrow_mut().entry(kind(&case)).or_default() += 1;
                 texels.set(texels.get() + n as u64);
                 Ok(())
             }
@@ -94,13 +97,15 @@ pub(super) fn run_prop<T: std::fmt::Debug + Clone>(
         }
     });
     let elapsed = start.elapsed();
-    // Counted once per successful case, including re-runs during shrinking; the run passes
-    // exactly `cases` on success.
-    let cases = if result.is_ok() { cfg.cases } else { passed.get() };
+    // Counted once per case that ran and passed (re-runs during shrinking included, but a
+    // run that passes does not shrink): on success, the cases that really ran.
+    let cases = passed.get();
+    let by_kind: Vec<(String, u32)> = by_kind.into_inner().into_iter().collect();
     match result {
         Ok(()) => PassResult {
             pass: name.to_string(),
             cases,
+            by_kind: by_kind.clone(),
             texels: texels.get(),
             status: Status::Pass,
             elapsed,
@@ -160,6 +165,7 @@ pub(super) fn run_prop<T: std::fmt::Debug + Clone>(
             PassResult {
                 pass: name.to_string(),
                 cases: passed.get(),
+                by_kind: by_kind.clone(),
                 texels: texels.get(),
                 status: Status::Fail(s),
                 elapsed,
@@ -169,6 +175,7 @@ pub(super) fn run_prop<T: std::fmt::Debug + Clone>(
         Err(TestError::Abort(r)) => PassResult {
             pass: name.to_string(),
             cases,
+            by_kind: by_kind.clone(),
             texels: texels.get(),
             status: Status::Error(format!("proptest aborted: {r}")),
             elapsed,
@@ -220,6 +227,7 @@ pub(super) fn run_frame(cfg: &Config, gpu: &RefCell<Gpu>) -> PassResult {
     PassResult {
         pass: "frame".to_string(),
         cases: n,
+        by_kind: Vec::new(),
         texels: u64::from(n) * u64::from(FRAME_SIZE.0 * FRAME_SIZE.1),
         status,
         elapsed: start.elapsed(),
