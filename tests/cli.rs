@@ -478,3 +478,31 @@ fn dump_formats_round_trip() {
         assert!(worst <= 0.5 / 255.0 + 1e-6, "{format}: {worst}");
     }
 }
+
+/// `--png-compression` changes the file, never the pixels: every level decodes to the same
+/// image, and `best` is no larger than `fast` (the default, which it also equals).
+#[test]
+fn png_compression_levels_keep_the_pixels() {
+    let dir = tempdir();
+    let size = |name: &str| std::fs::metadata(dir.path().join(name)).unwrap().len();
+    run_ok(dir.path(), "render --width 160 --height 96 --backend cpu -o plain.png");
+    for level in ["fast", "default", "best"] {
+        let line = format!("render --width 160 --height 96 --backend cpu --png-compression {level} -o {level}.png");
+        run_ok(dir.path(), &line);
+        assert_eq!(
+            read_rgb_in(dir.path(), &format!("{level}.png")),
+            read_rgb_in(dir.path(), "plain.png"),
+            "{level}"
+        );
+    }
+    assert!(
+        size("best.png") <= size("fast.png"),
+        "best {} > fast {}",
+        size("best.png"),
+        size("fast.png")
+    );
+    assert_eq!(
+        std::fs::read(dir.path().join("fast.png")).unwrap(),
+        std::fs::read(dir.path().join("plain.png")).unwrap()
+    );
+}

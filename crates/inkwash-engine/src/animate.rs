@@ -27,10 +27,18 @@ enum Encoder {
 }
 
 impl Animation {
-    /// Starts an animated PNG of `frames` frames of `width × height`, looping forever.
-    pub fn apng(path: &Path, width: u32, height: u32, frames: u32) -> Result<Animation> {
+    /// Starts an animated PNG of `frames` frames of `width × height`, looping forever,
+    /// compressed at `level`.
+    pub fn apng(
+        path: &Path,
+        width: u32,
+        height: u32,
+        frames: u32,
+        level: crate::output::PngCompression,
+    ) -> Result<Animation> {
         let (file, w) = AtomicFile::create(path)?;
         let mut enc = png::Encoder::new(w, width, height);
+        enc.set_compression(level.png());
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
         let header = (|| {

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use crate::output::DumpFormat;
+use crate::output::{DumpFormat, PngCompression};
 use inkwash_math::params::{Flag, ParamInfo, ParamKey, Preset, PARAMS};
 
 /// inkwash: render 3D scenes as watercolour or Chinese-ink paintings.
@@ -90,6 +90,10 @@ pub struct CommonArgs {
     /// File format of --dump-passes: png | png16 | exr.
     #[arg(long, value_enum, default_value_t = DumpFormat::Png, requires = "dump_passes")]
     pub format: DumpFormat,
+    /// PNG compression of the outputs and dumps: fast | default | best (the pixels are the
+    /// same; only the file size and the time to write it differ).
+    #[arg(long, value_enum, default_value_t = PngCompression::Fast)]
+    pub png_compression: PngCompression,
     /// Render N frames (for timing); the last one is written.
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     pub repeat: u32,

@@ -86,9 +86,9 @@ fn finish(c: &CommonArgs, out: &Path, engine: &Engine, r: Rendered) -> Result<()
         write_atomic(path, t.to_json().as_bytes())?;
     }
     if let Some(dir) = &c.dump_passes {
-        dump_passes(dir, &r.buffers, c.format)?;
+        dump_passes(dir, &r.buffers, c.format, c.png_compression)?;
     }
-    write_png_atomic(out, &image::DynamicImage::ImageRgb8(r.output))
+    write_png_atomic(out, &image::DynamicImage::ImageRgb8(r.output), c.png_compression)
 }
 
 /// A progress bar for `n` frames on stderr; indicatif hides it when stderr is not a terminal.
@@ -123,7 +123,13 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
     let mut engine = engine(c)?;
     let mut anims = Vec::new();
     if let Some(p) = &args.apng {
-        anims.push(Animation::apng(p, args.width, args.height, n)?);
+        anims.push(Animation::apng(
+            p,
+            args.width,
+            args.height,
+            n,
+            args.common.png_compression,
+        )?);
     }
     if let Some(p) = &args.gif {
         anims.push(Animation::gif(p)?);
@@ -137,7 +143,11 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
                 if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
                     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
                 }
-                write_png_atomic(&path, &image::DynamicImage::ImageRgb8(r.output.clone()))?;
+                write_png_atomic(
+                    &path,
+                    &image::DynamicImage::ImageRgb8(r.output.clone()),
+                    args.common.png_compression,
+                )?;
             }
             for a in &mut anims {
                 a.push(&r.output)?;
@@ -250,7 +260,11 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
                 engine.stylize(&img, &params, tex)?
             }
         };
-        write_png_atomic(&resolve(&job.out), &image::DynamicImage::ImageRgb8(r.output))?;
+        write_png_atomic(
+            &resolve(&job.out),
+            &image::DynamicImage::ImageRgb8(r.output),
+            args.common.png_compression,
+        )?;
         bar.inc(1);
     }
     bar.finish_and_clear();

@@ -7,11 +7,49 @@ use anyhow::{Context, Result};
 use inkwash_math::image::Image;
 use inkwash_math::reference::to_unorm8;
 
-/// Encodes `img` as PNG to `path` atomically (temporary file + rename).
-pub fn write_png_atomic(path: &Path, img: &image::DynamicImage) -> Result<()> {
-    write_atomic_with(path, |w| {
-        img.write_to(w, image::ImageFormat::Png).map_err(|e| e.to_string())
-    })
+/// How hard the PNG encoder compresses (`--png-compression`). The pixels are the same at
+/// every level; only the file size and the time to encode differ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum PngCompression {
+    /// Fastest encoding, larger files (the default: users wait for the process).
+    #[default]
+    Fast,
+    /// The encoder's balanced default.
+    Default,
+    /// Smallest files, slowest encoding.
+    Best,
+}
+
+impl PngCompression {
+    fn image(self) -> image::codecs::png::CompressionType {
+        use image::codecs::png::CompressionType;
+        match self {
+            PngCompression::Fast => CompressionType::Fast,
+            PngCompression::Default => CompressionType::Default,
+            PngCompression::Best => CompressionType::Best,
+        }
+    }
+
+    /// The same level for the `png` crate's streamed encoder (animated PNGs).
+    pub fn png(self) -> png::Compression {
+        match self {
+            PngCompression::Fast => png::Compression::Fast,
+            PngCompression::Default => png::Compression::Balanced,
+            PngCompression::Best => png::Compression::High,
+        }
+    }
+
+    /// Encodes `img` as PNG into `w` at this level (adaptive row filters).
+    fn encode(self, img: &image::DynamicImage, w: &mut dyn std::io::Write) -> Result<(), String> {
+        let enc =
+            image::codecs::png::PngEncoder::new_with_quality(w, self.image(), image::codecs::png::FilterType::Adaptive);
+        img.write_with_encoder(enc).map_err(|e| e.to_string())
+    }
+}
+
+/// Encodes `img` as PNG at `level` to `path` atomically (temporary file + rename).
+pub fn write_png_atomic(path: &Path, img: &image::DynamicImage, level: PngCompression) -> Result<()> {
+    write_atomic_with(path, |w| level.encode(img, w))
 }
 
 /// Writes `bytes` to `path` atomically (temporary file + rename).
@@ -204,13 +242,6 @@ impl DumpFormat {
         }
     }
 
-    fn image_format(self) -> image::ImageFormat {
-        match self {
-            DumpFormat::Png | DumpFormat::Png16 => image::ImageFormat::Png,
-            DumpFormat::Exr => image::ImageFormat::OpenExr,
-        }
-    }
-
     fn describe(self, b: &Buffer) -> &'static str {
         match (self, b) {
             (DumpFormat::Png, Buffer::Rgb(_)) => "png rgb8",
@@ -236,14 +267,15 @@ pub fn grey8(img: &Image<f32>) -> image::DynamicImage {
 
 /// Writes the named buffers into `dir` (created if missing) as `<name>.<ext>`, plus a
 /// `passes.json` sidecar listing each file with its size and format.
-pub fn dump_passes(dir: &Path, buffers: &[(&str, Buffer)], format: DumpFormat) -> Result<()> {
+pub fn dump_passes(dir: &Path, buffers: &[(&str, Buffer)], format: DumpFormat, level: PngCompression) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut listing = Vec::new();
     for (name, buf) in buffers {
         let file = format!("{name}.{}", format.extension());
         let img = buf.encode(format);
-        write_atomic_with(&dir.join(&file), |w| {
-            img.write_to(w, format.image_format()).map_err(|e| e.to_string())
+        write_atomic_with(&dir.join(&file), |w| match format {
+            DumpFormat::Exr => img.write_to(w, image::ImageFormat::OpenExr).map_err(|e| e.to_string()),
+            DumpFormat::Png | DumpFormat::Png16 => level.encode(&img, w),
         })?;
         let (w, h) = buf.size();
         listing.push(

@@ -471,7 +471,13 @@ fn read_golden(path: &Path) -> Result<Option<RgbImage>> {
 
 /// Writes a PNG via a temporary file and a rename.
 pub fn write_png(path: &Path, img: &RgbImage) -> Result<()> {
-    inkwash_engine::output::write_png_atomic(path, &image::DynamicImage::ImageRgb8(img.clone()))
+    // The level blessing always wrote (the image crate's default), so a re-bless of an
+    // unchanged golden rewrites the same bytes.
+    inkwash_engine::output::write_png_atomic(
+        path,
+        &image::DynamicImage::ImageRgb8(img.clone()),
+        inkwash_engine::output::PngCompression::Fast,
+    )
 }
 
 /// Writes the generated `stylize` inputs that are missing under `<goldens>/inputs/` (with

@@ -55,7 +55,11 @@ pub(super) fn write_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     let rgb = image::DynamicImage::ImageRgba8(img.clone()).into_rgb8();
-    inkwash_engine::output::write_png_atomic(path, &image::DynamicImage::ImageRgb8(rgb))
+    inkwash_engine::output::write_png_atomic(
+        path,
+        &image::DynamicImage::ImageRgb8(rgb),
+        inkwash_engine::output::PngCompression::Fast,
+    )
 }
 
 impl Model {
