@@ -166,14 +166,14 @@ proptest! {
             let g = gpu.lock().unwrap().render(&scene, &scene.raster, &p, &textures).unwrap();
             // G-buffer channels (normals encoded, depth) and every pass output: finite, in [0,1].
             prop_assert!(all_finite_unit(&g.buffers).is_ok(), "GPU: {:?}", all_finite_unit(&g.buffers));
-            // Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), rgba32float intermediates: outside
-            // rasterisation edges and threshold decisions the outputs are equal to the LSB; at
-            // these parameters a coverage or edge-threshold flip turns a pixel fully dark or
-            // light, and the wobble (D up to 10) or a 1e6 density spreads it, so the bound is
-            // on the fraction of pixels more than 2/255 apart: 10%.
+            // Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), rgba32float intermediates: no pixel more
+            // than 2/255 apart, measured over 1,000 cases (PROPTEST_CASES=1000). A coverage or
+            // edge-threshold flip would turn a pixel fully dark or light and the wobble (D up to
+            // 10) or a 1e6 density spread it, so the bound is on the pixels more than 2/255
+            // apart: 1% (12 of the 1,200), room for one such flip and its spread.
             let differing = c.output.pixels().zip(g.output.pixels())
                 .filter(|(a, b)| (0..3).any(|k| a[k].abs_diff(b[k]) > 2)).count();
-            prop_assert!(differing * 10 <= (W * H) as usize, "{differing} of {} pixels differ", W * H);
+            prop_assert!(differing * 100 <= (W * H) as usize, "{differing} of {} pixels differ", W * H);
         }
     }
 }

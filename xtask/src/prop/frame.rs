@@ -1,5 +1,6 @@
 //! The whole frame, CPU reference (`inkwash_math::reference::render`, f32) against the GPU
-//! (`GpuRenderer::render`, the default rgba16float intermediates, multipass and fused), on
+//! (`GpuRenderer::render`, in the default path's intermediate format and rgba16float,
+//! multipass and fused), on
 //! the teapot and every shared model (`../shared/models/*.obj`), both styles, default
 //! parameters. Compared with FLIP (nv-flip, through [`crate::golden::compare`]) plus a
 //! per-channel absolute-error histogram.
@@ -23,31 +24,45 @@ use inkwash_math::{Params, Style};
 use super::Gpu;
 use crate::golden::compare::{self, bucket_label, Metrics, HISTOGRAM_BUCKETS};
 
-/// Largest FLIP mean. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), 192×144: ≤ 0.0021 measured
-/// over the teapot and the five shared models in both styles (ogre ink the worst).
-pub const FLIP_MEAN_MAX: f64 = 0.006;
-/// Largest FLIP 99th percentile. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan): ≤ 0.07 measured
+/// Largest FLIP mean. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), 192×144: ≤ 0.0035 measured
+/// over the teapot and the shared models in both styles, both variants and both formats
+/// (bunny ink, rgba16float, the worst; ≤ 0.0003 in the default rgba32float).
+pub const FLIP_MEAN_MAX: f64 = 0.005;
+/// Largest FLIP 99th percentile. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan): ≤ 0.022 measured
 /// (silhouette pixels covered differently).
-pub const FLIP_P99_MAX: f64 = 0.2;
+pub const FLIP_P99_MAX: f64 = 0.04;
 /// Largest fraction of channel values more than 2/255 off. Mesa lavapipe 22.3.6 (llvmpipe,
-/// Vulkan): ≤ 0.6% measured (the README's "fewer than 2% of pixels").
-pub const OVER_2_LSB_MAX: f64 = 0.02;
+/// Vulkan): ≤ 0.036% measured (ogre ink).
+pub const OVER_2_LSB_MAX: f64 = 0.001;
 /// Largest fraction of channel values more than 31/255 off (a whole coverage flip on a
-/// high-contrast silhouette). Mesa lavapipe 22.3.6 (llvmpipe, Vulkan): ≤ 0.25% measured.
-pub const OVER_32_LSB_MAX: f64 = 0.008;
+/// high-contrast silhouette). Mesa lavapipe 22.3.6 (llvmpipe, Vulkan): ≤ 0.014% measured.
+pub const OVER_32_LSB_MAX: f64 = 0.0005;
 
 /// The scenes: the teapot, and with `models` every `.obj` in the shared models directory.
-pub fn scenes(models: bool) -> Vec<(String, String)> {
+///
+/// # Errors
+/// With `models`, a directory that cannot be read or holds no `.obj` (the check would
+/// otherwise shrink to the teapot without a word; `--no-models` asks for that).
+pub fn scenes(models: bool) -> Result<Vec<(String, String)>, String> {
     let mut v = vec![("teapot".to_string(), "teapot".to_string())];
     if models {
         let dir = crate::paths::shared_models();
         let mut objs: Vec<PathBuf> = std::fs::read_dir(&dir)
-            .map(|rd| {
-                rd.filter_map(|e| e.ok().map(|e| e.path()))
-                    .filter(|p| p.extension().is_some_and(|e| e == "obj"))
-                    .collect()
-            })
-            .unwrap_or_default();
+            .map_err(|e| {
+                format!(
+                    "{}: {e} (the shared models; --no-models checks the teapot only)",
+                    dir.display()
+                )
+            })?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "obj"))
+            .collect();
+        if objs.is_empty() {
+            return Err(format!(
+                "{}: no .obj files (the shared models; --no-models checks the teapot only)",
+                dir.display()
+            ));
+        }
         objs.sort();
         for p in objs {
             let name = p
@@ -57,6 +72,17 @@ pub fn scenes(models: bool) -> Vec<(String, String)> {
             v.push((name, p.display().to_string()));
         }
     }
+    Ok(v)
+}
+
+/// The intermediate formats the frames are rendered in: the default path's, and
+/// rgba16float (the fastest exact variant's).
+pub fn formats() -> Vec<IntermediateFormat> {
+    let mut v = vec![
+        inkwash_gpu::RenderOptions::default().intermediate_format,
+        IntermediateFormat::Rgba16Float,
+    ];
+    v.dedup();
     v
 }
 
@@ -139,9 +165,12 @@ pub fn check_scene(gpu: &mut Gpu, name: &str, spec: &str, size: (u32, u32)) -> R
             &Textures::from_procedural(&textures),
         );
         let cpu8 = image::RgbImage::from_fn(w, h, |x, y| image::Rgb(cpu.output().get(x, y).map(to_unorm8)));
-        for variant in [Variant::Multipass, Variant::Fused] {
+        for (format, variant) in formats()
+            .into_iter()
+            .flat_map(|f| [Variant::Multipass, Variant::Fused].map(move |v| (f, v)))
+        {
             let r = gpu
-                .renderer_with(IntermediateFormat::Rgba16Float, variant, FusedKernel::default())
+                .renderer_with(format, variant, FusedKernel::default())
                 .map_err(|e| format!("renderer: {e:#}"))?;
             let frame = r
                 .render(scene.triangles(), &scene.raster, &params, &textures)
@@ -171,7 +200,7 @@ pub fn check_scene(gpu: &mut Gpu, name: &str, spec: &str, size: (u32, u32)) -> R
                 ));
             }
             out.push(FrameResult {
-                name: format!("{name} {} {}", style.name(), variant.name()),
+                name: format!("{name} {} {} {}", style.name(), variant.name(), format.name()),
                 metrics,
                 over_2,
                 over_32,

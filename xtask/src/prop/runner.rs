@@ -190,7 +190,11 @@ pub(super) fn run_frame(cfg: &Config, gpu: &RefCell<Gpu>) -> PassResult {
     let mut lines = String::new();
     let mut failures = String::new();
     let mut n = 0;
-    for (name, spec) in frame::scenes(cfg.models) {
+    let scenes = frame::scenes(cfg.models).unwrap_or_else(|e| {
+        let _ = writeln!(failures, "  {e}");
+        Vec::new()
+    });
+    for (name, spec) in scenes {
         match frame::check_scene(&mut gpu.borrow_mut(), &name, &spec, FRAME_SIZE) {
             Ok(results) => {
                 for r in results {
