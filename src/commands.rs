@@ -55,6 +55,7 @@ fn view(args: crate::cli::ViewArgs) -> Result<()> {
         window_screenshot: args.screenshot_window.clone(),
         width: args.width,
         height: args.height,
+        png_compression: c.png_compression,
         ..Default::default()
     })
 }

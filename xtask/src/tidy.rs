@@ -250,6 +250,7 @@ const NON_PARAMETER_FLAGS: &[&str] = &[
     "backend",
     "dump-passes",
     "format",
+    "png-compression",
     "repeat",
     "timings",
     "variant",

@@ -126,6 +126,8 @@ struct Model {
     preset_dir: PathBuf,
     preset_path: String,
     screenshot_dir: String,
+    /// `--png-compression` for every screenshot.
+    png_compression: inkwash_engine::output::PngCompression,
     shot_size: (u32, u32),
     shots: u32,
     render_error: Option<String>,
@@ -263,6 +265,7 @@ impl Running {
             .to_string(),
             preset_dir,
             screenshot_dir: ".".into(),
+            png_compression: cfg.png_compression,
             shot_size: (1920, 1080),
             shots: 0,
             render_error: None,
@@ -508,7 +511,7 @@ impl Running {
         );
         if let Some(path) = &cfg.screenshot {
             let last = self.model.painter.last.as_ref().expect("a frame was painted");
-            write_png(path, &last.image)?;
+            write_png(path, &last.image, cfg.png_compression)?;
             println!(
                 "inkwash view: wrote {} ({}x{})",
                 path.display(),
@@ -518,7 +521,7 @@ impl Running {
         }
         if let Some(path) = self.window_shot.take() {
             let img = self.capture_window(jobs, screen)?;
-            write_png(&path, &img)?;
+            write_png(&path, &img, cfg.png_compression)?;
             println!(
                 "inkwash view: wrote {} ({}x{})",
                 path.display(),

@@ -70,6 +70,8 @@ pub struct ViewerConfig {
     pub width: u32,
     /// Initial window height, in logical pixels.
     pub height: u32,
+    /// PNG compression of the screenshots (`--png-compression`).
+    pub png_compression: inkwash_engine::output::PngCompression,
 }
 
 impl Default for ViewerConfig {
@@ -88,6 +90,7 @@ impl Default for ViewerConfig {
             window_screenshot: None,
             width: 1280,
             height: 800,
+            png_compression: inkwash_engine::output::PngCompression::Fast,
         }
     }
 }

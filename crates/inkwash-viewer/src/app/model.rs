@@ -50,16 +50,16 @@ pub fn load_in_background(spec: String) -> Receiver<Result<inkwash_scene::Mesh, 
 
 /// Writes an image as an RGB PNG (its directory created if missing) atomically, through the
 /// engine's [`inkwash_engine::output::write_png_atomic`] (a temporary file and a rename).
-pub(super) fn write_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
+pub(super) fn write_png(
+    path: &Path,
+    img: &image::RgbaImage,
+    level: inkwash_engine::output::PngCompression,
+) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     let rgb = image::DynamicImage::ImageRgba8(img.clone()).into_rgb8();
-    inkwash_engine::output::write_png_atomic(
-        path,
-        &image::DynamicImage::ImageRgb8(rgb),
-        inkwash_engine::output::PngCompression::Fast,
-    )
+    inkwash_engine::output::write_png_atomic(path, &image::DynamicImage::ImageRgb8(rgb), level)
 }
 
 impl Model {
@@ -139,7 +139,7 @@ impl Model {
             .map_or(0, |d| d.as_secs());
         let path = Path::new(&self.screenshot_dir).join(format!("inkwash-{stamp}-{}.png", self.shots));
         let img = last.image.clone();
-        match write_png(&path, &img) {
+        match write_png(&path, &img, self.png_compression) {
             Ok(()) => self.say(
                 format!("wrote {} ({}×{})", path.display(), img.width(), img.height()),
                 false,
@@ -161,7 +161,7 @@ impl Model {
             .painter
             .render_headless(&self.scene, &self.camera, (w, h), &params)
             .map_err(anyhow::Error::new)
-            .and_then(|img| write_png(&path, &img));
+            .and_then(|img| write_png(&path, &img, self.png_compression));
         match result {
             Ok(()) => self.say(format!("wrote {} ({w}×{h}, headless)", path.display()), false),
             Err(e) => self.say(format!("{e:#}"), true),
