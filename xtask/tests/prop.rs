@@ -193,6 +193,9 @@ fn replay_tokens_round_trip() {
 ///   the lower cell's limit (`axis_points` now takes both).
 /// - `wobble-centred-grain-ulp`: the centred wobble's `g − ½` cancels the ±1 ULP of
 ///   lavapipe's unorm8 conversion of the grain, 12 ULP at the output (`UNORM8_TAP`).
+/// - `geometry-denormal-normal`: a normal (0, 5.8e-21, 0) whose |n|² is an f32 denormal,
+///   rounded on the absolute denormal grid, so the f32 mirror's normalised normal is 1e-5
+///   off (the geometry oracle's `normalize` now widens by it).
 /// - `fused-split-242-ulp`: the GPU was 242 ULP (1.4e-8 absolute) below the oracle's lower
 ///   bound for the paper-lit red channel at paper strength −1.48 (the normal map's `2n − 1`
 ///   cancels the same conversion ULP).
@@ -207,7 +210,7 @@ fn former_failures_pass() {
     tokens.sort();
     assert_eq!(
         tokens.len(),
-        4,
+        5,
         "the tokens listed in this test's doc, in {}",
         dir.display()
     );

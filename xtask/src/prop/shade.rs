@@ -49,12 +49,21 @@ fn normalize(v: [f32; 3]) -> Vec<[V; 3]> {
     if hi > 0.0 && lo < lim {
         let len = len2.sqrt();
         if len > 0.0 && len.is_finite() {
+            // Below f32's smallest normal the squares and sums are rounded on the absolute
+            // denormal grid (2⁻¹⁴⁹, each of the five operations within half of it), not a
+            // relative one: len² loses up to 5·2⁻¹⁵⁰ / len² of itself (2·10⁻⁵ at
+            // len² = 3·10⁻⁴¹), and each normalised component (at most 1) as much.
+            let denormal = if len2 < f64::from(f32::MIN_POSITIVE) {
+                5.0 * 2f64.powi(-150) / len2
+            } else {
+                0.0
+            };
             // 0 / len is exactly 0; the other components are within the normalisation's error.
             out.push(v.map(|c| {
                 if c == 0.0 {
                     V::exact(0.0)
                 } else {
-                    V::exact(c / len).widen(16.0 * U)
+                    V::exact(c / len).widen(16.0 * U + denormal)
                 }
             }));
         }
