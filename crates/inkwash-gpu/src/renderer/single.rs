@@ -93,9 +93,10 @@ impl GpuRenderer {
         let post = PostParams::<f32>::new(params);
         self.write_post_uniforms(&post, passes::enabled_bits(&post));
         self.pipes.set_texture_scale(post.texture_scale);
-        // Nothing of an earlier frame is reused: every input is written afresh.
+        // The input is keyed by its content, as `stylize` keys it; nothing else is reused
+        // (`reuse: false`), and the second input is written afresh.
         self.graph.ensure_size(w, h);
-        self.graph.invalidate();
+        let id = self.input_memo.get(bytemuck::cast_slice(&input.data));
         if let Some((o, f)) = object {
             self.graph
                 .object_image(&dev)
@@ -117,7 +118,7 @@ impl GpuRenderer {
         };
         let mut fb = self.builder(&tex, post, params, settings);
         let built = {
-            let first = fb.input(&queue, input, 0);
+            let first = fb.input(&queue, input, id);
             match pass {
                 PostPass::Step(step) => {
                     let mut inputs = vec![first];
