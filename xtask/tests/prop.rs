@@ -199,6 +199,10 @@ fn replay_tokens_round_trip() {
 /// - `fused-split-242-ulp`: the GPU was 242 ULP (1.4e-8 absolute) below the oracle's lower
 ///   bound for the paper-lit red channel at paper strength −1.48 (the normal map's `2n − 1`
 ///   cancels the same conversion ULP).
+/// - `fused-identity-chain-passthrough`: every pass of the fused chain at its identity
+///   (edge density exactly 1, the rest 0), so the kernel is skipped and its output is the
+///   Rgba32Float input itself, with a channel at 1.19; the check held it to the rgba8unorm
+///   target's clamp and grid (it now accepts a skipped chain's output as stored).
 #[test]
 fn former_failures_pass() {
     let dir = xtask::paths::root().join("xtask/tests/regressions");
@@ -210,7 +214,7 @@ fn former_failures_pass() {
     tokens.sort();
     assert_eq!(
         tokens.len(),
-        5,
+        6,
         "the tokens listed in this test's doc, in {}",
         dir.display()
     );

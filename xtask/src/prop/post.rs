@@ -103,6 +103,14 @@ impl fmt::Debug for PostCase {
             p.paper_light,
             p.texture_scale
         )?;
+        let others: Vec<String> = gen::other_post_params()
+            .into_iter()
+            .filter_map(|n| {
+                let key = inkwash_math::params::ParamKey::from_name(n)?;
+                Some(format!("{n} {:?}", key.floats(p)[0]))
+            })
+            .collect();
+        writeln!(f, "  other params: {}", others.join(", "))?;
         fmt_image(f, "input", &self.input)?;
         if let Some(w) = &self.wobbled {
             fmt_image(f, "wobbled", w)?;
@@ -526,6 +534,16 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
             case.params.texture_scale
         );
     }
+    // With every pass of the fused chain at its identity the kernel is skipped, as
+    // post_process skips it, and its output is its input itself: here the bit-exact
+    // Rgba32Float upload, never converted to the case's target format.
+    let skipped = case.pass == PostPass::Fused
+        && inkwash_math::registry::enabled_bits(&p) & inkwash_math::registry::fused_bits() == 0;
+    let stored = if skipped {
+        IntermediateFormat::Rgba32Float
+    } else {
+        case.format
+    };
     let mut mm = Mismatch::default();
     for y in 0..case.input.height {
         for x in 0..case.input.width {
@@ -560,7 +578,7 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
             all.push(e64.map(V::exact));
             let ok = all
                 .iter()
-                .any(|c| (0..3).all(|k| super::value::accepts(&c[k], case.format, gpu3[k])));
+                .any(|c| (0..3).all(|k| super::value::accepts(&c[k], stored, gpu3[k])));
             if !ok {
                 let n = all.len() - 2;
                 mm.texels.push(super::Texel::new(
@@ -571,7 +589,7 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
                     e64,
                     &all[..n],
                     gpu3,
-                    case.format,
+                    stored,
                 ));
             }
         }
