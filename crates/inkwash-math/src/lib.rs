@@ -6,9 +6,9 @@
 //! Every function here is generic over [`Float`] (`f32`, what the GPU computes; `f64`, the
 //! reference that error is measured against) and has a WGSL twin of the same name in
 //! `shaders/`. The modules are named like the passes: [`geometry`] ↔ `geometry.wgsl`,
-//! [`granulation`] ↔ `granulation.wgsl`, [`dry_brush`] ↔ `dry_brush.wgsl`, [`wobble`] ↔
-//! `wobble.wgsl`, [`edge`] ↔ `edge.wgsl`, [`pigment`] ↔ `pigment.wgsl`, [`paper`] ↔
-//! `paper.wgsl`, and [`common`] ↔ `common.wgsl`.
+//! [`gaps_overlaps`] ↔ `gaps_overlaps.wgsl`, [`granulation`] ↔ `granulation.wgsl`,
+//! [`dry_brush`] ↔ `dry_brush.wgsl`, [`wobble`] ↔ `wobble.wgsl`, [`edge`] ↔ `edge.wgsl`,
+//! [`pigment`] ↔ `pigment.wgsl`, [`paper`] ↔ `paper.wgsl`, and [`common`] ↔ `common.wgsl`.
 //!
 //! **Architecture Invariant:** this crate never depends on wgpu. It depends on glam and
 //! rayon only (serde behind the `serde` feature, for presets).
@@ -21,6 +21,7 @@ pub mod dry_brush;
 pub mod edge;
 pub mod flicker;
 pub mod float;
+pub mod gaps_overlaps;
 pub mod geometry;
 pub mod granulation;
 pub mod image;

@@ -99,6 +99,19 @@ pub struct ParamInfo {
     pub tooltip: &'static str,
 }
 
+impl ParamInfo {
+    /// A value that switches the passes reading this parameter on, for tests and the
+    /// bench: the middle of its range, or, when that is the identity (a signed parameter
+    /// such as the gaps and overlaps), the middle of the range's part above it; `None` for a
+    /// parameter without an identity or a range.
+    pub fn switched_on(&self) -> Option<f32> {
+        let (lo, hi) = self.range?;
+        let id = self.identity?;
+        let mid = 0.5 * (lo + hi);
+        Some(if mid == id { 0.5 * (mid + hi) } else { mid })
+    }
+}
+
 /// A parameter's command-line flag (see [`ParamInfo::flag`]): `inkwash_engine::cli` builds
 /// the clap arguments of `render`, `stylize` and `view` from these.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -357,6 +370,14 @@ params! {
         flag value("K", "Ink: darkness of the unlit interior, 0 (white) to 1 (full ink)."),
         tip "Ink: how much ink the shadowed body takes. 0 leaves it as bare paper, 1 \
              fills the unlit side with full-strength ink.";
+    /// Gaps and overlaps K in px: negative leaves paper between washes, positive overlaps
+    /// them; 0 is the identity.
+    gaps_overlaps: f32 = (0.0, 0.0), GapsOverlaps,
+        label "gaps / overlaps", range Some((-4.0, 4.0)), post (clamp 0.0),
+        flag value("K", "Gaps (K < 0) or overlaps (K > 0) where two washes meet, K px wide (0 = off)."),
+        tip "Where two washes meet: below 0 the darker one stops short and a thin line of \
+             bare paper shows between them; above 0 it runs over the lighter one and the \
+             seam darkens. The width is in pixels; 0 lets the washes just touch.";
     /// Granulation G: how much pigment settles in the paper's valleys; 0 is the identity.
     granulation: f32 = (0.0, 0.0), Granulation,
         label "granulation", range Some((0.0, 4.0)), post (clamp 0.0),

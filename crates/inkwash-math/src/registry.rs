@@ -127,6 +127,23 @@ pub const GEOMETRY: Pass = Pass {
     keeps_white: true,
 };
 
+/// Gaps and overlaps where two washes meet (paper between them for `K < 0`, the darker
+/// wash glazed over the lighter for `K > 0`), on the geometry colour before everything
+/// else: `shaders/gaps_overlaps.wgsl`, [`crate::gaps_overlaps`]. Outside the fused kernel.
+pub const GAPS_OVERLAPS: Pass = Pass {
+    name: "gaps_overlaps",
+    summary:
+        "leave paper between two washes (K < 0) or overlap them (K > 0) within |K| px of their seam (K = 0: identity)",
+    enable_bit: 64,
+    reads: &["gaps_overlaps"],
+    inputs: &["geometry"],
+    binds: &[],
+    fused: false,
+    cpu: Some(cpu!(crate::gaps_overlaps::step)),
+    outputs: &[("gaps_overlaps", "gaps_overlaps")],
+    keeps_white: true,
+};
+
 /// Granulation, pigment settling in the paper's valleys (eq. 3.1 at `d = 1 + G·(1 − h)·I`),
 /// on the geometry colour before the wobble: `shaders/granulation.wgsl`,
 /// [`crate::granulation`]. Outside the fused kernel.
@@ -135,7 +152,7 @@ pub const GRANULATION: Pass = Pass {
     summary: "darken the paint in the paper's valleys, eq. 3.1 at d = 1 + G·(1 − h)·I (G = 0: identity)",
     enable_bit: 16,
     reads: &["granulation", "texture_scale", "textures"],
-    inputs: &["geometry"],
+    inputs: &["gaps_overlaps"],
     binds: &["paper"],
     fused: false,
     cpu: Some(cpu!(crate::granulation::step)),
@@ -225,7 +242,16 @@ pub const PAPER: Pass = Pass {
 };
 
 /// Every pass, in pipeline order: the geometry pass, then the post passes.
-pub const PASSES: &[Pass] = &[GEOMETRY, GRANULATION, DRY_BRUSH, WOBBLE, EDGE, PIGMENT, PAPER];
+pub const PASSES: &[Pass] = &[
+    GEOMETRY,
+    GAPS_OVERLAPS,
+    GRANULATION,
+    DRY_BRUSH,
+    WOBBLE,
+    EDGE,
+    PIGMENT,
+    PAPER,
+];
 
 /// The names of [`PASSES`], in order.
 pub const PASS_NAMES: [&str; PASSES.len()] = {

@@ -39,14 +39,15 @@ impl EffectRow {
 }
 
 /// `params` with every ranged parameter that `pass` reads, and that has an identity, set to
-/// the middle of its range; the settings as text.
+/// its [`inkwash_math::params::ParamInfo::switched_on`] value (the middle of its range); the
+/// settings as text.
 pub fn switched_on(pass: &Pass, params: &Params) -> (Params, String) {
     let mut on = *params;
     let mut set = Vec::new();
     for key in pass.reads.iter().filter_map(|n| ParamKey::from_name(n)) {
         let info = key.info();
-        if let (Some((lo, hi)), Some(_), ParamMut::F32(v)) = (info.range, info.identity, key.value_mut(&mut on)) {
-            *v = 0.5 * (lo + hi);
+        if let (Some(value), ParamMut::F32(v)) = (info.switched_on(), key.value_mut(&mut on)) {
+            *v = value;
             set.push(format!("{} = {}", info.name, *v));
         }
     }

@@ -45,6 +45,8 @@ const INTENSITIES: &str = "every caller passes intensities, already in [0, 1] (i
 const MIRRORED: &str = "mirrors the 3×3 neighbourhood: the edge measure is symmetric, the same differences summed in another order (equal within rounding)";
 const LOOP_START: &str = "an extra first iteration at −2: wgpu's Restrict bounds checks keep its store inside the array, a later iteration overwrites it, its texture read is clamp-addressed";
 const EDGE_GUARD: &str = "(enabled & ENABLE_EDGE) is 0 or 2, so `!= 1u` is always true: the neighbourhood is also loaded when edge darkening is off, and then nothing reads it";
+const DISK_ORDER: &str = "the disk dx² + dy² ≤ r² is symmetric, so the loop reads the same texels in another order; `found` is an OR and `darkest` a channel minimum from 1 (min_ never takes a NaN), both independent of the order: exactly equal, not within rounding";
+const SUB_PIXEL: &str = "for k in [0, 0.001) the radius ⌊min(|k|, 8)⌋ is 0 and no neighbour is read (the centre is never a seam of itself), so whether such a k counts as gaps never shows";
 const REPEAT_FIX: &str = "repeat_texel's second reduction and correction selects are reached only with an inexact f32 quotient (Vulkan allows 2.5 ULP); with correctly rounded division (lavapipe) r0 is already in [0, n). The CPU twin replays perturbed quotients (unit test repeat_texel_without_division_is_exact)";
 
 /// The known equivalent mutants (reviewed by hand; see the mutation section of the README).
@@ -89,6 +91,14 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("fused.wgsl", "", "i32(pix.y) + dy", "+", "-", MIRRORED),
     eq("fused.wgsl", "", "var dy = -1", "1", "2", LOOP_START),
     eq("fused.wgsl", "", "var dx = -1", "1", "2", LOOP_START),
+    eq("gaps_overlaps.wgsl", "", "GAPS_OVERLAPS_MAX_RADIUS: f32 = 8.0", "8.0", "",
+        "the radius is ⌊min(|K|, 8)⌋: for |K| in [8, 8.008) the mutant's ⌊|K|⌋ is 8 too, and at or above 8.008 it is 8 again"),
+    eq("gaps_overlaps.wgsl", "gaps_overlaps_radius", "max_(0.0, abs(k))", "0.0", "",
+        "max_(0.001, |k|) differs from max_(0, |k|) only for |k| < 0.001 (and NaN), whose floor is 0 either way"),
+    eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "k < 0.0", "<", "<=", SUB_PIXEL),
+    eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "k < 0.0", "0.0", "", SUB_PIXEL),
+    eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.x) + dx", "+", "-", DISK_ORDER),
+    eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.y) + dy", "+", "-", DISK_ORDER),
 ];
 
 fn covers(line: &str, at: &str, offset: usize, len: usize) -> bool {

@@ -375,6 +375,39 @@ pub fn near_measure(img: &Image<[f32; 3]>, i: usize, ulps: i32) -> f32 {
     near(img, i, ulps, inkwash_math::edge_measure)
 }
 
+/// Pixel `i` and a neighbour made two washes whose largest channel difference is the gaps
+/// and overlaps threshold moved by `ulps` (black against that difference in red, so the
+/// difference is exact and the red one is the lighter wash), so the seam decision `d > 0.1`
+/// is taken at its boundary. The neighbour is
+/// the next pixel of the row (the previous one at the row's end, the one below in a
+/// one-pixel-wide image); nothing for a one-pixel image.
+pub fn seam_at_threshold(img: &mut Image<[f32; 3]>, i: usize, ulps: i32) {
+    let w = img.width as usize;
+    let j = if w > 1 {
+        if (i % w) + 1 < w {
+            i + 1
+        } else {
+            i - 1
+        }
+    } else if i + 1 < img.data.len() {
+        i + 1
+    } else if i > 0 {
+        i - 1
+    } else {
+        return;
+    };
+    let mut t = inkwash_math::gaps_overlaps::GAPS_OVERLAPS_THRESHOLD;
+    for _ in 0..ulps.unsigned_abs() {
+        t = if ulps > 0 {
+            super::value::next_up32(t)
+        } else {
+            super::value::next_down32(t)
+        };
+    }
+    img.data[i] = [0.0, 0.0, 0.0];
+    img.data[j] = [t, 0.0, 0.0];
+}
+
 /// `measure` of the 3×3 intensities around pixel `i` (clamp-addressed), moved by `ulps`.
 fn near(img: &Image<[f32; 3]>, i: usize, ulps: i32, measure: fn([[f32; 3]; 3]) -> f32) -> f32 {
     let (x, y) = ((i as u32) % img.width, (i as u32) / img.width);

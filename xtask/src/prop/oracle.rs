@@ -598,6 +598,23 @@ fn four_as_eight(mut n: [[C3; 3]; 3]) -> [[C3; 3]; 3] {
     n
 }
 
+/// Every texel of gaps and overlaps on `input`: the f32 mirror's value, exactly. The pass is
+/// subtractions, absolute values, comparisons, minima and one product per channel, each
+/// correctly rounded in f32 (Vulkan's precision for OpFSub and OpFMul; no sum for a
+/// contraction to fuse), on colours whose denormal channels it reads as 0 itself
+/// (`flush_wash`), so no operation has a denormal operand that a GPU might flush, and a
+/// conforming GPU computes exactly what the mirror does. A denormal result (an unchanged
+/// denormal channel, or a product) may still be flushed when stored: the target format's
+/// acceptance ([`super::value::accepted`]) admits 0 there.
+fn gaps_overlaps_candidates(input: &Image<[f32; 3]>, p: &PostParams<f32>) -> Vec<Vec<C3>> {
+    let exact = |c: [f32; 3]| c.map(|v| if v.is_nan() { V::NAN } else { V::exact(f64::from(v)) });
+    inkwash_math::gaps_overlaps::gaps_overlaps(input, p)
+        .data
+        .into_iter()
+        .map(|c| vec![exact(c)])
+        .collect()
+}
+
 /// The candidates of every texel of one post pass (or the fused chain) on exact inputs.
 pub enum Pass<'a> {
     /// `wobble.wgsl` on `input`.
@@ -614,6 +631,8 @@ pub enum Pass<'a> {
     Granulation,
     /// `dry_brush.wgsl` on `input`.
     DryBrush,
+    /// `gaps_overlaps.wgsl` on `input`.
+    GapsOverlaps,
     /// The fused chain with its identity skips.
     Fused,
     /// A pass without an interval oracle of its own (a new pass, until it has one): the hull
@@ -642,6 +661,7 @@ impl<'a> Pass<'a> {
             "paper" => Pass::Paper,
             "granulation" => Pass::Granulation,
             "dry_brush" => Pass::DryBrush,
+            "gaps_overlaps" => Pass::GapsOverlaps,
             _ => Pass::Mirror(m32, m64),
         }
     }
@@ -679,6 +699,7 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
         Pass::Paper => per_texel(w, h, |x, y| vec![paper_px(&exact.get(x, y), tex, x, y, p)]),
         Pass::Granulation => per_texel(w, h, |x, y| granulation_px(&exact.get(x, y), tex, x, y, p)),
         Pass::DryBrush => per_texel(w, h, |x, y| vec![dry_brush_px(&exact.get(x, y), tex, x, y, p)]),
+        Pass::GapsOverlaps => gaps_overlaps_candidates(input, p),
         Pass::Mirror(m32, m64) => per_texel(w, h, |x, y| {
             let (a, b) = (m32.get(x, y), m64.get(x, y));
             vec![[0, 1, 2].map(|k| V::of([f64::from(a[k]), b[k]]).widen_rel(MIRROR_ROUNDOFF, 1.0))]

@@ -244,10 +244,10 @@ pub fn save_rgb(img: &Image<[f32; 3]>, path: &str) {
 pub fn every_pass_on(mut p: inkwash_math::Params) -> inkwash_math::Params {
     use inkwash_math::params::{ParamMut, PARAMS};
     for info in PARAMS {
-        if let (Some(id), ParamMut::F32(v)) = (info.identity, info.key.value_mut(&mut p)) {
+        if let (Some(id), Some(on), ParamMut::F32(v)) = (info.identity, info.switched_on(), info.key.value_mut(&mut p))
+        {
             if *v == id {
-                let (lo, hi) = info.range.unwrap_or((0.0, 1.0));
-                *v = 0.5 * (lo + hi);
+                *v = on;
             }
         }
     }
