@@ -61,6 +61,9 @@ enum Cmd {
         /// The whole-frame check renders the teapot only, not ../shared/models.
         #[arg(long)]
         no_models: bool,
+        /// The oracle self-test on the CPU alone: the oracle must admit the f32 and f64 mirrors on every case (post passes and fused; no GPU).
+        #[arg(long, conflicts_with_all = ["replay", "shader_dir", "formats"])]
+        oracle_only: bool,
     },
     /// Mutation testing of the WGSL (in a temporary copy): how many mutants the tests kill.
     Mutate {
@@ -137,7 +140,8 @@ fn main() -> ExitCode {
             shader_dir,
             replay,
             no_models,
-        } => prop(cases, seed, passes, formats, shader_dir, replay, no_models),
+            oracle_only,
+        } => prop(cases, seed, passes, formats, shader_dir, replay, no_models, oracle_only),
         Cmd::Mutate {
             budget,
             filter,
@@ -254,6 +258,7 @@ fn prop(
     shader_dir: Option<std::path::PathBuf>,
     replay: Option<String>,
     no_models: bool,
+    oracle_only: bool,
 ) -> anyhow::Result<bool> {
     use xtask::prop;
     if let Some(token) = replay {
@@ -267,11 +272,12 @@ fn prop(
     let cfg = prop::Config {
         cases,
         seed,
-        passes: if passes.is_empty() {
-            prop::PASSES.iter().map(|s| s.to_string()).collect()
-        } else {
-            passes
+        passes: match (passes.is_empty(), oracle_only) {
+            (false, _) => passes,
+            (true, false) => prop::PASSES.iter().map(|s| s.to_string()).collect(),
+            (true, true) => prop::oracle_passes(),
         },
+        oracle_only,
         shader_dir,
         formats: (!formats.is_empty()).then_some(formats),
         models: !no_models,

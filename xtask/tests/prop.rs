@@ -235,3 +235,49 @@ fn former_failures_pass() {
         }
     }
 }
+
+/// The oracle self-test (`cargo xtask prop --oracle-only`), on the CPU alone: the oracle of
+/// every post pass and of the fused chain admits both the f32 and the f64 mirror at every
+/// texel of 20,000 cases drawn by prop's own generators (the GPU run's seeds), so a false
+/// failure of the oracle shows here and not first in a deep GPU run. Two passes at a time
+/// (about a minute of CPU each).
+#[test]
+fn oracle_admits_both_mirrors() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    const CASES: u32 = 20_000;
+    let passes = prop::oracle_passes();
+    let next = AtomicUsize::new(0);
+    let failures = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                while let Some(pass) = passes.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let cfg = Config {
+                        cases: CASES,
+                        passes: vec![pass.clone()],
+                        verbose: false,
+                        oracle_only: true,
+                        ..Config::default()
+                    };
+                    let summary = prop::run_oracle(&cfg);
+                    let r = &summary.results[0];
+                    eprintln!("{}", r.line());
+                    let failure = match &r.status {
+                        Status::Pass if r.cases != CASES => Some(format!("{pass}: {} cases ran, not {CASES}", r.cases)),
+                        Status::Pass if r.by_kind.iter().map(|(_, n)| n).sum::<u32>() != CASES => Some(format!(
+                            "{pass}: the per-kind counts {:?} do not add up to {CASES}",
+                            r.by_kind
+                        )),
+                        Status::Pass => None,
+                        Status::Fail(report) => Some(report.clone()),
+                        Status::Error(e) | Status::Skipped(e) => Some(format!("{pass}: {e}")),
+                    };
+                    failures.lock().unwrap().extend(failure);
+                }
+            });
+        }
+    });
+    let failures = failures.into_inner().unwrap();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

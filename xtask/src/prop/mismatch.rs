@@ -98,10 +98,13 @@ pub struct Mismatch {
     pub texels: Vec<Texel>,
     /// Texels where the oracle rejects the f32 mirror itself: a bug of the oracle.
     pub oracle: Vec<Texel>,
+    /// Texels where the oracle rejects the f64 mirror (rounded to f32): a bug of the oracle
+    /// too, since the f64 evaluation is as conforming as the f32 one.
+    pub oracle64: Vec<Texel>,
     /// Other findings (one line each).
     pub extra: Vec<String>,
-    /// The case could not run.
-    pub error: Option<String>,
+    /// The case could not run (boxed: the rare case keeps `Result<_, Mismatch>` small).
+    pub error: Option<Box<str>>,
     /// Texels compared.
     pub total: usize,
 }
@@ -110,14 +113,18 @@ impl Mismatch {
     /// A case that could not run.
     pub fn error(msg: String) -> Mismatch {
         Mismatch {
-            error: Some(msg),
+            error: Some(msg.into_boxed_str()),
             ..Mismatch::default()
         }
     }
 
     /// Nothing found.
     pub fn is_empty(&self) -> bool {
-        self.texels.is_empty() && self.oracle.is_empty() && self.extra.is_empty() && self.error.is_none()
+        self.texels.is_empty()
+            && self.oracle.is_empty()
+            && self.oracle64.is_empty()
+            && self.extra.is_empty()
+            && self.error.is_none()
     }
 
     /// The table of failing texels (at most 12 rows each).
@@ -177,6 +184,14 @@ impl Mismatch {
                 self.oracle.len()
             );
             table(&mut s, &self.oracle);
+        }
+        if !self.oracle64.is_empty() {
+            let _ = writeln!(
+                s,
+                "ORACLE BUG: at {} texels the oracle rejects the f64 CPU mirror (rounded to f32; xtask/src/prop/oracle.rs is wrong, not the shader):",
+                self.oracle64.len()
+            );
+            table(&mut s, &self.oracle64);
         }
         for e in &self.extra {
             let _ = writeln!(s, "{e}");

@@ -175,6 +175,8 @@ pub struct Config {
     pub verbose: bool,
     /// `INKWASH_REQUIRE_GPU=1`: no adapter is a failure.
     pub require_gpu: bool,
+    /// The oracle self-test on the CPU alone ([`run_oracle`]) instead of the GPU checks.
+    pub oracle_only: bool,
 }
 
 impl Default for Config {
@@ -189,6 +191,7 @@ impl Default for Config {
             models: true,
             verbose: true,
             require_gpu: crate::gpu::required(),
+            oracle_only: false,
         }
     }
 }
@@ -381,8 +384,66 @@ pub fn context(require_gpu: bool) -> Result<Option<GpuContext>> {
     }
 }
 
-/// Runs the configured passes.
+/// The passes that have an oracle self-test ([`run_oracle`]): every post pass of the
+/// registry and the fused chain, the passes whose oracle is `oracle::expected`.
+pub fn oracle_passes() -> Vec<String> {
+    PostPass::all().into_iter().map(|p| p.name().to_string()).collect()
+}
+
+/// The oracle self-test, on the CPU alone: each configured post pass's cases, from the
+/// same generators and seeds as [`run`], judged by the oracle only. The oracle must admit
+/// the f32 and the f64 mirror at every texel (an oracle that rejects either is wrong).
+/// Cases of every intermediate format, as the GPU run draws them.
+pub fn run_oracle(cfg: &Config) -> Summary {
+    let start = Instant::now();
+    let cpu = RefCell::new(());
+    let mut results = Vec::new();
+    for name in &cfg.passes {
+        let r = match post_pass(name) {
+            Some(p) => run_prop(
+                name,
+                cfg,
+                &cpu,
+                post::strategy(p, IntermediateFormat::ALL.to_vec()),
+                post::oracle_check,
+                post::PostCase::encode,
+                post::PostCase::reductions,
+                post::PostCase::kind,
+            ),
+            None => PassResult {
+                pass: name.clone(),
+                cases: 0,
+                by_kind: Vec::new(),
+                texels: 0,
+                status: Status::Error(format!(
+                    "no oracle self-test for {name:?} (one of {})",
+                    oracle_passes().join(", ")
+                )),
+                elapsed: Duration::ZERO,
+                token: None,
+            },
+        };
+        if cfg.verbose {
+            eprintln!("{}", r.line());
+            if let Status::Fail(report) = &r.status {
+                eprintln!("{report}");
+            }
+        }
+        results.push(r);
+    }
+    Summary {
+        results,
+        adapter: "the CPU (oracle self-test)".to_string(),
+        elapsed: start.elapsed(),
+    }
+}
+
+/// Runs the configured passes (the oracle self-test, [`run_oracle`], with
+/// [`Config::oracle_only`]).
 pub fn run(cfg: &Config) -> Result<Summary> {
+    if cfg.oracle_only {
+        return Ok(run_oracle(cfg));
+    }
     let start = Instant::now();
     let Some(ctx) = context(cfg.require_gpu)? else {
         return Ok(Summary {

@@ -210,9 +210,11 @@ impl PostCase {
         }
         e.u8(u8::from(p.wobble_centred));
         e.u8(u8::from(self.four));
-        // The other post parameters (gen::other_post_params), in order.
+        // The other post parameters (gen::other_post_params) as name and value, so that a
+        // token stays valid when the table gains one.
         for name in gen::other_post_params() {
             let key = inkwash_math::params::ParamKey::from_name(name).expect("a parameter");
+            e.bytes(name.as_bytes());
             e.f32(key.floats(p)[0]);
         }
         let _ = pass_code(self.pass);
@@ -277,15 +279,25 @@ impl PostCase {
         }
         let centred = d.u8()? == 1;
         let four = d.u8()? == 1;
-        // The other post parameters; a token made before they existed ends here (defaults).
-        let others = if d.at_end() {
-            Vec::new()
-        } else {
-            gen::other_post_params()
+        // The other post parameters by name (those a token does not name keep their
+        // defaults; a token made before they existed ends here).
+        let names = gen::other_post_params();
+        let mut others: Vec<f32> = names
+            .iter()
+            .map(|n| {
+                let key = inkwash_math::params::ParamKey::from_name(n).expect("a parameter");
+                key.floats(&Params::default())[0]
+            })
+            .collect();
+        while !d.at_end() {
+            let name = String::from_utf8(d.bytes()?)?;
+            let value = d.f32()?;
+            let i = names
                 .iter()
-                .map(|_| d.f32())
-                .collect::<Result<Vec<f32>>>()?
-        };
+                .position(|n| *n == name)
+                .ok_or_else(|| anyhow::anyhow!("replay token: unknown post parameter {name:?}"))?;
+            others[i] = value;
+        }
         d.finish()?;
         Ok(PostCase {
             pass,
@@ -372,8 +384,13 @@ pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrate
             )
         })
         .prop_map(
-            move |((format, kernel, input), (tex, mut post, others), wmask, (i, ulps, pick))| {
+            move |((format, kernel, mut input), (tex, mut post, others), wmask, (i, ulps, pick))| {
                 post.others = others;
+                // Gaps and overlaps: a seam at (± 2 ULP) its threshold in a quarter of the
+                // cases (from values already drawn, so the other passes' cases stay as they were).
+                if pass == PostPass::Step(&inkwash_math::registry::GAPS_OVERLAPS) && pick == 1 {
+                    gen::seam_at_threshold(&mut input, i, ulps);
+                }
                 // The 4-neighbour measure for 2 in 5 edge cases (from a value already drawn, so
                 // that the other passes' cases stay as they were).
                 let four = pass == PostPass::Step(&inkwash_math::registry::EDGE) && ulps % 2 != 0;
@@ -497,11 +514,28 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
     let r = gpu
         .renderer_full(case.format, Variant::Multipass, case.kernel, edge)
         .map_err(|e| Mismatch::error(format!("renderer: {e:#}")))?;
-    let t0 = std::time::Instant::now();
     let out = r
         .run_pass(case.pass, &case.input, case.wobbled.as_ref(), &case.params, &case.tex)
         .map_err(|e| Mismatch::error(format!("run_pass: {e}")))?;
-    let t_gpu = t0.elapsed();
+    judge(case, Some(&out))
+}
+
+/// The oracle self-test of one case, on the CPU alone (`cargo xtask prop --oracle-only`):
+/// the oracle must admit the f32 and the f64 mirror at every texel.
+pub fn oracle_check(_: &mut (), case: &PostCase) -> Result<usize, Mismatch> {
+    judge(case, None)
+}
+
+/// True when one of the candidate boxes `cands` admits `v` as an exact f32 result.
+fn admits(cands: &[C3], v: [f32; 3]) -> bool {
+    cands
+        .iter()
+        .any(|c| (0..3).all(|k| super::value::accepts(&c[k], IntermediateFormat::Rgba32Float, v[k])))
+}
+
+/// Judges one case: the oracle must admit the f32 and the f64 mirror (rounded to f32) at
+/// every texel, and the GPU's output `out`, when given, must be within the acceptance.
+fn judge(case: &PostCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> Result<usize, Mismatch> {
     let m32 = mirror::<f32>(case);
     let m64 = mirror::<f64>(case);
     let tex32 = Textures::<f32>::from_procedural(&case.tex);
@@ -521,19 +555,7 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
         ),
         PostPass::Fused => oracle::Pass::Fused,
     };
-    let t1 = std::time::Instant::now();
     let cands = oracle::expected(&opass, &case.input, &tex, &p);
-    if std::env::var_os("INKWASH_PROP_TIMING").is_some() {
-        eprintln!(
-            "gpu {:?} mirrors {:?} oracle {:?} ({}x{}, scale {})",
-            t_gpu,
-            t1 - t0 - t_gpu,
-            t1.elapsed(),
-            case.input.width,
-            case.input.height,
-            case.params.texture_scale
-        );
-    }
     // With every pass of the fused chain at its identity the kernel is skipped, as
     // post_process skips it, and its output is its input itself: here the bit-exact
     // Rgba32Float upload, never converted to the case's target format.
@@ -547,6 +569,21 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
     let mut mm = Mismatch::default();
     for y in 0..case.input.height {
         for x in 0..case.input.width {
+            let e32 = m32.get(x, y);
+            let e64 = m64.get(x, y);
+            let mut all: Vec<C3> = cands[(y * case.input.width + x) as usize].clone();
+            let texel = |gpu3: [f32; 3], all: &[C3], format| {
+                super::Texel::new(x, y, case.input.get(x, y), e32, e64, all, gpu3, format)
+            };
+            // The oracle must admit both mirrors (two conforming evaluations, the f64 one
+            // rounded once to f32).
+            if !admits(&all, e32) {
+                mm.oracle.push(texel(e32, &all, IntermediateFormat::Rgba32Float));
+            }
+            if !admits(&all, e64.map(|v| v as f32)) {
+                mm.oracle64.push(texel(e32, &all, IntermediateFormat::Rgba32Float));
+            }
+            let Some(out) = out else { continue };
             let g = out.get(x, y);
             let gpu3 = [g[0], g[1], g[2]];
             // Every pass writes an opaque pixel (its alpha is part of the output a user can
@@ -555,42 +592,14 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
                 mm.extra
                     .push(format!("({x}, {y}): alpha = {:?} (every pass writes exactly 1)", g[3]));
             }
-            let e32 = m32.get(x, y);
-            let e64 = m64.get(x, y);
-            let mut all: Vec<C3> = cands[(y * case.input.width + x) as usize].clone();
-            // The oracle must admit the f32 mirror (one conforming evaluation).
-            if !all
-                .iter()
-                .any(|c| (0..3).all(|k| super::value::accepts(&c[k], IntermediateFormat::Rgba32Float, e32[k])))
-            {
-                mm.oracle.push(super::Texel::new(
-                    x,
-                    y,
-                    case.input.get(x, y),
-                    e32,
-                    e64,
-                    &all,
-                    gpu3,
-                    case.format,
-                ));
-            }
+            let n = all.len();
             all.push(e32.map(|v| V::exact(f64::from(v))));
             all.push(e64.map(V::exact));
             let ok = all
                 .iter()
                 .any(|c| (0..3).all(|k| super::value::accepts(&c[k], stored, gpu3[k])));
             if !ok {
-                let n = all.len() - 2;
-                mm.texels.push(super::Texel::new(
-                    x,
-                    y,
-                    case.input.get(x, y),
-                    e32,
-                    e64,
-                    &all[..n],
-                    gpu3,
-                    stored,
-                ));
+                mm.texels.push(texel(gpu3, &all[..n], stored));
             }
         }
     }

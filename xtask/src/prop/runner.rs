@@ -67,14 +67,15 @@ fn replay_command(pass: &str, seed: u64, token: &str, shader_dir: &Option<PathBu
     format!("cargo xtask prop{dir} --replay @{}", path.display())
 }
 
-/// Runs the property of one pass with `cases` cases.
+/// Runs the property of one pass with `cases` cases; `gpu` is what `check` runs on (the
+/// device, or `()` for the oracle self-test on the CPU).
 #[allow(clippy::too_many_arguments)]
-pub(super) fn run_prop<T: std::fmt::Debug + Clone>(
+pub(super) fn run_prop<T: std::fmt::Debug + Clone, C>(
     name: &str,
     cfg: &Config,
-    gpu: &RefCell<Gpu>,
+    gpu: &RefCell<C>,
     strategy: BoxedStrategy<T>,
-    check: fn(&mut Gpu, &T) -> Result<usize, Mismatch>,
+    check: fn(&mut C, &T) -> Result<usize, Mismatch>,
     encode: fn(&T) -> String,
     reduce: fn(&T) -> Vec<T>,
     kind: fn(&T) -> String,
