@@ -1,5 +1,6 @@
-//! `cargo xtask prop` under `cargo test`: every pass at `prop::CI_CASES` (256) cases, the
-//! whole-frame comparison, and the tool's own contract: a semantically broken shader fails
+//! `cargo xtask prop` under `cargo test`: every pass at `prop::CI_CASES` (256) cases with
+//! the source tree's seed (`prop::tree_seed`, so each change draws new cases), the oracle
+//! self-test, the whole-frame comparison, and the tool's own contract: a semantically broken shader fails
 //! with a shrunk case and a replay command that reproduces exactly that case.
 //!
 //! GPU work follows the "GPU required means required" rule: without an adapter each test
@@ -7,9 +8,17 @@
 
 use xtask::prop::{self, Config, Status};
 
+/// The seed of this tree ([`prop::tree_seed`]), printed once per test.
+fn seed() -> u64 {
+    let seed = prop::tree_seed();
+    eprintln!("prop: seed {seed} (the source tree's hash; rerun with --seed {seed})");
+    seed
+}
+
 fn run_pass(pass: &str) {
     let cfg = Config {
         passes: vec![pass.to_string()],
+        seed: seed(),
         verbose: true,
         ..Config::default()
     };
@@ -247,6 +256,7 @@ fn oracle_admits_both_mirrors() {
     use std::sync::Mutex;
     const CASES: u32 = 20_000;
     let passes = prop::oracle_passes();
+    let seed = seed();
     let next = AtomicUsize::new(0);
     let failures = Mutex::new(Vec::new());
     std::thread::scope(|s| {
@@ -255,6 +265,7 @@ fn oracle_admits_both_mirrors() {
                 while let Some(pass) = passes.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let cfg = Config {
                         cases: CASES,
+                        seed,
                         passes: vec![pass.clone()],
                         verbose: false,
                         oracle_only: true,

@@ -75,6 +75,41 @@ pub const CI_CASES: u32 = 256;
 /// The default seed (any run can be repeated with `--seed`).
 pub const DEFAULT_SEED: u64 = 0x1a2b_3c4d;
 
+/// The seed `cargo test` runs prop with: a hash of the source tree (the path and content of
+/// every `.rs`, `.wgsl` and `.toml` file under `crates/`, `shaders/`, `src/` and `xtask/`,
+/// in path order), so every change to the code explores new cases, while a clean clone of
+/// one commit draws exactly the cases its author's run drew. Printed with each run, and in
+/// every failure's `--seed`.
+pub fn tree_seed() -> u64 {
+    fn walk(dir: &std::path::Path, out: &mut Vec<PathBuf>) {
+        let Ok(entries) = std::fs::read_dir(dir) else { return };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "rs" || x == "wgsl" || x == "toml") {
+                out.push(p);
+            }
+        }
+    }
+    let root = crate::paths::root();
+    let mut files = Vec::new();
+    for d in ["crates", "shaders", "src", "xtask"] {
+        walk(&root.join(d), &mut files);
+    }
+    files.sort();
+    let mut bytes = Vec::new();
+    for f in files {
+        let rel = f.strip_prefix(&root).unwrap_or(&f);
+        bytes.extend_from_slice(rel.to_string_lossy().as_bytes());
+        bytes.push(0);
+        bytes.extend_from_slice(&std::fs::read(&f).unwrap_or_default());
+        bytes.push(0);
+    }
+    // Kept below 2^53 so that it prints and parses as any integer does.
+    inkwash_math::texture::fnv1a64(&bytes) >> 11
+}
+
 /// The output size of the whole-frame comparison.
 pub const FRAME_SIZE: (u32, u32) = (192, 144);
 
