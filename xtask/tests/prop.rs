@@ -245,20 +245,57 @@ fn former_failures_pass() {
     }
 }
 
+/// Oracle self-tests known to fail, as data: `(pass, a line its report must contain)`.
+/// Each is run at the default seed and must still fail exactly so, never by rejecting the
+/// f32 mirror; when one passes, its entry goes.
+///
+/// - `pigment-object`: the object-space hull is the f32 mirror with each noise grey moved by
+///   1e-5 (`object::accepted`); the f64 mirror's greys differ by up to about 2e-3 at large
+///   object frames (f32 has 1.2e-4 of fraction at 1649 texels per unit), so it falls
+///   outside at the first case. The hull models one f32 evaluation, not every conforming
+///   one; deriving its bound is issue 14's open work.
+const KNOWN_ORACLE_FAILURES: &[(&str, &str)] = &[("pigment-object", "the oracle rejects the f64 CPU mirror")];
+
 /// The oracle self-test (`cargo xtask prop --oracle-only`), on the CPU alone: the oracle of
 /// every post pass and of the fused chain admits both the f32 and the f64 mirror at every
 /// texel of 20,000 cases drawn by prop's own generators (the GPU run's seeds), so a false
 /// failure of the oracle shows here and not first in a deep GPU run. Two passes at a time
-/// (about a minute of CPU each).
+/// (about a minute of CPU each). The known failures ([`KNOWN_ORACLE_FAILURES`]) must fail
+/// as recorded.
 #[test]
 fn oracle_admits_both_mirrors() {
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Mutex;
     const CASES: u32 = 20_000;
-    let passes = prop::oracle_passes();
+    let mut failures = Vec::new();
+    for (pass, signature) in KNOWN_ORACLE_FAILURES {
+        let cfg = Config {
+            cases: CASES,
+            passes: vec![pass.to_string()],
+            verbose: false,
+            oracle_only: true,
+            ..Config::default()
+        };
+        let summary = prop::run_oracle(&cfg);
+        match &summary.results[0].status {
+            Status::Fail(report) if report.contains(signature) && !report.contains("rejects the f32 CPU mirror") => {}
+            other => failures.push(format!(
+                "{pass}: a known oracle failure no longer fails as recorded ({signature:?}): {other:?}"
+            )),
+        }
+    }
+    let passes: Vec<String> = prop::oracle_passes()
+        .into_iter()
+        .filter(|p| !KNOWN_ORACLE_FAILURES.iter().any(|(k, _)| k == p))
+        .collect();
+    assert_eq!(
+        passes.len(),
+        inkwash_gpu::PostPass::all().len(),
+        "every post pass and fused: {passes:?}"
+    );
     let seed = seed();
     let next = AtomicUsize::new(0);
-    let failures = Mutex::new(Vec::new());
+    let shared = Mutex::new(Vec::new());
     std::thread::scope(|s| {
         for _ in 0..2 {
             s.spawn(|| {
@@ -284,11 +321,11 @@ fn oracle_admits_both_mirrors() {
                         Status::Fail(report) => Some(report.clone()),
                         Status::Error(e) | Status::Skipped(e) => Some(format!("{pass}: {e}")),
                     };
-                    failures.lock().unwrap().extend(failure);
+                    shared.lock().unwrap().extend(failure);
                 }
             });
         }
     });
-    let failures = failures.into_inner().unwrap();
+    failures.extend(shared.into_inner().unwrap());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

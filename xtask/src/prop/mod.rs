@@ -420,9 +420,12 @@ pub fn context(require_gpu: bool) -> Result<Option<GpuContext>> {
 }
 
 /// The passes that have an oracle self-test ([`run_oracle`]): every post pass of the
-/// registry and the fused chain, the passes whose oracle is `oracle::expected`.
+/// registry, the fused chain (whose oracle is `oracle::expected`) and the object-space
+/// pigment pass (its hull). Not geometry, whose oracle is judged on the GPU's own normals.
 pub fn oracle_passes() -> Vec<String> {
-    PostPass::all().into_iter().map(|p| p.name().to_string()).collect()
+    let mut v: Vec<String> = PostPass::all().into_iter().map(|p| p.name().to_string()).collect();
+    v.push("pigment-object".to_string());
+    v
 }
 
 /// The oracle self-test, on the CPU alone: each configured post pass's cases, from the
@@ -444,6 +447,16 @@ pub fn run_oracle(cfg: &Config) -> Summary {
                 post::PostCase::encode,
                 post::PostCase::reductions,
                 post::PostCase::kind,
+            ),
+            None if name == "pigment-object" => run_prop(
+                name,
+                cfg,
+                &cpu,
+                object::strategy(IntermediateFormat::ALL.to_vec()),
+                object::oracle_check,
+                object::ObjectCase::encode,
+                object::ObjectCase::reductions,
+                |c| c.format.name().to_string(),
             ),
             None => PassResult {
                 pass: name.clone(),

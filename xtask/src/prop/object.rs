@@ -28,6 +28,7 @@ use proptest::sample::select;
 
 use super::codec::{Dec, Enc};
 use super::gen;
+use super::oracle::C3;
 use super::value::{self, V};
 use super::{Gpu, Mismatch};
 
@@ -296,31 +297,47 @@ pub fn check(gpu: &mut Gpu, case: &ObjectCase) -> Result<usize, Mismatch> {
             &tex,
         )
         .map_err(|e| Mismatch::error(format!("run_pigment_object: {e}")))?;
+    judge(case, Some(&out))
+}
+
+/// The oracle self-test of one case, on the CPU alone (`cargo xtask prop --oracle-only`):
+/// the hull must admit the f32 and the f64 mirror at every texel.
+pub fn oracle_check(_: &mut (), case: &ObjectCase) -> Result<usize, Mismatch> {
+    judge(case, None)
+}
+
+/// Judges one case: the hull must admit the f32 and the f64 mirror (rounded to f32) at
+/// every texel, and the GPU's output `out`, when given, must be within the hull or equal
+/// to a mirror.
+fn judge(case: &ObjectCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> Result<usize, Mismatch> {
+    let frame = case.frame::<f32>();
     let m32 = case.mirror::<f32>();
     let m64 = case.mirror::<f64>();
     let p = PostParams::<f32>::new(&case.params);
+    let f32_ok =
+        |hull: &C3, v: [f32; 3]| (0..3).all(|k| value::accepts(&hull[k], IntermediateFormat::Rgba32Float, v[k]));
     let mut mm = Mismatch::default();
     for y in 0..case.input.height {
         for x in 0..case.input.width {
-            let g = out.get(x, y);
-            let gpu3 = [g[0], g[1], g[2]];
             let (e32, e64) = (m32.get(x, y), m64.get(x, y));
             let hull = accepted(case, x, y, &p, &frame);
+            let texel =
+                |gpu3: [f32; 3], format| super::Texel::new(x, y, case.input.get(x, y), e32, e64, &[hull], gpu3, format);
+            if !f32_ok(&hull, e32) {
+                mm.oracle.push(texel(e32, IntermediateFormat::Rgba32Float));
+            }
+            if !f32_ok(&hull, e64.map(|v| v as f32)) {
+                mm.oracle64.push(texel(e32, IntermediateFormat::Rgba32Float));
+            }
+            let Some(out) = out else { continue };
+            let g = out.get(x, y);
+            let gpu3 = [g[0], g[1], g[2]];
             let all = [hull, e32.map(|v| V::exact(f64::from(v))), e64.map(V::exact)];
             if !all
                 .iter()
                 .any(|c| (0..3).all(|k| value::accepts(&c[k], case.format, gpu3[k])))
             {
-                mm.texels.push(super::Texel::new(
-                    x,
-                    y,
-                    case.input.get(x, y),
-                    e32,
-                    e64,
-                    &[hull],
-                    gpu3,
-                    case.format,
-                ));
+                mm.texels.push(texel(gpu3, case.format));
             }
         }
     }
