@@ -306,9 +306,11 @@ pub fn oracle_check(_: &mut (), case: &ObjectCase) -> Result<usize, Mismatch> {
     judge(case, None)
 }
 
-/// Judges one case: the hull must admit the f32 and the f64 mirror (rounded to f32) at
-/// every texel, and the GPU's output `out`, when given, must be within the hull or equal
-/// to a mirror.
+/// Judges one case: with the GPU's output `out`, it must be within the hull or equal to a
+/// mirror; without (the self-test), the hull must admit the f32 and the f64 mirror (rounded
+/// to f32) at every texel. The GPU check does not ask the hull to admit the mirrors: it does
+/// not admit the f64 one (a known failure, see `KNOWN_ORACLE_FAILURES` in
+/// `xtask/tests/prop.rs`), and a GPU equal to either mirror passes anyway.
 fn judge(case: &ObjectCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> Result<usize, Mismatch> {
     let frame = case.frame::<f32>();
     let m32 = case.mirror::<f32>();
@@ -323,13 +325,15 @@ fn judge(case: &ObjectCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> 
             let hull = accepted(case, x, y, &p, &frame);
             let texel =
                 |gpu3: [f32; 3], format| super::Texel::new(x, y, case.input.get(x, y), e32, e64, &[hull], gpu3, format);
-            if !f32_ok(&hull, e32) {
-                mm.oracle.push(texel(e32, IntermediateFormat::Rgba32Float));
-            }
-            if !f32_ok(&hull, e64.map(|v| v as f32)) {
-                mm.oracle64.push(texel(e32, IntermediateFormat::Rgba32Float));
-            }
-            let Some(out) = out else { continue };
+            let Some(out) = out else {
+                if !f32_ok(&hull, e32) {
+                    mm.oracle.push(texel(e32, IntermediateFormat::Rgba32Float));
+                }
+                if !f32_ok(&hull, e64.map(|v| v as f32)) {
+                    mm.oracle64.push(texel(e32, IntermediateFormat::Rgba32Float));
+                }
+                continue;
+            };
             let g = out.get(x, y);
             let gpu3 = [g[0], g[1], g[2]];
             let all = [hull, e32.map(|v| V::exact(f64::from(v))), e64.map(V::exact)];
