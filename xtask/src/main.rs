@@ -40,7 +40,7 @@ enum Cmd {
     },
     /// Differential property tests, GPU vs the CPU mirror, pass by pass (+ the whole frame).
     Prop {
-        /// Cases per pass (the deep run: 10000).
+        /// Cases per pass (over all formats; --deep runs 10000 per format).
         #[arg(long, default_value_t = xtask::prop::CI_CASES)]
         cases: u32,
         /// Seed (each pass derives its own from it).
@@ -61,6 +61,9 @@ enum Cmd {
         /// The whole-frame check renders the teapot only, not ../shared/models.
         #[arg(long)]
         no_models: bool,
+        /// The deep run: 10000 cases per pass per intermediate format (per kernel and format for fused), each kind its own run.
+        #[arg(long, conflicts_with_all = ["cases", "replay"])]
+        deep: bool,
         /// The oracle self-test on the CPU alone: the oracle must admit the f32 and f64 mirrors on every case (post passes and fused; no GPU).
         #[arg(long, conflicts_with_all = ["replay", "shader_dir", "formats"])]
         oracle_only: bool,
@@ -140,8 +143,19 @@ fn main() -> ExitCode {
             shader_dir,
             replay,
             no_models,
+            deep,
             oracle_only,
-        } => prop(cases, seed, passes, formats, shader_dir, replay, no_models, oracle_only),
+        } => prop(
+            cases,
+            seed,
+            passes,
+            formats,
+            shader_dir,
+            replay,
+            no_models,
+            deep,
+            oracle_only,
+        ),
         Cmd::Mutate {
             budget,
             filter,
@@ -258,6 +272,7 @@ fn prop(
     shader_dir: Option<std::path::PathBuf>,
     replay: Option<String>,
     no_models: bool,
+    deep: bool,
     oracle_only: bool,
 ) -> anyhow::Result<bool> {
     use xtask::prop;
@@ -278,6 +293,7 @@ fn prop(
             (true, true) => prop::oracle_passes(),
         },
         oracle_only,
+        deep,
         shader_dir,
         formats: (!formats.is_empty()).then_some(formats),
         models: !no_models,

@@ -102,6 +102,8 @@ fn judge(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) 
         verbose: false,
         require_gpu: true,
         oracle_only: false,
+        deep: false,
+        kernels: None,
     };
     let results = crate::prop::run_on(&cfg, crate::prop::Gpu::new(ctx.clone(), Some(dir.to_path_buf())));
     for r in &results {

@@ -212,7 +212,15 @@ pub struct Config {
     pub require_gpu: bool,
     /// The oracle self-test on the CPU alone ([`run_oracle`]) instead of the GPU checks.
     pub oracle_only: bool,
+    /// `--deep`: [`DEEP_CASES`] cases per pass *per intermediate format* (per kernel and
+    /// format for the fused pass), each kind its own run, instead of `cases` over all.
+    pub deep: bool,
+    /// Restrict the fused pass to these kernels (default: all three).
+    pub kernels: Option<Vec<FusedKernel>>,
 }
+
+/// Cases per pass and kind (format, and kernel for fused) of `--deep`.
+pub const DEEP_CASES: u32 = 10_000;
 
 impl Default for Config {
     fn default() -> Self {
@@ -227,6 +235,8 @@ impl Default for Config {
             verbose: true,
             require_gpu: crate::gpu::required(),
             oracle_only: false,
+            deep: false,
+            kernels: None,
         }
     }
 }
@@ -339,22 +349,81 @@ pub fn run_on(cfg: &Config, gpu: Gpu) -> Vec<PassResult> {
     let fmts = formats(cfg, &gpu.borrow());
     let mut results = Vec::new();
     for name in &cfg.passes {
+        if cfg.deep && name != "frame" {
+            // One run per kind, each at DEEP_CASES: the format, and for fused the kernel too.
+            let kernels = match (name.as_str(), &cfg.kernels) {
+                ("fused", Some(k)) => k.clone(),
+                ("fused", None) => FusedKernel::ALL.to_vec(),
+                _ => vec![FusedKernel::default()],
+            };
+            for f in &fmts {
+                for k in &kernels {
+                    let kind = Config {
+                        cases: DEEP_CASES,
+                        passes: vec![name.clone()],
+                        formats: Some(vec![*f]),
+                        kernels: Some(vec![*k]),
+                        deep: false,
+                        ..cfg.clone()
+                    };
+                    let mut r = run_on_shared(&kind, &gpu, &[*f]);
+                    for x in &mut r {
+                        x.pass = if name == "fused" {
+                            format!("{name} {}/{}", k.name(), f.name())
+                        } else {
+                            format!("{name} {}", f.name())
+                        };
+                    }
+                    let failed = r.iter().any(|x| matches!(x.status, Status::Fail(_) | Status::Error(_)));
+                    results.extend(r);
+                    if failed && !cfg.shrink {
+                        return results;
+                    }
+                }
+            }
+            continue;
+        }
+        results.extend(run_on_shared(
+            &Config {
+                passes: vec![name.clone()],
+                ..cfg.clone()
+            },
+            &gpu,
+            &fmts,
+        ));
+        if !cfg.shrink
+            && results
+                .iter()
+                .any(|x| matches!(x.status, Status::Fail(_) | Status::Error(_)))
+        {
+            break; // mutation testing: one failure kills the mutant
+        }
+    }
+    results
+}
+
+/// [`run_on`]'s loop over `cfg.passes` on a shared device, with the formats `fmts`.
+fn run_on_shared(cfg: &Config, gpu: &RefCell<Gpu>, fmts: &[IntermediateFormat]) -> Vec<PassResult> {
+    let fmts = fmts.to_vec();
+    let kernels = cfg.kernels.clone().unwrap_or_else(|| FusedKernel::ALL.to_vec());
+    let mut results = Vec::new();
+    for name in &cfg.passes {
         let r = match name.as_str() {
             "geometry" => run_prop(
                 name,
                 cfg,
-                &gpu,
+                gpu,
                 geometry::strategy(fmts.clone()),
                 geometry::check,
                 geometry::GeoCase::encode,
                 geometry::GeoCase::reductions,
                 |c| c.format.name().to_string(),
             ),
-            "frame" => run_frame(cfg, &gpu),
+            "frame" => run_frame(cfg, gpu),
             "pigment-object" => run_prop(
                 name,
                 cfg,
-                &gpu,
+                gpu,
                 object::strategy(fmts.clone()),
                 object::check,
                 object::ObjectCase::encode,
@@ -365,8 +434,8 @@ pub fn run_on(cfg: &Config, gpu: Gpu) -> Vec<PassResult> {
                 Some(p) => run_prop(
                     name,
                     cfg,
-                    &gpu,
-                    post::strategy(p, fmts.clone()),
+                    gpu,
+                    post::strategy_with(p, fmts.clone(), kernels.clone()),
                     post::check,
                     post::PostCase::encode,
                     post::PostCase::reductions,

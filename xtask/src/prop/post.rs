@@ -356,8 +356,18 @@ pub fn with_post(p: &gen::Post, threshold: Option<f32>) -> Params {
 
 /// The cases of `pass` on the given formats.
 pub fn strategy(pass: PostPass, formats: Vec<IntermediateFormat>) -> BoxedStrategy<PostCase> {
+    strategy_with(pass, formats, FusedKernel::ALL.to_vec())
+}
+
+/// [`strategy`] with the fused pass's kernels restricted to `kernels` (`--deep` runs each
+/// kernel × format on its own); the other passes ignore it.
+pub fn strategy_with(
+    pass: PostPass,
+    formats: Vec<IntermediateFormat>,
+    kernels: Vec<FusedKernel>,
+) -> BoxedStrategy<PostCase> {
     let kernels = if pass == PostPass::Fused {
-        FusedKernel::ALL.to_vec()
+        kernels
     } else {
         vec![FusedKernel::default()]
     };
