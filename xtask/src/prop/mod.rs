@@ -275,6 +275,29 @@ pub struct PassResult {
 }
 
 impl PassResult {
+    /// A pass that could not run: `msg`.
+    fn error(pass: &str, msg: String) -> PassResult {
+        PassResult {
+            pass: pass.to_string(),
+            cases: 0,
+            by_kind: Vec::new(),
+            texels: 0,
+            status: Status::Error(msg),
+            elapsed: Duration::ZERO,
+            token: None,
+        }
+    }
+
+    /// With `verbose`, prints its line and, for a failure, its report (as each pass ends).
+    fn print_if(&self, verbose: bool) {
+        if verbose {
+            eprintln!("{}", self.line());
+            if let Status::Fail(report) = &self.status {
+                eprintln!("{report}");
+            }
+        }
+    }
+
     /// `prop edge: 256 cases passed (…)`.
     pub fn line(&self) -> String {
         let t = self.elapsed.as_secs_f64();
@@ -441,26 +464,13 @@ fn run_on_shared(cfg: &Config, gpu: &RefCell<Gpu>, fmts: &[IntermediateFormat]) 
                     post::PostCase::reductions,
                     post::PostCase::kind,
                 ),
-                None => PassResult {
-                    pass: other.to_string(),
-                    cases: 0,
-                    by_kind: Vec::new(),
-                    texels: 0,
-                    status: Status::Error(format!(
-                        "unknown pass {other:?} (expected one of {})",
-                        PASSES.join(", ")
-                    )),
-                    elapsed: Duration::ZERO,
-                    token: None,
-                },
+                None => PassResult::error(
+                    other,
+                    format!("unknown pass {other:?} (expected one of {})", PASSES.join(", ")),
+                ),
             },
         };
-        if cfg.verbose {
-            eprintln!("{}", r.line());
-            if let Status::Fail(report) = &r.status {
-                eprintln!("{report}");
-            }
-        }
+        r.print_if(cfg.verbose);
         let failed = matches!(r.status, Status::Fail(_) | Status::Error(_));
         results.push(r);
         if failed && !cfg.shrink {
@@ -527,25 +537,15 @@ pub fn run_oracle(cfg: &Config) -> Summary {
                 object::ObjectCase::reductions,
                 |c| c.format.name().to_string(),
             ),
-            None => PassResult {
-                pass: name.clone(),
-                cases: 0,
-                by_kind: Vec::new(),
-                texels: 0,
-                status: Status::Error(format!(
+            None => PassResult::error(
+                name,
+                format!(
                     "no oracle self-test for {name:?} (one of {})",
                     oracle_passes().join(", ")
-                )),
-                elapsed: Duration::ZERO,
-                token: None,
-            },
+                ),
+            ),
         };
-        if cfg.verbose {
-            eprintln!("{}", r.line());
-            if let Status::Fail(report) = &r.status {
-                eprintln!("{report}");
-            }
-        }
+        r.print_if(cfg.verbose);
         results.push(r);
     }
     Summary {
