@@ -20,9 +20,16 @@ fn paper_light(c: vec3<f32>, n_rgb: vec3<f32>, l_paper: vec3<f32>, s: f32) -> ve
     return clamp01_3(vec3<f32>(c.x * k, c.y * k, c.z * k));
 }
 
+// The paper colour's tint, c · paper per channel. Precondition: `paper` in [0,1] (sanitised
+// on the host) and c in [0,1], so the product needs no clamp; white paper is the identity.
+fn paper_tint(c: vec3<f32>, paper: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(c.x * paper.x, c.y * paper.y, c.z * paper.z);
+}
+
 // One output pixel of the paper pass: the normal map sampled with repeat addressing at
-// q / texture_scale, then paper_light.
+// q / texture_scale, then paper_light, then paper_tint by the paper colour.
 fn paper_pixel(c: vec3<f32>, normals: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec3<f32> {
     let t = texture_position(pixel_centre(pix), p.texture_scale);
-    return paper_light(c, bilinear_repeat3(normals, t), p.paper_light, p.paper_strength);
+    let lit = paper_light(c, bilinear_repeat3(normals, t), p.paper_light, p.paper_strength);
+    return paper_tint(lit, p.paper_color);
 }

@@ -1,5 +1,5 @@
 // paper.wgsl: paper normal-map lighting, the colour multiplied by
-// 1 − s + s·max(dot(L, N), 0) with N from the paper normal map.
+// 1 − s + s·max(dot(L, N), 0) with N from the paper normal map, then by the paper colour.
 // Mirror of `inkwash_math::paper::paper_pixel` (math in paper.lib.wgsl).
 // Rust side: `inkwash_gpu::passes::paper`.
 

@@ -315,20 +315,22 @@ impl FrameGraph {
     }
 }
 
-/// The painted region: `bounds` (the geometry's projected bounds) grown by the wobble reach
-/// `|D|·max(W, H)` rounded up, plus 2 texels, clamped to the image; the full image when
-/// `bounds` is the full image.
+/// The painted region: `bounds` (the geometry's projected bounds) grown by `spread` (how far
+/// the passes before the wobble paint onto the paper: [`registry::spread_px`], the ink
+/// diffusion's radius) and by the wobble reach `|D|·max(W, H)` rounded up, plus 2 texels,
+/// clamped to the image; the full image when `bounds` is the full image.
 ///
-/// Why it is enough: outside the bounds the geometry colour is pure white. A wobbled pixel
+/// Why it is enough: outside the bounds the geometry colour is pure white, and it stays white
+/// farther than `spread` from them through the passes before the wobble. A wobbled pixel
 /// reads the bilinear taps `floor(q − ½ + o·size)` and `+1`, at most `reach` + 1 texels
 /// away; the edge pass reads 1 more texel around; pigment and paper are per pixel. So a
 /// pixel outside the grown region is white after wobble, edge and pigment (white is their
 /// fixed point), and after paper it is the blank paper.
-pub fn painted_region(bounds: Option<Rect>, wobble: f32, width: u32, height: u32) -> Option<Rect> {
+pub fn painted_region(bounds: Option<Rect>, spread: u32, wobble: f32, width: u32, height: u32) -> Option<Rect> {
     let [x0, y0, x1, y1] = bounds?;
     let reach = (f64::from(wobble.abs()) * f64::from(width.max(height))).ceil();
     let margin = if reach.is_finite() {
-        (reach + 2.0).min(f64::from(u32::MAX / 4)) as u32
+        (reach + 2.0 + f64::from(spread)).min(f64::from(u32::MAX / 4)) as u32
     } else {
         u32::MAX / 4
     };

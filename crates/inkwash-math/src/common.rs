@@ -180,6 +180,15 @@ pub fn sanitize_texture_scale<F: Float>(scale: F) -> F {
     }
 }
 
+/// Sanitised colour (the paper colour): each channel clamped to \[0,1\], NaN → 1, so that a
+/// NaN channel is the identity (white paper) rather than black.
+///
+/// WGSL twin: none; the colour is sanitised on the host before upload.
+#[inline]
+pub fn sanitize_colour<F: Float>(c: [F; 3]) -> [F; 3] {
+    c.map(|x| if is_nan(x) { F::ONE } else { clamp01(x) })
+}
+
 /// Texel-space position in a repeating texture for the output pixel centre `q`:
 /// `q / texture_scale`. At the default scale 1.0 one texture texel maps to one output pixel,
 /// and pixel centres land on texel centres, so bilinear sampling returns texels exactly.

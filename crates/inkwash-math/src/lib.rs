@@ -25,6 +25,7 @@ pub mod gaps_overlaps;
 pub mod geometry;
 pub mod granulation;
 pub mod image;
+pub mod ink_diffusion;
 pub mod paper;
 pub mod params;
 pub mod pigment;

@@ -1,6 +1,6 @@
 //! Every user-facing parameter, with the defaults of each style, and the TOML preset form.
 
-use crate::common::{clamp_param, normalize_or, sanitize_texture_scale, DEFAULT_DIRECTION};
+use crate::common::{clamp_param, normalize_or, sanitize_colour, sanitize_texture_scale, DEFAULT_DIRECTION};
 use crate::float::Float;
 
 #[macro_use]
@@ -378,6 +378,15 @@ params! {
         tip "Where two washes meet: below 0 the darker one stops short and a thin line of \
              bare paper shows between them; above 0 it runs over the lighter one and the \
              seam darkens. The width is in pixels; 0 lets the washes just touch.";
+    /// Ink diffusion R in px: ink spreads from the strokes into the paper, at most R px and
+    /// as far as the paper's absorbency lets it; 0 is the identity.
+    ink_diffusion: f32 = (0.0, 0.0), InkDiffusion,
+        label "ink diffusion", range Some((0.0, 8.0)), post (clamp 0.0),
+        flag value("R", "Ink diffusion: ink bleeds from the strokes into the paper, up to R px, with a soft, irregular border (0 = off)."),
+        tip "Ink soaking into absorbent paper: a soft, uneven fringe grows around every \
+             stroke, wider where the paper is wetter and along its fibres, and fading to \
+             bare paper at its edge. The width is at most this many pixels; 0 keeps the \
+             strokes crisp.";
     /// Granulation G: how much pigment settles in the paper's valleys; 0 is the identity.
     granulation: f32 = (0.0, 0.0), Granulation,
         label "granulation", range Some((0.0, 4.0)), post (clamp 0.0),
@@ -453,6 +462,14 @@ params! {
         flag value("X,Y,Z", "Light direction for the paper normal map, view space."),
         tip "Where the light grazing the paper comes from. A low, sideways light brings out \
              the paper's tooth.";
+    /// Paper colour: the picture is multiplied by it, after the paper lighting; (1, 1, 1),
+    /// white paper, is the identity. Which pixels are blank paper is decided before it.
+    paper_color: [f32; 3] = ([1.0, 1.0, 1.0], [1.0, 1.0, 1.0]), PaperColor,
+        label "paper colour", range Some((0.0, 1.0)), post colour,
+        flag value("R,G,B", "Paper colour R,G,B in [0, 1]: the picture is multiplied by it (1,1,1 = white paper, off)."),
+        tip "The colour of the sheet itself. Real paper is rarely pure white: a warm \
+             cream or an old ivory tints the bare paper and every wash laid on it, as a \
+             glaze over the whole picture. White leaves the picture as painted.";
     /// Texture tiling: one texture texel covers `texture_scale` output pixels.
     texture_scale: f32 = (1.0, 1.0), TextureScale,
         label "scale", range Some((0.25, 8.0)), post scale,

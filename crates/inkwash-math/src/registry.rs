@@ -67,7 +67,10 @@ pub struct Pass {
     pub cpu: Option<Cpu>,
     /// Pure white (blank paper) is a fixed point of the pass, so outside the painted region
     /// its output is white. False for paper lighting, which lights the blank paper too
-    /// (the frame graph then takes the outside from the cached blank paper).
+    /// (the frame graph then takes the outside from the cached blank paper). True for ink
+    /// diffusion, which spreads ink onto the paper near a stroke but leaves the paper
+    /// farther than its radius white: the painted region grows by that radius
+    /// ([`spread_px`]).
     pub keeps_white: bool,
 }
 
@@ -144,6 +147,23 @@ pub const GAPS_OVERLAPS: Pass = Pass {
     keeps_white: true,
 };
 
+/// Ink diffusion, ink spreading from the strokes into the paper within a reach that the
+/// paper's absorbency sets (at most `R` px), on the colour after gaps and overlaps:
+/// `shaders/ink_diffusion.wgsl`, [`crate::ink_diffusion`]. Outside the fused kernel.
+pub const INK_DIFFUSION: Pass = Pass {
+    name: "ink_diffusion",
+    summary:
+        "spread the ink into the paper: the darkest of C and each neighbour's ink diluted by saturate(1 − d²/a²), a the paper's reach (R = 0: identity)",
+    enable_bit: 128,
+    reads: &["ink_diffusion", "texture_scale", "textures"],
+    inputs: &["gaps_overlaps"],
+    binds: &["paper", "turbulence"],
+    fused: false,
+    cpu: Some(cpu!(crate::ink_diffusion::step)),
+    outputs: &[("ink_diffusion", "ink_diffusion")],
+    keeps_white: true,
+};
+
 /// Granulation, pigment settling in the paper's valleys (eq. 3.1 at `d = 1 + G·(1 − h)·I`),
 /// on the geometry colour before the wobble: `shaders/granulation.wgsl`,
 /// [`crate::granulation`]. Outside the fused kernel.
@@ -152,7 +172,7 @@ pub const GRANULATION: Pass = Pass {
     summary: "darken the paint in the paper's valleys, eq. 3.1 at d = 1 + G·(1 − h)·I (G = 0: identity)",
     enable_bit: 16,
     reads: &["granulation", "texture_scale", "textures"],
-    inputs: &["gaps_overlaps"],
+    inputs: &["ink_diffusion"],
     binds: &["paper"],
     fused: false,
     cpu: Some(cpu!(crate::granulation::step)),
@@ -230,9 +250,10 @@ pub const PIGMENT: Pass = Pass {
 /// Paper normal-map lighting: `shaders/paper.wgsl`, [`crate::paper`].
 pub const PAPER: Pass = Pass {
     name: "paper",
-    summary: "light the paper normal map, lerp(1, max(N·L, 0), s) (s = 0: identity)",
+    summary:
+        "light the paper normal map, lerp(1, max(N·L, 0), s), and tint by the paper colour (s = 0 and white paper: identity)",
     enable_bit: 8,
-    reads: &["paper_strength", "paper_light", "texture_scale", "textures"],
+    reads: &["paper_strength", "paper_light", "paper_color", "texture_scale", "textures"],
     inputs: &["pigment"],
     binds: &["normals"],
     fused: true,
@@ -245,6 +266,7 @@ pub const PAPER: Pass = Pass {
 pub const PASSES: &[Pass] = &[
     GEOMETRY,
     GAPS_OVERLAPS,
+    INK_DIFFUSION,
     GRANULATION,
     DRY_BRUSH,
     WOBBLE,
@@ -252,6 +274,17 @@ pub const PASSES: &[Pass] = &[
     PIGMENT,
     PAPER,
 ];
+
+/// How far, in px, the post passes at `p` can paint outside the geometry's bounds before the
+/// wobble: the ink diffusion's radius ([`crate::ink_diffusion::ink_diffusion_radius`]; 0
+/// when it is off). The painted region grows by it.
+pub fn spread_px<F: Float>(p: &PostParams<F>) -> u32 {
+    if INK_DIFFUSION.is_identity(p) {
+        0
+    } else {
+        crate::ink_diffusion::ink_diffusion_radius(p.ink_diffusion).max(0) as u32
+    }
+}
 
 /// The names of [`PASSES`], in order.
 pub const PASS_NAMES: [&str; PASSES.len()] = {

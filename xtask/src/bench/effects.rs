@@ -1,6 +1,6 @@
-//! The effects that are off by default: every post pass of the registry that is the
-//! identity at the watercolour defaults (granulation, dry brush, …), switched on at the
-//! middle of its parameters' ranges, on the default path. For each: its pass's cost as a
+//! The effects that are off by default: every parameter of a post pass that is at its
+//! identity at the watercolour defaults (granulation, dry brush, the paper colour, …),
+//! switched on at the middle of its range, on the default path. For each: its pass's cost as a
 //! ratio to the same run's copy floor, the whole post chain's, and the default path's error
 //! against the f64 reference with the effect on (the time-vs-error table's columns).
 
@@ -38,26 +38,41 @@ impl EffectRow {
     }
 }
 
-/// `params` with every ranged parameter that `pass` reads, and that has an identity, set to
-/// its [`inkwash_math::params::ParamInfo::switched_on`] value (the middle of its range); the
-/// settings as text.
-pub fn switched_on(pass: &Pass, params: &Params) -> (Params, String) {
+/// `params` with the effect parameter `key` switched on: a number at its
+/// [`inkwash_math::params::ParamInfo::switched_on`] value (the middle of its range), a colour
+/// (the paper colour) at the middle of its range in every channel; the setting as text.
+pub fn switched_on(key: ParamKey, params: &Params) -> (Params, String) {
     let mut on = *params;
-    let mut set = Vec::new();
-    for key in pass.reads.iter().filter_map(|n| ParamKey::from_name(n)) {
-        let info = key.info();
-        if let (Some(value), ParamMut::F32(v)) = (info.switched_on(), key.value_mut(&mut on)) {
+    let info = key.info();
+    let set = match (info.switched_on(), info.range, key.value_mut(&mut on)) {
+        (Some(value), _, ParamMut::F32(v)) => {
             *v = value;
-            set.push(format!("{} = {}", info.name, *v));
+            format!("{} = {value}", info.name)
         }
-    }
-    (on, set.join(", "))
+        (_, Some((lo, hi)), ParamMut::Vec3(v)) => {
+            *v = [0.5 * (lo + hi); 3];
+            format!("{} = {},{},{}", info.name, v[0], v[1], v[2])
+        }
+        _ => String::new(),
+    };
+    (on, set)
 }
 
-/// The passes that are the identity at `params`.
-pub fn off_by_default(params: &Params) -> Vec<&'static Pass> {
+/// The effects that are off at `params`: `(pass, parameter)` for every parameter a post pass
+/// reads that has an identity value and is at it (a whole pass that is off, such as
+/// granulation, or one effect of a pass that is on, such as the paper colour of the paper
+/// pass), in pass order.
+pub fn off_by_default(params: &Params) -> Vec<(&'static Pass, ParamKey)> {
     let post = PostParams::<f32>::new(params);
-    registry::post_passes().filter(|p| p.is_identity(&post)).collect()
+    registry::post_passes()
+        .flat_map(|pass| {
+            pass.reads
+                .iter()
+                .filter(|r| post.at_identity(r) == Some(true))
+                .filter_map(|r| ParamKey::from_name(r))
+                .map(move |key| (pass, key))
+        })
+        .collect()
 }
 
 /// Times and measures every effect that is off at `wc` on the configuration `cfg`.
@@ -74,10 +89,10 @@ pub(super) fn effects(
 ) -> Result<Vec<EffectRow>> {
     let raster = teapot.camera(1920, 1080, 1.0);
     let mut rows = Vec::new();
-    for pass in off_by_default(wc) {
-        let (params, setting) = switched_on(pass, wc);
-        if pass.is_identity(&PostParams::<f32>::new(&params)) {
-            bail!("bench: {setting} does not switch {} on", pass.name);
+    for (pass, key) in off_by_default(wc) {
+        let (params, setting) = switched_on(key, wc);
+        if PostParams::<f32>::new(&params).at_identity(key.name()) != Some(false) {
+            bail!("bench: {setting} does not switch {} on", key.name());
         }
         eprintln!("bench: effect {} ({setting})", pass.name);
         let mut r = [GpuRenderer::new(ctx, cfg.options())?];
@@ -87,7 +102,7 @@ pub(super) fn effects(
             .iter()
             .find(|(n, _)| n == pass.name)
             .map_or(f64::NAN, |p| p.1);
-        let refs = references(quick, |p| *p = switched_on(pass, p).0);
+        let refs = references(quick, |p| *p = switched_on(key, p).0);
         let error = error_of(ctx, cfg, &refs)?;
         rows.push(EffectRow {
             pass: pass.name.to_string(),

@@ -111,20 +111,23 @@ fn report_shows_misses_and_skipped_peer() {
     assert_eq!(back.targets[0].misses_by, Some(1.5));
 }
 
-/// Every effect that is off at the defaults is switched on by the middle of its ranges (the
-/// bench fails at run time otherwise), and none is forgotten: each reads a ranged parameter.
+/// Every effect that is off at the defaults is switched on by the middle of its range (the
+/// bench fails at run time otherwise), and none is forgotten: each is a ranged parameter.
 #[test]
 fn every_effect_off_by_default_is_switched_on() {
     let wc = Params::for_style(Style::Watercolour);
     let off = effects::off_by_default(&wc);
-    assert!(off.iter().any(|p| p.name == "granulation") && off.iter().any(|p| p.name == "dry_brush"));
-    for pass in off {
-        let (on, setting) = effects::switched_on(pass, &wc);
-        assert!(!setting.is_empty(), "{}", pass.name);
+    for name in ["granulation", "dry_brush", "gaps_overlaps", "paper_color"] {
         assert!(
-            !pass.is_identity(&inkwash_math::post::PostParams::<f32>::new(&on)),
-            "{}: {setting}",
-            pass.name
+            off.iter().any(|(_, k)| k.name() == name),
+            "{name} is not an effect off by default"
         );
+    }
+    for (pass, key) in off {
+        let (on, setting) = effects::switched_on(key, &wc);
+        assert!(!setting.is_empty(), "{}", key.name());
+        let post = inkwash_math::post::PostParams::<f32>::new(&on);
+        assert_eq!(post.at_identity(key.name()), Some(false), "{}: {setting}", key.name());
+        assert!(!pass.is_identity(&post), "{}: {setting}", pass.name);
     }
 }

@@ -284,7 +284,9 @@ pub struct Post {
 }
 
 /// The numeric post parameters that [`Post`] has no field of its own for (a pass added to the
-/// registry since, such as granulation): the `f32` fields of the uniform block, in table order.
+/// registry since, such as granulation or the paper colour): the `f32` and `vec3<f32>` fields
+/// of the uniform block, in table order. [`Post::others`] holds their components one after
+/// the other ([`other_len`] each).
 pub fn other_post_params() -> Vec<&'static str> {
     const OWN: &[&str] = &[
         "wobble",
@@ -297,11 +299,33 @@ pub fn other_post_params() -> Vec<&'static str> {
         "paper_light",
         "texture_scale",
     ];
+    use inkwash_math::params::UniformKind;
     inkwash_math::params::POST_UNIFORM_FIELDS
         .iter()
-        .filter(|(n, k)| *k == inkwash_math::params::UniformKind::F32 && !OWN.contains(n))
+        .filter(|(n, k)| matches!(k, UniformKind::F32 | UniformKind::Vec3) && !OWN.contains(n))
         .map(|(n, _)| *n)
         .collect()
+}
+
+/// The number of components of the post parameter `name` (1 for a number, 3 for a colour).
+pub fn other_len(name: &str) -> usize {
+    inkwash_math::params::ParamKey::from_name(name)
+        .expect("a parameter of the table")
+        .floats(&inkwash_math::Params::default())
+        .len()
+}
+
+/// A channel of a colour parameter (the paper colour): mostly in \[0,1\], often exactly 1
+/// (the identity) or 0, sometimes out of range or not finite (the host clamps them).
+pub fn colour_channel() -> BoxedStrategy<f32> {
+    prop_oneof![
+        2 => Just(1.0f32),
+        1 => Just(0.0f32),
+        5 => 0.0f32..=1.0,
+        1 => -2.0f32..3.0,
+        1 => non_finite(),
+    ]
+    .boxed()
 }
 
 /// Every post parameter.
@@ -327,12 +351,35 @@ pub fn post() -> BoxedStrategy<Post> {
         .boxed()
 }
 
-/// Values for [`other_post_params`], each drawn like a β, for a pass that reads one of them;
-/// nothing (no randomness drawn, so the other passes' cases stay as they were) otherwise.
+/// An effect amount for the post parameter `name`: often its identity, mostly within its
+/// range (the viewer's), otherwise drawn like a β (negative, huge, not finite).
+pub fn effect_amount(name: &str) -> BoxedStrategy<f32> {
+    let info = inkwash_math::params::ParamKey::from_name(name)
+        .expect("a parameter of the table")
+        .info();
+    let (lo, hi) = info.range.unwrap_or((-2.0, 2.0));
+    prop_oneof![
+        2 => Just(info.identity.unwrap_or(0.0)),
+        4 => lo..=hi,
+        2 => beta(),
+    ]
+    .boxed()
+}
+
+/// Values for [`other_post_params`] (a number by [`effect_amount`], a colour's channels by
+/// [`colour_channel`]), for a pass that reads one of them; nothing (no randomness drawn, so
+/// the other passes' cases stay as they were) otherwise.
 pub fn others_for(reads: &[&str]) -> BoxedStrategy<Vec<f32>> {
     let names = other_post_params();
     if names.iter().any(|n| reads.contains(n)) {
-        proptest::collection::vec(beta(), names.len()).boxed()
+        let channels: Vec<BoxedStrategy<f32>> = names
+            .iter()
+            .flat_map(|n| {
+                let len = other_len(n);
+                (0..len).map(move |_| if len == 1 { effect_amount(n) } else { colour_channel() })
+            })
+            .collect();
+        channels.boxed()
     } else {
         Just(Vec::new()).boxed()
     }

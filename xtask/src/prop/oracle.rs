@@ -30,6 +30,8 @@
 //! | `wobble_offset`, `q + o·size` | u·\|o\|, then u·(\|o·size\| + \|pos\|)·2; exact for D = 0 |
 //! | paper `normalize` + `dot` | 20u, plus 2·(box half-diagonal)/\|n\| for the direction; any diffuse in [0, 1] when the box reaches 0 |
 //! | paper `1 − s + s·diffuse`, `c·k` | 3u·(1 + 2\|s\|), then u·\|c·k\|; exact for s = 0 |
+//! | ink diffusion: reach, weights, the two sums, their quotient | 5u; u, 5u, u·max(1, ·); (2n + 2)u of the sum over n taps; 5u, then u (see `ink_diffusion_px`) |
+//! | `paper_tint` `c·paper` | u·\|c·paper\| (one product, no sum to contract); exact for a paper channel of 1 or 0 |
 //!
 //! Identical inputs give identical results (the GPU is deterministic), so a neighbour whose
 //! colour is bit-identical to the centre's contributes exactly 0 to the edge measure: that
@@ -551,11 +553,34 @@ pub fn paper_light(c: &C3, n: &C3, l: [f32; 3], s: f32) -> C3 {
     })
 }
 
+/// `paper_tint(c, paper)`: each channel times the sanitised paper colour's (in \[0,1\], so
+/// the product is monotone in the channel), one rounding, a denormal product possibly
+/// flushed; exact for a paper channel of 1 (the identity) or 0.
+pub fn paper_tint(c: &C3, paper: [f32; 3]) -> C3 {
+    std::array::from_fn(|i| {
+        let k = f64::from(paper[i]);
+        if k == 1.0 {
+            return c[i];
+        }
+        let mut r = c[i].map_monotone(|x| x * k);
+        r.nan = false;
+        if k != 0.0 {
+            r = r.widen(U * r.magnitude());
+        }
+        if c[i].nan {
+            // NaN · k is NaN; paper_light's clamp never lets one through, but keep it.
+            r = r.join(V::NAN);
+        }
+        r
+    })
+}
+
 /// One pixel of the paper pass with incoming colour `c`.
 pub fn paper_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> C3 {
     let t = texture_position(x, y, p.texture_scale);
     let n = rgb_sample(tex.normals, t);
-    paper_light(c, &n, p.paper_light, p.paper_strength)
+    let lit = paper_light(c, &n, p.paper_light, p.paper_strength);
+    paper_tint(&lit, p.paper_color)
 }
 
 /// Edge darkening of the pixel whose 3×3 neighbourhood (of incoming colours) is `n`: the
@@ -598,6 +623,94 @@ fn four_as_eight(mut n: [[C3; 3]; 3]) -> [[C3; 3]; 3] {
     n
 }
 
+/// `ink_channel(x)` of a channel set: clamped to \[0,1\] (monotone, exact), NaN read as 1.
+fn ink_channel(v: V) -> V {
+    let mut r = v.map_monotone(|x| x.clamp(0.0, 1.0));
+    r.nan = false;
+    if v.nan {
+        r = r.join(V::exact(1.0));
+    }
+    r
+}
+
+/// One pixel of ink diffusion at `(x, y)` of `exact` (the input as the shader reads it).
+///
+/// - The reach `a = (R_c + 1)·(0.25 + 0.75·t·h)`: `0.75` is exact; `R_c + 1`, the three
+///   products and the other sum round (or fuse) once each, 5u relative; `t`, `h` ≥ 0 (unorm
+///   taps), so the corners of the tap boxes bound it.
+/// - Each weight `saturate(1 − d²/a²)`: `a²` one rounding, `d²/a²` within 2.5 ULP (5u),
+///   `1 − ·` one rounding relative to `max(1, ·)`, then the clamp, which is monotone; the
+///   centre's is exactly 1 (`0/a² = 0`).
+/// - `1 − ink` one rounding, never below 0 (`ink ≤ 1`). The weights and densities are ≥ 0,
+///   so each sum's exact range is the sum of the products' ends, and its rounding — n
+///   additions, each product rounded or fused into its addition — is at most
+///   (2n + 2)·u of the largest partial sum, the last.
+/// - `Σ w·(1 − ink) / Σ w` within 2.5 ULP; `1 − ·` one rounding.
+/// - `min_` of the centre and the diffused colour is exact and monotone. A NaN centre stays
+///   NaN (`min_(NaN, c)` is NaN); the diffused colour is never NaN (`Σ w ≥ 1`, `ink` has no
+///   NaN).
+pub fn ink_diffusion_px(exact: &Image<C3>, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> C3 {
+    use inkwash_math::ink_diffusion::{ink_diffusion_amount, ink_diffusion_radius, INK_ABSORBENCY_MIN};
+    let centre = exact.get(x, y);
+    let amount = f64::from(ink_diffusion_amount(p.ink_diffusion));
+    let r = ink_diffusion_radius(p.ink_diffusion);
+    if r == 0 {
+        return centre;
+    }
+    let m = f64::from(INK_ABSORBENCY_MIN);
+    let t = texture_position(x, y, p.texture_scale);
+    let (tv, hv) = (grey_sample(tex.turbulence, t), grey_sample(tex.paper, t));
+    let reach = |t: f64, h: f64| (amount + 1.0) * (m + (1.0 - m) * t.max(0.0) * h.max(0.0));
+    let a = V::of([reach(tv.lo, hv.lo), reach(tv.hi, hv.hi)]).widen_rel(5.0, 0.0);
+    let a_lo = a.lo.max(0.0);
+    let a2 = V::of([a_lo * a_lo, a.hi * a.hi]).widen_rel(1.0, 0.0);
+    let (mut num, mut den, mut n) = ([[0.0f64; 2]; 3], [0.0f64; 2], 0u32);
+    for dy in -r..=r {
+        for dx in -r..=r {
+            let d2 = dx * dx + dy * dy;
+            if d2 > r * r {
+                continue;
+            }
+            n += 1;
+            let w = if d2 == 0 {
+                V::exact(1.0)
+            } else {
+                let d2 = f64::from(d2);
+                let ratio_hi = if a2.lo > 0.0 { d2 / a2.lo } else { f64::INFINITY };
+                let ratio = V::of([d2 / a2.hi, ratio_hi]).widen_rel(5.0, 0.0);
+                clamp01(V::of([1.0 - ratio.hi, 1.0 - ratio.lo]).widen_rel(1.0, 1.0))
+            };
+            let q = exact.load_clamped(x as i32 + dx, y as i32 + dy);
+            for k in 0..3 {
+                let ink = ink_channel(q[k]);
+                let om = V::of([1.0 - ink.hi, 1.0 - ink.lo]).widen_rel(1.0, 0.0);
+                num[k][0] += w.lo * om.lo.max(0.0);
+                num[k][1] += w.hi * om.hi.max(0.0);
+            }
+            den[0] += w.lo;
+            den[1] += w.hi;
+        }
+    }
+    let sums = f64::from(2 * n + 2) * U;
+    let den = V::of(den).widen(sums * den[1]);
+    let mut out = centre;
+    for k in 0..3 {
+        let nk = V::of(num[k]).widen(sums * num[k][1]);
+        let ratio = V::of([nk.lo.max(0.0) / den.hi, nk.hi / den.lo]).widen_rel(5.0, 0.0);
+        let spread = V::of([1.0 - ratio.hi, 1.0 - ratio.lo]).widen_rel(1.0, 1.0);
+        let o = out[k];
+        if o.is_empty_range() {
+            continue; // NaN only: stays NaN
+        }
+        out[k] = V {
+            lo: o.lo.min(spread.lo),
+            hi: o.hi.min(spread.hi),
+            nan: o.nan,
+        };
+    }
+    out
+}
+
 /// Every texel of gaps and overlaps on `input`: the f32 mirror's value, exactly. The pass is
 /// subtractions, absolute values, comparisons, minima and one product per channel, each
 /// correctly rounded in f32 (Vulkan's precision for OpFSub and OpFMul; no sum for a
@@ -633,6 +746,8 @@ pub enum Pass<'a> {
     DryBrush,
     /// `gaps_overlaps.wgsl` on `input`.
     GapsOverlaps,
+    /// `ink_diffusion.wgsl` on `input`.
+    InkDiffusion,
     /// The fused chain with its identity skips.
     Fused,
     /// A pass without an interval oracle of its own (a new pass, until it has one): the hull
@@ -662,6 +777,7 @@ impl<'a> Pass<'a> {
             "granulation" => Pass::Granulation,
             "dry_brush" => Pass::DryBrush,
             "gaps_overlaps" => Pass::GapsOverlaps,
+            "ink_diffusion" => Pass::InkDiffusion,
             _ => Pass::Mirror(m32, m64),
         }
     }
@@ -700,6 +816,7 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
         Pass::Granulation => per_texel(w, h, |x, y| granulation_px(&exact.get(x, y), tex, x, y, p)),
         Pass::DryBrush => per_texel(w, h, |x, y| vec![dry_brush_px(&exact.get(x, y), tex, x, y, p)]),
         Pass::GapsOverlaps => gaps_overlaps_candidates(input, p),
+        Pass::InkDiffusion => per_texel(w, h, |x, y| vec![ink_diffusion_px(&exact, tex, x, y, p)]),
         Pass::Mirror(m32, m64) => per_texel(w, h, |x, y| {
             let (a, b) = (m32.get(x, y), m64.get(x, y));
             vec![[0, 1, 2].map(|k| V::of([f64::from(a[k]), b[k]]).widen_rel(MIRROR_ROUNDOFF, 1.0))]

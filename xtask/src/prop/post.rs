@@ -106,8 +106,11 @@ impl fmt::Debug for PostCase {
         let others: Vec<String> = gen::other_post_params()
             .into_iter()
             .filter_map(|n| {
-                let key = inkwash_math::params::ParamKey::from_name(n)?;
-                Some(format!("{n} {:?}", key.floats(p)[0]))
+                let v = inkwash_math::params::ParamKey::from_name(n)?.floats(p);
+                Some(match v {
+                    [x] => format!("{n} {x:?}"),
+                    _ => format!("{n} {v:?}"),
+                })
             })
             .collect();
         writeln!(f, "  other params: {}", others.join(", "))?;
@@ -215,7 +218,9 @@ impl PostCase {
         for name in gen::other_post_params() {
             let key = inkwash_math::params::ParamKey::from_name(name).expect("a parameter");
             e.bytes(name.as_bytes());
-            e.f32(key.floats(p)[0]);
+            for &v in key.floats(p) {
+                e.f32(v);
+            }
         }
         let _ = pass_code(self.pass);
         e.token(self.pass.name())
@@ -284,19 +289,21 @@ impl PostCase {
         let names = gen::other_post_params();
         let mut others: Vec<f32> = names
             .iter()
-            .map(|n| {
+            .flat_map(|n| {
                 let key = inkwash_math::params::ParamKey::from_name(n).expect("a parameter");
-                key.floats(&Params::default())[0]
+                key.floats(&Params::default()).to_vec()
             })
             .collect();
         while !d.at_end() {
             let name = String::from_utf8(d.bytes()?)?;
-            let value = d.f32()?;
             let i = names
                 .iter()
                 .position(|n| *n == name)
                 .ok_or_else(|| anyhow::anyhow!("replay token: unknown post parameter {name:?}"))?;
-            others[i] = value;
+            let at: usize = names[..i].iter().map(|n| gen::other_len(n)).sum();
+            for x in &mut others[at..at + gen::other_len(&name)] {
+                *x = d.f32()?;
+            }
         }
         d.finish()?;
         Ok(PostCase {
@@ -345,10 +352,20 @@ pub fn with_post(p: &gen::Post, threshold: Option<f32>) -> Params {
         texture_scale: p.scale,
         ..Params::default()
     };
-    for (name, v) in gen::other_post_params().into_iter().zip(&p.others) {
+    let mut values = p.others.iter().copied();
+    for name in gen::other_post_params() {
+        if p.others.is_empty() {
+            break;
+        }
         let key = inkwash_math::params::ParamKey::from_name(name).expect("a parameter");
-        if let inkwash_math::params::ParamMut::F32(x) = key.value_mut(&mut params) {
-            *x = *v;
+        match key.value_mut(&mut params) {
+            inkwash_math::params::ParamMut::F32(x) => *x = values.next().expect("a value per component"),
+            inkwash_math::params::ParamMut::Vec3(x) => {
+                for c in x {
+                    *c = values.next().expect("a value per component");
+                }
+            }
+            _ => {}
         }
     }
     params

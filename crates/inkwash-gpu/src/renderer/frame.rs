@@ -51,7 +51,7 @@ impl GpuRenderer {
         self.write_post_uniforms(&post, enabled);
         let full_rect = [0, 0, w, h];
         let region = if self.opts.painted_region && self.custom.is_empty() {
-            painted_region(bounds, post.wobble, w, h)
+            painted_region(bounds, inkwash_math::registry::spread_px(&post), post.wobble, w, h)
         } else {
             Some(full_rect)
         };

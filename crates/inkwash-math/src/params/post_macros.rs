@@ -7,7 +7,8 @@
 /// `post -` ones). The forms: `(clamp v)` a free parameter clamped to `±PARAM_LIMIT`, NaN →
 /// `v`, and `v` is the identity value of the passes that read it; `raw` converted as it is
 /// (NaN stays NaN); `switch` a boolean; `direction` normalised (zero or NaN → the default
-/// direction); `scale` the sanitised texture scale.
+/// direction); `colour` a colour clamped to \[0,1\] per channel (NaN → 1), whose identity
+/// is white; `scale` the sanitised texture scale.
 macro_rules! post_params {
     ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; -) $($rest:tt)*) => {
         post_params! { [$($kept)*] $($rest)* }
@@ -23,6 +24,9 @@ macro_rules! post_params {
     };
     ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; direction) $($rest:tt)*) => {
         post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [[F; 3]]; direction)] $($rest)* }
+    };
+    ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; colour) $($rest:tt)*) => {
+        post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [[F; 3]]; colour)] $($rest)* }
     };
     ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; scale) $($rest:tt)*) => {
         post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [F]; scale)] $($rest)* }
@@ -78,7 +82,8 @@ macro_rules! post_params {
 
         impl Params {
             /// The identity parameters of every post pass (each `(clamp v)` parameter at
-            /// its `v`: D = 0, d_edge = 1, β = 0, s = 0), keeping the shading parameters.
+            /// its `v`: D = 0, d_edge = 1, β = 0, s = 0; the paper colour white), keeping the
+            /// shading parameters.
             /// With these the post chain returns its input.
             pub fn with_identity_post(self) -> Params {
                 let mut p = self;
@@ -129,6 +134,9 @@ macro_rules! post_uniform_kind {
     (direction) => {
         UniformKind::Vec3
     };
+    (colour) => {
+        UniformKind::Vec3
+    };
     ($kind:tt) => {
         UniformKind::F32
     };
@@ -140,6 +148,9 @@ macro_rules! post_uniform {
         UniformValue::U32(u32::from($x))
     };
     (direction, $x:expr) => {
+        UniformValue::Vec3($x)
+    };
+    (colour, $x:expr) => {
         UniformValue::Vec3($x)
     };
     ($kind:tt, $x:expr) => {
@@ -161,6 +172,9 @@ macro_rules! post_value {
     (direction, $x:expr) => {
         normalize_or($x.map(F::from_f32), DEFAULT_DIRECTION.map(F::from_f64))
     };
+    (colour, $x:expr) => {
+        sanitize_colour($x.map(F::from_f32))
+    };
     (scale, $x:expr) => {
         sanitize_texture_scale(F::from_f32($x))
     };
@@ -171,15 +185,22 @@ macro_rules! post_at_identity {
     ((clamp $v:expr), $x:expr) => {
         Some($x == F::from_f64($v))
     };
+    (colour, $x:expr) => {
+        Some($x.iter().all(|&c| c == F::ONE))
+    };
     ($kind:ident, $x:expr) => {
         None
     };
 }
 
-/// Sets a `(clamp v)` parameter to its identity value `v`; nothing for the other forms.
+/// Sets a `(clamp v)` parameter to its identity value `v` and a `colour` to white; nothing for
+/// the other forms.
 macro_rules! post_identity {
     ((clamp $v:expr), $p:ident, $field:ident) => {
         $p.$field = $v;
+    };
+    (colour, $p:ident, $field:ident) => {
+        $p.$field = [1.0; 3];
     };
     ($kind:ident, $p:ident, $field:ident) => {};
 }
@@ -190,6 +211,9 @@ macro_rules! post_words {
         $out.push(u64::from($x))
     };
     (direction, $x:expr, $out:ident) => {
+        $out.extend($x.map(|c| u64::from(c.to_bits())))
+    };
+    (colour, $x:expr, $out:ident) => {
         $out.extend($x.map(|c| u64::from(c.to_bits())))
     };
     ($kind:tt, $x:expr, $out:ident) => {

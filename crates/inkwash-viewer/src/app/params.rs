@@ -283,6 +283,9 @@ impl Model {
                     vec3(ui, &mut p.paper_light, 0.01)
                 });
             });
+            row(ui, s, ParamKey::PaperColor, "paper colour", |ui, p| {
+                ui.color_edit_button_rgb(&mut p.paper_color)
+            });
         });
         egui::CollapsingHeader::new("textures")
             .default_open(true)
