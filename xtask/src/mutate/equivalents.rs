@@ -99,6 +99,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "k < 0.0", "0.0", "", SUB_PIXEL),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.x) + dx", "+", "-", DISK_ORDER),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.y) + dy", "+", "-", DISK_ORDER),
+    eq("ink_diffusion.wgsl", "ink_diffusion_amount", "max_(0.0, r)", "0.0", "",
+        "max_(0.001, R) differs from max_(0, R) only for R < 0.001 (and NaN, which the host already made 0), where the radius ⌊·⌋ is 0 either way and ink_diffusion_pixel returns its input before the amount is read"),
 ];
 
 fn covers(line: &str, at: &str, offset: usize, len: usize) -> bool {
