@@ -34,7 +34,8 @@ fn perturb(key: ParamKey, p: &mut Params) {
         ParamKey::CelScales => p.cel_scales[2] += 0.05,
         _ => match key.value_mut(p) {
             ParamMut::F32(v) => *v += 0.1,
-            ParamMut::Vec3(v) => v[0] += 0.1,
+            // Towards the middle: the paper colour's default, 1, is its upper clamp.
+            ParamMut::Vec3(v) => v[0] += if v[0] >= 0.5 { -0.1 } else { 0.1 },
             ParamMut::Bool(v) => *v = !*v,
             ParamMut::Other => panic!("{key:?}: no generic perturbation"),
         },
