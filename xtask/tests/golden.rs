@@ -29,6 +29,19 @@ fn goldens_match() {
         summary.report.display(),
         failures.join("\n")
     );
+    // CI's adapter is a measured device, so its GPU goldens compare exactly: a lavapipe that
+    // matches no file in goldens/devices/ (another Mesa) would quietly get the loose bounds
+    // of an unknown device. Measure it and add its file instead.
+    if opts.require_gpu {
+        let adapter = summary.adapter.clone().unwrap_or_default();
+        if adapter.contains("llvmpipe") {
+            assert_eq!(
+                summary.device.as_deref(),
+                Some("lavapipe"),
+                "the adapter {adapter} matches no goldens/devices/*.toml"
+            );
+        }
+    }
     assert!(
         summary.results.len() >= 14,
         "the suite has {} cases",

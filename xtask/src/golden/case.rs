@@ -80,8 +80,13 @@ pub struct Tolerance {
     pub flip_mean: f64,
     /// 99th percentile of the FLIP error map.
     pub flip_p99: f64,
-    /// Largest absolute difference of any channel of any pixel, 8-bit units.
-    pub max_abs: f64,
+    /// Largest absolute difference of any channel of any pixel, 8-bit units. `None`
+    /// (left out): not bounded, allowed only in a GPU case's bound for unknown devices, where
+    /// another rasteriser may cover a silhouette pixel the other way and change it fully
+    /// (the FLIP and mean bounds still hold the image); a measured device
+    /// (`goldens/devices/`) and every CPU case bound it.
+    #[serde(default)]
+    pub max_abs: Option<f64>,
     /// Mean absolute difference over every channel of every pixel, 8-bit units.
     pub mean_abs: f64,
 }
@@ -92,7 +97,7 @@ impl Tolerance {
         [
             ("flip_mean", self.flip_mean),
             ("flip_p99", self.flip_p99),
-            ("max_abs", self.max_abs),
+            ("max_abs", self.max_abs.unwrap_or(f64::INFINITY)),
             ("mean_abs", self.mean_abs),
         ]
     }
@@ -213,7 +218,13 @@ impl Case {
                 (None, Some(dir.join(input)))
             }
         };
+        if file.tolerance.max_abs.is_none() && file.backend == CaseBackend::Cpu {
+            bail!("{shown}: [tolerance] needs max_abs: the CPU reference renderer is exact");
+        }
         for (metric, bound) in file.tolerance.bounds() {
+            if metric == "max_abs" && file.tolerance.max_abs.is_none() {
+                continue;
+            }
             if !(bound >= 0.0 && bound.is_finite()) {
                 bail!("{shown}: [tolerance] {metric} = {bound} must be a finite number ≥ 0");
             }

@@ -57,6 +57,7 @@ impl Metrics {
 /// A metric for display: FLIP with 5 decimals, abs error with 3 (max as an integer).
 pub fn fmt_metric(metric: &str, v: f64) -> String {
     match metric {
+        "max_abs" if v.is_infinite() => "unbounded".to_string(),
         "max_abs" => format!("{v:.0}"),
         "mean_abs" => format!("{v:.3}"),
         _ => format!("{v:.5}"),
@@ -183,7 +184,7 @@ mod tests {
         let tol = Tolerance {
             flip_mean: 0.0,
             flip_p99: 0.0,
-            max_abs: 0.0,
+            max_abs: Some(0.0),
             mean_abs: 0.0,
         };
         assert!(m.violations(&tol).is_empty());
@@ -208,7 +209,7 @@ mod tests {
         let tol = Tolerance {
             flip_mean: 1.0,
             flip_p99: 1.0,
-            max_abs: 99.0,
+            max_abs: Some(99.0),
             mean_abs: 1.0,
         };
         assert_eq!(m.violations(&tol), vec!["max_abs = 100 > 99".to_string()]);

@@ -3,7 +3,8 @@
 //!
 //! - A case is `goldens/<name>.toml` (see [`case`]) with its golden `goldens/<name>.png`.
 //! - Each is compared with FLIP mean and 99th percentile plus max and mean absolute error
-//!   ([`compare`]) against the case's `[tolerance]`.
+//!   ([`compare`]) against its tolerance: on a measured device (`goldens/devices/`, see
+//!   [`devices`]; lavapipe, exact) that device's, otherwise the case's own `[tolerance]`.
 //! - A failing case writes `<out>/<name>-actual.png` and `<name>-diff.png` (the FLIP error
 //!   map, magma); every run writes `<out>/report.html` ([`report`]), where `<out>` is
 //!   `target/golden/`.
@@ -14,6 +15,7 @@
 
 pub mod case;
 pub mod compare;
+pub mod devices;
 pub mod inputs;
 pub mod report;
 
@@ -25,6 +27,7 @@ use image::RgbImage;
 use inkwash_engine::pipeline::{Engine, EngineOptions, Rendered, Scene};
 use inkwash_math::texture::ProceduralTextures;
 
+use case::Tolerance;
 use case::{Case, CaseBackend, Command};
 use compare::Metrics;
 
@@ -108,6 +111,11 @@ pub struct CaseResult {
     pub abs_diff: Option<RgbImage>,
     /// The backend that ran, as the pipeline reports it.
     pub ran_on: Option<&'static str>,
+    /// The bound the case was held to here: the measured device's for a GPU case on a device
+    /// in `goldens/devices/`, otherwise the case's own `[tolerance]`.
+    pub tolerance: Tolerance,
+    /// Where that bound is written: `devices/<name>.toml` or `case`.
+    pub tolerance_from: String,
     /// Render time (not counting the comparison).
     pub render_time: Duration,
 }
@@ -124,6 +132,9 @@ pub struct Summary {
     pub bless: bool,
     /// The GPU adapter the GPU cases ran on, or why there was none (when any GPU case ran).
     pub adapter: Option<String>,
+    /// The measured device (`goldens/devices/<name>.toml`) that adapter is, if any: its GPU
+    /// cases were held to that file's bounds.
+    pub device: Option<String>,
 }
 
 impl Summary {
@@ -181,6 +192,8 @@ pub fn run(opts: &Options) -> Result<Summary> {
 pub fn run_with(opts: &Options, mut engines: Engines, keep: &dyn Fn(&Case) -> bool) -> Result<Summary> {
     let start = Instant::now();
     let cases = case::load_all(&opts.goldens)?;
+    let names: Vec<&str> = cases.iter().map(|c| c.name.as_str()).collect();
+    let devices = devices::load_all(&opts.goldens, &names)?;
     let selected: Vec<Case> = match &opts.filter {
         Some(f) => cases.into_iter().filter(|c| c.name.contains(f.as_str())).collect(),
         None => cases,
@@ -203,7 +216,7 @@ pub fn run_with(opts: &Options, mut engines: Engines, keep: &dyn Fn(&Case) -> bo
     }
     let mut results = Vec::new();
     for case in selected {
-        let result = run_case(case, opts, &mut engines);
+        let result = run_case(case, opts, &devices, &mut engines);
         if opts.verbose {
             eprintln!("{}", result_line(&result));
         }
@@ -211,12 +224,17 @@ pub fn run_with(opts: &Options, mut engines: Engines, keep: &dyn Fn(&Case) -> bo
     }
     let report = opts.out.join("report.html");
     let adapter = engines.adapter();
+    let device = engines
+        .adapter_report()
+        .and_then(|a| devices::find(&devices, &a))
+        .map(|d| d.name.clone());
     let summary = Summary {
         results,
         elapsed: start.elapsed(),
         report: report.clone(),
         bless: opts.bless,
         adapter,
+        device,
     };
     let html = report::html(&summary, opts);
     std::fs::write(&report, html).with_context(|| format!("cannot write {}", report.display()))?;
@@ -233,9 +251,10 @@ pub fn result_line(r: &CaseResult) -> String {
         );
     }
     line += &format!(
-        "  [{} {:.2} s]",
+        "  [{} {:.2} s; bounds: {}]",
         r.ran_on.unwrap_or(r.case.backend.name()),
-        r.render_time.as_secs_f64()
+        r.render_time.as_secs_f64(),
+        r.tolerance_from
     );
     let reasons = match &r.status {
         Status::Fail(v) => v.clone(),
@@ -312,6 +331,15 @@ impl Engines {
         }
     }
 
+    /// The adapter the GPU engine runs on, as its report (`None` if no GPU case ran or
+    /// there is no adapter).
+    pub fn adapter_report(&self) -> Option<inkwash_gpu::AdapterReport> {
+        match self.gpu.as_ref()? {
+            Ok(Engine::Gpu(r)) => Some(r.context().adapter_report().clone()),
+            _ => None,
+        }
+    }
+
     /// The adapter the GPU engine runs on (`None` if no GPU case ran).
     pub fn adapter(&self) -> Option<String> {
         match self.gpu.as_ref()? {
@@ -322,7 +350,21 @@ impl Engines {
     }
 }
 
-fn run_case(case: Case, opts: &Options, engines: &mut Engines) -> CaseResult {
+/// The bound `case` is held to on the engines' adapter, and where it is written: a GPU case
+/// on a device of `devices` takes that device's, everything else its own `[tolerance]`.
+fn tolerance_here(case: &Case, devices: &[devices::Device], engines: &Engines) -> (Tolerance, String) {
+    let device = (case.backend == CaseBackend::Gpu)
+        .then(|| engines.adapter_report())
+        .flatten()
+        .and_then(|a| devices::find(devices, &a).cloned());
+    match device {
+        Some(d) => (d.tolerance_for(&case.name), d.source_for(&case.name)),
+        None if case.backend == CaseBackend::Gpu => (case.tolerance, "case (unknown device)".to_string()),
+        None => (case.tolerance, "case".to_string()),
+    }
+}
+
+fn run_case(case: Case, opts: &Options, devices: &[devices::Device], engines: &mut Engines) -> CaseResult {
     let actual_path = opts.out.join(format!("{}-actual.png", case.name));
     let diff_path = opts.out.join(format!("{}-diff.png", case.name));
     // Stale images from an earlier run would mislead.
@@ -330,8 +372,11 @@ fn run_case(case: Case, opts: &Options, engines: &mut Engines) -> CaseResult {
     let _ = std::fs::remove_file(&diff_path);
 
     let expected = read_golden(&case.png_path);
+    let tolerance = case.tolerance;
     let mut result = CaseResult {
         case,
+        tolerance,
+        tolerance_from: "case".to_string(),
         status: Status::Pass,
         metrics: None,
         expected: None,
@@ -367,6 +412,7 @@ fn run_case(case: Case, opts: &Options, engines: &mut Engines) -> CaseResult {
         }
     };
     result.ran_on = Some(rendered.backend);
+    (result.tolerance, result.tolerance_from) = tolerance_here(&result.case, devices, engines);
     let actual = rendered.output;
 
     let mut reasons = Vec::new();
@@ -394,7 +440,7 @@ fn run_case(case: Case, opts: &Options, engines: &mut Engines) -> CaseResult {
                 ));
             } else {
                 let (metrics, diff) = compare::compare(&exp, &actual);
-                reasons.extend(metrics.violations(&result.case.tolerance));
+                reasons.extend(metrics.violations(&result.tolerance));
                 result.metrics = Some(metrics);
                 result.diff = Some(diff);
                 result.abs_diff = Some(compare::abs_diff_map(&exp, &actual));

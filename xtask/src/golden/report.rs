@@ -73,6 +73,17 @@ pub fn html(summary: &Summary, opts: &Options) -> String {
     );
     if let Some(adapter) = &summary.adapter {
         let _ = write!(h, "<br>GPU adapter: <code>{}</code>", esc(adapter));
+        let _ = match &summary.device {
+            Some(d) => write!(
+                h,
+                " — a measured device: GPU cases held to <code>goldens/devices/{}.toml</code>",
+                esc(d)
+            ),
+            None => write!(
+                h,
+                " — an unknown device: GPU cases held to their own <code>[tolerance]</code>"
+            ),
+        };
     }
     h.push_str("<br>Images: expected (the golden), actual (this run), the FLIP error map (magma: black = identical, bright = visible difference), and every pixel that differs at all (even by 1 in 8 bits). Rewrite goldens only with <code>cargo xtask golden --bless [--filter NAME]</code>.</p>\n");
 
@@ -91,7 +102,7 @@ pub fn html(summary: &Summary, opts: &Options) -> String {
             b = r.case.backend.name(),
             p = esc(&r.case.exercised_passes().join(", ")),
         );
-        for (m, bound) in r.case.tolerance.bounds() {
+        for (m, bound) in r.tolerance.bounds() {
             match &r.metrics {
                 Some(metrics) => {
                     let v = metrics.get(m);
@@ -201,7 +212,8 @@ fn case_section(h: &mut String, r: &CaseResult) {
 
     if let Some(m) = &r.metrics {
         h.push_str("<div class=\"details\">\n<table>\n<tr><th>metric</th><th class=\"num\">value</th><th class=\"num\">bound</th><th></th></tr>\n");
-        for (name, bound) in c.tolerance.bounds() {
+        let _ = writeln!(h, "<p>Bounds from <code>{}</code>.</p>", esc(&r.tolerance_from));
+        for (name, bound) in r.tolerance.bounds() {
             let v = m.get(name);
             let ok = v <= bound;
             let _ = writeln!(

@@ -82,7 +82,8 @@ pub fn golden_passes(root: &Path) -> Vec<String> {
     problems
 }
 
-/// The problems of one case file's `[tolerance]` comments.
+/// The problems of one case or device file's tolerance comments: its `[tolerance]` and, in a
+/// device file, each `[case."NAME"]` table.
 pub fn tolerance_comment_problems(file: &str, text: &str) -> Vec<String> {
     let mut problems = Vec::new();
     let mut table = String::new();
@@ -105,7 +106,8 @@ pub fn tolerance_comment_problems(file: &str, text: &str) -> Vec<String> {
             ));
             continue;
         }
-        if table != "tolerance" || line.is_empty() || line.starts_with('#') {
+        let bounds = table == "tolerance" || table.starts_with("case.");
+        if !bounds || line.is_empty() || line.starts_with('#') {
             continue;
         }
         let (key, comment) = match line.split_once('#') {
@@ -123,10 +125,16 @@ pub fn tolerance_comment_problems(file: &str, text: &str) -> Vec<String> {
     problems
 }
 
-/// Every tolerance line carries `# <device>: <why>`.
+/// Every tolerance line, of the cases and of the measured devices (`goldens/devices/`),
+/// carries `# <device>: <why>`.
 pub fn golden_tolerance_comments(root: &Path) -> Vec<String> {
     let mut problems = Vec::new();
-    for path in sorted_files(&root.join("goldens"), "toml") {
+    let goldens = root.join("goldens");
+    let devices = goldens.join(crate::golden::devices::DIR);
+    for path in sorted_files(&goldens, "toml")
+        .into_iter()
+        .chain(sorted_files(&devices, "toml"))
+    {
         match std::fs::read_to_string(&path) {
             Ok(text) => problems.extend(tolerance_comment_problems(&rel(root, &path), &text)),
             Err(e) => problems.push(format!("{}: {e}", rel(root, &path))),
