@@ -120,14 +120,14 @@ fn verdicts_and_the_tree_is_never_mutated() {
     assert_eq!(hash_shaders(), before, "shaders/ changed during a mutation run");
     eprintln!("{}", report.summary());
     assert!(
-        matches!(report.results[0].1, Verdict::KilledByProp(_)),
+        matches!(report.results[0].verdict, Verdict::KilledByProp(_)),
         "{:?}",
-        report.results[0].1
+        report.results[0].verdict
     );
     assert!(
-        matches!(report.results[1].1, Verdict::KilledByValidate(_)),
+        matches!(report.results[1].verdict, Verdict::KilledByValidate(_)),
         "{:?}",
-        report.results[1].1
+        report.results[1].verdict
     );
     assert_eq!(report.killed_by_validate(), 1);
     assert_eq!(report.killed_by_tests(), 1);
@@ -172,4 +172,37 @@ fn equivalents_match_the_mutated_token() {
     for e in mutate::EQUIVALENT {
         assert!(!e.why.contains('\n') && !e.why.is_empty());
     }
+}
+
+/// With the goldens on, they judge every mutant that compiles, prop's kills too, and the
+/// report counts what they catch alone: darken's sign flip changes every painted pixel, so
+/// both prop and a golden kill it.
+#[test]
+fn the_goldens_alone_are_counted() {
+    if xtask::prop::context(xtask::gpu::required()).expect("context").is_none() {
+        return;
+    }
+    let opts = mutate::Options {
+        cases: 16,
+        goldens: true,
+        verbose: true,
+        ..mutate::Options::default()
+    };
+    let flip = mutate::mutants(&opts.shaders)
+        .unwrap()
+        .into_iter()
+        .find(|m| m.file == "common.wgsl" && m.function == "darken" && m.op == Operator::Arith && m.original == "-")
+        .expect("darken has a subtraction");
+    let report = mutate::run_mutants(&opts, vec![flip]).unwrap();
+    let j = &report.results[0];
+    assert!(matches!(j.verdict, Verdict::KilledByProp(_)), "{:?}", j.verdict);
+    assert!(j.golden.is_some(), "no golden caught darken's sign flip");
+    assert_eq!(report.prop_kills_the_goldens_catch(), 1);
+    assert!(
+        report
+            .summary()
+            .contains("the goldens alone:   1 (1 of the 1 prop kills, 100%"),
+        "{}",
+        report.summary()
+    );
 }

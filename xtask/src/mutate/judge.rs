@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 
 use super::equivalents::equivalent;
 use super::generate::mutants;
-use super::report::{Report, Verdict};
+use super::report::{Judged, Report, Verdict};
 use super::{Mutant, Operator};
 
 /// What to run.
@@ -24,7 +24,9 @@ pub struct Options {
     pub cases: u32,
     /// Seed of the prop suite.
     pub seed: u64,
-    /// Also run the GPU golden cases on survivors of the prop suite.
+    /// Also run the GPU golden cases on every mutant that compiles: they kill the survivors
+    /// of the prop suite, and their kills alone are counted
+    /// ([`super::report::Judged::golden`]).
     pub goldens: bool,
     /// Print one line per mutant.
     pub verbose: bool,
@@ -79,7 +81,45 @@ fn copy_shaders(from: &Path, to: &Path) -> Result<()> {
 }
 
 /// Judges one mutant, already written into `dir`.
-fn judge(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) -> Verdict {
+/// The first GPU golden case that fails on the shaders in `dir`, `None` when every one passes.
+fn golden_kill(dir: &Path) -> std::result::Result<Option<String>, String> {
+    let gopts = crate::golden::Options {
+        out: std::env::temp_dir().join(format!("inkwash-mutate-golden-{}", std::process::id())),
+        bless: false,
+        filter: None,
+        require_gpu: true,
+        verbose: false,
+        ..crate::golden::Options::default()
+    };
+    let engines = crate::golden::Engines::with_shader_dir(dir);
+    let summary = crate::golden::run_with(&gopts, engines, &|c| c.backend == crate::golden::case::CaseBackend::Gpu)
+        .map_err(|e| format!("golden: {e:#}"))?;
+    let _ = std::fs::remove_dir_all(&gopts.out);
+    Ok(summary
+        .results
+        .iter()
+        .find(|r| r.status.is_failure())
+        .map(|r| format!("golden {}", r.case.name)))
+}
+
+/// The verdict on the mutant `m` (written into `dir`), and which golden case kills it alone
+/// (whatever prop said; `None` when the goldens pass, are off, or it does not compile).
+fn judge(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) -> (Verdict, Option<String>) {
+    let prop = judge_prop(m, dir, ctx, opts);
+    if let Some(v @ Verdict::KilledByValidate(_)) = prop {
+        return (v, None);
+    }
+    let golden = if opts.goldens { golden_kill(dir) } else { Ok(None) };
+    match (prop, golden) {
+        (_, Err(e)) => (Verdict::Error(e), None),
+        (Some(v), Ok(g)) => (v, g),
+        (None, Ok(Some(case))) => (Verdict::KilledByGolden(case.clone()), Some(case)),
+        (None, Ok(None)) => (Verdict::Survived(equivalent(m).map(|e| e.why)), None),
+    }
+}
+
+/// Validate and the prop suite on the mutant: their verdict, `None` when both pass it.
+fn judge_prop(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) -> Option<Verdict> {
     let invalid: Vec<(String, Vec<String>)> = crate::validate::naga_problems(dir)
         .into_iter()
         .filter(|(_, p)| !p.is_empty())
@@ -89,7 +129,7 @@ fn judge(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) 
             .first()
             .and_then(|d| d.lines().find(|l| l.starts_with("error")))
             .unwrap_or("does not validate");
-        return Verdict::KilledByValidate(format!("{f}: {first}"));
+        return Some(Verdict::KilledByValidate(format!("{f}: {first}")));
     }
     let cfg = crate::prop::Config {
         cases: opts.cases,
@@ -116,7 +156,7 @@ fn judge(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) 
                         .unwrap_or("renderer creation failed")
                         .trim()
                         .to_string();
-                    return Verdict::KilledByValidate(format!("wgpu: {line}"));
+                    return Some(Verdict::KilledByValidate(format!("wgpu: {line}")));
                 }
                 let what = report
                     .lines()
@@ -124,33 +164,13 @@ fn judge(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) 
                     .unwrap_or("")
                     .trim()
                     .to_string();
-                return Verdict::KilledByProp(format!("prop {}: {what}", r.pass));
+                return Some(Verdict::KilledByProp(format!("prop {}: {what}", r.pass)));
             }
-            crate::prop::Status::Error(e) => return Verdict::KilledByProp(format!("prop {}: {e}", r.pass)),
+            crate::prop::Status::Error(e) => return Some(Verdict::KilledByProp(format!("prop {}: {e}", r.pass))),
             _ => {}
         }
     }
-    if opts.goldens {
-        let gopts = crate::golden::Options {
-            out: std::env::temp_dir().join(format!("inkwash-mutate-golden-{}", std::process::id())),
-            bless: false,
-            filter: None,
-            require_gpu: true,
-            verbose: false,
-            ..crate::golden::Options::default()
-        };
-        let engines = crate::golden::Engines::with_shader_dir(dir);
-        match crate::golden::run_with(&gopts, engines, &|c| c.backend == crate::golden::case::CaseBackend::Gpu) {
-            Ok(summary) => {
-                let _ = std::fs::remove_dir_all(&gopts.out);
-                if let Some(r) = summary.results.iter().find(|r| r.status.is_failure()) {
-                    return Verdict::KilledByGolden(format!("golden {}", r.case.name));
-                }
-            }
-            Err(e) => return Verdict::Error(format!("golden: {e:#}")),
-        }
-    }
-    Verdict::Survived(equivalent(m).map(|e| e.why))
+    None
 }
 
 /// Runs the mutants of `opts.shaders` selected by the filter and the budget.
@@ -202,7 +222,7 @@ pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
             source_line: String::new(),
             line_offset: 0,
         };
-        match judge(&baseline, &dir, &ctx, opts) {
+        match judge(&baseline, &dir, &ctx, opts).0 {
             Verdict::Survived(_) => {}
             v => anyhow::bail!(
                 "the unmutated shaders fail the suite a mutant is judged by ({v:?}); with --cases {} every \
@@ -222,7 +242,7 @@ pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
             .unwrap_or_default();
         std::fs::write(dir.join(&m.file), m.apply(&src))
             .with_context(|| format!("writing the mutant of {}", m.file))?;
-        let verdict = judge(&m, &dir, &ctx, opts);
+        let (verdict, golden) = judge(&m, &dir, &ctx, opts);
         std::fs::write(dir.join(&m.file), &src).with_context(|| format!("restoring {}", m.file))?;
         let dt = t.elapsed();
         if opts.verbose {
@@ -234,14 +254,24 @@ pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
                 Verdict::Survived(None) => "SURVIVED".to_string(),
                 Verdict::Error(e) => format!("ERROR {e}"),
             };
+            let alone = match (&verdict, &golden) {
+                (Verdict::KilledByProp(_), Some(g)) => format!("; also {g}"),
+                (Verdict::KilledByProp(_), None) if opts.goldens => "; not by the goldens".to_string(),
+                _ => String::new(),
+            };
             eprintln!(
-                "mutant {}/{total} {}: {v} [{:.1} s]",
+                "mutant {}/{total} {}: {v}{alone} [{:.1} s]",
                 i + 1,
                 m.describe(),
                 dt.as_secs_f64()
             );
         }
-        results.push((m, verdict, dt));
+        results.push(Judged {
+            mutant: m,
+            verdict,
+            golden,
+            time: dt,
+        });
     }
     drop(tmp);
     Ok(Report {

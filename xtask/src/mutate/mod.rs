@@ -45,7 +45,7 @@ pub mod report;
 pub use equivalents::{equivalence, Equivalent, EQUIVALENT};
 pub use generate::{mutants, mutants_of};
 pub use judge::{run, run_mutants, Options};
-pub use report::{Report, Verdict};
+pub use report::{Judged, Report, Verdict};
 
 /// The kind of edit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

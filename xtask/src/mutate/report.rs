@@ -22,10 +22,24 @@ pub enum Verdict {
     Error(String),
 }
 
+/// One mutant as judged.
+#[derive(Clone, Debug)]
+pub struct Judged {
+    /// The mutant.
+    pub mutant: Mutant,
+    /// Its verdict: validate, then prop, then the goldens, the first that kills it.
+    pub verdict: Verdict,
+    /// The GPU golden case that kills it on its own, whatever prop said (`None`: the goldens
+    /// pass it, were not run, or it does not compile). What the goldens alone catch.
+    pub golden: Option<String>,
+    /// How long judging it took.
+    pub time: Duration,
+}
+
 /// The outcome of a run.
 pub struct Report {
     /// Each mutant and its verdict.
-    pub results: Vec<(Mutant, Verdict, Duration)>,
+    pub results: Vec<Judged>,
     /// Mutants generated before the budget.
     pub generated: usize,
     /// Wall time.
@@ -34,7 +48,14 @@ pub struct Report {
 
 impl Report {
     fn count(&self, f: impl Fn(&Verdict) -> bool) -> usize {
-        self.results.iter().filter(|(_, v, _)| f(v)).count()
+        self.results.iter().filter(|j| f(&j.verdict)).count()
+    }
+    /// Killed by prop, and also by the goldens alone.
+    pub fn prop_kills_the_goldens_catch(&self) -> usize {
+        self.results
+            .iter()
+            .filter(|j| matches!(j.verdict, Verdict::KilledByProp(_)) && j.golden.is_some())
+            .count()
     }
     /// Killed by a test (prop or golden).
     pub fn killed_by_tests(&self) -> usize {
@@ -97,6 +118,15 @@ impl Report {
             "  killed by golden:    {}",
             by(&|v| matches!(v, Verdict::KilledByGolden(_)))
         );
+        let prop_kills = by(&|v| matches!(v, Verdict::KilledByProp(_)));
+        let both = self.prop_kills_the_goldens_catch();
+        let _ = writeln!(
+            s,
+            "  the goldens alone:   {} ({both} of the {prop_kills} prop kills, {:.0}%, and the {} prop missed)",
+            both + by(&|v| matches!(v, Verdict::KilledByGolden(_))),
+            100.0 * both as f64 / prop_kills.max(1) as f64,
+            by(&|v| matches!(v, Verdict::KilledByGolden(_)))
+        );
         let _ = writeln!(
             s,
             "  killed by validate:  {} (do not compile)",
@@ -120,15 +150,15 @@ impl Report {
             self.test_score(),
             raw
         );
-        let surv: Vec<&(Mutant, Verdict, Duration)> = self
+        let surv: Vec<&Judged> = self
             .results
             .iter()
-            .filter(|(_, v, _)| matches!(v, Verdict::Survived(_)))
+            .filter(|j| matches!(j.verdict, Verdict::Survived(_)))
             .collect();
         if !surv.is_empty() {
             let _ = writeln!(s, "survivors:");
-            for (m, v, _) in surv {
-                let class = match v {
+            for Judged { mutant: m, verdict, .. } in surv {
+                let class = match verdict {
                     Verdict::Survived(Some(why)) => format!("equivalent: {why}"),
                     _ => "MISSING TEST".to_string(),
                 };
