@@ -155,19 +155,34 @@ fn equivalents_match_the_mutated_token() {
             })
             .collect()
     };
+    let known = |m: &mutate::Mutant| mutate::known_survivor(m).map(|e| e.kind);
+    // The mirrored neighbourhood reads are explained but not equivalent (equal only within
+    // rounding): known survivors, which count against the score.
     let loads = find("edge.lib.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-");
     assert_eq!(loads.len(), 2, "{loads:?}");
-    assert!(loads.iter().all(|m| mutate::equivalence(m).is_some()));
+    assert!(loads.iter().all(|m| known(m) == Some(mutate::Kind::Survivor)));
+    assert!(loads.iter().all(|m| mutate::equivalence(m).is_none()));
     let index = find("fused.wgsl", "fs_after_input", "n[dy + 1][dx + 1]", "+", "-");
     assert!(index.len() >= 3, "{index:?}");
-    let excused = index.iter().filter(|m| mutate::equivalence(m).is_some()).count();
-    assert_eq!(excused, 2, "only the two load offsets are equivalent: {index:?}");
+    let excused = index.iter().filter(|m| known(m).is_some()).count();
+    assert_eq!(excused, 2, "only the two load offsets are explained: {index:?}");
     for m in find("common.wgsl", "repeat_texel", "r2 >= m", ">=", "<=") {
-        assert!(mutate::equivalence(m).is_none(), "{}", m.describe());
+        assert!(known(m).is_none(), "{}", m.describe());
     }
+    // repeat_texel's fix-ups are reachable under Vulkan's 2.5-ULP division: device-dependent,
+    // so survivors, not equivalent.
     for m in find("common.wgsl", "repeat_texel", "r2 >= m", ">=", ">") {
-        assert!(mutate::equivalence(m).is_some(), "{}", m.describe());
+        assert_eq!(known(m), Some(mutate::Kind::Survivor), "{}", m.describe());
     }
+    // A proven one: the gaps radius clamp.
+    let radius = find(
+        "gaps_overlaps.wgsl",
+        "<global>",
+        "GAPS_OVERLAPS_MAX_RADIUS",
+        "8.0",
+        "8.008",
+    );
+    assert!(!radius.is_empty() && radius.iter().all(|m| mutate::equivalence(m).is_some()));
     // Every entry's reason is one line.
     for e in mutate::EQUIVALENT {
         assert!(!e.why.contains('\n') && !e.why.is_empty());

@@ -1,5 +1,7 @@
-//! The known equivalent mutants ([`EQUIVALENT`]): survivors no observable output can tell
-//! from the original, each with the reason.
+//! The known survivors ([`EQUIVALENT`]), each with the reason: the equivalent mutants, which
+//! no observable output can tell from the original (proven by the argument written next to
+//! each), and the known survivors that are *not* equivalent (device-dependent, or equal only
+//! within rounding), which count as survivors in the score.
 
 use super::Mutant;
 
@@ -18,8 +20,21 @@ pub struct Equivalent {
     pub original: &'static str,
     /// The replacement (empty = any).
     pub replacement: &'static str,
-    /// Why it is equivalent.
+    /// Why it is equivalent, or why it survives.
     pub why: &'static str,
+    /// Whether it is proven equivalent (excluded from the score) or only a survivor whose
+    /// reason is known (it counts against the score).
+    pub kind: Kind,
+}
+
+/// What a known survivor is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// No output can change, by the written argument: left out of the score.
+    Equivalent,
+    /// Not provably equivalent: reachable on another device (`REPEAT_FIX`), or different
+    /// within rounding (`MIRRORED`). Explained, but a survivor.
+    Survivor,
 }
 
 const fn eq(
@@ -37,6 +52,22 @@ const fn eq(
         original,
         replacement,
         why,
+        kind: Kind::Equivalent,
+    }
+}
+
+/// A known survivor that is not equivalent (see [`Kind::Survivor`]).
+const fn known(
+    file: &'static str,
+    function: &'static str,
+    at: &'static str,
+    original: &'static str,
+    replacement: &'static str,
+    why: &'static str,
+) -> Equivalent {
+    Equivalent {
+        kind: Kind::Survivor,
+        ..eq(file, function, at, original, replacement, why)
     }
 }
 
@@ -47,6 +78,7 @@ const LOOP_START: &str = "an extra first iteration at −2: wgpu's Restrict boun
 const EDGE_GUARD: &str = "(enabled & ENABLE_EDGE) is 0 or 2, so `!= 1u` is always true: the neighbourhood is also loaded when edge darkening is off, and then nothing reads it";
 const DISK_ORDER: &str = "the disk dx² + dy² ≤ r² is symmetric, so the loop reads the same texels in another order; `found` is an OR and `darkest` a channel minimum from 1 (min_ never takes a NaN), both independent of the order: exactly equal, not within rounding";
 const SUB_PIXEL: &str = "for k in [0, 0.001) the radius ⌊min(|k|, 8)⌋ is 0 and no neighbour is read (the centre is never a seam of itself), so whether such a k counts as gaps never shows";
+const DISK_SUM_ORDER: &str = "the disk is symmetric and the weight depends on d² only, so the mirrored read sums the same weighted texels in another order: equal within the rounding of the sums, which the oracle admits (not equal)";
 const REPEAT_FIX: &str = "repeat_texel's second reduction and correction selects are reached only with an inexact f32 quotient (Vulkan allows 2.5 ULP); with correctly rounded division (lavapipe) r0 is already in [0, n). The CPU twin replays perturbed quotients (unit test repeat_texel_without_division_is_exact)";
 
 /// The known equivalent mutants (reviewed by hand; see the mutation section of the README).
@@ -69,13 +101,13 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("edge.lib.wgsl", "edge_measure", "clamp01(n[row][col])", "clamp01(n[row][col])", "", INTENSITIES),
     eq("common.wgsl", "bilinear_clamp", "vec2<f32>(-1.0, -1.0)", "1.0", "",
         "lower bound −1 → −1.001: for p in [−1.001, −1) both taps clamp to texel 0 and lerp(t, t, f) is t (NaN for a non-finite t), as at p = −1"),
-    eq("common.wgsl", "repeat_texel", "r0 - i32", "-", "+", REPEAT_FIX),
-    eq("common.wgsl", "repeat_texel", "(f32(r0) / f32(m))) * m", "*", "/", REPEAT_FIX),
-    eq("common.wgsl", "repeat_texel", "select(r1, r1 + m, r1 < 0)", "", "", REPEAT_FIX),
-    eq("common.wgsl", "repeat_texel", "r2 - m", "-", "+", REPEAT_FIX),
-    eq("common.wgsl", "repeat_texel", "r2 >= m", ">=", ">", REPEAT_FIX),
-    eq("edge.lib.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-", MIRRORED),
-    eq("edge.lib.wgsl", "edge_pixel", "i32(pix.y) + dy", "+", "-", MIRRORED),
+    known("common.wgsl", "repeat_texel", "r0 - i32", "-", "+", REPEAT_FIX),
+    known("common.wgsl", "repeat_texel", "(f32(r0) / f32(m))) * m", "*", "/", REPEAT_FIX),
+    known("common.wgsl", "repeat_texel", "select(r1, r1 + m, r1 < 0)", "", "", REPEAT_FIX),
+    known("common.wgsl", "repeat_texel", "r2 - m", "-", "+", REPEAT_FIX),
+    known("common.wgsl", "repeat_texel", "r2 >= m", ">=", ">", REPEAT_FIX),
+    known("edge.lib.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-", MIRRORED),
+    known("edge.lib.wgsl", "edge_pixel", "i32(pix.y) + dy", "+", "-", MIRRORED),
     eq("edge.lib.wgsl", "edge_pixel", "var dy = -1", "1", "2", LOOP_START),
     eq("edge.lib.wgsl", "edge_pixel", "var dx = -1", "1", "2", LOOP_START),
     eq("fused.lib.wgsl", "finish_output", "vec4<f32>(clamp01_3(c), 1.0)", "1.0", "",
@@ -87,8 +119,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
         "the split kernel's internal wobbled image: fs_after_wobble reads only its rgb"),
     eq("fused.wgsl", "", "(params.enabled & ENABLE_EDGE) != 0u", "0u", "1u", EDGE_GUARD),
     eq("fused_compute.wgsl", "", "(params.enabled & ENABLE_EDGE) != 0u", "0u", "1u", EDGE_GUARD),
-    eq("fused.wgsl", "", "i32(pix.x) + dx", "+", "-", MIRRORED),
-    eq("fused.wgsl", "", "i32(pix.y) + dy", "+", "-", MIRRORED),
+    known("fused.wgsl", "", "i32(pix.x) + dx", "+", "-", MIRRORED),
+    known("fused.wgsl", "", "i32(pix.y) + dy", "+", "-", MIRRORED),
     eq("fused.wgsl", "", "var dy = -1", "1", "2", LOOP_START),
     eq("fused.wgsl", "", "var dx = -1", "1", "2", LOOP_START),
     eq("gaps_overlaps.wgsl", "", "GAPS_OVERLAPS_MAX_RADIUS: f32 = 8.0", "8.0", "",
@@ -99,6 +131,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "k < 0.0", "0.0", "", SUB_PIXEL),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.x) + dx", "+", "-", DISK_ORDER),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.y) + dy", "+", "-", DISK_ORDER),
+    known("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.x) + dx", "+", "-", DISK_SUM_ORDER),
+    known("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.y) + dy", "+", "-", DISK_SUM_ORDER),
     eq("ink_diffusion.wgsl", "ink_diffusion_amount", "max_(0.0, r)", "0.0", "",
         "max_(0.001, R) differs from max_(0, R) only for R < 0.001 (and NaN, which the host already made 0), where the radius ⌊·⌋ is 0 either way and ink_diffusion_pixel returns its input before the amount is read"),
 ];
@@ -111,13 +145,14 @@ fn covers(line: &str, at: &str, offset: usize, len: usize) -> bool {
         .any(|(p, _)| p <= offset && offset + len <= p + at.len())
 }
 
-/// Why `m` is a known equivalent mutant (its [`EQUIVALENT`] entry), if it is one.
+/// Why `m` is a known equivalent mutant (its [`EQUIVALENT`] entry of [`Kind::Equivalent`]),
+/// if it is one.
 pub fn equivalence(m: &Mutant) -> Option<&'static str> {
-    equivalent(m).map(|e| e.why)
+    known_survivor(m).filter(|e| e.kind == Kind::Equivalent).map(|e| e.why)
 }
 
-/// The [`EQUIVALENT`] entry that excuses `m`, if any.
-pub(super) fn equivalent(m: &Mutant) -> Option<&'static Equivalent> {
+/// The [`EQUIVALENT`] entry that explains `m`, equivalent or only known, if any.
+pub fn known_survivor(m: &Mutant) -> Option<&'static Equivalent> {
     EQUIVALENT.iter().find(|e| {
         e.file == m.file
             && (e.function.is_empty() || e.function == m.function)

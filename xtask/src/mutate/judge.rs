@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 
-use super::equivalents::equivalent;
+use super::equivalents::{known_survivor, Kind};
 use super::generate::mutants;
 use super::report::{Judged, Report, Verdict};
 use super::{Mutant, Operator};
@@ -114,7 +114,11 @@ fn judge(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) 
         (_, Err(e)) => (Verdict::Error(e), None),
         (Some(v), Ok(g)) => (v, g),
         (None, Ok(Some(case))) => (Verdict::KilledByGolden(case.clone()), Some(case)),
-        (None, Ok(None)) => (Verdict::Survived(equivalent(m).map(|e| e.why)), None),
+        (None, Ok(None)) => match known_survivor(m) {
+            Some(e) if e.kind == Kind::Equivalent => (Verdict::Survived(Some(e.why)), None),
+            Some(e) => (Verdict::SurvivedKnown(e.why), None),
+            None => (Verdict::Survived(None), None),
+        },
     }
 }
 
@@ -252,6 +256,7 @@ pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
                 Verdict::KilledByGolden(w) => format!("killed ({w})"),
                 Verdict::Survived(Some(_)) => "SURVIVED (known equivalent)".to_string(),
                 Verdict::Survived(None) => "SURVIVED".to_string(),
+                Verdict::SurvivedKnown(_) => "SURVIVED (known, not equivalent)".to_string(),
                 Verdict::Error(e) => format!("ERROR {e}"),
             };
             let alone = match (&verdict, &golden) {

@@ -42,7 +42,7 @@ pub mod generate;
 pub mod judge;
 pub mod report;
 
-pub use equivalents::{equivalence, Equivalent, EQUIVALENT};
+pub use equivalents::{equivalence, known_survivor, Equivalent, Kind, EQUIVALENT};
 pub use generate::{mutants, mutants_of};
 pub use judge::{run, run_mutants, Options};
 pub use report::{Judged, Report, Verdict};

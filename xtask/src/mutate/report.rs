@@ -18,6 +18,9 @@ pub enum Verdict {
     KilledByGolden(String),
     /// Nothing noticed; `Some(reason)` if it is a known equivalent mutant.
     Survived(Option<&'static str>),
+    /// Nothing noticed, for a known reason that is not equivalence (device-dependent, or
+    /// equal only within rounding): a survivor in the score.
+    SurvivedKnown(&'static str),
     /// The run itself failed.
     Error(String),
 }
@@ -69,9 +72,9 @@ impl Report {
     pub fn equivalent(&self) -> usize {
         self.count(|v| matches!(v, Verdict::Survived(Some(_))))
     }
-    /// Survivors that are missing tests.
+    /// Survivors that are missing tests (the known, not equivalent ones too).
     pub fn missing(&self) -> usize {
-        self.count(|v| matches!(v, Verdict::Survived(None)))
+        self.count(|v| matches!(v, Verdict::Survived(None) | Verdict::SurvivedKnown(_)))
     }
     /// Runs that failed.
     pub fn errors(&self) -> usize {
@@ -153,13 +156,14 @@ impl Report {
         let surv: Vec<&Judged> = self
             .results
             .iter()
-            .filter(|j| matches!(j.verdict, Verdict::Survived(_)))
+            .filter(|j| matches!(j.verdict, Verdict::Survived(_) | Verdict::SurvivedKnown(_)))
             .collect();
         if !surv.is_empty() {
             let _ = writeln!(s, "survivors:");
             for Judged { mutant: m, verdict, .. } in surv {
                 let class = match verdict {
                     Verdict::Survived(Some(why)) => format!("equivalent: {why}"),
+                    Verdict::SurvivedKnown(why) => format!("MISSING TEST; known, not equivalent: {why}"),
                     _ => "MISSING TEST".to_string(),
                 };
                 let _ = writeln!(s, "  {}\n      {}\n      [{class}]", m.describe(), m.source_line);
