@@ -283,11 +283,21 @@ pub fn exercised_passes(command: Command, params: &Params) -> Vec<&'static str> 
 
 /// Every case in `dir` (`*.toml`), sorted by name. Any that fails to load is an error.
 pub fn load_all(dir: &Path) -> Result<Vec<Case>> {
+    toml_files(dir)?.iter().map(|p| Case::load(p)).collect()
+}
+
+/// The `*.toml` files directly in `dir`, in name order (the cases of `goldens/`, the device
+/// files of `goldens/devices/`).
+///
+/// # Errors
+///
+/// `dir` cannot be read.
+pub fn toml_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("cannot read {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     paths.sort();
-    paths.iter().map(|p| Case::load(p)).collect()
+    Ok(paths)
 }

@@ -97,13 +97,7 @@ pub fn load_all(goldens: &Path, cases: &[&str]) -> Result<Vec<Device>> {
     if !dir.is_dir() {
         return Ok(Vec::new());
     }
-    let mut paths: Vec<_> = std::fs::read_dir(&dir)
-        .with_context(|| format!("cannot list {}", crate::paths::display(&dir)))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    paths.sort();
-    paths.iter().map(|p| load(p, cases)).collect()
+    super::case::toml_files(&dir)?.iter().map(|p| load(p, cases)).collect()
 }
 
 fn load(path: &Path, cases: &[&str]) -> Result<Device> {

@@ -27,8 +27,7 @@ use image::RgbImage;
 use inkwash_engine::pipeline::{Engine, EngineOptions, Rendered, Scene};
 use inkwash_math::texture::ProceduralTextures;
 
-use case::Tolerance;
-use case::{Case, CaseBackend, Command};
+use case::{Case, CaseBackend, Command, Tolerance};
 use compare::Metrics;
 
 /// What to run and where.
@@ -353,11 +352,10 @@ impl Engines {
 /// The bound `case` is held to on the engines' adapter, and where it is written: a GPU case
 /// on a device of `devices` takes that device's, everything else its own `[tolerance]`.
 fn tolerance_here(case: &Case, devices: &[devices::Device], engines: &Engines) -> (Tolerance, String) {
-    let device = (case.backend == CaseBackend::Gpu)
+    let adapter = (case.backend == CaseBackend::Gpu)
         .then(|| engines.adapter_report())
-        .flatten()
-        .and_then(|a| devices::find(devices, &a).cloned());
-    match device {
+        .flatten();
+    match adapter.and_then(|a| devices::find(devices, &a)) {
         Some(d) => (d.tolerance_for(&case.name), d.source_for(&case.name)),
         None if case.backend == CaseBackend::Gpu => (case.tolerance, "case (unknown device)".to_string()),
         None => (case.tolerance, "case".to_string()),

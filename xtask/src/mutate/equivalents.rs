@@ -56,18 +56,13 @@ const fn eq(
     }
 }
 
-/// A known survivor that is not equivalent (see [`Kind::Survivor`]).
-const fn known(
-    file: &'static str,
-    function: &'static str,
-    at: &'static str,
-    original: &'static str,
-    replacement: &'static str,
-    why: &'static str,
-) -> Equivalent {
-    Equivalent {
-        kind: Kind::Survivor,
-        ..eq(file, function, at, original, replacement, why)
+impl Equivalent {
+    /// The same entry as a known survivor that is not equivalent (see [`Kind::Survivor`]).
+    const fn survivor(self) -> Equivalent {
+        Equivalent {
+            kind: Kind::Survivor,
+            ..self
+        }
     }
 }
 
@@ -101,13 +96,13 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("edge.lib.wgsl", "edge_measure", "clamp01(n[row][col])", "clamp01(n[row][col])", "", INTENSITIES),
     eq("common.wgsl", "bilinear_clamp", "vec2<f32>(-1.0, -1.0)", "1.0", "",
         "lower bound −1 → −1.001: for p in [−1.001, −1) both taps clamp to texel 0 and lerp(t, t, f) is t (NaN for a non-finite t), as at p = −1"),
-    known("common.wgsl", "repeat_texel", "r0 - i32", "-", "+", REPEAT_FIX),
-    known("common.wgsl", "repeat_texel", "(f32(r0) / f32(m))) * m", "*", "/", REPEAT_FIX),
-    known("common.wgsl", "repeat_texel", "select(r1, r1 + m, r1 < 0)", "", "", REPEAT_FIX),
-    known("common.wgsl", "repeat_texel", "r2 - m", "-", "+", REPEAT_FIX),
-    known("common.wgsl", "repeat_texel", "r2 >= m", ">=", ">", REPEAT_FIX),
-    known("edge.lib.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-", MIRRORED),
-    known("edge.lib.wgsl", "edge_pixel", "i32(pix.y) + dy", "+", "-", MIRRORED),
+    eq("common.wgsl", "repeat_texel", "r0 - i32", "-", "+", REPEAT_FIX).survivor(),
+    eq("common.wgsl", "repeat_texel", "(f32(r0) / f32(m))) * m", "*", "/", REPEAT_FIX).survivor(),
+    eq("common.wgsl", "repeat_texel", "select(r1, r1 + m, r1 < 0)", "", "", REPEAT_FIX).survivor(),
+    eq("common.wgsl", "repeat_texel", "r2 - m", "-", "+", REPEAT_FIX).survivor(),
+    eq("common.wgsl", "repeat_texel", "r2 >= m", ">=", ">", REPEAT_FIX).survivor(),
+    eq("edge.lib.wgsl", "edge_pixel", "i32(pix.x) + dx", "+", "-", MIRRORED).survivor(),
+    eq("edge.lib.wgsl", "edge_pixel", "i32(pix.y) + dy", "+", "-", MIRRORED).survivor(),
     eq("edge.lib.wgsl", "edge_pixel", "var dy = -1", "1", "2", LOOP_START),
     eq("edge.lib.wgsl", "edge_pixel", "var dx = -1", "1", "2", LOOP_START),
     eq("fused.lib.wgsl", "finish_output", "vec4<f32>(clamp01_3(c), 1.0)", "1.0", "",
@@ -119,8 +114,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
         "the split kernel's internal wobbled image: fs_after_wobble reads only its rgb"),
     eq("fused.wgsl", "", "(params.enabled & ENABLE_EDGE) != 0u", "0u", "1u", EDGE_GUARD),
     eq("fused_compute.wgsl", "", "(params.enabled & ENABLE_EDGE) != 0u", "0u", "1u", EDGE_GUARD),
-    known("fused.wgsl", "", "i32(pix.x) + dx", "+", "-", MIRRORED),
-    known("fused.wgsl", "", "i32(pix.y) + dy", "+", "-", MIRRORED),
+    eq("fused.wgsl", "", "i32(pix.x) + dx", "+", "-", MIRRORED).survivor(),
+    eq("fused.wgsl", "", "i32(pix.y) + dy", "+", "-", MIRRORED).survivor(),
     eq("fused.wgsl", "", "var dy = -1", "1", "2", LOOP_START),
     eq("fused.wgsl", "", "var dx = -1", "1", "2", LOOP_START),
     eq("gaps_overlaps.wgsl", "", "GAPS_OVERLAPS_MAX_RADIUS: f32 = 8.0", "8.0", "",
@@ -131,8 +126,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "k < 0.0", "0.0", "", SUB_PIXEL),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.x) + dx", "+", "-", DISK_ORDER),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.y) + dy", "+", "-", DISK_ORDER),
-    known("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.x) + dx", "+", "-", DISK_SUM_ORDER),
-    known("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.y) + dy", "+", "-", DISK_SUM_ORDER),
+    eq("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.x) + dx", "+", "-", DISK_SUM_ORDER).survivor(),
+    eq("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.y) + dy", "+", "-", DISK_SUM_ORDER).survivor(),
     eq("ink_diffusion.wgsl", "ink_diffusion_amount", "max_(0.0, r)", "0.0", "",
         "max_(0.001, R) differs from max_(0, R) only for R < 0.001 (and NaN, which the host already made 0), where the radius ⌊·⌋ is 0 either way and ink_diffusion_pixel returns its input before the amount is read"),
 ];

@@ -58,12 +58,23 @@ pub fn input3(c: [f32; 3]) -> C3 {
 
 /// `clamp01`: NaN → 0, then clamp (exact).
 pub fn clamp01(v: V) -> V {
+    clamp01_nan_as(v, 0.0)
+}
+
+/// The clamp to \[0,1\] with a NaN read as `nan_as` (exact): [`clamp01`] (0) and the ink
+/// diffusion's `ink_channel` (1).
+fn clamp01_nan_as(v: V, nan_as: f64) -> V {
     let mut r = v.map_monotone(|x| x.clamp(0.0, 1.0));
     r.nan = false;
     if v.nan {
-        r = r.join(V::exact(0.0));
+        r = r.join(V::exact(nan_as));
     }
     r
+}
+
+/// `1 − v`, exactly (the caller adds the subtraction's rounding); a NaN is dropped.
+fn one_minus(v: V) -> V {
+    V::of([1.0 - v.hi, 1.0 - v.lo])
 }
 
 /// The points, as `(cell, fraction)`, where a piecewise-bilinear function of one coordinate
@@ -490,7 +501,7 @@ pub fn dry_brush_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) 
     let k = dry_brush_share(grey_sample(tex.paper, t), p.dry_brush);
     // 1 − k for k in [0, 1] rounds into [0, 1]: clamping the widened bounds keeps the exact
     // 0 (k = 1), where ±∞·0 is NaN.
-    let keep = V::of([1.0 - k.hi, 1.0 - k.lo]).widen_rel(1.0, 0.0);
+    let keep = one_minus(k).widen_rel(1.0, 0.0);
     let keep = V::of([keep.lo.max(0.0), keep.hi.min(1.0)]);
     c.map(|ch| {
         if ch.is_empty_range() {
@@ -625,12 +636,7 @@ fn four_as_eight(mut n: [[C3; 3]; 3]) -> [[C3; 3]; 3] {
 
 /// `ink_channel(x)` of a channel set: clamped to \[0,1\] (monotone, exact), NaN read as 1.
 fn ink_channel(v: V) -> V {
-    let mut r = v.map_monotone(|x| x.clamp(0.0, 1.0));
-    r.nan = false;
-    if v.nan {
-        r = r.join(V::exact(1.0));
-    }
-    r
+    clamp01_nan_as(v, 1.0)
 }
 
 /// One pixel of ink diffusion at `(x, y)` of `exact` (the input as the shader reads it).
@@ -678,12 +684,12 @@ pub fn ink_diffusion_px(exact: &Image<C3>, tex: &Tex<'_>, x: u32, y: u32, p: &Po
                 let d2 = f64::from(d2);
                 let ratio_hi = if a2.lo > 0.0 { d2 / a2.lo } else { f64::INFINITY };
                 let ratio = V::of([d2 / a2.hi, ratio_hi]).widen_rel(5.0, 0.0);
-                clamp01(V::of([1.0 - ratio.hi, 1.0 - ratio.lo]).widen_rel(1.0, 1.0))
+                clamp01(one_minus(ratio).widen_rel(1.0, 1.0))
             };
             let q = exact.load_clamped(x as i32 + dx, y as i32 + dy);
             for k in 0..3 {
                 let ink = ink_channel(q[k]);
-                let om = V::of([1.0 - ink.hi, 1.0 - ink.lo]).widen_rel(1.0, 0.0);
+                let om = one_minus(ink).widen_rel(1.0, 0.0);
                 num[k][0] += w.lo * om.lo.max(0.0);
                 num[k][1] += w.hi * om.hi.max(0.0);
             }
@@ -697,7 +703,7 @@ pub fn ink_diffusion_px(exact: &Image<C3>, tex: &Tex<'_>, x: u32, y: u32, p: &Po
     for k in 0..3 {
         let nk = V::of(num[k]).widen(sums * num[k][1]);
         let ratio = V::of([nk.lo.max(0.0) / den.hi, nk.hi / den.lo]).widen_rel(5.0, 0.0);
-        let spread = V::of([1.0 - ratio.hi, 1.0 - ratio.lo]).widen_rel(1.0, 1.0);
+        let spread = one_minus(ratio).widen_rel(1.0, 1.0);
         let o = out[k];
         if o.is_empty_range() {
             continue; // NaN only: stays NaN
