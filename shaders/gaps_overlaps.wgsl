@@ -1,14 +1,14 @@
 // gaps_overlaps.wgsl: where two washes meet, leave a line of paper between them (K < 0:
 // the darker wash stops short of a lighter one) or glaze the darker over the lighter
 // (K > 0: C · min of the darker neighbours), within the disk of radius ⌊min(|K|, 8)⌋ px, on
-// the geometry colour before everything else. Every decision is exact in f32.
+// the geometry colour after the abstraction. Every decision is exact in f32.
 // Mirror of `inkwash_math::gaps_overlaps` (the definitions and why: see there).
 // Outside the fused kernel: bindings by the convention of `inkwash_gpu::passes::post`.
 
 //#include common.wgsl
 
 @group(0) @binding(0) var<uniform> params: PostUniforms;
-// The geometry colour (or the stylize input).
+// The abstraction's output (the geometry colour, or the stylize input, when skipped).
 @group(0) @binding(1) var input: texture_2d<f32>;
 
 // The largest radius the pass reads, in px (a 17 × 17 loop at most).

@@ -31,8 +31,49 @@ fn run_pass(pass: &str) {
             Status::Error(e) => panic!("prop {pass}: {e}"),
         }
     }
-    if summary.skipped() == 0 && pass != "frame" {
-        assert_eq!(summary.results[0].cases, prop::CI_CASES, "{pass}");
+    if summary.skipped() == 0 {
+        assert_counts(pass, &summary.results[0]);
+    }
+}
+
+/// The counts a passing run reports are the ones that ran: `CI_CASES` cases (the frame
+/// check: every scene × style × variant × format), split over every supported intermediate
+/// format (and for the fused pass every kernel × format), each kind run at least once, the
+/// kinds adding up to the total, and texels compared.
+fn assert_counts(pass: &str, r: &prop::PassResult) {
+    use inkwash_gpu::{FusedKernel, IntermediateFormat};
+    let ctx = inkwash_gpu::GpuContext::new().expect("an adapter (prop ran on one)");
+    let formats: Vec<&str> = IntermediateFormat::ALL
+        .into_iter()
+        .filter(|f| ctx.supports_format(*f))
+        .map(IntermediateFormat::name)
+        .collect();
+    let mut expected: Vec<String> = if pass == "fused" {
+        FusedKernel::ALL
+            .into_iter()
+            .flat_map(|k| formats.iter().map(move |f| format!("{}/{f}", k.name())))
+            .collect()
+    } else {
+        formats.iter().map(|f| f.to_string()).collect()
+    };
+    expected.sort();
+    let kinds: Vec<String> = r.by_kind.iter().map(|(k, _)| k.clone()).collect();
+    assert_eq!(kinds, expected, "{pass}: the kinds of case that ran");
+    assert!(r.by_kind.iter().all(|(_, n)| *n > 0), "{pass}: {:?}", r.by_kind);
+    assert_eq!(
+        r.by_kind.iter().map(|(_, n)| n).sum::<u32>(),
+        r.cases,
+        "{pass}: {:?}",
+        r.by_kind
+    );
+    assert!(r.texels > 0, "{pass}: no texels compared");
+    if pass == "frame" {
+        let scenes = prop::frame::scenes(true).expect("the shared models").len() as u32;
+        for (format, n) in &r.by_kind {
+            assert_eq!(*n, scenes * 2 * 2, "frame {format}: scenes × styles × variants");
+        }
+    } else {
+        assert_eq!(r.cases, prop::CI_CASES, "{pass}");
     }
 }
 

@@ -65,6 +65,10 @@ pub(crate) enum Slot {
     /// User passes ([`crate::CustomPass`]), alternating between two images.
     Custom0,
     Custom1,
+    /// The draws before the last of a post pass of several
+    /// [`steps`](inkwash_math::registry::Pass::steps), alternating between two images.
+    Scratch0,
+    Scratch1,
 }
 
 /// How often each pass ran, was skipped (identity) or reused (unchanged inputs), since the

@@ -27,8 +27,8 @@
 //! boundary (gaps); nothing changes more than `K` px from one, and what changes darkens
 //! (overlaps, for colours in \[0, 1\]). Blank paper is a fixed point and never counts as a
 //! wash (a silhouette against the paper has no seam), so the painted region does not grow.
-//! `K = 0` is the identity (and `|K| < 1` changes nothing). The pass runs first on the
-//! geometry colour, before the granulation, so that the seams are those of the clean cel
+//! `K = 0` is the identity (and `|K| < 1` changes nothing). The pass runs on the
+//! geometry colour (after the abstraction), before the granulation, so that the seams are those of the clean cel
 //! bands; it is outside the fused kernel.
 //!
 //! Mirror of `shaders/gaps_overlaps.wgsl`.

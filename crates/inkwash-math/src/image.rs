@@ -85,11 +85,20 @@ impl<T: Copy> Image<T> {
     }
 }
 
+/// The size under which [`Image::par_from_fn`] stays on the calling thread: 64 × 64.
+pub const PAR_MIN_TEXELS: usize = 4096;
+
 impl<T: Copy + Send + Sync + Default> Image<T> {
     /// Like [`Image::from_fn`], but rows are computed in parallel with rayon. The result does
-    /// not depend on scheduling: each texel is a pure function of its coordinates.
+    /// not depend on scheduling: each texel is a pure function of its coordinates. An image
+    /// under [`PAR_MIN_TEXELS`] texels is computed on the calling thread: handing it to the
+    /// pool costs more than it saves (the prop oracle's small cases spent a fifth of their
+    /// time in the kernel, waking pool threads).
     pub fn par_from_fn(width: u32, height: u32, f: impl Fn(u32, u32) -> T + Sync) -> Self {
         use rayon::prelude::*;
+        if (width as usize) * (height as usize) < PAR_MIN_TEXELS {
+            return Self::from_fn(width, height, f);
+        }
         let mut data = vec![T::default(); width as usize * height as usize];
         if width > 0 {
             data.par_chunks_mut(width as usize).enumerate().for_each(|(y, row)| {

@@ -6,7 +6,8 @@
 //! Every function here is generic over [`Float`] (`f32`, what the GPU computes; `f64`, the
 //! reference that error is measured against) and has a WGSL twin of the same name in
 //! `shaders/`. The modules are named like the passes: [`geometry`] ↔ `geometry.wgsl`,
-//! [`gaps_overlaps`] ↔ `gaps_overlaps.wgsl`, [`granulation`] ↔ `granulation.wgsl`,
+//! [`abstraction`] ↔ `abstraction.wgsl`, [`gaps_overlaps`] ↔ `gaps_overlaps.wgsl`,
+//! [`ink_diffusion`] ↔ `ink_diffusion.wgsl`, [`granulation`] ↔ `granulation.wgsl`,
 //! [`dry_brush`] ↔ `dry_brush.wgsl`, [`wobble`] ↔ `wobble.wgsl`, [`edge`] ↔ `edge.wgsl`,
 //! [`pigment`] ↔ `pigment.wgsl`, [`paper`] ↔ `paper.wgsl`, and [`common`] ↔ `common.wgsl`.
 //!
@@ -16,6 +17,7 @@
 //! See [`common`] for the exact conventions: texel centres, addressing, manual bilinear
 //! filtering, and NaN handling.
 
+pub mod abstraction;
 pub mod common;
 pub mod dry_brush;
 pub mod edge;

@@ -370,6 +370,14 @@ params! {
         flag value("K", "Ink: darkness of the unlit interior, 0 (white) to 1 (full ink)."),
         tip "Ink: how much ink the shadowed body takes. 0 leaves it as bare paper, 1 \
              fills the unlit side with full-strength ink.";
+    /// Abstraction K in px: an opening then a closing with a disk of radius K removes
+    /// details smaller than the brush; 0 is the identity.
+    abstraction: f32 = (0.0, 0.0), Abstraction,
+        label "abstraction", range Some((0.0, 8.0)), post (clamp 0.0),
+        flag value("K", "Abstraction: remove details smaller than a brush of radius K px, an opening then a closing (0 = off)."),
+        tip "Paint with a broader brush: specks, thin lines and narrow gaps smaller than a \
+             brush this many pixels wide melt into the wash around them, while larger \
+             shapes keep their colour. 0 paints every detail.";
     /// Gaps and overlaps K in px: negative leaves paper between washes, positive overlaps
     /// them; 0 is the identity.
     gaps_overlaps: f32 = (0.0, 0.0), GapsOverlaps,

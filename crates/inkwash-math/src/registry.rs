@@ -72,6 +72,12 @@ pub struct Pass {
     /// farther than its radius white: the painted region grows by that radius
     /// ([`spread_px`]).
     pub keeps_white: bool,
+    /// The pass's draws, in order, by fragment entry: empty for one draw of `fs_main` (or
+    /// `fs_object`), else each entry runs once over the previous draw's output (the first
+    /// over the pass's first input; its other inputs and binds are the same for every
+    /// draw), and the last draw writes the pass's output. The abstraction's four
+    /// morphological steps are its `fs_erode`, `fs_dilate`, `fs_dilate` and `fs_erode`.
+    pub steps: &'static [&'static str],
 }
 
 impl Pass {
@@ -128,23 +134,42 @@ pub const GEOMETRY: Pass = Pass {
         ("geometry.object", "object_position"),
     ],
     keeps_white: true,
+    steps: &[],
+};
+
+/// Abstraction, the morphological smoothing of the geometry colour (an opening then a
+/// closing with a disk of radius `K`), before everything else: `shaders/abstraction.wgsl`,
+/// [`crate::abstraction`]. Outside the fused kernel; four draws.
+pub const ABSTRACTION: Pass = Pass {
+    name: "abstraction",
+    summary: "remove details smaller than the brush: an opening then a closing with a disk of radius K, per channel (K = 0: identity)",
+    enable_bit: 256,
+    reads: &["abstraction"],
+    inputs: &["geometry"],
+    binds: &[],
+    fused: false,
+    cpu: Some(cpu!(crate::abstraction::step)),
+    outputs: &[("abstraction", "abstraction")],
+    keeps_white: true,
+    steps: &["fs_erode", "fs_dilate", "fs_dilate", "fs_erode"],
 };
 
 /// Gaps and overlaps where two washes meet (paper between them for `K < 0`, the darker
-/// wash glazed over the lighter for `K > 0`), on the geometry colour before everything
-/// else: `shaders/gaps_overlaps.wgsl`, [`crate::gaps_overlaps`]. Outside the fused kernel.
+/// wash glazed over the lighter for `K > 0`), on the geometry colour after the
+/// abstraction: `shaders/gaps_overlaps.wgsl`, [`crate::gaps_overlaps`]. Outside the fused kernel.
 pub const GAPS_OVERLAPS: Pass = Pass {
     name: "gaps_overlaps",
     summary:
         "leave paper between two washes (K < 0) or overlap them (K > 0) within |K| px of their seam (K = 0: identity)",
     enable_bit: 64,
     reads: &["gaps_overlaps"],
-    inputs: &["geometry"],
+    inputs: &["abstraction"],
     binds: &[],
     fused: false,
     cpu: Some(cpu!(crate::gaps_overlaps::step)),
     outputs: &[("gaps_overlaps", "gaps_overlaps")],
     keeps_white: true,
+    steps: &[],
 };
 
 /// Ink diffusion, ink spreading from the strokes into the paper within a reach that the
@@ -162,6 +187,7 @@ pub const INK_DIFFUSION: Pass = Pass {
     cpu: Some(cpu!(crate::ink_diffusion::step)),
     outputs: &[("ink_diffusion", "ink_diffusion")],
     keeps_white: true,
+    steps: &[],
 };
 
 /// Granulation, pigment settling in the paper's valleys (eq. 3.1 at `d = 1 + G·(1 − h)·I`),
@@ -178,6 +204,7 @@ pub const GRANULATION: Pass = Pass {
     cpu: Some(cpu!(crate::granulation::step)),
     outputs: &[("granulation", "granulation")],
     keeps_white: true,
+    steps: &[],
 };
 
 /// Dry brush, the paper showing through where its grain is low (`C·(1 − k) + k`,
@@ -195,6 +222,7 @@ pub const DRY_BRUSH: Pass = Pass {
     cpu: Some(cpu!(crate::dry_brush::step)),
     outputs: &[("dry_brush", "dry_brush")],
     keeps_white: true,
+    steps: &[],
 };
 
 /// Paper wobble, `uv + paper·D`: `shaders/wobble.wgsl`, [`crate::wobble`].
@@ -209,6 +237,7 @@ pub const WOBBLE: Pass = Pass {
     cpu: Some(cpu!(crate::wobble::step)),
     outputs: &[("wobble", "wobble")],
     keeps_white: true,
+    steps: &[],
 };
 
 /// Edge darkening, eq. 3.1 on edges: `shaders/edge.wgsl`, [`crate::edge`].
@@ -223,6 +252,7 @@ pub const EDGE: Pass = Pass {
     cpu: Some(cpu!(crate::edge::step)),
     outputs: &[("edge", "edge")],
     keeps_white: true,
+    steps: &[],
 };
 
 /// Turbulence flow and pigment dispersion, eq. 3.2 + 3.1: `shaders/pigment.wgsl`,
@@ -245,6 +275,7 @@ pub const PIGMENT: Pass = Pass {
     cpu: Some(cpu!(crate::pigment::step)),
     outputs: &[("pigment", "pigment")],
     keeps_white: true,
+    steps: &[],
 };
 
 /// Paper normal-map lighting: `shaders/paper.wgsl`, [`crate::paper`].
@@ -260,11 +291,13 @@ pub const PAPER: Pass = Pass {
     cpu: Some(cpu!(crate::paper::step)),
     outputs: &[("paper", "paper")],
     keeps_white: false,
+    steps: &[],
 };
 
 /// Every pass, in pipeline order: the geometry pass, then the post passes.
 pub const PASSES: &[Pass] = &[
     GEOMETRY,
+    ABSTRACTION,
     GAPS_OVERLAPS,
     INK_DIFFUSION,
     GRANULATION,
@@ -276,14 +309,22 @@ pub const PASSES: &[Pass] = &[
 ];
 
 /// How far, in px, the post passes at `p` can paint outside the geometry's bounds before the
-/// wobble: the ink diffusion's radius ([`crate::ink_diffusion::ink_diffusion_radius`]; 0
-/// when it is off). The painted region grows by it.
+/// wobble: the abstraction's radius ([`crate::abstraction::abstraction_radius`], a closing
+/// may fill a concavity that reaches past the geometry) plus the ink diffusion's
+/// ([`crate::ink_diffusion::ink_diffusion_radius`]), each 0 when its pass is off. The
+/// painted region grows by it.
 pub fn spread_px<F: Float>(p: &PostParams<F>) -> u32 {
-    if INK_DIFFUSION.is_identity(p) {
+    let abstraction = if ABSTRACTION.is_identity(p) {
+        0
+    } else {
+        crate::abstraction::abstraction_radius(p.abstraction).max(0) as u32
+    };
+    let ink = if INK_DIFFUSION.is_identity(p) {
         0
     } else {
         crate::ink_diffusion::ink_diffusion_radius(p.ink_diffusion).max(0) as u32
-    }
+    };
+    abstraction + ink
 }
 
 /// The names of [`PASSES`], in order.

@@ -117,7 +117,14 @@ fn report_shows_misses_and_skipped_peer() {
 fn every_effect_off_by_default_is_switched_on() {
     let wc = Params::for_style(Style::Watercolour);
     let off = effects::off_by_default(&wc);
-    for name in ["granulation", "dry_brush", "gaps_overlaps", "paper_color"] {
+    for name in [
+        "abstraction",
+        "granulation",
+        "dry_brush",
+        "gaps_overlaps",
+        "ink_diffusion",
+        "paper_color",
+    ] {
         assert!(
             off.iter().any(|(_, k)| k.name() == name),
             "{name} is not an effect off by default"

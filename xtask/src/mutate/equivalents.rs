@@ -74,6 +74,7 @@ const EDGE_GUARD: &str = "(enabled & ENABLE_EDGE) is 0 or 2, so `!= 1u` is alway
 const DISK_ORDER: &str = "the disk dx² + dy² ≤ r² is symmetric, so the loop reads the same texels in another order; `found` is an OR and `darkest` a channel minimum from 1 (min_ never takes a NaN), both independent of the order: exactly equal, not within rounding";
 const SUB_PIXEL: &str = "for k in [0, 0.001) the radius ⌊min(|k|, 8)⌋ is 0 and no neighbour is read (the centre is never a seam of itself), so whether such a k counts as gaps never shows";
 const DISK_SUM_ORDER: &str = "the disk is symmetric and the weight depends on d² only, so the mirrored read sums the same weighted texels in another order: equal within the rounding of the sums, which the oracle admits (not equal)";
+const DISK_MINMAX_ORDER: &str = "the disk dx² + dy² ≤ r² is symmetric, so the mirrored loop reads the same texels in another order; a channel minimum or maximum of values that abstraction_of has made finite and normal (or 0) is independent of the order: exactly equal, not within rounding";
 const REPEAT_FIX: &str = "repeat_texel's second reduction and correction selects are reached only with an inexact f32 quotient (Vulkan allows 2.5 ULP); with correctly rounded division (lavapipe) r0 is already in [0, n). The CPU twin replays perturbed quotients (unit test repeat_texel_without_division_is_exact)";
 
 /// The known equivalent mutants (reviewed by hand; see the mutation section of the README).
@@ -118,6 +119,12 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("fused.wgsl", "", "i32(pix.y) + dy", "+", "-", MIRRORED).survivor(),
     eq("fused.wgsl", "", "var dy = -1", "1", "2", LOOP_START),
     eq("fused.wgsl", "", "var dx = -1", "1", "2", LOOP_START),
+    eq("abstraction.wgsl", "", "ABSTRACTION_MAX_RADIUS: f32 = 8.0", "8.0", "",
+        "the radius is ⌊min(max(K, 0), 8)⌋: for K in [8, 8.008) the mutant's ⌊K⌋ is 8 too, and at or above 8.008 it is 8 again"),
+    eq("abstraction.wgsl", "abstraction_radius", "max_(0.0, k)", "0.0", "",
+        "max_(0.001, K) differs from max_(0, K) only for K < 0.001 (and NaN, which the host already made 0), whose floor is 0 either way"),
+    eq("abstraction.wgsl", "disk_pixel", "i32(pix.x) + dx", "+", "-", DISK_MINMAX_ORDER),
+    eq("abstraction.wgsl", "disk_pixel", "i32(pix.y) + dy", "+", "-", DISK_MINMAX_ORDER),
     eq("gaps_overlaps.wgsl", "", "GAPS_OVERLAPS_MAX_RADIUS: f32 = 8.0", "8.0", "",
         "the radius is ⌊min(|K|, 8)⌋: for |K| in [8, 8.008) the mutant's ⌊|K|⌋ is 8 too, and at or above 8.008 it is 8 again"),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_radius", "max_(0.0, abs(k))", "0.0", "",

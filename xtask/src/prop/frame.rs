@@ -1,5 +1,5 @@
 //! The whole frame, CPU reference (`inkwash_math::reference::render`, f32) against the GPU
-//! (`GpuRenderer::render`, in the default path's intermediate format and rgba16float,
+//! (`GpuRenderer::render`, in every intermediate format, the default path's first,
 //! multipass and fused), on
 //! the teapot and every shared model (`../shared/models/*.obj`), both styles, default
 //! parameters. Compared with FLIP (nv-flip, through [`crate::golden::compare`]) plus a
@@ -9,8 +9,8 @@
 //! rasterisation: the GPU's fixed-point rasteriser and the CPU's f32 edge functions may
 //! disagree about coverage of a silhouette pixel, and the wobble and edge detector spread
 //! such a pixel over a few neighbours. Hence a perceptual bound plus a histogram bound, not
-//! a per-texel one. The thresholds ([`FLIP_MEAN_MAX`], [`FLIP_P99_MAX`],
-//! [`OVER_2_LSB_MAX`], [`OVER_32_LSB_MAX`]) are stated for Mesa lavapipe 22.3.6 (llvmpipe,
+//! a per-texel one. The thresholds ([`FLOAT_BOUNDS`], and [`UNORM8_BOUNDS`] for 8-bit
+//! intermediates) are stated for Mesa lavapipe 22.3.6 (llvmpipe,
 //! Vulkan) with the measured values next to them.
 
 use std::path::PathBuf;
@@ -24,19 +24,52 @@ use inkwash_math::{Params, Style};
 use super::Gpu;
 use crate::golden::compare::{self, bucket_label, Metrics, HISTOGRAM_BUCKETS};
 
-/// Largest FLIP mean. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), 192×144: ≤ 0.0035 measured
-/// over the teapot and the shared models in both styles, both variants and both formats
-/// (bunny ink, rgba16float, the worst; ≤ 0.0003 in the default rgba32float).
-pub const FLIP_MEAN_MAX: f64 = 0.005;
-/// Largest FLIP 99th percentile. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan): ≤ 0.022 measured
-/// (silhouette pixels covered differently).
-pub const FLIP_P99_MAX: f64 = 0.04;
-/// Largest fraction of channel values more than 2/255 off. Mesa lavapipe 22.3.6 (llvmpipe,
-/// Vulkan): ≤ 0.036% measured (ogre ink).
-pub const OVER_2_LSB_MAX: f64 = 0.001;
-/// Largest fraction of channel values more than 31/255 off (a whole coverage flip on a
-/// high-contrast silhouette). Mesa lavapipe 22.3.6 (llvmpipe, Vulkan): ≤ 0.014% measured.
-pub const OVER_32_LSB_MAX: f64 = 0.0005;
+/// The bounds a frame is held to, per intermediate format ([`bounds`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Largest FLIP mean.
+    pub flip_mean: f64,
+    /// Largest FLIP 99th percentile.
+    pub flip_p99: f64,
+    /// Largest fraction of channel values more than 2/255 off.
+    pub over_2: f64,
+    /// Largest fraction of channel values more than 31/255 off (a whole coverage flip on a
+    /// high-contrast silhouette).
+    pub over_32: f64,
+}
+
+/// The float formats' bounds. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), 192×144, over the
+/// teapot and the shared models in both styles and both variants: FLIP mean ≤ 0.0035
+/// measured (bunny ink, rgba16float; ≤ 0.0003 in the default rgba32float), p99 ≤ 0.022
+/// (silhouette pixels covered differently), over 2 LSB ≤ 0.036% (ogre ink), over 31 LSB
+/// ≤ 0.014%.
+pub const FLOAT_BOUNDS: Bounds = Bounds {
+    flip_mean: 0.005,
+    flip_p99: 0.04,
+    over_2: 0.001,
+    over_32: 0.0005,
+};
+
+/// The rgba8unorm bounds: every intermediate rounded to 8 bits, against the f32 reference,
+/// so the error adds up pass by pass and a rounded edge measure or blank-paper test can flip
+/// a decision. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), 192×144, the same scenes (20 Dec
+/// 2026): FLIP mean ≤ 0.0054 measured (fandisk ink, multipass), p99 ≤ 0.037 (fandisk ink),
+/// over 2 LSB ≤ 0.069% (bunny ink), over 31 LSB ≤ 0.054% (spot ink, multipass: edge
+/// decisions flipped by the rounding along the silhouette band).
+pub const UNORM8_BOUNDS: Bounds = Bounds {
+    flip_mean: 0.007,
+    flip_p99: 0.045,
+    over_2: 0.001,
+    over_32: 0.0008,
+};
+
+/// The bounds of a frame rendered with `format` intermediates.
+pub fn bounds(format: IntermediateFormat) -> Bounds {
+    match format {
+        IntermediateFormat::Rgba8Unorm => UNORM8_BOUNDS,
+        IntermediateFormat::Rgba16Float | IntermediateFormat::Rgba32Float => FLOAT_BOUNDS,
+    }
+}
 
 /// The scenes: the teapot, and with `models` every `.obj` in the shared models directory.
 ///
@@ -75,21 +108,21 @@ pub fn scenes(models: bool) -> Result<Vec<(String, String)>, String> {
     Ok(v)
 }
 
-/// The intermediate formats the frames are rendered in: the default path's, and
-/// rgba16float (the fastest exact variant's).
+/// The intermediate formats the frames are rendered in: every one, the default path's
+/// first (a failure there is the one users would see).
 pub fn formats() -> Vec<IntermediateFormat> {
-    let mut v = vec![
-        inkwash_gpu::RenderOptions::default().intermediate_format,
-        IntermediateFormat::Rgba16Float,
-    ];
-    v.dedup();
+    let default = inkwash_gpu::RenderOptions::default().intermediate_format;
+    let mut v = vec![default];
+    v.extend(IntermediateFormat::ALL.into_iter().filter(|&f| f != default));
     v
 }
 
 /// One scene × style × variant's result.
 pub struct FrameResult {
-    /// `teapot watercolour multipass`.
+    /// `teapot watercolour multipass rgba32float`.
     pub name: String,
+    /// The intermediate format it was rendered in (the per-format counts).
+    pub format: IntermediateFormat,
     /// The metrics (CPU as the expected image).
     pub metrics: Metrics,
     /// Fraction of channel values > 2 LSB off.
@@ -178,29 +211,31 @@ pub fn check_scene(gpu: &mut Gpu, name: &str, spec: &str, size: (u32, u32)) -> R
             let gpu8 = image::DynamicImage::ImageRgba8(frame.output).into_rgb8();
             let (metrics, _) = compare::compare(&cpu8, &gpu8);
             let (over_2, over_32) = (over(&metrics, 2), over(&metrics, 31));
+            let b = bounds(format);
             let mut violations = Vec::new();
-            if metrics.flip_mean > FLIP_MEAN_MAX {
-                violations.push(format!("flip mean {:.5} > {FLIP_MEAN_MAX}", metrics.flip_mean));
+            if metrics.flip_mean > b.flip_mean {
+                violations.push(format!("flip mean {:.5} > {}", metrics.flip_mean, b.flip_mean));
             }
-            if metrics.flip_p99 > FLIP_P99_MAX {
-                violations.push(format!("flip p99 {:.4} > {FLIP_P99_MAX}", metrics.flip_p99));
+            if metrics.flip_p99 > b.flip_p99 {
+                violations.push(format!("flip p99 {:.4} > {}", metrics.flip_p99, b.flip_p99));
             }
-            if over_2 > OVER_2_LSB_MAX {
+            if over_2 > b.over_2 {
                 violations.push(format!(
-                    "{:.3}% of channel values > 2 LSB off (max {:.1}%)",
+                    "{:.3}% of channel values > 2 LSB off (max {:.2}%)",
                     100.0 * over_2,
-                    100.0 * OVER_2_LSB_MAX
+                    100.0 * b.over_2
                 ));
             }
-            if over_32 > OVER_32_LSB_MAX {
+            if over_32 > b.over_32 {
                 violations.push(format!(
-                    "{:.3}% of channel values > 31 LSB off (max {:.1}%)",
+                    "{:.3}% of channel values > 31 LSB off (max {:.2}%)",
                     100.0 * over_32,
-                    100.0 * OVER_32_LSB_MAX
+                    100.0 * b.over_32
                 ));
             }
             out.push(FrameResult {
                 name: format!("{name} {} {} {}", style.name(), variant.name(), format.name()),
+                format,
                 metrics,
                 over_2,
                 over_32,

@@ -31,6 +31,7 @@
 //! | paper `normalize` + `dot` | 20u, plus 2·(box half-diagonal)/\|n\| for the direction; any diffuse in [0, 1] when the box reaches 0 |
 //! | paper `1 − s + s·diffuse`, `c·k` | 3u·(1 + 2\|s\|), then u·\|c·k\|; exact for s = 0 |
 //! | ink diffusion: reach, weights, the two sums, their quotient | 5u; u, 5u, u·max(1, ·); (2n + 2)u of the sum over n taps; 5u, then u (see `ink_diffusion_px`) |
+//! | abstraction: minima and maxima of clamped channels (NaN, denormals → 0) | exact (see `abstraction_candidates`) |
 //! | `paper_tint` `c·paper` | u·\|c·paper\| (one product, no sum to contract); exact for a paper channel of 1 or 0 |
 //!
 //! Identical inputs give identical results (the GPU is deterministic), so a neighbour whose
@@ -734,6 +735,19 @@ fn gaps_overlaps_candidates(input: &Image<[f32; 3]>, p: &PostParams<f32>) -> Vec
         .collect()
 }
 
+/// Every texel of the abstraction: `m32`, the f32 mirror's value on the input, exactly (the
+/// mirror the check already computed; the pass is the costliest to recompute). Each of its
+/// four draws is minima and maxima of values clamped to \[0,1\] with NaN and denormals read
+/// as 0 (`abstraction_channel`), so no operation rounds or has an operand a GPU may flush,
+/// and every value a draw writes is a value its input held: exactly representable in every
+/// intermediate format, so the scratch images between the draws lose nothing either.
+fn abstraction_candidates(m32: &Image<[f32; 3]>) -> Vec<Vec<C3>> {
+    m32.data
+        .iter()
+        .map(|c| vec![c.map(|v| V::exact(f64::from(v)))])
+        .collect()
+}
+
 /// The candidates of every texel of one post pass (or the fused chain) on exact inputs.
 pub enum Pass<'a> {
     /// `wobble.wgsl` on `input`.
@@ -754,6 +768,8 @@ pub enum Pass<'a> {
     GapsOverlaps,
     /// `ink_diffusion.wgsl` on `input`.
     InkDiffusion,
+    /// `abstraction.wgsl` (its four draws) on `input`, whose f32 mirror is the image held.
+    Abstraction(&'a Image<[f32; 3]>),
     /// The fused chain with its identity skips.
     Fused,
     /// A pass without an interval oracle of its own (a new pass, until it has one): the hull
@@ -784,6 +800,7 @@ impl<'a> Pass<'a> {
             "dry_brush" => Pass::DryBrush,
             "gaps_overlaps" => Pass::GapsOverlaps,
             "ink_diffusion" => Pass::InkDiffusion,
+            "abstraction" => Pass::Abstraction(m32),
             _ => Pass::Mirror(m32, m64),
         }
     }
@@ -822,6 +839,7 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
         Pass::Granulation => per_texel(w, h, |x, y| granulation_px(&exact.get(x, y), tex, x, y, p)),
         Pass::DryBrush => per_texel(w, h, |x, y| vec![dry_brush_px(&exact.get(x, y), tex, x, y, p)]),
         Pass::GapsOverlaps => gaps_overlaps_candidates(input, p),
+        Pass::Abstraction(m32) => abstraction_candidates(m32),
         Pass::InkDiffusion => per_texel(w, h, |x, y| vec![ink_diffusion_px(&exact, tex, x, y, p)]),
         Pass::Mirror(m32, m64) => per_texel(w, h, |x, y| {
             let (a, b) = (m32.get(x, y), m64.get(x, y));

@@ -191,6 +191,7 @@ pub(super) fn run_frame(cfg: &Config, gpu: &RefCell<Gpu>) -> PassResult {
     let mut lines = String::new();
     let mut failures = String::new();
     let mut n = 0;
+    let mut by_kind = std::collections::BTreeMap::<String, u32>::new();
     let scenes = frame::scenes(cfg.models).unwrap_or_else(|e| {
         let _ = writeln!(failures, "  {e}");
         Vec::new()
@@ -200,6 +201,7 @@ pub(super) fn run_frame(cfg: &Config, gpu: &RefCell<Gpu>) -> PassResult {
             Ok(results) => {
                 for r in results {
                     n += 1;
+                    *by_kind.entry(r.format.name().to_string()).or_default() += 1;
                     let _ = writeln!(lines, "  {}", r.line());
                     if !r.violations.is_empty() {
                         let _ = writeln!(failures, "  {}: {}", r.name, r.violations.join("; "));
@@ -221,18 +223,23 @@ pub(super) fn run_frame(cfg: &Config, gpu: &RefCell<Gpu>) -> PassResult {
     let status = if failures.is_empty() {
         Status::Pass
     } else {
+        let (f, u) = (frame::FLOAT_BOUNDS, frame::UNORM8_BOUNDS);
         Status::Fail(format!(
-            "prop frame: FAILED (bounds: flip mean ≤ {}, p99 ≤ {}, > 2 LSB ≤ {}%, > 31 LSB ≤ {}%)\n{lines}{failures}",
-            frame::FLIP_MEAN_MAX,
-            frame::FLIP_P99_MAX,
-            100.0 * frame::OVER_2_LSB_MAX,
-            100.0 * frame::OVER_32_LSB_MAX
+            "prop frame: FAILED (bounds, float formats / rgba8unorm: flip mean ≤ {} / {}, p99 ≤ {} / {}, > 2 LSB ≤ {}% / {}%, > 31 LSB ≤ {}% / {}%)\n{lines}{failures}",
+            f.flip_mean,
+            u.flip_mean,
+            f.flip_p99,
+            u.flip_p99,
+            100.0 * f.over_2,
+            100.0 * u.over_2,
+            100.0 * f.over_32,
+            100.0 * u.over_32
         ))
     };
     PassResult {
         pass: "frame".to_string(),
         cases: n,
-        by_kind: Vec::new(),
+        by_kind: by_kind.into_iter().collect(),
         texels: u64::from(n) * u64::from(FRAME_SIZE.0 * FRAME_SIZE.1),
         status,
         elapsed: start.elapsed(),

@@ -93,12 +93,20 @@ impl FrameBuilder<'_> {
         };
         let object_img = self.object_image();
         let scissor = self.region;
+        // A pass of several draws ping-pongs between the two scratch slots.
+        let scratch: Vec<GpuImage> = if pass.steps.len() > 1 {
+            [Slot::Scratch0, Slot::Scratch1]
+                .map(|s| self.graph.slot_image(self.device, s))
+                .to_vec()
+        } else {
+            Vec::new()
+        };
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
         let bindings = self.bindings(&views, &object_img);
         let pipes = &mut *self.pipes;
         self.rec.pass(pass.name, |enc, ts| {
             let t = Target::of(&dst, load, scissor, ts);
-            passes::post::encode(enc, pipes, pass, &bindings, t)
+            passes::post::encode(enc, pipes, pass, &bindings, t, &scratch)
         })?;
         self.ran(pass.name);
         Ok(self.graph.commit(slot, key))
@@ -364,7 +372,7 @@ impl FrameBuilder<'_> {
             // White everywhere (a clear), then paper lighting of it.
             passes::clear(enc, &white.view, WHITE);
             let t = Target::of(&float, wgpu::LoadOp::Load, full, ts);
-            passes::post::encode(enc, pipes, &registry::PAPER, &bindings, t)
+            passes::post::encode(enc, pipes, &registry::PAPER, &bindings, t, &[])
         })?;
         self.rec.pass("blank_paper", |enc, ts| {
             let t = Target::of(&rgba8, wgpu::LoadOp::Load, full, ts);

@@ -56,7 +56,17 @@ fn derive(pass: &Pass) -> PassLayout {
             BindingKind::Texture,
         );
     }
-    let mut entries = vec!["fs_main"];
+    // One draw of `fs_main`, or the declared steps' entries (each once).
+    let mut entries = if pass.steps.is_empty() {
+        vec!["fs_main"]
+    } else {
+        Vec::new()
+    };
+    for step in pass.steps {
+        if !entries.contains(step) {
+            entries.push(step);
+        }
+    }
     for bind in pass.binds {
         if *bind == "object" {
             OBJECT_BINDINGS.iter().for_each(|&(n, k)| push(n, k));
@@ -96,18 +106,11 @@ pub(crate) fn entry(pass: &Pass, object_space: bool) -> &'static str {
     }
 }
 
-/// Records post pass `pass` with `b` into `target`: the resources bound in the order of its
-/// derived [`layout`].
-pub(crate) fn encode(
-    encoder: &mut wgpu::CommandEncoder,
-    pipes: &mut Pipelines,
-    pass: &Pass,
-    b: &StepBindings<'_>,
-    target: Target<'_>,
-) -> Result<(), GpuError> {
-    debug_assert_eq!(b.inputs.len(), pass.inputs.len(), "{}", pass.name);
-    let mut resources = vec![Res::Buffer(b.params)];
-    resources.extend(b.inputs.iter().map(|v| Res::View(v)));
+/// The resources of one draw of `pass`, in the order of its derived [`layout`], with `input`
+/// as its first input.
+fn resources<'a>(pass: &Pass, b: &StepBindings<'a>, input: &'a wgpu::TextureView) -> Vec<Res<'a>> {
+    let mut resources = vec![Res::Buffer(b.params), Res::View(input)];
+    resources.extend(b.inputs[1..].iter().map(|v| Res::View(v)));
     for bind in pass.binds {
         match *bind {
             "paper" => resources.push(Res::View(b.paper)),
@@ -117,8 +120,68 @@ pub(crate) fn encode(
             other => panic!("{}: unknown binding {other:?} in registry::Pass::binds", pass.name),
         }
     }
-    let entry = entry(pass, b.object.object_space);
-    post_pass(encoder, pipes, layout(pass), entry, &resources, target, None)
+    resources
+}
+
+/// Records post pass `pass` with `b` into `target`: the resources bound in the order of its
+/// derived [`layout`]. A pass of several [`Pass::steps`] draws each step in turn, into
+/// `scratch[0]`, `scratch[1]`, `scratch[0]`, … (each cleared to white, drawn inside the
+/// target's scissor) and the last into `target`, every draw reading the one before it as
+/// its `input`; the timestamps open on the first draw and close on the last.
+pub(crate) fn encode(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    pass: &Pass,
+    b: &StepBindings<'_>,
+    target: Target<'_>,
+    scratch: &[crate::resources::GpuImage],
+) -> Result<(), GpuError> {
+    debug_assert_eq!(b.inputs.len(), pass.inputs.len(), "{}", pass.name);
+    if pass.steps.is_empty() {
+        let entry = entry(pass, b.object.object_space);
+        return post_pass(
+            encoder,
+            pipes,
+            layout(pass),
+            entry,
+            &resources(pass, b, b.inputs[0]),
+            target,
+            None,
+        );
+    }
+    assert!(
+        scratch.len() >= 2 || pass.steps.len() == 1,
+        "{}: {} steps need two scratch images",
+        pass.name,
+        pass.steps.len()
+    );
+    let last = pass.steps.len() - 1;
+    let mut input = b.inputs[0];
+    for (i, &step) in pass.steps.iter().enumerate() {
+        let timestamps = target.timestamps.as_ref().map(|t| wgpu::RenderPassTimestampWrites {
+            query_set: t.query_set,
+            beginning_of_pass_write_index: t.beginning_of_pass_write_index.filter(|_| i == 0),
+            end_of_pass_write_index: t.end_of_pass_write_index.filter(|_| i == last),
+        });
+        let timestamps =
+            timestamps.filter(|t| t.beginning_of_pass_write_index.is_some() || t.end_of_pass_write_index.is_some());
+        let t = if i == last {
+            Target {
+                view: target.view,
+                format: target.format,
+                load: target.load,
+                scissor: target.scissor,
+                timestamps,
+            }
+        } else {
+            Target::of(&scratch[i % 2], wgpu::LoadOp::Clear(WHITE), target.scissor, timestamps)
+        };
+        post_pass(encoder, pipes, layout(pass), step, &resources(pass, b, input), t, None)?;
+        if i < last {
+            input = &scratch[i % 2].view;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

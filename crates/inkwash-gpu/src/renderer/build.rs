@@ -85,7 +85,15 @@ impl GpuRenderer {
             Variant::Fused => vec![&fused::LAYOUT, paper],
         };
         for l in post {
-            self.pipes.pipeline(l, "fs_main", &[f], false, false, None)?;
+            // `fs_main`, or for a pass of several draws its steps' entries.
+            let entries: &[&str] = if l.fragment_entries.contains(&"fs_main") {
+                &["fs_main"]
+            } else {
+                l.fragment_entries
+            };
+            for entry in entries {
+                self.pipes.pipeline(l, entry, &[f], false, false, None)?;
+            }
         }
         if let (Variant::Fused, Some(sf)) = (self.opts.variant, self.fused_split) {
             let targets = [sf.wgpu(), wgpu::TextureFormat::Rgba8Unorm];
