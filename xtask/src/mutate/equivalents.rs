@@ -125,6 +125,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
         "max_(0.001, K) differs from max_(0, K) only for K < 0.001 (and NaN, which the host already made 0), whose floor is 0 either way"),
     eq("abstraction.wgsl", "disk_pixel", "i32(pix.x) + dx", "+", "-", DISK_MINMAX_ORDER),
     eq("abstraction.wgsl", "disk_pixel", "i32(pix.y) + dy", "+", "-", DISK_MINMAX_ORDER),
+    eq("abstraction.wgsl", "fs_dilate", "", "1.0", "",
+        "fs_dilate is the second and third of the pass's four draws (Pass::steps): it draws only into the scratch images between them, whose alpha no draw reads (disk_pixel reads .rgb); the last draw, fs_erode, writes the pass's output and its alpha"),
     eq("gaps_overlaps.wgsl", "", "GAPS_OVERLAPS_MAX_RADIUS: f32 = 8.0", "8.0", "",
         "the radius is ⌊min(|K|, 8)⌋: for |K| in [8, 8.008) the mutant's ⌊|K|⌋ is 8 too, and at or above 8.008 it is 8 again"),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_radius", "max_(0.0, abs(k))", "0.0", "",
