@@ -583,9 +583,13 @@ pub fn run(cfg: &Config) -> Result<Summary> {
     };
     let adapter = ctx.adapter_report().to_string();
     if cfg.verbose {
+        let cases = if cfg.deep {
+            format!("{DEEP_CASES} cases per pass per format (per kernel and format for fused)")
+        } else {
+            format!("{} cases per pass", cfg.cases)
+        };
         eprintln!(
-            "prop: {} cases per pass, seed {}, on {adapter}{}",
-            cfg.cases,
+            "prop: {cases}, seed {}, on {adapter}{}",
             cfg.seed,
             cfg.shader_dir
                 .as_ref()
