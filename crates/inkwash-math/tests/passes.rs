@@ -242,10 +242,11 @@ fn smooth_image(w: u32, h: u32, k: u32) -> Image<[f32; 3]> {
 /// The default chain in f32 against the same chain in f64, on the two-tone test image and
 /// on smooth gradients over 16 texture seeds.
 ///
-/// Where no decision flips, the two agree to 1e-5. The only decision of the default chain
-/// whose inputs rounding can move is the edge pass's `edge_measure > edge_threshold` (the
-/// wobble's bilinear sample is continuous across texel boundaries; pigment and paper are
-/// continuous in their inputs). Where it flips:
+/// Where no decision flips, the two agree to 1e-5. The decision of the default chain whose
+/// inputs rounding moves is the edge pass's `edge_measure > edge_threshold`: the wobble's
+/// bilinear sample is continuous across texel boundaries, and the pigment's and paper's
+/// blank-paper tests see exact white in both types (a bilinear sample of equal taps is
+/// exact), which the forced comparison below would catch otherwise. Where it flips:
 /// - *where*: the f64 edge measure is within 1e-5 of the threshold: the f32 measure's own
 ///   rounding (nine additions of values ≤ 1 and a division, ≤ 6e-7) plus the f32 wobble's
 ///   error in its nine inputs (≤ 4e-6, the largest non-flip error measured here) is under
