@@ -29,7 +29,8 @@
 //! The properties: an isolated feature that the disk does not fit in disappears (opening
 //! removes a light one, closing a dark one), and a region that contains a disk around each
 //! of its pixels keeps its colour there. White is a fixed point far from paint; near paint
-//! the closing may fill a concavity narrower than the disk, so paint reaches at most
+//! the opening fills a gap of paper narrower than the disk (paper is the lighter feature
+//! there, which the opening removes), so paint reaches at most
 //! `r` px past the geometry: the painted region grows by `r` ([`abstraction_radius`],
 //! [`crate::registry::spread_px`]).
 //!

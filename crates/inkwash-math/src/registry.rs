@@ -309,8 +309,8 @@ pub const PASSES: &[Pass] = &[
 ];
 
 /// How far, in px, the post passes at `p` can paint outside the geometry's bounds before the
-/// wobble: the abstraction's radius ([`crate::abstraction::abstraction_radius`], a closing
-/// may fill a concavity that reaches past the geometry) plus the ink diffusion's
+/// wobble: the abstraction's radius ([`crate::abstraction::abstraction_radius`]: the
+/// opening fills a gap of paper narrower than its disk, which may reach past the geometry) plus the ink diffusion's
 /// ([`crate::ink_diffusion::ink_diffusion_radius`]), each 0 when its pass is off. The
 /// painted region grows by it.
 pub fn spread_px<F: Float>(p: &PostParams<F>) -> u32 {
