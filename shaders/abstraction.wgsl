@@ -14,8 +14,6 @@
 
 // The largest radius the pass reads, in px (a 17 × 17 loop at most).
 const ABSTRACTION_MAX_RADIUS: f32 = 8.0;
-// The smallest normal f32, under which a channel is read as 0.
-const F32_MIN_NORMAL: f32 = 1.17549435e-38;
 
 // The radius of the disk, ⌊min(max(K, 0), 8)⌋ px.
 fn abstraction_radius(k: f32) -> i32 {
@@ -25,11 +23,7 @@ fn abstraction_radius(k: f32) -> i32 {
 // One channel as the steps read it: clamped to [0,1], NaN and denormals read as 0 (no minimum
 // or maximum then has an operand a GPU may flush).
 fn abstraction_channel(x: f32) -> f32 {
-    let c = clamp01(x);
-    if c < F32_MIN_NORMAL {
-        return 0.0;
-    }
-    return c;
+    return flush_denormal(clamp01(x));
 }
 
 fn abstraction_of(c: vec3<f32>) -> vec3<f32> {

@@ -62,6 +62,18 @@ fn max_(a: f32, b: f32) -> f32 {
     return select(a, b, b > a);
 }
 
+// The smallest normal f32, under which flush_denormal reads a value as 0.
+const F32_MIN_NORMAL: f32 = 1.17549435e-38;
+
+// `x` with a denormal read as 0 (NaN and the rest as they are): Vulkan may flush a denormal
+// operand in any one operation; flushed first, no later operation has one.
+fn flush_denormal(x: f32) -> f32 {
+    if abs(x) < F32_MIN_NORMAL {
+        return 0.0;
+    }
+    return x;
+}
+
 // Clamps to [0,1]; NaN becomes 0.
 fn clamp01(x: f32) -> f32 {
     if is_nan(x) {

@@ -16,13 +16,10 @@ const GAPS_OVERLAPS_MAX_RADIUS: f32 = 8.0;
 // How far apart two colours must be, in their largest channel difference, to be two washes.
 const GAPS_OVERLAPS_THRESHOLD: f32 = 0.1;
 
-// The smallest normal f32, under which a channel is read as 0.
-const F32_MIN_NORMAL: f32 = 1.17549435e-38;
-
 // A colour with its denormal channels read as 0 (Vulkan may flush a denormal operand in any
 // one operation; flushed first, no comparison or product has one).
 fn flush_wash(c: vec3<f32>) -> vec3<f32> {
-    return select(c, vec3<f32>(0.0), abs(c) < vec3<f32>(F32_MIN_NORMAL));
+    return vec3<f32>(flush_denormal(c.x), flush_denormal(c.y), flush_denormal(c.z));
 }
 
 // The radius of the disk the pass reads, ⌊min(|K|, 8)⌋ px.

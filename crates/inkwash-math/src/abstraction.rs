@@ -36,7 +36,7 @@
 //!
 //! Mirror of `shaders/abstraction.wgsl`.
 
-use crate::common::clamp01;
+use crate::common::{clamp01, flush_denormal};
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
@@ -45,10 +45,6 @@ use crate::registry::StepArgs;
 /// The largest radius the pass reads, in px: `K` is clamped to it, so each step's loop stays
 /// bounded (17 × 17 texels) for any parameter. WGSL twin: `ABSTRACTION_MAX_RADIUS`.
 pub const ABSTRACTION_MAX_RADIUS: f32 = 8.0;
-
-/// The smallest normal f32, under which a channel is read as 0. WGSL twin:
-/// `F32_MIN_NORMAL`.
-pub const F32_MIN_NORMAL: f32 = f32::MIN_POSITIVE;
 
 /// The radius of the disk, `⌊min(max(K, 0), 8)⌋` px (NaN, which the parameter's sanitising
 /// already made 0, → 0): also how far the painted region grows. WGSL twin:
@@ -66,12 +62,7 @@ pub fn abstraction_radius<F: Float>(k: F) -> i32 {
 /// twin: `abstraction_channel`.
 #[inline]
 pub fn abstraction_channel<F: Float>(x: F) -> F {
-    let c = clamp01(x);
-    if c < F::from_f32(F32_MIN_NORMAL) {
-        F::ZERO
-    } else {
-        c
-    }
+    flush_denormal(clamp01(x))
 }
 
 /// A colour as the steps read it, [`abstraction_channel`] per channel. WGSL twin:

@@ -43,6 +43,22 @@ pub fn is_nan<F: Float>(x: F) -> bool {
     x.is_nan()
 }
 
+/// The smallest normal f32, under which [`flush_denormal`] reads a value as 0. WGSL twin:
+/// `F32_MIN_NORMAL`.
+pub const F32_MIN_NORMAL: f32 = f32::MIN_POSITIVE;
+
+/// `x` with a denormal read as 0 (NaN and the rest as they are): a pass that flushes its
+/// operands first leaves no operation a denormal that Vulkan may flush in any one of them.
+/// WGSL twin: `flush_denormal`.
+#[inline]
+pub fn flush_denormal<F: Float>(x: F) -> F {
+    if x.abs() < F::from_f32(F32_MIN_NORMAL) {
+        F::ZERO
+    } else {
+        x
+    }
+}
+
 /// Clamps to \[0,1\]; NaN becomes 0. `+Inf` → 1, `−Inf` → 0.
 ///
 /// WGSL twin: `clamp01`.

@@ -33,7 +33,7 @@
 //!
 //! Mirror of `shaders/gaps_overlaps.wgsl`.
 
-use crate::common::is_white;
+use crate::common::{flush_denormal, is_white};
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
@@ -47,21 +47,11 @@ pub const GAPS_OVERLAPS_MAX_RADIUS: f32 = 8.0;
 /// washes rather than one (about 25/255). WGSL twin: `GAPS_OVERLAPS_THRESHOLD`.
 pub const GAPS_OVERLAPS_THRESHOLD: f32 = 0.1;
 
-/// The smallest normal f32, under which a channel is read as 0. WGSL twin:
-/// `F32_MIN_NORMAL`.
-pub const F32_MIN_NORMAL: f32 = f32::MIN_POSITIVE;
-
 /// A colour with its denormal channels read as 0 (NaN and the rest as they are). WGSL twin:
 /// `flush_wash`.
 #[inline]
 pub fn flush_wash<F: Float>(c: [F; 3]) -> [F; 3] {
-    c.map(|x| {
-        if x.abs() < F::from_f32(F32_MIN_NORMAL) {
-            F::ZERO
-        } else {
-            x
-        }
-    })
+    c.map(flush_denormal)
 }
 
 /// The radius of the disk the pass reads, `⌊min(|K|, 8)⌋` px (0 for NaN, which the
