@@ -182,6 +182,7 @@ fn rust_kind(kind: BindingKind) -> String {
     match kind {
         BindingKind::Uniform { size } => format!("uniform, {size} bytes"),
         BindingKind::Texture => "texture_2d<f32> (unfilterable float, textureLoad)".to_string(),
+        BindingKind::Depth => "texture_depth_2d".to_string(),
     }
 }
 
@@ -211,6 +212,14 @@ fn naga_bindings(module: &naga::Module) -> Vec<(Binding, naga::Handle<naga::Glob
                         },
                 },
             ) => "texture_2d<f32> (unfilterable float, textureLoad)".to_string(),
+            (
+                _,
+                naga::TypeInner::Image {
+                    dim: naga::ImageDimension::D2,
+                    arrayed: false,
+                    class: naga::ImageClass::Depth { multi: false },
+                },
+            ) => "texture_depth_2d".to_string(),
             (
                 _,
                 naga::TypeInner::Image {

@@ -131,6 +131,9 @@ pub(crate) struct FrameGraph {
     pub gbuffer: Option<(GpuImage, GpuImage)>,
     /// The geometry pass's depth buffer.
     pub depth: Option<GpuImage>,
+    /// The depth as the `r32float` image the passes binding `depth` read, and the version of
+    /// the geometry result it was copied from (`None`: uploaded, or not yet copied).
+    depth_copy: Option<(GpuImage, Option<u64>)>,
     /// The geometry pass's object-space position target (`--pigment-space object`).
     pub object: Option<GpuImage>,
     /// A 1×1 placeholder bound as the pigment pass's object positions in screen space.
@@ -163,6 +166,7 @@ impl FrameGraph {
             next_version: 1,
             gbuffer: None,
             depth: None,
+            depth_copy: None,
             object: None,
             placeholder: None,
             blank: None,
@@ -180,6 +184,7 @@ impl FrameGraph {
             self.slots.clear();
             self.gbuffer = None;
             self.depth = None;
+            self.depth_copy = None;
             self.object = None;
             self.blank = None;
             self.white = None;
@@ -207,6 +212,9 @@ impl FrameGraph {
             s.key = None;
         }
         self.blank = None;
+        if let Some(d) = &mut self.depth_copy {
+            d.1 = None;
+        }
         if let Some(o) = &mut self.output {
             o.1 = None;
         }
@@ -216,12 +224,16 @@ impl FrameGraph {
         self.format
     }
 
-    /// The image of slot `slot`, created on first use (`Input` and `Given` are `Rgba32Float`, the others
-    /// the intermediate format).
+    /// The image of slot `slot`, created on first use (`Input` and `Given` are `Rgba32Float`
+    /// uploads; `Scratch0` and `Scratch1`, between the draws of one pass, `Rgba32Float`
+    /// targets, so a draw's output reaches the next draw unrounded whatever the
+    /// intermediate format; the others the intermediate format).
     pub fn slot_image(&mut self, device: &wgpu::Device, slot: Slot) -> GpuImage {
         let (w, h) = self.size;
         let (format, usage) = if matches!(slot, Slot::Input | Slot::Given) {
             (wgpu::TextureFormat::Rgba32Float, crate::resources::INPUT_USAGE)
+        } else if matches!(slot, Slot::Scratch0 | Slot::Scratch1) {
+            (wgpu::TextureFormat::Rgba32Float, crate::resources::TARGET_USAGE)
         } else if self.storage {
             (self.format, crate::resources::STORAGE_TARGET_USAGE)
         } else {
@@ -280,10 +292,34 @@ impl FrameGraph {
                     w,
                     h,
                     passes::geometry::DEPTH_FORMAT,
-                    wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::COPY_SRC
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
                 )
             })
             .clone()
+    }
+
+    /// The depth image the passes binding `depth` read ([`passes::copy::DEPTH_COPY_FORMAT`]),
+    /// created when first wanted, and the geometry version its contents were copied from.
+    pub fn depth_copy_image(&mut self, device: &wgpu::Device) -> (GpuImage, Option<u64>) {
+        let (w, h) = self.size;
+        self.depth_copy
+            .get_or_insert_with(|| {
+                (
+                    GpuImage::target(device, "depth copy", w, h, passes::copy::DEPTH_COPY_FORMAT),
+                    None,
+                )
+            })
+            .clone()
+    }
+
+    /// Records that the depth image holds the depth of geometry version `version` (`None`:
+    /// an upload).
+    pub fn set_depth_copied(&mut self, version: Option<u64>) {
+        if let Some(d) = &mut self.depth_copy {
+            d.1 = version;
+        }
     }
 
     pub fn output_image(&mut self, device: &wgpu::Device) -> GpuImage {
@@ -380,7 +416,22 @@ pub(crate) struct FrameBuilder<'a> {
     pub reuse: bool,
     /// Every intermediate must be valid over the whole image (for reading them back).
     pub whole_intermediates: bool,
+    /// Where the depth that the passes binding `depth` read comes from.
+    pub depth_source: DepthSource,
     pub report: FrameReport,
+}
+
+/// Where the depth bound as `depth_tex` comes from (see
+/// [`inkwash_math::registry::Pass::binds`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum DepthSource {
+    /// No geometry (`stylize`): the 1×1 zero placeholder, depth 0 everywhere.
+    Placeholder,
+    /// The geometry pass's depth buffer, for its result of this version: copied into the
+    /// depth image when it does not hold it yet.
+    Geometry(u64),
+    /// Uploaded into the depth image (`GpuRenderer::run_pass`).
+    Given,
 }
 
 /// The split fused kernel's second-pass entry point: `fs_after_wobble` reads the wobbled

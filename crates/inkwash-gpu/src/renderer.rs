@@ -3,7 +3,7 @@
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::format::{EdgeNeighbours, FusedKernel, IntermediateFormat, Variant};
-use crate::graph::{key_of, painted_region, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle};
+use crate::graph::{key_of, painted_region, DepthSource, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle};
 use crate::passes::{self, copy, fused, geometry, pigment, Pipelines, Target};
 use crate::readback::{self, PassBuffer, Pending};
 use crate::resources::{FingerprintMemo, GpuImage, ProceduralCache, TextureCache};

@@ -6,7 +6,7 @@
 //! Every function here is generic over [`Float`] (`f32`, what the GPU computes; `f64`, the
 //! reference that error is measured against) and has a WGSL twin of the same name in
 //! `shaders/`. The modules are named like the passes: [`geometry`] ↔ `geometry.wgsl`,
-//! [`abstraction`] ↔ `abstraction.wgsl`, [`gaps_overlaps`] ↔ `gaps_overlaps.wgsl`,
+//! [`abstraction`] ↔ `abstraction.wgsl`, [`bleeding`] ↔ `bleeding.wgsl`, [`gaps_overlaps`] ↔ `gaps_overlaps.wgsl`,
 //! [`ink_diffusion`] ↔ `ink_diffusion.wgsl`, [`granulation`] ↔ `granulation.wgsl`,
 //! [`dry_brush`] ↔ `dry_brush.wgsl`, [`wobble`] ↔ `wobble.wgsl`, [`edge`] ↔ `edge.wgsl`,
 //! [`pigment`] ↔ `pigment.wgsl`, [`paper`] ↔ `paper.wgsl`, and [`common`] ↔ `common.wgsl`.
@@ -18,6 +18,7 @@
 //! filtering, and NaN handling.
 
 pub mod abstraction;
+pub mod bleeding;
 pub mod common;
 pub mod dry_brush;
 pub mod edge;

@@ -378,6 +378,15 @@ params! {
         tip "Paint with a broader brush: specks, thin lines and narrow gaps smaller than a \
              brush this many pixels wide melt into the wash around them, while larger \
              shapes keep their colour. 0 paints every detail.";
+    /// Colour bleeding R in px: wet washes run into each other and onto the paper around
+    /// them, the nearer onto the farther; 0 is the identity.
+    bleeding: f32 = (0.0, 0.0), Bleeding,
+        label "bleeding", range Some((0.0, 24.0)), post (clamp 0.0),
+        flag value("R", "Colour bleeding: wet washes run into each other and onto the paper, up to R px (0 = off)."),
+        tip "Wet-in-wet: where two washes touch, each runs softly into the other, and the \
+             paint seeps a little onto the paper around the object. A nearer shape bleeds \
+             over what is behind it, never the other way. The reach is in pixels; 0 keeps \
+             every edge dry and crisp.";
     /// Gaps and overlaps K in px: negative leaves paper between washes, positive overlaps
     /// them; 0 is the identity.
     gaps_overlaps: f32 = (0.0, 0.0), GapsOverlaps,

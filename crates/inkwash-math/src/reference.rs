@@ -90,23 +90,26 @@ impl<F> PostImages<F> {
 /// The pigment noise is in screen space here (an image has no object-space positions; a
 /// `stylize` with `pigment_space = object` is the screen form). See [`post_process_with`].
 pub fn post_process<F: CpuFloat>(input: &Image<[F; 3]>, tex: &Textures<F>, params: &Params) -> PostImages<F> {
-    post_process_with(input, None, tex, params)
+    post_process_with(input, None, None, tex, params)
 }
 
 /// [`post_process`] with the geometry's object-space positions: when
 /// `params.pigment_space` is [`PigmentSpace::Object`] and `object` is given, the passes that
 /// bind `object` (the pigment pass: [`crate::pigment::pigment_object`], solid noise on the
-/// surface) run their object-space form. Every other pass is unchanged.
+/// surface) run their object-space form. `depth` is the geometry's NDC depth, which the
+/// passes that bind `depth` read (the colour bleeding: [`crate::bleeding`]); without it
+/// (`stylize`) they read depth 0 everywhere. Every other pass is unchanged.
 ///
 /// Each pass is a plain `if`: a pass whose parameters are its identity returns its first
 /// input; otherwise its registered CPU step ([`registry::Pass::cpu`]) runs.
 pub fn post_process_with<F: CpuFloat>(
     input: &Image<[F; 3]>,
     object: Option<&ObjectInputs<'_, F>>,
+    depth: Option<&Image<F>>,
     tex: &Textures<F>,
     params: &Params,
 ) -> PostImages<F> {
-    post_chain(input, object, tex, params, |_| true)
+    post_chain(input, object, depth, tex, params, |_| true)
 }
 
 /// [`post_process_with`] over the post passes `keep` accepts only (the others are left
@@ -114,6 +117,7 @@ pub fn post_process_with<F: CpuFloat>(
 pub fn post_chain<F: CpuFloat>(
     input: &Image<[F; 3]>,
     object: Option<&ObjectInputs<'_, F>>,
+    depth: Option<&Image<F>>,
     tex: &Textures<F>,
     params: &Params,
     keep: impl Fn(&registry::Pass) -> bool,
@@ -137,6 +141,7 @@ pub fn post_chain<F: CpuFloat>(
                     inputs,
                     tex,
                     object,
+                    depth,
                     post: &p,
                 };
                 F::step(&cpu)(&args)
@@ -197,7 +202,7 @@ pub fn render<F: CpuFloat>(tris: Triangles<'_>, raster: &RasterParams, params: &
         covered: &gbuffer.covered,
         frame,
     };
-    let post = post_process_with(&geometry, Some(&object), tex, params);
+    let post = post_process_with(&geometry, Some(&object), Some(&gbuffer.depth), tex, params);
     Frame {
         gbuffer,
         geometry,

@@ -45,7 +45,9 @@ pub struct Pass {
     /// is its first input's.
     pub inputs: &'static [&'static str],
     /// What its shader binds after its input images, in binding order: the effect textures
-    /// `paper`, `turbulence` and `normals` (WGSL `<name>_tex`) and `object`, the geometry's
+    /// `paper`, `turbulence` and `normals` (WGSL `<name>_tex`), `depth`, the geometry's NDC
+    /// depth as `r32float` (`depth_tex`; one texel of 0 with no geometry, so the shader
+    /// reads it with clamp-to-edge), and `object`, the geometry's
     /// object positions and the object-space noise frame (`object_tex`, `object_frame`; the
     /// entry `fs_object` is then used in object space). The GPU crate derives the pass's
     /// bind group layout and its encoder from [`Pass::inputs`] and these: binding 0 is the
@@ -154,6 +156,27 @@ pub const ABSTRACTION: Pass = Pass {
     steps: &["fs_erode", "fs_dilate", "fs_dilate", "fs_erode"],
 };
 
+/// Colour bleeding, wet washes running into each other and onto the paper (a depth-aware
+/// separable blur, the nearer paint onto the farther), on the colour after the
+/// abstraction: `shaders/bleeding.wgsl`, [`crate::bleeding`]. Outside the fused kernel; two
+/// draws, the second blending into the pass's input (its second input, the same image).
+pub const BLEEDING: Pass = Pass {
+    name: "bleeding",
+    summary: "let wet washes run into each other and onto the paper within R px, the nearer over the farther: a separable blur blended by saturate(5·α) (R = 0: identity)",
+    enable_bit: 512,
+    // The depth it binds is the geometry's, which changes only with its input's version.
+    reads: &["bleeding"],
+    // The first input runs through the two draws; the second is the colour the last draw
+    // blends into.
+    inputs: &["abstraction", "abstraction"],
+    binds: &["depth"],
+    fused: false,
+    cpu: Some(cpu!(crate::bleeding::step)),
+    outputs: &[("bleeding", "bleeding")],
+    keeps_white: true,
+    steps: &["fs_horizontal", "fs_vertical"],
+};
+
 /// Gaps and overlaps where two washes meet (paper between them for `K < 0`, the darker
 /// wash glazed over the lighter for `K > 0`), on the geometry colour after the
 /// abstraction: `shaders/gaps_overlaps.wgsl`, [`crate::gaps_overlaps`]. Outside the fused kernel.
@@ -163,7 +186,7 @@ pub const GAPS_OVERLAPS: Pass = Pass {
         "leave paper between two washes (K < 0) or overlap them (K > 0) within |K| px of their seam (K = 0: identity)",
     enable_bit: 64,
     reads: &["gaps_overlaps"],
-    inputs: &["abstraction"],
+    inputs: &["bleeding"],
     binds: &[],
     fused: false,
     cpu: Some(cpu!(crate::gaps_overlaps::step)),
@@ -298,6 +321,7 @@ pub const PAPER: Pass = Pass {
 pub const PASSES: &[Pass] = &[
     GEOMETRY,
     ABSTRACTION,
+    BLEEDING,
     GAPS_OVERLAPS,
     INK_DIFFUSION,
     GRANULATION,
@@ -310,21 +334,27 @@ pub const PASSES: &[Pass] = &[
 
 /// How far, in px, the post passes at `p` can paint outside the geometry's bounds before the
 /// wobble: the abstraction's radius ([`crate::abstraction::abstraction_radius`]: the
-/// opening fills a gap of paper narrower than its disk, which may reach past the geometry) plus the ink diffusion's
-/// ([`crate::ink_diffusion::ink_diffusion_radius`]), each 0 when its pass is off. The
-/// painted region grows by it.
+/// opening fills a gap of paper narrower than its disk, which may reach past the geometry),
+/// plus the colour bleeding's ([`crate::bleeding::bleeding_radius`]: paint runs onto the
+/// paper), plus the ink diffusion's ([`crate::ink_diffusion::ink_diffusion_radius`]), each
+/// 0 when its pass is off. The painted region grows by it.
 pub fn spread_px<F: Float>(p: &PostParams<F>) -> u32 {
     let abstraction = if ABSTRACTION.is_identity(p) {
         0
     } else {
         crate::abstraction::abstraction_radius(p.abstraction).max(0) as u32
     };
+    let bleeding = if BLEEDING.is_identity(p) {
+        0
+    } else {
+        crate::bleeding::bleeding_radius(p.bleeding).max(0) as u32
+    };
     let ink = if INK_DIFFUSION.is_identity(p) {
         0
     } else {
         crate::ink_diffusion::ink_diffusion_radius(p.ink_diffusion).max(0) as u32
     };
-    abstraction + ink
+    abstraction + bleeding + ink
 }
 
 /// The names of [`PASSES`], in order.
@@ -473,8 +503,8 @@ pub fn dependency_words(
 }
 
 /// What a pass's CPU step reads: its input images (in the order of [`Pass::inputs`]), the
-/// effect textures, the object-space inputs (`Some` only in object space) and the sanitised
-/// parameters.
+/// effect textures, the object-space inputs (`Some` only in object space), the geometry's
+/// depth and the sanitised parameters.
 pub struct StepArgs<'a, F> {
     /// The input images.
     pub inputs: Vec<&'a Image<[F; 3]>>,
@@ -482,6 +512,9 @@ pub struct StepArgs<'a, F> {
     pub tex: &'a Textures<F>,
     /// The geometry's object positions and noise frame, in object space.
     pub object: Option<&'a ObjectInputs<'a, F>>,
+    /// The geometry's NDC depth (1 where not covered; `None` with no geometry, `stylize`),
+    /// for the passes that bind `depth`.
+    pub depth: Option<&'a Image<F>>,
     /// The sanitised post parameters.
     pub post: &'a PostParams<F>,
 }

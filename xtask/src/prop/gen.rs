@@ -411,6 +411,29 @@ pub fn wobbled(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<[f32; 
     }
 }
 
+/// The geometry's depth for a colour-bleeding case, from the same mask as [`wobbled`]: the
+/// paper (1) where the mask says 0, a nearer surface (0.25) for 1, one surface (0.5) for 4,
+/// exactly at the pass's depth threshold behind it (0.5 + θ in f32, where `z − θ > 0.5` is
+/// decided by the last bit) for 2, and for 3 the mask's free colour's red, which brings
+/// NaN, ±∞, denormals and values outside [0, 1].
+pub fn depth(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<f32> {
+    let theta = inkwash_math::bleeding::BLEEDING_DEPTH_THRESHOLD;
+    Image {
+        width: input.width,
+        height: input.height,
+        data: mask
+            .iter()
+            .map(|&(k, other)| match k {
+                0 => 1.0,
+                1 => 0.25,
+                2 => 0.5 + theta,
+                3 => other[0],
+                _ => 0.5,
+            })
+            .collect(),
+    }
+}
+
 /// As [`near_measure`], for the 4-neighbour measure (`post::edge_measure4`).
 pub fn near_measure4(img: &Image<[f32; 3]>, i: usize, ulps: i32) -> f32 {
     near(img, i, ulps, super::post::edge_measure4)

@@ -36,6 +36,9 @@ pub struct PostCase {
     pub input: Image<[f32; 3]>,
     /// The pigment pass's wobbled image (same size); `None` for the other passes.
     pub wobbled: Option<Image<[f32; 3]>>,
+    /// The geometry's NDC depth (same size) for a pass that binds `depth` (the colour
+    /// bleeding); `None` for the other passes.
+    pub depth: Option<Image<f32>>,
     /// The effect textures.
     pub tex: ProceduralTextures,
     /// The parameters (only the post ones vary).
@@ -118,6 +121,15 @@ impl fmt::Debug for PostCase {
         if let Some(w) = &self.wobbled {
             fmt_image(f, "wobbled", w)?;
         }
+        if let Some(d) = &self.depth {
+            writeln!(f, "  depth: {}×{}", d.width, d.height)?;
+            if d.data.len() <= 64 {
+                for y in 0..d.height {
+                    let row: Vec<String> = (0..d.width).map(|x| format!("{:?}", d.get(x, y))).collect();
+                    writeln!(f, "    row {y}: {}", row.join(" "))?;
+                }
+            }
+        }
         let n = &self.tex.normals;
         writeln!(
             f,
@@ -193,6 +205,15 @@ impl PostCase {
             }
             None => e.u8(0),
         }
+        // The depth, only in the tokens of a pass that binds it (older tokens stay valid).
+        if binds_depth(self.pass) {
+            let d = self.depth.as_ref().expect("a depth case has a depth");
+            e.u32(d.width);
+            e.u32(d.height);
+            for v in &d.data {
+                e.f32(*v);
+            }
+        }
         enc_bytes_image(&mut e, &self.tex.paper, &self.tex.paper.data);
         enc_bytes_image(&mut e, &self.tex.turbulence, &self.tex.turbulence.data);
         enc_bytes_image(&mut e, &self.tex.normals, self.tex.normals.data.as_flattened());
@@ -239,6 +260,7 @@ impl PostCase {
             .map(|(a, b)| PostCase {
                 input: crop(&self.input, a, b),
                 wobbled: self.wobbled.as_ref().map(|wb| crop(wb, a, b)),
+                depth: self.depth.as_ref().map(|d| Image::from_fn(a, b, |x, y| d.get(x, y))),
                 ..self.clone()
             })
             .collect()
@@ -254,6 +276,27 @@ impl PostCase {
             .ok_or_else(|| anyhow::anyhow!("replay token: bad kernel"))?;
         let input = dec_image(d)?;
         let wobbled = if d.u8()? == 1 { Some(dec_image(d)?) } else { None };
+        let depth = if binds_depth(pass) {
+            let (w, h) = (d.u32()?, d.u32()?);
+            if (w, h) != (input.width, input.height) {
+                bail!(
+                    "replay token: depth is {w}×{h}, the input {}×{}",
+                    input.width,
+                    input.height
+                );
+            }
+            let mut data = Vec::with_capacity((w * h) as usize);
+            for _ in 0..w * h {
+                data.push(d.f32()?);
+            }
+            Some(Image {
+                width: w,
+                height: h,
+                data,
+            })
+        } else {
+            None
+        };
         let grey = |d: &mut Dec| -> Result<Image<u8>> {
             let (w, h) = (d.u32()?, d.u32()?);
             let data = d.bytes()?;
@@ -313,6 +356,7 @@ impl PostCase {
             four,
             input,
             wobbled,
+            depth,
             tex: ProceduralTextures {
                 paper,
                 turbulence,
@@ -439,6 +483,8 @@ pub fn strategy_with(
                 });
                 let wobbled =
                     (pass == PostPass::Step(&inkwash_math::registry::PIGMENT)).then(|| gen::wobbled(&input, &wmask));
+                // The depth from the same mask (so the other passes' cases stay as they were).
+                let depth = binds_depth(pass).then(|| gen::depth(&input, &wmask));
                 PostCase {
                     pass,
                     format,
@@ -446,12 +492,18 @@ pub fn strategy_with(
                     four,
                     input,
                     wobbled,
+                    depth,
                     tex,
                     params: with_post(&post, threshold),
                 }
             },
         )
         .boxed()
+}
+
+/// True when `pass` binds the geometry's depth (its cases carry one).
+fn binds_depth(pass: PostPass) -> bool {
+    matches!(pass, PostPass::Step(p) if p.binds.contains(&"depth"))
 }
 
 /// The CPU mirror of the case's pass in `F`, as `run_pass` defines its output: the pass's
@@ -469,16 +521,18 @@ fn mirror<F: inkwash_math::registry::CpuFloat>(case: &PostCase) -> Image<[F; 3]>
             let second = conv(case.wobbled.as_ref().unwrap_or(&case.input));
             let inputs = [&input, &second][..pass.inputs.len()].to_vec();
             let cpu = pass.cpu.expect("a post pass has a CPU step");
+            let depth = case.depth.as_ref().map(|d| d.map(F::from_f32));
             let args = inkwash_math::registry::StepArgs {
                 inputs,
                 tex: &tex,
                 object: None,
+                depth: depth.as_ref(),
                 post: &p,
             };
             F::step(&cpu)(&args)
         }
         PostPass::Fused => {
-            let mut post = inkwash_math::reference::post_chain(&input, None, &tex, &case.params, |p| p.fused);
+            let mut post = inkwash_math::reference::post_chain(&input, None, None, &tex, &case.params, |p| p.fused);
             // post_process clamps at the end; the fused pass leaves that to the output
             // conversion: the last pass's unclamped image.
             post.images.pop().expect("post passes").1
@@ -541,9 +595,11 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
     let r = gpu
         .renderer_full(case.format, Variant::Multipass, case.kernel, edge)
         .map_err(|e| Mismatch::error(format!("renderer: {e:#}")))?;
-    let out = r
-        .run_pass(case.pass, &case.input, case.wobbled.as_ref(), &case.params, &case.tex)
-        .map_err(|e| Mismatch::error(format!("run_pass: {e}")))?;
+    let out = match &case.depth {
+        Some(depth) => r.run_pass_depth(case.pass, &case.input, depth, &case.params, &case.tex),
+        None => r.run_pass(case.pass, &case.input, case.wobbled.as_ref(), &case.params, &case.tex),
+    }
+    .map_err(|e| Mismatch::error(format!("run_pass: {e}")))?;
     judge(case, Some(&out))
 }
 

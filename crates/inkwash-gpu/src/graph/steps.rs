@@ -6,7 +6,12 @@ use super::*;
 
 impl<'a> FrameBuilder<'a> {
     /// What a post step binds, with `inputs` as its input images.
-    fn bindings<'b>(&self, inputs: &'b [&'b wgpu::TextureView], object: &'b GpuImage) -> passes::post::StepBindings<'b>
+    fn bindings<'b>(
+        &self,
+        inputs: &'b [&'b wgpu::TextureView],
+        object: &'b GpuImage,
+        depth: &'b GpuImage,
+    ) -> passes::post::StepBindings<'b>
     where
         'a: 'b,
     {
@@ -17,6 +22,7 @@ impl<'a> FrameBuilder<'a> {
             paper: &tex.paper.view,
             turbulence: &tex.turbulence.view,
             normals: &tex.normals.view,
+            depth: &depth.view,
             object: pigment::ObjectBinding {
                 object_space: self.object_space,
                 position: &object.view,
@@ -92,6 +98,7 @@ impl FrameBuilder<'_> {
             self.paper_outside(&dst)?
         };
         let object_img = self.object_image();
+        let (depth_img, depth_copy) = self.depth_image(pass);
         let scissor = self.region;
         // A pass of several draws ping-pongs between the two scratch slots.
         let scratch: Vec<GpuImage> = if pass.steps.len() > 1 {
@@ -102,14 +109,44 @@ impl FrameBuilder<'_> {
             Vec::new()
         };
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
-        let bindings = self.bindings(&views, &object_img);
+        let bindings = self.bindings(&views, &object_img, &depth_img);
         let pipes = &mut *self.pipes;
+        let whole = Some([0, 0, depth_img.width, depth_img.height]);
         self.rec.pass(pass.name, |enc, ts| {
+            // The depth copy, untimed, before the pass's own draws: whole, since the draws
+            // read depth up to their radius past the painted region.
+            if let Some(depth) = &depth_copy {
+                let t = Target::of(&depth_img, wgpu::LoadOp::Load, whole, None);
+                passes::copy::encode_depth(enc, pipes, &depth.view, t)?;
+            }
             let t = Target::of(&dst, load, scissor, ts);
             passes::post::encode(enc, pipes, pass, &bindings, t, &scratch)
         })?;
+        if depth_copy.is_some() {
+            if let DepthSource::Geometry(version) = self.depth_source {
+                self.graph.set_depth_copied(Some(version));
+            }
+        }
         self.ran(pass.name);
         Ok(self.graph.commit(slot, key))
+    }
+
+    /// The depth image `pass` binds (the placeholder for a pass that binds no `depth`, or
+    /// with no geometry), and the depth buffer to copy into it first when it does not hold
+    /// the geometry's current depth yet.
+    fn depth_image(&mut self, pass: &Pass) -> (GpuImage, Option<GpuImage>) {
+        if !pass.binds.contains(&"depth") {
+            return (self.graph.placeholder_image(self.device), None);
+        }
+        match self.depth_source {
+            DepthSource::Placeholder => (self.graph.placeholder_image(self.device), None),
+            DepthSource::Given => (self.graph.depth_copy_image(self.device).0, None),
+            DepthSource::Geometry(version) => {
+                let (img, copied) = self.graph.depth_copy_image(self.device);
+                let copy = (copied != Some(version)).then(|| self.graph.depth_image(self.device));
+                (img, copy)
+            }
+        }
     }
 
     /// The object positions a post step binds: the geometry's in object space, else a
@@ -366,7 +403,7 @@ impl FrameBuilder<'_> {
         let full = Some([0, 0, w, h]);
         let object_img = self.object_image();
         let inputs = [&white.view];
-        let bindings = self.bindings(&inputs, &object_img);
+        let bindings = self.bindings(&inputs, &object_img, &object_img);
         let pipes = &mut *self.pipes;
         self.rec.pass("blank_paper", |enc, ts| {
             // White everywhere (a clear), then paper lighting of it.
@@ -426,6 +463,7 @@ impl FrameBuilder<'_> {
     ) -> Result<Handle, GpuError> {
         let key = key_of(&[key, u64::from(gbuffer), u64::from(object)]);
         if let Some(h) = self.lookup(Slot::Geometry, "geometry", key) {
+            self.depth_source = DepthSource::Geometry(h.version);
             return Ok(h);
         }
         let color = self.graph.slot_image(self.device, Slot::Geometry);
@@ -446,7 +484,9 @@ impl FrameBuilder<'_> {
             passes::geometry::encode(enc, pipes, geo_ubo, mesh, cull_back_faces, t)
         })?;
         self.ran("geometry");
-        Ok(self.graph.commit(Slot::Geometry, key))
+        let h = self.graph.commit(Slot::Geometry, key);
+        self.depth_source = DepthSource::Geometry(h.version);
+        Ok(h)
     }
 
     /// The `i`-th user pass on `input` (see [`crate::custom`]): full screen, into the
@@ -513,6 +553,15 @@ impl FrameBuilder<'_> {
         let dst = self.graph.slot_image(self.device, Slot::Given);
         dst.write_rgb32(queue, img);
         self.graph.commit(Slot::Given, key_of(&[0x9e1u64]))
+    }
+
+    /// The depth for a step restricted to itself ([`crate::GpuRenderer::run_pass_depth`]):
+    /// `depth` written bit-exactly into the depth image that the passes binding `depth` read.
+    pub fn given_depth(&mut self, queue: &wgpu::Queue, depth: &inkwash_math::image::Image<f32>) {
+        let (img, _) = self.graph.depth_copy_image(self.device);
+        img.write(queue, bytemuck::cast_slice(&depth.data), 4);
+        self.graph.set_depth_copied(None);
+        self.depth_source = DepthSource::Given;
     }
 
     /// Runs `passes` (post passes of the registry, in order), each on the outputs of its

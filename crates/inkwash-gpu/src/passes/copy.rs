@@ -2,7 +2,8 @@
 //! final clamp of `inkwash_math::reference::post_process`) and the copy floor that
 //! performance is measured against.
 //!
-//! Shader: `shaders/copy.wgsl` (`fs_output`, `fs_copy`).
+//! Shader: `shaders/copy.wgsl` (`fs_output`, `fs_copy`); `shaders/depth.wgsl` (`fs_depth`,
+//! the depth buffer as the `r32float` image that the passes binding `depth` read).
 
 use super::{post_pass, texture, PassLayout, Pipelines, Res, Target};
 use crate::error::GpuError;
@@ -15,6 +16,41 @@ pub const LAYOUT: PassLayout = PassLayout {
     fragment_entries: &["fs_copy", "fs_output"],
     bindings: &[texture(0, "input")],
 };
+
+/// Bindings: `depth` (the geometry's `Depth32Float` buffer).
+pub const DEPTH_LAYOUT: PassLayout = PassLayout {
+    name: "depth",
+    file: "depth.wgsl",
+    vertex_entry: "vs_fullscreen",
+    fragment_entries: &["fs_depth"],
+    bindings: &[super::BindingLayout {
+        binding: 0,
+        name: "depth",
+        kind: super::BindingKind::Depth,
+    }],
+};
+
+/// The format of the depth image that [`encode_depth`] writes.
+pub const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+
+/// Records the depth copy: the depth buffer `depth` written into `target`
+/// ([`DEPTH_COPY_FORMAT`]), texel for texel.
+pub(crate) fn encode_depth(
+    encoder: &mut wgpu::CommandEncoder,
+    pipes: &mut Pipelines,
+    depth: &wgpu::TextureView,
+    target: Target<'_>,
+) -> Result<(), GpuError> {
+    post_pass(
+        encoder,
+        pipes,
+        &DEPTH_LAYOUT,
+        "fs_depth",
+        &[Res::View(depth)],
+        target,
+        None,
+    )
+}
 
 /// Records the output conversion: `clamp01_3(input)` written to `target` (normally
 /// `Rgba8Unorm`, whose conversion rounds to nearest like `reference::to_unorm8`).

@@ -14,6 +14,8 @@ pub enum BindingKind {
     /// `texture_2d<f32>`, read with `textureLoad` only (unfilterable-float sample type, so
     /// `rgba32float` works without `FLOAT32_FILTERABLE`).
     Texture,
+    /// `texture_depth_2d`, read with `textureLoad` only (`depth.wgsl`'s depth buffer).
+    Depth,
 }
 
 /// One binding of group 0.
@@ -49,7 +51,12 @@ pub struct PassLayout {
 pub static LAYOUTS: std::sync::LazyLock<Vec<PassLayout>> = std::sync::LazyLock::new(|| {
     let mut v = vec![geometry::LAYOUT];
     v.extend(post::POST_LAYOUTS.iter().copied());
-    v.extend([*fused::split_wobble_layout(), fused::LAYOUT, copy::LAYOUT]);
+    v.extend([
+        *fused::split_wobble_layout(),
+        fused::LAYOUT,
+        copy::LAYOUT,
+        copy::DEPTH_LAYOUT,
+    ]);
     v
 });
 

@@ -272,7 +272,7 @@ impl Pipelines {
                 binding: b.binding,
                 visibility: match b.kind {
                     BindingKind::Uniform { .. } => wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    BindingKind::Texture => wgpu::ShaderStages::FRAGMENT,
+                    BindingKind::Texture | BindingKind::Depth => wgpu::ShaderStages::FRAGMENT,
                 },
                 ty: binding_type(b.kind),
                 count: None,
@@ -415,6 +415,11 @@ fn binding_type(kind: BindingKind) -> wgpu::BindingType {
         },
         BindingKind::Texture => wgpu::BindingType::Texture {
             sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        BindingKind::Depth => wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Depth,
             view_dimension: wgpu::TextureViewDimension::D2,
             multisampled: false,
         },

@@ -85,14 +85,19 @@ impl GpuRenderer {
             Variant::Fused => vec![&fused::LAYOUT, paper],
         };
         for l in post {
-            // `fs_main`, or for a pass of several draws its steps' entries.
-            let entries: &[&str] = if l.fragment_entries.contains(&"fs_main") {
-                &["fs_main"]
-            } else {
-                l.fragment_entries
-            };
-            for entry in entries {
-                self.pipes.pipeline(l, entry, &[f], false, false, None)?;
+            // `fs_main`, or for a pass of several draws its steps' entries: each but the
+            // last into the `Rgba32Float` scratch images, the last into the intermediate.
+            let steps = inkwash_math::registry::pass(l.name).map_or(&[][..], |p| p.steps);
+            if steps.is_empty() {
+                self.pipes.pipeline(l, "fs_main", &[f], false, false, None)?;
+            }
+            for (i, entry) in steps.iter().enumerate() {
+                let target = if i + 1 == steps.len() {
+                    f
+                } else {
+                    wgpu::TextureFormat::Rgba32Float
+                };
+                self.pipes.pipeline(l, entry, &[target], false, false, None)?;
             }
         }
         if let (Variant::Fused, Some(sf)) = (self.opts.variant, self.fused_split) {

@@ -240,6 +240,7 @@ impl GpuRenderer {
             skip_identity: settings.skip_identity,
             reuse: settings.reuse,
             whole_intermediates: settings.whole_intermediates,
+            depth_source: DepthSource::Placeholder,
             report: FrameReport {
                 region: settings.region,
                 ..Default::default()

@@ -27,7 +27,33 @@ impl GpuRenderer {
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<PassBuffer, GpuError> {
-        self.run_pass_with(pass, input, wobbled, None, params, textures)
+        self.run_pass_with(pass, input, wobbled, None, None, params, textures)
+    }
+
+    /// [`GpuRenderer::run_pass`] with the NDC depth `depth` (same size as `input`) as the
+    /// geometry's depth, for the passes that bind `depth` (the colour bleeding), uploaded
+    /// bit-exactly as the `r32float` image they read. The CPU mirror reads the same image
+    /// (`StepArgs::depth`).
+    ///
+    /// # Errors
+    /// As [`GpuRenderer::run_pass`]; [`GpuError::InvalidInput`] if `depth`'s size differs.
+    pub fn run_pass_depth(
+        &mut self,
+        pass: PostPass,
+        input: &Image<[f32; 3]>,
+        depth: &Image<f32>,
+        params: &Params,
+        textures: &ProceduralTextures,
+    ) -> Result<PassBuffer, GpuError> {
+        if (depth.width, depth.height) != (input.width, input.height)
+            || depth.data.len() != input.width as usize * input.height as usize
+        {
+            return Err(GpuError::InvalidInput(format!(
+                "depth image is {}×{}, input {}×{}",
+                depth.width, depth.height, input.width, input.height
+            )));
+        }
+        self.run_pass_with(pass, input, None, Some(depth), None, params, textures)
     }
 
     /// The object-space pigment pass (`fs_object` of `pigment.wgsl`) alone, full-screen, on
@@ -51,6 +77,7 @@ impl GpuRenderer {
             PostPass::Step(&inkwash_math::registry::PIGMENT),
             input,
             wobbled,
+            None,
             Some((object, frame)),
             params,
             textures,
@@ -63,6 +90,7 @@ impl GpuRenderer {
         pass: PostPass,
         input: &Image<[f32; 3]>,
         wobbled: Option<&Image<[f32; 3]>>,
+        depth: Option<&Image<f32>>,
         object: Option<(&Image<[f32; 4]>, &inkwash_math::pigment::ObjectFrame<f32>)>,
         params: &Params,
         textures: &ProceduralTextures,
@@ -118,6 +146,9 @@ impl GpuRenderer {
         };
         let mut fb = self.builder(&tex, post, params, settings);
         let built = {
+            if let Some(d) = depth {
+                fb.given_depth(&queue, d);
+            }
             let first = fb.input(&queue, input, id);
             match pass {
                 PostPass::Step(step) => {
