@@ -119,6 +119,7 @@ fn every_effect_off_by_default_is_switched_on() {
     let off = effects::off_by_default(&wc);
     for name in [
         "abstraction",
+        "bleeding",
         "granulation",
         "dry_brush",
         "gaps_overlaps",

@@ -56,6 +56,10 @@ fn passes_for(file: &str) -> Vec<String> {
         "paper.wgsl" => &["paper", "fused", "frame"],
         "fused.wgsl" | "fused_compute.wgsl" => &["fused", "frame"],
         "copy.wgsl" => &["frame"],
+        // Only the colour bleeding reads depth.wgsl's copy, and only in a rendered frame:
+        // the goldens with bleeding judge it.
+        "bleeding.wgsl" => &["bleeding"],
+        "depth.wgsl" => &["frame"],
         _ => &crate::prop::PASSES,
     };
     v.iter().map(|s| s.to_string()).collect()

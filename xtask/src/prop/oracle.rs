@@ -32,6 +32,7 @@
 //! | paper `1 − s + s·diffuse`, `c·k` | 3u·(1 + 2\|s\|), then u·\|c·k\|; exact for s = 0 |
 //! | ink diffusion: reach, weights, the two sums, their quotient | 5u; u, 5u, u·max(1, ·); (2n + 2)u of the sum over n taps; 5u, then u (see `ink_diffusion_px`) |
 //! | abstraction: minima and maxima of clamped channels (NaN, denormals → 0) | exact (see `abstraction_candidates`) |
+//! | bleeding: per draw, the decisions exact or both; `q − s` u (+ 2⁻¹²⁶, a flushed denormal), `w·(q − s)` u, the sum (n + 1)u of its magnitude, `/ W` 5u, `s + ·` u; the blend's `5·α` u, then `c + (B − c)·m` u each | see `bleeding_draw`, `bleeding_candidates` |
 //! | `paper_tint` `c·paper` | u·\|c·paper\| (one product, no sum to contract); exact for a paper channel of 1 or 0 |
 //!
 //! Identical inputs give identical results (the GPU is deterministic), so a neighbour whose
@@ -46,7 +47,7 @@
 use inkwash_math::image::Image;
 use inkwash_math::post::PostParams;
 
-use super::value::{U, V};
+use super::value::{f32_down, f32_up, F32_MIN_NORMAL, U, V};
 
 /// One candidate colour: a set per channel.
 pub type C3 = [V; 3];
@@ -179,7 +180,6 @@ fn bilinear_box(px: V, py: V, chans: usize, tap: &dyn Fn(i32, i32) -> [f64; 3]) 
 /// `bilinear_setup`'s `p`: `q − 0.5` (one correctly rounded f32 subtraction, monotone, so
 /// the bounds round outwards), clamped to `[lo, hi]`, NaN → lo.
 fn setup_axis(q: V, lo: f64, hi: f64) -> V {
-    use super::value::{f32_down, f32_up};
     let mut p = if q.is_empty_range() {
         V::EMPTY
     } else {
@@ -748,6 +748,171 @@ fn abstraction_candidates(m32: &Image<[f32; 3]>) -> Vec<Vec<C3>> {
         .collect()
 }
 
+/// `bleeding_channel` of a set: clamped to \[0,1\], then below the smallest normal read as 0
+/// (`flush_denormal ∘ clamp01` is non-decreasing, so the ends map to the ends); NaN → 0.
+fn bleeding_channel(v: V) -> V {
+    let f = |x: f64| {
+        let c = x.clamp(0.0, 1.0);
+        if c < F32_MIN_NORMAL {
+            0.0
+        } else {
+            c
+        }
+    };
+    let mut r = v.map_monotone(f);
+    r.nan = false;
+    if v.nan {
+        r = r.join(V::exact(0.0));
+    }
+    r
+}
+
+/// The exact f32 value of `x` as a set.
+fn exact32(x: f32) -> V {
+    V::exact(f64::from(x))
+}
+
+/// True, false, or `None` (either) for a decision `f` that is monotone in a value known to
+/// lie in `v`, evaluated in f32 at the ends of `v` rounded outwards.
+fn decide(v: V, f: impl Fn(f32) -> bool) -> Option<bool> {
+    let (a, b) = (f(f32_down(v.lo)), f(f32_up(v.hi)));
+    (a == b).then_some(a)
+}
+
+/// One output texel of one bleeding draw at `(x, y)` (`horizontal` or not) from `texel`, the
+/// draw's input texels as sets (colour and control, as `bleeding_texel` reads them), and
+/// the exact depths `depth` (as `bleeding_depth` reads them).
+///
+/// - The taps' decisions (`bleeding_bleeds`): the depth comparisons are on exact f32 depths
+///   (a correctly rounded subtraction of a normal constant, then a comparison: exact, and no
+///   operand a GPU may flush); `k > 0` and the reach `max(k_s, k_q)·R ≥ |a|` are monotone in
+///   the controls, so a decision is settled where it is the same at both ends of their
+///   sets. An unsettled tap (only possible in the vertical draw, whose controls carry the
+///   horizontal's rounding) contributes either 0 or its increment: the hull of both.
+/// - Each increment `w·(q − s)`: the subtraction correctly rounded (u·|q − s|, plus
+///   2⁻¹²⁶ for a denormal difference a GPU may flush), the weight an exact integer, the
+///   product rounded (u). The sum of the n ≤ 48 increments rounds at most (n + 1)·u of the
+///   sum of their magnitudes (each product rounded or fused into its addition). In the
+///   horizontal draw every operand is exact, and the control's increments are integers whose
+///   sum stays below W < 2²⁴: exact.
+/// - `sum / W` within 2.5 ULP (5u), then `s + ·` one rounding (u); the result stored
+///   unrounded (`Rgba32Float` scratch).
+fn bleeding_draw(
+    texel: &dyn Fn(i32, i32) -> [V; 4],
+    depth: &Image<f32>,
+    x: u32,
+    y: u32,
+    r: i32,
+    horizontal: bool,
+) -> [V; 4] {
+    use inkwash_math::bleeding::{bleeding_behind, bleeding_depth, bleeding_weight, bleeding_weight_sum};
+    let (dx, dy) = if horizontal { (1, 0) } else { (0, 1) };
+    let (x, y) = (x as i32, y as i32);
+    let z = |x: i32, y: i32| bleeding_depth(depth.load_clamped(x, y));
+    let s = texel(x, y);
+    let zs = z(x, y);
+    let mut sum = [[0.0f64; 2]; 4];
+    let mut magnitude = [0.0f64; 4];
+    let mut n = 0u32;
+    for a in -r..=r {
+        if a == 0 {
+            continue;
+        }
+        let (qx, qy) = (x + a * dx, y + a * dy);
+        let q = texel(qx, qy);
+        let zq = z(qx, qy);
+        // max(k_s, k_q) lies between the larger lower end and the larger upper end.
+        let m = V::of([s[3].lo.max(q[3].lo), s[3].hi.max(q[3].hi)]);
+        let reach = decide(m, |m| m * r as f32 >= a.abs() as f32);
+        let wet = |k: V| decide(k, |k| k > 0.0);
+        let bleeds = match reach {
+            Some(false) => Some(false),
+            reach => {
+                let by_depth = if bleeding_behind(zs, zq) {
+                    wet(q[3])
+                } else if bleeding_behind(zq, zs) {
+                    Some(false)
+                } else {
+                    wet(s[3])
+                };
+                match (reach, by_depth) {
+                    (_, Some(false)) => Some(false),
+                    (Some(true), Some(true)) => Some(true),
+                    _ => None,
+                }
+            }
+        };
+        if bleeds == Some(false) {
+            continue;
+        }
+        n += 1;
+        let w = f64::from(bleeding_weight(a, r));
+        for c in 0..4 {
+            let d = V::of([q[c].lo - s[c].hi, q[c].hi - s[c].lo])
+                .widen_rel(1.0, 0.0)
+                .widen(F32_MIN_NORMAL);
+            let t = V::of([w * d.lo, w * d.hi]).widen_rel(1.0, 0.0);
+            let (lo, hi) = if bleeds == Some(true) {
+                (t.lo, t.hi)
+            } else {
+                (t.lo.min(0.0), t.hi.max(0.0))
+            };
+            sum[c][0] += lo;
+            sum[c][1] += hi;
+            magnitude[c] += t.lo.abs().max(t.hi.abs());
+        }
+    }
+    let total = f64::from(bleeding_weight_sum(r));
+    let mut out = [V::EMPTY; 4];
+    for c in 0..4 {
+        let exact_sum = horizontal && c == 3;
+        let sc = V::of(sum[c]);
+        let sc = if exact_sum {
+            sc
+        } else {
+            sc.widen(f64::from(n + 1) * U * magnitude[c])
+        };
+        let quotient = V::of([sc.lo / total, sc.hi / total]).widen_rel(5.0, 0.0);
+        out[c] = V::of([s[c].lo + quotient.lo, s[c].hi + quotient.hi]).widen_rel(1.0, 0.0);
+    }
+    out
+}
+
+/// Every texel of colour bleeding on `input` at the exact depths `depth`: the horizontal
+/// draw's sets at every texel ([`bleeding_draw`] on the exact input, the control from the
+/// depth), then the vertical draw's on them (each read through `bleeding_channel`), then the
+/// blend `c + (B − c)·m`, `m = saturate(5·α)`: the product one rounding (u), the clamp
+/// monotone; `B − c`, its product with `m` and the sum one rounding each (or fused into
+/// one): u·|B − c|, u·|(B − c)·m| and u·|result| on the exact hull.
+fn bleeding_candidates(input: &Image<[f32; 3]>, depth: &Image<f32>, p: &PostParams<f32>) -> Vec<Vec<C3>> {
+    use inkwash_math::bleeding::{
+        bleeding_channel as channel32, bleeding_control, bleeding_depth, bleeding_radius, BLEEDING_BLEND,
+    };
+    let r = bleeding_radius(p.bleeding);
+    let (w, h) = (input.width, input.height);
+    let first = |x: i32, y: i32| {
+        let c = input.load_clamped(x, y);
+        let k = bleeding_control(bleeding_depth(depth.load_clamped(x, y)));
+        [c[0], c[1], c[2], k].map(|v| exact32(channel32(v)))
+    };
+    let horizontal = Image::from_fn(w, h, |x, y| bleeding_draw(&first, depth, x, y, r, true));
+    let second = |x: i32, y: i32| horizontal.load_clamped(x, y).map(bleeding_channel);
+    per_texel(w, h, |x, y| {
+        let b = bleeding_draw(&second, depth, x, y, r, false);
+        let m = clamp01(b[3].map_monotone(|v| f64::from(BLEEDING_BLEND) * v).widen_rel(1.0, 0.0));
+        let c = input.get(x, y);
+        let mut out = [V::EMPTY; 3];
+        for k in 0..3 {
+            let cc = f64::from(channel32(c[k]));
+            let d = V::of([b[k].lo - cc, b[k].hi - cc]).widen_rel(1.0, 0.0);
+            let prods = [d.lo * m.lo, d.lo * m.hi, d.hi * m.lo, d.hi * m.hi];
+            let t = V::of(prods).widen_rel(1.0, 0.0);
+            out[k] = V::of([cc + t.lo, cc + t.hi]).widen_rel(1.0, 0.0);
+        }
+        vec![out]
+    })
+}
+
 /// The candidates of every texel of one post pass (or the fused chain) on exact inputs.
 pub enum Pass<'a> {
     /// `wobble.wgsl` on `input`.
@@ -770,6 +935,8 @@ pub enum Pass<'a> {
     InkDiffusion,
     /// `abstraction.wgsl` (its four draws) on `input`, whose f32 mirror is the image held.
     Abstraction(&'a Image<[f32; 3]>),
+    /// `bleeding.wgsl` (its two draws) on `input` at the depth held.
+    Bleeding(&'a Image<f32>),
     /// The fused chain with its identity skips.
     Fused,
     /// A pass without an interval oracle of its own (a new pass, until it has one): the hull
@@ -781,12 +948,13 @@ pub enum Pass<'a> {
 
 impl<'a> Pass<'a> {
     /// The oracle of the registered post pass `name` (`four`: the 4-neighbour edge measure;
-    /// `wobbled`: the pigment pass's second input); [`Pass::Mirror`] of `m32` and `m64` for
-    /// a pass that has none yet.
+    /// `wobbled`: the pigment pass's second input; `depth`: the geometry's depth, for a pass
+    /// that binds it); [`Pass::Mirror`] of `m32` and `m64` for a pass that has none yet.
     pub fn of(
         name: &str,
         four: bool,
         wobbled: &'a Image<[f32; 3]>,
+        depth: Option<&'a Image<f32>>,
         m32: &'a Image<[f32; 3]>,
         m64: &'a Image<[f64; 3]>,
     ) -> Pass<'a> {
@@ -801,6 +969,10 @@ impl<'a> Pass<'a> {
             "gaps_overlaps" => Pass::GapsOverlaps,
             "ink_diffusion" => Pass::InkDiffusion,
             "abstraction" => Pass::Abstraction(m32),
+            "bleeding" => match depth {
+                Some(d) => Pass::Bleeding(d),
+                None => Pass::Mirror(m32, m64),
+            },
             _ => Pass::Mirror(m32, m64),
         }
     }
@@ -840,6 +1012,7 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
         Pass::DryBrush => per_texel(w, h, |x, y| vec![dry_brush_px(&exact.get(x, y), tex, x, y, p)]),
         Pass::GapsOverlaps => gaps_overlaps_candidates(input, p),
         Pass::Abstraction(m32) => abstraction_candidates(m32),
+        Pass::Bleeding(depth) => bleeding_candidates(input, depth, p),
         Pass::InkDiffusion => per_texel(w, h, |x, y| vec![ink_diffusion_px(&exact, tex, x, y, p)]),
         Pass::Mirror(m32, m64) => per_texel(w, h, |x, y| {
             let (a, b) = (m32.get(x, y), m64.get(x, y));

@@ -633,6 +633,7 @@ fn judge(case: &PostCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> Re
             pass.name,
             case.four,
             case.wobbled.as_ref().unwrap_or(&case.input),
+            case.depth.as_ref(),
             &m32,
             &m64,
         ),

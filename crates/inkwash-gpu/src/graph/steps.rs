@@ -112,12 +112,21 @@ impl FrameBuilder<'_> {
         let bindings = self.bindings(&views, &object_img, &depth_img);
         let pipes = &mut *self.pipes;
         let whole = Some([0, 0, depth_img.width, depth_img.height]);
-        self.rec.pass(pass.name, |enc, ts| {
-            // The depth copy, untimed, before the pass's own draws: whole, since the draws
-            // read depth up to their radius past the painted region.
+        self.rec.pass(pass.name, |enc, mut ts| {
+            // The depth copy before the pass's own draws, timed as part of the pass (it
+            // opens the timestamps): whole, since the draws read depth up to their radius
+            // past the painted region.
             if let Some(depth) = &depth_copy {
-                let t = Target::of(&depth_img, wgpu::LoadOp::Load, whole, None);
+                let opening = ts.as_ref().map(|t| wgpu::RenderPassTimestampWrites {
+                    query_set: t.query_set,
+                    beginning_of_pass_write_index: t.beginning_of_pass_write_index,
+                    end_of_pass_write_index: None,
+                });
+                let t = Target::of(&depth_img, wgpu::LoadOp::Load, whole, opening);
                 passes::copy::encode_depth(enc, pipes, &depth.view, t)?;
+                if let Some(t) = &mut ts {
+                    t.beginning_of_pass_write_index = None;
+                }
             }
             let t = Target::of(&dst, load, scissor, ts);
             passes::post::encode(enc, pipes, pass, &bindings, t, &scratch)

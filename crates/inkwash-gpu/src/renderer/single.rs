@@ -27,7 +27,11 @@ impl GpuRenderer {
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<PassBuffer, GpuError> {
-        self.run_pass_with(pass, input, wobbled, None, None, params, textures)
+        let given = Given {
+            wobbled,
+            ..Given::default()
+        };
+        self.run_pass_with(pass, input, given, params, textures)
     }
 
     /// [`GpuRenderer::run_pass`] with the NDC depth `depth` (same size as `input`) as the
@@ -53,7 +57,11 @@ impl GpuRenderer {
                 depth.width, depth.height, input.width, input.height
             )));
         }
-        self.run_pass_with(pass, input, None, Some(depth), None, params, textures)
+        let given = Given {
+            depth: Some(depth),
+            ..Given::default()
+        };
+        self.run_pass_with(pass, input, given, params, textures)
     }
 
     /// The object-space pigment pass (`fs_object` of `pigment.wgsl`) alone, full-screen, on
@@ -73,28 +81,29 @@ impl GpuRenderer {
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<PassBuffer, GpuError> {
+        let given = Given {
+            wobbled,
+            depth: None,
+            object: Some((object, frame)),
+        };
         self.run_pass_with(
             PostPass::Step(&inkwash_math::registry::PIGMENT),
             input,
-            wobbled,
-            None,
-            Some((object, frame)),
+            given,
             params,
             textures,
         )
     }
 
-    #[allow(clippy::type_complexity)]
     fn run_pass_with(
         &mut self,
         pass: PostPass,
         input: &Image<[f32; 3]>,
-        wobbled: Option<&Image<[f32; 3]>>,
-        depth: Option<&Image<f32>>,
-        object: Option<(&Image<[f32; 4]>, &inkwash_math::pigment::ObjectFrame<f32>)>,
+        given: Given<'_>,
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<PassBuffer, GpuError> {
+        let Given { wobbled, depth, object } = given;
         let (w, h) = (input.width, input.height);
         if let Some((o, _)) = object {
             if (o.width, o.height) != (w, h) || o.data.len() != w as usize * h as usize {
@@ -181,4 +190,13 @@ impl GpuRenderer {
         }
         Ok(p.decode(&bytes[0]))
     }
+}
+
+/// What a single-pass run takes besides its first input: the pigment pass's wobbled image,
+/// the geometry's depth, the object positions with their noise frame.
+#[derive(Clone, Copy, Default)]
+struct Given<'a> {
+    wobbled: Option<&'a Image<[f32; 3]>>,
+    depth: Option<&'a Image<f32>>,
+    object: Option<(&'a Image<[f32; 4]>, &'a inkwash_math::pigment::ObjectFrame<f32>)>,
 }
