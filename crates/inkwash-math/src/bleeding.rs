@@ -41,7 +41,8 @@
 //!
 //! Reads clamp each channel and the control to \[0, 1\] with NaN and denormals read as 0
 //! ([`bleeding_of`]), and the depth likewise ([`bleeding_depth`]), so no decision has an
-//! operand a GPU may flush. `R = 0` is the identity (the pass is skipped). With no geometry
+//! operand a GPU may flush. The depth decisions are taken in f32, the depth buffer's
+//! precision, in both float types ([`bleeding_behind`]). `R = 0` is the identity (the pass is skipped). With no geometry
 //! (`stylize`) the depth is 0 everywhere: every pixel is wet and on one surface, and the
 //! pass is a plain blur of the colours' boundaries. The painted region grows by `R`
 //! ([`bleeding_radius`], [`crate::registry::spread_px`]).
@@ -113,21 +114,26 @@ pub fn bleeding_depth<F: Float>(z: F) -> F {
 }
 
 /// The control the horizontal draw gives a pixel at depth `z`: 1 where the geometry covers
-/// it (`z < 1`), 0 on the paper. WGSL twin: `bleeding_control`.
+/// it (`z < 1`), 0 on the paper. Decided on `z` in f32, the depth buffer's precision, in both
+/// float types (see [`bleeding_behind`]). WGSL twin: `bleeding_control`.
 #[inline]
 pub fn bleeding_control<F: Float>(z: F) -> F {
-    if z < F::ONE {
+    if z.to_f32() < 1.0 {
         F::ONE
     } else {
         F::ZERO
     }
 }
 
-/// True when the pixel at depth `zu` is behind the one at `zv`: `zu − 0.0002 > zv`. WGSL
-/// twin: `bleeding_behind`.
+/// True when the pixel at depth `zu` is behind the one at `zv`: `zu − 0.0002 > zv`, in f32
+/// in both float types. The depths are the depth buffer's f32 values and the threshold an
+/// f32 constant, so the f32 subtraction and comparison are the decision's definition (the
+/// GPU takes exactly this one: a correctly rounded subtraction of a normal constant); the
+/// f64 reference takes it too, rather than the exact difference's, which at a tie (`zu − θ`
+/// rounding to `zv`) would decide otherwise. WGSL twin: `bleeding_behind`.
 #[inline]
 pub fn bleeding_behind<F: Float>(zu: F, zv: F) -> bool {
-    zu - F::from_f32(BLEEDING_DEPTH_THRESHOLD) > zv
+    zu.to_f32() - BLEEDING_DEPTH_THRESHOLD > zv.to_f32()
 }
 
 /// True when the tap at offset `a` (control `kq`, depth `zq`) bleeds into the pixel (`ks`,

@@ -32,6 +32,14 @@ pub const SHIPPED: &[Shipped] = &[
         name: "sumi-e",
         text: include_str!("../../../assets/presets/sumi-e.toml"),
     },
+    Shipped {
+        name: "wet-in-wet",
+        text: include_str!("../../../assets/presets/wet-in-wet.toml"),
+    },
+    Shipped {
+        name: "xuan-ink",
+        text: include_str!("../../../assets/presets/xuan-ink.toml"),
+    },
 ];
 
 /// Parses preset text: the engine's parser ([`inkwash_engine::setup::parse_preset`]), the
@@ -189,7 +197,7 @@ mod tests {
         }
         assert_eq!(
             SHIPPED.iter().map(|s| s.name).collect::<Vec<_>>(),
-            ["wet-wash", "dry-brush-paper", "sumi-e"]
+            ["wet-wash", "dry-brush-paper", "sumi-e", "wet-in-wet", "xuan-ink"]
         );
     }
 }

@@ -75,6 +75,7 @@ const DISK_ORDER: &str = "the disk dx² + dy² ≤ r² is symmetric, so the loop
 const SUB_PIXEL: &str = "for k in [0, 0.001) the radius ⌊min(|k|, 8)⌋ is 0 and no neighbour is read (the centre is never a seam of itself), so whether such a k counts as gaps never shows";
 const DISK_SUM_ORDER: &str = "the disk is symmetric and the weight depends on d² only, so the mirrored read sums the same weighted texels in another order: equal within the rounding of the sums, which the oracle admits (not equal)";
 const DISK_MINMAX_ORDER: &str = "the disk dx² + dy² ≤ r² is symmetric, so the mirrored loop reads the same texels in another order; a channel minimum or maximum of values that abstraction_of has made finite and normal (or 0) is independent of the order: exactly equal, not within rounding";
+const TAP_SUM_ORDER: &str = "the taps −R … R are symmetric and the weight and the reach depend on |a| only, so the mirrored read sums the same increments in another order: equal within the rounding of the sums, which the oracle admits (not equal)";
 const REPEAT_FIX: &str = "repeat_texel's second reduction and correction selects are reached only with an inexact f32 quotient (Vulkan allows 2.5 ULP); with correctly rounded division (lavapipe) r0 is already in [0, n). The CPU twin replays perturbed quotients (unit test repeat_texel_without_division_is_exact)";
 
 /// The known equivalent mutants (reviewed by hand; see the mutation section of the README).
@@ -137,6 +138,20 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.y) + dy", "+", "-", DISK_ORDER),
     eq("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.x) + dx", "+", "-", DISK_SUM_ORDER).survivor(),
     eq("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.y) + dy", "+", "-", DISK_SUM_ORDER).survivor(),
+    eq("bleeding.wgsl", "", "BLEEDING_MAX_RADIUS: f32 = 24.0", "24.0", "",
+        "the radius is ⌊min(max(R, 0), 24)⌋: for R in [24, 24.024) the mutant's ⌊R⌋ is 24 too, and at or above 24.024 it is 24 again"),
+    eq("bleeding.wgsl", "bleeding_radius", "max_(0.0, r)", "0.0", "",
+        "max_(0.001, R) differs from max_(0, R) only for R < 0.001 (and NaN, which the host already made 0), whose floor is 0 either way"),
+    eq("bleeding.wgsl", "bleeding_control", "return 1.0", "1.0", "",
+        "the control is read only through bleeding_of (bleeding_texel), whose clamp to [0, 1] makes 1.001 exactly 1"),
+    eq("bleeding.wgsl", "bleeding_bleeds", "return kq > 0.0", "", "",
+        "in this branch the pixel is behind the tap by more than 0.0002, so the tap's depth is below 1 (depths are clamped to [0, 1]): it is covered, its horizontal control is 1 and its vertical one, the horizontal's blurred control, at least w(0)/W ≥ 0.039 (R ≤ 24); so kq > 0, kq ≥ 0 and kq > 0.001 agree"),
+    eq("bleeding.wgsl", "bleeding_bleeds", "return ks > 0.0", "0.0", "",
+        "ks > 0.001 differs from ks > 0 only for a vertical control in (0, 0.001]: a paper pixel that the horizontal draw reached by its farthest taps alone (w(R)/W < 0.001 needs R ≥ 14), whose bleeding is then blended with weight 5·α < 0.005 into a tint of at most α: a change below the rounding the oracle admits").survivor(),
+    eq("bleeding.wgsl", "bleeding_pixel", "let qx = x + a * d.x", "+", "-", TAP_SUM_ORDER).survivor(),
+    eq("bleeding.wgsl", "bleeding_pixel", "let qy = y + a * d.y", "+", "-", TAP_SUM_ORDER).survivor(),
+    eq("depth.wgsl", "fs_depth", "0.0, 0.0, 1.0", "", "",
+        "the depth copy's target is r32float: only the red channel is stored; green, blue and alpha are discarded"),
     eq("ink_diffusion.wgsl", "ink_diffusion_amount", "max_(0.0, r)", "0.0", "",
         "max_(0.001, R) differs from max_(0, R) only for R < 0.001 (and NaN, which the host already made 0), where the radius ⌊·⌋ is 0 either way and ink_diffusion_pixel returns its input before the amount is read"),
 ];

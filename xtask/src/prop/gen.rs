@@ -385,6 +385,19 @@ pub fn others_for(reads: &[&str]) -> BoxedStrategy<Vec<f32>> {
     }
 }
 
+/// Sets the other post parameter `name` (a number) in `others`, as [`others_for`] lays them
+/// out.
+pub fn set_other(others: &mut [f32], name: &str, value: f32) {
+    let names = other_post_params();
+    let Some(i) = names.iter().position(|n| *n == name) else {
+        return;
+    };
+    let at: usize = names[..i].iter().map(|n| other_len(n)).sum();
+    if let Some(x) = others.get_mut(at) {
+        *x = value;
+    }
+}
+
 /// A mask for [`wobbled`] over `n` pixels.
 pub fn white_mask(n: usize, float_format: bool) -> BoxedStrategy<Vec<(u8, [f32; 3])>> {
     proptest::collection::vec((0u8..5, colour(float_format)), n).boxed()
@@ -412,12 +425,14 @@ pub fn wobbled(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<[f32; 
 }
 
 /// The geometry's depth for a colour-bleeding case, from the same mask as [`wobbled`]: the
-/// paper (1) where the mask says 0, a nearer surface (0.25) for 1, one surface (0.5) for 4,
-/// exactly at the pass's depth threshold behind it (0.5 + θ in f32, where `z − θ > 0.5` is
-/// decided by the last bit) for 2, and for 3 the mask's free colour's red, which brings
-/// NaN, ±∞, denormals and values outside [0, 1].
+/// paper (1) where the mask says 0, a nearer surface (0.25) for 1, `z = 0.5 + θ` (in f32)
+/// for 2, and for 4 exactly `z − θ` (in f32), so that `behind` between the two is the tie
+/// `z − θ > z − θ` (false; `>=` would say true), and for 3 the mask's free colour's red,
+/// which brings NaN, ±∞, denormals and values outside [0, 1].
 pub fn depth(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<f32> {
     let theta = inkwash_math::bleeding::BLEEDING_DEPTH_THRESHOLD;
+    let behind = 0.5f32 + theta;
+    let tie = behind - theta;
     Image {
         width: input.width,
         height: input.height,
@@ -426,9 +441,9 @@ pub fn depth(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<f32> {
             .map(|&(k, other)| match k {
                 0 => 1.0,
                 1 => 0.25,
-                2 => 0.5 + theta,
+                2 => behind,
                 3 => other[0],
-                _ => 0.5,
+                _ => tie,
             })
             .collect(),
     }

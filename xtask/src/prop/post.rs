@@ -462,6 +462,11 @@ pub fn strategy_with(
                 if pass == PostPass::Step(&inkwash_math::registry::GAPS_OVERLAPS) && pick == 1 {
                     gen::seam_at_threshold(&mut input, i, ulps);
                 }
+                // Colour bleeding: a radius past its 24 px cap in a quarter of the cases (from
+                // values already drawn), so that the cap is seen.
+                if pass == PostPass::Step(&inkwash_math::registry::BLEEDING) && pick == 3 {
+                    gen::set_other(&mut post.others, "bleeding", 24.0 + (i % 25) as f32 + 0.5);
+                }
                 // The 4-neighbour measure for 2 in 5 edge cases (from a value already drawn, so
                 // that the other passes' cases stay as they were).
                 let four = pass == PostPass::Step(&inkwash_math::registry::EDGE) && ulps % 2 != 0;
