@@ -233,11 +233,19 @@ fn bilinear_clamp(t: texture_2d<f32>, q: vec2<f32>) -> vec3<f32> {
 // texel-space position q; p is clamped to ±COORD_LIMIT first. Rust: `bilinear_repeat`
 // over `F`.
 fn bilinear_repeat(t: texture_2d<f32>, q: vec2<f32>) -> f32 {
-    let size = textureDimensions(t);
-    let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
     if TEXTURE_SCALE_ONE {
+        let size = textureDimensions(t);
+        let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
         return load_repeat(t, size, b.i.x, b.i.y).r;
     }
+    return bilinear_repeat_taps(t, q);
+}
+
+// bilinear_repeat's four taps, at any position: also where TEXTURE_SCALE_ONE holds but the
+// position is not a texel centre (the dry brush's flying white reads the grain rotated).
+fn bilinear_repeat_taps(t: texture_2d<f32>, q: vec2<f32>) -> f32 {
+    let size = textureDimensions(t);
+    let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
     let t00 = load_repeat(t, size, b.i.x, b.i.y).r;
     let t10 = load_repeat(t, size, b.i.x + 1, b.i.y).r;
     let t01 = load_repeat(t, size, b.i.x, b.i.y + 1).r;

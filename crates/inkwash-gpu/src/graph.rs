@@ -418,6 +418,9 @@ pub(crate) struct FrameBuilder<'a> {
     pub whole_intermediates: bool,
     /// Where the depth that the passes binding `depth` read comes from.
     pub depth_source: DepthSource,
+    /// The geometry wrote its G-buffer normals this frame (or `run_pass` uploaded some), which
+    /// the passes binding `normal` read.
+    pub normals_written: bool,
     pub report: FrameReport,
 }
 

@@ -181,8 +181,11 @@ pub struct GpuRenderer {
     mesh_uploads: u64,
     scratch: Option<GpuImage>,
     gbuffer: bool,
-    /// The G-buffer fits beside the object-position target too (`fs_main_object`).
-    gbuffer_object: bool,
+    /// The device can render the G-buffer beside the colour target (and, `gbuffer_object_fits`,
+    /// beside the object-position target too, `fs_main_object`): the frames whose passes read the normals
+    /// (`registry::needs_normals`) write it even when the passes are not collected.
+    gbuffer_fits: bool,
+    gbuffer_object_fits: bool,
     /// User passes, run after the post chain in this order.
     custom: Vec<crate::CustomPass>,
 }
@@ -394,8 +397,11 @@ impl GpuRenderer {
         let bounds = mesh.mesh.bounds(raster);
         let cull = raster.cull_back_faces;
         // With the object target the G-buffer needs 16 more bytes per sample; where they do
-        // not fit, the object-space frame goes without the view-space G-buffer.
-        let gbuffer = self.gbuffer && (!object || self.gbuffer_object);
+        // not fit, the object-space frame goes without the view-space G-buffer. A pass that
+        // reads the normals (the ink style's flying white) wants it too; where it does not
+        // fit, that pass reads no stroke direction.
+        let want = self.gbuffer || inkwash_math::registry::needs_normals(params);
+        let gbuffer = want && self.gbuffer_fits && (!object || self.gbuffer_object_fits);
         let result = self.frame(w, h, params, textures, bounds, object.then_some(object_key), |fb| {
             fb.geometry(&mesh.mesh, geo_key, cull, gbuffer, object)
         });

@@ -257,8 +257,8 @@ pub fn bleeding<F: Float>(input: &Image<[F; 3]>, depth: &Image<F>, p: &PostParam
 /// Colour bleeding as a step of the reference chain ([`crate::registry::Pass::cpu`]):
 /// [`bleeding`] of the first input at the geometry's depth (none, in `stylize`: depth 0).
 pub fn step<F: Float>(a: &StepArgs<'_, F>) -> Image<[F; 3]> {
-    match a.depth {
-        Some(depth) => bleeding(a.inputs[0], depth, a.post),
+    match a.geometry {
+        Some(g) => bleeding(a.inputs[0], g.depth, a.post),
         None => bleeding(a.inputs[0], &Image::filled(1, 1, F::ZERO), a.post),
     }
 }

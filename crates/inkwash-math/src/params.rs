@@ -330,7 +330,7 @@ macro_rules! params {
 params! {
     /// Shading style of the geometry pass.
     style: Style = (Style::Watercolour, Style::Ink), Style,
-        label "style", range None, post -,
+        label "style", range None, post style,
         flag None,
         tip "Watercolour: flat washes in four tones of one colour, like laying glazes. \
              Ink (sumi-e): a dark brushed outline around the form, the body left in greys \

@@ -13,7 +13,7 @@ use crate::params::{Params, PigmentSpace};
 use crate::pigment::{ObjectFrame, ObjectInputs};
 use crate::post::PostParams;
 use crate::raster::{rasterize, GBuffer, RasterParams, Triangles};
-use crate::registry::{self, CpuFloat, StepArgs};
+use crate::registry::{self, CpuFloat, GeometryBuffers, StepArgs};
 use crate::texture::ProceduralTextures;
 
 /// The three effect textures converted to float, as the GPU's `textureLoad` of the
@@ -96,20 +96,21 @@ pub fn post_process<F: CpuFloat>(input: &Image<[F; 3]>, tex: &Textures<F>, param
 /// [`post_process`] with the geometry's object-space positions: when
 /// `params.pigment_space` is [`PigmentSpace::Object`] and `object` is given, the passes that
 /// bind `object` (the pigment pass: [`crate::pigment::pigment_object`], solid noise on the
-/// surface) run their object-space form. `depth` is the geometry's NDC depth, which the
-/// passes that bind `depth` read (the colour bleeding: [`crate::bleeding`]); without it
-/// (`stylize`) they read depth 0 everywhere. Every other pass is unchanged.
+/// surface) run their object-space form. `geometry` holds the geometry's depth and normals,
+/// which the passes that bind `depth` or `normal` read (the colour bleeding,
+/// [`crate::bleeding`]; the dry brush's flying white, [`crate::dry_brush`]); without them
+/// (`stylize`) they read depth 0 and normal 0 everywhere. Every other pass is unchanged.
 ///
 /// Each pass is a plain `if`: a pass whose parameters are its identity returns its first
 /// input; otherwise its registered CPU step ([`registry::Pass::cpu`]) runs.
 pub fn post_process_with<F: CpuFloat>(
     input: &Image<[F; 3]>,
     object: Option<&ObjectInputs<'_, F>>,
-    depth: Option<&Image<F>>,
+    geometry: Option<&GeometryBuffers<'_, F>>,
     tex: &Textures<F>,
     params: &Params,
 ) -> PostImages<F> {
-    post_chain(input, object, depth, tex, params, |_| true)
+    post_chain(input, object, geometry, tex, params, |_| true)
 }
 
 /// [`post_process_with`] over the post passes `keep` accepts only (the others are left
@@ -117,7 +118,7 @@ pub fn post_process_with<F: CpuFloat>(
 pub fn post_chain<F: CpuFloat>(
     input: &Image<[F; 3]>,
     object: Option<&ObjectInputs<'_, F>>,
-    depth: Option<&Image<F>>,
+    geometry: Option<&GeometryBuffers<'_, F>>,
     tex: &Textures<F>,
     params: &Params,
     keep: impl Fn(&registry::Pass) -> bool,
@@ -141,7 +142,7 @@ pub fn post_chain<F: CpuFloat>(
                     inputs,
                     tex,
                     object,
-                    depth,
+                    geometry,
                     post: &p,
                 };
                 F::step(&cpu)(&args)
@@ -202,7 +203,11 @@ pub fn render<F: CpuFloat>(tris: Triangles<'_>, raster: &RasterParams, params: &
         covered: &gbuffer.covered,
         frame,
     };
-    let post = post_process_with(&geometry, Some(&object), Some(&gbuffer.depth), tex, params);
+    let buffers = GeometryBuffers {
+        depth: &gbuffer.depth,
+        normal: &gbuffer.normal,
+    };
+    let post = post_process_with(&geometry, Some(&object), Some(&buffers), tex, params);
     Frame {
         gbuffer,
         geometry,

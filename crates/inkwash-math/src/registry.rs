@@ -47,7 +47,9 @@ pub struct Pass {
     /// What its shader binds after its input images, in binding order: the effect textures
     /// `paper`, `turbulence` and `normals` (WGSL `<name>_tex`), `depth`, the geometry's NDC
     /// depth as `r32float` (`depth_tex`; one texel of 0 with no geometry, so the shader
-    /// reads it with clamp-to-edge), and `object`, the geometry's
+    /// reads it with clamp-to-edge), `normal`, the geometry's view-space normal (`normal_tex`,
+    /// its G-buffer target, written when a pass that binds it is on; one texel of 0 with no
+    /// geometry), and `object`, the geometry's
     /// object positions and the object-space noise frame (`object_tex`, `object_frame`; the
     /// entry `fs_object` is then used in object space). The GPU crate derives the pass's
     /// bind group layout and its encoder from [`Pass::inputs`] and these: binding 0 is the
@@ -231,16 +233,19 @@ pub const GRANULATION: Pass = Pass {
 };
 
 /// Dry brush, the paper showing through where its grain is low (`C·(1 − k) + k`,
-/// `k = saturate((B − h)·15)`), on the colour before the wobble: `shaders/dry_brush.wgsl`,
-/// [`crate::dry_brush`]. Outside the fused kernel.
+/// `k = saturate((B − h)·15)`), on the colour before the wobble; in the ink style the
+/// flying white, the grain read in streaks along the stroke the normals give:
+/// `shaders/dry_brush.wgsl`, [`crate::dry_brush`]. Outside the fused kernel.
 pub const DRY_BRUSH: Pass = Pass {
     name: "dry_brush",
     summary:
         "let the paper show where its grain is below B, C·(1 − k) + k with k = saturate((B − h)·15) (B = 0: identity)",
     enable_bit: 32,
-    reads: &["dry_brush", "texture_scale", "textures"],
+    // The style: in ink, the flying white reads the grain along the stroke that the
+    // geometry's normals give.
+    reads: &["dry_brush", "style", "texture_scale", "textures"],
     inputs: &["granulation"],
-    binds: &["paper"],
+    binds: &["paper", "normal"],
     fused: false,
     cpu: Some(cpu!(crate::dry_brush::step)),
     outputs: &[("dry_brush", "dry_brush")],
@@ -355,6 +360,15 @@ pub fn spread_px<F: Float>(p: &PostParams<F>) -> u32 {
         crate::ink_diffusion::ink_diffusion_radius(p.ink_diffusion).max(0) as u32
     };
     abstraction + bleeding + ink
+}
+
+/// True when a frame at `params` reads the geometry's normals: a pass that binds `normal`
+/// is on, in the ink style (the dry brush's flying white; in watercolour it reads the grain
+/// as it lies). The GPU's geometry pass then writes its G-buffer normals.
+pub fn needs_normals(params: &Params) -> bool {
+    let post = PostParams::<f32>::new(params);
+    params.style == crate::params::Style::Ink
+        && post_passes().any(|pass| pass.binds.contains(&"normal") && !pass.is_identity(&post))
 }
 
 /// The names of [`PASSES`], in order.
@@ -512,11 +526,20 @@ pub struct StepArgs<'a, F> {
     pub tex: &'a Textures<F>,
     /// The geometry's object positions and noise frame, in object space.
     pub object: Option<&'a ObjectInputs<'a, F>>,
-    /// The geometry's NDC depth (1 where not covered; `None` with no geometry, `stylize`),
-    /// for the passes that bind `depth`.
-    pub depth: Option<&'a Image<F>>,
+    /// The geometry's depth and normals, for the passes that bind `depth` or `normal`
+    /// (`None` with no geometry, `stylize`).
+    pub geometry: Option<&'a GeometryBuffers<'a, F>>,
     /// The sanitised post parameters.
     pub post: &'a PostParams<F>,
+}
+
+/// The geometry's buffers that post passes read ([`StepArgs::geometry`]).
+#[derive(Clone, Copy, Debug)]
+pub struct GeometryBuffers<'a, F> {
+    /// NDC depth, 1 where not covered (the `depth` bind).
+    pub depth: &'a Image<F>,
+    /// View-space normal, not renormalised, 0 where not covered (the `normal` bind).
+    pub normal: &'a Image<[F; 3]>,
 }
 
 /// A CPU step in one float type.

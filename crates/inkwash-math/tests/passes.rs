@@ -173,7 +173,7 @@ fn identity_parameters_skip_every_pass_and_return_the_input() {
             inputs: vec![&img; pass.inputs.len()],
             tex: &tex,
             object: None,
-            depth: None,
+            geometry: None,
             post: &p,
         };
         let step = pass.cpu.expect("a CPU step");

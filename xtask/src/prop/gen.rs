@@ -385,6 +385,34 @@ pub fn others_for(reads: &[&str]) -> BoxedStrategy<Vec<f32>> {
     }
 }
 
+/// The geometry's view-space normals for a dry-brush case, from the same mask as [`wobbled`]:
+/// facing the viewer (0, 0, 1) where the mask says 0, for 1 and 4 a tilt from the mask's free
+/// colour (each channel mapped to \[−1, 1\]: every stroke direction), for 2 a tilt at the
+/// flying white's threshold (`|(n.x, n.y)|² = 10⁻⁶` in exact arithmetic, where the f32 sum
+/// decides by rounding), and for 3 the free colour itself (NaN, ±∞, values past ±1).
+pub fn normals(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<[f32; 3]> {
+    let edge = inkwash_math::dry_brush::FLYING_WHITE_MIN_TILT.sqrt();
+    Image {
+        width: input.width,
+        height: input.height,
+        data: mask
+            .iter()
+            .map(|&(k, other)| match k {
+                0 => [0.0, 0.0, 1.0],
+                2 => [edge, 0.0, 1.0],
+                3 => other,
+                _ => other.map(|c| {
+                    if c.is_finite() {
+                        c.clamp(0.0, 1.0) * 2.0 - 1.0
+                    } else {
+                        0.5
+                    }
+                }),
+            })
+            .collect(),
+    }
+}
+
 /// Sets the other post parameter `name` (a number) in `others`, as [`others_for`] lays them
 /// out.
 pub fn set_other(others: &mut [f32], name: &str, value: f32) {

@@ -493,13 +493,72 @@ pub fn dry_brush_share(h: V, b: f32) -> V {
     clamp01(V::of([diff.lo * sharp, diff.hi * sharp]).widen_rel(1.0, 0.0))
 }
 
-/// Dry brush of one pixel of colour `c`: `c·(1 − k) + k` per channel for every share `k`,
-/// `1 − k` one rounding, the product and the sum one each (or one fused). The expression is
+/// The grain the dry brush reads at `(x, y)` (`dry_brush_grain`) for the view-space normal
+/// `n` (exact f32 values): at the pixel centre, and in the ink style where the surface turns
+/// away, its mean along the stroke.
+///
+/// - `len2 = ax² + ay²` (the components clamped, exact) within 2u (two products and a sum,
+///   or a fused product): where its set straddles the threshold 10⁻⁶, both grains (their
+///   hull: the share and the colour are monotone in the grain).
+/// - `a = (ax, ay)/√len2`: `√` within 3 ULP (6u) of the rounded `len2` (u), the quotient
+///   within 2.5 ULP (5u): 14u relative per component, with `len2`'s rounding halved by `√`.
+/// - Each `q + s·t`: the product and the sum one rounding each (or one fused), u of each
+///   term's magnitude; then `/scale` 5u unless it is 1.
+/// - The grain at each box: [`grey_sample`] (any box; the GPU reads all four taps there);
+///   the 13 grains in \[0, 1\] summed, 13u of the sum (each addition one rounding), then
+///   `/ 13` within 2.5 ULP (5u).
+fn dry_brush_grain(tex: &Tex<'_>, x: u32, y: u32, n: [f32; 3], p: &PostParams<f32>) -> V {
+    use inkwash_math::dry_brush::{flying_white_component, FLYING_WHITE_MIN_TILT, FLYING_WHITE_REACH};
+    let plain = grey_sample(tex.paper, texture_position(x, y, p.texture_scale));
+    if p.style != inkwash_math::params::Style::Ink {
+        return plain;
+    }
+    let ax = f64::from(flying_white_component(n[0]));
+    let ay = -f64::from(flying_white_component(n[1]));
+    let len2 = V::exact(ax * ax + ay * ay).widen_rel(2.0, 0.0);
+    let tilt = f64::from(FLYING_WHITE_MIN_TILT);
+    if len2.hi <= tilt {
+        return plain;
+    }
+    let len = (ax * ax + ay * ay).sqrt();
+    let t = [-ay / len, ax / len].map(|c| V::exact(c).widen_rel(14.0, 0.0));
+    let q = [f64::from(x) + 0.5, f64::from(y) + 0.5];
+    let scale = f64::from(p.texture_scale);
+    let mut h = plain;
+    for s in -FLYING_WHITE_REACH..=FLYING_WHITE_REACH {
+        if s == 0 {
+            continue;
+        }
+        let o = f64::from(s);
+        let at = [0, 1].map(|k| {
+            let prod = V::of([o * t[k].lo, o * t[k].hi]);
+            let sum = V::of([q[k] + prod.lo, q[k] + prod.hi]).widen(U * (prod.magnitude() + q[k].abs()) * 2.0);
+            if p.texture_scale == 1.0 {
+                sum
+            } else {
+                V::of([sum.lo / scale, sum.hi / scale]).widen_rel(5.0, 0.0)
+            }
+        });
+        let g = grey_sample(tex.paper, at);
+        h = V::of([h.lo + g.lo, h.hi + g.hi]);
+    }
+    let taps = f64::from(2 * FLYING_WHITE_REACH + 1);
+    let h = h.widen(taps * U * h.magnitude());
+    let mut h = V::of([h.lo / taps, h.hi / taps]).widen_rel(5.0, 0.0);
+    if len2.lo <= tilt {
+        // Either side of the threshold: the plain grain or the streak's.
+        h = h.join(plain);
+    }
+    h
+}
+
+/// Dry brush of one pixel of colour `c` with the normal `n`: `c·(1 − k) + k` per channel
+/// for every share `k` of the grain ([`dry_brush_grain`]), `1 − k` one rounding, the product
+/// and the sum one each (or one fused). The expression is
 /// monotone in `c` (for `k ≤ 1`) and in `k` (for `c ≤ 1`), so its corners bound it; a
 /// non-finite `c` gives NaN as in f32 (`±∞·(1 − k) + k` is ±∞ or NaN: the corners carry it).
-pub fn dry_brush_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> C3 {
-    let t = texture_position(x, y, p.texture_scale);
-    let k = dry_brush_share(grey_sample(tex.paper, t), p.dry_brush);
+pub fn dry_brush_px(c: &C3, tex: &Tex<'_>, x: u32, y: u32, n: [f32; 3], p: &PostParams<f32>) -> C3 {
+    let k = dry_brush_share(dry_brush_grain(tex, x, y, n, p), p.dry_brush);
     // 1 − k for k in [0, 1] rounds into [0, 1]: clamping the widened bounds keeps the exact
     // 0 (k = 1), where ±∞·0 is NaN.
     let keep = one_minus(k).widen_rel(1.0, 0.0);
@@ -927,8 +986,8 @@ pub enum Pass<'a> {
     Paper,
     /// `granulation.wgsl` on `input`.
     Granulation,
-    /// `dry_brush.wgsl` on `input`.
-    DryBrush,
+    /// `dry_brush.wgsl` on `input` with the normals held (none: 0 everywhere).
+    DryBrush(Option<&'a Image<[f32; 3]>>),
     /// `gaps_overlaps.wgsl` on `input`.
     GapsOverlaps,
     /// `ink_diffusion.wgsl` on `input`.
@@ -948,13 +1007,15 @@ pub enum Pass<'a> {
 
 impl<'a> Pass<'a> {
     /// The oracle of the registered post pass `name` (`four`: the 4-neighbour edge measure;
-    /// `wobbled`: the pigment pass's second input; `depth`: the geometry's depth, for a pass
-    /// that binds it); [`Pass::Mirror`] of `m32` and `m64` for a pass that has none yet.
+    /// `wobbled`: the pigment pass's second input; `depth`, `normal`: the geometry's depth
+    /// and normals, for a pass that binds them); [`Pass::Mirror`] of `m32` and `m64` for a
+    /// pass that has none yet.
     pub fn of(
         name: &str,
         four: bool,
         wobbled: &'a Image<[f32; 3]>,
         depth: Option<&'a Image<f32>>,
+        normal: Option<&'a Image<[f32; 3]>>,
         m32: &'a Image<[f32; 3]>,
         m64: &'a Image<[f64; 3]>,
     ) -> Pass<'a> {
@@ -965,7 +1026,7 @@ impl<'a> Pass<'a> {
             "pigment" => Pass::Pigment(wobbled),
             "paper" => Pass::Paper,
             "granulation" => Pass::Granulation,
-            "dry_brush" => Pass::DryBrush,
+            "dry_brush" => Pass::DryBrush(normal),
             "gaps_overlaps" => Pass::GapsOverlaps,
             "ink_diffusion" => Pass::InkDiffusion,
             "abstraction" => Pass::Abstraction(m32),
@@ -1009,7 +1070,10 @@ pub fn expected(pass: &Pass<'_>, input: &Image<[f32; 3]>, tex: &Tex<'_>, p: &Pos
         }),
         Pass::Paper => per_texel(w, h, |x, y| vec![paper_px(&exact.get(x, y), tex, x, y, p)]),
         Pass::Granulation => per_texel(w, h, |x, y| granulation_px(&exact.get(x, y), tex, x, y, p)),
-        Pass::DryBrush => per_texel(w, h, |x, y| vec![dry_brush_px(&exact.get(x, y), tex, x, y, p)]),
+        Pass::DryBrush(normal) => per_texel(w, h, |x, y| {
+            let n = normal.map_or([0.0; 3], |img| img.load_clamped(x as i32, y as i32));
+            vec![dry_brush_px(&exact.get(x, y), tex, x, y, n, p)]
+        }),
         Pass::GapsOverlaps => gaps_overlaps_candidates(input, p),
         Pass::Abstraction(m32) => abstraction_candidates(m32),
         Pass::Bleeding(depth) => bleeding_candidates(input, depth, p),

@@ -39,6 +39,10 @@ pub struct PostCase {
     /// The geometry's NDC depth (same size) for a pass that binds `depth` (the colour
     /// bleeding); `None` for the other passes.
     pub depth: Option<Image<f32>>,
+    /// The geometry's view-space normals (same size) for a pass that binds `normal` (the dry
+    /// brush, whose flying white reads them in the ink style: `params.style`); `None` for
+    /// the other passes.
+    pub normal: Option<Image<[f32; 3]>>,
     /// The effect textures.
     pub tex: ProceduralTextures,
     /// The parameters (only the post ones vary).
@@ -120,6 +124,9 @@ impl fmt::Debug for PostCase {
         fmt_image(f, "input", &self.input)?;
         if let Some(w) = &self.wobbled {
             fmt_image(f, "wobbled", w)?;
+        }
+        if let Some(n) = &self.normal {
+            fmt_image(f, &format!("normal ({:?} style)", self.params.style), n)?;
         }
         if let Some(d) = &self.depth {
             writeln!(f, "  depth: {}×{}", d.width, d.height)?;
@@ -214,6 +221,11 @@ impl PostCase {
                 e.f32(*v);
             }
         }
+        // The style and the normals, only in the tokens of a pass that binds them.
+        if binds_normal(self.pass) {
+            e.u8(u8::from(self.params.style == inkwash_math::params::Style::Ink));
+            enc_image(&mut e, self.normal.as_ref().expect("a normal case has normals"));
+        }
         enc_bytes_image(&mut e, &self.tex.paper, &self.tex.paper.data);
         enc_bytes_image(&mut e, &self.tex.turbulence, &self.tex.turbulence.data);
         enc_bytes_image(&mut e, &self.tex.normals, self.tex.normals.data.as_flattened());
@@ -261,6 +273,7 @@ impl PostCase {
                 input: crop(&self.input, a, b),
                 wobbled: self.wobbled.as_ref().map(|wb| crop(wb, a, b)),
                 depth: self.depth.as_ref().map(|d| Image::from_fn(a, b, |x, y| d.get(x, y))),
+                normal: self.normal.as_ref().map(|n| crop(n, a, b)),
                 ..self.clone()
             })
             .collect()
@@ -296,6 +309,22 @@ impl PostCase {
             })
         } else {
             None
+        };
+        let (ink, normal) = if binds_normal(pass) {
+            let ink = d.u8()? == 1;
+            let n = dec_image(d)?;
+            if (n.width, n.height) != (input.width, input.height) {
+                bail!(
+                    "replay token: normals are {}×{}, the input {}×{}",
+                    n.width,
+                    n.height,
+                    input.width,
+                    input.height
+                );
+            }
+            (ink, Some(n))
+        } else {
+            (false, None)
         };
         let grey = |d: &mut Dec| -> Result<Image<u8>> {
             let (w, h) = (d.u32()?, d.u32()?);
@@ -357,28 +386,41 @@ impl PostCase {
             input,
             wobbled,
             depth,
+            normal,
             tex: ProceduralTextures {
                 paper,
                 turbulence,
                 normals,
             },
-            params: with_post(
-                &gen::Post {
-                    wobble: v[0],
-                    centred,
-                    threshold: v[1],
-                    density: v[2],
-                    turbulence: v[3],
-                    dispersion: v[4],
-                    strength: v[5],
-                    light: [v[6], v[7], v[8]],
-                    scale: v[9],
-                    others,
-                },
-                None,
+            params: with_style(
+                with_post(
+                    &gen::Post {
+                        wobble: v[0],
+                        centred,
+                        threshold: v[1],
+                        density: v[2],
+                        turbulence: v[3],
+                        dispersion: v[4],
+                        strength: v[5],
+                        light: [v[6], v[7], v[8]],
+                        scale: v[9],
+                        others,
+                    },
+                    None,
+                ),
+                ink,
             ),
         })
     }
+}
+
+/// `params` in the ink style when `ink` (the only style a post pass reads: the dry brush's
+/// flying white).
+fn with_style(mut params: Params, ink: bool) -> Params {
+    if ink {
+        params.style = inkwash_math::params::Style::Ink;
+    }
+    params
 }
 
 /// `Params::default()` with the post parameters of `p` (and `threshold` instead of
@@ -490,6 +532,10 @@ pub fn strategy_with(
                     (pass == PostPass::Step(&inkwash_math::registry::PIGMENT)).then(|| gen::wobbled(&input, &wmask));
                 // The depth from the same mask (so the other passes' cases stay as they were).
                 let depth = binds_depth(pass).then(|| gen::depth(&input, &wmask));
+                // The normals from it too, and the ink style in half the cases (the flying
+                // white), from a value already drawn.
+                let normal = binds_normal(pass).then(|| gen::normals(&input, &wmask));
+                let ink = binds_normal(pass) && i % 2 == 1;
                 PostCase {
                     pass,
                     format,
@@ -498,8 +544,9 @@ pub fn strategy_with(
                     input,
                     wobbled,
                     depth,
+                    normal,
                     tex,
-                    params: with_post(&post, threshold),
+                    params: with_style(with_post(&post, threshold), ink),
                 }
             },
         )
@@ -509,6 +556,11 @@ pub fn strategy_with(
 /// True when `pass` binds the geometry's depth (its cases carry one).
 fn binds_depth(pass: PostPass) -> bool {
     matches!(pass, PostPass::Step(p) if p.binds.contains(&"depth"))
+}
+
+/// True when `pass` binds the geometry's normals (its cases carry them, and a style).
+fn binds_normal(pass: PostPass) -> bool {
+    matches!(pass, PostPass::Step(p) if p.binds.contains(&"normal"))
 }
 
 /// The CPU mirror of the case's pass in `F`, as `run_pass` defines its output: the pass's
@@ -526,12 +578,26 @@ fn mirror<F: inkwash_math::registry::CpuFloat>(case: &PostCase) -> Image<[F; 3]>
             let second = conv(case.wobbled.as_ref().unwrap_or(&case.input));
             let inputs = [&input, &second][..pass.inputs.len()].to_vec();
             let cpu = pass.cpu.expect("a post pass has a CPU step");
-            let depth = case.depth.as_ref().map(|d| d.map(F::from_f32));
+            // The case's depth and normals (a 1×1 zero image for the one it lacks, as the
+            // GPU's placeholder).
+            let depth = case
+                .depth
+                .as_ref()
+                .map_or_else(|| Image::filled(1, 1, F::ZERO), |d| d.map(F::from_f32));
+            let normal = case
+                .normal
+                .as_ref()
+                .map_or_else(|| Image::filled(1, 1, [F::ZERO; 3]), |n| n.map(|c| c.map(F::from_f32)));
+            let buffers = inkwash_math::registry::GeometryBuffers {
+                depth: &depth,
+                normal: &normal,
+            };
+            let geometry = (case.depth.is_some() || case.normal.is_some()).then_some(&buffers);
             let args = inkwash_math::registry::StepArgs {
                 inputs,
                 tex: &tex,
                 object: None,
-                depth: depth.as_ref(),
+                geometry,
                 post: &p,
             };
             F::step(&cpu)(&args)
@@ -600,9 +666,17 @@ pub fn check(gpu: &mut Gpu, case: &PostCase) -> Result<usize, Mismatch> {
     let r = gpu
         .renderer_full(case.format, Variant::Multipass, case.kernel, edge)
         .map_err(|e| Mismatch::error(format!("renderer: {e:#}")))?;
-    let out = match &case.depth {
-        Some(depth) => r.run_pass_depth(case.pass, &case.input, depth, &case.params, &case.tex),
-        None => r.run_pass(case.pass, &case.input, case.wobbled.as_ref(), &case.params, &case.tex),
+    let out = if case.depth.is_some() || case.normal.is_some() {
+        r.run_pass_geometry(
+            case.pass,
+            &case.input,
+            case.depth.as_ref(),
+            case.normal.as_ref(),
+            &case.params,
+            &case.tex,
+        )
+    } else {
+        r.run_pass(case.pass, &case.input, case.wobbled.as_ref(), &case.params, &case.tex)
     }
     .map_err(|e| Mismatch::error(format!("run_pass: {e}")))?;
     judge(case, Some(&out))
@@ -639,6 +713,7 @@ fn judge(case: &PostCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> Re
             case.four,
             case.wobbled.as_ref().unwrap_or(&case.input),
             case.depth.as_ref(),
+            case.normal.as_ref(),
             &m32,
             &m64,
         ),

@@ -11,6 +11,7 @@ impl<'a> FrameBuilder<'a> {
         inputs: &'b [&'b wgpu::TextureView],
         object: &'b GpuImage,
         depth: &'b GpuImage,
+        normal: &'b GpuImage,
     ) -> passes::post::StepBindings<'b>
     where
         'a: 'b,
@@ -23,6 +24,7 @@ impl<'a> FrameBuilder<'a> {
             turbulence: &tex.turbulence.view,
             normals: &tex.normals.view,
             depth: &depth.view,
+            normal: &normal.view,
             object: pigment::ObjectBinding {
                 object_space: self.object_space,
                 position: &object.view,
@@ -99,6 +101,7 @@ impl FrameBuilder<'_> {
         };
         let object_img = self.object_image();
         let (depth_img, depth_copy) = self.depth_image(pass);
+        let normal_img = self.normal_image(pass);
         let scissor = self.region;
         // A pass of several draws ping-pongs between the two scratch slots.
         let scratch: Vec<GpuImage> = if pass.steps.len() > 1 {
@@ -109,7 +112,7 @@ impl FrameBuilder<'_> {
             Vec::new()
         };
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
-        let bindings = self.bindings(&views, &object_img, &depth_img);
+        let bindings = self.bindings(&views, &object_img, &depth_img, &normal_img);
         let pipes = &mut *self.pipes;
         let whole = Some([0, 0, depth_img.width, depth_img.height]);
         self.rec.pass(pass.name, |enc, mut ts| {
@@ -155,6 +158,18 @@ impl FrameBuilder<'_> {
                 let copy = (copied != Some(version)).then(|| self.graph.depth_image(self.device));
                 (img, copy)
             }
+        }
+    }
+
+    /// The normals `pass` binds: the geometry's G-buffer normal target when it wrote one
+    /// this frame (or `run_pass` uploaded one), else the placeholder (no stroke direction).
+    fn normal_image(&mut self, pass: &Pass) -> GpuImage {
+        if !pass.binds.contains(&"normal") || !self.normals_written {
+            return self.graph.placeholder_image(self.device);
+        }
+        match self.graph.gbuffer.clone() {
+            Some((normal, _)) => normal,
+            None => self.graph.placeholder_image(self.device),
         }
     }
 
@@ -412,7 +427,7 @@ impl FrameBuilder<'_> {
         let full = Some([0, 0, w, h]);
         let object_img = self.object_image();
         let inputs = [&white.view];
-        let bindings = self.bindings(&inputs, &object_img, &object_img);
+        let bindings = self.bindings(&inputs, &object_img, &object_img, &object_img);
         let pipes = &mut *self.pipes;
         self.rec.pass("blank_paper", |enc, ts| {
             // White everywhere (a clear), then paper lighting of it.
@@ -471,6 +486,7 @@ impl FrameBuilder<'_> {
         object: bool,
     ) -> Result<Handle, GpuError> {
         let key = key_of(&[key, u64::from(gbuffer), u64::from(object)]);
+        self.normals_written = gbuffer;
         if let Some(h) = self.lookup(Slot::Geometry, "geometry", key) {
             self.depth_source = DepthSource::Geometry(h.version);
             return Ok(h);
@@ -571,6 +587,16 @@ impl FrameBuilder<'_> {
         img.write(queue, bytemuck::cast_slice(&depth.data), 4);
         self.graph.set_depth_copied(None);
         self.depth_source = DepthSource::Given;
+    }
+
+    /// The normals for a step restricted to itself ([`crate::GpuRenderer::run_pass_geometry`]):
+    /// `normal` written bit-exactly (w = 1) into the G-buffer normal target that the passes
+    /// binding `normal` read.
+    pub fn given_normal(&mut self, queue: &wgpu::Queue, normal: &inkwash_math::image::Image<[f32; 3]>) {
+        let (img, _) = self.graph.gbuffer_images(self.device);
+        let texels: Vec<[f32; 4]> = normal.data.iter().map(|n| [n[0], n[1], n[2], 1.0]).collect();
+        img.write(queue, bytemuck::cast_slice(&texels), 16);
+        self.normals_written = true;
     }
 
     /// Runs `passes` (post passes of the registry, in order), each on the outputs of its

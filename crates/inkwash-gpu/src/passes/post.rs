@@ -7,8 +7,9 @@
 //! The convention (see [`registry::Pass::binds`]): binding 0 is the post uniforms `params`,
 //! binding 1 the pass's first input `input`, then `<pass>_out` for each further input (the
 //! output of the pass of that name), then what the pass binds: `<name>_tex` for the effect
-//! textures `paper`, `turbulence` and `normals` and for `depth` (the geometry's depth as
-//! `r32float`, copied from its depth buffer by `depth.wgsl`), and for `object` the geometry's object
+//! textures `paper`, `turbulence` and `normals`, for `depth` (the geometry's depth as
+//! `r32float`, copied from its depth buffer by `depth.wgsl`) and for `normal` (its view-space
+//! normals, the G-buffer's normal target), and for `object` the geometry's object
 //! positions `object_tex` and the noise frame `object_frame` ([`pigment::ObjectUniforms`]).
 //! The entry point is `fs_main`, or `fs_object` in object space for a pass that binds
 //! `object`.
@@ -28,6 +29,9 @@ pub(crate) struct StepBindings<'a> {
     pub normals: &'a wgpu::TextureView,
     /// The depth image (`depth_tex`, `r32float`; a 1×1 placeholder of 0 with no geometry).
     pub depth: &'a wgpu::TextureView,
+    /// The view-space normals (`normal_tex`, the geometry's G-buffer normal target; a 1×1
+    /// placeholder of 0 without one).
+    pub normal: &'a wgpu::TextureView,
     pub object: pigment::ObjectBinding<'a>,
 }
 
@@ -120,6 +124,7 @@ fn resources<'a>(pass: &Pass, b: &StepBindings<'a>, input: &'a wgpu::TextureView
             "turbulence" => resources.push(Res::View(b.turbulence)),
             "normals" => resources.push(Res::View(b.normals)),
             "depth" => resources.push(Res::View(b.depth)),
+            "normal" => resources.push(Res::View(b.normal)),
             "object" => resources.extend([Res::View(b.object.position), Res::Buffer(b.object.frame)]),
             other => panic!("{}: unknown binding {other:?} in registry::Pass::binds", pass.name),
         }
@@ -197,7 +202,7 @@ mod tests {
         for pass in registry::post_passes() {
             for bind in pass.binds {
                 assert!(
-                    ["paper", "turbulence", "normals", "depth", "object"].contains(bind),
+                    ["paper", "turbulence", "normals", "depth", "normal", "object"].contains(bind),
                     "{}: unknown bind {bind:?}",
                     pass.name
                 );

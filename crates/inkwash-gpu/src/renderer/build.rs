@@ -20,8 +20,9 @@ impl GpuRenderer {
                 fmt.name()
             )));
         }
-        let gbuffer = opts.collect_passes && gbuffer_supported(ctx, fmt, 0);
-        let gbuffer_object = gbuffer && gbuffer_supported(ctx, fmt, 16);
+        let gbuffer_fits = gbuffer_supported(ctx, fmt, 0);
+        let gbuffer_object_fits = gbuffer_fits && gbuffer_supported(ctx, fmt, 16);
+        let gbuffer = opts.collect_passes && gbuffer_fits;
         let fused_compute = opts.fused_kernel == FusedKernel::Compute && compute_supported(ctx, fmt);
         let fused_split =
             opts.fused_kernel == FusedKernel::Split || (opts.fused_kernel == FusedKernel::Compute && !fused_compute);
@@ -58,7 +59,8 @@ impl GpuRenderer {
             mesh_uploads: 0,
             scratch: None,
             gbuffer,
-            gbuffer_object,
+            gbuffer_fits,
+            gbuffer_object_fits,
             custom: Vec::new(),
         };
         r.pipes.set_edge_four(opts.edge_neighbours == EdgeNeighbours::Four);

@@ -241,6 +241,7 @@ impl GpuRenderer {
             reuse: settings.reuse,
             whole_intermediates: settings.whole_intermediates,
             depth_source: DepthSource::Placeholder,
+            normals_written: false,
             report: FrameReport {
                 region: settings.region,
                 ..Default::default()

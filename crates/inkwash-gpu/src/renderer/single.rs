@@ -34,31 +34,39 @@ impl GpuRenderer {
         self.run_pass_with(pass, input, given, params, textures)
     }
 
-    /// [`GpuRenderer::run_pass`] with the NDC depth `depth` (same size as `input`) as the
-    /// geometry's depth, for the passes that bind `depth` (the colour bleeding), uploaded
-    /// bit-exactly as the `r32float` image they read. The CPU mirror reads the same image
-    /// (`StepArgs::depth`).
+    /// [`GpuRenderer::run_pass`] with the geometry's buffers (each the size of `input`): the
+    /// NDC depth `depth`, for the passes that bind `depth` (the colour bleeding), uploaded
+    /// bit-exactly as the `r32float` image they read, and the view-space normals `normal`,
+    /// for those that bind `normal` (the dry brush's flying white), uploaded as the G-buffer
+    /// normal target. The CPU mirror reads the same images (`StepArgs::geometry`).
     ///
     /// # Errors
-    /// As [`GpuRenderer::run_pass`]; [`GpuError::InvalidInput`] if `depth`'s size differs.
-    pub fn run_pass_depth(
+    /// As [`GpuRenderer::run_pass`]; [`GpuError::InvalidInput`] if a size differs.
+    pub fn run_pass_geometry(
         &mut self,
         pass: PostPass,
         input: &Image<[f32; 3]>,
-        depth: &Image<f32>,
+        depth: Option<&Image<f32>>,
+        normal: Option<&Image<[f32; 3]>>,
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<PassBuffer, GpuError> {
-        if (depth.width, depth.height) != (input.width, input.height)
-            || depth.data.len() != input.width as usize * input.height as usize
-        {
-            return Err(GpuError::InvalidInput(format!(
-                "depth image is {}×{}, input {}×{}",
-                depth.width, depth.height, input.width, input.height
-            )));
+        let n = input.width as usize * input.height as usize;
+        let sizes = [
+            depth.map(|d| ("depth", d.width, d.height, d.data.len())),
+            normal.map(|d| ("normal", d.width, d.height, d.data.len())),
+        ];
+        for (what, w, h, len) in sizes.into_iter().flatten() {
+            if (w, h) != (input.width, input.height) || len != n {
+                return Err(GpuError::InvalidInput(format!(
+                    "{what} image is {w}×{h}, input {}×{}",
+                    input.width, input.height
+                )));
+            }
         }
         let given = Given {
-            depth: Some(depth),
+            depth,
+            normal,
             ..Given::default()
         };
         self.run_pass_with(pass, input, given, params, textures)
@@ -83,8 +91,8 @@ impl GpuRenderer {
     ) -> Result<PassBuffer, GpuError> {
         let given = Given {
             wobbled,
-            depth: None,
             object: Some((object, frame)),
+            ..Given::default()
         };
         self.run_pass_with(
             PostPass::Step(&inkwash_math::registry::PIGMENT),
@@ -103,7 +111,12 @@ impl GpuRenderer {
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<PassBuffer, GpuError> {
-        let Given { wobbled, depth, object } = given;
+        let Given {
+            wobbled,
+            depth,
+            normal,
+            object,
+        } = given;
         let (w, h) = (input.width, input.height);
         if let Some((o, _)) = object {
             if (o.width, o.height) != (w, h) || o.data.len() != w as usize * h as usize {
@@ -158,6 +171,9 @@ impl GpuRenderer {
             if let Some(d) = depth {
                 fb.given_depth(&queue, d);
             }
+            if let Some(n) = normal {
+                fb.given_normal(&queue, n);
+            }
             let first = fb.input(&queue, input, id);
             match pass {
                 PostPass::Step(step) => {
@@ -193,10 +209,11 @@ impl GpuRenderer {
 }
 
 /// What a single-pass run takes besides its first input: the pigment pass's wobbled image,
-/// the geometry's depth, the object positions with their noise frame.
+/// the geometry's depth and normals, the object positions with their noise frame.
 #[derive(Clone, Copy, Default)]
 struct Given<'a> {
     wobbled: Option<&'a Image<[f32; 3]>>,
     depth: Option<&'a Image<f32>>,
+    normal: Option<&'a Image<[f32; 3]>>,
     object: Option<(&'a Image<[f32; 4]>, &'a inkwash_math::pigment::ObjectFrame<f32>)>,
 }

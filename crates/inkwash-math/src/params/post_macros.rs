@@ -6,7 +6,8 @@
 /// form (a tt-muncher: it keeps those rows, with their sanitised type, and drops the
 /// `post -` ones). The forms: `(clamp v)` a free parameter clamped to `±PARAM_LIMIT`, NaN →
 /// `v`, and `v` is the identity value of the passes that read it; `raw` converted as it is
-/// (NaN stays NaN); `switch` a boolean; `direction` normalised (zero or NaN → the default
+/// (NaN stays NaN); `switch` a boolean; `style` the painting style (a `u32` in the
+/// uniforms: 1 for ink); `direction` normalised (zero or NaN → the default
 /// direction); `colour` a colour clamped to \[0,1\] per channel (NaN → 1), whose identity
 /// is white; `scale` the sanitised texture scale.
 macro_rules! post_params {
@@ -21,6 +22,9 @@ macro_rules! post_params {
     };
     ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; switch) $($rest:tt)*) => {
         post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [bool]; switch)] $($rest)* }
+    };
+    ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; style) $($rest:tt)*) => {
+        post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [Style]; style)] $($rest)* }
     };
     ([$($kept:tt)*] ($(#[doc = $doc:literal])*; $field:ident; direction) $($rest:tt)*) => {
         post_params! { [$($kept)* ($(#[doc = $doc])*; $field; [[F; 3]]; direction)] $($rest)* }
@@ -131,6 +135,9 @@ macro_rules! post_uniform_kind {
     (switch) => {
         UniformKind::U32
     };
+    (style) => {
+        UniformKind::U32
+    };
     (direction) => {
         UniformKind::Vec3
     };
@@ -146,6 +153,9 @@ macro_rules! post_uniform_kind {
 macro_rules! post_uniform {
     (switch, $x:expr) => {
         UniformValue::U32(u32::from($x))
+    };
+    (style, $x:expr) => {
+        UniformValue::U32(u32::from($x == Style::Ink))
     };
     (direction, $x:expr) => {
         UniformValue::Vec3($x)
@@ -167,6 +177,9 @@ macro_rules! post_value {
         F::from_f32($x)
     };
     (switch, $x:expr) => {
+        $x
+    };
+    (style, $x:expr) => {
         $x
     };
     (direction, $x:expr) => {
@@ -209,6 +222,9 @@ macro_rules! post_identity {
 macro_rules! post_words {
     (switch, $x:expr, $out:ident) => {
         $out.push(u64::from($x))
+    };
+    (style, $x:expr, $out:ident) => {
+        $out.push(u64::from($x == Style::Ink))
     };
     (direction, $x:expr, $out:ident) => {
         $out.extend($x.map(|c| u64::from(c.to_bits())))
