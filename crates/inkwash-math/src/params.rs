@@ -414,10 +414,12 @@ params! {
     /// Dry brush B: the paper height under which a dry brush skips; 0 is the identity.
     dry_brush: f32 = (0.0, 0.0), DryBrush,
         label "dry brush", range Some((0.0, 1.0)), post (clamp 0.0),
-        flag value("B", "Dry brush B: paper shows through the wash in the grain's valleys, 0 (wet, off) to 1 (bone dry)."),
+        flag value("B", "Dry brush B: paper shows through the wash in the grain's valleys, 0 (wet, off) to 1 (bone dry); in the ink style, streaks along the strokes (flying white)."),
         tip "A brush low on water skims the paper's peaks and skips its valleys, leaving \
-             flecks of bare paper in the wash where the grain is low. 0 is a wet brush; \
-             1 leaves only the highest peaks painted.";
+             flecks of bare paper in the wash where the grain is low. In ink it is the \
+             flying white: streaks of paper run inside the strokes, the way the brush \
+             was dragged along the outline. 0 is a wet brush; 1 leaves only the highest \
+             peaks painted.";
     /// Wobble distortion D in uv units; 0 is the identity.
     wobble: f32 = (0.003, 0.002), Wobble,
         label "distortion D", range Some((0.0, 0.03)), post (clamp 0.0),

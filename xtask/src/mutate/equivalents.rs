@@ -150,6 +150,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
         "ks > 0.001 differs from ks > 0 only for a vertical control in (0, 0.001]: a paper pixel that the horizontal draw reached by its farthest taps alone (w(R)/W < 0.001 needs R ≥ 14), whose bleeding is then blended with weight 5·α < 0.005 into a tint of at most α: a change below the rounding the oracle admits").survivor(),
     eq("bleeding.wgsl", "bleeding_pixel", "let qx = x + a * d.x", "+", "-", TAP_SUM_ORDER).survivor(),
     eq("bleeding.wgsl", "bleeding_pixel", "let qy = y + a * d.y", "+", "-", TAP_SUM_ORDER).survivor(),
+    eq("dry_brush.wgsl", "flying_white_across", "len2 <= FLYING_WHITE_MIN_TILT", "<=", "<",
+        "the two differ only where len2 is exactly the f32 constant 1e-6: no f32 component squares to it (the squares near it skip it), so it takes two nonzero components, whose sum a GPU may contract into an FMA and round otherwise; no deterministic case reaches it").survivor(),
     eq("depth.wgsl", "fs_depth", "0.0, 0.0, 1.0", "", "",
         "the depth copy's target is r32float: only the red channel is stored; green, blue and alpha are discarded"),
     eq("ink_diffusion.wgsl", "ink_diffusion_amount", "max_(0.0, r)", "0.0", "",

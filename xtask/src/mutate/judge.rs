@@ -59,6 +59,7 @@ fn passes_for(file: &str) -> Vec<String> {
         // Only the colour bleeding reads depth.wgsl's copy, and only in a rendered frame:
         // the goldens with bleeding judge it.
         "bleeding.wgsl" => &["bleeding"],
+        "dry_brush.wgsl" => &["dry_brush"],
         "depth.wgsl" => &["frame"],
         _ => &crate::prop::PASSES,
     };

@@ -387,11 +387,12 @@ pub fn others_for(reads: &[&str]) -> BoxedStrategy<Vec<f32>> {
 
 /// The geometry's view-space normals for a dry-brush case, from the same mask as [`wobbled`]:
 /// facing the viewer (0, 0, 1) where the mask says 0, for 1 and 4 a tilt from the mask's free
-/// colour (each channel mapped to \[−1, 1\]: every stroke direction), for 2 a tilt at the
-/// flying white's threshold (`|(n.x, n.y)|² = 10⁻⁶` in exact arithmetic, where the f32 sum
-/// decides by rounding), and for 3 the free colour itself (NaN, ±∞, values past ±1).
+/// colour (each channel mapped to \[−1, 1\]: every stroke direction), for 2 a tilt just
+/// past the flying white's threshold (`|(n.x, n.y)|² = 1.0005·10⁻⁶` with `n.y = 0`, so the
+/// f32 square is the one rounding and the decision is exact), and for 3 the free colour
+/// itself (NaN, ±∞, values past ±1).
 pub fn normals(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<[f32; 3]> {
-    let edge = inkwash_math::dry_brush::FLYING_WHITE_MIN_TILT.sqrt();
+    let edge = (inkwash_math::dry_brush::FLYING_WHITE_MIN_TILT * 1.0005).sqrt();
     Image {
         width: input.width,
         height: input.height,

@@ -498,8 +498,9 @@ pub fn dry_brush_share(h: V, b: f32) -> V {
 /// away, its mean along the stroke.
 ///
 /// - `len2 = ax² + ay²` (the components clamped, exact) within 2u (two products and a sum,
-///   or a fused product): where its set straddles the threshold 10⁻⁶, both grains (their
-///   hull: the share and the colour are monotone in the grain).
+///   or a fused product); exact where a component is 0 (one product, rounded once, fused or
+///   not): where its set straddles the threshold 10⁻⁶, both grains (their hull: the share
+///   and the colour are monotone in the grain).
 /// - `a = (ax, ay)/√len2`: `√` within 3 ULP (6u) of the rounded `len2` (u), the quotient
 ///   within 2.5 ULP (5u): 14u relative per component, with `len2`'s rounding halved by `√`.
 /// - Each `q + s·t`: the product and the sum one rounding each (or one fused), u of each
@@ -513,9 +514,13 @@ fn dry_brush_grain(tex: &Tex<'_>, x: u32, y: u32, n: [f32; 3], p: &PostParams<f3
     if p.style != inkwash_math::params::Style::Ink {
         return plain;
     }
-    let ax = f64::from(flying_white_component(n[0]));
-    let ay = -f64::from(flying_white_component(n[1]));
-    let len2 = V::exact(ax * ax + ay * ay).widen_rel(2.0, 0.0);
+    let (ax32, ay32) = (flying_white_component(n[0]), -flying_white_component(n[1]));
+    let (ax, ay) = (f64::from(ax32), f64::from(ay32));
+    let len2 = if ax32 == 0.0 || ay32 == 0.0 {
+        V::exact(f64::from(ax32 * ax32 + ay32 * ay32))
+    } else {
+        V::exact(ax * ax + ay * ay).widen_rel(2.0, 0.0)
+    };
     let tilt = f64::from(FLYING_WHITE_MIN_TILT);
     if len2.hi <= tilt {
         return plain;
