@@ -6,7 +6,7 @@
 
 use anyhow::{bail, Result};
 use inkwash_gpu::{GpuContext, GpuRenderer};
-use inkwash_math::params::{ParamKey, ParamMut};
+use inkwash_math::params::{ParamKey, ParamMut, Style};
 use inkwash_math::post::PostParams;
 use inkwash_math::registry::{self, Pass};
 use inkwash_math::Params;
@@ -75,7 +75,10 @@ pub fn off_by_default(params: &Params) -> Vec<(&'static Pass, ParamKey)> {
         .collect()
 }
 
-/// Times and measures every effect that is off at `wc` on the configuration `cfg`.
+/// Times and measures every effect that is off at `wc` on the configuration `cfg`, then the
+/// ink style's flying white (the dry brush reading the geometry's normals, on the ink
+/// teapot: its row's pass reads `dry_brush (ink: flying white)`; its error column is
+/// `stylize`'s, which has no normals, so the plain dry brush's).
 ///
 /// # Errors
 /// A render failure, or an effect that the middle of its ranges does not switch on.
@@ -87,30 +90,57 @@ pub(super) fn effects(
     frames: u32,
     quick: bool,
 ) -> Result<Vec<EffectRow>> {
-    let raster = teapot.camera(1920, 1080, 1.0);
     let mut rows = Vec::new();
     for (pass, key) in off_by_default(wc) {
-        let (params, setting) = switched_on(key, wc);
-        if PostParams::<f32>::new(&params).at_identity(key.name()) != Some(false) {
-            bail!("bench: {setting} does not switch {} on", key.name());
-        }
-        eprintln!("bench: effect {} ({setting})", pass.name);
-        let mut r = [GpuRenderer::new(ctx, cfg.options())?];
-        let timing = measure_interleaved(&mut r, teapot, &raster, &params, frames)?.remove(0);
-        let pass_ms = timing
-            .passes
-            .iter()
-            .find(|(n, _)| n == pass.name)
-            .map_or(f64::NAN, |p| p.1);
-        let refs = references(quick, |p| *p = switched_on(key, p).0);
-        let error = error_of(ctx, cfg, &refs)?;
-        rows.push(EffectRow {
-            pass: pass.name.to_string(),
-            setting,
-            timing,
-            pass_ms,
-            error,
-        });
+        rows.push(effect(ctx, cfg, teapot, wc, (pass, key, pass.name), frames, quick)?);
     }
+    let ink = Params::for_style(Style::Ink);
+    let flying = (
+        &registry::DRY_BRUSH,
+        ParamKey::DryBrush,
+        "dry_brush (ink: flying white)",
+    );
+    rows.push(effect(ctx, cfg, teapot, &ink, flying, frames, quick)?);
     Ok(rows)
+}
+
+/// One effect's row: `key` of `pass` switched on over `base`, labelled `label`.
+fn effect(
+    ctx: &GpuContext,
+    cfg: &Config,
+    teapot: &Scene,
+    base: &Params,
+    (pass, key, label): (&Pass, ParamKey, &str),
+    frames: u32,
+    quick: bool,
+) -> Result<EffectRow> {
+    let raster = teapot.camera(1920, 1080, 1.0);
+    let (params, setting) = switched_on(key, base);
+    if PostParams::<f32>::new(&params).at_identity(key.name()) != Some(false) {
+        bail!("bench: {setting} does not switch {} on", key.name());
+    }
+    eprintln!("bench: effect {label} ({setting})");
+    let mut r = [GpuRenderer::new(ctx, cfg.options())?];
+    let timing = measure_interleaved(&mut r, teapot, &raster, &params, frames)?.remove(0);
+    let pass_ms = timing
+        .passes
+        .iter()
+        .find(|(n, _)| n == pass.name)
+        .map_or(f64::NAN, |p| p.1);
+    // The ink row's references in ink too (the only style a post pass reads).
+    let ink = base.style == Style::Ink;
+    let refs = references(quick, |p| {
+        *p = switched_on(key, p).0;
+        if ink {
+            p.style = Style::Ink;
+        }
+    });
+    let error = error_of(ctx, cfg, &refs)?;
+    Ok(EffectRow {
+        pass: label.to_string(),
+        setting,
+        timing,
+        pass_ms,
+        error,
+    })
 }

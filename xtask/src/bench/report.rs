@@ -157,7 +157,7 @@ pub fn write_report(r: &Report, out: &Path) -> Result<()> {
         );
     }
     md += "\n![time vs error](time_vs_error.png)\n\n## Effects off by default\n\n";
-    md += "Each parameter of a post pass that is at its identity at the watercolour defaults (a pass that is off, or one effect of a pass that is on), switched on at the middle of its range, on the default path: teapot, 1920×1080; error as in the table, on the same inputs with the effect on.\n\n";
+    md += "Each parameter of a post pass that is at its identity at the watercolour defaults (a pass that is off, or one effect of a pass that is on), switched on at the middle of its range, on the default path: teapot, 1920×1080; error as in the table, on the same inputs with the effect on. Last, the ink style's flying white (the dry brush on the ink teapot, reading the geometry's normals; its error is stylize's, which has none: the plain dry brush's).\n\n";
     md += "| pass | setting | pass ms | pass ×floor | post ×floor | floor ms | max err, unambiguous | mean err |\n|---|---|---:|---:|---:|---:|---:|---:|\n";
     for e in &r.effects {
         md += &format!(
