@@ -580,7 +580,7 @@ impl FrameBuilder<'_> {
         self.graph.commit(Slot::Given, key_of(&[0x9e1u64]))
     }
 
-    /// The depth for a step restricted to itself ([`crate::GpuRenderer::run_pass_depth`]):
+    /// The depth for a step restricted to itself ([`crate::GpuRenderer::run_pass_geometry`]):
     /// `depth` written bit-exactly into the depth image that the passes binding `depth` read.
     pub fn given_depth(&mut self, queue: &wgpu::Queue, depth: &inkwash_math::image::Image<f32>) {
         let (img, _) = self.graph.depth_copy_image(self.device);
