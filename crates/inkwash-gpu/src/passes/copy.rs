@@ -30,7 +30,7 @@ pub const DEPTH_LAYOUT: PassLayout = PassLayout {
     }],
 };
 
-/// The format of the depth image that [`encode_depth`] writes.
+/// The format of the depth image that `encode_depth` writes.
 pub const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 
 /// Records the depth copy: the depth buffer `depth` written into `target`

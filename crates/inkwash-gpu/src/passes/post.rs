@@ -1,5 +1,5 @@
 //! The post passes, derived from the pass registry: each registered post pass's bind group
-//! layout ([`layout`]) and its one encoder ([`encode`]). No post pass has code of its own
+//! layout ([`layout`]) and its one encoder (`encode`). No post pass has code of its own
 //! here; adding one to `inkwash_math::registry` with a `shaders/<name>.wgsl` that follows
 //! the binding convention is enough (`layouts_match_naga_reflection` and `cargo xtask
 //! validate` check the shader against the derived layout).

@@ -3,7 +3,7 @@
 
 use super::{PigmentSpace, Style};
 
-/// A parameter's value as a generic editor sees it ([`ParamKey::value_mut`]).
+/// A parameter's value as a generic editor sees it ([`crate::params::ParamKey::value_mut`]).
 #[derive(Debug)]
 pub enum ParamMut<'a> {
     /// A number.
