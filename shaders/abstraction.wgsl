@@ -20,14 +20,10 @@ fn abstraction_radius(k: f32) -> i32 {
     return i32(floor(min_(max_(0.0, k), ABSTRACTION_MAX_RADIUS)));
 }
 
-// One channel as the steps read it: clamped to [0,1], NaN and denormals read as 0 (no minimum
-// or maximum then has an operand a GPU may flush).
-fn abstraction_channel(x: f32) -> f32 {
-    return flush_denormal(clamp01(x));
-}
-
+// A colour as the steps read it, each channel clamped to [0,1], NaN and denormals read as 0
+// (no minimum or maximum then has an operand a GPU may flush).
 fn abstraction_of(c: vec3<f32>) -> vec3<f32> {
-    return vec3<f32>(abstraction_channel(c.x), abstraction_channel(c.y), abstraction_channel(c.z));
+    return vec3<f32>(clamp01_flushed(c.x), clamp01_flushed(c.y), clamp01_flushed(c.z));
 }
 
 // One output pixel of one step: per channel the maximum (`dilate`) or the minimum of the

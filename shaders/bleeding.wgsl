@@ -48,19 +48,10 @@ fn bleeding_weight_sum(r: i32) -> i32 {
     return total;
 }
 
-// One channel (or the control) as the draws read it: clamped to [0,1], NaN and denormals
+// A colour and its control as the draws read them, each clamped to [0,1], NaN and denormals
 // read as 0.
-fn bleeding_channel(x: f32) -> f32 {
-    return flush_denormal(clamp01(x));
-}
-
 fn bleeding_of(c: vec4<f32>) -> vec4<f32> {
-    return vec4<f32>(bleeding_channel(c.x), bleeding_channel(c.y), bleeding_channel(c.z), bleeding_channel(c.w));
-}
-
-// A depth as the draws read it: clamped to [0,1], NaN and denormals read as 0.
-fn bleeding_depth(z: f32) -> f32 {
-    return flush_denormal(clamp01(z));
+    return vec4<f32>(clamp01_flushed(c.x), clamp01_flushed(c.y), clamp01_flushed(c.z), clamp01_flushed(c.w));
 }
 
 // The horizontal draw's control at depth `z`: 1 where covered (z < 1), 0 on the paper.
@@ -90,9 +81,9 @@ fn bleeding_bleeds(a: i32, r: i32, ks: f32, zs: f32, kq: f32, zq: f32) -> bool {
     return ks > 0.0;
 }
 
-// The depth at (x, y), clamp-to-edge.
+// The depth at (x, y), clamp-to-edge, clamped to [0,1] with NaN and denormals read as 0.
 fn depth_at(x: i32, y: i32) -> f32 {
-    return bleeding_depth(load_clamped(depth_tex, textureDimensions(depth_tex), x, y).r);
+    return clamp01_flushed(load_clamped(depth_tex, textureDimensions(depth_tex), x, y).r);
 }
 
 // The texel (x, y) of a draw's input: the colour, with the control of its depth
@@ -144,7 +135,7 @@ fn bleeding_pixel(input: texture_2d<f32>, pix: vec2<u32>, r: i32, horizontal: bo
 // The blend of the pass's input colour `c` with the blurred colour and control `b`.
 fn bleeding_blend(c: vec3<f32>, b: vec4<f32>) -> vec3<f32> {
     let m = clamp01(BLEEDING_BLEND * b.w);
-    let cc = vec3<f32>(bleeding_channel(c.x), bleeding_channel(c.y), bleeding_channel(c.z));
+    let cc = vec3<f32>(clamp01_flushed(c.x), clamp01_flushed(c.y), clamp01_flushed(c.z));
     return vec3<f32>(cc.x + (b.x - cc.x) * m, cc.y + (b.y - cc.y) * m, cc.z + (b.z - cc.z) * m);
 }
 

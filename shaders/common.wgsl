@@ -87,6 +87,12 @@ fn clamp01_3(c: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(clamp01(c.x), clamp01(c.y), clamp01(c.z));
 }
 
+// clamp01 then flush_denormal: clamped to [0,1], NaN and denormals read as 0. Rust:
+// `common::clamp01_flushed`.
+fn clamp01_flushed(x: f32) -> f32 {
+    return flush_denormal(clamp01(x));
+}
+
 // Clamps a free parameter to [-PARAM_LIMIT, PARAM_LIMIT]; NaN becomes `nan_value`.
 fn clamp_param(x: f32, nan_value: f32) -> f32 {
     if is_nan(x) {

@@ -18,7 +18,7 @@
 //! of one wash between two others takes, channel by channel, the extremes of its disk. The
 //! four steps run in that order as the four draws of one pass (`fs_erode`, `fs_dilate`,
 //! `fs_dilate`, `fs_erode`; the registry's [`crate::registry::Pass::steps`]). Each reads
-//! its input through [`abstraction_of`]: clamped to \[0,1\] with NaN read as 0 and a
+//! its input through [`abstraction_of`] ([`clamp01_flushed`] per channel): clamped to \[0,1\] with NaN read as 0 and a
 //! denormal read as 0, so that no minimum or maximum has an operand a GPU may flush or
 //! order differently. Minima and maxima are exact, so the GPU and this mirror agree bit for
 //! bit in every intermediate format (every value a step writes is one its input held).
@@ -36,7 +36,7 @@
 //!
 //! Mirror of `shaders/abstraction.wgsl`.
 
-use crate::common::{clamp01, flush_denormal};
+use crate::common::clamp01_flushed;
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
@@ -58,18 +58,11 @@ pub fn abstraction_radius<F: Float>(k: F) -> i32 {
         .to_i32()
 }
 
-/// One channel as the steps read it: clamped to \[0,1\], NaN and denormals read as 0. WGSL
-/// twin: `abstraction_channel`.
-#[inline]
-pub fn abstraction_channel<F: Float>(x: F) -> F {
-    flush_denormal(clamp01(x))
-}
-
-/// A colour as the steps read it, [`abstraction_channel`] per channel. WGSL twin:
-/// `abstraction_of`.
+/// A colour as the steps read it, [`clamp01_flushed`] per channel (clamped to \[0,1\], NaN
+/// and denormals read as 0). WGSL twin: `abstraction_of`.
 #[inline]
 pub fn abstraction_of<F: Float>(c: [F; 3]) -> [F; 3] {
-    c.map(abstraction_channel)
+    c.map(clamp01_flushed)
 }
 
 /// One output pixel of one step at `(x, y)`: per channel, the maximum (`dilate`) or the

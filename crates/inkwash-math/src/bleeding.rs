@@ -40,7 +40,7 @@
 //!   decision is exact (a product and a comparison, both correctly rounded in Vulkan).
 //!
 //! Reads clamp each channel and the control to \[0, 1\] with NaN and denormals read as 0
-//! ([`bleeding_of`]), and the depth likewise ([`bleeding_depth`]), so no decision has an
+//! ([`bleeding_of`]), and the depth likewise ([`clamp01_flushed`]), so no decision has an
 //! operand a GPU may flush. The depth decisions are taken in f32, the depth buffer's
 //! precision, in both float types ([`bleeding_behind`]). `R = 0` is the identity (the pass is skipped). With no geometry
 //! (`stylize`) the depth is 0 everywhere: every pixel is wet and on one surface, and the
@@ -49,7 +49,7 @@
 //!
 //! Mirror of `shaders/bleeding.wgsl`.
 
-use crate::common::{clamp01, flush_denormal};
+use crate::common::{clamp01, clamp01_flushed};
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
@@ -92,25 +92,11 @@ pub fn bleeding_weight_sum(r: i32) -> i32 {
     total
 }
 
-/// One channel (or the control) as the draws read it: clamped to \[0,1\], NaN and denormals
-/// read as 0. WGSL twin: `bleeding_channel`.
-#[inline]
-pub fn bleeding_channel<F: Float>(x: F) -> F {
-    flush_denormal(clamp01(x))
-}
-
-/// A colour and its control as the draws read them, [`bleeding_channel`] each. WGSL twin:
-/// `bleeding_of`.
+/// A colour and its control as the draws read them, [`clamp01_flushed`] each (clamped to
+/// \[0,1\], NaN and denormals read as 0). WGSL twin: `bleeding_of`.
 #[inline]
 pub fn bleeding_of<F: Float>(c: [F; 4]) -> [F; 4] {
-    c.map(bleeding_channel)
-}
-
-/// A depth as the draws read it: clamped to \[0, 1\], NaN and denormals read as 0. WGSL
-/// twin: `bleeding_depth`.
-#[inline]
-pub fn bleeding_depth<F: Float>(z: F) -> F {
-    flush_denormal(clamp01(z))
+    c.map(clamp01_flushed)
 }
 
 /// The control the horizontal draw gives a pixel at depth `z`: 1 where the geometry covers
@@ -159,7 +145,7 @@ pub fn bleeding_bleeds<F: Float>(a: i32, r: i32, ks: F, zs: F, kq: F, zq: F) -> 
 pub fn bleeding_texel<F: Float>(input: &Image<[F; 4]>, depth: &Image<F>, x: i32, y: i32, horizontal: bool) -> [F; 4] {
     let c = input.load_clamped(x, y);
     let k = if horizontal {
-        bleeding_control(bleeding_depth(depth.load_clamped(x, y)))
+        bleeding_control(clamp01_flushed(depth.load_clamped(x, y)))
     } else {
         c[3]
     };
@@ -180,7 +166,7 @@ pub fn bleeding_pixel<F: Float>(
     let (dx, dy) = if horizontal { (1, 0) } else { (0, 1) };
     let (x, y) = (x as i32, y as i32);
     let s = bleeding_texel(input, depth, x, y, horizontal);
-    let zs = bleeding_depth(depth.load_clamped(x, y));
+    let zs = clamp01_flushed(depth.load_clamped(x, y));
     let mut sum = [F::ZERO; 4];
     for a in -r..=r {
         if a == 0 {
@@ -188,7 +174,7 @@ pub fn bleeding_pixel<F: Float>(
         }
         let (qx, qy) = (x + a * dx, y + a * dy);
         let q = bleeding_texel(input, depth, qx, qy, horizontal);
-        let zq = bleeding_depth(depth.load_clamped(qx, qy));
+        let zq = clamp01_flushed(depth.load_clamped(qx, qy));
         if !bleeding_bleeds(a, r, s[3], zs, q[3], zq) {
             continue;
         }
@@ -210,12 +196,12 @@ pub fn bleeding_pixel<F: Float>(
 }
 
 /// The vertical draw's blend of the pass's input colour `c` with its blurred colour and
-/// control `b`: `lerp(c, b.rgb, saturate(5·b.a))`, `c` read through [`bleeding_channel`].
+/// control `b`: `lerp(c, b.rgb, saturate(5·b.a))`, `c` read through [`clamp01_flushed`].
 /// WGSL twin: `bleeding_blend`.
 #[inline]
 pub fn bleeding_blend<F: Float>(c: [F; 3], b: [F; 4]) -> [F; 3] {
     let m = clamp01(F::from_f32(BLEEDING_BLEND) * b[3]);
-    let c = c.map(bleeding_channel);
+    let c = c.map(clamp01_flushed);
     [
         c[0] + (b[0] - c[0]) * m,
         c[1] + (b[1] - c[1]) * m,

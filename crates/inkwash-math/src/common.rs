@@ -77,6 +77,15 @@ pub fn clamp01_3<F: Float>(c: [F; 3]) -> [F; 3] {
     [clamp01(c[0]), clamp01(c[1]), clamp01(c[2])]
 }
 
+/// [`clamp01`] then [`flush_denormal`]: clamped to \[0,1\], NaN and denormals read as 0, so
+/// no later operation has an operand a GPU may flush or order differently. How the
+/// abstraction reads its channels and the colour bleeding its channels, controls and depths.
+/// WGSL twin: `clamp01_flushed`.
+#[inline]
+pub fn clamp01_flushed<F: Float>(x: F) -> F {
+    flush_denormal(clamp01(x))
+}
+
 /// Clamps a free parameter to `[−PARAM_LIMIT, PARAM_LIMIT]`; NaN becomes `nan_value`.
 ///
 /// WGSL twin: `clamp_param`.

@@ -393,37 +393,49 @@ pub fn others_for(reads: &[&str]) -> BoxedStrategy<Vec<f32>> {
 /// itself (NaN, ±∞, values past ±1).
 pub fn normals(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<[f32; 3]> {
     let edge = (inkwash_math::dry_brush::FLYING_WHITE_MIN_TILT * 1.0005).sqrt();
-    Image {
-        width: input.width,
-        height: input.height,
-        data: mask
-            .iter()
-            .map(|&(k, other)| match k {
-                0 => [0.0, 0.0, 1.0],
-                2 => [edge, 0.0, 1.0],
-                3 => other,
-                _ => other.map(|c| {
-                    if c.is_finite() {
-                        c.clamp(0.0, 1.0) * 2.0 - 1.0
-                    } else {
-                        0.5
-                    }
-                }),
-            })
-            .collect(),
-    }
+    from_mask(input, mask, |_, k, other| match k {
+        0 => [0.0, 0.0, 1.0],
+        2 => [edge, 0.0, 1.0],
+        3 => other,
+        _ => other.map(|c| {
+            if c.is_finite() {
+                c.clamp(0.0, 1.0) * 2.0 - 1.0
+            } else {
+                0.5
+            }
+        }),
+    })
 }
 
 /// Sets the other post parameter `name` (a number) in `others`, as [`others_for`] lays them
 /// out.
 pub fn set_other(others: &mut [f32], name: &str, value: f32) {
-    let names = other_post_params();
-    let Some(i) = names.iter().position(|n| *n == name) else {
-        return;
-    };
-    let at: usize = names[..i].iter().map(|n| other_len(n)).sum();
-    if let Some(x) = others.get_mut(at) {
+    if let Some(x) = other_offset(name).and_then(|at| others.get_mut(at)) {
         *x = value;
+    }
+}
+
+/// Where the other post parameter `name`'s values start in the list [`others_for`] draws
+/// (and replay tokens carry); `None` for a name that is not one of them.
+pub fn other_offset(name: &str) -> Option<usize> {
+    let names = other_post_params();
+    let i = names.iter().position(|n| *n == name)?;
+    Some(names[..i].iter().map(|n| other_len(n)).sum())
+}
+
+/// An image of `input`'s size whose texel is `f` of the input's texel and the mask's entry:
+/// the second images a case derives from one [`white_mask`] ([`wobbled`], [`depth`],
+/// [`normals`]).
+fn from_mask<T>(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])], f: impl Fn([f32; 3], u8, [f32; 3]) -> T) -> Image<T> {
+    Image {
+        width: input.width,
+        height: input.height,
+        data: input
+            .data
+            .iter()
+            .zip(mask)
+            .map(|(&c, &(k, other))| f(c, k, other))
+            .collect(),
     }
 }
 
@@ -436,21 +448,12 @@ pub fn white_mask(n: usize, float_format: bool) -> BoxedStrategy<Vec<(u8, [f32; 
 /// white (2), white but for 1 − 1 ULP in green (3), or the mask's free colour otherwise, so
 /// the pigment's white test sees exact and nearly white pixels.
 pub fn wobbled(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<[f32; 3]> {
-    Image {
-        width: input.width,
-        height: input.height,
-        data: input
-            .data
-            .iter()
-            .zip(mask)
-            .map(|(&c, &(k, other))| match k {
-                0 | 1 => c,
-                2 => [1.0; 3],
-                3 => [1.0, ONE_MINUS_ULP32, 1.0],
-                _ => other,
-            })
-            .collect(),
-    }
+    from_mask(input, mask, |c, k, other| match k {
+        0 | 1 => c,
+        2 => [1.0; 3],
+        3 => [1.0, ONE_MINUS_ULP32, 1.0],
+        _ => other,
+    })
 }
 
 /// The geometry's depth for a colour-bleeding case, from the same mask as [`wobbled`]: the
@@ -462,20 +465,13 @@ pub fn depth(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])]) -> Image<f32> {
     let theta = inkwash_math::bleeding::BLEEDING_DEPTH_THRESHOLD;
     let behind = 0.5f32 + theta;
     let tie = behind - theta;
-    Image {
-        width: input.width,
-        height: input.height,
-        data: mask
-            .iter()
-            .map(|&(k, other)| match k {
-                0 => 1.0,
-                1 => 0.25,
-                2 => behind,
-                3 => other[0],
-                _ => tie,
-            })
-            .collect(),
-    }
+    from_mask(input, mask, |_, k, other| match k {
+        0 => 1.0,
+        1 => 0.25,
+        2 => behind,
+        3 => other[0],
+        _ => tie,
+    })
 }
 
 /// As [`near_measure`], for the 4-neighbour measure (`post::edge_measure4`).

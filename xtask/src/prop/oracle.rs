@@ -802,7 +802,7 @@ fn gaps_overlaps_candidates(input: &Image<[f32; 3]>, p: &PostParams<f32>) -> Vec
 /// Every texel of the abstraction: `m32`, the f32 mirror's value on the input, exactly (the
 /// mirror the check already computed; the pass is the costliest to recompute). Each of its
 /// four draws is minima and maxima of values clamped to \[0,1\] with NaN and denormals read
-/// as 0 (`abstraction_channel`), so no operation rounds or has an operand a GPU may flush,
+/// as 0 (`clamp01_flushed`), so no operation rounds or has an operand a GPU may flush,
 /// and every value a draw writes is a value its input held: exactly representable in every
 /// intermediate format, so the scratch images between the draws lose nothing either.
 fn abstraction_candidates(m32: &Image<[f32; 3]>) -> Vec<Vec<C3>> {
@@ -812,9 +812,9 @@ fn abstraction_candidates(m32: &Image<[f32; 3]>) -> Vec<Vec<C3>> {
         .collect()
 }
 
-/// `bleeding_channel` of a set: clamped to \[0,1\], then below the smallest normal read as 0
+/// `clamp01_flushed` of a set: clamped to \[0,1\], then below the smallest normal read as 0
 /// (`flush_denormal ∘ clamp01` is non-decreasing, so the ends map to the ends); NaN → 0.
-fn bleeding_channel(v: V) -> V {
+fn clamp01_flushed(v: V) -> V {
     let f = |x: f64| {
         let c = x.clamp(0.0, 1.0);
         if c < F32_MIN_NORMAL {
@@ -845,7 +845,7 @@ fn decide(v: V, f: impl Fn(f32) -> bool) -> Option<bool> {
 
 /// One output texel of one bleeding draw at `(x, y)` (`horizontal` or not) from `texel`, the
 /// draw's input texels as sets (colour and control, as `bleeding_texel` reads them), and
-/// the exact depths `depth` (as `bleeding_depth` reads them).
+/// the exact depths `depth` (as `clamp01_flushed` reads them).
 ///
 /// - The taps' decisions (`bleeding_bleeds`): the depth comparisons are on exact f32 depths
 ///   (a correctly rounded subtraction of a normal constant, then a comparison: exact, and no
@@ -869,10 +869,11 @@ fn bleeding_draw(
     r: i32,
     horizontal: bool,
 ) -> [V; 4] {
-    use inkwash_math::bleeding::{bleeding_behind, bleeding_depth, bleeding_weight, bleeding_weight_sum};
+    use inkwash_math::bleeding::{bleeding_behind, bleeding_weight, bleeding_weight_sum};
+    use inkwash_math::common::clamp01_flushed;
     let (dx, dy) = if horizontal { (1, 0) } else { (0, 1) };
     let (x, y) = (x as i32, y as i32);
-    let z = |x: i32, y: i32| bleeding_depth(depth.load_clamped(x, y));
+    let z = |x: i32, y: i32| clamp01_flushed(depth.load_clamped(x, y));
     let s = texel(x, y);
     let zs = z(x, y);
     let mut sum = [[0.0f64; 2]; 4];
@@ -944,23 +945,22 @@ fn bleeding_draw(
 
 /// Every texel of colour bleeding on `input` at the exact depths `depth`: the horizontal
 /// draw's sets at every texel ([`bleeding_draw`] on the exact input, the control from the
-/// depth), then the vertical draw's on them (each read through `bleeding_channel`), then the
+/// depth), then the vertical draw's on them (each read through `clamp01_flushed`), then the
 /// blend `c + (B − c)·m`, `m = saturate(5·α)`: the product one rounding (u), the clamp
 /// monotone; `B − c`, its product with `m` and the sum one rounding each (or fused into
 /// one): u·|B − c|, u·|(B − c)·m| and u·|result| on the exact hull.
 fn bleeding_candidates(input: &Image<[f32; 3]>, depth: &Image<f32>, p: &PostParams<f32>) -> Vec<Vec<C3>> {
-    use inkwash_math::bleeding::{
-        bleeding_channel as channel32, bleeding_control, bleeding_depth, bleeding_radius, BLEEDING_BLEND,
-    };
+    use inkwash_math::bleeding::{bleeding_control, bleeding_radius, BLEEDING_BLEND};
+    use inkwash_math::common::clamp01_flushed as channel32;
     let r = bleeding_radius(p.bleeding);
     let (w, h) = (input.width, input.height);
     let first = |x: i32, y: i32| {
         let c = input.load_clamped(x, y);
-        let k = bleeding_control(bleeding_depth(depth.load_clamped(x, y)));
+        let k = bleeding_control(channel32(depth.load_clamped(x, y)));
         [c[0], c[1], c[2], k].map(|v| exact32(channel32(v)))
     };
     let horizontal = Image::from_fn(w, h, |x, y| bleeding_draw(&first, depth, x, y, r, true));
-    let second = |x: i32, y: i32| horizontal.load_clamped(x, y).map(bleeding_channel);
+    let second = |x: i32, y: i32| horizontal.load_clamped(x, y).map(clamp01_flushed);
     per_texel(w, h, |x, y| {
         let b = bleeding_draw(&second, depth, x, y, r, false);
         let m = clamp01(b[3].map_monotone(|v| f64::from(BLEEDING_BLEND) * v).widen_rel(1.0, 0.0));

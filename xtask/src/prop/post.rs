@@ -368,11 +368,8 @@ impl PostCase {
             .collect();
         while !d.at_end() {
             let name = String::from_utf8(d.bytes()?)?;
-            let i = names
-                .iter()
-                .position(|n| *n == name)
+            let at = gen::other_offset(&name)
                 .ok_or_else(|| anyhow::anyhow!("replay token: unknown post parameter {name:?}"))?;
-            let at: usize = names[..i].iter().map(|n| gen::other_len(n)).sum();
             for x in &mut others[at..at + gen::other_len(&name)] {
                 *x = d.f32()?;
             }
