@@ -2,7 +2,9 @@
 // rasteriser's vertex stage (`inkwash_math::raster`); the fragment stage shades each
 // fragment with cel bands (watercolour) or ink tones, exactly as
 // `inkwash_math::geometry::shade`, and (entry `fs_main`) also writes the view-space normal
-// and position and the depth, so the CPU can re-shade the GPU's own buffers.
+// and position and the depth, so the CPU can re-shade the GPU's own buffers. Every entry
+// also writes the material control slot of its triangle (`inkwash_math::material`), last,
+// which a pipeline with no `r8uint` target there ignores.
 // Rust side: `inkwash_gpu::passes::geometry`.
 
 //#include common.wgsl
@@ -38,6 +40,8 @@ struct VertexIn {
     @location(1) normal: vec3<f32>,
     // rgba; alpha 1 = own paint colour, alpha 0 = the user's paint colour.
     @location(2) color: vec4<f32>,
+    // The material control slot (0 = the frame's parameters). Rust: `Triangles::control`.
+    @location(3) control: u32,
 }
 
 struct VertexOut {
@@ -49,6 +53,8 @@ struct VertexOut {
     // Object-space position (the mesh's own coordinates), perspective-correct: the
     // `object_position` buffer of `--pigment-space object`. Rust: `GBuffer::object_position`.
     @location(3) object: vec3<f32>,
+    // The triangle's control slot, from its provoking (first) vertex, as the CPU rasteriser.
+    @location(4) @interpolate(flat) control: u32,
 }
 
 // m · (p, 1) as the CPU's `mul_point`: M₀·x + M₁·y + M₂·z + M₃, column by column.
@@ -65,6 +71,7 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.normal = m[0] * v.normal.x + m[1] * v.normal.y + m[2] * v.normal.z;
     out.color = v.color;
     out.object = v.position;
+    out.control = v.control;
     return out;
 }
 
@@ -117,6 +124,8 @@ struct GBufferOut {
     @location(1) normal: vec4<f32>,
     // xyz: the interpolated view-space position; w: the fragment depth. Rgba32Float.
     @location(2) position: vec4<f32>,
+    // The material control slot (R8Uint, when a material is directed).
+    @location(3) control: u32,
 }
 
 // The full geometry pass: colour plus the buffers the CPU re-shades.
@@ -126,13 +135,22 @@ fn fs_main(in: VertexOut) -> GBufferOut {
     out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
     out.normal = vec4<f32>(in.normal, 1.0);
     out.position = vec4<f32>(in.position, in.clip.z);
+    out.control = in.control;
     return out;
+}
+
+struct ColorOut {
+    @location(0) color: vec4<f32>,
+    @location(1) control: u32,
 }
 
 // The geometry pass when only the colour is needed (the default; cheaper).
 @fragment
-fn fs_color(in: VertexOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+fn fs_color(in: VertexOut) -> ColorOut {
+    var out: ColorOut;
+    out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+    out.control = in.control;
+    return out;
 }
 
 struct ObjectOut {
@@ -140,6 +158,7 @@ struct ObjectOut {
     @location(0) color: vec4<f32>,
     // xyz: the interpolated object-space position; w: 1 (coverage). Rgba32Float.
     @location(1) object: vec4<f32>,
+    @location(2) control: u32,
 }
 
 // The geometry pass for `--pigment-space object`: colour plus the object-space position.
@@ -148,6 +167,7 @@ fn fs_object(in: VertexOut) -> ObjectOut {
     var out: ObjectOut;
     out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
     out.object = vec4<f32>(in.object, 1.0);
+    out.control = in.control;
     return out;
 }
 
@@ -157,6 +177,7 @@ struct GBufferObjectOut {
     @location(2) position: vec4<f32>,
     // xyz: the interpolated object-space position; w: 1 (coverage). Rgba32Float.
     @location(3) object: vec4<f32>,
+    @location(4) control: u32,
 }
 
 // The full G-buffer (as `fs_main`) plus the object-space position.
@@ -167,5 +188,6 @@ fn fs_main_object(in: VertexOut) -> GBufferObjectOut {
     out.normal = vec4<f32>(in.normal, 1.0);
     out.position = vec4<f32>(in.position, in.clip.z);
     out.object = vec4<f32>(in.object, 1.0);
+    out.control = in.control;
     return out;
 }

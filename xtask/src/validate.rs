@@ -183,6 +183,7 @@ fn rust_kind(kind: BindingKind) -> String {
         BindingKind::Uniform { size } => format!("uniform, {size} bytes"),
         BindingKind::Texture => "texture_2d<f32> (unfilterable float, textureLoad)".to_string(),
         BindingKind::Depth => "texture_depth_2d".to_string(),
+        BindingKind::Uint => "texture_2d<u32> (textureLoad)".to_string(),
     }
 }
 
@@ -212,6 +213,18 @@ fn naga_bindings(module: &naga::Module) -> Vec<(Binding, naga::Handle<naga::Glob
                         },
                 },
             ) => "texture_2d<f32> (unfilterable float, textureLoad)".to_string(),
+            (
+                _,
+                naga::TypeInner::Image {
+                    dim: naga::ImageDimension::D2,
+                    arrayed: false,
+                    class:
+                        naga::ImageClass::Sampled {
+                            kind: naga::ScalarKind::Uint,
+                            multi: false,
+                        },
+                },
+            ) => "texture_2d<u32> (textureLoad)".to_string(),
             (
                 _,
                 naga::TypeInner::Image {

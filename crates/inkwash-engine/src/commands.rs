@@ -13,7 +13,9 @@ use crate::animate::{frame_path, Animation};
 use crate::cli::{Backend, CommonArgs, RenderArgs, StylizeArgs};
 use crate::output::{dump_passes, write_atomic, write_png_atomic};
 use crate::pipeline::{Engine, EngineOptions, Rendered, Scene};
-use crate::setup::{build_params, build_textures, load_preset, read_color_image};
+use crate::setup::{
+    build_look, build_params, build_textures, load_preset, merge_tables, read_color_image, MaterialTables,
+};
 
 /// `inkwash render`: a single frame, a turntable (`--turntable N`) or a batch (`--batch`),
 /// as the flags ask.
@@ -48,13 +50,30 @@ fn scene_spec(args: &RenderArgs) -> &str {
     args.scene.as_deref().unwrap_or("teapot")
 }
 
+/// The command's scene, framed for its size and directed by the preset's material tables.
+fn directed_scene(args: &RenderArgs, tables: &MaterialTables) -> Result<Scene> {
+    let mut scene = Scene::load(scene_spec(args), args.width, args.height)?;
+    scene
+        .direct(tables)
+        .with_context(|| preset_context(&args.effect.preset))?;
+    Ok(scene)
+}
+
+/// Where material tables came from, for an error.
+fn preset_context(preset: &Option<PathBuf>) -> String {
+    match preset {
+        Some(p) => format!("preset {}", p.display()),
+        None => "the preset".to_string(),
+    }
+}
+
 fn render_frame(args: &RenderArgs) -> Result<()> {
     if args.apng.is_some() || args.gif.is_some() {
         bail!("--apng and --gif write turntables: add --turntable N");
     }
     let c = &args.common;
-    let params = build_params(c.style, &args.effect)?;
-    let scene = Scene::load(scene_spec(args), args.width, args.height)?;
+    let (params, tables) = build_look(c.style, &args.effect)?;
+    let scene = directed_scene(args, &tables)?;
     crate::memory::check_frame_fits(args.width, args.height)?;
     let textures = build_textures(args.width, args.height, &params, &args.effect)?;
     let mut engine = engine(c)?;
@@ -116,8 +135,8 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
     if c.dump_passes.is_some() {
         bail!("--dump-passes writes one frame's buffers; it cannot be combined with --turntable");
     }
-    let params = build_params(c.style, &args.effect)?;
-    let scene = Scene::load(scene_spec(args), args.width, args.height)?;
+    let (params, tables) = build_look(c.style, &args.effect)?;
+    let scene = directed_scene(args, &tables)?;
     crate::memory::check_frame_fits(args.width, args.height)?;
     let textures = build_textures(args.width, args.height, &params, &args.effect)?;
     let mut engine = engine(c)?;
@@ -197,6 +216,8 @@ struct Job {
     width: Option<u32>,
     height: Option<u32>,
     preset: Option<PathBuf>,
+    /// Its parameters over the command's, with `[job.params.material."NAME"]` tables over
+    /// the command's and its preset's.
     params: Option<Preset>,
 }
 
@@ -219,12 +240,20 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
     let bar = progress(file.job.len() as u64, "jobs");
     for (i, job) in file.job.iter().enumerate() {
         let ctx = || format!("{}: job {}", batch.display(), i + 1);
-        let mut params = build_params(job.style.or(c.style), &args.effect).with_context(ctx)?;
+        let (mut params, mut tables) = build_look(job.style.or(c.style), &args.effect).with_context(ctx)?;
         if let Some(p) = &job.preset {
-            load_preset(&resolve(p))?.apply(&mut params);
+            let preset = load_preset(&resolve(p))?;
+            preset.apply(&mut params);
+            merge_tables(&mut tables, &preset.material);
         }
         if let Some(p) = &job.params {
             p.apply(&mut params);
+            merge_tables(&mut tables, &p.material);
+            for (name, table) in &p.material {
+                if let Some(problem) = crate::setup::table_problem(table) {
+                    bail!("{}: [job.params.material.{name:?}]: {problem}", ctx());
+                }
+            }
         }
         if let Some(s) = job.style {
             params.style = s;
@@ -249,7 +278,8 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
                     );
                 }
                 crate::memory::check_frame_fits(w, h).with_context(ctx)?;
-                let scene = Scene::load(&spec, w, h)?;
+                let mut scene = Scene::load(&spec, w, h)?;
+                scene.direct(&tables).with_context(ctx)?;
                 let tex = cached_textures(&mut textures, w, h, &params, args)?;
                 engine.render(&scene, &scene.raster, &params, tex)?
             }

@@ -7,10 +7,12 @@
 use anyhow::{Context, Result};
 use inkwash_gpu::{GpuContext, GpuError, GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions, Timings, Variant};
 use inkwash_math::image::Image;
+use inkwash_math::params::Preset;
 use inkwash_math::raster::{RasterParams, Triangles};
 use inkwash_math::reference::{self, PostImages, Textures};
 use inkwash_math::texture::ProceduralTextures;
 use inkwash_math::Params;
+use std::collections::BTreeMap;
 
 use crate::cli::Backend;
 use crate::output::{rgb8, Buffer};
@@ -35,6 +37,11 @@ pub struct Scene {
     pub camera: inkwash_scene::OrbitCamera,
     /// Camera matrices and raster settings.
     pub raster: RasterParams,
+    /// The material control slot of each vertex (empty: no material is directed), set by
+    /// [`Scene::direct`]: slot `s ≥ 1` for the vertices of `directions[s - 1]`'s material.
+    pub control: Vec<u8>,
+    /// The directed materials, by slot: each material's name and its preset table.
+    pub directions: Vec<(String, Preset)>,
 }
 
 impl Scene {
@@ -61,7 +68,81 @@ impl Scene {
             height,
             cull_back_faces: false,
         };
-        Scene { mesh, camera, raster }
+        Scene {
+            mesh,
+            camera,
+            raster,
+            control: Vec::new(),
+            directions: Vec::new(),
+        }
+    }
+
+    /// Directs the scene's materials with a preset's `[material."NAME"]` tables
+    /// ([`inkwash_math::material`]): each material of the mesh that has a table gets a slot,
+    /// in the mesh's order of materials, and its vertices that slot in [`Scene::control`].
+    /// Replaces any earlier direction; no tables directs nothing.
+    ///
+    /// # Errors
+    /// A table naming a material the mesh does not have (with the closest name), or more
+    /// than [`inkwash_math::material::MAX_SLOTS`] directed materials.
+    pub fn direct(&mut self, tables: &BTreeMap<String, Preset>) -> Result<()> {
+        let materials = &self.mesh.materials;
+        for name in tables.keys() {
+            if !materials.contains(name) {
+                if materials.is_empty() {
+                    anyhow::bail!(
+                        "[material.{name:?}]: the scene has no materials (an OBJ names them with                          `usemtl`, from its `mtllib`)"
+                    );
+                }
+                let best = materials.iter().min_by_key(|m| strsim::levenshtein(name, m));
+                let hint = match best {
+                    Some(b) if strsim::levenshtein(name, b) <= 3 => format!("; did you mean {b:?}?"),
+                    _ => String::new(),
+                };
+                anyhow::bail!(
+                    "[material.{name:?}]: the scene has no material {name:?} (its materials: {}){hint}",
+                    materials.join(", ")
+                );
+            }
+        }
+        let directed: Vec<usize> = (0..materials.len())
+            .filter(|&i| tables.contains_key(&materials[i]))
+            .collect();
+        if directed.len() > inkwash_math::material::MAX_SLOTS {
+            anyhow::bail!(
+                "{} materials have tables; at most {} can be directed in one scene",
+                directed.len(),
+                inkwash_math::material::MAX_SLOTS
+            );
+        }
+        let mut slot_of = vec![0u8; materials.len()];
+        for (s, &i) in directed.iter().enumerate() {
+            slot_of[i] = s as u8 + 1;
+        }
+        self.directions = directed
+            .iter()
+            .map(|&i| (materials[i].clone(), tables[&materials[i]].clone()))
+            .collect();
+        self.control = if directed.is_empty() {
+            Vec::new()
+        } else {
+            let slot = |m: u32| slot_of.get(m as usize).copied().unwrap_or(0);
+            self.mesh.material.iter().map(|&m| slot(m)).collect()
+        };
+        Ok(())
+    }
+
+    /// The parameters of each directed material at the frame's `params`: `params` with its
+    /// table applied (slot `s` is element `s - 1`); empty when nothing is directed.
+    pub fn material_params(&self, params: &Params) -> Vec<Params> {
+        self.directions
+            .iter()
+            .map(|(_, table)| {
+                let mut p = *params;
+                table.apply(&mut p);
+                p
+            })
+            .collect()
     }
 
     /// The same scene with the camera orbited by `yaw` radians (turntables). The depth range
@@ -97,6 +178,17 @@ pub fn mesh_triangles(mesh: &inkwash_scene::Mesh) -> Triangles<'_> {
         normals: &mesh.normals,
         colors: &mesh.colors,
         indices: &mesh.indices,
+        control: &[],
+    }
+}
+
+impl Scene {
+    /// The mesh as borrowed triangle arrays, with its material control slots.
+    pub fn directed_triangles(&self) -> Triangles<'_> {
+        Triangles {
+            control: &self.control,
+            ..mesh_triangles(&self.mesh)
+        }
     }
 }
 
@@ -183,7 +275,8 @@ impl Engine {
     }
 
     /// Renders `scene` seen with `raster` (usually `scene.raster`) with `params` and
-    /// `textures` (sized like the output).
+    /// `textures` (sized like the output), each directed material with its table over
+    /// `params` ([`Scene::direct`]).
     pub fn render(
         &mut self,
         scene: &Scene,
@@ -191,10 +284,12 @@ impl Engine {
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<Rendered> {
+        let materials = scene.material_params(params);
         match self {
             Engine::Cpu { collect } => {
                 let tex = Textures::<f32>::from_procedural(textures);
-                let frame = reference::render::<f32>(scene.triangles(), raster, params, &tex);
+                let tris = scene.directed_triangles();
+                let frame = reference::render_with_materials::<f32>(tris, raster, params, &materials, &tex);
                 let output = rgb8(frame.output()).into_rgb8();
                 let mut buffers = Vec::new();
                 if *collect {
@@ -210,7 +305,7 @@ impl Engine {
             }
             Engine::Gpu(r) => {
                 let frame = r
-                    .render(scene.triangles(), raster, params, textures)
+                    .render_with_materials(scene.directed_triangles(), raster, params, &materials, textures)
                     .context("GPU render")?;
                 Ok(gpu_rendered(frame))
             }

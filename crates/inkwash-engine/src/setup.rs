@@ -4,9 +4,11 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 use inkwash_math::image::Image;
-use inkwash_math::params::Preset;
+use inkwash_math::params::{ParamKey, Preset};
+use inkwash_math::registry::per_material;
 use inkwash_math::texture::{paper_normals, ProceduralTextures};
 use inkwash_math::{Params, Style};
+use std::collections::BTreeMap;
 
 use crate::cli::EffectArgs;
 
@@ -96,11 +98,62 @@ fn check_preset(p: &Preset, text: &str) -> std::result::Result<(), String> {
     params.check().map_err(|e| match e {
         inkwash_math::params::ParamError::NotFinite { .. } => at(e.key(), format!("{e} ({WHY})")),
         inkwash_math::params::ParamError::TextureScale(_) => at(e.key(), e.to_string()),
-    })
+    })?;
+    for (name, table) in &p.material {
+        // The line of the table's header, where one can be found.
+        let header = text.lines().position(|l| {
+            let l = l.trim_start();
+            l.starts_with("[material.") && l.contains(name.as_str())
+        });
+        let here = |msg: String| match header {
+            Some(i) => format!("line {}: [material.{name:?}]: {msg}", i + 1),
+            None => format!("[material.{name:?}]: {msg}"),
+        };
+        if let Some(problem) = table_problem(table) {
+            return Err(here(problem));
+        }
+    }
+    Ok(())
+}
+
+/// What is wrong with a `[material."NAME"]` table, if anything: a nested table, a key
+/// that cannot differ per material ([`per_material`]), or a value no render can use.
+pub fn table_problem(table: &Preset) -> Option<String> {
+    if !table.material.is_empty() {
+        return Some("a material table cannot hold material tables".into());
+    }
+    if let Some(key) = table.keys_set().into_iter().find(|k| !per_material(*k)) {
+        let allowed: Vec<&str> = ParamKey::ALL
+            .iter()
+            .filter(|k| per_material(**k))
+            .map(|k| k.name())
+            .collect();
+        return Some(format!(
+            "`{}` cannot differ per material (a material table sets the effects of the post \
+             passes: {})",
+            key.name(),
+            allowed.join(", ")
+        ));
+    }
+    let mut params = Params::default();
+    table.apply(&mut params);
+    params
+        .check()
+        .err()
+        .map(|e| format!("{e} (NaN, inf and values beyond ±3.4e38 (the f32 range) are rejected)"))
 }
 
 /// The effective parameters: the style's defaults, then the preset, then the flags.
 pub fn build_params(style_flag: Option<Style>, effect: &EffectArgs) -> Result<Params> {
+    build_look(style_flag, effect).map(|(p, _)| p)
+}
+
+/// The per-material tables of a preset, by material name ([`Preset::material`]).
+pub type MaterialTables = BTreeMap<String, Preset>;
+
+/// [`build_params`] and the preset's `[material."NAME"]` tables, which a scene takes with
+/// `Scene::direct` (each over the effective parameters, for its material's faces).
+pub fn build_look(style_flag: Option<Style>, effect: &EffectArgs) -> Result<(Params, MaterialTables)> {
     let preset = match &effect.preset {
         Some(p) => load_preset(p)?,
         None => Preset::default(),
@@ -114,7 +167,15 @@ pub fn build_params(style_flag: Option<Style>, effect: &EffectArgs) -> Result<Pa
         Some(path) => format!("invalid parameters (from flags or preset {})", path.display()),
         None => "invalid parameters".to_string(),
     })?;
-    Ok(p)
+    Ok((p, preset.material))
+}
+
+/// Adds `more`'s tables to `tables`: a material in both takes `more`'s keys over its own
+/// (a batch job's preset and `[job.params]` over the command's preset).
+pub fn merge_tables(tables: &mut MaterialTables, more: &MaterialTables) {
+    for (name, table) in more {
+        tables.entry(name.clone()).or_default().merge(table);
+    }
 }
 
 /// Rejects parameters that no render can use: non-finite values and a non-positive

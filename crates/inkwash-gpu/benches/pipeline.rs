@@ -29,6 +29,7 @@ fn tris(m: &inkwash_scene::Mesh) -> Triangles<'_> {
         normals: &m.normals,
         colors: &m.colors,
         indices: &m.indices,
+        control: &[],
     }
 }
 

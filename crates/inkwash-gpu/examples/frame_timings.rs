@@ -46,6 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         normals: &mesh.normals,
         colors: &mesh.colors,
         indices: &mesh.indices,
+        control: &[],
     };
     // Two warm-up frames (lavapipe compiles shader variants on first use).
     for _ in 0..2 {

@@ -69,6 +69,9 @@ pub(crate) enum Slot {
     /// [`steps`](inkwash_math::registry::Pass::steps), alternating between two images.
     Scratch0,
     Scratch1,
+    /// A post pass's run with a directed material's parameters, before its composition
+    /// into the pass's output ([`inkwash_math::material`]).
+    Material,
 }
 
 /// How often each pass ran, was skipped (identity) or reused (unchanged inputs), since the
@@ -136,6 +139,9 @@ pub(crate) struct FrameGraph {
     depth_copy: Option<(GpuImage, Option<u64>)>,
     /// The geometry pass's object-space position target (`--pigment-space object`).
     pub object: Option<GpuImage>,
+    /// The geometry pass's control buffer (the material slot of each pixel), when a
+    /// material is directed.
+    pub control: Option<GpuImage>,
     /// A 1×1 placeholder bound as the pigment pass's object positions in screen space.
     placeholder: Option<GpuImage>,
     /// (key, blank paper in the intermediate format, blank paper as rgba8).
@@ -168,6 +174,7 @@ impl FrameGraph {
             depth: None,
             depth_copy: None,
             object: None,
+            control: None,
             placeholder: None,
             blank: None,
             white: None,
@@ -186,6 +193,7 @@ impl FrameGraph {
             self.depth = None;
             self.depth_copy = None;
             self.object = None;
+            self.control = None;
             self.blank = None;
             self.white = None;
             self.split = None;
@@ -272,6 +280,15 @@ impl FrameGraph {
         let (w, h) = self.size;
         self.object
             .get_or_insert_with(|| GpuImage::target(device, "object position", w, h, passes::geometry::GBUFFER_FORMAT))
+            .clone()
+    }
+
+    /// The control buffer target ([`passes::geometry::CONTROL_FORMAT`]), created when first
+    /// wanted.
+    pub fn control_image(&mut self, device: &wgpu::Device) -> GpuImage {
+        let (w, h) = self.size;
+        self.control
+            .get_or_insert_with(|| GpuImage::target(device, "control", w, h, passes::geometry::CONTROL_FORMAT))
             .clone()
     }
 
@@ -421,7 +438,22 @@ pub(crate) struct FrameBuilder<'a> {
     /// The geometry wrote its G-buffer normals this frame (or `run_pass` uploaded some), which
     /// the passes binding `normal` read.
     pub normals_written: bool,
+    /// The directed materials of the frame, by slot (empty: none): each post pass runs once
+    /// more for those that override what it reads ([`inkwash_math::material`]).
+    pub materials: Vec<MaterialRun<'a>>,
     pub report: FrameReport,
+}
+
+/// One directed material of a frame: its slot in the control buffer, its parameters and
+/// their uniforms.
+pub(crate) struct MaterialRun<'a> {
+    pub slot: u8,
+    pub params: inkwash_math::Params,
+    pub post: PostParams<f32>,
+    /// Its post uniforms (the frame's `post_ubo` for this slot).
+    pub post_ubo: &'a wgpu::Buffer,
+    /// Its [`passes::material::SlotUniforms`].
+    pub slot_ubo: &'a wgpu::Buffer,
 }
 
 /// Where the depth bound as `depth_tex` comes from (see

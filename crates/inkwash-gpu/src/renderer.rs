@@ -3,7 +3,9 @@
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::format::{EdgeNeighbours, FusedKernel, IntermediateFormat, Variant};
-use crate::graph::{key_of, painted_region, DepthSource, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle};
+use crate::graph::{
+    key_of, painted_region, DepthSource, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle, MaterialRun,
+};
 use crate::passes::{self, copy, fused, geometry, pigment, Pipelines, Target};
 use crate::readback::{self, PassBuffer, Pending};
 use crate::resources::{FingerprintMemo, GpuImage, ProceduralCache, TextureCache};
@@ -20,6 +22,7 @@ use wgpu::util::DeviceExt;
 
 mod build;
 mod frame;
+use frame::FrameIn;
 mod single;
 
 /// Options fixed for a renderer's lifetime.
@@ -167,12 +170,15 @@ pub struct GpuRenderer {
     textures: TextureCache,
     procedural: ProceduralCache,
     mesh: Option<UploadedMesh>,
-    mesh_memos: [FingerprintMemo; 4],
+    mesh_memos: [FingerprintMemo; 5],
     input_memo: FingerprintMemo,
     geo_ubo: wgpu::Buffer,
     post_ubo: wgpu::Buffer,
     object_ubo: wgpu::Buffer,
     region_ubo: wgpu::Buffer,
+    /// Per directed material slot (index `s - 1`): its post uniforms and its
+    /// [`passes::material::SlotUniforms`], created when first wanted.
+    material_ubos: Vec<(wgpu::Buffer, wgpu::Buffer)>,
     /// `Variant::Fused` runs as the compute shader.
     fused_compute: bool,
     /// `Variant::Fused` runs as the split kernel, with the wobbled image in this format.
@@ -341,6 +347,7 @@ impl GpuRenderer {
             self.mesh_memos[1].get(bytemuck::cast_slice(tris.normals)),
             self.mesh_memos[2].get(bytemuck::cast_slice(tris.colors)),
             self.mesh_memos[3].get(bytemuck::cast_slice(tris.indices)),
+            self.mesh_memos[4].get(tris.control),
         ];
         key_of(&parts)
     }
@@ -361,6 +368,37 @@ impl GpuRenderer {
         params: &Params,
         textures: &ProceduralTextures,
     ) -> Result<GpuFrame, GpuError> {
+        self.render_with_materials(tris, raster, params, &[], textures)
+    }
+
+    /// [`GpuRenderer::render`] with art direction per material
+    /// ([`inkwash_math::material`]): `materials[s - 1]` are the parameters of the faces whose
+    /// control slot ([`Triangles::control`]) is `s`. The geometry pass then writes the
+    /// control buffer (`r8uint`), and each post pass runs again for the slots that override
+    /// what it reads, composed at their pixels. The fused kernel is left out of a frame in
+    /// which a material overrides what it reads (the frame runs the multipass chain, whose
+    /// output it is). With no slots this is `render`.
+    ///
+    /// See also: `inkwash_math::reference::render_with_materials`, the CPU twin.
+    ///
+    /// # Errors
+    /// As [`GpuRenderer::render`]; [`GpuError::InvalidInput`] for more than
+    /// [`inkwash_math::material::MAX_SLOTS`] materials.
+    pub fn render_with_materials(
+        &mut self,
+        tris: Triangles<'_>,
+        raster: &RasterParams,
+        params: &Params,
+        materials: &[Params],
+        textures: &ProceduralTextures,
+    ) -> Result<GpuFrame, GpuError> {
+        if materials.len() > inkwash_math::material::MAX_SLOTS {
+            return Err(GpuError::InvalidInput(format!(
+                "{} directed materials; the control buffer carries at most {}",
+                materials.len(),
+                inkwash_math::material::MAX_SLOTS
+            )));
+        }
         let (w, h) = (raster.width, raster.height);
         self.check_size(w, h)?;
         let id = self.mesh_id(&tris);
@@ -400,11 +438,20 @@ impl GpuRenderer {
         // not fit, the object-space frame goes without the view-space G-buffer. A pass that
         // reads the normals (the ink style's flying white) wants it too; where it does not
         // fit, that pass reads no stroke direction.
-        let want = self.gbuffer || inkwash_math::registry::needs_normals(params);
+        let want = self.gbuffer
+            || std::iter::once(params)
+                .chain(materials)
+                .any(inkwash_math::registry::needs_normals);
         let gbuffer = want && self.gbuffer_fits && (!object || self.gbuffer_object_fits);
-        let result = self.frame(w, h, params, textures, bounds, object.then_some(object_key), |fb| {
-            fb.geometry(&mesh.mesh, geo_key, cull, gbuffer, object)
-        });
+        let frame_in = FrameIn {
+            size: (w, h),
+            params,
+            materials,
+            textures,
+            bounds,
+            object: object.then_some(object_key),
+        };
+        let result = self.frame(frame_in, |fb| fb.geometry(&mesh.mesh, geo_key, cull, gbuffer, object));
         self.mesh = Some(mesh);
         result
     }
@@ -431,9 +478,15 @@ impl GpuRenderer {
         }
         let id = self.input_memo.get(bytemuck::cast_slice(&input.data));
         let queue = self.ctx.queue.clone();
-        self.frame(w, h, params, textures, Some([0, 0, w, h]), None, |fb| {
-            Ok(fb.input(&queue, input, id))
-        })
+        let frame_in = FrameIn {
+            size: (w, h),
+            params,
+            materials: &[],
+            textures,
+            bounds: Some([0, 0, w, h]),
+            object: None,
+        };
+        self.frame(frame_in, |fb| Ok(fb.input(&queue, input, id)))
     }
 
     /// Writes the post uniforms.

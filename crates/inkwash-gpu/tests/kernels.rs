@@ -68,7 +68,7 @@ fn fused_kernels_match_the_cpu_and_each_other() {
                 ),
             ] {
                 // The fused kernel alone: the chain of its passes.
-                let cpu = post_chain(&input, None, None, &tex, &params, |p| p.fused);
+                let cpu = post_chain(&input, None, None, None, &tex, &params, |p| p.fused);
                 let mut outs = Vec::new();
                 for kernel in FusedKernel::ALL {
                     let mut r = renderer(&ctx, opts(kernel, format));

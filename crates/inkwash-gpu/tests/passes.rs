@@ -198,7 +198,7 @@ fn fused_pass_matches_cpu_post_process() {
         ));
         for (set, params) in sets {
             // The fused kernel alone: the chain of its passes.
-            let cpu = post_chain(&input, None, None, &tex, &params, |p| p.fused);
+            let cpu = post_chain(&input, None, None, None, &tex, &params, |p| p.fused);
             let gpu = r
                 .run_pass(PostPass::Fused, &input, None, &params, &textures)
                 .unwrap()

@@ -29,6 +29,7 @@ pub mod geometry;
 pub mod granulation;
 pub mod image;
 pub mod ink_diffusion;
+pub mod material;
 pub mod paper;
 pub mod params;
 pub mod pigment;

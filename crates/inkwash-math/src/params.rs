@@ -285,7 +285,8 @@ macro_rules! params {
 
         /// A partial [`Params`], as written in a TOML preset (`render --preset`, the
         /// viewer's save/load). Keys are the field names of [`Params`]; a missing key keeps
-        /// its current value.
+        /// its current value. `[material."NAME"]` tables ([`Preset::material`]) direct the
+        /// faces of material NAME ([`crate::material`]).
         #[cfg(feature = "serde")]
         #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
         #[serde(deny_unknown_fields)]
@@ -295,12 +296,26 @@ macro_rules! params {
                 #[serde(skip_serializing_if = "Option::is_none")]
                 pub $field: Option<$ty>,
             )*
+            /// Per-material overrides by material name, in name order: each a partial preset
+            /// of the keys that [`crate::registry::per_material`] allows (checked by the
+            /// preset parser), applied over the frame's parameters for that material's faces.
+            #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+            pub material: std::collections::BTreeMap<String, Preset>,
         }
 
         #[cfg(feature = "serde")]
         impl Preset {
-            /// The TOML keys a preset accepts, for "did you mean" suggestions.
+            /// The parameter keys a preset accepts, for "did you mean" suggestions (the
+            /// `material` tables besides).
             pub const KEYS: &'static [&'static str] = &[$( stringify!($field) ),*];
+
+            /// The parameters this preset sets, in the table's order (not its material
+            /// tables').
+            pub fn keys_set(&self) -> Vec<ParamKey> {
+                let mut keys = Vec::new();
+                $( if self.$field.is_some() { keys.push(ParamKey::$Key); } )*
+                keys
+            }
 
             /// Sets field `key` from its command-line text (see [`ParamValue::parse_text`]);
             /// a switch's text is `true`.
@@ -314,14 +329,21 @@ macro_rules! params {
                 Ok(())
             }
 
-            /// Overwrites the fields of `p` that this preset sets.
+            /// Overwrites the fields of `p` that this preset sets (its own keys; the
+            /// material tables are applied per material, [`Preset::material`]).
             pub fn apply(&self, p: &mut Params) {
                 $( if let Some(v) = self.$field { p.$field = v; } )*
             }
 
+            /// Sets the fields that `other` sets to its values (its material tables
+            /// aside): `other` over `self`.
+            pub fn merge(&mut self, other: &Preset) {
+                $( if other.$field.is_some() { self.$field = other.$field; } )*
+            }
+
             /// A preset that sets every field to `p`'s value (for saving).
             pub fn from_params(p: &Params) -> Preset {
-                Preset { $( $field: Some(p.$field), )* }
+                Preset { $( $field: Some(p.$field), )* material: Default::default() }
             }
         }
     };

@@ -61,6 +61,9 @@ pub struct Triangles<'a> {
     pub colors: &'a [[f32; 4]],
     /// Triangle list: three vertex indices per triangle.
     pub indices: &'a [u32],
+    /// The material control slot of each vertex ([`crate::material`]), or empty (every
+    /// slot 0). A triangle's slot is its first vertex's (flat, the GPU's provoking vertex).
+    pub control: &'a [u8],
 }
 
 impl Triangles<'_> {
@@ -107,6 +110,10 @@ pub struct GBuffer<F> {
     pub depth: Image<F>,
     /// true where a fragment was written.
     pub covered: Image<bool>,
+    /// The material control slot of the winning fragment's triangle
+    /// ([`Triangles::control`]); 0 where not covered. GPU twin: the `control` output of
+    /// `geometry.wgsl`, an `r8uint` target.
+    pub control: Image<u8>,
 }
 
 impl<F: Float> GBuffer<F> {
@@ -120,6 +127,7 @@ impl<F: Float> GBuffer<F> {
             object_position: Image::filled(width, height, [F::ZERO; 3]),
             depth: Image::filled(width, height, F::ONE),
             covered: Image::filled(width, height, false),
+            control: Image::filled(width, height, 0),
         }
     }
 
@@ -256,58 +264,62 @@ pub fn rasterize<F: Float>(tris: Triangles<'_>, params: &RasterParams) -> GBuffe
         .zip(g.position.data.par_chunks_mut(band_px))
         .zip(g.color.data.par_chunks_mut(band_px))
         .zip(g.object_position.data.par_chunks_mut(band_px))
+        .zip(g.control.data.par_chunks_mut(band_px))
         .enumerate()
-        .for_each(|(band, (((((depth, covered), normal), position), color), object))| {
-            let y0 = band as u32 * BAND_ROWS;
-            let rows = (depth.len() / w) as u32;
-            let y1 = y0 + rows;
-            let mut ids = vec![NONE; depth.len()];
-            for chunk_bins in &bins {
-                for &id in &chunk_bins[band] {
-                    raster_band(&setups[id as usize], id, y0, y1, width, depth, &mut ids);
-                }
-            }
-            // Resolve: attributes of the winning fragment only.
-            let mut cache: Option<(u32, TriEdges<F>, [[F; ATTRS]; 3])> = None;
-            for (o, &id) in ids.iter().enumerate() {
-                if id == NONE {
-                    continue;
-                }
-                let s = &setups[id as usize];
-                let (te, attrs) = match &cache {
-                    Some((cid, te, attrs)) if *cid == id => (*te, *attrs),
-                    _ => {
-                        let Some(te) = tri_edges(&s.xy, false) else {
-                            continue;
-                        };
-                        let attrs = s.src.map(|src| ctx.source_attrs(&tris, src));
-                        cache = Some((id, te, attrs));
-                        (te, attrs)
+        .for_each(
+            |(band, ((((((depth, covered), normal), position), color), object), control))| {
+                let y0 = band as u32 * BAND_ROWS;
+                let rows = (depth.len() / w) as u32;
+                let y1 = y0 + rows;
+                let mut ids = vec![NONE; depth.len()];
+                for chunk_bins in &bins {
+                    for &id in &chunk_bins[band] {
+                        raster_band(&setups[id as usize], id, y0, y1, width, depth, &mut ids);
                     }
-                };
-                let x = (o % w) as u32;
-                let y = y0 + (o / w) as u32;
-                let (px, py) = pixel_centre::<F>(x, y);
-                let Some(l) = te.bary(px, py) else { continue };
-                let q = [l[0] * s.inv_w[0], l[1] * s.inv_w[1], l[2] * s.inv_w[2]];
-                let sum = q[0] + q[1] + q[2];
-                let (b1, b2) = (q[1] / sum, q[2] / sum);
-                let interp = |k: usize| {
-                    let a0 = attrs[0][k];
-                    let v = a0 + b1 * (attrs[1][k] - a0) + b2 * (attrs[2][k] - a0);
-                    if finite(v) {
-                        v
-                    } else {
-                        F::ZERO
+                }
+                // Resolve: attributes of the winning fragment only.
+                let mut cache: Option<(u32, TriEdges<F>, [[F; ATTRS]; 3])> = None;
+                for (o, &id) in ids.iter().enumerate() {
+                    if id == NONE {
+                        continue;
                     }
-                };
-                position[o] = [interp(0), interp(1), interp(2)];
-                normal[o] = [interp(3), interp(4), interp(5)];
-                color[o] = [interp(6), interp(7), interp(8), interp(9)];
-                object[o] = [interp(10), interp(11), interp(12)];
-                covered[o] = true;
-            }
-        });
+                    let s = &setups[id as usize];
+                    let (te, attrs) = match &cache {
+                        Some((cid, te, attrs)) if *cid == id => (*te, *attrs),
+                        _ => {
+                            let Some(te) = tri_edges(&s.xy, false) else {
+                                continue;
+                            };
+                            let attrs = s.src.map(|src| ctx.source_attrs(&tris, src));
+                            cache = Some((id, te, attrs));
+                            (te, attrs)
+                        }
+                    };
+                    let x = (o % w) as u32;
+                    let y = y0 + (o / w) as u32;
+                    let (px, py) = pixel_centre::<F>(x, y);
+                    let Some(l) = te.bary(px, py) else { continue };
+                    let q = [l[0] * s.inv_w[0], l[1] * s.inv_w[1], l[2] * s.inv_w[2]];
+                    let sum = q[0] + q[1] + q[2];
+                    let (b1, b2) = (q[1] / sum, q[2] / sum);
+                    let interp = |k: usize| {
+                        let a0 = attrs[0][k];
+                        let v = a0 + b1 * (attrs[1][k] - a0) + b2 * (attrs[2][k] - a0);
+                        if finite(v) {
+                            v
+                        } else {
+                            F::ZERO
+                        }
+                    };
+                    position[o] = [interp(0), interp(1), interp(2)];
+                    normal[o] = [interp(3), interp(4), interp(5)];
+                    color[o] = [interp(6), interp(7), interp(8), interp(9)];
+                    object[o] = [interp(10), interp(11), interp(12)];
+                    control[o] = s.control;
+                    covered[o] = true;
+                }
+            },
+        );
     g
 }
 

@@ -9,6 +9,7 @@ use crate::common::clamp01_3;
 use crate::float::Float;
 use crate::geometry::{shade_gbuffer, ShadeParams};
 use crate::image::Image;
+use crate::material::{compose, Materials};
 use crate::params::{Params, PigmentSpace};
 use crate::pigment::{ObjectFrame, ObjectInputs};
 use crate::post::PostParams;
@@ -90,7 +91,7 @@ impl<F> PostImages<F> {
 /// The pigment noise is in screen space here (an image has no object-space positions; a
 /// `stylize` with `pigment_space = object` is the screen form). See [`post_process_with`].
 pub fn post_process<F: CpuFloat>(input: &Image<[F; 3]>, tex: &Textures<F>, params: &Params) -> PostImages<F> {
-    post_process_with(input, None, None, tex, params)
+    post_process_with(input, None, None, None, tex, params)
 }
 
 /// [`post_process`] with the geometry's object-space positions: when
@@ -100,6 +101,9 @@ pub fn post_process<F: CpuFloat>(input: &Image<[F; 3]>, tex: &Textures<F>, param
 /// which the passes that bind `depth` or `normal` read (the colour bleeding,
 /// [`crate::bleeding`]; the dry brush's flying white, [`crate::dry_brush`]); without them
 /// (`stylize`) they read depth 0 and normal 0 everywhere. Every other pass is unchanged.
+/// `materials` holds the geometry's control buffer and each material slot's parameters
+/// ([`crate::material`]): a pass is run once more for each slot that overrides one of its
+/// reads, and that run's output replaces the pass's at the slot's pixels.
 ///
 /// Each pass is a plain `if`: a pass whose parameters are its identity returns its first
 /// input; otherwise its registered CPU step ([`registry::Pass::cpu`]) runs.
@@ -107,10 +111,11 @@ pub fn post_process_with<F: CpuFloat>(
     input: &Image<[F; 3]>,
     object: Option<&ObjectInputs<'_, F>>,
     geometry: Option<&GeometryBuffers<'_, F>>,
+    materials: Option<&Materials<'_>>,
     tex: &Textures<F>,
     params: &Params,
 ) -> PostImages<F> {
-    post_chain(input, object, geometry, tex, params, |_| true)
+    post_chain(input, object, geometry, materials, tex, params, |_| true)
 }
 
 /// [`post_process_with`] over the post passes `keep` accepts only (the others are left
@@ -119,12 +124,27 @@ pub fn post_chain<F: CpuFloat>(
     input: &Image<[F; 3]>,
     object: Option<&ObjectInputs<'_, F>>,
     geometry: Option<&GeometryBuffers<'_, F>>,
+    materials: Option<&Materials<'_>>,
     tex: &Textures<F>,
     params: &Params,
     keep: impl Fn(&registry::Pass) -> bool,
 ) -> PostImages<F> {
     let p = PostParams::<F>::new(params);
     let object = object.filter(|_| params.pigment_space == PigmentSpace::Object);
+    // One run of `pass` at `post`: the plain `if` of the identity skip, else its CPU step.
+    let run = |pass: &registry::Pass, inputs: &[&Image<[F; 3]>], post: &PostParams<F>| match pass.cpu {
+        Some(cpu) if !pass.is_identity(post) => {
+            let args = StepArgs {
+                inputs: inputs.to_vec(),
+                tex,
+                object,
+                geometry,
+                post,
+            };
+            Some(F::step(&cpu)(&args))
+        }
+        _ => None,
+    };
     let mut skipped = Vec::new();
     let mut images: Vec<(&'static str, Image<[F; 3]>)> = Vec::new();
     for pass in registry::post_passes().filter(|p| keep(p)) {
@@ -136,22 +156,19 @@ pub fn post_chain<F: CpuFloat>(
                 None => input, // the geometry pass's output
             })
             .collect();
-        let out = match pass.cpu {
-            Some(cpu) if !pass.is_identity(&p) => {
-                let args = StepArgs {
-                    inputs,
-                    tex,
-                    object,
-                    geometry,
-                    post: &p,
-                };
-                F::step(&cpu)(&args)
-            }
-            _ => {
-                skipped.push(pass.name);
-                inputs[0].clone()
-            }
-        };
+        let mut out = run(pass, &inputs, &p);
+        let mut ran_any = out.is_some();
+        for (slot, slot_params) in materials.iter().flat_map(|m| m.overriding(pass, params)) {
+            let ran = run(pass, &inputs, &PostParams::new(slot_params));
+            ran_any |= ran.is_some();
+            let base = out.get_or_insert_with(|| inputs[0].clone());
+            let control = materials.expect("a slot comes from materials").control;
+            compose(base, ran.as_ref().unwrap_or(inputs[0]), control, slot);
+        }
+        if !ran_any {
+            skipped.push(pass.name);
+        }
+        let out = out.unwrap_or_else(|| inputs[0].clone());
         images.push((pass.name, out));
     }
     let output = images
@@ -193,8 +210,25 @@ pub fn object_frame<F: Float>(tris: &Triangles<'_>, raster: &RasterParams, param
 }
 
 /// Renders a frame on the CPU: [`rasterize`], [`shade_gbuffer`], [`post_process_with`]
-/// (with the G-buffer's object positions, for `pigment_space = object`).
+/// (with the G-buffer's object positions, for `pigment_space = object`). No material
+/// overrides: [`render_with_materials`] with none.
 pub fn render<F: CpuFloat>(tris: Triangles<'_>, raster: &RasterParams, params: &Params, tex: &Textures<F>) -> Frame<F> {
+    render_with_materials(tris, raster, params, &[], tex)
+}
+
+/// [`render`] with art direction per material ([`crate::material`]): `materials[s - 1]` are
+/// the parameters of the faces whose control slot ([`Triangles::control`]) is `s`. The
+/// rasteriser writes the control buffer ([`GBuffer::control`]) and each post pass is run
+/// again for the slots that override what it reads. With no slots this is [`render`].
+///
+/// See also: `GpuRenderer::render_with_materials`, the GPU twin.
+pub fn render_with_materials<F: CpuFloat>(
+    tris: Triangles<'_>,
+    raster: &RasterParams,
+    params: &Params,
+    materials: &[Params],
+    tex: &Textures<F>,
+) -> Frame<F> {
     let frame = object_frame(&tris, raster, params);
     let gbuffer = rasterize::<F>(tris, raster);
     let geometry = shade_gbuffer(&gbuffer, &ShadeParams::new(params));
@@ -207,7 +241,12 @@ pub fn render<F: CpuFloat>(tris: Triangles<'_>, raster: &RasterParams, params: &
         depth: &gbuffer.depth,
         normal: &gbuffer.normal,
     };
-    let post = post_process_with(&geometry, Some(&object), Some(&buffers), tex, params);
+    let directed = Materials {
+        control: &gbuffer.control,
+        params: materials,
+    };
+    let materials = (!materials.is_empty()).then_some(&directed);
+    let post = post_process_with(&geometry, Some(&object), Some(&buffers), materials, tex, params);
     Frame {
         gbuffer,
         geometry,

@@ -362,6 +362,29 @@ pub fn spread_px<F: Float>(p: &PostParams<F>) -> u32 {
     abstraction + bleeding + ink
 }
 
+/// True when `pass` reads a parameter that differs between `a` and `b` (its declared
+/// [`Pass::reads`] that are parameters, compared by [`ParamKey::differs`]): a material slot
+/// at `b` then runs the pass again (see [`crate::material`]). The frame's other inputs
+/// (camera, mesh, textures) are the same for every slot.
+pub fn reads_differ(pass: &Pass, a: &Params, b: &Params) -> bool {
+    pass.reads
+        .iter()
+        .filter_map(|r| ParamKey::from_name(r))
+        .any(|k| k.differs(a, b))
+}
+
+/// True when a `[material."NAME"]` table may set `key`: a parameter that post passes read
+/// and the geometry pass does not (the style, the paint colour and the lighting shade the
+/// geometry once for the whole mesh; a material's own colour is its `Kd`), other than the
+/// seed and the texture scale, which make the one sheet of paper under the whole picture
+/// (the texture scale is also a pipeline constant). See [`crate::material`].
+pub fn per_material(key: ParamKey) -> bool {
+    let name = key.name();
+    !matches!(key, ParamKey::Seed | ParamKey::TextureScale)
+        && !GEOMETRY.reads.contains(&name)
+        && post_passes().any(|p| p.reads.contains(&name))
+}
+
 /// True when a frame at `params` reads the geometry's normals: a pass that binds `normal`
 /// is on, in the ink style (the dry brush's flying white; in watercolour it reads the grain
 /// as it lies). The GPU's geometry pass then writes its G-buffer normals.

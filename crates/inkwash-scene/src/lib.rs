@@ -21,16 +21,16 @@ mod teapot;
 
 pub use camera::{framed_camera, OrbitCamera};
 pub use error::SceneError;
-pub use mesh::{Aabb, Mesh};
+pub use mesh::{Aabb, Mesh, NO_MATERIAL};
 pub use obj::{load_obj, load_obj_from_bytes, MAX_COORDINATE};
-pub use primitives::{sphere, torus};
+pub use primitives::{sphere, still_life, torus, STILL_LIFE_MATERIALS};
 pub use teapot::{teapot, DEFAULT_TEAPOT_SUBDIVISIONS};
 
 use std::path::Path;
 
 /// Names accepted by [`load_scene`] for the built-in meshes, in a stable order (suitable for help
 /// texts and CLI value lists).
-pub const BUILTIN_SCENES: &[&str] = &["teapot", "sphere", "torus"];
+pub const BUILTIN_SCENES: &[&str] = &["teapot", "sphere", "torus", "still-life"];
 
 /// Default `(rings, segments)` of the built-in `"sphere"` scene.
 pub const DEFAULT_SPHERE_TESSELLATION: (u32, u32) = (48, 96);
@@ -41,7 +41,8 @@ pub const DEFAULT_TORUS: (u32, u32, f32, f32) = (96, 48, 1.0, 0.35);
 
 /// Loads a scene by specification.
 ///
-/// `spec` is either one of [`BUILTIN_SCENES`] (`"teapot"`, `"sphere"`, `"torus"`; matched
+/// `spec` is either one of [`BUILTIN_SCENES`] (`"teapot"`, `"sphere"`, `"torus"`, `"still-life"`, the
+/// two-material [`still_life`]; matched
 /// case-insensitively after trimming whitespace, at their default tessellation: the teapot at
 /// [`DEFAULT_TEAPOT_SUBDIVISIONS`], about 16k triangles) or a path to a Wavefront `.obj` file,
 /// loaded with [`load_obj`]. A built-in name wins over a file of the same name in the current
@@ -62,6 +63,7 @@ pub fn load_scene(spec: &str) -> Result<Mesh, SceneError> {
             let (major, minor, big_r, small_r) = DEFAULT_TORUS;
             return Ok(torus(major, minor, big_r, small_r));
         }
+        "still-life" => return Ok(still_life()),
         _ => {}
     }
     // Use the spec untrimmed if that names a file (paths may legitimately contain spaces).

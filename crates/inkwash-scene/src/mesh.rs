@@ -24,7 +24,16 @@ pub struct Mesh {
     pub colors: Vec<[f32; 4]>,
     /// Triangle list, counter-clockwise front faces (right-handed, y-up).
     pub indices: Vec<u32>,
+    /// The names of the materials the mesh's faces use (OBJ `usemtl`), each once, in the
+    /// order of first use: what a preset's `[material."NAME"]` tables are matched against.
+    pub materials: Vec<String>,
+    /// Per-vertex index into `materials`, or [`NO_MATERIAL`]; empty when no face names a
+    /// material. The three vertices of a triangle share it (a vertex belongs to one group).
+    pub material: Vec<u32>,
 }
+
+/// [`Mesh::material`] of a vertex whose faces name no material.
+pub const NO_MATERIAL: u32 = u32::MAX;
 
 impl Mesh {
     /// Number of triangles (`indices.len() / 3`).
@@ -99,6 +108,20 @@ impl Mesh {
             !v.is_finite() || (v.length() - 1.0).abs() > 1e-3
         }) {
             return bad(format!("vertex {i} has a non-unit normal {v:?}"));
+        }
+        if !self.material.is_empty() && self.material.len() != n {
+            return bad(format!("{} material indices for {n} positions", self.material.len()));
+        }
+        if let Some((i, &m)) = self
+            .material
+            .iter()
+            .enumerate()
+            .find(|(_, &m)| m != NO_MATERIAL && m as usize >= self.materials.len())
+        {
+            return bad(format!(
+                "vertex {i} has material {m} but the mesh names {} materials",
+                self.materials.len()
+            ));
         }
         if let Some((i, c)) = self
             .colors
@@ -249,6 +272,7 @@ mod tests {
             normals: vec![[0.0, 0.0, 1.0]; 4],
             colors: vec![[0.0; 4]; 4],
             indices: vec![0, 1, 2, 0, 2, 3],
+            ..Mesh::default()
         }
     }
 

@@ -37,6 +37,9 @@ const MAX_MTL_BYTES: u64 = 16 << 20;
 /// * Colours: an object whose `usemtl` material has a `Kd` in a readable `mtllib` gets that
 ///   colour (clamped to `[0, 1]`, alpha 1) on all its vertices; everything else gets alpha 0
 ///   ("use the paint colour"). A missing or unreadable MTL file is not an error.
+/// * Materials: the names of the MTL materials the objects use ([`Mesh::materials`], in the
+///   order of first use) and each vertex's ([`Mesh::material`]), for the per-material art
+///   direction of presets.
 /// * `mtllib` paths never leave the OBJ's directory: a relative path that stays inside it (or in
 ///   a subdirectory) is used as written; an absolute path, a Windows path, or one that climbs
 ///   out with `..` is reduced to its file name and looked for next to the OBJ. Only regular
@@ -235,15 +238,25 @@ pub(crate) fn parse_obj(file: &Path, text: &str, mtl: &dyn Fn(&Path) -> Option<S
         normals: Vec::with_capacity(total),
         colors: Vec::with_capacity(total),
         indices: Vec::new(),
+        materials: Vec::new(),
+        material: Vec::with_capacity(total),
     };
     let mut needs_normal = Vec::with_capacity(total);
     for model in &models {
         let m = &model.mesh;
         let n = m.positions.len() / 3;
         let base = mesh.positions.len() as u32;
-        let colour = m
-            .material_id
-            .and_then(|id| materials.get(id))
+        let material = m.material_id.and_then(|id| materials.get(id));
+        let material_index = material.map_or(crate::mesh::NO_MATERIAL, |mat| {
+            match mesh.materials.iter().position(|n| *n == mat.name) {
+                Some(i) => i as u32,
+                None => {
+                    mesh.materials.push(mat.name.clone());
+                    mesh.materials.len() as u32 - 1
+                }
+            }
+        });
+        let colour = material
             .and_then(|mat| mat.diffuse)
             .map(|kd| kd.map(f))
             .filter(|kd| kd.iter().all(|c| c.is_finite()))
@@ -269,11 +282,15 @@ pub(crate) fn parse_obj(file: &Path, text: &str, mtl: &dyn Fn(&Path) -> Option<S
             needs_normal.push(normal.is_none());
             mesh.normals.push(normal.unwrap_or([0.0, 1.0, 0.0]));
             mesh.colors.push(colour);
+            mesh.material.push(material_index);
         }
         // Drop any incomplete trailing triangle (cannot happen with `triangulate`, but cheap).
         let whole = m.indices.len() / 3 * 3;
         mesh.indices
             .extend(m.indices[..whole].iter().map(|&i| i.saturating_add(base)));
+    }
+    if mesh.materials.is_empty() {
+        mesh.material.clear();
     }
     if mesh.indices.is_empty() {
         return Err(SceneError::NoFaces {

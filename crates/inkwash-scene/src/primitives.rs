@@ -1,4 +1,4 @@
-//! Analytic primitives: UV sphere and torus.
+//! Analytic primitives: UV sphere and torus, and the two-material still life made of them.
 
 use std::f32::consts::{PI, TAU};
 
@@ -62,6 +62,7 @@ pub fn sphere(rings: u32, segments: u32) -> Mesh {
         positions,
         colors: vec![[0.0; 4]; n],
         indices,
+        ..Mesh::default()
     }
 }
 
@@ -107,13 +108,69 @@ pub fn torus(major_segments: u32, minor_segments: u32, major_radius: f32, minor_
         normals,
         colors: vec![[0.0; 4]; count],
         indices,
+        ..Mesh::default()
     }
+}
+
+/// The material names of [`still_life`]: the sphere's and the torus's.
+pub const STILL_LIFE_MATERIALS: [&str; 2] = ["apple", "ring"];
+
+/// A small scene of two objects with two materials, for art direction per material: a red
+/// sphere (material `apple`, radius 0.8) resting in front of a blue torus (material `ring`,
+/// tilted 60° towards the viewer), overlapping on the screen so that the two materials meet
+/// along a boundary. Each object keeps its own colour (alpha 1, as an MTL `Kd`).
+pub fn still_life() -> Mesh {
+    let apple = sphere(32, 64);
+    let ring = torus(96, 32, 1.0, 0.3);
+    let tilt = glam::Mat3::from_rotation_x(60f32.to_radians());
+    let mut mesh = Mesh {
+        materials: STILL_LIFE_MATERIALS.map(String::from).to_vec(),
+        ..Mesh::default()
+    };
+    let parts = [
+        (
+            apple,
+            glam::Mat3::from_diagonal(Vec3::splat(0.8)),
+            Vec3::new(-0.55, -0.25, 0.45),
+            [0.80, 0.30, 0.22],
+        ),
+        (ring, tilt, Vec3::new(0.45, 0.2, -0.3), [0.26, 0.42, 0.76]),
+    ];
+    for (material, (part, m, at, kd)) in parts.into_iter().enumerate() {
+        let base = mesh.positions.len() as u32;
+        // A rotation and a uniform scale: the normal matrix is the rotation itself.
+        let rotation = glam::Mat3::from_cols(m.x_axis.normalize(), m.y_axis.normalize(), m.z_axis.normalize());
+        for (p, n) in part.positions.iter().zip(&part.normals) {
+            mesh.positions.push((m * Vec3::from_array(*p) + at).to_array());
+            mesh.normals
+                .push((rotation * Vec3::from_array(*n)).normalize().to_array());
+            mesh.colors.push([kd[0], kd[1], kd[2], 1.0]);
+            mesh.material.push(material as u32);
+        }
+        mesh.indices.extend(part.indices.iter().map(|i| i + base));
+    }
+    mesh
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mesh::test_util::*;
+
+    #[test]
+    fn still_life_has_two_materials() {
+        let m = still_life();
+        m.validate().unwrap();
+        assert_unit_normals(&m);
+        assert_eq!(normal_agreement(&m), 1.0);
+        assert_eq!(m.materials, ["apple", "ring"]);
+        assert_eq!(m.material.len(), m.positions.len());
+        for t in m.indices.chunks_exact(3) {
+            let k = m.material[t[0] as usize];
+            assert!(t.iter().all(|&i| m.material[i as usize] == k));
+        }
+        assert!(m.material.contains(&0) && m.material.contains(&1));
+    }
 
     #[test]
     fn sphere_is_closed_outward_unit() {

@@ -174,6 +174,7 @@ pub fn teapot(subdivisions: u32) -> Mesh {
         normals: Vec::with_capacity(patches.len() * per_patch),
         colors: vec![[0.0; 4]; patches.len() * per_patch],
         indices: Vec::with_capacity(patches.len() * n * n * 6),
+        ..Mesh::default()
     };
     for patch in &patches {
         let base = mesh.positions.len() as u32;

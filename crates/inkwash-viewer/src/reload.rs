@@ -238,6 +238,7 @@ mod tests {
             normals: &mesh.normals,
             colors: &mesh.colors,
             indices: &mesh.indices,
+            control: &[],
         };
         let tex = r.renderer.procedural_textures(48, 48, params.seed);
         let good = r.renderer.render(tris, &raster, &params, &tex).unwrap().output;

@@ -600,7 +600,8 @@ fn mirror<F: inkwash_math::registry::CpuFloat>(case: &PostCase) -> Image<[F; 3]>
             F::step(&cpu)(&args)
         }
         PostPass::Fused => {
-            let mut post = inkwash_math::reference::post_chain(&input, None, None, &tex, &case.params, |p| p.fused);
+            let mut post =
+                inkwash_math::reference::post_chain(&input, None, None, None, &tex, &case.params, |p| p.fused);
             // post_process clamps at the end; the fused pass leaves that to the output
             // conversion: the last pass's unclamped image.
             post.images.pop().expect("post passes").1

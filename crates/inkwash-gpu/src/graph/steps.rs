@@ -9,6 +9,7 @@ impl<'a> FrameBuilder<'a> {
     fn bindings<'b>(
         &self,
         inputs: &'b [&'b wgpu::TextureView],
+        params: &'b wgpu::Buffer,
         object: &'b GpuImage,
         depth: &'b GpuImage,
         normal: &'b GpuImage,
@@ -19,7 +20,7 @@ impl<'a> FrameBuilder<'a> {
         let tex: &'a GpuTextures = self.tex;
         passes::post::StepBindings {
             inputs,
-            params: self.post_ubo,
+            params,
             paper: &tex.paper.view,
             turbulence: &tex.turbulence.view,
             normals: &tex.normals.view,
@@ -82,23 +83,88 @@ impl FrameBuilder<'_> {
     /// pass recorded into its slot by the one post encoder, [`passes::post::encode`]. Outside the painted
     /// region the output is white for a pass that keeps white, and otherwise what
     /// [`Self::paper_outside`] says.
+    ///
+    /// With directed materials ([`FrameBuilder::materials`]), the pass runs once more for
+    /// each that overrides what it reads, into [`Slot::Material`], and that run replaces the
+    /// output at the material's pixels ([`passes::material::encode_compose`]): the GPU twin
+    /// of `inkwash_math::reference::post_chain`'s composition. Where the frame's parameters
+    /// make the pass its identity, its output starts as a copy of its input.
     pub fn post_step(&mut self, index: usize, pass: &'static Pass, inputs: &[Handle]) -> Result<Handle, GpuError> {
-        if self.skip_identity && pass.is_identity(&self.post) {
+        let runs: Vec<usize> = (0..self.materials.len())
+            .filter(|&i| registry::reads_differ(pass, &self.params, &self.materials[i].params))
+            .collect();
+        let identity = self.skip_identity && pass.is_identity(&self.post);
+        if identity && runs.is_empty() {
             self.skip(pass.name);
             return Ok(inputs[0]);
         }
         let slot = Slot::Post(index);
-        let key = self.step_key(pass, inputs);
+        let mut key = self.step_key(pass, inputs);
+        if !runs.is_empty() {
+            let mut parts = vec![key];
+            for &i in &runs {
+                let m = &self.materials[i];
+                parts.push(u64::from(m.slot));
+                self.read_words_at(pass, &m.params, &m.post, &mut parts);
+            }
+            key = key_of(&parts);
+        }
         if let Some(h) = self.lookup(slot, pass.name, key) {
             return Ok(h);
         }
-        let srcs: Vec<GpuImage> = inputs.iter().map(|h| self.graph.image(*h)).collect();
         let dst = self.graph.slot_image(self.device, slot);
         let load = if pass.keeps_white {
             self.white_outside()
         } else {
             self.paper_outside(&dst)?
         };
+        if identity {
+            let src = self.graph.image(inputs[0]);
+            let whole = Some([0, 0, dst.width, dst.height]);
+            let pipes = &mut *self.pipes;
+            self.rec.pass(pass.name, |enc, ts| {
+                let t = Target::of(&dst, wgpu::LoadOp::Load, whole, ts);
+                copy::encode_copy(enc, pipes, &src.view, t)
+            })?;
+        } else {
+            let ubo = self.post_ubo;
+            self.record_step(pass, inputs, &dst, load, ubo)?;
+        }
+        for i in runs {
+            let m = &self.materials[i];
+            let (post_ubo, slot_ubo) = (m.post_ubo, m.slot_ubo);
+            let src = if self.skip_identity && pass.is_identity(&m.post) {
+                self.graph.image(inputs[0])
+            } else {
+                let run = self.graph.slot_image(self.device, Slot::Material);
+                let load = self.white_outside();
+                self.record_step(pass, inputs, &run, load, post_ubo)?;
+                run
+            };
+            let control = self.graph.control_image(self.device);
+            let scissor = self.region;
+            let pipes = &mut *self.pipes;
+            self.rec.pass(pass.name, |enc, ts| {
+                let t = Target::of(&dst, wgpu::LoadOp::Load, scissor, ts);
+                passes::material::encode_compose(enc, pipes, &src.view, &control.view, slot_ubo, t)
+            })?;
+        }
+        self.ran(pass.name);
+        Ok(self.graph.commit(slot, key))
+    }
+
+    /// Records `pass` on `inputs` into `dst` (starting with `load`) with the post uniforms
+    /// `params`: its depth copy first when it binds `depth` and the depth image does not hold
+    /// the geometry's yet, then its draws, inside the painted region.
+    fn record_step(
+        &mut self,
+        pass: &'static Pass,
+        inputs: &[Handle],
+        dst: &GpuImage,
+        load: wgpu::LoadOp<wgpu::Color>,
+        params: &wgpu::Buffer,
+    ) -> Result<(), GpuError> {
+        let srcs: Vec<GpuImage> = inputs.iter().map(|h| self.graph.image(*h)).collect();
         let object_img = self.object_image();
         let (depth_img, depth_copy) = self.depth_image(pass);
         let normal_img = self.normal_image(pass);
@@ -112,7 +178,7 @@ impl FrameBuilder<'_> {
             Vec::new()
         };
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
-        let bindings = self.bindings(&views, &object_img, &depth_img, &normal_img);
+        let bindings = self.bindings(&views, params, &object_img, &depth_img, &normal_img);
         let pipes = &mut *self.pipes;
         let whole = Some([0, 0, depth_img.width, depth_img.height]);
         self.rec.pass(pass.name, |enc, mut ts| {
@@ -131,7 +197,7 @@ impl FrameBuilder<'_> {
                     t.beginning_of_pass_write_index = None;
                 }
             }
-            let t = Target::of(&dst, load, scissor, ts);
+            let t = Target::of(dst, load, scissor, ts);
             passes::post::encode(enc, pipes, pass, &bindings, t, &scratch)
         })?;
         if depth_copy.is_some() {
@@ -139,8 +205,7 @@ impl FrameBuilder<'_> {
                 self.graph.set_depth_copied(Some(version));
             }
         }
-        self.ran(pass.name);
-        Ok(self.graph.commit(slot, key))
+        Ok(())
     }
 
     /// The depth image `pass` binds (the placeholder for a pass that binds no `depth`, or
@@ -199,13 +264,18 @@ impl FrameBuilder<'_> {
 
     /// Appends the words of `pass`'s declared reads ([`registry::dependency_words`]).
     fn read_words(&self, pass: &Pass, parts: &mut Vec<u64>) {
+        self.read_words_at(pass, &self.params, &self.post, parts);
+    }
+
+    /// [`Self::read_words`] at other parameters (a directed material's).
+    fn read_words_at(&self, pass: &Pass, params: &inkwash_math::Params, post: &PostParams<f32>, parts: &mut Vec<u64>) {
         let frame = registry::FrameWords {
             textures: self.tex.ids,
             object: (self.object_space, self.object_key),
             ..Default::default()
         };
         for read in pass.reads {
-            let known = registry::dependency_words(read, &self.params, &self.post, &frame, parts);
+            let known = registry::dependency_words(read, params, post, &frame, parts);
             debug_assert!(known, "{}: no value for {read}", pass.name);
         }
     }
@@ -427,7 +497,7 @@ impl FrameBuilder<'_> {
         let full = Some([0, 0, w, h]);
         let object_img = self.object_image();
         let inputs = [&white.view];
-        let bindings = self.bindings(&inputs, &object_img, &object_img, &object_img);
+        let bindings = self.bindings(&inputs, self.post_ubo, &object_img, &object_img, &object_img);
         let pipes = &mut *self.pipes;
         self.rec.pass("blank_paper", |enc, ts| {
             // White everywhere (a clear), then paper lighting of it.
@@ -485,7 +555,9 @@ impl FrameBuilder<'_> {
         gbuffer: bool,
         object: bool,
     ) -> Result<Handle, GpuError> {
-        let key = key_of(&[key, u64::from(gbuffer), u64::from(object)]);
+        // The control buffer is written when a material is directed.
+        let control = !self.materials.is_empty();
+        let key = key_of(&[key, u64::from(gbuffer), u64::from(object), u64::from(control)]);
         self.normals_written = gbuffer;
         if let Some(h) = self.lookup(Slot::Geometry, "geometry", key) {
             self.depth_source = DepthSource::Geometry(h.version);
@@ -494,6 +566,7 @@ impl FrameBuilder<'_> {
         let color = self.graph.slot_image(self.device, Slot::Geometry);
         let gb = gbuffer.then(|| self.graph.gbuffer_images(self.device));
         let ob = object.then(|| self.graph.object_image(self.device));
+        let cb = control.then(|| self.graph.control_image(self.device));
         let depth = self.graph.depth_image(self.device);
         let geo_ubo = self.geo_ubo;
         let pipes = &mut *self.pipes;
@@ -503,6 +576,7 @@ impl FrameBuilder<'_> {
                 color_format: color.format,
                 gbuffer: gb.as_ref().map(|(n, p)| (&n.view, &p.view)),
                 object: ob.as_ref().map(|o| &o.view),
+                control: cb.as_ref().map(|c| &c.view),
                 depth: &depth.view,
                 timestamps: ts,
             };

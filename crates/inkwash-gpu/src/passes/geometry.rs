@@ -35,13 +35,19 @@ pub const GBUFFER_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float
 /// The depth buffer format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// Vertex buffers: positions (`vec3<f32>`, location 0), normals (location 1) and colours
-/// (`vec4<f32>`, location 2), one buffer each, as `Triangles` holds them.
-pub(crate) const VERTEX_BUFFERS: [wgpu::VertexBufferLayout<'static>; 3] = [
+/// Vertex buffers: positions (`vec3<f32>`, location 0), normals (location 1), colours
+/// (`vec4<f32>`, location 2) and material control slots (`u32`, location 3), one buffer
+/// each, as `Triangles` holds them.
+pub(crate) const VERTEX_BUFFERS: [wgpu::VertexBufferLayout<'static>; 4] = [
     vertex_buffer(&wgpu::vertex_attr_array![0 => Float32x3]),
     vertex_buffer(&wgpu::vertex_attr_array![1 => Float32x3]),
     vertex_buffer(&wgpu::vertex_attr_array![2 => Float32x4]),
+    vertex_buffer(&wgpu::vertex_attr_array![3 => Uint32]),
 ];
+
+/// The control buffer's format: one byte of material slot per pixel, the narrowest that
+/// carries the [`inkwash_math::material::MAX_SLOTS`] slots.
+pub const CONTROL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Uint;
 
 /// A per-vertex buffer holding the one attribute `attribute`, tightly packed.
 const fn vertex_buffer(attribute: &'static [wgpu::VertexAttribute; 1]) -> wgpu::VertexBufferLayout<'static> {
@@ -107,6 +113,8 @@ pub(crate) struct GpuMesh {
     pub positions: wgpu::Buffer,
     pub normals: wgpu::Buffer,
     pub colors: wgpu::Buffer,
+    /// The control slot of each vertex as a `u32` (0 where `Triangles::control` has none).
+    pub control: wgpu::Buffer,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
     /// The 8 corners of the bounding box of every vertex a drawn triangle uses, or `None`
@@ -180,6 +188,15 @@ impl GpuMesh {
                 bytemuck::cast_slice(&tris.colors[..nv]),
                 wgpu::BufferUsages::VERTEX,
             ),
+            control: buffer(
+                "control",
+                bytemuck::cast_slice(
+                    &(0..nv)
+                        .map(|i| u32::from(tris.control.get(i).copied().unwrap_or(0)))
+                        .collect::<Vec<u32>>(),
+                ),
+                wgpu::BufferUsages::VERTEX,
+            ),
             indices: buffer("indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),
             index_count: indices.len() as u32,
             corners,
@@ -203,6 +220,8 @@ pub(crate) struct GeometryTargets<'a> {
     /// The object-space position target (`GBUFFER_FORMAT`; xyz, w = coverage), for
     /// `--pigment-space object`.
     pub object: Option<&'a wgpu::TextureView>,
+    /// The control buffer target ([`CONTROL_FORMAT`]), when a material is directed.
+    pub control: Option<&'a wgpu::TextureView>,
     pub depth: &'a wgpu::TextureView,
     pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
@@ -220,12 +239,16 @@ pub(crate) fn encode(
     t: GeometryTargets<'_>,
 ) -> Result<(), GpuError> {
     let g = GBUFFER_FORMAT;
-    let (fragment, formats) = match (t.gbuffer.is_some(), t.object.is_some()) {
+    let (fragment, mut formats) = match (t.gbuffer.is_some(), t.object.is_some()) {
         (true, false) => ("fs_main", vec![t.color_format, g, g]),
         (false, false) => ("fs_color", vec![t.color_format]),
         (false, true) => ("fs_object", vec![t.color_format, g]),
         (true, true) => ("fs_main_object", vec![t.color_format, g, g, g]),
     };
+    // Each entry writes the control slot at the location after its other outputs.
+    if t.control.is_some() {
+        formats.push(CONTROL_FORMAT);
+    }
     let pipeline = pipes.pipeline(&LAYOUT, fragment, &formats, true, cull_back_faces, None)?;
     let bgl = pipes.bind_group_layout(&LAYOUT);
     let bg = super::bind_group(&pipes.ctx.device, &bgl, &LAYOUT, &[Res::Buffer(uniforms)]);
@@ -256,6 +279,9 @@ pub(crate) fn encode(
     if let Some(object) = t.object {
         colors.push(attach(object, wgpu::Color::TRANSPARENT));
     }
+    if let Some(control) = t.control {
+        colors.push(attach(control, wgpu::Color::TRANSPARENT));
+    }
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("geometry"),
         color_attachments: &colors,
@@ -277,6 +303,7 @@ pub(crate) fn encode(
         pass.set_vertex_buffer(0, mesh.positions.slice(..));
         pass.set_vertex_buffer(1, mesh.normals.slice(..));
         pass.set_vertex_buffer(2, mesh.colors.slice(..));
+        pass.set_vertex_buffer(3, mesh.control.slice(..));
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..mesh.index_count, 0, 0..1);
     }

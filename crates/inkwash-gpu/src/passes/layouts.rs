@@ -16,6 +16,8 @@ pub enum BindingKind {
     Texture,
     /// `texture_depth_2d`, read with `textureLoad` only (`depth.wgsl`'s depth buffer).
     Depth,
+    /// `texture_2d<u32>`, read with `textureLoad` (`material.wgsl`'s control buffer).
+    Uint,
 }
 
 /// One binding of group 0.
@@ -56,6 +58,7 @@ pub static LAYOUTS: std::sync::LazyLock<Vec<PassLayout>> = std::sync::LazyLock::
         fused::LAYOUT,
         copy::LAYOUT,
         copy::DEPTH_LAYOUT,
+        material::LAYOUT,
     ]);
     v
 });

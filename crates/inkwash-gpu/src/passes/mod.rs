@@ -10,6 +10,7 @@
 //! | [`pigment`] | (the object-space binding of `shaders/pigment.wgsl`) | `inkwash_math::pigment::ObjectFrame` |
 //! | [`fused`] | `shaders/fused.wgsl`, `fused_compute.wgsl` (and `wobble.wgsl`'s `fs_with_intensity`) | `inkwash_math::reference::post_process` |
 //! | [`copy`] | `shaders/copy.wgsl` | the final clamp of `post_process` / the copy floor |
+//! | [`material`] | `shaders/material.wgsl` | `inkwash_math::material::compose` |
 //!
 //! [`LAYOUTS`] lists every layout, so the verification tooling can check naga's reflection
 //! of each module against exactly what [`Pipelines`] creates.
@@ -21,6 +22,7 @@
 pub mod copy;
 pub mod fused;
 pub mod geometry;
+pub mod material;
 pub mod pigment;
 pub mod post;
 

@@ -272,7 +272,7 @@ impl Pipelines {
                 binding: b.binding,
                 visibility: match b.kind {
                     BindingKind::Uniform { .. } => wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    BindingKind::Texture | BindingKind::Depth => wgpu::ShaderStages::FRAGMENT,
+                    BindingKind::Texture | BindingKind::Depth | BindingKind::Uint => wgpu::ShaderStages::FRAGMENT,
                 },
                 ty: binding_type(b.kind),
                 count: None,
@@ -420,6 +420,11 @@ fn binding_type(kind: BindingKind) -> wgpu::BindingType {
         },
         BindingKind::Depth => wgpu::BindingType::Texture {
             sample_type: wgpu::TextureSampleType::Depth,
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        BindingKind::Uint => wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Uint,
             view_dimension: wgpu::TextureViewDimension::D2,
             multisampled: false,
         },

@@ -53,6 +53,7 @@ impl GpuRenderer {
             post_ubo: ubo("post uniforms", passes::POST_UNIFORMS_SIZE as usize),
             object_ubo: ubo("object uniforms", std::mem::size_of::<pigment::ObjectUniforms>()),
             region_ubo: ubo("region uniforms", std::mem::size_of::<passes::RegionUniforms>()),
+            material_ubos: Vec::new(),
             fused_compute,
             fused_split: fused_split.then_some(split_format),
             timings: TimingAccumulator::default(),

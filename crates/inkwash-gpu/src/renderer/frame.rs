@@ -20,24 +20,41 @@ pub(super) struct FrameSettings {
     pub(super) whole_intermediates: bool,
 }
 
+/// What a frame is recorded from ([`GpuRenderer::frame`]).
+pub(super) struct FrameIn<'a> {
+    /// Width and height.
+    pub(super) size: (u32, u32),
+    pub(super) params: &'a Params,
+    /// The directed materials' parameters, by slot (`render_with_materials`).
+    pub(super) materials: &'a [Params],
+    pub(super) textures: &'a ProceduralTextures,
+    /// The geometry's projected bounds (the whole image for `stylize`).
+    pub(super) bounds: Option<passes::Rect>,
+    /// The pigment runs in object space, with this fingerprint of its frame uniform.
+    pub(super) object: Option<u64>,
+}
+
 impl GpuRenderer {
     /// The shared body of `render` and `stylize`: `first` produces the colour image the post
     /// chain starts from. `object`: the pigment runs in object space (the geometry writes the
     /// object positions), with this fingerprint of the frame uniform.
     ///
     /// In object space [`Variant::Fused`] falls back to the multipass chain for the frame
-    /// (the fused shaders have no object-space pigment); the output is the multipass one.
-    #[allow(clippy::too_many_arguments)]
+    /// (the fused shaders have no object-space pigment); the output is the multipass one. So
+    /// it does when a directed material overrides what a pass of the kernel reads.
     pub(super) fn frame(
         &mut self,
-        w: u32,
-        h: u32,
-        params: &Params,
-        textures: &ProceduralTextures,
-        bounds: Option<passes::Rect>,
-        object: Option<u64>,
+        input: FrameIn<'_>,
         first: impl FnOnce(&mut FrameBuilder<'_>) -> Result<Handle, GpuError>,
     ) -> Result<GpuFrame, GpuError> {
+        let FrameIn {
+            size: (w, h),
+            params,
+            materials,
+            textures,
+            bounds,
+            object,
+        } = input;
         let wall = Instant::now();
         let max = self.ctx.max_texture_dimension();
         let tex = self.textures.get(&self.ctx.device, &self.ctx.queue, textures, max)?;
@@ -49,16 +66,24 @@ impl GpuRenderer {
             inkwash_math::registry::all_enabled_bits()
         };
         self.write_post_uniforms(&post, enabled);
+        let material_posts = self.write_material_uniforms(materials);
         let full_rect = [0, 0, w, h];
+        // The region holds what every slot's parameters paint (each run is exact inside it).
+        let posts = || std::iter::once(&post).chain(&material_posts);
+        let spread = posts().map(inkwash_math::registry::spread_px).max().unwrap_or(0);
+        let wobble = posts().map(|p| p.wobble.abs()).fold(0.0, f32::max);
         let region = if self.opts.painted_region && self.custom.is_empty() {
-            painted_region(bounds, inkwash_math::registry::spread_px(&post), post.wobble, w, h)
+            painted_region(bounds, spread, wobble, w, h)
         } else {
             Some(full_rect)
         };
         let full = region == Some(full_rect);
         self.pipes.set_texture_scale(post.texture_scale);
 
-        let variant = if object.is_some() {
+        let kernel_overridden = materials.iter().any(|m| {
+            inkwash_math::registry::fused_passes().any(|p| inkwash_math::registry::reads_differ(p, params, m))
+        });
+        let variant = if object.is_some() || kernel_overridden {
             Variant::Multipass
         } else {
             self.opts.variant
@@ -77,7 +102,8 @@ impl GpuRenderer {
             reuse: self.opts.reuse_outputs,
             whole_intermediates: collect,
         };
-        let mut fb = self.builder(&tex, post, params, settings);
+        let directed: Vec<(Params, PostParams<f32>)> = materials.iter().copied().zip(material_posts).collect();
+        let mut fb = self.builder(&tex, post, params, settings, directed);
         let built = (|| {
             let start = first(&mut fb)?;
             let mut named: Vec<(&'static str, Handle)> =
@@ -209,15 +235,67 @@ impl GpuRenderer {
         })
     }
 
+    /// Writes the post uniforms and the slot of each directed material (creating their
+    /// buffers when first wanted) and returns their sanitised parameters.
+    fn write_material_uniforms(&mut self, materials: &[Params]) -> Vec<PostParams<f32>> {
+        let device = &self.ctx.device;
+        while self.material_ubos.len() < materials.len() {
+            let ubo = |label: &str, size: u64| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(label),
+                    size,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                })
+            };
+            let slot_size = std::mem::size_of::<passes::material::SlotUniforms>() as u64;
+            self.material_ubos.push((
+                ubo("material post uniforms", passes::POST_UNIFORMS_SIZE),
+                ubo("material slot", slot_size),
+            ));
+        }
+        let mut posts = Vec::with_capacity(materials.len());
+        for (i, (p, (post_ubo, slot_ubo))) in materials.iter().zip(&self.material_ubos).enumerate() {
+            let post = PostParams::<f32>::new(p);
+            let enabled = if self.opts.skip_identity {
+                passes::enabled_bits(&post)
+            } else {
+                inkwash_math::registry::all_enabled_bits()
+            };
+            let queue = &self.ctx.queue;
+            queue.write_buffer(post_ubo, 0, passes::PostUniforms::new(&post, enabled).bytes());
+            let slot = passes::material::SlotUniforms {
+                slot: [i as u32 + 1, 0, 0, 0],
+            };
+            queue.write_buffer(slot_ubo, 0, bytemuck::bytes_of(&slot));
+            posts.push(post);
+        }
+        posts
+    }
+
     /// A frame being recorded over this renderer's graph, pipelines and recorder, with
-    /// `post` (the sanitised `params`) and `settings`.
+    /// `post` (the sanitised `params`), `settings` and the directed materials' parameters by
+    /// slot (their uniforms written, [`Self::write_material_uniforms`]).
     pub(super) fn builder<'a>(
         &'a mut self,
         tex: &'a crate::resources::GpuTextures,
         post: PostParams<f32>,
         params: &Params,
         settings: FrameSettings,
+        materials: Vec<(Params, PostParams<f32>)>,
     ) -> FrameBuilder<'a> {
+        let materials = materials
+            .into_iter()
+            .zip(&self.material_ubos)
+            .enumerate()
+            .map(|(i, ((params, post), (post_ubo, slot_ubo)))| MaterialRun {
+                slot: i as u8 + 1,
+                params,
+                post,
+                post_ubo,
+                slot_ubo,
+            })
+            .collect();
         FrameBuilder {
             device: &self.ctx.device,
             graph: &mut self.graph,
@@ -242,6 +320,7 @@ impl GpuRenderer {
             whole_intermediates: settings.whole_intermediates,
             depth_source: DepthSource::Placeholder,
             normals_written: false,
+            materials,
             report: FrameReport {
                 region: settings.region,
                 ..Default::default()

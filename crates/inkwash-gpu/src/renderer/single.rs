@@ -166,7 +166,7 @@ impl GpuRenderer {
             reuse: false,
             whole_intermediates: true,
         };
-        let mut fb = self.builder(&tex, post, params, settings);
+        let mut fb = self.builder(&tex, post, params, settings, Vec::new());
         let built = {
             if let Some(d) = depth {
                 fb.given_depth(&queue, d);

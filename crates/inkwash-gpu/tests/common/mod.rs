@@ -124,6 +124,7 @@ pub fn triangles(m: &Mesh) -> Triangles<'_> {
         normals: &m.normals,
         colors: &m.colors,
         indices: &m.indices,
+        control: &[],
     }
 }
 

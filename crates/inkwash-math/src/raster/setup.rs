@@ -38,6 +38,9 @@ pub(super) struct Setup<F> {
     pub(super) src: [VSrc<F>; 3],
     /// Pixel bounds `[x0, y0, x1, y1)`, clamped to the screen, non-empty.
     pub(super) bbox: [u32; 4],
+    /// The control slot of the source triangle (its first vertex's, flat, as the GPU's
+    /// provoking vertex): what the fragment writes into [`super::GBuffer::control`].
+    pub(super) control: u8,
 }
 
 /// Interpolated attributes per vertex: view position, view normal, colour, object position.
@@ -123,6 +126,7 @@ pub(super) fn setup_triangle<F: Float>(tris: &Triangles<'_>, i: usize, ctx: &Ctx
     if idx.iter().any(|&k| k as usize >= nv) {
         return out;
     }
+    let control = tris.control.get(idx[0] as usize).copied().unwrap_or(0);
     let v = idx.map(|k| ClipVert {
         c: mul_point(&ctx.mvp, tris.positions[k as usize].map(F::from_f32)),
         src: VSrc { a: k, b: k, t: F::ZERO },
@@ -132,7 +136,7 @@ pub(super) fn setup_triangle<F: Float>(tris: &Triangles<'_>, i: usize, ctx: &Ctx
     }
     let inside = v.map(|cv| cv.c[2] >= F::ZERO);
     if inside.iter().all(|&b| b) {
-        out[0] = setup_clipped(&[v[0], v[1], v[2]], ctx);
+        out[0] = setup_clipped(&[v[0], v[1], v[2]], ctx, control);
         return out;
     }
     if !inside.iter().any(|&b| b) {
@@ -158,7 +162,7 @@ pub(super) fn setup_triangle<F: Float>(tris: &Triangles<'_>, i: usize, ctx: &Ctx
         }
     }
     for j in 1..n - 1 {
-        out[j - 1] = setup_clipped(&[poly[0], poly[j], poly[j + 1]], ctx);
+        out[j - 1] = setup_clipped(&[poly[0], poly[j], poly[j + 1]], ctx, control);
     }
     out
 }
@@ -184,7 +188,7 @@ fn intersect<F: Float>(vin: &ClipVert<F>, vout: &ClipVert<F>) -> ClipVert<F> {
 }
 
 /// Perspective division, viewport, culling and bounds of one post-clip triangle.
-fn setup_clipped<F: Float>(v: &[ClipVert<F>; 3], ctx: &Ctx<F>) -> Option<Setup<F>> {
+fn setup_clipped<F: Float>(v: &[ClipVert<F>; 3], ctx: &Ctx<F>, control: u8) -> Option<Setup<F>> {
     let mut xy = [[F::ZERO; 2]; 3];
     let mut z = [F::ZERO; 3];
     let mut inv_w = [F::ZERO; 3];
@@ -232,5 +236,6 @@ fn setup_clipped<F: Float>(v: &[ClipVert<F>; 3], ctx: &Ctx<F>) -> Option<Setup<F
         inv_w,
         src: [v[0].src, v[1].src, v[2].src],
         bbox: [x0 as u32, y0 as u32, x1 as u32, y1 as u32],
+        control,
     })
 }

@@ -38,6 +38,7 @@ impl Mesh {
             normals: &self.n,
             colors: &self.c,
             indices: &self.i,
+            control: &[],
         }
     }
     fn vertex(&mut self, p: [f32; 3], n: [f32; 3], c: [f32; 4]) -> u32 {

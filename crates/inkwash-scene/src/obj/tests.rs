@@ -252,6 +252,20 @@ fn mtl_kd_becomes_vertex_colour() {
     assert_eq!(colour_of(8.0), vec![[0.0; 4]]); // `Kd spectral` is not a colour
                                                 // Colours are per object: the same position can carry different colours.
     assert!(m.colors.iter().any(|c| c[3] == 1.0) && m.colors.iter().any(|c| c[3] == 0.0));
+    // The material names the faces use, in the order of first use (a `Kd spectral`
+    // material is still a material; `nosuch` is not in the library, so no material).
+    assert_eq!(m.materials, ["red", "grey", "loud", "spectral"]);
+    let material_of = |x: f32| -> Vec<u32> {
+        let mut v: Vec<u32> = (m.positions.iter().zip(&m.material))
+            .filter(|(p, _)| p[0] == x && p[1] == 0.0)
+            .map(|(_, k)| *k)
+            .collect();
+        v.dedup();
+        v
+    };
+    assert_eq!(material_of(0.0), vec![crate::NO_MATERIAL]);
+    assert_eq!(material_of(2.0), vec![0]);
+    assert_eq!(material_of(8.0), vec![3]);
 }
 
 #[test]
