@@ -2,9 +2,9 @@
 // rasteriser's vertex stage (`inkwash_math::raster`); the fragment stage shades each
 // fragment with cel bands (watercolour) or ink tones, exactly as
 // `inkwash_math::geometry::shade`, and (entry `fs_main`) also writes the view-space normal
-// and position and the depth, so the CPU can re-shade the GPU's own buffers. Every entry
-// also writes the material control slot of its triangle (`inkwash_math::material`), last,
-// which a pipeline with no `r8uint` target there ignores.
+// and position and the depth, so the CPU can re-shade the GPU's own buffers. When a
+// material is directed (`inkwash_math::material`), `fs_control` draws the mesh again over the
+// depth buffer (depth test `Equal`) and writes each pixel's material control slot.
 // Rust side: `inkwash_gpu::passes::geometry`.
 
 //#include common.wgsl
@@ -124,8 +124,6 @@ struct GBufferOut {
     @location(1) normal: vec4<f32>,
     // xyz: the interpolated view-space position; w: the fragment depth. Rgba32Float.
     @location(2) position: vec4<f32>,
-    // The material control slot (R8Uint, when a material is directed).
-    @location(3) control: u32,
 }
 
 // The full geometry pass: colour plus the buffers the CPU re-shades.
@@ -135,22 +133,13 @@ fn fs_main(in: VertexOut) -> GBufferOut {
     out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
     out.normal = vec4<f32>(in.normal, 1.0);
     out.position = vec4<f32>(in.position, in.clip.z);
-    out.control = in.control;
     return out;
-}
-
-struct ColorOut {
-    @location(0) color: vec4<f32>,
-    @location(1) control: u32,
 }
 
 // The geometry pass when only the colour is needed (the default; cheaper).
 @fragment
-fn fs_color(in: VertexOut) -> ColorOut {
-    var out: ColorOut;
-    out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
-    out.control = in.control;
-    return out;
+fn fs_color(in: VertexOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
 }
 
 struct ObjectOut {
@@ -158,7 +147,6 @@ struct ObjectOut {
     @location(0) color: vec4<f32>,
     // xyz: the interpolated object-space position; w: 1 (coverage). Rgba32Float.
     @location(1) object: vec4<f32>,
-    @location(2) control: u32,
 }
 
 // The geometry pass for `--pigment-space object`: colour plus the object-space position.
@@ -167,7 +155,6 @@ fn fs_object(in: VertexOut) -> ObjectOut {
     var out: ObjectOut;
     out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
     out.object = vec4<f32>(in.object, 1.0);
-    out.control = in.control;
     return out;
 }
 
@@ -177,7 +164,6 @@ struct GBufferObjectOut {
     @location(2) position: vec4<f32>,
     // xyz: the interpolated object-space position; w: 1 (coverage). Rgba32Float.
     @location(3) object: vec4<f32>,
-    @location(4) control: u32,
 }
 
 // The full G-buffer (as `fs_main`) plus the object-space position.
@@ -188,6 +174,12 @@ fn fs_main_object(in: VertexOut) -> GBufferObjectOut {
     out.normal = vec4<f32>(in.normal, 1.0);
     out.position = vec4<f32>(in.position, in.clip.z);
     out.object = vec4<f32>(in.object, 1.0);
-    out.control = in.control;
     return out;
+}
+
+// The control draw, after the colour draw, over its depth buffer (test `Equal`, no write):
+// the control slot of the fragment that won each pixel. Target: r8uint, cleared to 0.
+@fragment
+fn fs_control(in: VertexOut) -> @location(0) u32 {
+    return in.control;
 }

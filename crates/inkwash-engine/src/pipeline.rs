@@ -299,6 +299,10 @@ impl Engine {
                     if params.pigment_space == inkwash_math::params::PigmentSpace::Object {
                         buffers.push(("object_position", Buffer::Rgb(frame.gbuffer.object_position)));
                     }
+                    if !materials.is_empty() {
+                        let control = frame.gbuffer.control.map(|s| f32::from(s) / 255.0);
+                        buffers.push(("control", Buffer::Grey(control)));
+                    }
                     buffers.extend(post_buffers(frame.post));
                 }
                 Ok(cpu_rendered(output, buffers))
@@ -354,6 +358,8 @@ fn gpu_rendered(frame: GpuFrame) -> Rendered {
         let img = match stable {
             "normals" => Buffer::Rgb(buf.rgb().map(encode_normal)),
             "depth" => Buffer::Grey(buf.channel(0)),
+            // The slot number as the grey byte.
+            "control" => Buffer::Grey(buf.channel(0).map(|s| s / 255.0)),
             _ => Buffer::Rgb(buf.rgb()),
         };
         buffers.push((stable, img));

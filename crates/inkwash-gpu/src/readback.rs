@@ -217,6 +217,8 @@ pub(crate) fn decode(bytes: &[u8], format: wgpu::TextureFormat) -> Vec<[f32; 4]>
             .map(|c| std::array::from_fn(|k| f32::from(c[k]) / 255.0))
             .collect(),
         T::R8Unorm => bytes.iter().map(|&b| [f32::from(b) / 255.0, 0.0, 0.0, 1.0]).collect(),
+        // The control buffer: the slot number itself.
+        T::R8Uint => bytes.iter().map(|&b| [f32::from(b), 0.0, 0.0, 1.0]).collect(),
         T::Rgba16Float => bytes
             .chunks_exact(8)
             .map(|c| std::array::from_fn(|k| f16_to_f32(u16::from_le_bytes([c[2 * k], c[2 * k + 1]]))))

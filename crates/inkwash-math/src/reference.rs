@@ -131,20 +131,6 @@ pub fn post_chain<F: CpuFloat>(
 ) -> PostImages<F> {
     let p = PostParams::<F>::new(params);
     let object = object.filter(|_| params.pigment_space == PigmentSpace::Object);
-    // One run of `pass` at `post`: the plain `if` of the identity skip, else its CPU step.
-    let run = |pass: &registry::Pass, inputs: &[&Image<[F; 3]>], post: &PostParams<F>| match pass.cpu {
-        Some(cpu) if !pass.is_identity(post) => {
-            let args = StepArgs {
-                inputs: inputs.to_vec(),
-                tex,
-                object,
-                geometry,
-                post,
-            };
-            Some(F::step(&cpu)(&args))
-        }
-        _ => None,
-    };
     let mut skipped = Vec::new();
     let mut images: Vec<(&'static str, Image<[F; 3]>)> = Vec::new();
     for pass in registry::post_passes().filter(|p| keep(p)) {
@@ -156,19 +142,17 @@ pub fn post_chain<F: CpuFloat>(
                 None => input, // the geometry pass's output
             })
             .collect();
-        let mut out = run(pass, &inputs, &p);
-        let mut ran_any = out.is_some();
-        for (slot, slot_params) in materials.iter().flat_map(|m| m.overriding(pass, params)) {
-            let ran = run(pass, &inputs, &PostParams::new(slot_params));
-            ran_any |= ran.is_some();
-            let base = out.get_or_insert_with(|| inputs[0].clone());
-            let control = materials.expect("a slot comes from materials").control;
-            compose(base, ran.as_ref().unwrap_or(inputs[0]), control, slot);
-        }
-        if !ran_any {
+        let args = StepArgs {
+            inputs,
+            tex,
+            object,
+            geometry,
+            post: &p,
+        };
+        let out = directed_step(pass, &args, params, materials).unwrap_or_else(|| {
             skipped.push(pass.name);
-        }
-        let out = out.unwrap_or_else(|| inputs[0].clone());
+            args.inputs[0].clone()
+        });
         images.push((pass.name, out));
     }
     let output = images
@@ -179,6 +163,45 @@ pub fn post_chain<F: CpuFloat>(
         images,
         output,
         skipped,
+    }
+}
+
+/// One post pass of the chain on `args` (its inputs, the textures and geometry, and
+/// `args.post`, the sanitised `params`): the plain `if` of the identity skip, else its
+/// registered CPU step; then, for each directed material slot that overrides what the pass
+/// reads ([`Materials::overriding`]), the pass again at the slot's parameters, composed at
+/// the slot's pixels ([`compose`]). `None` when nothing ran: the output is the first input.
+///
+/// See also: the frame graph's `post_step` in `inkwash-gpu`, its GPU twin.
+pub fn directed_step<F: CpuFloat>(
+    pass: &registry::Pass,
+    args: &StepArgs<'_, F>,
+    params: &Params,
+    materials: Option<&Materials<'_>>,
+) -> Option<Image<[F; 3]>> {
+    let run = |post: &PostParams<F>| match pass.cpu {
+        Some(cpu) if !pass.is_identity(post) => Some(F::step(&cpu)(&StepArgs {
+            inputs: args.inputs.clone(),
+            tex: args.tex,
+            object: args.object,
+            geometry: args.geometry,
+            post,
+        })),
+        _ => None,
+    };
+    let mut out = run(args.post);
+    let mut ran_any = out.is_some();
+    for (slot, slot_params) in materials.iter().flat_map(|m| m.overriding(pass, params)) {
+        let ran = run(&PostParams::new(slot_params));
+        ran_any |= ran.is_some();
+        let base = out.get_or_insert_with(|| args.inputs[0].clone());
+        let control = materials.expect("a slot comes from materials").control;
+        compose(base, ran.as_ref().unwrap_or(args.inputs[0]), control, slot);
+    }
+    if ran_any {
+        out
+    } else {
+        None
     }
 }
 

@@ -136,6 +136,8 @@ pub const GEOMETRY: Pass = Pass {
         ("geometry.normal", "normals"),
         ("geometry.depth", "depth"),
         ("geometry.object", "object_position"),
+        // The material control slot of each pixel, when a material is directed.
+        ("geometry.control", "control"),
     ],
     keeps_white: true,
     steps: &[],

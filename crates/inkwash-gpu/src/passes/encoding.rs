@@ -234,7 +234,7 @@ pub(crate) fn post_pass(
     target: Target<'_>,
     overrides: Option<Overrides>,
 ) -> Result<(), GpuError> {
-    let pipeline = pipes.pipeline(layout, fragment, &[target.format], false, false, overrides)?;
+    let pipeline = pipes.pipeline(layout, fragment, &[target.format], Depth::Off, false, overrides)?;
     let bgl = pipes.bind_group_layout(layout);
     let bg = bind_group(&pipes.ctx.device, &bgl, layout, resources);
     encode_fullscreen(

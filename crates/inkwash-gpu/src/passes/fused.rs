@@ -16,7 +16,7 @@
 //! CPU mirror: `inkwash_math::reference::post_process` (before its final clamp).
 
 use super::{
-    compute_pass, texture, BindingKind, BindingLayout, ComputeLayout, ComputeTarget, PassLayout, Pipelines,
+    compute_pass, texture, BindingKind, BindingLayout, ComputeLayout, ComputeTarget, Depth, PassLayout, Pipelines,
     RegionUniforms, Res, Target, POST_UNIFORMS,
 };
 use crate::error::GpuError;
@@ -162,7 +162,7 @@ pub(crate) fn encode_split_wobble(
         layout,
         "fs_with_intensity",
         &[color.1, wgpu::TextureFormat::Rgba8Unorm],
-        false,
+        Depth::Off,
         false,
         None,
     )?;

@@ -6,7 +6,7 @@
 //! colour only). CPU mirror: `inkwash_math::raster::rasterize` (vertex stage, coverage,
 //! interpolation) and `inkwash_math::geometry::shade` (fragment stage).
 
-use super::{BindingKind, BindingLayout, PassLayout, Pipelines, Rect, Res, WHITE};
+use super::{BindingKind, BindingLayout, Depth, PassLayout, Pipelines, Rect, Res, WHITE};
 use crate::error::GpuError;
 use inkwash_math::geometry::ShadeParams;
 use inkwash_math::params::Style;
@@ -18,7 +18,7 @@ pub const LAYOUT: PassLayout = PassLayout {
     name: "geometry",
     file: "geometry.wgsl",
     vertex_entry: "vs_main",
-    fragment_entries: &["fs_main", "fs_color", "fs_object", "fs_main_object"],
+    fragment_entries: &["fs_main", "fs_color", "fs_object", "fs_main_object", "fs_control"],
     bindings: &[BindingLayout {
         binding: 0,
         name: "geo",
@@ -239,17 +239,13 @@ pub(crate) fn encode(
     t: GeometryTargets<'_>,
 ) -> Result<(), GpuError> {
     let g = GBUFFER_FORMAT;
-    let (fragment, mut formats) = match (t.gbuffer.is_some(), t.object.is_some()) {
+    let (fragment, formats) = match (t.gbuffer.is_some(), t.object.is_some()) {
         (true, false) => ("fs_main", vec![t.color_format, g, g]),
         (false, false) => ("fs_color", vec![t.color_format]),
         (false, true) => ("fs_object", vec![t.color_format, g]),
         (true, true) => ("fs_main_object", vec![t.color_format, g, g, g]),
     };
-    // Each entry writes the control slot at the location after its other outputs.
-    if t.control.is_some() {
-        formats.push(CONTROL_FORMAT);
-    }
-    let pipeline = pipes.pipeline(&LAYOUT, fragment, &formats, true, cull_back_faces, None)?;
+    let pipeline = pipes.pipeline(&LAYOUT, fragment, &formats, Depth::Less, cull_back_faces, None)?;
     let bgl = pipes.bind_group_layout(&LAYOUT);
     let bg = super::bind_group(&pipes.ctx.device, &bgl, &LAYOUT, &[Res::Buffer(uniforms)]);
     let attach = |view, clear| {
@@ -279,9 +275,21 @@ pub(crate) fn encode(
     if let Some(object) = t.object {
         colors.push(attach(object, wgpu::Color::TRANSPARENT));
     }
-    if let Some(control) = t.control {
-        colors.push(attach(control, wgpu::Color::TRANSPARENT));
-    }
+    // With the control draw after it, the colour draw opens the timestamps and the control
+    // draw closes them.
+    let (first_ts, control_ts) = match (t.control.is_some(), t.timestamps) {
+        (true, Some(ts)) => (
+            Some(wgpu::RenderPassTimestampWrites {
+                end_of_pass_write_index: None,
+                ..ts
+            }),
+            Some(wgpu::RenderPassTimestampWrites {
+                beginning_of_pass_write_index: None,
+                ..ts
+            }),
+        ),
+        (_, ts) => (ts, None),
+    };
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("geometry"),
         color_attachments: &colors,
@@ -293,13 +301,51 @@ pub(crate) fn encode(
             }),
             stencil_ops: None,
         }),
-        timestamp_writes: t.timestamps,
+        timestamp_writes: first_ts,
         occlusion_query_set: None,
         multiview_mask: None,
     });
+    draw_mesh(&mut pass, &pipeline, &bg, mesh);
+    drop(pass);
+    let Some(control) = t.control else {
+        return Ok(());
+    };
+    // The control draw: the mesh again, over the colour draw's depth (test `Equal`, no
+    // write), writing the slot of the fragment that won each pixel. A draw of its own, since
+    // an r8uint target does not fit beside the G-buffer's within the colour-attachment bytes
+    // per sample (16 + 2·16 of 48 with rgba32float).
+    let pipeline = pipes.pipeline(
+        &LAYOUT,
+        "fs_control",
+        &[CONTROL_FORMAT],
+        Depth::Equal,
+        cull_back_faces,
+        None,
+    )?;
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("geometry control"),
+        color_attachments: &[attach(control, wgpu::Color::TRANSPARENT)],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: t.depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Load,
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: control_ts,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    draw_mesh(&mut pass, &pipeline, &bg, mesh);
+    Ok(())
+}
+
+/// Draws `mesh` (when it has triangles) with `pipeline` and the geometry bind group.
+fn draw_mesh(pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline, bg: &wgpu::BindGroup, mesh: &GpuMesh) {
     if mesh.index_count > 0 {
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &bg, &[]);
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, bg, &[]);
         pass.set_vertex_buffer(0, mesh.positions.slice(..));
         pass.set_vertex_buffer(1, mesh.normals.slice(..));
         pass.set_vertex_buffer(2, mesh.colors.slice(..));
@@ -307,5 +353,4 @@ pub(crate) fn encode(
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..mesh.index_count, 0, 0..1);
     }
-    Ok(())
 }

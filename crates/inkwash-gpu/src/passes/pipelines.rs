@@ -4,14 +4,38 @@
 
 use super::*;
 
-/// Key of a render pipeline: module, fragment entry, target formats, culling, and the
-/// `TEXTURE_SCALE_ONE` override.
+/// A render pipeline's depth test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Depth {
+    /// No depth attachment (the full-screen passes).
+    Off,
+    /// `Less`, writing the depth: the geometry pass.
+    Less,
+    /// `Equal`, not writing: the geometry's control draw, which writes the control slot
+    /// exactly where the colour draw's fragment won (the same vertex stage, so the same
+    /// depths).
+    Equal,
+}
+
+impl Depth {
+    /// The comparison and whether depth is written; `None` for no depth attachment.
+    fn compare(self) -> Option<(wgpu::CompareFunction, bool)> {
+        match self {
+            Depth::Off => None,
+            Depth::Less => Some((wgpu::CompareFunction::Less, true)),
+            Depth::Equal => Some((wgpu::CompareFunction::Equal, false)),
+        }
+    }
+}
+
+/// Key of a render pipeline: module, fragment entry, target formats, depth test, culling,
+/// and the `TEXTURE_SCALE_ONE` override.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 struct PipelineKey {
     file: &'static str,
     fragment: &'static str,
     targets: Vec<wgpu::TextureFormat>,
-    depth: bool,
+    depth: Depth,
     cull_back_faces: bool,
     overrides: Overrides,
 }
@@ -301,8 +325,8 @@ impl Pipelines {
         self.overrides
     }
 
-    /// The render pipeline of `layout`'s `fragment` entry writing `targets`, with a
-    /// `Depth32Float` depth test (`Less`) when `depth`, culling back faces (front = CCW) when
+    /// The render pipeline of `layout`'s `fragment` entry writing `targets`, with the
+    /// `Depth32Float` depth test `depth`, culling back faces (front = CCW) when
     /// `cull_back_faces`, under `overrides` (`None`: the frame's,
     /// [`Pipelines::overrides_now`]).
     ///
@@ -313,7 +337,7 @@ impl Pipelines {
         layout: &PassLayout,
         fragment: &'static str,
         targets: &[wgpu::TextureFormat],
-        depth: bool,
+        depth: Depth,
         cull_back_faces: bool,
         overrides: Option<Overrides>,
     ) -> Result<wgpu::RenderPipeline, GpuError> {
@@ -370,10 +394,10 @@ impl Pipelines {
                 polygon_mode: wgpu::PolygonMode::Fill,
                 conservative: false,
             },
-            depth_stencil: depth.then_some(wgpu::DepthStencilState {
+            depth_stencil: depth.compare().map(|(compare, write)| wgpu::DepthStencilState {
                 format: wgpu::TextureFormat::Depth32Float,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
+                depth_write_enabled: Some(write),
+                depth_compare: Some(compare),
                 stencil: Default::default(),
                 bias: Default::default(),
             }),

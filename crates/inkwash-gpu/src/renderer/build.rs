@@ -2,6 +2,7 @@
 //! graph and the uniform buffers.
 
 use super::*;
+use crate::passes::Depth;
 
 impl GpuRenderer {
     pub(super) fn build(
@@ -77,7 +78,7 @@ impl GpuRenderer {
         let geo_targets: &[wgpu::TextureFormat] = if self.gbuffer { &[f, g, g] } else { &[f] };
         let geo_entry = if self.gbuffer { "fs_main" } else { "fs_color" };
         self.pipes
-            .pipeline(&geometry::LAYOUT, geo_entry, geo_targets, true, true, None)?;
+            .pipeline(&geometry::LAYOUT, geo_entry, geo_targets, Depth::Less, true, None)?;
         // The default texture scale (1) first; other scales compile on first use.
         self.pipes.set_texture_scale(1.0);
         // The fused variants run paper lighting alone for the blank paper.
@@ -92,7 +93,7 @@ impl GpuRenderer {
             // last into the `Rgba32Float` scratch images, the last into the intermediate.
             let steps = inkwash_math::registry::pass(l.name).map_or(&[][..], |p| p.steps);
             if steps.is_empty() {
-                self.pipes.pipeline(l, "fs_main", &[f], false, false, None)?;
+                self.pipes.pipeline(l, "fs_main", &[f], Depth::Off, false, None)?;
             }
             for (i, entry) in steps.iter().enumerate() {
                 let target = if i + 1 == steps.len() {
@@ -100,7 +101,7 @@ impl GpuRenderer {
                 } else {
                     wgpu::TextureFormat::Rgba32Float
                 };
-                self.pipes.pipeline(l, entry, &[target], false, false, None)?;
+                self.pipes.pipeline(l, entry, &[target], Depth::Off, false, None)?;
             }
         }
         if let (Variant::Fused, Some(sf)) = (self.opts.variant, self.fused_split) {
@@ -109,7 +110,7 @@ impl GpuRenderer {
                 fused::split_wobble_layout(),
                 "fs_with_intensity",
                 &targets,
-                false,
+                Depth::Off,
                 false,
                 None,
             )?;
@@ -123,7 +124,7 @@ impl GpuRenderer {
                 &fused::LAYOUT,
                 "fs_after_wobble",
                 &[target],
-                false,
+                Depth::Off,
                 false,
                 Some(overrides),
             )?;
@@ -135,7 +136,7 @@ impl GpuRenderer {
             &copy::LAYOUT,
             "fs_output",
             &[wgpu::TextureFormat::Rgba8Unorm],
-            false,
+            Depth::Off,
             false,
             None,
         )?;

@@ -173,6 +173,9 @@ impl GpuRenderer {
                 if let (true, Some(o)) = (object.is_some(), self.graph.object.clone()) {
                     images.push(("geometry.object".into(), o));
                 }
+                if let (false, Some(c)) = (materials.is_empty(), self.graph.control.clone()) {
+                    images.push(("geometry.control".into(), c));
+                }
             }
             for (name, hnd) in &named[1..] {
                 images.push((name.to_string(), self.graph.image(*hnd)));
