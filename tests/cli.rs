@@ -506,3 +506,96 @@ fn png_compression_levels_keep_the_pixels() {
         std::fs::read(dir.path().join("plain.png")).unwrap()
     );
 }
+
+#[test]
+fn material_tables_direct_render_turntable_and_batch() {
+    let dir = tempdir();
+    let d = dir.path();
+    std::fs::write(
+        d.join("apple.toml"),
+        "bleeding = 0.0\n\n[material.\"apple\"]\nbleeding = 5.0\ngranulation = 3.0\n",
+    )
+    .unwrap();
+    let size = "--width 64 --height 48 --backend cpu";
+    run_ok(d, &format!("render still-life {size} -o plain.png --dump-passes plain"));
+    run_ok(
+        d,
+        &format!("render still-life {size} --preset apple.toml -o directed.png --dump-passes directed"),
+    );
+    assert_ne!(read_rgb_in(d, "plain.png"), read_rgb_in(d, "directed.png"));
+    // The bleeding pass changed only the apple's pixels (slot 1 of the control buffer).
+    let control = image::open(d.join("directed/control.png")).unwrap().to_luma8();
+    let (plain, directed) = (
+        read_rgb_in(d, "plain/bleeding.png"),
+        read_rgb_in(d, "directed/bleeding.png"),
+    );
+    let mut on_apple = 0;
+    for (x, y, c) in control.enumerate_pixels() {
+        assert!(c[0] <= 1, "slot {} at ({x}, {y})", c[0]);
+        if c[0] == 0 {
+            assert_eq!(
+                plain.get_pixel(x, y),
+                directed.get_pixel(x, y),
+                "({x}, {y}) is not the apple"
+            );
+        } else {
+            on_apple += usize::from(plain.get_pixel(x, y) != directed.get_pixel(x, y));
+        }
+    }
+    assert!(on_apple > 0, "the bleeding changed nothing on the apple");
+    // Turntables direct every frame.
+    run_ok(d, &format!("render still-life {size} --turntable 2 -o plain-%d.png"));
+    run_ok(
+        d,
+        &format!("render still-life {size} --turntable 2 --preset apple.toml -o directed-%d.png"),
+    );
+    assert_ne!(read_rgb_in(d, "plain-1.png"), read_rgb_in(d, "directed-1.png"));
+    // A batch job's own table, the same as the preset's, gives the same picture.
+    std::fs::write(
+        d.join("jobs.toml"),
+        "[[job]]\nscene = \"still-life\"\nout = \"job.png\"\nwidth = 64\nheight = 48\n\
+         [job.params.material.\"apple\"]\nbleeding = 5.0\ngranulation = 3.0\n",
+    )
+    .unwrap();
+    run_ok(d, "render --batch jobs.toml --backend cpu");
+    assert_eq!(read_rgb_in(d, "job.png"), read_rgb_in(d, "directed.png"));
+    // Bad tables: one error line each, naming the file and the problem.
+    std::fs::write(d.join("typo.toml"), "[material.\"aple\"]\nbleeding = 5.0\n").unwrap();
+    std::fs::write(d.join("seed.toml"), "wobble = 0.01\n[material.\"apple\"]\nseed = 3\n").unwrap();
+    std::fs::write(
+        d.join("nested.toml"),
+        "[material.\"apple\".material.\"ring\"]\nbleeding = 1.0\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("badjob.toml"),
+        "[[job]]\nscene = \"still-life\"\nout = \"j.png\"\n[job.params.material.\"apple\"]\nstyle = \"ink\"\n",
+    )
+    .unwrap();
+    assert_errors(
+        d,
+        1,
+        &[
+            (
+                "render still-life --backend cpu --preset typo.toml",
+                &["typo.toml", "no material \"aple\"", "did you mean \"apple\"?"],
+            ),
+            (
+                "render teapot --backend cpu --preset apple.toml",
+                &["apple.toml", "has no materials"],
+            ),
+            (
+                "render still-life --backend cpu --preset seed.toml",
+                &["seed.toml", "line 2", "`seed` cannot differ per material"],
+            ),
+            (
+                "render still-life --backend cpu --preset nested.toml",
+                &["nested.toml", "cannot hold material tables"],
+            ),
+            (
+                "render --batch badjob.toml --backend cpu",
+                &["badjob.toml", "job 1", "`style` cannot differ per material"],
+            ),
+        ],
+    );
+}

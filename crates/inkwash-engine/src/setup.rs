@@ -58,12 +58,13 @@ pub fn parse_preset(text: &str) -> std::result::Result<Preset, String> {
         });
         let mut msg = e.message().replace('\n', " ");
         if let Some(key) = msg.strip_prefix("unknown field `").and_then(|r| r.split('`').next()) {
-            let best = Preset::KEYS.iter().map(|k| (strsim::levenshtein(key, k), *k)).min();
+            let keys: Vec<&str> = Preset::KEYS.iter().copied().chain(["material"]).collect();
+            let best = keys.iter().map(|k| (strsim::levenshtein(key, k), *k)).min();
             msg = match best {
                 Some((dist, k)) if dist <= 3 => {
                     format!("unknown key `{key}` (did you mean `{k}`?)")
                 }
-                _ => format!("unknown key `{key}` (valid keys: {})", Preset::KEYS.join(", ")),
+                _ => format!("unknown key `{key}` (valid keys: {})", keys.join(", ")),
             };
         }
         match line {

@@ -14,6 +14,9 @@
 //! [params]                      # a preset (`inkwash render --preset`): any parameter
 //! edge_density = 1.8
 //!
+//! [params.material."apple"]     # its material tables: the faces of material `apple`
+//! bleeding = 4.0
+//!
 //! [tolerance]                   # each line names the device that bounds it
 //! flip_mean = 0.0   # <device>: <why>
 //! flip_p99 = 0.0    # …
@@ -185,6 +188,11 @@ impl Case {
         file.params.apply(&mut params);
         params.style = file.style;
         inkwash_engine::setup::validate_params(&params).with_context(|| format!("{shown}: [params]"))?;
+        for (name, table) in &file.params.material {
+            if let Some(problem) = inkwash_engine::setup::table_problem(table) {
+                bail!("{shown}: [params.material.{name:?}]: {problem}");
+            }
+        }
         let size = match (file.width, file.height) {
             (Some(w), Some(h)) => {
                 if w == 0 || h == 0 || w.max(h) > MAX_SIDE {
@@ -261,18 +269,34 @@ impl Case {
     /// `geometry` for every render, and each post pass whose parameters are not its identity
     /// (exactly the test the pipelines use to skip a pass).
     pub fn exercised_passes(&self) -> Vec<&'static str> {
-        exercised_passes(self.command, &self.params)
+        exercised_passes(self.command, &self.params, &self.material_params())
+    }
+
+    /// The parameters of each `[params.material."NAME"]` table: the case's with the table
+    /// applied, in name order.
+    pub fn material_params(&self) -> Vec<Params> {
+        self.preset
+            .material
+            .values()
+            .map(|t| {
+                let mut p = self.params;
+                t.apply(&mut p);
+                p
+            })
+            .collect()
     }
 }
 
-/// The passes a `command` with `params` runs (see [`Case::exercised_passes`]).
-pub fn exercised_passes(command: Command, params: &Params) -> Vec<&'static str> {
-    let post = PostParams::<f32>::new(params);
+/// The passes a `command` with `params` runs, with `materials` the parameters of its
+/// directed materials (see [`Case::exercised_passes`]): a post pass runs when it is not
+/// its identity under the frame's parameters or under a material's.
+pub fn exercised_passes(command: Command, params: &Params, materials: &[Params]) -> Vec<&'static str> {
+    let posts: Vec<PostParams<f32>> = std::iter::once(params).chain(materials).map(PostParams::new).collect();
     inkwash_math::registry::PASSES
         .iter()
         .filter(|p| {
             if p.is_post() {
-                !p.is_identity(&post)
+                posts.iter().any(|post| !p.is_identity(post))
             } else {
                 command == Command::Render
             }

@@ -479,7 +479,8 @@ pub fn render_case(case: &Case, engines: &mut Engines) -> Result<Rendered> {
         Command::Render => {
             let spec = case.scene_spec().context("render case without a scene")?;
             let (w, h) = case.size.context("render case without a size")?;
-            let scene = Scene::load(&spec, w, h)?;
+            let mut scene = Scene::load(&spec, w, h)?;
+            scene.direct(&case.preset.material)?;
             let textures = ProceduralTextures::generate(w, h, case.params.seed);
             engines
                 .get(case.backend)?
