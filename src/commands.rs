@@ -4,7 +4,7 @@
 use anyhow::{bail, Result};
 
 use crate::cli::{Backend, Cli, Command};
-use crate::setup::build_params;
+use crate::setup::build_look;
 
 /// Runs one parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
@@ -24,7 +24,7 @@ fn view(args: crate::cli::ViewArgs) -> Result<()> {
     if c.dump_passes.is_some() || c.timings.is_some() || c.repeat != 1 {
         bail!("--dump-passes, --timings and --repeat are render options; the viewer shows passes and timings live");
     }
-    let params = build_params(c.style, &args.effect)?;
+    let (params, materials) = build_look(c.style, &args.effect)?;
     let e = &args.effect;
     let textures = inkwash_viewer::TextureOverrides {
         paper: e
@@ -46,6 +46,7 @@ fn view(args: crate::cli::ViewArgs) -> Result<()> {
     inkwash_viewer::run(inkwash_viewer::ViewerConfig {
         scene: args.scene.clone().unwrap_or_else(|| "teapot".into()),
         params,
+        materials,
         variant: c.variant,
         intermediate_format: c.intermediate_format,
         textures,

@@ -86,63 +86,16 @@ impl Scene {
     /// A table naming a material the mesh does not have (with the closest name), or more
     /// than [`inkwash_math::material::MAX_SLOTS`] directed materials.
     pub fn direct(&mut self, tables: &BTreeMap<String, Preset>) -> Result<()> {
-        let materials = &self.mesh.materials;
-        for name in tables.keys() {
-            if !materials.contains(name) {
-                if materials.is_empty() {
-                    anyhow::bail!(
-                        "[material.{name:?}]: the scene has no materials (an OBJ names them with                          `usemtl`, from its `mtllib`)"
-                    );
-                }
-                let best = materials.iter().min_by_key(|m| strsim::levenshtein(name, m));
-                let hint = match best {
-                    Some(b) if strsim::levenshtein(name, b) <= 3 => format!("; did you mean {b:?}?"),
-                    _ => String::new(),
-                };
-                anyhow::bail!(
-                    "[material.{name:?}]: the scene has no material {name:?} (its materials: {}){hint}",
-                    materials.join(", ")
-                );
-            }
-        }
-        let directed: Vec<usize> = (0..materials.len())
-            .filter(|&i| tables.contains_key(&materials[i]))
-            .collect();
-        if directed.len() > inkwash_math::material::MAX_SLOTS {
-            anyhow::bail!(
-                "{} materials have tables; at most {} can be directed in one scene",
-                directed.len(),
-                inkwash_math::material::MAX_SLOTS
-            );
-        }
-        let mut slot_of = vec![0u8; materials.len()];
-        for (s, &i) in directed.iter().enumerate() {
-            slot_of[i] = s as u8 + 1;
-        }
-        self.directions = directed
-            .iter()
-            .map(|&i| (materials[i].clone(), tables[&materials[i]].clone()))
-            .collect();
-        self.control = if directed.is_empty() {
-            Vec::new()
-        } else {
-            let slot = |m: u32| slot_of.get(m as usize).copied().unwrap_or(0);
-            self.mesh.material.iter().map(|&m| slot(m)).collect()
-        };
+        let (control, directions) = direct_mesh(&self.mesh, tables)?;
+        self.control = control;
+        self.directions = directions;
         Ok(())
     }
 
     /// The parameters of each directed material at the frame's `params`: `params` with its
     /// table applied (slot `s` is element `s - 1`); empty when nothing is directed.
     pub fn material_params(&self, params: &Params) -> Vec<Params> {
-        self.directions
-            .iter()
-            .map(|(_, table)| {
-                let mut p = *params;
-                table.apply(&mut p);
-                p
-            })
-            .collect()
+        material_params(&self.directions, params)
     }
 
     /// The same scene with the camera orbited by `yaw` radians (turntables). The depth range
@@ -180,6 +133,78 @@ pub fn mesh_triangles(mesh: &inkwash_scene::Mesh) -> Triangles<'_> {
         indices: &mesh.indices,
         control: &[],
     }
+}
+
+/// The direction of `mesh`'s materials by `tables` ([`Scene::direct`]): the control slot of
+/// each vertex (empty when no material is directed) and the directed materials by slot,
+/// each with its table. Each material of the mesh that has a table gets a slot, in the
+/// mesh's order of materials.
+///
+/// # Errors
+/// A table naming a material the mesh does not have (with the closest name), or more than
+/// [`inkwash_math::material::MAX_SLOTS`] directed materials.
+pub fn direct_mesh(
+    mesh: &inkwash_scene::Mesh,
+    tables: &BTreeMap<String, Preset>,
+) -> Result<(Vec<u8>, Vec<(String, Preset)>)> {
+    let materials = &mesh.materials;
+    for name in tables.keys() {
+        if !materials.contains(name) {
+            if materials.is_empty() {
+                anyhow::bail!(
+                    "[material.{name:?}]: the scene has no materials (an OBJ names them with \
+                     `usemtl`, from its `mtllib`)"
+                );
+            }
+            let best = materials.iter().min_by_key(|m| strsim::levenshtein(name, m));
+            let hint = match best {
+                Some(b) if strsim::levenshtein(name, b) <= 3 => format!("; did you mean {b:?}?"),
+                _ => String::new(),
+            };
+            anyhow::bail!(
+                "[material.{name:?}]: the scene has no material {name:?} (its materials: {}){hint}",
+                materials.join(", ")
+            );
+        }
+    }
+    let directed: Vec<usize> = (0..materials.len())
+        .filter(|&i| tables.contains_key(&materials[i]))
+        .collect();
+    if directed.len() > inkwash_math::material::MAX_SLOTS {
+        anyhow::bail!(
+            "{} materials have tables; at most {} can be directed in one scene",
+            directed.len(),
+            inkwash_math::material::MAX_SLOTS
+        );
+    }
+    let mut slot_of = vec![0u8; materials.len()];
+    for (s, &i) in directed.iter().enumerate() {
+        slot_of[i] = s as u8 + 1;
+    }
+    let directions = directed
+        .iter()
+        .map(|&i| (materials[i].clone(), tables[&materials[i]].clone()))
+        .collect();
+    let control = if directed.is_empty() {
+        Vec::new()
+    } else {
+        let slot = |m: u32| slot_of.get(m as usize).copied().unwrap_or(0);
+        mesh.material.iter().map(|&m| slot(m)).collect()
+    };
+    Ok((control, directions))
+}
+
+/// The parameters of each directed material (`directions`, by slot) at the frame's
+/// `params`: `params` with the material's table applied.
+pub fn material_params(directions: &[(String, Preset)], params: &Params) -> Vec<Params> {
+    directions
+        .iter()
+        .map(|(_, table)| {
+            let mut p = *params;
+            table.apply(&mut p);
+            p
+        })
+        .collect()
 }
 
 impl Scene {

@@ -335,6 +335,20 @@ macro_rules! params {
                 $( if let Some(v) = self.$field { p.$field = v; } )*
             }
 
+            /// Sets field `key` to `from`'s (set or not).
+            pub fn copy_field(&mut self, key: ParamKey, from: &Preset) {
+                match key {
+                    $( ParamKey::$Key => self.$field = from.$field, )*
+                }
+            }
+
+            /// Unsets field `key`.
+            pub fn clear_field(&mut self, key: ParamKey) {
+                match key {
+                    $( ParamKey::$Key => self.$field = None, )*
+                }
+            }
+
             /// Sets the fields that `other` sets to its values (its material tables
             /// aside): `other` over `self`.
             pub fn merge(&mut self, other: &Preset) {

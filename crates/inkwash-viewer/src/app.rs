@@ -6,6 +6,7 @@
 
 mod capture;
 mod fonts;
+mod materials;
 mod model;
 mod overlays;
 mod panel;
@@ -233,7 +234,8 @@ impl Running {
         let egui_renderer = egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
 
         let camera = CameraController::new(&scene.mesh, size.width.max(1), size.height.max(1));
-        let ui = UiState::new(cfg.params);
+        let mut ui = UiState::new(cfg.params);
+        ui.materials = cfg.materials.clone();
         let preset_dir = cfg.preset_dir.clone().unwrap_or_else(presets::default_dir);
         let watch = shader_dir.map(ShaderWatcher::new);
         if let Some(w) = &watch {

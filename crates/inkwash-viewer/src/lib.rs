@@ -43,10 +43,12 @@ pub use painter::TextureOverrides;
 /// How `inkwash view` starts.
 #[derive(Clone, Debug)]
 pub struct ViewerConfig {
-    /// The scene: an OBJ path or a built-in name (`teapot`, `sphere`, `torus`).
+    /// The scene: an OBJ path or a built-in name (`teapot`, `sphere`, `torus`, `still-life`).
     pub scene: String,
     /// The initial parameters (style defaults, preset, flags: as `render` builds them).
     pub params: inkwash_math::Params,
+    /// The initial material overrides (the preset's `[material."NAME"]` tables).
+    pub materials: std::collections::BTreeMap<String, inkwash_math::params::Preset>,
     /// The post-chain variant to start with.
     pub variant: inkwash_gpu::Variant,
     /// The intermediate format to start with.
@@ -79,6 +81,7 @@ impl Default for ViewerConfig {
         ViewerConfig {
             scene: "teapot".into(),
             params: inkwash_math::Params::default(),
+            materials: Default::default(),
             variant: inkwash_gpu::Variant::Multipass,
             intermediate_format: inkwash_gpu::IntermediateFormat::Rgba32Float,
             textures: TextureOverrides::default(),

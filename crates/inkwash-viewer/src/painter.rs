@@ -21,7 +21,7 @@ use inkwash_scene::Mesh;
 
 use crate::camera::CameraController;
 use crate::reload::{build_renderer, Reloadable};
-use crate::state::{camera_hash, plan, FrameInputs, Plan};
+use crate::state::{camera_hash, plan, Direction, FrameInputs, Plan};
 use crate::views::{to_display, View};
 
 /// User texture files that replace the procedural ones (the CLI's `--paper-texture`,
@@ -110,6 +110,7 @@ pub struct Painter {
     overrides: TextureOverrides,
     custom_textures: Option<((u32, u32, u64), Arc<ProceduralTextures>)>,
     last_inputs: Option<FrameInputs>,
+    last_direction: Direction,
     last_view: View,
     /// The last frame, if any.
     pub last: Option<Painted>,
@@ -149,6 +150,7 @@ impl Painter {
             overrides,
             custom_textures: None,
             last_inputs: None,
+            last_direction: Direction::default(),
             last_view: View::Final,
             last: None,
             frames: 0,
@@ -262,9 +264,9 @@ impl Painter {
         t
     }
 
-    /// Paints `scene` through `camera` at `width × height` with `params`, showing `view`;
-    /// does nothing when none of these changed since the last frame. Returns whether it
-    /// rendered.
+    /// Paints `scene` through `camera` at `width × height` with `params` and its materials
+    /// directed by `direction` ([`crate::state::UiState::directed`]), showing `view`; does
+    /// nothing when none of these changed since the last frame. Returns whether it rendered.
     ///
     /// # Errors
     /// The renderer's (too large, device errors); the last frame stays.
@@ -274,6 +276,7 @@ impl Painter {
         camera: &CameraController,
         (width, height): (u32, u32),
         params: &Params,
+        direction: &Direction,
         view: View,
     ) -> Result<bool, GpuError> {
         let collect = view != View::Final;
@@ -291,7 +294,7 @@ impl Painter {
             size: (width, height),
             fused: self.choice.variant == inkwash_gpu::Variant::Fused,
         };
-        if self.last_inputs.as_ref() == Some(&inputs) {
+        if self.last_inputs.as_ref() == Some(&inputs) && self.last_direction == *direction {
             if let Some(last) = &mut self.last {
                 if self.last_view == view {
                     return Ok(false);
@@ -310,7 +313,11 @@ impl Painter {
         let r = &mut self.reload.renderer;
         r.reset_timings();
         let start = Instant::now();
-        let frame = r.render(scene.triangles(), &raster, params, &textures)?;
+        let tris = Triangles {
+            control: &direction.control,
+            ..scene.triangles()
+        };
+        let frame = r.render_with_materials(tris, &raster, params, &direction.materials, &textures)?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
         let timings = r.timings();
         let image = match view.buffer().and_then(|b| frame.pass(b)) {
@@ -318,6 +325,7 @@ impl Painter {
             None => frame.output.clone(),
         };
         self.last_inputs = Some(inputs);
+        self.last_direction = direction.clone();
         self.last_view = view;
         self.frames += 1;
         self.last = Some(Painted {
@@ -344,6 +352,7 @@ impl Painter {
         camera: &CameraController,
         (width, height): (u32, u32),
         params: &Params,
+        direction: &Direction,
     ) -> Result<image::RgbaImage, GpuError> {
         let opts = RenderOptions {
             variant: self.choice.variant,
@@ -353,7 +362,14 @@ impl Painter {
         let mut r = build_renderer(&self.ctx, opts, self.shader_dir.as_deref())?;
         let textures = self.textures(width, height, params.seed);
         let raster = camera.raster(width, height);
-        Ok(r.render(scene.triangles(), &raster, params, &textures)?.output)
+        let tris = Triangles {
+            control: &direction.control,
+            ..scene.triangles()
+        };
+        Ok(
+            r.render_with_materials(tris, &raster, params, &direction.materials, &textures)?
+                .output,
+        )
     }
 }
 
@@ -374,6 +390,40 @@ mod tests {
         Some((painter, scene, camera))
     }
 
+    /// An edit of a material's overrides alone repaints (the direction is part of what the
+    /// painter compares), the directed painting differs from the plain one, and painting the
+    /// same direction again does nothing.
+    #[test]
+    fn material_override_edits_repaint() {
+        let Some((mut p, _, _)) = setup("material_override_edits_repaint") else {
+            return;
+        };
+        let scene = SceneMesh::new(inkwash_scene::still_life(), "still-life".into());
+        let cam = CameraController::new(&scene.mesh, 96, 72);
+        let size = (96, 72);
+        let mut ui = UiState::new(Params::default());
+        let plain = ui.directed(&scene.mesh);
+        assert!(p
+            .paint(&scene, &cam, size, &ui.effective(), &plain, View::Final)
+            .unwrap());
+        let before = p.last.as_ref().unwrap().output.clone();
+        ui.set_material_override("apple", crate::state::ParamKey::Granulation, true);
+        let mut m = ui.material_params("apple");
+        m.granulation = 3.0;
+        ui.set_material_params("apple", &m);
+        let directed = ui.directed(&scene.mesh);
+        assert!(p
+            .paint(&scene, &cam, size, &ui.effective(), &directed, View::Final)
+            .unwrap());
+        assert!(
+            p.last.as_ref().unwrap().output != before,
+            "the override changed nothing"
+        );
+        assert!(!p
+            .paint(&scene, &cam, size, &ui.effective(), &directed, View::Final)
+            .unwrap());
+    }
+
     /// A paper-strength change reruns only the paper pass: the GPU renderer's counters and
     /// frame report agree with the UI-state mapping.
     #[test]
@@ -383,14 +433,19 @@ mod tests {
         };
         let size = (96, 72);
         let mut ui = UiState::new(Params::default());
-        assert!(p.paint(&scene, &cam, size, &ui.effective(), View::Final).unwrap());
+        assert!(p
+            .paint(&scene, &cam, size, &ui.effective(), &Direction::default(), View::Final)
+            .unwrap());
         assert!(
-            !p.paint(&scene, &cam, size, &ui.effective(), View::Final).unwrap(),
+            !p.paint(&scene, &cam, size, &ui.effective(), &Direction::default(), View::Final)
+                .unwrap(),
             "unchanged: no render"
         );
         let before = p.renderer().counters().clone();
         ui.params.paper_strength = 0.9;
-        assert!(p.paint(&scene, &cam, size, &ui.effective(), View::Final).unwrap());
+        assert!(p
+            .paint(&scene, &cam, size, &ui.effective(), &Direction::default(), View::Final)
+            .unwrap());
         let after = p.renderer().counters();
         for pass in ["geometry", "wobble", "edge", "pigment"] {
             assert_eq!(after.runs(pass), before.runs(pass), "{pass} must not rerun");
@@ -444,7 +499,8 @@ mod tests {
         for (what, step) in &steps {
             step(&mut ui, &mut cam);
             assert!(
-                p.paint(&scene, &cam, size, &ui.effective(), View::Final).unwrap(),
+                p.paint(&scene, &cam, size, &ui.effective(), &Direction::default(), View::Final)
+                    .unwrap(),
                 "{what}"
             );
             let last = p.last.as_ref().unwrap();
@@ -468,7 +524,8 @@ mod tests {
         };
         let size = (96, 72);
         let params = Params::default();
-        p.paint(&scene, &cam, size, &params, View::Final).unwrap();
+        p.paint(&scene, &cam, size, &params, &Direction::default(), View::Final)
+            .unwrap();
         let final_image = p.last.as_ref().unwrap().output.clone();
         let frames = p.frames;
         for view in View::all()
@@ -478,7 +535,11 @@ mod tests {
             if view.is_gbuffer() && !p.has_gbuffer() {
                 continue;
             }
-            assert!(p.paint(&scene, &cam, size, &params, view).unwrap(), "{view:?}");
+            assert!(
+                p.paint(&scene, &cam, size, &params, &Direction::default(), view)
+                    .unwrap(),
+                "{view:?}"
+            );
             let last = p.last.as_ref().unwrap();
             assert_eq!(last.output, final_image, "{view:?} leaves the painting alone");
             assert!(
@@ -493,7 +554,9 @@ mod tests {
         // One render collected every buffer; switching between the views needed no other.
         assert_eq!(p.frames, frames + 1);
         // The headless path at another size.
-        let big = p.render_headless(&scene, &cam, (120, 90), &params).unwrap();
+        let big = p
+            .render_headless(&scene, &cam, (120, 90), &params, &Direction::default())
+            .unwrap();
         assert_eq!(big.dimensions(), (120, 90));
     }
 }

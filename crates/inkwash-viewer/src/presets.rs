@@ -59,20 +59,26 @@ pub fn check(p: &Params) -> Result<(), String> {
 }
 
 /// The state a preset gives, as `render --preset` does: the preset's style (or the current
-/// one) with its defaults, then the preset's values.
+/// one) with its defaults, then the preset's values, and its material tables.
 pub fn apply(current: &UiState, preset: &Preset) -> UiState {
     let style = preset.style.unwrap_or(current.params.style);
     let mut p = Params::for_style(style);
     preset.apply(&mut p);
     p.style = style;
-    UiState::new(p)
+    let mut state = UiState::new(p);
+    state.materials = preset.material.clone();
+    state
 }
 
 /// The preset TOML of a state: every parameter, as rendered (disabled effects at their
 /// identity values), so `render --preset` paints the same picture.
 pub fn to_toml(state: &UiState) -> String {
     let header = "# inkwash preset: `inkwash render --preset FILE` or load it in `inkwash view`.\n";
-    let body = toml::to_string(&Preset::from_params(&state.effective())).expect("a preset serialises");
+    let preset = Preset {
+        material: state.materials.clone(),
+        ..Preset::from_params(&state.effective())
+    };
+    let body = toml::to_string(&preset).expect("a preset serialises");
     format!("{header}{body}")
 }
 
@@ -199,5 +205,20 @@ mod tests {
             SHIPPED.iter().map(|s| s.name).collect::<Vec<_>>(),
             ["wet-wash", "dry-brush-paper", "sumi-e", "wet-in-wet", "xuan-ink"]
         );
+    }
+
+    /// A preset with material tables survives save and load, tables included.
+    #[test]
+    fn material_tables_round_trip() {
+        let mut ui = UiState::new(Params::default());
+        ui.set_material_override("apple", crate::state::ParamKey::Granulation, true);
+        let mut p = ui.material_params("apple");
+        p.granulation = 2.5;
+        ui.set_material_params("apple", &p);
+        let text = to_toml(&ui);
+        assert!(text.contains("[material.apple]"), "{text}");
+        let back = apply(&UiState::new(Params::default()), &parse(&text).unwrap());
+        assert_eq!(back.materials, ui.materials);
+        assert_eq!(back.effective(), ui.effective());
     }
 }

@@ -11,7 +11,9 @@ mod keys;
 pub use invalidation::{camera_hash, changed_inputs, plan, FrameInputs, Plan};
 pub use keys::ParamKey;
 
+use inkwash_math::params::Preset;
 use inkwash_math::{Params, Style};
+use std::collections::BTreeMap;
 
 /// A post effect that can be switched off: a parameter with an identity value in the
 /// parameter table (a `(clamp v)` row: D, d_edge, both β, s, and whatever a new pass
@@ -65,6 +67,15 @@ impl Effect {
     }
 }
 
+/// How a frame directs the scene's materials ([`UiState::directed`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Direction {
+    /// Each vertex's control slot (empty: nothing directed).
+    pub control: Vec<u8>,
+    /// Each directed material's parameters, by slot (`materials[s - 1]`).
+    pub materials: Vec<Params>,
+}
+
 /// Everything the side panel edits.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UiState {
@@ -72,6 +83,10 @@ pub struct UiState {
     pub params: Params,
     /// Per-effect switches, indexed like [`Effect::all`].
     pub enabled: Vec<bool>,
+    /// The overrides of each directed material, by material name: the `[material."NAME"]`
+    /// tables of a preset ([`inkwash_math::material`]). A table for a material the scene
+    /// lacks is kept (for the next scene) and directs nothing.
+    pub materials: BTreeMap<String, Preset>,
 }
 
 impl UiState {
@@ -82,6 +97,7 @@ impl UiState {
         let mut s = UiState {
             params,
             enabled: vec![true; Effect::all().count()],
+            materials: BTreeMap::new(),
         };
         let defaults = Params::for_style(params.style);
         for e in Effect::all() {
@@ -104,6 +120,27 @@ impl UiState {
             }
         }
         p
+    }
+
+    /// The direction of `mesh` by the material overrides: each vertex's control slot (empty
+    /// when none of its materials has overrides) and each directed material's parameters
+    /// (the effective parameters with its table applied), by slot; as `inkwash render` directs
+    /// a scene with the same tables (`inkwash_engine::pipeline::direct_mesh`).
+    pub fn directed(&self, mesh: &inkwash_scene::Mesh) -> Direction {
+        let present: BTreeMap<String, Preset> = self
+            .materials
+            .iter()
+            .filter(|(name, table)| mesh.materials.contains(name) && !table.keys_set().is_empty())
+            .map(|(n, t)| (n.clone(), t.clone()))
+            .collect();
+        match inkwash_engine::pipeline::direct_mesh(mesh, &present) {
+            Ok((control, directions)) => Direction {
+                control,
+                materials: inkwash_engine::pipeline::material_params(&directions, &self.effective()),
+            },
+            // Only more than 255 directed materials: render undirected.
+            Err(_) => Direction::default(),
+        }
     }
 
     /// Whether `e` is switched on.
@@ -140,6 +177,46 @@ impl UiState {
     /// Resets every parameter to the current style's defaults.
     pub fn reset_all(&mut self) {
         *self = UiState::new(self.defaults());
+    }
+
+    /// The override of `key` for material `name`, if it has one.
+    pub fn material_override(&self, name: &str, key: ParamKey) -> bool {
+        self.materials.get(name).is_some_and(|t| t.keys_set().contains(&key))
+    }
+
+    /// Overrides `key` for material `name` (at the current effective value, to edit from
+    /// there), or removes the override.
+    pub fn set_material_override(&mut self, name: &str, key: ParamKey, on: bool) {
+        let current = Preset::from_params(&self.material_params(name));
+        let table = self.materials.entry(name.to_string()).or_default();
+        if on {
+            table.copy_field(key, &current);
+        } else {
+            table.clear_field(key);
+        }
+        if table.keys_set().is_empty() {
+            self.materials.remove(name);
+        }
+    }
+
+    /// The parameters material `name` paints with: the effective ones with its overrides.
+    pub fn material_params(&self, name: &str) -> Params {
+        let mut p = self.effective();
+        if let Some(t) = self.materials.get(name) {
+            t.apply(&mut p);
+        }
+        p
+    }
+
+    /// Sets material `name`'s overrides from `p`: every key it overrides takes `p`'s value
+    /// (what the panel's controls edit).
+    pub fn set_material_params(&mut self, name: &str, p: &Params) {
+        if let Some(t) = self.materials.get_mut(name) {
+            let all = Preset::from_params(p);
+            for k in t.keys_set() {
+                t.copy_field(k, &all);
+            }
+        }
     }
 
     /// Switches the style. Every parameter still at the old style's default moves to the new

@@ -114,7 +114,19 @@ impl Model {
         match presets::load(path) {
             Ok(p) => {
                 self.ui = presets::apply(&self.ui, &p);
-                self.say(format!("loaded preset {}", path.display()), false);
+                let absent: Vec<&str> = (p.material.keys())
+                    .filter(|n| !self.scene.mesh.materials.contains(n))
+                    .map(String::as_str)
+                    .collect();
+                if absent.is_empty() {
+                    self.say(format!("loaded preset {}", path.display()), false);
+                } else {
+                    let which = absent.join(", ");
+                    self.say(
+                        format!("loaded preset {} (this scene has no material {which})", path.display()),
+                        false,
+                    );
+                }
             }
             Err(e) => self.say(format!("{e:#}"), true),
         }
@@ -157,9 +169,10 @@ impl Model {
             .map_or(0, |d| d.as_secs());
         let path = Path::new(&self.screenshot_dir).join(format!("inkwash-{stamp}-{}-{w}x{h}.png", self.shots));
         let params = self.ui.effective();
+        let direction = self.ui.directed(&self.scene.mesh);
         let result = self
             .painter
-            .render_headless(&self.scene, &self.camera, (w, h), &params)
+            .render_headless(&self.scene, &self.camera, (w, h), &params, &direction)
             .map_err(anyhow::Error::new)
             .and_then(|img| write_png(&path, &img, self.png_compression));
         match result {

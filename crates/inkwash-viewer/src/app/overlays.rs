@@ -53,9 +53,10 @@ impl Model {
 
         // Paint (only when something changed) and show.
         let params = self.ui.effective();
+        let direction = self.ui.directed(&self.scene.mesh);
         match self
             .painter
-            .paint(&self.scene, &self.camera, (w, h), &params, self.view)
+            .paint(&self.scene, &self.camera, (w, h), &params, &direction, self.view)
         {
             Ok(true) => {
                 self.render_error = None;

@@ -162,6 +162,7 @@ impl Model {
         ui.separator();
 
         self.params_ui(ui);
+        self.materials_ui(ui);
 
         // Pipeline.
         egui::CollapsingHeader::new("pipeline")

@@ -99,6 +99,20 @@ fn effect_toggle(ui: &mut egui::Ui, state: &mut UiState, e: Effect, what: &str) 
     }
 }
 
+/// The generic control of `key` in `p`: a slider over its range, a vector's three drags,
+/// a checkbox, or a note for what only a preset sets.
+pub(super) fn widget(ui: &mut egui::Ui, key: ParamKey, p: &mut inkwash_math::Params) -> egui::Response {
+    match key.value_mut(p) {
+        ParamMut::F32(v) => {
+            let (lo, hi) = key.info().range.unwrap_or((0.0, 1.0));
+            ui.add(slider(v, lo..=hi))
+        }
+        ParamMut::Vec3(v) => vec3(ui, v, 0.01),
+        ParamMut::Bool(v) => ui.checkbox(v, ""),
+        ParamMut::Other => ui.label("(set it in a preset)"),
+    }
+}
+
 /// A control for every parameter of the table the hand-laid groups did not draw, grouped by
 /// the post pass that reads it (the others under "other"), with an effect switch for each
 /// parameter that has an identity value.
@@ -123,15 +137,7 @@ fn generic_groups(ui: &mut egui::Ui, s: &mut Panel<'_>) {
                 }
                 let on = !is_effect || s.is_enabled(effect);
                 ui.add_enabled_ui(on, |ui| {
-                    row(ui, s, key, key.label(), |ui, p| match key.value_mut(p) {
-                        ParamMut::F32(v) => {
-                            let (lo, hi) = key.info().range.unwrap_or((0.0, 1.0));
-                            ui.add(slider(v, lo..=hi))
-                        }
-                        ParamMut::Vec3(v) => vec3(ui, v, 0.01),
-                        ParamMut::Bool(v) => ui.checkbox(v, ""),
-                        ParamMut::Other => ui.label("(set it in a preset)"),
-                    });
+                    row(ui, s, key, key.label(), |ui, p| widget(ui, key, p));
                 });
             }
         });

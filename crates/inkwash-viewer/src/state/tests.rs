@@ -225,3 +225,47 @@ fn every_key_has_a_tooltip_and_copies() {
     assert_eq!(ParamKey::ALL.len(), inkwash_math::params::Preset::KEYS.len());
     let _ = a;
 }
+
+/// The material overrides: switching one on takes the current value, editing it changes only
+/// that key of that material, switching it off forgets it (and an empty table goes); the
+/// direction of a mesh is the engine's (`direct_mesh`) for the tables of the materials the
+/// mesh has, a table for another material directing nothing.
+#[test]
+fn material_overrides_edit_and_direct_like_the_engine() {
+    use inkwash_math::params::Preset;
+    let mesh = inkwash_scene::still_life();
+    let mut ui = UiState::new(Params::default());
+    assert_eq!(ui.directed(&mesh), crate::state::Direction::default());
+    ui.set_material_override("apple", ParamKey::Bleeding, true);
+    assert!(ui.material_override("apple", ParamKey::Bleeding));
+    assert!(!ui.material_override("ring", ParamKey::Bleeding));
+    assert_eq!(ui.materials["apple"].bleeding, Some(ui.effective().bleeding));
+    let mut p = ui.material_params("apple");
+    p.bleeding = 6.0;
+    p.wobble = 0.02; // not overridden: not kept
+    ui.set_material_params("apple", &p);
+    assert_eq!(ui.materials["apple"].bleeding, Some(6.0));
+    assert_eq!(ui.materials["apple"].wobble, None);
+    ui.materials.insert(
+        "elsewhere".into(),
+        Preset {
+            granulation: Some(2.0),
+            ..Preset::default()
+        },
+    );
+    let d = ui.directed(&mesh);
+    let tables = std::collections::BTreeMap::from([("apple".to_string(), ui.materials["apple"].clone())]);
+    let (control, directions) = inkwash_engine::pipeline::direct_mesh(&mesh, &tables).unwrap();
+    assert_eq!(d.control, control);
+    assert_eq!(
+        d.materials,
+        inkwash_engine::pipeline::material_params(&directions, &ui.effective())
+    );
+    assert_eq!(d.materials.len(), 1);
+    assert_eq!(d.materials[0].bleeding, 6.0);
+    assert!(d.control.contains(&1) && d.control.contains(&0));
+    ui.set_material_override("apple", ParamKey::Bleeding, false);
+    assert!(!ui.materials.contains_key("apple"));
+    ui.materials.remove("elsewhere");
+    assert_eq!(ui.directed(&mesh), crate::state::Direction::default());
+}
