@@ -41,7 +41,7 @@ pub struct Scene {
     /// [`Scene::direct`]: slot `s ≥ 1` for the vertices of `directions[s - 1]`'s material.
     pub control: Vec<u8>,
     /// The directed materials, by slot: each material's name and its preset table.
-    pub directions: Vec<(String, Preset)>,
+    pub directions: Directions,
 }
 
 impl Scene {
@@ -135,6 +135,9 @@ pub fn mesh_triangles(mesh: &inkwash_scene::Mesh) -> Triangles<'_> {
     }
 }
 
+/// The directed materials of a scene, by slot: each material's name and its preset table.
+pub type Directions = Vec<(String, Preset)>;
+
 /// The direction of `mesh`'s materials by `tables` ([`Scene::direct`]): the control slot of
 /// each vertex (empty when no material is directed) and the directed materials by slot,
 /// each with its table. Each material of the mesh that has a table gets a slot, in the
@@ -146,7 +149,7 @@ pub fn mesh_triangles(mesh: &inkwash_scene::Mesh) -> Triangles<'_> {
 pub fn direct_mesh(
     mesh: &inkwash_scene::Mesh,
     tables: &BTreeMap<String, Preset>,
-) -> Result<(Vec<u8>, Vec<(String, Preset)>)> {
+) -> Result<(Vec<u8>, Directions)> {
     let materials = &mesh.materials;
     for name in tables.keys() {
         if !materials.contains(name) {
