@@ -146,10 +146,7 @@ pub type Directions = Vec<(String, Preset)>;
 /// # Errors
 /// A table naming a material the mesh does not have (with the closest name), or more than
 /// [`inkwash_math::material::MAX_SLOTS`] directed materials.
-pub fn direct_mesh(
-    mesh: &inkwash_scene::Mesh,
-    tables: &BTreeMap<String, Preset>,
-) -> Result<(Vec<u8>, Directions)> {
+pub fn direct_mesh(mesh: &inkwash_scene::Mesh, tables: &BTreeMap<String, Preset>) -> Result<(Vec<u8>, Directions)> {
     let materials = &mesh.materials;
     for name in tables.keys() {
         if !materials.contains(name) {

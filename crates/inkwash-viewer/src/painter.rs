@@ -422,6 +422,13 @@ mod tests {
         assert!(!p
             .paint(&scene, &cam, size, &ui.effective(), &directed, View::Final)
             .unwrap());
+        // The directed-materials view: the apple's pixels coloured, the rest white.
+        assert!(p
+            .paint(&scene, &cam, size, &ui.effective(), &directed, View::Control)
+            .unwrap());
+        let shown = &p.last.as_ref().unwrap().image;
+        let coloured = shown.pixels().filter(|px| px.0 != [255, 255, 255, 255]).count();
+        assert!(coloured > 100 && coloured < shown.pixels().count() / 2, "{coloured}");
     }
 
     /// A paper-strength change reruns only the paper pass: the GPU renderer's counters and
@@ -532,7 +539,9 @@ mod tests {
             .into_iter()
             .filter(|v| v.exists_for(false) && *v != View::Final)
         {
-            if view.is_gbuffer() && !p.has_gbuffer() {
+            // The control buffer exists with a directed material only
+            // (`material_override_edits_repaint` shows it).
+            if (view.is_gbuffer() && !p.has_gbuffer()) || view == View::Control {
                 continue;
             }
             assert!(

@@ -17,6 +17,9 @@ pub enum View {
     Position,
     /// The depth buffer, near dark and far light, normalised to the visible range.
     Depth,
+    /// The control buffer: each directed material's pixels in a colour of their own, the
+    /// rest white (the painting when no material is directed).
+    Control,
     /// A post pass's output (one view per post pass of the registry).
     Post(&'static Pass),
     /// The fused pass's output (fused variant).
@@ -42,11 +45,18 @@ impl View {
     /// Every view, in pipeline order: the painting, the geometry's buffers, each post pass
     /// of the registry, the fused kernel's output.
     pub fn all() -> Vec<View> {
-        [View::Final, View::Geometry, View::Normals, View::Position, View::Depth]
-            .into_iter()
-            .chain(registry::post_passes().map(View::Post))
-            .chain([View::Fused])
-            .collect()
+        [
+            View::Final,
+            View::Geometry,
+            View::Normals,
+            View::Position,
+            View::Depth,
+            View::Control,
+        ]
+        .into_iter()
+        .chain(registry::post_passes().map(View::Post))
+        .chain([View::Fused])
+        .collect()
     }
 
     /// The buffer's name in `GpuFrame::passes` (`None` for the final painting).
@@ -57,6 +67,7 @@ impl View {
             View::Normals => "geometry.normal",
             View::Position => "geometry.position",
             View::Depth => "geometry.depth",
+            View::Control => "geometry.control",
             View::Post(p) => p.outputs[0].0,
             View::Fused => "fused",
         })
@@ -70,6 +81,7 @@ impl View {
             View::Normals => "normals".into(),
             View::Position => "position".into(),
             View::Depth => "depth".into(),
+            View::Control => "directed materials".into(),
             View::Post(p) => format!("after {}", p.name),
             View::Fused => "after fused pass".into(),
         }
@@ -118,6 +130,22 @@ pub fn to_display(view: View, buf: &PassBuffer) -> image::RgbaImage {
             let (lo, hi) = range(buf, covered, |t| [t[0]; 3]);
             map(buf, |t| covered(&t).then(|| [0.1 + 0.8 * norm(t[0], lo[0], hi[0]); 3]))
         }
+        // Slot s > 0 (read back as the number itself): a hue of its own, golden-angle apart.
+        View::Control => map(buf, |t| {
+            (t[0] >= 1.0).then(|| {
+                let h = (t[0] * 0.618_034).fract() * 6.0;
+                let x = 1.0 - (h % 2.0 - 1.0).abs();
+                let [r, g, b] = match h as u32 {
+                    0 => [1.0, x, 0.0],
+                    1 => [x, 1.0, 0.0],
+                    2 => [0.0, 1.0, x],
+                    3 => [0.0, x, 1.0],
+                    4 => [x, 0.0, 1.0],
+                    _ => [1.0, 0.0, x],
+                };
+                [0.2 + 0.6 * r, 0.2 + 0.6 * g, 0.2 + 0.6 * b]
+            })
+        }),
         _ => buf.to_rgba8(),
     }
 }
