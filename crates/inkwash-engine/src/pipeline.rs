@@ -47,10 +47,23 @@ pub struct Scene {
 impl Scene {
     /// Loads `spec` (an OBJ path or a built-in name) and frames it for `width × height`.
     pub fn load(spec: &str, width: u32, height: u32) -> Result<Scene> {
-        let mesh = inkwash_scene::load_scene(spec).map_err(anyhow::Error::new)?;
+        Scene::load_with(spec, &inkwash_scene::GltfOptions::default(), width, height)
+    }
+
+    /// [`Scene::load`] with the options of a glTF file (`--gltf-scene`). The materials are
+    /// directed by the file's own tables (a glTF material's `extras.inkwash`), until
+    /// [`Scene::direct`] adds a preset's.
+    ///
+    /// # Errors
+    /// The file cannot be loaded, or its material tables are not valid tables (naming the
+    /// file and the material).
+    pub fn load_with(spec: &str, gltf: &inkwash_scene::GltfOptions, width: u32, height: u32) -> Result<Scene> {
+        let mesh = inkwash_scene::load_scene_with(spec, gltf).map_err(anyhow::Error::new)?;
         let aspect = width as f32 / height as f32;
         let camera = inkwash_scene::framed_camera(&mesh, aspect);
-        Ok(Scene::with_camera(mesh, camera, width, height))
+        let mut scene = Scene::with_camera(mesh, camera, width, height);
+        scene.direct(&BTreeMap::new()).with_context(|| spec.to_string())?;
+        Ok(scene)
     }
 
     /// A scene seen through `camera` at `width × height`.
@@ -78,9 +91,9 @@ impl Scene {
     }
 
     /// Directs the scene's materials with a preset's `[material."NAME"]` tables
-    /// ([`inkwash_math::material`]): each material of the mesh that has a table gets a slot,
-    /// in the mesh's order of materials, and its vertices that slot in [`Scene::control`].
-    /// Replaces any earlier direction; no tables directs nothing.
+    /// ([`inkwash_math::material`]) over the file's own ([`file_tables`]): each material of
+    /// the mesh that has a table gets a slot, in the mesh's order of materials, and its
+    /// vertices that slot in [`Scene::control`]. Replaces any earlier direction.
     ///
     /// # Errors
     /// A table naming a material the mesh does not have (with the closest name), or more
@@ -147,6 +160,9 @@ pub type Directions = Vec<(String, Preset)>;
 /// A table naming a material the mesh does not have (with the closest name), or more than
 /// [`inkwash_math::material::MAX_SLOTS`] directed materials.
 pub fn direct_mesh(mesh: &inkwash_scene::Mesh, tables: &BTreeMap<String, Preset>) -> Result<(Vec<u8>, Directions)> {
+    let mut combined = file_tables(mesh)?;
+    crate::setup::merge_tables(&mut combined, tables);
+    let tables = &combined;
     let materials = &mesh.materials;
     for name in tables.keys() {
         if !materials.contains(name) {
@@ -192,6 +208,29 @@ pub fn direct_mesh(mesh: &inkwash_scene::Mesh, tables: &BTreeMap<String, Preset>
         mesh.material.iter().map(|&m| slot(m)).collect()
     };
     Ok((control, directions))
+}
+
+/// The material tables a scene file gives its materials ([`inkwash_scene::Mesh::material_presets`],
+/// a glTF material's `extras.inkwash`), by material name: the tables below a preset's
+/// `[material."NAME"]` tables, checked as those are.
+///
+/// # Errors
+/// A table that is not a preset table (unknown keys, wrong types) or that sets what a
+/// material table may not ([`crate::setup::table_problem`]), naming the material.
+pub fn file_tables(mesh: &inkwash_scene::Mesh) -> Result<BTreeMap<String, Preset>> {
+    let mut tables = BTreeMap::new();
+    for (name, json) in mesh.materials.iter().zip(&mesh.material_presets) {
+        if json.is_empty() {
+            continue;
+        }
+        let table: Preset =
+            serde_json::from_str(json).map_err(|e| anyhow::anyhow!("material {name:?}: extras.inkwash: {e}"))?;
+        if let Some(problem) = crate::setup::table_problem(&table) {
+            anyhow::bail!("material {name:?}: extras.inkwash: {problem}");
+        }
+        tables.insert(name.clone(), table);
+    }
+    Ok(tables)
 }
 
 /// The parameters of each directed material (`directions`, by slot) at the frame's

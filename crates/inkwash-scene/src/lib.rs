@@ -14,6 +14,7 @@
 
 mod camera;
 mod error;
+mod gltf_scene;
 mod mesh;
 mod obj;
 mod primitives;
@@ -21,6 +22,7 @@ mod teapot;
 
 pub use camera::{framed_camera, OrbitCamera};
 pub use error::SceneError;
+pub use gltf_scene::{load_gltf, load_gltf_from_bytes, GltfOptions, SceneChoice};
 pub use mesh::{Aabb, Mesh, NO_MATERIAL};
 pub use obj::{load_obj, load_obj_from_bytes, MAX_COORDINATE};
 pub use primitives::{sphere, still_life, torus, STILL_LIFE_MATERIALS};
@@ -45,13 +47,22 @@ pub const DEFAULT_TORUS: (u32, u32, f32, f32) = (96, 48, 1.0, 0.35);
 /// two-material [`still_life`]; matched
 /// case-insensitively after trimming whitespace, at their default tessellation: the teapot at
 /// [`DEFAULT_TEAPOT_SUBDIVISIONS`], about 16k triangles) or a path to a Wavefront `.obj` file,
-/// loaded with [`load_obj`]. A built-in name wins over a file of the same name in the current
+/// loaded with [`load_obj`], or to a glTF 2.0 `.gltf` / `.glb` file, loaded with [`load_gltf`]. A built-in name wins over a file of the same name in the current
 /// directory; write `./teapot` to load such a file.
 ///
 /// # Errors
 /// Whatever [`load_obj`] reports. When the file does not exist, the message also lists the
 /// built-in names, since a misspelt built-in is the likely cause.
 pub fn load_scene(spec: &str) -> Result<Mesh, SceneError> {
+    load_scene_with(spec, &GltfOptions::default())
+}
+
+/// [`load_scene`] with the options of a glTF file (`.gltf`, `.glb`: [`load_gltf`]; any other
+/// file is read as OBJ).
+///
+/// # Errors
+/// As [`load_scene`], and whatever [`load_gltf`] reports.
+pub fn load_scene_with(spec: &str, gltf: &GltfOptions) -> Result<Mesh, SceneError> {
     let name = spec.trim();
     match name.to_ascii_lowercase().as_str() {
         "teapot" => return Ok(teapot(DEFAULT_TEAPOT_SUBDIVISIONS)),
@@ -72,7 +83,12 @@ pub fn load_scene(spec: &str) -> Result<Mesh, SceneError> {
     } else {
         Path::new(name)
     };
-    match load_obj(path) {
+    let is_gltf = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
+    let loaded = if is_gltf { load_gltf(path, gltf) } else { load_obj(path) };
+    match loaded {
         Err(SceneError::Read { file, reason }) if !path.exists() => Err(SceneError::Read {
             file,
             reason: format!(

@@ -30,6 +30,10 @@ pub struct Mesh {
     /// Per-vertex index into `materials`, or [`NO_MATERIAL`]; empty when no face names a
     /// material. The three vertices of a triangle share it (a vertex belongs to one group).
     pub material: Vec<u32>,
+    /// Per material (empty, or one per entry of `materials`): the inkwash parameters its file
+    /// gives it, as JSON text (a glTF material's `extras.inkwash`; empty for none), which the
+    /// engine reads as a preset table below the command's `[material."NAME"]` tables.
+    pub material_presets: Vec<String>,
 }
 
 /// [`Mesh::material`] of a vertex whose faces name no material.
@@ -108,6 +112,13 @@ impl Mesh {
             !v.is_finite() || (v.length() - 1.0).abs() > 1e-3
         }) {
             return bad(format!("vertex {i} has a non-unit normal {v:?}"));
+        }
+        if !self.material_presets.is_empty() && self.material_presets.len() != self.materials.len() {
+            return bad(format!(
+                "{} material presets for {} materials",
+                self.material_presets.len(),
+                self.materials.len()
+            ));
         }
         if !self.material.is_empty() && self.material.len() != n {
             return bad(format!("{} material indices for {n} positions", self.material.len()));

@@ -1,0 +1,481 @@
+//! glTF 2.0 scenes (`.gltf` with its buffers, and `.glb`) into one [`Mesh`], with the `gltf`
+//! crate for the document and our own, sandboxed buffer loading.
+//!
+//! What is read:
+//! * Every mesh primitive of the chosen scene (the default scene, else the first, or
+//!   [`GltfOptions::scene`]), placed by its node's world transform: the product of the parent
+//!   chain, with normals through the inverse transpose and the winding flipped under a
+//!   mirroring transform (negative determinant), so front faces stay counter-clockwise.
+//! * Triangles, triangle strips and fans, indexed or not; points and lines are skipped.
+//!   Missing normals are computed as for OBJ (smooth, area-weighted).
+//! * Sparse accessors (through the crate's reader), and buffers embedded in a `.glb`, in a
+//!   `data:` URI (base64), or in a file beside the document.
+//! * Materials as paint: a material's base colour factor is the paint colour of its
+//!   primitives (alpha 1, as an MTL `Kd`), times `COLOR_0` where present; a primitive without
+//!   a material uses the user's paint colour (alpha 0) unless it has vertex colours. Material
+//!   names go to [`Mesh::materials`] (unnamed: `material N`), and a material's
+//!   `extras.inkwash` object to [`Mesh::material_presets`] (the engine reads it as a preset).
+//! * Animations are ignored (the rest pose); base colour textures and cameras are not read
+//!   yet.
+//!
+//! Hostile input: every accessor a primitive reads is checked against its buffer view and
+//! buffer before anything is read, so a declared count larger than the data is an error
+//! before any allocation; buffer URIs that leave the document's directory (absolute, `..`,
+//! a scheme) are errors; the document and each buffer are read with a size limit.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use base64::Engine as _;
+use glam::{DMat3, DMat4, DVec3};
+
+use crate::mesh::{normalized, smooth_normals, NO_MATERIAL};
+use crate::{Mesh, SceneError};
+
+/// Largest glTF document or buffer file read: 1 GiB.
+pub const MAX_GLTF_BYTES: u64 = 1 << 30;
+
+/// Most vertices one scene may expand to (after instancing by nodes): 2^28.
+pub const MAX_GLTF_VERTICES: usize = 1 << 28;
+
+/// Which scene of a file to load.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub enum SceneChoice {
+    /// The file's default scene, else its first.
+    #[default]
+    Default,
+    /// The scene of this index.
+    Index(usize),
+    /// The scene of this name.
+    Name(String),
+}
+
+/// How to load a glTF file.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct GltfOptions {
+    /// The scene (`--gltf-scene N|NAME`).
+    pub scene: SceneChoice,
+}
+
+/// Loads a `.gltf` or `.glb` file into one [`Mesh`] (see the module doc).
+///
+/// # Errors
+/// [`SceneError::Read`] when the file cannot be read, [`SceneError::Malformed`] naming the
+/// file and the problem for anything the file gets wrong, [`SceneError::NoFaces`] when the
+/// scene draws no triangle.
+pub fn load_gltf(path: &Path, options: &GltfOptions) -> Result<Mesh, SceneError> {
+    let bytes = read_limited(path).map_err(|reason| SceneError::Read {
+        file: path.to_path_buf(),
+        reason,
+    })?;
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let files = |uri: &Path| read_limited(&dir.join(uri));
+    load_gltf_from_bytes(path, &bytes, &files, options)
+}
+
+/// [`load_gltf`] on the file's bytes, with `files` reading a buffer file by its path
+/// relative to the document's directory (already checked to stay inside it). `name` is used
+/// in messages only. Never panics, whatever the bytes are (the fuzzing entry point).
+///
+/// # Errors
+/// As [`load_gltf`].
+pub fn load_gltf_from_bytes(
+    name: &Path,
+    bytes: &[u8],
+    files: &dyn Fn(&Path) -> Result<Vec<u8>, String>,
+    options: &GltfOptions,
+) -> Result<Mesh, SceneError> {
+    let bad = |problem: String| SceneError::Malformed {
+        file: name.to_path_buf(),
+        problem,
+    };
+    // The reader of the `gltf` crate indexes slices it was handed; every range is checked
+    // first (`check_accessor`), and a panic that still escaped would be a bug of ours made an
+    // error rather than a crash.
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| load(name, bytes, files, options))).unwrap_or_else(|_| {
+        Err(bad(
+            "internal error while reading the file (a bug: please report it)".into()
+        ))
+    })
+}
+
+fn load(
+    name: &Path,
+    bytes: &[u8],
+    files: &dyn Fn(&Path) -> Result<Vec<u8>, String>,
+    options: &GltfOptions,
+) -> Result<Mesh, SceneError> {
+    let bad = |problem: String| SceneError::Malformed {
+        file: name.to_path_buf(),
+        problem,
+    };
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(SceneError::Empty {
+            file: name.to_path_buf(),
+        });
+    }
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| bad(format!("not a valid glTF 2.0 file: {e}")))?;
+    let buffers = load_buffers(&gltf, files).map_err(bad)?;
+    let scene = choose_scene(&gltf.document, &options.scene).map_err(bad)?;
+    let mut mesh = Mesh::default();
+    let mut materials: HashMap<Option<usize>, u32> = HashMap::new();
+    let mut needs_normal: Vec<bool> = Vec::new();
+    let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> = scene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
+    while let Some((node, parent, depth)) = stack.pop() {
+        if depth > 256 {
+            return Err(bad(format!(
+                "node {} is nested more than 256 deep (a cycle?)",
+                node.index()
+            )));
+        }
+        let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
+        let world = parent * local;
+        if !world.is_finite() {
+            return Err(bad(format!("node {} has a non-finite transform", node.index())));
+        }
+        if let Some(m) = node.mesh() {
+            for primitive in m.primitives() {
+                add_primitive(
+                    &mut mesh,
+                    &mut materials,
+                    &mut needs_normal,
+                    &primitive,
+                    &buffers,
+                    world,
+                )
+                .map_err(|p| bad(format!("mesh {} primitive {}: {p}", m.index(), primitive.index())))?;
+            }
+        }
+        stack.extend(node.children().map(|c| (c, world, depth + 1)));
+    }
+    if mesh.indices.is_empty() {
+        return Err(SceneError::NoFaces {
+            file: name.to_path_buf(),
+        });
+    }
+    if mesh.materials.is_empty() {
+        mesh.material.clear();
+    }
+    if needs_normal.iter().any(|&b| b) {
+        let computed = smooth_normals(&mesh.positions, &mesh.indices);
+        for ((n, c), need) in mesh.normals.iter_mut().zip(computed).zip(needs_normal) {
+            if need {
+                *n = c;
+            }
+        }
+    }
+    mesh.material_presets = (0..mesh.materials.len()).map(|_| String::new()).collect();
+    for (&index, &slot) in &materials {
+        if let Some(m) = index.and_then(|i| gltf.document.materials().nth(i)) {
+            mesh.material_presets[slot as usize] = inkwash_extras(&m).map_err(bad)?;
+        }
+    }
+    mesh.validate().map_err(|e| bad(e.to_string()))?;
+    Ok(mesh)
+}
+
+/// The `inkwash` object of a material's `extras`, as JSON text (empty when none).
+fn inkwash_extras(m: &gltf::Material<'_>) -> Result<String, String> {
+    let Some(raw) = m.extras() else {
+        return Ok(String::new());
+    };
+    let value: serde_json::Value =
+        serde_json::from_str(raw.get()).map_err(|e| format!("material {}: extras: {e}", m.index().unwrap_or(0)))?;
+    Ok(match value.get("inkwash") {
+        Some(v) if v.is_object() => v.to_string(),
+        Some(_) => {
+            return Err(format!(
+                "material {}: extras.inkwash must be an object of preset keys",
+                m.index().unwrap_or(0)
+            ))
+        }
+        None => String::new(),
+    })
+}
+
+/// The scene to load.
+fn choose_scene<'a>(doc: &'a gltf::Document, choice: &SceneChoice) -> Result<gltf::Scene<'a>, String> {
+    let names = || {
+        doc.scenes()
+            .map(|s| s.name().map_or_else(|| s.index().to_string(), str::to_string))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match choice {
+        SceneChoice::Default => doc
+            .default_scene()
+            .or_else(|| doc.scenes().next())
+            .ok_or_else(|| "the file has no scene".to_string()),
+        SceneChoice::Index(i) => doc
+            .scenes()
+            .nth(*i)
+            .ok_or_else(|| format!("no scene {i} (the file has {}: {})", doc.scenes().len(), names())),
+        SceneChoice::Name(n) => doc
+            .scenes()
+            .find(|s| s.name() == Some(n.as_str()))
+            .ok_or_else(|| format!("no scene named {n:?} (its scenes: {})", names())),
+    }
+}
+
+/// Every buffer's bytes: the GLB's binary chunk, a decoded `data:` URI or a file beside the
+/// document; each at least its declared `byteLength`.
+fn load_buffers(gltf: &gltf::Gltf, files: &dyn Fn(&Path) -> Result<Vec<u8>, String>) -> Result<Vec<Vec<u8>>, String> {
+    let mut out = Vec::new();
+    for buffer in gltf.document.buffers() {
+        let i = buffer.index();
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => gltf
+                .blob
+                .clone()
+                .ok_or_else(|| format!("buffer {i} refers to the GLB binary chunk, which the file lacks"))?,
+            gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
+                Some(rest) => {
+                    let (_, payload) = rest
+                        .split_once(";base64,")
+                        .ok_or_else(|| format!("buffer {i}: a data URI must be base64 (`data:…;base64,…`)"))?;
+                    base64::engine::general_purpose::STANDARD
+                        .decode(payload)
+                        .map_err(|e| format!("buffer {i}: the data URI does not decode: {e}"))?
+                }
+                None => {
+                    let rel = relative_uri(uri)
+                        .ok_or_else(|| format!("buffer {i}: the URI {uri:?} leaves the file's directory"))?;
+                    files(&rel).map_err(|e| format!("buffer {i}: cannot read {}: {e}", rel.display()))?
+                }
+            },
+        };
+        if (data.len() as u64) < buffer.length() as u64 {
+            return Err(format!(
+                "buffer {i} declares {} bytes but holds {}",
+                buffer.length(),
+                data.len()
+            ));
+        }
+        out.push(data);
+    }
+    Ok(out)
+}
+
+/// A buffer URI as a path inside the document's directory: relative, without `..`, a
+/// scheme or a drive, percent-escapes of the unreserved characters decoded; `None` when it
+/// would leave the directory.
+fn relative_uri(uri: &str) -> Option<PathBuf> {
+    let decoded = percent_decode(uri)?;
+    if decoded.contains("://") || decoded.contains(':') || decoded.contains('\\') || decoded.starts_with('/') {
+        return None;
+    }
+    let path = PathBuf::from(&decoded);
+    path.components()
+        .all(|c| matches!(c, std::path::Component::Normal(_) | std::path::Component::CurDir))
+        .then_some(path)
+}
+
+/// `%XX` escapes decoded (UTF-8); `None` for a malformed escape or invalid UTF-8.
+fn percent_decode(s: &str) -> Option<String> {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = s.get(i + 1..i + 3)?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+/// Reads a whole file of at most [`MAX_GLTF_BYTES`], refusing devices.
+fn read_limited(path: &Path) -> Result<Vec<u8>, String> {
+    use std::io::Read as _;
+    let meta = std::fs::metadata(path).map_err(|e| io_reason(&e))?;
+    if !meta.is_file() {
+        return Err("not a regular file".into());
+    }
+    if meta.len() > MAX_GLTF_BYTES {
+        return Err(format!("larger than {} MiB", MAX_GLTF_BYTES >> 20));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_GLTF_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| io_reason(&e))?;
+    Ok(bytes)
+}
+
+fn io_reason(e: &std::io::Error) -> String {
+    let s = e.to_string();
+    match s.find(" (os error") {
+        Some(i) => s[..i].to_string(),
+        None => s,
+    }
+}
+
+/// Checks that `accessor`'s elements (and its sparse indices and values) lie inside their
+/// buffer views and buffers, so reading it touches only data that is there.
+fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Vec<u8>], what: &str) -> Result<(), String> {
+    let fits = |view: &gltf::buffer::View<'_>, offset: usize, count: usize, elem: usize, stride: usize| {
+        let data = buffers.get(view.buffer().index()).map_or(0, Vec::len);
+        let view_end = view.offset().checked_add(view.length());
+        let need = if count == 0 {
+            Some(0)
+        } else {
+            (count - 1)
+                .checked_mul(stride)
+                .and_then(|s| s.checked_add(elem))
+                .and_then(|s| s.checked_add(offset))
+        };
+        match (view_end, need) {
+            (Some(end), Some(need)) => end <= data && need <= view.length(),
+            _ => false,
+        }
+    };
+    let elem = a.size();
+    let count = a.count();
+    if count > MAX_GLTF_VERTICES {
+        return Err(format!("{what}: accessor {} declares {count} elements", a.index()));
+    }
+    if let Some(view) = a.view() {
+        let stride = view.stride().unwrap_or(elem);
+        if !fits(&view, a.offset(), count, elem, stride) {
+            return Err(format!(
+                "{what}: accessor {} ({count} elements) reads past the end of its buffer view {} or buffer",
+                a.index(),
+                view.index()
+            ));
+        }
+    }
+    if let Some(sparse) = a.sparse() {
+        let n = sparse.count();
+        if n > count {
+            return Err(format!(
+                "{what}: accessor {} has {n} sparse values for {count} elements",
+                a.index()
+            ));
+        }
+        let ix = sparse.indices();
+        let isize = match ix.index_type() {
+            gltf::accessor::sparse::IndexType::U8 => 1,
+            gltf::accessor::sparse::IndexType::U16 => 2,
+            gltf::accessor::sparse::IndexType::U32 => 4,
+        };
+        let vals = sparse.values();
+        if !fits(&ix.view(), ix.offset(), n, isize, isize)
+            || !fits(&vals.view(), vals.offset(), n, elem, elem)
+        {
+            return Err(format!(
+                "{what}: accessor {} has sparse data past its buffer view",
+                a.index()
+            ));
+        }
+    }
+    // An accessor without a view (and without sparse data) reads as zeros, as the
+    // specification says.
+    Ok(())
+}
+
+/// Appends one primitive, transformed by `world`, to `mesh`.
+fn add_primitive(
+    mesh: &mut Mesh,
+    materials: &mut HashMap<Option<usize>, u32>,
+    needs_normal: &mut Vec<bool>,
+    primitive: &gltf::Primitive<'_>,
+    buffers: &[Vec<u8>],
+    world: DMat4,
+) -> Result<(), String> {
+    use gltf::mesh::Mode;
+    let mode = primitive.mode();
+    if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+        return Ok(());
+    }
+    for (semantic, a) in primitive.attributes() {
+        check_accessor(&a, buffers, &format!("{semantic:?}"))?;
+    }
+    if let Some(a) = primitive.indices() {
+        check_accessor(&a, buffers, "indices")?;
+    }
+    let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    let positions: Vec<[f32; 3]> = reader.read_positions().ok_or("no POSITION attribute")?.collect();
+    let n = positions.len();
+    if mesh.positions.len() + n > MAX_GLTF_VERTICES {
+        return Err(format!("the scene expands to more than {MAX_GLTF_VERTICES} vertices"));
+    }
+    let normals: Option<Vec<[f32; 3]>> = reader.read_normals().map(Iterator::collect);
+    if normals.as_ref().is_some_and(|v| v.len() != n) {
+        return Err(format!("NORMAL has a different count from POSITION's {n}"));
+    }
+    let colours: Option<Vec<[f32; 4]>> = reader.read_colors(0).map(|c| c.into_rgba_f32().collect());
+    if colours.as_ref().is_some_and(|v| v.len() != n) {
+        return Err(format!("COLOR_0 has a different count from POSITION's {n}"));
+    }
+    let raw: Vec<u32> = match reader.read_indices() {
+        Some(ix) => ix.into_u32().collect(),
+        None => (0..n as u32).collect(),
+    };
+    if let Some(&i) = raw.iter().find(|&&i| i as usize >= n) {
+        return Err(format!("index {i} is past the vertex count {n}"));
+    }
+    let mut tris: Vec<[u32; 3]> = match mode {
+        Mode::Triangles => raw.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+        Mode::TriangleStrip => (2..raw.len())
+            .map(|i| {
+                if i % 2 == 0 {
+                    [raw[i - 2], raw[i - 1], raw[i]]
+                } else {
+                    [raw[i - 1], raw[i - 2], raw[i]]
+                }
+            })
+            .collect(),
+        _ => (2..raw.len()).map(|i| [raw[0], raw[i - 1], raw[i]]).collect(),
+    };
+    // A mirroring transform turns counter-clockwise faces clockwise: flip them back.
+    if DMat3::from_mat4(world).determinant() < 0.0 {
+        for t in &mut tris {
+            t.swap(1, 2);
+        }
+    }
+    let normal_matrix = DMat3::from_mat4(world).inverse().transpose();
+    let material = primitive.material();
+    let factor = material
+        .index()
+        .map(|_| material.pbr_metallic_roughness().base_color_factor());
+    let slot = match material.index() {
+        None => NO_MATERIAL,
+        Some(i) => *materials.entry(Some(i)).or_insert_with(|| {
+            let name = material.name().map_or_else(|| format!("material {i}"), str::to_string);
+            mesh.materials.push(name);
+            mesh.materials.len() as u32 - 1
+        }),
+    };
+    let base = mesh.positions.len() as u32;
+    for v in 0..n {
+        let p = world.transform_point3(DVec3::from_array(positions[v].map(f64::from)));
+        if !p.is_finite() || p.abs().max_element() > crate::MAX_COORDINATE {
+            return Err(format!("vertex {v} is at {p:?}, not finite or beyond 1e18"));
+        }
+        mesh.positions.push(p.as_vec3().to_array());
+        let normal = normals
+            .as_ref()
+            .and_then(|ns| normalized(normal_matrix * DVec3::from_array(ns[v].map(f64::from))));
+        needs_normal.push(normal.is_none());
+        mesh.normals.push(normal.unwrap_or([0.0, 1.0, 0.0]));
+        let colour = match (factor, colours.as_ref().map(|c| c[v])) {
+            (Some(f), Some(c)) => Some([f[0] * c[0], f[1] * c[1], f[2] * c[2]]),
+            (Some(f), None) => Some([f[0], f[1], f[2]]),
+            (None, Some(c)) => Some([c[0], c[1], c[2]]),
+            (None, None) => None,
+        };
+        mesh.colors.push(match colour {
+            Some(c) if c.iter().all(|x| x.is_finite()) => {
+                let [r, g, b] = c.map(|x| x.clamp(0.0, 1.0));
+                [r, g, b, 1.0]
+            }
+            _ => [0.0; 4],
+        });
+        mesh.material.push(slot);
+    }
+    mesh.indices.extend(tris.iter().flatten().map(|&i| i + base));
+    Ok(())
+}
