@@ -362,9 +362,7 @@ fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Vec<u8>], what: &str) -> Re
             gltf::accessor::sparse::IndexType::U32 => 4,
         };
         let vals = sparse.values();
-        if !fits(&ix.view(), ix.offset(), n, isize, isize)
-            || !fits(&vals.view(), vals.offset(), n, elem, elem)
-        {
+        if !fits(&ix.view(), ix.offset(), n, isize, isize) || !fits(&vals.view(), vals.offset(), n, elem, elem) {
             return Err(format!(
                 "{what}: accessor {} has sparse data past its buffer view",
                 a.index()
@@ -478,4 +476,262 @@ fn add_primitive(
     }
     mesh.indices.extend(tris.iter().flatten().map(|&i| i + base));
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::test_util::normal_agreement;
+
+    /// A buffer of little-endian f32 positions then u32 indices, as a data URI, and the
+    /// glTF JSON around it: one mesh of one primitive (`mode`), under `nodes` (JSON, the
+    /// mesh is 0), with `material` JSON (or none) and `extra` top-level JSON members.
+    fn doc(positions: &[[f32; 3]], indices: Option<&[u32]>, mode: u32, nodes: &str, material: Option<&str>) -> String {
+        let mut bytes: Vec<u8> = positions.iter().flatten().flat_map(|f| f.to_le_bytes()).collect();
+        let pos_len = bytes.len();
+        if let Some(ix) = indices {
+            bytes.extend(ix.iter().flat_map(|i| i.to_le_bytes()));
+        }
+        let uri = format!(
+            "data:application/octet-stream;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(&bytes)
+        );
+        let (lo, hi) = positions.iter().fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), p| {
+            (
+                std::array::from_fn(|k| lo[k].min(p[k])),
+                std::array::from_fn(|k| hi[k].max(p[k])),
+            )
+        });
+        let mut views = format!(r#"{{"buffer":0,"byteOffset":0,"byteLength":{pos_len}}}"#);
+        let mut accessors = format!(
+            r#"{{"bufferView":0,"componentType":5126,"count":{},"type":"VEC3","min":{lo:?},"max":{hi:?}}}"#,
+            positions.len()
+        );
+        let mut prim = format!(r#"{{"attributes":{{"POSITION":0}},"mode":{mode}"#);
+        if let Some(ix) = indices {
+            views += &format!(
+                r#",{{"buffer":0,"byteOffset":{pos_len},"byteLength":{}}}"#,
+                ix.len() * 4
+            );
+            accessors += &format!(
+                r#",{{"bufferView":1,"componentType":5125,"count":{},"type":"SCALAR"}}"#,
+                ix.len()
+            );
+            prim += r#","indices":1"#;
+        }
+        let materials = match material {
+            Some(m) => {
+                prim += r#","material":0"#;
+                format!(r#","materials":[{m}]"#)
+            }
+            None => String::new(),
+        };
+        prim += "}";
+        format!(
+            r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":{nodes},
+            "meshes":[{{"primitives":[{prim}]}}],"accessors":[{accessors}],"bufferViews":[{views}],
+            "buffers":[{{"byteLength":{},"uri":"{uri}"}}]{materials}}}"#,
+            bytes.len()
+        )
+    }
+
+    fn load_text(text: &str) -> Result<Mesh, SceneError> {
+        let none = |_: &Path| Err::<Vec<u8>, String>("no files here".into());
+        load_gltf_from_bytes(Path::new("t.gltf"), text.as_bytes(), &none, &GltfOptions::default())
+    }
+
+    fn problem(text: &str) -> String {
+        match load_text(text) {
+            Err(e) => e.to_string(),
+            Ok(m) => panic!("loaded {} triangles", m.triangle_count()),
+        }
+    }
+
+    const QUAD: [[f32; 3]; 4] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]];
+    const ROOT: &str = r#"[{"mesh":0}]"#;
+
+    #[test]
+    fn lists_strips_and_fans_face_the_viewer() {
+        // A list, a strip (the quad) and a fan (a pentagon), each facing +z, CCW.
+        let list = load_text(&doc(&QUAD, Some(&[0, 1, 2, 2, 1, 3]), 4, ROOT, None)).unwrap();
+        let strip = load_text(&doc(&QUAD, None, 5, ROOT, None)).unwrap();
+        let pentagon: Vec<[f32; 3]> = (0..5)
+            .map(|i| {
+                let a = std::f32::consts::TAU * i as f32 / 5.0;
+                [a.cos(), a.sin(), 0.0]
+            })
+            .collect();
+        let fan = load_text(&doc(&pentagon, None, 6, ROOT, None)).unwrap();
+        for (m, n) in [(&list, 2), (&strip, 2), (&fan, 3)] {
+            m.validate().unwrap();
+            assert_eq!(m.triangle_count(), n);
+            // Computed normals (none in the file) point to +z, and every face agrees.
+            assert!(m.normals.iter().all(|v| v[2] > 0.99), "{:?}", m.normals);
+            assert_eq!(normal_agreement(m), 1.0);
+            // No material: the user's paint colour.
+            assert!(m.colors.iter().all(|c| c[3] == 0.0));
+        }
+        // Points and lines draw nothing.
+        assert!(matches!(
+            load_text(&doc(&QUAD, None, 1, ROOT, None)),
+            Err(SceneError::NoFaces { .. })
+        ));
+    }
+
+    #[test]
+    fn node_transforms_compose_and_mirroring_keeps_the_front() {
+        // The mesh under a child node (scale −2 in x: a mirror) of a translated parent.
+        let nodes = r#"[{"children":[1],"translation":[10,0,0]},{"mesh":0,"scale":[-2,1,1]}]"#;
+        let m = load_text(&doc(&QUAD, Some(&[0, 1, 2, 2, 1, 3]), 4, nodes, None)).unwrap();
+        let xs: Vec<f32> = m.positions.iter().map(|p| p[0]).collect();
+        assert_eq!(xs, vec![10.0, 8.0, 10.0, 8.0]);
+        assert_eq!(normal_agreement(&m), 1.0, "the mirrored faces were flipped back");
+        assert!(m.normals.iter().all(|v| v[2] > 0.99));
+    }
+
+    #[test]
+    fn materials_give_colour_names_and_presets() {
+        let material = r#"{"name":"glaze","pbrMetallicRoughness":{"baseColorFactor":[0.2,0.4,0.8,1]},
+            "extras":{"inkwash":{"bleeding":4}}}"#;
+        let m = load_text(&doc(&QUAD, None, 5, ROOT, Some(material))).unwrap();
+        assert_eq!(m.materials, ["glaze"]);
+        assert_eq!(m.material, vec![0; 4]);
+        assert_eq!(m.colors[0], [0.2, 0.4, 0.8, 1.0]);
+        assert_eq!(m.material_presets, [r#"{"bleeding":4}"#]);
+        let bad = r#"{"name":"x","extras":{"inkwash":3}}"#;
+        assert!(problem(&doc(&QUAD, None, 5, ROOT, Some(bad))).contains("extras.inkwash must be an object"));
+        let unnamed = load_text(&doc(&QUAD, None, 5, ROOT, Some("{}"))).unwrap();
+        assert_eq!(unnamed.materials, ["material 0"]);
+        assert_eq!(
+            unnamed.colors[0],
+            [1.0, 1.0, 1.0, 1.0],
+            "the default base colour factor"
+        );
+    }
+
+    #[test]
+    fn hostile_files_are_errors_naming_the_problem() {
+        let good = doc(&QUAD, Some(&[0, 1, 2]), 4, ROOT, None);
+        let cases: Vec<(String, &str)> = vec![
+            ("{".into(), "not a valid glTF 2.0 file"),
+            ("glTF\u{2}\0\0\0\u{ff}\0\0\0".into(), "not a valid glTF 2.0 file"),
+            (
+                good.replace(r#""count":3,"type":"SCALAR""#, r#""count":30,"type":"SCALAR""#),
+                "reads past the end",
+            ),
+            (
+                good.replace(r#""count":4,"type":"VEC3""#, r#""count":1000000000,"type":"VEC3""#),
+                "declares 1000000000",
+            ),
+            (
+                doc(&QUAD, Some(&[0, 1, 7]), 4, ROOT, None),
+                "index 7 is past the vertex count 4",
+            ),
+            (good.replace("base64,", "base64,@@"), "the data URI does not decode"),
+            (
+                good.replace(
+                    r#""uri":"data:application/octet-stream;base64,"#,
+                    r#""uri":"../secret.bin","x":""#,
+                ),
+                "leaves the file's directory",
+            ),
+            (
+                good.replace(r#""uri":"data:"#, r#""uri":"/etc/passwd","x":""#),
+                "leaves the file's directory",
+            ),
+            (
+                good.replace(r#""uri":"data:"#, r#""uri":"https://example.com/a.bin","x":""#),
+                "leaves the file's directory",
+            ),
+            (
+                good.replace(r#""scene":0,"#, r#""scene":3,"#),
+                "not a valid glTF 2.0 file",
+            ),
+            (
+                good.replace(r#""byteLength":60,"uri""#, r#""byteLength":6000,"uri""#),
+                "declares 6000 bytes but holds 60",
+            ),
+        ];
+        for (text, needle) in cases {
+            assert!(load_text(&text).is_err(), "loaded despite {needle:?}: {text}");
+            let e = problem(&text);
+            assert!(e.starts_with("t.gltf: "), "{e}");
+            assert!(e.contains(needle), "{needle:?} not in {e:?}");
+        }
+        // A buffer file that is not there is named.
+        let external = good.replacen(r#""uri":"data:"#, r#""uri":"beside.bin","x":""#, 1);
+        assert!(problem(&external).contains("cannot read beside.bin"));
+        assert!(matches!(load_text("  \n"), Err(SceneError::Empty { .. })));
+    }
+
+    #[test]
+    fn scenes_are_chosen_by_index_or_name() {
+        let text = doc(&QUAD, None, 5, ROOT, None).replace(
+            r#""scenes":[{"nodes":[0]}]"#,
+            r#""scenes":[{"name":"empty","nodes":[]},{"name":"quad","nodes":[0]}]"#,
+        );
+        let none = |_: &Path| Err::<Vec<u8>, String>("no".into());
+        let load = |scene: SceneChoice| {
+            load_gltf_from_bytes(Path::new("t.gltf"), text.as_bytes(), &none, &GltfOptions { scene })
+        };
+        assert!(matches!(load(SceneChoice::Default), Err(SceneError::NoFaces { .. })));
+        assert_eq!(load(SceneChoice::Index(1)).unwrap().triangle_count(), 2);
+        assert_eq!(load(SceneChoice::Name("quad".into())).unwrap().triangle_count(), 2);
+        let e = load(SceneChoice::Name("other".into())).unwrap_err().to_string();
+        assert!(e.contains("no scene named \"other\" (its scenes: empty, quad)"), "{e}");
+        assert!(load(SceneChoice::Index(5))
+            .unwrap_err()
+            .to_string()
+            .contains("no scene 5"));
+    }
+
+    /// A sparse accessor: the quad's last corner moved by a sparse value, read from a second
+    /// data-URI buffer; a sparse index past the data is an error.
+    #[test]
+    fn sparse_accessors_override_their_elements() {
+        let enc = |b: &[u8]| base64::engine::general_purpose::STANDARD.encode(b);
+        let sparse: Vec<u8> = 3u32
+            .to_le_bytes()
+            .into_iter()
+            .chain([5.0f32, 6.0, 0.0].iter().flat_map(|f| f.to_le_bytes()))
+            .collect();
+        let base = doc(&QUAD, None, 5, ROOT, None);
+        let text = base
+            .replace(
+                r#""type":"VEC3","#,
+                r#""type":"VEC3","sparse":{"count":1,"indices":{"bufferView":1,"componentType":5125},"values":{"bufferView":2}},"#,
+            )
+            .replace(
+                r#""byteLength":48}]"#,
+                r#""byteLength":48},{"buffer":1,"byteOffset":0,"byteLength":4},{"buffer":1,"byteOffset":4,"byteLength":12}]"#,
+            )
+            .replacen(
+                r#""}]"#,
+                &format!(r#""}},{{"byteLength":16,"uri":"data:application/octet-stream;base64,{}"}}]"#, enc(&sparse)),
+                1,
+            );
+        let m = load_text(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+        assert_eq!(m.positions[3], [5.0, 6.0, 0.0]);
+        assert_eq!(m.positions[2], [0.0, 1.0, 0.0]);
+        let short = text.replace(r#""byteOffset":4,"byteLength":12"#, r#""byteOffset":4,"byteLength":8"#);
+        assert!(problem(&short).contains("sparse data past its buffer view"));
+    }
+
+    #[test]
+    fn relative_uris_stay_inside() {
+        assert_eq!(relative_uri("a.bin"), Some(PathBuf::from("a.bin")));
+        assert_eq!(relative_uri("sub/a%20b.bin"), Some(PathBuf::from("sub/a b.bin")));
+        for bad in [
+            "../a.bin",
+            "sub/../../a",
+            "/abs",
+            "C:/x",
+            "file:///x",
+            "a\\b",
+            "%2e%2e/a",
+            "%zz",
+        ] {
+            assert_eq!(relative_uri(bad), None, "{bad}");
+        }
+    }
 }

@@ -4,7 +4,7 @@
 //! ```toml
 //! description = "The teapot in the watercolour style, default parameters"
 //! command = "render"            # render | stylize
-//! scene = "teapot"              # teapot | sphere | torus | models/<file>.obj (../shared/models)
+//! scene = "teapot"              # a built-in | models/<file>.obj (../shared/models) | tests/<file> (the repository's fixtures)
 //! style = "watercolour"         # watercolour | ink
 //! width = 256
 //! height = 192
@@ -259,9 +259,13 @@ impl Case {
     /// `../shared/models/<file>`.
     pub fn scene_spec(&self) -> Option<String> {
         let scene = self.scene.as_deref()?;
-        Some(match scene.strip_prefix("models/") {
-            Some(file) => crate::paths::shared_models().join(file).display().to_string(),
-            None => scene.to_string(),
+        Some(if let Some(file) = scene.strip_prefix("models/") {
+            crate::paths::shared_models().join(file).display().to_string()
+        } else if let Some(file) = scene.strip_prefix("tests/") {
+            // The repository's own fixtures (tests/gltf/).
+            crate::paths::root().join("tests").join(file).display().to_string()
+        } else {
+            scene.to_string()
         })
     }
 
@@ -275,8 +279,7 @@ impl Case {
     /// The parameters of each `[params.material."NAME"]` table: the case's with the table
     /// applied, in name order.
     pub fn material_params(&self) -> Vec<Params> {
-        self.preset
-            .material
+        self.material_tables()
             .values()
             .map(|t| {
                 let mut p = self.params;
@@ -284,6 +287,22 @@ impl Case {
                 p
             })
             .collect()
+    }
+
+    /// The material tables the case renders with: a glTF scene's own (its materials'
+    /// `extras.inkwash`, `inkwash_engine::pipeline::file_tables`) with the case's
+    /// `[params.material."NAME"]` tables over them. A scene that fails to load has none here
+    /// (rendering the case reports why).
+    pub fn material_tables(&self) -> inkwash_engine::setup::MaterialTables {
+        let mut tables = inkwash_engine::setup::MaterialTables::new();
+        let is_gltf = |s: &str| s.ends_with(".gltf") || s.ends_with(".glb");
+        if let Some(spec) = self.scene_spec().filter(|s| is_gltf(s)) {
+            if let Ok(mesh) = inkwash_scene::load_scene(&spec) {
+                tables = inkwash_engine::pipeline::file_tables(&mesh).unwrap_or_default();
+            }
+        }
+        inkwash_engine::setup::merge_tables(&mut tables, &self.preset.material);
+        tables
     }
 }
 

@@ -1,0 +1,125 @@
+//! glTF scenes end to end: the Blender-exported fixtures of `tests/gltf/` (from
+//! `scripts/export-gltf.py`) are the files their hashes pin, each shared model's export
+//! renders as its OBJ does on both backends, and the multi-object scene renders on both with
+//! its materials and the inkwash parameters of its extras.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use inkwash::cli::Backend;
+use inkwash::pipeline::{Engine, EngineOptions, Scene};
+use inkwash_math::texture::ProceduralTextures;
+use inkwash_math::Params;
+
+fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf")
+}
+
+fn models() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models")
+}
+
+/// The engine of `backend`; `None` (after a loud notice) for the GPU without an adapter, a
+/// failure under `INKWASH_REQUIRE_GPU=1`.
+fn engine(backend: Backend, test: &str) -> Option<Engine> {
+    if backend == Backend::Gpu {
+        inkwash_gpu::test_context(test)?;
+    }
+    Some(
+        Engine::new(EngineOptions {
+            backend,
+            collect_buffers: true,
+            ..EngineOptions::default()
+        })
+        .unwrap(),
+    )
+}
+
+fn render(engine: &mut Engine, scene: &Scene) -> inkwash::pipeline::Rendered {
+    let (w, h) = (scene.raster.width, scene.raster.height);
+    let params = Params::default();
+    let textures = ProceduralTextures::generate(w, h, params.seed);
+    engine.render(scene, &scene.raster, &params, &textures).unwrap()
+}
+
+/// The committed fixtures are exactly what `tests/gltf/SHA256SUMS` pins (regenerate both with
+/// the script; a file edited by hand, or a re-export by another Blender, fails here).
+#[test]
+fn fixtures_match_their_hashes() {
+    let out = std::process::Command::new("sha256sum")
+        .args(["--check", "--strict", "SHA256SUMS"])
+        .current_dir(fixtures())
+        .output()
+        .expect("sha256sum (coreutils) runs");
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let listed = std::fs::read_to_string(fixtures().join("SHA256SUMS")).unwrap();
+    assert_eq!(
+        listed.lines().count(),
+        8,
+        "five models, the scene, its buffer and its texture"
+    );
+}
+
+/// Each shared model's glTF export (normals left to inkwash, as for the OBJ) renders as its
+/// OBJ, framed by its own bounds, on both backends: at 256×192 at most 4 pixels differ
+/// (measured: 0 for spot, the bunny and fandisk on both; the ogre 4 on the CPU and 0 on
+/// lavapipe, the beast 4 on both: their exports carry Blender's axis change as a 90°
+/// quaternion, not exact in f32, so a few vertices move by an ulp and silhouette pixels flip).
+#[test]
+fn exported_models_render_as_their_obj() {
+    for backend in [Backend::Cpu, Backend::Gpu] {
+        let Some(mut e) = engine(backend, "exported_models_render_as_their_obj") else {
+            continue;
+        };
+        for name in ["spot", "stanford-bunny", "ogre", "fandisk", "beast"] {
+            let glb = Scene::load(&fixtures().join(format!("{name}.glb")).display().to_string(), 256, 192).unwrap();
+            let obj = Scene::load(&models().join(format!("{name}.obj")).display().to_string(), 256, 192).unwrap();
+            assert_eq!(glb.mesh.triangle_count(), obj.mesh.triangle_count(), "{name}");
+            let (a, b) = (render(&mut e, &glb).output, render(&mut e, &obj).output);
+            let differ = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+            assert!(differ <= 4, "{backend:?} {name}: {differ} pixels differ");
+        }
+    }
+}
+
+/// The scene: two materials by name, the ball directed by its material's extras (the control
+/// dump holds the ball's slot), the same picture on both backends but for the rasterisers'
+/// edge coverage: 11 pixels of 160×120 differ between the CPU reference and lavapipe, the
+/// bound.
+#[test]
+fn the_exported_scene_renders_with_its_materials() {
+    let path = fixtures().join("scene.gltf").display().to_string();
+    let scene = Scene::load(&path, 160, 120).unwrap();
+    assert_eq!(scene.mesh.materials, ["wood", "glaze"], "in the order of first use");
+    assert_eq!(scene.directions.len(), 1);
+    assert_eq!(scene.directions[0].0, "glaze");
+    assert_eq!(scene.directions[0].1.bleeding, Some(4.0));
+    let mut outputs = Vec::new();
+    for backend in [Backend::Cpu, Backend::Gpu] {
+        let Some(mut e) = engine(backend, "the_exported_scene_renders_with_its_materials") else {
+            continue;
+        };
+        let r = render(&mut e, &scene);
+        let control = r.buffers.iter().find(|(n, _)| *n == "control").expect("a control dump");
+        let inkwash::output::Buffer::Grey(c) = &control.1 else {
+            panic!("the control buffer is grey")
+        };
+        let directed = c.data.iter().filter(|&&s| s > 0.0).count();
+        assert!(directed > 200, "{backend:?}: {directed} directed pixels");
+        outputs.push(r.output);
+    }
+    if outputs.len() == 2 {
+        let differ = outputs[0]
+            .pixels()
+            .zip(outputs[1].pixels())
+            .filter(|(p, q)| p != q)
+            .count();
+        assert!(differ <= 11, "the backends differ at {differ} pixels");
+    }
+}
