@@ -42,8 +42,17 @@ pub enum Backend {
 /// `inkwash render`.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// A .obj path, or a built-in scene: teapot | sphere | torus [default: teapot].
+    /// A .obj, .gltf or .glb path, or a built-in scene: teapot | sphere | torus | still-life
+    /// [default: teapot].
     pub scene: Option<String>,
+    /// The scene of a glTF file to render, by index or name [default: the file's default
+    /// scene].
+    #[arg(long, value_name = "N|NAME")]
+    pub gltf_scene: Option<String>,
+    /// Render through a camera of the glTF file, by index or name, instead of framing the
+    /// scene (its vertical field of view kept, the horizontal following the output's aspect).
+    #[arg(long, value_name = "NAME|INDEX", conflicts_with = "turntable")]
+    pub camera: Option<String>,
     /// Output PNG path.
     #[arg(short, long, default_value = "inkwash.png")]
     pub out: PathBuf,

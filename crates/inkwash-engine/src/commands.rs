@@ -52,11 +52,30 @@ fn scene_spec(args: &RenderArgs) -> &str {
 
 /// The command's scene, framed for its size and directed by the preset's material tables.
 fn directed_scene(args: &RenderArgs, tables: &MaterialTables) -> Result<Scene> {
-    let mut scene = Scene::load(scene_spec(args), args.width, args.height)?;
+    let gltf = inkwash_scene::GltfOptions {
+        scene: gltf_scene_choice(args.gltf_scene.as_deref()),
+    };
+    let mut scene = Scene::load_with(scene_spec(args), &gltf, args.width, args.height)?;
     scene
         .direct(tables)
         .with_context(|| preset_context(&args.effect.preset))?;
+    if let Some(camera) = &args.camera {
+        scene
+            .look_through(camera)
+            .with_context(|| scene_spec(args).to_string())?;
+    }
     Ok(scene)
+}
+
+/// `--gltf-scene N|NAME`: an index when it is a number, else a name.
+pub fn gltf_scene_choice(arg: Option<&str>) -> inkwash_scene::SceneChoice {
+    match arg {
+        None => inkwash_scene::SceneChoice::Default,
+        Some(s) => match s.trim().parse::<usize>() {
+            Ok(i) => inkwash_scene::SceneChoice::Index(i),
+            Err(_) => inkwash_scene::SceneChoice::Name(s.to_string()),
+        },
+    }
 }
 
 /// Where material tables came from, for an error.

@@ -90,6 +90,49 @@ impl Scene {
         }
     }
 
+    /// Looks through the scene file's camera `choice` (its index, else its name; see
+    /// [`inkwash_scene::Mesh::cameras`]) instead of the framed one: the camera's view, and its
+    /// projection with its vertical extent kept and the horizontal one following the output's
+    /// aspect ratio (so an output wider than the camera's aspect shows more at the sides, a
+    /// narrower one crops them).
+    ///
+    /// # Errors
+    /// The file has no such camera (the cameras it has are listed).
+    pub fn look_through(&mut self, choice: &str) -> Result<()> {
+        let cams = &self.mesh.cameras;
+        let found = match choice.trim().parse::<usize>() {
+            Ok(i) => cams.get(i),
+            Err(_) => cams.iter().find(|c| c.name == choice),
+        };
+        let Some(cam) = found else {
+            let names: Vec<String> = cams
+                .iter()
+                .enumerate()
+                .map(|(i, c)| format!("{i}: {}", c.name))
+                .collect();
+            anyhow::bail!(
+                "--camera {choice}: no such camera ({})",
+                if names.is_empty() {
+                    "the scene has no cameras".to_string()
+                } else {
+                    format!("its cameras: {}", names.join(", "))
+                }
+            );
+        };
+        let aspect = f64::from(self.raster.width) / f64::from(self.raster.height);
+        self.raster.view = cam.world.inverse();
+        self.raster.proj = match cam.projection {
+            inkwash_scene::Projection::Perspective { yfov, znear, zfar } => match zfar {
+                Some(far) => glam::DMat4::perspective_rh(yfov, aspect, znear, far),
+                None => glam::DMat4::perspective_infinite_rh(yfov, aspect, znear),
+            },
+            inkwash_scene::Projection::Orthographic { ymag, znear, zfar } => {
+                glam::DMat4::orthographic_rh(-ymag * aspect, ymag * aspect, -ymag, ymag, znear, zfar)
+            }
+        };
+        Ok(())
+    }
+
     /// Directs the scene's materials with a preset's `[material."NAME"]` tables
     /// ([`inkwash_math::material`]) over the file's own ([`file_tables`]): each material of
     /// the mesh that has a table gets a slot, in the mesh's order of materials, and its

@@ -15,7 +15,8 @@
 //!   a material uses the user's paint colour (alpha 0) unless it has vertex colours. Material
 //!   names go to [`Mesh::materials`] (unnamed: `material N`), and a material's
 //!   `extras.inkwash` object to [`Mesh::material_presets`] (the engine reads it as a preset).
-//! * Animations are ignored (the rest pose); base colour textures and cameras are not read
+//! * Cameras: each camera node of the scene, as a [`crate::FileCamera`] in [`Mesh::cameras`].
+//! * Animations are ignored (the rest pose); base colour textures are not sampled
 //!   yet.
 //!
 //! Hostile input: every accessor a primitive reads is checked against its buffer view and
@@ -133,6 +134,9 @@ fn load(
         if !world.is_finite() {
             return Err(bad(format!("node {} has a non-finite transform", node.index())));
         }
+        if let Some(camera) = node.camera() {
+            mesh.cameras.push(file_camera(&node, &camera, world).map_err(bad)?);
+        }
         if let Some(m) = node.mesh() {
             for primitive in m.primitives() {
                 add_primitive(
@@ -172,6 +176,50 @@ fn load(
     }
     mesh.validate().map_err(|e| bad(e.to_string()))?;
     Ok(mesh)
+}
+
+/// A camera node: its world transform without the scale, and its projection, checked.
+fn file_camera(node: &gltf::Node<'_>, camera: &gltf::Camera<'_>, world: DMat4) -> Result<crate::FileCamera, String> {
+    let name = node
+        .name()
+        .or(camera.name())
+        .map_or_else(|| format!("camera {}", camera.index()), str::to_string);
+    let bad = |what: &str| format!("camera {name:?}: {what}");
+    let (_, rotation, translation) = world.to_scale_rotation_translation();
+    let world = DMat4::from_rotation_translation(rotation.normalize(), translation);
+    if !world.is_finite() {
+        return Err(bad("its node's transform is not finite"));
+    }
+    let positive = |v: f32| v.is_finite() && v > 0.0;
+    let projection = match camera.projection() {
+        gltf::camera::Projection::Perspective(p) => {
+            let ok = positive(p.yfov()) && p.yfov() < std::f32::consts::PI && positive(p.znear());
+            let zfar = p.zfar();
+            if !ok || zfar.is_some_and(|f| !(f.is_finite() && f > p.znear())) {
+                return Err(bad("a perspective camera needs 0 < yfov < π and 0 < znear < zfar"));
+            }
+            crate::Projection::Perspective {
+                yfov: f64::from(p.yfov()),
+                znear: f64::from(p.znear()),
+                zfar: zfar.map(f64::from),
+            }
+        }
+        gltf::camera::Projection::Orthographic(o) => {
+            if !(positive(o.ymag()) && o.znear().is_finite() && o.znear() >= 0.0 && o.zfar() > o.znear()) {
+                return Err(bad("an orthographic camera needs ymag > 0 and 0 <= znear < zfar"));
+            }
+            crate::Projection::Orthographic {
+                ymag: f64::from(o.ymag()),
+                znear: f64::from(o.znear()),
+                zfar: f64::from(o.zfar()),
+            }
+        }
+    };
+    Ok(crate::FileCamera {
+        name,
+        world,
+        projection,
+    })
 }
 
 /// The `inkwash` object of a material's `extras`, as JSON text (empty when none).

@@ -34,6 +34,44 @@ pub struct Mesh {
     /// gives it, as JSON text (a glTF material's `extras.inkwash`; empty for none), which the
     /// engine reads as a preset table below the command's `[material."NAME"]` tables.
     pub material_presets: Vec<String>,
+    /// The cameras of the scene file (glTF camera nodes, in the order the scene's nodes are
+    /// walked); empty for OBJ and the built-ins.
+    pub cameras: Vec<FileCamera>,
+}
+
+/// A camera of a scene file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileCamera {
+    /// Its node's name (else the camera's, else `camera N`).
+    pub name: String,
+    /// Camera → world: its node's world transform with the scale removed (the camera looks
+    /// down its −z, y up).
+    pub world: glam::DMat4,
+    /// Its projection.
+    pub projection: Projection,
+}
+
+/// A file camera's projection (glTF's two kinds).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Projection {
+    /// `yfov` in radians; `zfar` `None` for an infinite far plane.
+    Perspective {
+        /// Vertical field of view, radians.
+        yfov: f64,
+        /// Near plane distance.
+        znear: f64,
+        /// Far plane distance, if finite.
+        zfar: Option<f64>,
+    },
+    /// Half the view's height `ymag` (glTF's `xmag` is left to the output's aspect).
+    Orthographic {
+        /// Half height.
+        ymag: f64,
+        /// Near plane distance.
+        znear: f64,
+        /// Far plane distance.
+        zfar: f64,
+    },
 }
 
 /// [`Mesh::material`] of a vertex whose faces name no material.

@@ -241,6 +241,7 @@ pub(crate) fn parse_obj(file: &Path, text: &str, mtl: &dyn Fn(&Path) -> Option<S
         materials: Vec::new(),
         material: Vec::with_capacity(total),
         material_presets: Vec::new(),
+        cameras: Vec::new(),
     };
     let mut needs_normal = Vec::with_capacity(total);
     for model in &models {

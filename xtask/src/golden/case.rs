@@ -5,6 +5,7 @@
 //! description = "The teapot in the watercolour style, default parameters"
 //! command = "render"            # render | stylize
 //! scene = "teapot"              # a built-in | models/<file>.obj (../shared/models) | tests/<file> (the repository's fixtures)
+//! camera = "view"               # optional: a glTF scene's camera (`render --camera`)
 //! style = "watercolour"         # watercolour | ink
 //! width = 256
 //! height = 192
@@ -113,6 +114,8 @@ struct CaseFile {
     description: String,
     command: Command,
     scene: Option<String>,
+    /// A camera of a glTF scene (its index or name), instead of framing.
+    camera: Option<String>,
     input: Option<String>,
     style: Style,
     width: Option<u32>,
@@ -139,6 +142,8 @@ pub struct Case {
     pub command: Command,
     /// The scene spec as written (`teapot`, `models/ogre.obj`), render only.
     pub scene: Option<String>,
+    /// The glTF camera it renders through (`render --camera`), if any.
+    pub camera: Option<String>,
     /// The input PNG, stylize only.
     pub input: Option<PathBuf>,
     /// The painting style.
@@ -244,6 +249,7 @@ impl Case {
             description: file.description,
             command: file.command,
             scene,
+            camera: file.camera,
             input,
             style: file.style,
             size,

@@ -481,6 +481,9 @@ pub fn render_case(case: &Case, engines: &mut Engines) -> Result<Rendered> {
             let (w, h) = case.size.context("render case without a size")?;
             let mut scene = Scene::load(&spec, w, h)?;
             scene.direct(&case.preset.material)?;
+            if let Some(camera) = &case.camera {
+                scene.look_through(camera)?;
+            }
             let textures = ProceduralTextures::generate(w, h, case.params.seed);
             engines
                 .get(case.backend)?

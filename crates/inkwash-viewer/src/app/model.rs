@@ -29,10 +29,10 @@ pub fn drop_action(path: &Path) -> DropAction {
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
         .as_deref()
     {
-        Some("obj") => DropAction::Mesh,
+        Some("obj" | "gltf" | "glb") => DropAction::Mesh,
         Some("toml") => DropAction::Preset,
         _ => DropAction::Refuse(format!(
-            "{}: not an .obj mesh or a .toml preset; drop one of those",
+            "{}: not an .obj, .gltf or .glb scene or a .toml preset; drop one of those",
             path.display()
         )),
     }

@@ -55,7 +55,7 @@ impl Model {
                 self.camera.frame();
             }
         });
-        ui.label(RichText::new("Drop an .obj (or a preset .toml) onto the window to load it.").small());
+        ui.label(RichText::new("Drop an .obj, .gltf or .glb (or a preset .toml) onto the window to load it.").small());
         ui.separator();
 
         // Presets.

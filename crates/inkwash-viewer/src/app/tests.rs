@@ -7,6 +7,8 @@ use super::*;
 #[test]
 fn dropped_files_are_classified() {
     assert_eq!(drop_action(Path::new("a/b/ogre.OBJ")), DropAction::Mesh);
+    assert_eq!(drop_action(Path::new("scene.gltf")), DropAction::Mesh);
+    assert_eq!(drop_action(Path::new("a/model.GLB")), DropAction::Mesh);
     assert_eq!(drop_action(Path::new("wet.toml")), DropAction::Preset);
     match drop_action(Path::new("photo.png")) {
         DropAction::Refuse(m) => assert!(m.starts_with("photo.png: not an .obj"), "{m}"),
