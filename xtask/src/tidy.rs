@@ -259,6 +259,8 @@ const NON_PARAMETER_FLAGS: &[&str] = &[
     "apng",
     "gif",
     "batch",
+    "gltf-scene",
+    "camera",
     "watch-shaders",
     "exit-after-frames",
     "screenshot",
