@@ -115,7 +115,15 @@ fn load(
             file: name.to_path_buf(),
         });
     }
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| bad(format!("not a valid glTF 2.0 file: {e}")))?;
+    let not_gltf = |e: gltf::Error| bad(format!("not a valid glTF 2.0 file: {e}"));
+    // Parsed, then checked where the crate's own validation would index out of range (it
+    // reads each POSITION accessor unchecked), then validated.
+    let raw = gltf::Gltf::from_slice_without_validation(bytes).map_err(not_gltf)?;
+    attribute_accessors_exist(raw.document.as_json()).map_err(bad)?;
+    let gltf = gltf::Gltf {
+        document: gltf::Document::from_json(raw.document.into_json()).map_err(not_gltf)?,
+        blob: raw.blob,
+    };
     let buffers = load_buffers(&gltf, files).map_err(bad)?;
     let scene = choose_scene(&gltf.document, &options.scene).map_err(bad)?;
     let mut mesh = Mesh::default();
@@ -176,6 +184,25 @@ fn load(
     }
     mesh.validate().map_err(|e| bad(e.to_string()))?;
     Ok(mesh)
+}
+
+/// Every primitive attribute names an accessor the file has (found by fuzzing: gltf-json
+/// 1.4.1's validation indexes the POSITION accessor before checking it exists).
+fn attribute_accessors_exist(root: &gltf::json::Root) -> Result<(), String> {
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            for index in primitive.attributes.values() {
+                if index.value() >= root.accessors.len() {
+                    return Err(format!(
+                        "mesh {m} primitive {p}: attribute accessor {} does not exist (the file has {})",
+                        index.value(),
+                        root.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A camera node: its world transform without the scale, and its projection, checked.
@@ -694,6 +721,11 @@ mod tests {
             (
                 good.replace(r#""scene":0,"#, r#""scene":3,"#),
                 "not a valid glTF 2.0 file",
+            ),
+            // The fuzzer's first find: gltf-json's validation indexed a missing accessor.
+            (
+                good.replace(r#""POSITION":0"#, r#""POSITION":5"#),
+                "attribute accessor 5 does not exist (the file has 2)",
             ),
             (
                 good.replace(r#""byteLength":60,"uri""#, r#""byteLength":6000,"uri""#),
