@@ -449,6 +449,25 @@ fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Vec<u8>], what: &str) -> Re
     Ok(())
 }
 
+/// `a` has one of `dims` and one of `types`.
+fn expect_format(
+    a: &gltf::Accessor<'_>,
+    what: &str,
+    dims: &[gltf::accessor::Dimensions],
+    types: &[gltf::accessor::DataType],
+) -> Result<(), String> {
+    if dims.contains(&a.dimensions()) && types.contains(&a.data_type()) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what}: accessor {} is {:?} of {:?}, which {what} cannot be",
+            a.index(),
+            a.dimensions(),
+            a.data_type()
+        ))
+    }
+}
+
 /// Appends one primitive, transformed by `world`, to `mesh`.
 fn add_primitive(
     mesh: &mut Mesh,
@@ -463,10 +482,21 @@ fn add_primitive(
     if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
         return Ok(());
     }
+    use gltf::accessor::{DataType as T, Dimensions as D};
+    use gltf::Semantic as S;
     for (semantic, a) in primitive.attributes() {
-        check_accessor(&a, buffers, &format!("{semantic:?}"))?;
+        let what = format!("{semantic:?}");
+        // The types the reader is asked for (the specification's; another is an error, not
+        // a misread: found by fuzzing, a u16 POSITION tripped the reader's assertion).
+        match semantic {
+            S::Positions | S::Normals => expect_format(&a, &what, &[D::Vec3], &[T::F32])?,
+            S::Colors(0) => expect_format(&a, &what, &[D::Vec3, D::Vec4], &[T::F32, T::U8, T::U16])?,
+            _ => continue,
+        }
+        check_accessor(&a, buffers, &what)?;
     }
     if let Some(a) = primitive.indices() {
+        expect_format(&a, "indices", &[D::Scalar], &[T::U8, T::U16, T::U32])?;
         check_accessor(&a, buffers, "indices")?;
     }
     let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
@@ -721,6 +751,11 @@ mod tests {
             (
                 good.replace(r#""scene":0,"#, r#""scene":3,"#),
                 "not a valid glTF 2.0 file",
+            ),
+            // The fuzzer's second: a u16 POSITION, which the reader would misread.
+            (
+                good.replace(r#""componentType":5126,"count":4"#, r#""componentType":5123,"count":4"#),
+                "Positions: accessor 0 is Vec3 of U16, which Positions cannot be",
             ),
             // The fuzzer's first find: gltf-json's validation indexed a missing accessor.
             (
