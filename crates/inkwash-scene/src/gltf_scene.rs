@@ -116,6 +116,20 @@ fn load(
         });
     }
     let not_gltf = |e: gltf::Error| bad(format!("not a valid glTF 2.0 file: {e}"));
+    // A GLB's declared length less than its 12-byte header overflows the crate's subtraction
+    // (found by fuzzing).
+    if let Some(header) = bytes.strip_prefix(b"glTF") {
+        let declared = header.get(4..8).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        match declared {
+            Some(n) if n >= 12 => {}
+            Some(n) => {
+                return Err(bad(format!(
+                    "the GLB header declares {n} bytes, less than the header's 12"
+                )))
+            }
+            None => return Err(bad("a GLB header needs 12 bytes".into())),
+        }
+    }
     // Parsed, then checked where the crate's own validation would index out of range (it
     // reads each POSITION accessor unchecked), then validated.
     let raw = gltf::Gltf::from_slice_without_validation(bytes).map_err(not_gltf)?;
@@ -773,6 +787,14 @@ mod tests {
             assert!(e.starts_with("t.gltf: "), "{e}");
             assert!(e.contains(needle), "{needle:?} not in {e:?}");
         }
+        // The fuzzer's third find: a GLB header declaring less than its own 12 bytes.
+        let glb = b"glTF\x02\x00\x00\x1e\x00\x00\x00\x00\x00\x00\x004999ntT4";
+        let none = |_: &Path| Err::<Vec<u8>, String>("no".into());
+        let e = load_gltf_from_bytes(Path::new("t.glb"), glb, &none, &GltfOptions::default()).unwrap_err();
+        assert!(
+            e.to_string().contains("declares 0 bytes, less than the header's 12"),
+            "{e}"
+        );
         // A buffer file that is not there is named.
         let external = good.replacen(r#""uri":"data:"#, r#""uri":"beside.bin","x":""#, 1);
         assert!(problem(&external).contains("cannot read beside.bin"));
