@@ -123,3 +123,33 @@ fn the_exported_scene_renders_with_its_materials() {
         assert!(differ <= 11, "the backends differ at {differ} pixels");
     }
 }
+
+/// `--verbose` says what the file holds that is not rendered (the scene's textured table);
+/// without it a render prints nothing.
+#[test]
+fn verbose_names_what_is_not_rendered() {
+    let dir = common::tempdir();
+    let scene = fixtures().join("scene.gltf").display().to_string();
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "render",
+            scene.as_str(),
+            "--backend",
+            "cpu",
+            "--width",
+            "64",
+            "--height",
+            "48",
+        ];
+        args.extend_from_slice(extra);
+        let o = common::command(&args, dir.path()).output().unwrap();
+        common::assert_ok(&o);
+        common::stderr(&o)
+    };
+    assert_eq!(run(&[]), "");
+    let said = run(&["--verbose"]);
+    assert_eq!(
+        said.trim(),
+        format!("note: {scene}: material \"wood\": its base colour texture is not sampled (its factor paints)")
+    );
+}

@@ -261,6 +261,7 @@ const NON_PARAMETER_FLAGS: &[&str] = &[
     "batch",
     "gltf-scene",
     "camera",
+    "verbose",
     "watch-shaders",
     "exit-after-frames",
     "screenshot",

@@ -53,6 +53,10 @@ pub struct RenderArgs {
     /// scene (its vertical field of view kept, the horizontal following the output's aspect).
     #[arg(long, value_name = "NAME|INDEX", conflicts_with = "turntable")]
     pub camera: Option<String>,
+    /// Say on stderr what the scene file holds that is not rendered (a glTF file's
+    /// animations, which leave the rest pose; base colour textures).
+    #[arg(long)]
+    pub verbose: bool,
     /// Output PNG path.
     #[arg(short, long, default_value = "inkwash.png")]
     pub out: PathBuf,

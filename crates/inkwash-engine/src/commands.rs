@@ -56,6 +56,11 @@ fn directed_scene(args: &RenderArgs, tables: &MaterialTables) -> Result<Scene> {
         scene: gltf_scene_choice(args.gltf_scene.as_deref()),
     };
     let mut scene = Scene::load_with(scene_spec(args), &gltf, args.width, args.height)?;
+    if args.verbose {
+        for note in &scene.mesh.notes {
+            eprintln!("note: {}: {note}", scene_spec(args));
+        }
+    }
     scene
         .direct(tables)
         .with_context(|| preset_context(&args.effect.preset))?;
@@ -298,6 +303,11 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
                 }
                 crate::memory::check_frame_fits(w, h).with_context(ctx)?;
                 let mut scene = Scene::load(&spec, w, h)?;
+                if args.verbose {
+                    for note in &scene.mesh.notes {
+                        eprintln!("note: {spec}: {note}");
+                    }
+                }
                 scene.direct(&tables).with_context(ctx)?;
                 let tex = cached_textures(&mut textures, w, h, &params, args)?;
                 engine.render(&scene, &scene.raster, &params, tex)?

@@ -16,8 +16,8 @@
 //!   names go to [`Mesh::materials`] (unnamed: `material N`), and a material's
 //!   `extras.inkwash` object to [`Mesh::material_presets`] (the engine reads it as a preset).
 //! * Cameras: each camera node of the scene, as a [`crate::FileCamera`] in [`Mesh::cameras`].
-//! * Animations are ignored (the rest pose); base colour textures are not sampled
-//!   yet.
+//! * Animations are ignored (the rest pose), and base colour textures are not sampled yet:
+//!   both are said in [`Mesh::notes`], which `render --verbose` prints.
 //!
 //! Hostile input: every accessor a primitive reads is checked against its buffer view and
 //! buffer before anything is read, so a declared count larger than the data is an error
@@ -190,10 +190,25 @@ fn load(
             }
         }
     }
+    let animations = gltf.document.animations().len();
+    if animations > 0 {
+        mesh.notes.push(format!(
+            "{animations} animation{} ignored: the rest pose is rendered",
+            if animations == 1 { "" } else { "s" }
+        ));
+    }
     mesh.material_presets = (0..mesh.materials.len()).map(|_| String::new()).collect();
-    for (&index, &slot) in &materials {
+    let mut by_slot: Vec<(Option<usize>, u32)> = materials.into_iter().collect();
+    by_slot.sort_by_key(|&(_, slot)| slot);
+    for (index, slot) in by_slot {
         if let Some(m) = index.and_then(|i| gltf.document.materials().nth(i)) {
             mesh.material_presets[slot as usize] = inkwash_extras(&m).map_err(bad)?;
+            if m.pbr_metallic_roughness().base_color_texture().is_some() {
+                mesh.notes.push(format!(
+                    "material {:?}: its base colour texture is not sampled (its factor paints)",
+                    mesh.materials[slot as usize]
+                ));
+            }
         }
     }
     mesh.validate().map_err(|e| bad(e.to_string()))?;
@@ -719,6 +734,18 @@ mod tests {
         assert_eq!(m.material_presets, [r#"{"bleeding":4}"#]);
         let bad = r#"{"name":"x","extras":{"inkwash":3}}"#;
         assert!(problem(&doc(&QUAD, None, 5, ROOT, Some(bad))).contains("extras.inkwash must be an object"));
+        assert!(m.notes.is_empty(), "{:?}", m.notes);
+        let textured = r#"{"name":"wood","pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}"#;
+        let text = doc(&QUAD, None, 5, ROOT, Some(textured)).replacen(
+            r#""materials":"#,
+            r#""textures":[{"source":0}],"images":[{"uri":"w.png"}],"materials":"#,
+            1,
+        );
+        let t = load_text(&text).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            t.notes,
+            [r#"material "wood": its base colour texture is not sampled (its factor paints)"#]
+        );
         let unnamed = load_text(&doc(&QUAD, None, 5, ROOT, Some("{}"))).unwrap();
         assert_eq!(unnamed.materials, ["material 0"]);
         assert_eq!(
@@ -799,6 +826,26 @@ mod tests {
         let external = good.replacen(r#""uri":"data:"#, r#""uri":"beside.bin","x":""#, 1);
         assert!(problem(&external).contains("cannot read beside.bin"));
         assert!(matches!(load_text("  \n"), Err(SceneError::Empty { .. })));
+    }
+
+    /// Animations are ignored, and said so in the notes (`--verbose`); the rest pose renders.
+    #[test]
+    fn animations_leave_the_rest_pose_and_a_note() {
+        let text = doc(&QUAD, None, 5, ROOT, None)
+            .replacen(
+                r#"}],"bufferViews""#,
+                r#"},{"bufferView":0,"componentType":5126,"count":4,"type":"SCALAR","min":[0],"max":[1]}],"bufferViews""#,
+                1,
+            )
+            .replacen(
+                r#""accessors":"#,
+                r#""animations":[{"channels":[{"sampler":0,"target":{"node":0,"path":"translation"}}],
+                "samplers":[{"input":1,"output":0}]}],"accessors":"#,
+                1,
+            );
+        let m = load_text(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+        assert_eq!(m.notes, ["1 animation ignored: the rest pose is rendered"]);
+        assert_eq!(m.positions[3], [1.0, 1.0, 0.0]);
     }
 
     #[test]

@@ -37,6 +37,9 @@ pub struct Mesh {
     /// The cameras of the scene file (glTF camera nodes, in the order the scene's nodes are
     /// walked); empty for OBJ and the built-ins.
     pub cameras: Vec<FileCamera>,
+    /// What the loader left out of the file, one line each, for `--verbose` (a glTF file's
+    /// animations, its base colour textures).
+    pub notes: Vec<String>,
 }
 
 /// A camera of a scene file.
