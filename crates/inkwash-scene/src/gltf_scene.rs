@@ -36,8 +36,10 @@ use crate::{Mesh, SceneError};
 /// Largest glTF document or buffer file read: 1 GiB.
 pub const MAX_GLTF_BYTES: u64 = 1 << 30;
 
-/// Most vertices one scene may expand to (after instancing by nodes): 2^28.
-pub const MAX_GLTF_VERTICES: usize = 1 << 28;
+/// Most vertices one scene may expand to, after instancing by nodes: 2^25 (about 1.5 GiB of
+/// vertex data at 44 bytes a vertex), so a file that instances one mesh a million times is
+/// refused before it fills memory.
+pub const MAX_GLTF_VERTICES: usize = 1 << 25;
 
 /// Which scene of a file to load.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
