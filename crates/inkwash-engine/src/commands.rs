@@ -56,11 +56,7 @@ fn directed_scene(args: &RenderArgs, tables: &MaterialTables) -> Result<Scene> {
         scene: gltf_scene_choice(args.gltf_scene.as_deref()),
     };
     let mut scene = Scene::load_with(scene_spec(args), &gltf, args.width, args.height)?;
-    if args.verbose {
-        for note in &scene.mesh.notes {
-            eprintln!("note: {}: {note}", scene_spec(args));
-        }
-    }
+    say_notes(args, scene_spec(args), &scene);
     scene
         .direct(tables)
         .with_context(|| preset_context(&args.effect.preset))?;
@@ -80,6 +76,16 @@ pub fn gltf_scene_choice(arg: Option<&str>) -> inkwash_scene::SceneChoice {
             Ok(i) => inkwash_scene::SceneChoice::Index(i),
             Err(_) => inkwash_scene::SceneChoice::Name(s.to_string()),
         },
+    }
+}
+
+/// With `--verbose`, what the scene file `spec` holds that is not rendered, one `note:` line
+/// each on stderr.
+fn say_notes(args: &RenderArgs, spec: &str, scene: &Scene) {
+    if args.verbose {
+        for note in &scene.mesh.notes {
+            eprintln!("note: {spec}: {note}");
+        }
     }
 }
 
@@ -303,11 +309,7 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
                 }
                 crate::memory::check_frame_fits(w, h).with_context(ctx)?;
                 let mut scene = Scene::load(&spec, w, h)?;
-                if args.verbose {
-                    for note in &scene.mesh.notes {
-                        eprintln!("note: {spec}: {note}");
-                    }
-                }
+                say_notes(args, &spec, &scene);
                 scene.direct(&tables).with_context(ctx)?;
                 let tex = cached_textures(&mut textures, w, h, &params, args)?;
                 engine.render(&scene, &scene.raster, &params, tex)?

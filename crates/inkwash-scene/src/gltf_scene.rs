@@ -88,18 +88,23 @@ pub fn load_gltf_from_bytes(
     files: &dyn Fn(&Path) -> Result<Vec<u8>, String>,
     options: &GltfOptions,
 ) -> Result<Mesh, SceneError> {
-    let bad = |problem: String| SceneError::Malformed {
-        file: name.to_path_buf(),
-        problem,
-    };
     // The reader of the `gltf` crate indexes slices it was handed; every range is checked
     // first (`check_accessor`), and a panic that still escaped would be a bug of ours made an
     // error rather than a crash.
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| load(name, bytes, files, options))).unwrap_or_else(|_| {
-        Err(bad(
-            "internal error while reading the file (a bug: please report it)".into()
+        Err(malformed(
+            name,
+            "internal error while reading the file (a bug: please report it)".into(),
         ))
     })
+}
+
+/// [`SceneError::Malformed`] for the file `name`.
+fn malformed(name: &Path, problem: String) -> SceneError {
+    SceneError::Malformed {
+        file: name.to_path_buf(),
+        problem,
+    }
 }
 
 fn load(
@@ -108,10 +113,7 @@ fn load(
     files: &dyn Fn(&Path) -> Result<Vec<u8>, String>,
     options: &GltfOptions,
 ) -> Result<Mesh, SceneError> {
-    let bad = |problem: String| SceneError::Malformed {
-        file: name.to_path_buf(),
-        problem,
-    };
+    let bad = |problem: String| malformed(name, problem);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(SceneError::Empty {
             file: name.to_path_buf(),
