@@ -56,6 +56,8 @@ def material(name, rgba, image=None):
     if image is not None:
         tex = m.node_tree.nodes.new("ShaderNodeTexImage")
         tex.image = image
+        # Exported as the sampler's NEAREST magnification filter: crisp squares.
+        tex.interpolation = "Closest"
         m.node_tree.links.new(tex.outputs["Color"], bsdf.inputs["Base Color"])
     return m
 
@@ -77,6 +79,9 @@ table = bpy.context.active_object
 table.name = "table"
 table.scale = (1.6, 1.0, 0.25)
 table.data.materials.append(material("wood", (0.6, 0.4, 0.2, 1.0), checker))
+# The checker repeated three times over each face's quarter of the unwrap (REPEAT wrap).
+for loop_uv in table.data.uv_layers.active.data:
+    loop_uv.uv = (loop_uv.uv[0] * 3.0, loop_uv.uv[1] * 3.0)
 
 bpy.ops.mesh.primitive_ico_sphere_add(radius=0.5, subdivisions=4, location=(0, 0, 2.6))
 ball = bpy.context.active_object

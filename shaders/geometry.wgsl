@@ -4,7 +4,10 @@
 // `inkwash_math::geometry::shade`, and (entry `fs_main`) also writes the view-space normal
 // and position and the depth, so the CPU can re-shade the GPU's own buffers. When a
 // material is directed (`inkwash_math::material`), `fs_control` draws the mesh again over the
-// depth buffer (depth test `Equal`) and writes each pixel's material control slot.
+// depth buffer (depth test `Equal`) and writes each pixel's material control slot. A
+// triangle with a paint texture multiplies it into its paint colour (`paint_color`), read
+// with loads from the `paint` buffer and filtered by hand, as `inkwash_math::geometry::
+// sample_paint`; `fs_uv` writes the interpolated uv, for the CPU to re-sample the GPU's own.
 // Rust side: `inkwash_gpu::passes::geometry`.
 
 //#include common.wgsl
@@ -35,6 +38,21 @@ struct GeometryUniforms {
 
 @group(0) @binding(0) var<uniform> geo: GeometryUniforms;
 
+// The paint textures: per texture a header of 8 words (texel offset, width, height, wrap
+// along u, wrap along v, filter, 0, 0), then the texels, one rgba8 word each (r in the low
+// byte), row-major. The host writes only valid textures (1 ≤ side ≤ 16384) and maps a
+// vertex's other indices to NO_TEXTURE. Rust: `passes::geometry::paint_words`.
+@group(0) @binding(1) var<storage, read> paint: array<u32>;
+
+const NO_TEXTURE: u32 = 0xffffffffu;
+// Rust: `Wrap` (Repeat, Mirror, Clamp) and `Filter` (Nearest, Linear).
+const WRAP_REPEAT: u32 = 0u;
+const WRAP_MIRROR: u32 = 1u;
+const WRAP_CLAMP: u32 = 2u;
+const FILTER_NEAREST: u32 = 0u;
+// Rust: `INV_255` (the f32 nearest 1/255).
+const INV_255: f32 = 1.0 / 255.0;
+
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
@@ -42,6 +60,10 @@ struct VertexIn {
     @location(2) color: vec4<f32>,
     // The material control slot (0 = the frame's parameters). Rust: `Triangles::control`.
     @location(3) control: u32,
+    // Texture coordinates and the paint texture (NO_TEXTURE: none). Rust: `Triangles::uvs`,
+    // `Triangles::texture`.
+    @location(4) uv: vec2<f32>,
+    @location(5) texture: u32,
 }
 
 struct VertexOut {
@@ -55,6 +77,9 @@ struct VertexOut {
     @location(3) object: vec3<f32>,
     // The triangle's control slot, from its provoking (first) vertex, as the CPU rasteriser.
     @location(4) @interpolate(flat) control: u32,
+    @location(5) uv: vec2<f32>,
+    // From the provoking vertex, like the control slot.
+    @location(6) @interpolate(flat) texture: u32,
 }
 
 // m · (p, 1) as the CPU's `mul_point`: M₀·x + M₁·y + M₂·z + M₃, column by column.
@@ -72,7 +97,82 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.color = v.color;
     out.object = v.position;
     out.control = v.control;
+    out.uv = v.uv;
+    out.texture = v.texture;
     return out;
+}
+
+// Mirrored-repeat addressing: r = i mod 2n, then r or 2n − 1 − r. Rust: `mirror_texel`.
+fn mirror_texel(i: i32, n: u32) -> u32 {
+    let r = repeat_texel(i, 2u * n);
+    return select(r, 2u * n - 1u - r, r >= n);
+}
+
+// Texel index i along an axis of n texels under `wrap`. Rust: `wrap_texel`.
+fn wrap_texel(i: i32, n: u32, wrap: u32) -> u32 {
+    if wrap == WRAP_MIRROR {
+        return mirror_texel(i, n);
+    }
+    if wrap == WRAP_CLAMP {
+        return clamp_texel(i, n);
+    }
+    return repeat_texel(i, n);
+}
+
+// A paint texture's header.
+struct PaintInfo {
+    offset: u32,
+    width: u32,
+    height: u32,
+    wrap_u: u32,
+    wrap_v: u32,
+    filtering: u32,
+}
+
+fn paint_info(texture: u32) -> PaintInfo {
+    let b = 8u * texture;
+    return PaintInfo(paint[b], paint[b + 1u], paint[b + 2u], paint[b + 3u], paint[b + 4u], paint[b + 5u]);
+}
+
+// The rgb of texel (x, y), each channel byte · INV_255. Rust: `paint_texel`.
+fn paint_texel(t: PaintInfo, x: u32, y: u32) -> vec3<f32> {
+    let w = paint[t.offset + y * t.width + x];
+    return vec3<f32>(f32(w & 0xffu) * INV_255, f32((w >> 8u) & 0xffu) * INV_255, f32((w >> 16u) & 0xffu) * INV_255);
+}
+
+// The texture's rgb at uv: q = uv · size; nearest: floor(q) (q clamped to ±COORD_LIMIT, NaN
+// → −COORD_LIMIT); linear: bilinear_setup's four texels, each index wrapped. Rust:
+// `sample_paint`.
+fn sample_paint(t: PaintInfo, uv: vec2<f32>) -> vec3<f32> {
+    let q = vec2<f32>(uv.x * f32(t.width), uv.y * f32(t.height));
+    if t.filtering == FILTER_NEAREST {
+        var i: vec2<i32>;
+        for (var k = 0; k < 2; k++) {
+            let p = select(min_(max_(q[k], -COORD_LIMIT), COORD_LIMIT), -COORD_LIMIT, is_nan(q[k]));
+            i[k] = i32(floor(p));
+        }
+        return paint_texel(t, wrap_texel(i.x, t.width, t.wrap_u), wrap_texel(i.y, t.height, t.wrap_v));
+    }
+    let b = bilinear_setup(q, vec2<f32>(-COORD_LIMIT, -COORD_LIMIT), vec2<f32>(COORD_LIMIT, COORD_LIMIT));
+    let x0 = wrap_texel(b.i.x, t.width, t.wrap_u);
+    let x1 = wrap_texel(b.i.x + 1, t.width, t.wrap_u);
+    let y0 = wrap_texel(b.i.y, t.height, t.wrap_v);
+    let y1 = wrap_texel(b.i.y + 1, t.height, t.wrap_v);
+    let t00 = paint_texel(t, x0, y0);
+    let t10 = paint_texel(t, x1, y0);
+    let t01 = paint_texel(t, x0, y1);
+    let t11 = paint_texel(t, x1, y1);
+    return lerp3(lerp3(t00, t10, b.f.x), lerp3(t01, t11, b.f.x), b.f.y);
+}
+
+// A fragment's paint colour: the vertex colour, its rgb times the paint texture at uv when
+// the triangle has one. Rust: `paint_color`.
+fn paint_color(c: vec4<f32>, uv: vec2<f32>, texture: u32) -> vec4<f32> {
+    if texture == NO_TEXTURE {
+        return c;
+    }
+    let s = sample_paint(paint_info(texture), uv);
+    return vec4<f32>(c.x * s.x, c.y * s.y, c.z * s.z, c.w);
 }
 
 // Cel shading: four bands of n_dot_l (strict `>`, tested in order; NaN gets the last band).
@@ -130,7 +230,7 @@ struct GBufferOut {
 @fragment
 fn fs_main(in: VertexOut) -> GBufferOut {
     var out: GBufferOut;
-    out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+    out.color = vec4<f32>(shade(in.normal, in.position, paint_color(in.color, in.uv, in.texture)), 1.0);
     out.normal = vec4<f32>(in.normal, 1.0);
     out.position = vec4<f32>(in.position, in.clip.z);
     return out;
@@ -139,7 +239,7 @@ fn fs_main(in: VertexOut) -> GBufferOut {
 // The geometry pass when only the colour is needed (the default; cheaper).
 @fragment
 fn fs_color(in: VertexOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+    return vec4<f32>(shade(in.normal, in.position, paint_color(in.color, in.uv, in.texture)), 1.0);
 }
 
 struct ObjectOut {
@@ -153,7 +253,7 @@ struct ObjectOut {
 @fragment
 fn fs_object(in: VertexOut) -> ObjectOut {
     var out: ObjectOut;
-    out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+    out.color = vec4<f32>(shade(in.normal, in.position, paint_color(in.color, in.uv, in.texture)), 1.0);
     out.object = vec4<f32>(in.object, 1.0);
     return out;
 }
@@ -170,7 +270,7 @@ struct GBufferObjectOut {
 @fragment
 fn fs_main_object(in: VertexOut) -> GBufferObjectOut {
     var out: GBufferObjectOut;
-    out.color = vec4<f32>(shade(in.normal, in.position, in.color), 1.0);
+    out.color = vec4<f32>(shade(in.normal, in.position, paint_color(in.color, in.uv, in.texture)), 1.0);
     out.normal = vec4<f32>(in.normal, 1.0);
     out.position = vec4<f32>(in.position, in.clip.z);
     out.object = vec4<f32>(in.object, 1.0);
@@ -182,4 +282,12 @@ fn fs_main_object(in: VertexOut) -> GBufferObjectOut {
 @fragment
 fn fs_control(in: VertexOut) -> @location(0) u32 {
     return in.control;
+}
+
+// The uv draw, when the G-buffer is written for a textured mesh, like the control draw: the
+// interpolated uv of the fragment that won each pixel; w = 1 (coverage). Rgba32Float,
+// cleared to 0.
+@fragment
+fn fs_uv(in: VertexOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(in.uv, 0.0, 1.0);
 }

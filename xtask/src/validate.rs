@@ -184,6 +184,7 @@ fn rust_kind(kind: BindingKind) -> String {
         BindingKind::Texture => "texture_2d<f32> (unfilterable float, textureLoad)".to_string(),
         BindingKind::Depth => "texture_depth_2d".to_string(),
         BindingKind::Uint => "texture_2d<u32> (textureLoad)".to_string(),
+        BindingKind::Storage => "storage, read, array".to_string(),
     }
 }
 
@@ -241,6 +242,11 @@ fn naga_bindings(module: &naga::Module) -> Vec<(Binding, naga::Handle<naga::Glob
                     class: naga::ImageClass::Storage { format, access },
                 },
             ) if *access == naga::StorageAccess::STORE => storage_kind(&format!("{format:?}").to_ascii_lowercase()),
+            (naga::AddressSpace::Storage { access }, naga::TypeInner::Array { .. })
+                if *access == naga::StorageAccess::LOAD =>
+            {
+                "storage, read, array".to_string()
+            }
             (space, inner) => format!("{space:?} {inner:?}"),
         };
         v.push((

@@ -176,18 +176,7 @@ impl Scene {
 
     /// The mesh as borrowed triangle arrays.
     pub fn triangles(&self) -> Triangles<'_> {
-        mesh_triangles(&self.mesh)
-    }
-}
-
-/// A loaded mesh as the renderers' borrowed triangle arrays.
-pub fn mesh_triangles(mesh: &inkwash_scene::Mesh) -> Triangles<'_> {
-    Triangles {
-        positions: &mesh.positions,
-        normals: &mesh.normals,
-        colors: &mesh.colors,
-        indices: &mesh.indices,
-        control: &[],
+        self.mesh.triangles()
     }
 }
 
@@ -294,7 +283,7 @@ impl Scene {
     pub fn directed_triangles(&self) -> Triangles<'_> {
         Triangles {
             control: &self.control,
-            ..mesh_triangles(&self.mesh)
+            ..self.mesh.triangles()
         }
     }
 }

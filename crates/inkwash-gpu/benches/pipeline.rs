@@ -24,13 +24,7 @@ fn smoke() -> bool {
 }
 
 fn tris(m: &inkwash_scene::Mesh) -> Triangles<'_> {
-    Triangles {
-        positions: &m.positions,
-        normals: &m.normals,
-        colors: &m.colors,
-        indices: &m.indices,
-        control: &[],
-    }
+    m.triangles()
 }
 
 fn camera(m: &inkwash_scene::Mesh, w: u32, h: u32) -> RasterParams {

@@ -7,7 +7,7 @@
 //! `/tmp/inkwash-frame-timings.png`.
 
 use inkwash_gpu::{FusedKernel, GpuContext, GpuRenderer, IntermediateFormat, RenderOptions, Variant};
-use inkwash_math::raster::{RasterParams, Triangles};
+use inkwash_math::raster::RasterParams;
 use inkwash_math::{Params, Style};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -41,13 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let mut r = GpuRenderer::new(&ctx, opts)?;
     let textures = r.procedural_textures(w, h, params.seed);
-    let tris = Triangles {
-        positions: &mesh.positions,
-        normals: &mesh.normals,
-        colors: &mesh.colors,
-        indices: &mesh.indices,
-        control: &[],
-    };
+    let tris = mesh.triangles();
     // Two warm-up frames (lavapipe compiles shader variants on first use).
     for _ in 0..2 {
         r.render(tris, &raster, &params, &textures)?;

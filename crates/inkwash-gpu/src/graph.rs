@@ -142,6 +142,9 @@ pub(crate) struct FrameGraph {
     /// The geometry pass's control buffer (the material slot of each pixel), when a
     /// material is directed.
     pub control: Option<GpuImage>,
+    /// The geometry pass's uv target, while the geometry result it holds was drawn with the
+    /// G-buffer of a textured mesh (`None` otherwise).
+    pub uv: Option<GpuImage>,
     /// A 1×1 placeholder bound as the pigment pass's object positions in screen space.
     placeholder: Option<GpuImage>,
     /// (key, blank paper in the intermediate format, blank paper as rgba8).
@@ -175,6 +178,7 @@ impl FrameGraph {
             depth_copy: None,
             object: None,
             control: None,
+            uv: None,
             placeholder: None,
             blank: None,
             white: None,
@@ -194,6 +198,7 @@ impl FrameGraph {
             self.depth_copy = None;
             self.object = None;
             self.control = None;
+            self.uv = None;
             self.blank = None;
             self.white = None;
             self.split = None;
@@ -289,6 +294,14 @@ impl FrameGraph {
         let (w, h) = self.size;
         self.control
             .get_or_insert_with(|| GpuImage::target(device, "control", w, h, passes::geometry::CONTROL_FORMAT))
+            .clone()
+    }
+
+    /// The uv target ([`passes::geometry::GBUFFER_FORMAT`]), created when first wanted.
+    pub fn uv_image(&mut self, device: &wgpu::Device) -> GpuImage {
+        let (w, h) = self.size;
+        self.uv
+            .get_or_insert_with(|| GpuImage::target(device, "uv", w, h, passes::geometry::GBUFFER_FORMAT))
             .clone()
     }
 

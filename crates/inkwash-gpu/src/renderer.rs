@@ -82,7 +82,8 @@ pub struct GpuFrame {
     /// With [`RenderOptions::collect_passes`]: every intermediate, in pipeline order:
     /// `geometry` (colour; `input` for stylize), `geometry.normal` (w = coverage),
     /// `geometry.position` (w = depth), `geometry.depth` (the depth buffer, in r; these three
-    /// only where [`GpuRenderer::has_gbuffer`]), then
+    /// only where [`GpuRenderer::has_gbuffer`]), `geometry.uv` (uv, 0, w = coverage; with
+    /// those, when the mesh has a paint texture), then
     /// `wobble`, `edge`, `pigment`, `paper` (multipass; a skipped pass's image is its input's,
     /// as in `reference::PostImages`) or `fused`. Empty otherwise.
     pub passes: Vec<(String, PassBuffer)>,
@@ -170,7 +171,9 @@ pub struct GpuRenderer {
     textures: TextureCache,
     procedural: ProceduralCache,
     mesh: Option<UploadedMesh>,
-    mesh_memos: [FingerprintMemo; 5],
+    mesh_memos: [FingerprintMemo; 7],
+    /// One per paint texture of the last mesh, for its id.
+    texture_memos: Vec<FingerprintMemo>,
     input_memo: FingerprintMemo,
     geo_ubo: wgpu::Buffer,
     post_ubo: wgpu::Buffer,
@@ -348,8 +351,24 @@ impl GpuRenderer {
             self.mesh_memos[2].get(bytemuck::cast_slice(tris.colors)),
             self.mesh_memos[3].get(bytemuck::cast_slice(tris.indices)),
             self.mesh_memos[4].get(tris.control),
+            self.mesh_memos[5].get(bytemuck::cast_slice(tris.uvs)),
+            self.mesh_memos[6].get(bytemuck::cast_slice(tris.texture)),
         ];
-        key_of(&parts)
+        self.texture_memos
+            .resize_with(tris.textures.len(), FingerprintMemo::default);
+        let textures: Vec<u64> = tris
+            .textures
+            .iter()
+            .zip(&mut self.texture_memos)
+            .map(|(t, memo)| {
+                let sampler = format!("{}x{} {:?} {:?}", t.width, t.height, t.wrap, t.filter);
+                key_of(&[
+                    memo.get(bytemuck::cast_slice(&t.texels)),
+                    crate::resources::fingerprint(sampler.as_bytes()),
+                ])
+            })
+            .collect();
+        key_of(&[key_of(&parts), key_of(&textures)])
     }
 
     /// Renders a frame: the geometry pass, the post chain, the output.
@@ -555,6 +574,7 @@ impl GpuRenderer {
         for m in &mut self.mesh_memos {
             m.clear();
         }
+        self.texture_memos.clear();
         self.input_memo.clear();
         self.textures.clear_memos();
     }

@@ -302,7 +302,7 @@ fn orientation_row_zero_is_top_and_ccw_is_front() {
             normals: &normals,
             colors: &colors,
             indices,
-            control: &[],
+            ..Triangles::default()
         };
         let frame = render_collect(&ctx, IntermediateFormat::Rgba32Float, tris, &raster, &params);
         let cov = frame.pass("geometry.normal").unwrap();

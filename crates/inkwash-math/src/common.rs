@@ -261,7 +261,7 @@ impl<F: Float> Texel<F> for [F; 3] {
 /// position `q` (`p = q − 0.5`), with `p` first clamped to `[lo, hi]` per axis (which keeps
 /// the integer conversion exact).
 #[inline]
-fn bilinear_setup<F: Float>(q: [F; 2], lo: [F; 2], hi: [F; 2]) -> ([i32; 2], [F; 2]) {
+pub(crate) fn bilinear_setup<F: Float>(q: [F; 2], lo: [F; 2], hi: [F; 2]) -> ([i32; 2], [F; 2]) {
     let mut i = [0i32; 2];
     let mut f = [F::ZERO; 2];
     for k in 0..2 {

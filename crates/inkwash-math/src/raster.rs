@@ -33,6 +33,7 @@
 //! See also: `shaders/geometry.wgsl` (the GPU twin of the vertex and fragment stages).
 
 use crate::float::Float;
+use crate::geometry::{paint_color, paint_texture};
 use crate::image::Image;
 use glam::{DMat3, DMat4};
 use rayon::prelude::*;
@@ -46,12 +47,13 @@ use coverage::{pixel_centre, tri_edges, TriEdges};
 use setup::{setup_triangle, Ctx, Setup, ATTRS};
 
 /// Borrowed triangle mesh (same layout as `inkwash_scene::Mesh`): one entry per vertex in
-/// each of `positions`, `normals` and `colors`, and a triangle list in `indices`.
+/// each of `positions`, `normals` and `colors`, and a triangle list in `indices`; optional
+/// per-vertex `control`, `uvs` and `texture` (empty: none).
 ///
 /// Preconditions: none that can make [`rasterize`] fail. A triangle with an index out of
 /// range of *any* of the three vertex slices is skipped; trailing indices that do not make
 /// a whole triangle (`indices.len() % 3`) are ignored.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Triangles<'a> {
     /// Object/world-space vertex positions.
     pub positions: &'a [[f32; 3]],
@@ -64,6 +66,15 @@ pub struct Triangles<'a> {
     /// The material control slot of each vertex ([`crate::material`]), or empty (every
     /// slot 0). A triangle's slot is its first vertex's (flat, the GPU's provoking vertex).
     pub control: &'a [u8],
+    /// Texture coordinates of each vertex, or empty (every uv (0, 0)); interpolated
+    /// perspective-correctly like the colour.
+    pub uvs: &'a [[f32; 2]],
+    /// The paint texture of each vertex, an index into `textures` or
+    /// [`crate::geometry::NO_TEXTURE`]; empty: none. A triangle's is its first vertex's (flat,
+    /// like `control`); an index out of range or of an invalid texture paints without one.
+    pub texture: &'a [u32],
+    /// The paint textures ([`crate::geometry::PaintTexture`]) that `texture` indexes.
+    pub textures: &'a [crate::geometry::PaintTexture],
 }
 
 impl Triangles<'_> {
@@ -100,8 +111,13 @@ pub struct GBuffer<F> {
     pub normal: Image<[F; 3]>,
     /// Interpolated view-space position (perspective-correct). Zero where not covered.
     pub position: Image<[F; 3]>,
-    /// Interpolated vertex colour rgba (perspective-correct). Zero where not covered.
+    /// The paint colour rgba: the interpolated vertex colour (perspective-correct), its rgb
+    /// times the triangle's paint texture at `uv` ([`crate::geometry::paint_color`]). Zero
+    /// where not covered.
     pub color: Image<[F; 4]>,
+    /// Interpolated texture coordinates (perspective-correct). Zero where not covered. GPU
+    /// twin: the `uv` output of `fs_uv` in `geometry.wgsl`.
+    pub uv: Image<[F; 2]>,
     /// Interpolated OBJECT-space position (the mesh's own coordinates, perspective-correct):
     /// the `object_position` buffer of `--pigment-space object`. Zero where not covered.
     /// GPU twin: the `object` output of `fs_object` / `fs_main_object` in `geometry.wgsl`.
@@ -124,6 +140,7 @@ impl<F: Float> GBuffer<F> {
             normal: Image::filled(width, height, [F::ZERO; 3]),
             position: Image::filled(width, height, [F::ZERO; 3]),
             color: Image::filled(width, height, [F::ZERO; 4]),
+            uv: Image::filled(width, height, [F::ZERO; 2]),
             object_position: Image::filled(width, height, [F::ZERO; 3]),
             depth: Image::filled(width, height, F::ONE),
             covered: Image::filled(width, height, false),
@@ -201,7 +218,9 @@ pub fn normal_matrix(view: DMat4) -> DMat3 {
 ///   Depth (screen-linear): `z = z₀ + λ₁(z₁ − z₀) + λ₂(z₂ − z₀)`; a fragment with `z`
 ///   outside [0, 1] (or NaN) is rejected. Attributes (perspective-correct):
 ///   `qᵢ = λᵢ/wᵢ`, `bᵢ = qᵢ / (q₀ + q₁ + q₂)`, `a = a₀ + b₁(a₁ − a₀) + b₂(a₂ − a₀)`
-///   (so a constant attribute interpolates exactly); non-finite components become 0.
+///   (so a constant attribute interpolates exactly); non-finite components become 0. The
+///   colour is then painted: times the triangle's texture at the interpolated uv
+///   ([`crate::geometry::paint_color`]).
 /// - **Depth test.** `z < depth` (strict, `Less`), depth cleared to 1.0. Equal depths keep
 ///   the earliest triangle in index order (and, within a clipped triangle, fan order).
 ///
@@ -265,9 +284,10 @@ pub fn rasterize<F: Float>(tris: Triangles<'_>, params: &RasterParams) -> GBuffe
         .zip(g.color.data.par_chunks_mut(band_px))
         .zip(g.object_position.data.par_chunks_mut(band_px))
         .zip(g.control.data.par_chunks_mut(band_px))
+        .zip(g.uv.data.par_chunks_mut(band_px))
         .enumerate()
         .for_each(
-            |(band, ((((((depth, covered), normal), position), color), object), control))| {
+            |(band, (((((((depth, covered), normal), position), color), object), control), uv))| {
                 let y0 = band as u32 * BAND_ROWS;
                 let rows = (depth.len() / w) as u32;
                 let y1 = y0 + rows;
@@ -313,9 +333,11 @@ pub fn rasterize<F: Float>(tris: Triangles<'_>, params: &RasterParams) -> GBuffe
                     };
                     position[o] = [interp(0), interp(1), interp(2)];
                     normal[o] = [interp(3), interp(4), interp(5)];
-                    color[o] = [interp(6), interp(7), interp(8), interp(9)];
+                    uv[o] = [interp(13), interp(14)];
+                    let texture = paint_texture(tris.textures, s.flat.texture);
+                    color[o] = paint_color([interp(6), interp(7), interp(8), interp(9)], uv[o], texture);
                     object[o] = [interp(10), interp(11), interp(12)];
-                    control[o] = s.control;
+                    control[o] = s.flat.control;
                     covered[o] = true;
                 }
             },

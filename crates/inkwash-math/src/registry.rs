@@ -138,6 +138,8 @@ pub const GEOMETRY: Pass = Pass {
         ("geometry.object", "object_position"),
         // The material control slot of each pixel, when a material is directed.
         ("geometry.control", "control"),
+        // The interpolated uv, with the G-buffer of a mesh with a paint texture.
+        ("geometry.uv", "uv"),
     ],
     keeps_white: true,
     steps: &[],

@@ -15,9 +15,15 @@
 //!   a material uses the user's paint colour (alpha 0) unless it has vertex colours. Material
 //!   names go to [`Mesh::materials`] (unnamed: `material N`), and a material's
 //!   `extras.inkwash` object to [`Mesh::material_presets`] (the engine reads it as a preset).
+//! * A base colour texture, with its `TEXCOORD_n` set and its sampler (wrap modes, the
+//!   magnification filter), as a [`crate::PaintTexture`] of [`Mesh::textures`]: the geometry
+//!   pass multiplies it into the paint colour. PNG and JPEG images, in a buffer view, a
+//!   `data:` URI or a file beside the document, at most 16384 texels a side. The texture
+//!   transform extension is not read, nor mipmaps (the base level is sampled).
 //! * Cameras: each camera node of the scene, as a [`crate::FileCamera`] in [`Mesh::cameras`].
-//! * Animations are ignored (the rest pose), and base colour textures are not sampled yet:
-//!   both are said in [`Mesh::notes`], which `render --verbose` prints.
+//! * Animations are ignored (the rest pose), as is a base colour texture of a primitive
+//!   without its texture coordinates: both are said in [`Mesh::notes`], which
+//!   `render --verbose` prints.
 //!
 //! Hostile input: every accessor a primitive reads is checked against its buffer view and
 //! buffer before anything is read, so a declared count larger than the data is an error
@@ -30,14 +36,15 @@ use std::path::{Path, PathBuf};
 use base64::Engine as _;
 use glam::{DMat3, DMat4, DVec3};
 
-use crate::mesh::{normalized, smooth_normals, NO_MATERIAL};
+use crate::mesh::{normalized, smooth_normals, Filter, PaintTexture, Wrap, NO_MATERIAL, NO_TEXTURE};
 use crate::{Mesh, SceneError};
+use inkwash_math::geometry::MAX_PAINT_TEXTURE_SIZE;
 
 /// Largest glTF document or buffer file read: 1 GiB.
 pub const MAX_GLTF_BYTES: u64 = 1 << 30;
 
-/// Most vertices one scene may expand to, after instancing by nodes: 2^25 (about 1.5 GiB of
-/// vertex data at 44 bytes a vertex), so a file that instances one mesh a million times is
+/// Most vertices one scene may expand to, after instancing by nodes: 2^25 (about 1.9 GiB of
+/// vertex data at 56 bytes a vertex), so a file that instances one mesh a million times is
 /// refused before it fills memory.
 pub const MAX_GLTF_VERTICES: usize = 1 << 25;
 
@@ -146,6 +153,12 @@ fn load(
     let scene = choose_scene(&gltf.document, &options.scene).map_err(bad)?;
     let mut mesh = Mesh::default();
     let mut materials: HashMap<Option<usize>, u32> = HashMap::new();
+    let mut textures = Textures {
+        root: gltf.document.as_json(),
+        buffers: &buffers,
+        files,
+        slots: HashMap::new(),
+    };
     let mut needs_normal: Vec<bool> = Vec::new();
     let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> = scene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
     while let Some((node, parent, depth)) = stack.pop() {
@@ -168,6 +181,7 @@ fn load(
                 add_primitive(
                     &mut mesh,
                     &mut materials,
+                    &mut textures,
                     &mut needs_normal,
                     &primitive,
                     &buffers,
@@ -185,6 +199,10 @@ fn load(
     }
     if mesh.materials.is_empty() {
         mesh.material.clear();
+    }
+    if mesh.textures.is_empty() {
+        mesh.uvs.clear();
+        mesh.texture.clear();
     }
     if needs_normal.iter().any(|&b| b) {
         let computed = smooth_normals(&mesh.positions, &mesh.indices);
@@ -207,12 +225,6 @@ fn load(
     for (index, slot) in by_slot {
         if let Some(m) = index.and_then(|i| gltf.document.materials().nth(i)) {
             mesh.material_presets[slot as usize] = inkwash_extras(&m).map_err(bad)?;
-            if m.pbr_metallic_roughness().base_color_texture().is_some() {
-                mesh.notes.push(format!(
-                    "material {:?}: its base colour texture is not sampled (its factor paints)",
-                    mesh.materials[slot as usize]
-                ));
-            }
         }
     }
     mesh.validate().map_err(|e| bad(e.to_string()))?;
@@ -501,10 +513,122 @@ fn expect_format(
     }
 }
 
+/// The base colour textures decoded so far, by glTF texture index (to its index in
+/// [`Mesh::textures`]), and what decoding one needs.
+struct Textures<'a> {
+    root: &'a gltf::json::Root,
+    buffers: &'a [Vec<u8>],
+    files: &'a dyn Fn(&Path) -> Result<Vec<u8>, String>,
+    slots: HashMap<usize, u32>,
+}
+
+impl Textures<'_> {
+    /// The [`Mesh::textures`] index of glTF texture `texture`, decoding it on first use.
+    fn slot(&mut self, mesh: &mut Mesh, texture: &gltf::Texture<'_>) -> Result<u32, String> {
+        if let Some(&slot) = self.slots.get(&texture.index()) {
+            return Ok(slot);
+        }
+        let what = format!("texture {}", texture.index());
+        let image = self
+            .root
+            .textures
+            .get(texture.index())
+            .and_then(|t| self.root.images.get(t.source.value()))
+            .ok_or_else(|| format!("{what}: its image does not exist"))?;
+        let bytes = match (&image.buffer_view, &image.uri) {
+            (Some(view), _) => {
+                let view = self
+                    .root
+                    .buffer_views
+                    .get(view.value())
+                    .ok_or_else(|| format!("{what}: its buffer view does not exist"))?;
+                let data = self.buffers.get(view.buffer.value()).map_or(&[][..], Vec::as_slice);
+                let start = view.byte_offset.map_or(0, |o| o.0 as usize);
+                start
+                    .checked_add(view.byte_length.0 as usize)
+                    .and_then(|end| data.get(start..end))
+                    .ok_or_else(|| format!("{what}: its image's buffer view reads past its buffer"))?
+                    .to_vec()
+            }
+            (None, Some(uri)) => match uri.strip_prefix("data:") {
+                Some(rest) => {
+                    let (_, payload) = rest
+                        .split_once(";base64,")
+                        .ok_or_else(|| format!("{what}: a data URI must be base64 (`data:…;base64,…`)"))?;
+                    base64::engine::general_purpose::STANDARD
+                        .decode(payload)
+                        .map_err(|e| format!("{what}: the image's data URI does not decode: {e}"))?
+                }
+                None => {
+                    let rel = relative_uri(uri)
+                        .ok_or_else(|| format!("{what}: the image URI {uri:?} leaves the file's directory"))?;
+                    (self.files)(&rel).map_err(|e| format!("{what}: cannot read {}: {e}", rel.display()))?
+                }
+            },
+            (None, None) => return Err(format!("{what}: its image has neither a buffer view nor a URI")),
+        };
+        let sampler = texture.sampler();
+        let wrap = [sampler.wrap_s(), sampler.wrap_t()].map(|w| match w {
+            gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
+            gltf::texture::WrappingMode::MirroredRepeat => Wrap::Mirror,
+            gltf::texture::WrappingMode::ClampToEdge => Wrap::Clamp,
+        });
+        let filter = match sampler.mag_filter() {
+            Some(gltf::texture::MagFilter::Nearest) => Filter::Nearest,
+            _ => Filter::Linear,
+        };
+        let paint = decode_image(&bytes, wrap, filter).map_err(|e| format!("{what}: {e}"))?;
+        mesh.textures.push(paint);
+        let slot = mesh.textures.len() as u32 - 1;
+        self.slots.insert(texture.index(), slot);
+        Ok(slot)
+    }
+}
+
+/// A PNG or JPEG image as a paint texture, refused before decoding when a side exceeds
+/// [`MAX_PAINT_TEXTURE_SIZE`].
+fn decode_image(bytes: &[u8], wrap: [Wrap; 2], filter: Filter) -> Result<PaintTexture, String> {
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| format!("its image cannot be read: {e}"))?;
+    if !matches!(
+        reader.format(),
+        Some(image::ImageFormat::Png | image::ImageFormat::Jpeg)
+    ) {
+        return Err("its image is neither PNG nor JPEG".into());
+    }
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_PAINT_TEXTURE_SIZE);
+    limits.max_image_height = Some(MAX_PAINT_TEXTURE_SIZE);
+    limits.max_alloc = Some(4 * u64::from(MAX_PAINT_TEXTURE_SIZE) * u64::from(MAX_PAINT_TEXTURE_SIZE));
+    reader.limits(limits);
+    let rgba = reader
+        .decode()
+        .map_err(|e| format!("its image does not decode: {e}"))?
+        .into_rgba8();
+    let (width, height) = rgba.dimensions();
+    let texels = rgba.pixels().map(|p| p.0).collect();
+    let t = PaintTexture {
+        width,
+        height,
+        texels,
+        wrap,
+        filter,
+    };
+    if t.is_valid() {
+        Ok(t)
+    } else {
+        Err(format!(
+            "its image is {width}×{height}, empty or larger than {MAX_PAINT_TEXTURE_SIZE} a side"
+        ))
+    }
+}
+
 /// Appends one primitive, transformed by `world`, to `mesh`.
 fn add_primitive(
     mesh: &mut Mesh,
     materials: &mut HashMap<Option<usize>, u32>,
+    textures: &mut Textures<'_>,
     needs_normal: &mut Vec<bool>,
     primitive: &gltf::Primitive<'_>,
     buffers: &[Vec<u8>],
@@ -524,6 +648,7 @@ fn add_primitive(
         match semantic {
             S::Positions | S::Normals => expect_format(&a, &what, &[D::Vec3], &[T::F32])?,
             S::Colors(0) => expect_format(&a, &what, &[D::Vec3, D::Vec4], &[T::F32, T::U8, T::U16])?,
+            S::TexCoords(_) => expect_format(&a, &what, &[D::Vec2], &[T::F32, T::U8, T::U16])?,
             _ => continue,
         }
         check_accessor(&a, buffers, &what)?;
@@ -546,6 +671,30 @@ fn add_primitive(
     if colours.as_ref().is_some_and(|v| v.len() != n) {
         return Err(format!("COLOR_0 has a different count from POSITION's {n}"));
     }
+    let material = primitive.material();
+    let (texture, uvs) = match material.pbr_metallic_roughness().base_color_texture() {
+        None => (NO_TEXTURE, None),
+        Some(info) => match reader.read_tex_coords(info.tex_coord()) {
+            Some(uvs) => {
+                let uvs: Vec<[f32; 2]> = uvs.into_f32().collect();
+                if uvs.len() != n {
+                    return Err(format!(
+                        "TEXCOORD_{} has a different count from POSITION's {n}",
+                        info.tex_coord()
+                    ));
+                }
+                (textures.slot(mesh, &info.texture())?, Some(uvs))
+            }
+            None => {
+                mesh.notes.push(format!(
+                    "material {:?}: its base colour texture needs TEXCOORD_{}, which one of its primitives lacks (its factor paints that one)",
+                    material.name().unwrap_or(""),
+                    info.tex_coord(),
+                ));
+                (NO_TEXTURE, None)
+            }
+        },
+    };
     let raw: Vec<u32> = match reader.read_indices() {
         Some(ix) => ix.into_u32().collect(),
         None => (0..n as u32).collect(),
@@ -573,7 +722,6 @@ fn add_primitive(
         }
     }
     let normal_matrix = DMat3::from_mat4(world).inverse().transpose();
-    let material = primitive.material();
     let factor = material
         .index()
         .map(|_| material.pbr_metallic_roughness().base_color_factor());
@@ -611,6 +759,15 @@ fn add_primitive(
             _ => [0.0; 4],
         });
         mesh.material.push(slot);
+        mesh.uvs.push(uvs.as_ref().map_or([0.0; 2], |u| {
+            let [a, b] = u[v];
+            if a.is_finite() && b.is_finite() {
+                [a, b]
+            } else {
+                [0.0; 2]
+            }
+        }));
+        mesh.texture.push(texture);
     }
     mesh.indices.extend(tris.iter().flatten().map(|&i| i + base));
     Ok(())
@@ -748,8 +905,11 @@ mod tests {
         let t = load_text(&text).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(
             t.notes,
-            [r#"material "wood": its base colour texture is not sampled (its factor paints)"#]
+            [
+                r#"material "wood": its base colour texture needs TEXCOORD_0, which one of its primitives lacks (its factor paints that one)"#
+            ]
         );
+        assert!(t.textures.is_empty() && t.texture.is_empty() && t.uvs.is_empty());
         let unnamed = load_text(&doc(&QUAD, None, 5, ROOT, Some("{}"))).unwrap();
         assert_eq!(unnamed.materials, ["material 0"]);
         assert_eq!(
@@ -757,6 +917,91 @@ mod tests {
             [1.0, 1.0, 1.0, 1.0],
             "the default base colour factor"
         );
+    }
+
+    /// A PNG of `w × h` texels, texel i = (i, 2i, 3i, 255), as a data URI.
+    fn png_uri(w: u32, h: u32) -> String {
+        let img = image::RgbaImage::from_fn(w, h, |x, y| {
+            let i = (y * w + x) as u8;
+            image::Rgba([i, i.wrapping_mul(2), i.wrapping_mul(3), 255])
+        });
+        let mut png = Vec::new();
+        img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .unwrap();
+        format!(
+            "data:image/png;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(&png)
+        )
+    }
+
+    /// The quad with TEXCOORD_1 = `uvs`, a material whose base colour texture (set 1) is
+    /// `image` (JSON) with `sampler` (JSON).
+    fn textured(uvs: &[[f32; 2]; 4], image: &str, sampler: &str) -> String {
+        let mut bytes: Vec<u8> = QUAD.iter().flatten().flat_map(|f| f.to_le_bytes()).collect();
+        bytes.extend(uvs.iter().flatten().flat_map(|f| f.to_le_bytes()));
+        let uri = base64::engine::general_purpose::STANDARD.encode(&bytes);
+        format!(
+            r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+            "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"TEXCOORD_1":1}},"mode":5,"material":0}}]}}],
+            "accessors":[{{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}},
+              {{"bufferView":1,"componentType":5126,"count":4,"type":"VEC2"}}],
+            "bufferViews":[{{"buffer":0,"byteLength":48}},{{"buffer":0,"byteOffset":48,"byteLength":32}}],
+            "buffers":[{{"byteLength":80,"uri":"data:application/octet-stream;base64,{uri}"}}],
+            "materials":[{{"name":"wood","pbrMetallicRoughness":{{"baseColorFactor":[0.5,1,1,1],
+              "baseColorTexture":{{"index":0,"texCoord":1}}}}}}],
+            "textures":[{{"source":0,"sampler":0}}],"samplers":[{sampler}],"images":[{image}]}}"#
+        )
+    }
+
+    #[test]
+    fn base_colour_textures_are_decoded_with_their_sampler_and_uv_set() {
+        let uvs = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [2.0, -1.0]];
+        let image = format!(r#"{{"uri":"{}"}}"#, png_uri(3, 2));
+        let m = load_text(&textured(
+            &uvs,
+            &image,
+            r#"{"magFilter":9728,"wrapS":33648,"wrapT":33071}"#,
+        ))
+        .unwrap_or_else(|e| panic!("{e}"));
+        m.validate().unwrap();
+        assert!(m.notes.is_empty(), "{:?}", m.notes);
+        assert_eq!(m.uvs, uvs);
+        assert_eq!(m.texture, vec![0; 4]);
+        let t = &m.textures[0];
+        assert_eq!((t.width, t.height), (3, 2));
+        assert_eq!(t.texels[4], [4, 8, 12, 255]);
+        assert_eq!(t.wrap, [Wrap::Mirror, Wrap::Clamp]);
+        assert_eq!(t.filter, Filter::Nearest);
+        // The factor stays the vertex colour; the texture multiplies in at shading.
+        assert_eq!(m.colors[0], [0.5, 1.0, 1.0, 1.0]);
+        // Defaults: repeat, linear.
+        let d = load_text(&textured(&uvs, &image, "{}")).unwrap();
+        assert_eq!(
+            (d.textures[0].wrap, d.textures[0].filter),
+            ([Wrap::Repeat; 2], Filter::Linear)
+        );
+        // Broken images are errors naming the texture.
+        for (image, want) in [
+            (
+                r#"{"uri":"data:image/png;base64,AAAA"}"#.to_string(),
+                "texture 0: its image",
+            ),
+            (
+                r#"{"uri":"data:image/png;base64,@@"}"#.to_string(),
+                "texture 0: the image's data URI does not decode",
+            ),
+            (
+                r#"{"uri":"../x.png"}"#.to_string(),
+                "texture 0: the image URI \"../x.png\" leaves the file's directory",
+            ),
+            (
+                r#"{"uri":"x.png"}"#.to_string(),
+                "texture 0: cannot read x.png: no files here",
+            ),
+        ] {
+            let p = problem(&textured(&uvs, &image, "{}"));
+            assert!(p.contains(want), "{p}");
+        }
     }
 
     #[test]

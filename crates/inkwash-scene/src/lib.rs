@@ -23,7 +23,7 @@ mod teapot;
 pub use camera::{framed_camera, OrbitCamera};
 pub use error::SceneError;
 pub use gltf_scene::{load_gltf, load_gltf_from_bytes, GltfOptions, SceneChoice};
-pub use mesh::{Aabb, FileCamera, Mesh, Projection, NO_MATERIAL};
+pub use mesh::{Aabb, FileCamera, Filter, Mesh, PaintTexture, Projection, Wrap, NO_MATERIAL, NO_TEXTURE};
 pub use obj::{load_obj, load_obj_from_bytes, MAX_COORDINATE};
 pub use primitives::{sphere, still_life, torus, STILL_LIFE_MATERIALS};
 pub use teapot::{teapot, DEFAULT_TEAPOT_SUBDIVISIONS};

@@ -5,6 +5,7 @@ use std::collections::HashMap;
 use glam::{DVec3, Vec3};
 
 use crate::SceneError;
+pub use inkwash_math::geometry::{Filter, PaintTexture, Wrap, NO_TEXTURE};
 
 /// A triangle mesh ready to render.
 ///
@@ -38,8 +39,17 @@ pub struct Mesh {
     /// walked); empty for OBJ and the built-ins.
     pub cameras: Vec<FileCamera>,
     /// What the loader left out of the file, one line each, for `--verbose` (a glTF file's
-    /// animations, its base colour textures).
+    /// animations, what of its textures is not read).
     pub notes: Vec<String>,
+    /// Per-vertex texture coordinates of the paint textures (glTF `TEXCOORD_n` of a base
+    /// colour texture), or empty when no vertex has a texture.
+    pub uvs: Vec<[f32; 2]>,
+    /// Per-vertex index into `textures`, or [`NO_TEXTURE`]; empty when no vertex has a
+    /// texture. The three vertices of a triangle share it.
+    pub texture: Vec<u32>,
+    /// The paint textures (glTF base colour textures, decoded, with their samplers): the
+    /// geometry pass multiplies the one at a fragment's uv into its paint colour.
+    pub textures: Vec<PaintTexture>,
 }
 
 /// A camera of a scene file.
@@ -81,6 +91,21 @@ pub enum Projection {
 pub const NO_MATERIAL: u32 = u32::MAX;
 
 impl Mesh {
+    /// The mesh as the rasterisers take it: its vertex slices, paint textures and no
+    /// control slots (a directed scene adds its own).
+    pub fn triangles(&self) -> inkwash_math::raster::Triangles<'_> {
+        inkwash_math::raster::Triangles {
+            positions: &self.positions,
+            normals: &self.normals,
+            colors: &self.colors,
+            indices: &self.indices,
+            control: &[],
+            uvs: &self.uvs,
+            texture: &self.texture,
+            textures: &self.textures,
+        }
+    }
+
     /// Number of triangles (`indices.len() / 3`).
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
@@ -182,6 +207,26 @@ impl Mesh {
             .find(|(_, c)| !c.iter().all(|x| x.is_finite()))
         {
             return bad(format!("vertex {i} has non-finite colour {c:?}"));
+        }
+        if !self.uvs.is_empty() && self.uvs.len() != n {
+            return bad(format!("{} texture coordinates for {n} positions", self.uvs.len()));
+        }
+        if !self.texture.is_empty() && self.texture.len() != n {
+            return bad(format!("{} texture indices for {n} positions", self.texture.len()));
+        }
+        if let Some((i, &t)) = self
+            .texture
+            .iter()
+            .enumerate()
+            .find(|(_, &t)| t != NO_TEXTURE && t as usize >= self.textures.len())
+        {
+            return bad(format!(
+                "vertex {i} has texture {t} but the mesh has {} textures",
+                self.textures.len()
+            ));
+        }
+        if let Some((i, _)) = self.textures.iter().enumerate().find(|(_, t)| !t.is_valid()) {
+            return bad(format!("texture {i} is empty, too large or not width × height texels"));
         }
         Ok(())
     }

@@ -240,9 +240,7 @@ pub(crate) fn parse_obj(file: &Path, text: &str, mtl: &dyn Fn(&Path) -> Option<S
         indices: Vec::new(),
         materials: Vec::new(),
         material: Vec::with_capacity(total),
-        material_presets: Vec::new(),
-        cameras: Vec::new(),
-        notes: Vec::new(),
+        ..Mesh::default()
     };
     let mut needs_normal = Vec::with_capacity(total);
     for model in &models {

@@ -66,7 +66,7 @@ impl SceneMesh {
 
     /// The mesh as borrowed triangle arrays.
     pub fn triangles(&self) -> Triangles<'_> {
-        inkwash_engine::pipeline::mesh_triangles(&self.mesh)
+        self.mesh.triangles()
     }
 }
 

@@ -233,13 +233,7 @@ mod tests {
             height: 48,
             cull_back_faces: false,
         };
-        let tris = inkwash_math::raster::Triangles {
-            positions: &mesh.positions,
-            normals: &mesh.normals,
-            colors: &mesh.colors,
-            indices: &mesh.indices,
-            control: &[],
-        };
+        let tris = mesh.triangles();
         let tex = r.renderer.procedural_textures(48, 48, params.seed);
         let good = r.renderer.render(tris, &raster, &params, &tex).unwrap().output;
 

@@ -94,7 +94,7 @@ impl Scene {
 
     /// Its triangles.
     pub fn triangles(&self) -> Triangles<'_> {
-        inkwash_engine::pipeline::mesh_triangles(&self.mesh)
+        self.mesh.triangles()
     }
 
     /// Triangle count.

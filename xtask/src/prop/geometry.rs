@@ -503,7 +503,7 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
         normals: &case.normals,
         colors: &colors,
         indices: &case.indices,
-        control: &[],
+        ..Triangles::default()
     };
     let raster = RasterParams {
         view: case.view,

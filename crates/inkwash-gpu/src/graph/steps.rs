@@ -567,6 +567,14 @@ impl FrameBuilder<'_> {
         let gb = gbuffer.then(|| self.graph.gbuffer_images(self.device));
         let ob = object.then(|| self.graph.object_image(self.device));
         let cb = control.then(|| self.graph.control_image(self.device));
+        // The uv, for the CPU to re-sample the GPU's own, beside the G-buffer of a textured
+        // mesh.
+        let ub = if gbuffer && mesh.textured {
+            Some(self.graph.uv_image(self.device))
+        } else {
+            self.graph.uv = None;
+            None
+        };
         let depth = self.graph.depth_image(self.device);
         let geo_ubo = self.geo_ubo;
         let pipes = &mut *self.pipes;
@@ -577,6 +585,7 @@ impl FrameBuilder<'_> {
                 gbuffer: gb.as_ref().map(|(n, p)| (&n.view, &p.view)),
                 object: ob.as_ref().map(|o| &o.view),
                 control: cb.as_ref().map(|c| &c.view),
+                uv: ub.as_ref().map(|u| &u.view),
                 depth: &depth.view,
                 timestamps: ts,
             };

@@ -8,7 +8,7 @@
 
 use super::{BindingKind, BindingLayout, Depth, PassLayout, Pipelines, Rect, Res, WHITE};
 use crate::error::GpuError;
-use inkwash_math::geometry::ShadeParams;
+use inkwash_math::geometry::{paint_texture, Filter, PaintTexture, ShadeParams, Wrap, NO_TEXTURE};
 use inkwash_math::params::Style;
 use inkwash_math::raster::{normal_matrix, RasterParams, Triangles};
 use wgpu::util::DeviceExt;
@@ -18,14 +18,28 @@ pub const LAYOUT: PassLayout = PassLayout {
     name: "geometry",
     file: "geometry.wgsl",
     vertex_entry: "vs_main",
-    fragment_entries: &["fs_main", "fs_color", "fs_object", "fs_main_object", "fs_control"],
-    bindings: &[BindingLayout {
-        binding: 0,
-        name: "geo",
-        kind: BindingKind::Uniform {
-            size: std::mem::size_of::<GeometryUniforms>() as u64,
+    fragment_entries: &[
+        "fs_main",
+        "fs_color",
+        "fs_object",
+        "fs_main_object",
+        "fs_control",
+        "fs_uv",
+    ],
+    bindings: &[
+        BindingLayout {
+            binding: 0,
+            name: "geo",
+            kind: BindingKind::Uniform {
+                size: std::mem::size_of::<GeometryUniforms>() as u64,
+            },
         },
-    }],
+        BindingLayout {
+            binding: 1,
+            name: "paint",
+            kind: BindingKind::Storage,
+        },
+    ],
 };
 
 /// The G-buffer formats after the colour target: normal (xyz, w = coverage) and position
@@ -36,14 +50,66 @@ pub const GBUFFER_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// Vertex buffers: positions (`vec3<f32>`, location 0), normals (location 1), colours
-/// (`vec4<f32>`, location 2) and material control slots (`u32`, location 3), one buffer
+/// (`vec4<f32>`, location 2), material control slots (`u32`, location 3), texture
+/// coordinates (`vec2<f32>`, location 4) and paint textures (`u32`, location 5), one buffer
 /// each, as `Triangles` holds them.
-pub(crate) const VERTEX_BUFFERS: [wgpu::VertexBufferLayout<'static>; 4] = [
+pub(crate) const VERTEX_BUFFERS: [wgpu::VertexBufferLayout<'static>; 6] = [
     vertex_buffer(&wgpu::vertex_attr_array![0 => Float32x3]),
     vertex_buffer(&wgpu::vertex_attr_array![1 => Float32x3]),
     vertex_buffer(&wgpu::vertex_attr_array![2 => Float32x4]),
     vertex_buffer(&wgpu::vertex_attr_array![3 => Uint32]),
+    vertex_buffer(&wgpu::vertex_attr_array![4 => Float32x2]),
+    vertex_buffer(&wgpu::vertex_attr_array![5 => Uint32]),
 ];
+
+/// Words of a paint texture's header in the `paint` buffer.
+const PAINT_HEADER: usize = 8;
+
+/// The `paint` storage buffer of `geometry.wgsl`: a header of [`PAINT_HEADER`] words per
+/// texture of `textures` (texel offset, width, height, wrap u, wrap v, filter, 0, 0), then
+/// the texels of each, one rgba8 word each (r in the low byte). An invalid texture
+/// ([`PaintTexture::is_valid`]) gets a header but no texels: [`vertex_textures`] never
+/// points a vertex at it. At least one word (a storage binding cannot be empty).
+pub fn paint_words(textures: &[PaintTexture]) -> Vec<u32> {
+    let mut words = vec![0u32; (PAINT_HEADER * textures.len()).max(1)];
+    for (i, t) in textures.iter().enumerate() {
+        if !t.is_valid() {
+            continue;
+        }
+        let wrap = |w: Wrap| match w {
+            Wrap::Repeat => 0,
+            Wrap::Mirror => 1,
+            Wrap::Clamp => 2,
+        };
+        let filter = match t.filter {
+            Filter::Nearest => 0,
+            Filter::Linear => 1,
+        };
+        let offset = words.len() as u32;
+        words[PAINT_HEADER * i..PAINT_HEADER * i + 6].copy_from_slice(&[
+            offset,
+            t.width,
+            t.height,
+            wrap(t.wrap[0]),
+            wrap(t.wrap[1]),
+            filter,
+        ]);
+        words.extend(t.texels.iter().map(|&c| u32::from_le_bytes(c)));
+    }
+    words
+}
+
+/// Each vertex's paint texture as the shader reads it: `Triangles::texture`, with an index
+/// out of range or of an invalid texture made `NO_TEXTURE` (as
+/// `inkwash_math::geometry::paint_texture` treats it on the CPU).
+fn vertex_textures(tris: &Triangles<'_>, nv: usize) -> Vec<u32> {
+    (0..nv)
+        .map(|i| match tris.texture.get(i) {
+            Some(&t) if paint_texture(tris.textures, t).is_some() => t,
+            _ => NO_TEXTURE,
+        })
+        .collect()
+}
 
 /// The control buffer's format: one byte of material slot per pixel, the narrowest that
 /// carries the [`inkwash_math::material::MAX_SLOTS`] slots.
@@ -115,6 +181,14 @@ pub(crate) struct GpuMesh {
     pub colors: wgpu::Buffer,
     /// The control slot of each vertex as a `u32` (0 where `Triangles::control` has none).
     pub control: wgpu::Buffer,
+    /// Texture coordinates ((0, 0) where `Triangles::uvs` has none).
+    pub uvs: wgpu::Buffer,
+    /// Each vertex's paint texture ([`vertex_textures`]).
+    pub texture: wgpu::Buffer,
+    /// The paint textures ([`paint_words`]).
+    pub paint: wgpu::Buffer,
+    /// Some vertex has a paint texture: a G-buffer frame then also writes the uv.
+    pub textured: bool,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
     /// The 8 corners of the bounding box of every vertex a drawn triangle uses, or `None`
@@ -157,6 +231,8 @@ impl GpuMesh {
                 )
             })
         });
+        let texture = vertex_textures(tris, nv);
+        let textured = texture.iter().any(|&t| t != NO_TEXTURE);
         let buffer = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages| {
             // wgpu buffers must not be empty; pad to 16 bytes.
             let padded;
@@ -197,6 +273,22 @@ impl GpuMesh {
                 ),
                 wgpu::BufferUsages::VERTEX,
             ),
+            uvs: buffer(
+                "uvs",
+                bytemuck::cast_slice(
+                    &(0..nv)
+                        .map(|i| tris.uvs.get(i).copied().unwrap_or([0.0; 2]))
+                        .collect::<Vec<_>>(),
+                ),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            texture: buffer("texture", bytemuck::cast_slice(&texture), wgpu::BufferUsages::VERTEX),
+            paint: buffer(
+                "paint",
+                bytemuck::cast_slice(&paint_words(tris.textures)),
+                wgpu::BufferUsages::STORAGE,
+            ),
+            textured,
             indices: buffer("indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),
             index_count: indices.len() as u32,
             corners,
@@ -222,6 +314,9 @@ pub(crate) struct GeometryTargets<'a> {
     pub object: Option<&'a wgpu::TextureView>,
     /// The control buffer target ([`CONTROL_FORMAT`]), when a material is directed.
     pub control: Option<&'a wgpu::TextureView>,
+    /// The uv target ([`GBUFFER_FORMAT`]; uv, 0, w = coverage), with the G-buffer of a
+    /// textured mesh.
+    pub uv: Option<&'a wgpu::TextureView>,
     pub depth: &'a wgpu::TextureView,
     pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
@@ -229,7 +324,8 @@ pub(crate) struct GeometryTargets<'a> {
 /// Records the geometry pass: colour cleared to white (blank paper), normal to 0 (w = 0:
 /// not covered), position to (0, 0, 0, 1) (w = depth 1.0), object position to 0 (w = 0: not
 /// covered), depth to 1.0; then the mesh. The fragment entry follows the targets:
-/// `fs_color`, `fs_main` (G-buffer), `fs_object` (object position), `fs_main_object` (both).
+/// `fs_color`, `fs_main` (G-buffer), `fs_object` (object position), `fs_main_object` (both);
+/// then the control draw (`fs_control`) and the uv draw (`fs_uv`) where they have targets.
 pub(crate) fn encode(
     encoder: &mut wgpu::CommandEncoder,
     pipes: &mut Pipelines,
@@ -247,7 +343,12 @@ pub(crate) fn encode(
     };
     let pipeline = pipes.pipeline(&LAYOUT, fragment, &formats, Depth::Less, cull_back_faces, None)?;
     let bgl = pipes.bind_group_layout(&LAYOUT);
-    let bg = super::bind_group(&pipes.ctx.device, &bgl, &LAYOUT, &[Res::Buffer(uniforms)]);
+    let bg = super::bind_group(
+        &pipes.ctx.device,
+        &bgl,
+        &LAYOUT,
+        &[Res::Buffer(uniforms), Res::Buffer(&mesh.paint)],
+    );
     let attach = |view, clear| {
         Some(wgpu::RenderPassColorAttachment {
             view,
@@ -275,20 +376,25 @@ pub(crate) fn encode(
     if let Some(object) = t.object {
         colors.push(attach(object, wgpu::Color::TRANSPARENT));
     }
-    // With the control draw after it, the colour draw opens the timestamps and the control
-    // draw closes them.
-    let (first_ts, control_ts) = match (t.control.is_some(), t.timestamps) {
-        (true, Some(ts)) => (
-            Some(wgpu::RenderPassTimestampWrites {
-                end_of_pass_write_index: None,
-                ..ts
-            }),
-            Some(wgpu::RenderPassTimestampWrites {
-                beginning_of_pass_write_index: None,
-                ..ts
-            }),
-        ),
-        (_, ts) => (ts, None),
+    // The later draws (control, uv) each draw the mesh again over the colour draw's depth
+    // (test `Equal`, no write), writing what the fragment that won each pixel carries. Draws
+    // of their own, since their targets do not fit beside the G-buffer's within the
+    // colour-attachment bytes per sample (16 + 2·16 of 48 with rgba32float). The first draw
+    // opens the timestamps and the last closes them.
+    let later: Vec<(&str, &wgpu::TextureView, wgpu::TextureFormat)> = [
+        t.control.map(|v| ("fs_control", v, CONTROL_FORMAT)),
+        t.uv.map(|v| ("fs_uv", v, GBUFFER_FORMAT)),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let n = later.len();
+    let ts = |i: usize| {
+        t.timestamps.as_ref().map(|ts| wgpu::RenderPassTimestampWrites {
+            query_set: ts.query_set,
+            beginning_of_pass_write_index: if i == 0 { ts.beginning_of_pass_write_index } else { None },
+            end_of_pass_write_index: if i == n { ts.end_of_pass_write_index } else { None },
+        })
     };
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("geometry"),
@@ -301,43 +407,31 @@ pub(crate) fn encode(
             }),
             stencil_ops: None,
         }),
-        timestamp_writes: first_ts,
+        timestamp_writes: ts(0),
         occlusion_query_set: None,
         multiview_mask: None,
     });
     draw_mesh(&mut pass, &pipeline, &bg, mesh);
     drop(pass);
-    let Some(control) = t.control else {
-        return Ok(());
-    };
-    // The control draw: the mesh again, over the colour draw's depth (test `Equal`, no
-    // write), writing the slot of the fragment that won each pixel. A draw of its own, since
-    // an r8uint target does not fit beside the G-buffer's within the colour-attachment bytes
-    // per sample (16 + 2·16 of 48 with rgba32float).
-    let pipeline = pipes.pipeline(
-        &LAYOUT,
-        "fs_control",
-        &[CONTROL_FORMAT],
-        Depth::Equal,
-        cull_back_faces,
-        None,
-    )?;
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some("geometry control"),
-        color_attachments: &[attach(control, wgpu::Color::TRANSPARENT)],
-        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-            view: t.depth,
-            depth_ops: Some(wgpu::Operations {
-                load: wgpu::LoadOp::Load,
-                store: wgpu::StoreOp::Store,
+    for (i, (entry, view, format)) in later.into_iter().enumerate() {
+        let pipeline = pipes.pipeline(&LAYOUT, entry, &[format], Depth::Equal, cull_back_faces, None)?;
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(entry),
+            color_attachments: &[attach(view, wgpu::Color::TRANSPARENT)],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: t.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
             }),
-            stencil_ops: None,
-        }),
-        timestamp_writes: control_ts,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
-    draw_mesh(&mut pass, &pipeline, &bg, mesh);
+            timestamp_writes: ts(i + 1),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        draw_mesh(&mut pass, &pipeline, &bg, mesh);
+    }
     Ok(())
 }
 
@@ -350,6 +444,8 @@ fn draw_mesh(pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline, b
         pass.set_vertex_buffer(1, mesh.normals.slice(..));
         pass.set_vertex_buffer(2, mesh.colors.slice(..));
         pass.set_vertex_buffer(3, mesh.control.slice(..));
+        pass.set_vertex_buffer(4, mesh.uvs.slice(..));
+        pass.set_vertex_buffer(5, mesh.texture.slice(..));
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..mesh.index_count, 0, 0..1);
     }

@@ -18,6 +18,8 @@ pub enum BindingKind {
     Depth,
     /// `texture_2d<u32>`, read with `textureLoad` (`material.wgsl`'s control buffer).
     Uint,
+    /// `var<storage, read>` of an array (`geometry.wgsl`'s paint textures), fragment stage.
+    Storage,
 }
 
 /// One binding of group 0.

@@ -296,7 +296,9 @@ impl Pipelines {
                 binding: b.binding,
                 visibility: match b.kind {
                     BindingKind::Uniform { .. } => wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    BindingKind::Texture | BindingKind::Depth | BindingKind::Uint => wgpu::ShaderStages::FRAGMENT,
+                    BindingKind::Texture | BindingKind::Depth | BindingKind::Uint | BindingKind::Storage => {
+                        wgpu::ShaderStages::FRAGMENT
+                    }
                 },
                 ty: binding_type(b.kind),
                 count: None,
@@ -429,7 +431,7 @@ fn shader_scope(scope: wgpu::ErrorScopeGuard, file: &str) -> Result<(), GpuError
     }
 }
 
-/// The wgpu binding type of a uniform or sampled-texture binding.
+/// The wgpu binding type of a binding.
 fn binding_type(kind: BindingKind) -> wgpu::BindingType {
     match kind {
         BindingKind::Uniform { size } => wgpu::BindingType::Buffer {
@@ -451,6 +453,11 @@ fn binding_type(kind: BindingKind) -> wgpu::BindingType {
             sample_type: wgpu::TextureSampleType::Uint,
             view_dimension: wgpu::TextureViewDimension::D2,
             multisampled: false,
+        },
+        BindingKind::Storage => wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
         },
     }
 }

@@ -49,6 +49,7 @@ impl GpuRenderer {
             procedural: ProceduralCache::default(),
             mesh: None,
             mesh_memos: Default::default(),
+            texture_memos: Vec::new(),
             input_memo: FingerprintMemo::default(),
             geo_ubo: ubo("geometry uniforms", std::mem::size_of::<geometry::GeometryUniforms>()),
             post_ubo: ubo("post uniforms", passes::POST_UNIFORMS_SIZE as usize),

@@ -176,6 +176,9 @@ impl GpuRenderer {
                 if let (false, Some(c)) = (materials.is_empty(), self.graph.control.clone()) {
                     images.push(("geometry.control".into(), c));
                 }
+                if let Some(u) = self.graph.uv.clone() {
+                    images.push(("geometry.uv".into(), u));
+                }
             }
             for (name, hnd) in &named[1..] {
                 images.push((name.to_string(), self.graph.image(*hnd)));

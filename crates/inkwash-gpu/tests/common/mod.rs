@@ -119,13 +119,7 @@ pub fn teapot_mesh() -> Mesh {
 }
 
 pub fn triangles(m: &Mesh) -> Triangles<'_> {
-    Triangles {
-        positions: &m.positions,
-        normals: &m.normals,
-        colors: &m.colors,
-        indices: &m.indices,
-        control: &[],
-    }
+    m.triangles()
 }
 
 /// The raster parameters of `cam` at `width × height`.

@@ -38,13 +38,23 @@ pub(super) struct Setup<F> {
     pub(super) src: [VSrc<F>; 3],
     /// Pixel bounds `[x0, y0, x1, y1)`, clamped to the screen, non-empty.
     pub(super) bbox: [u32; 4],
-    /// The control slot of the source triangle (its first vertex's, flat, as the GPU's
-    /// provoking vertex): what the fragment writes into [`super::GBuffer::control`].
-    pub(super) control: u8,
+    /// The source triangle's flat attributes.
+    pub(super) flat: Flat,
 }
 
-/// Interpolated attributes per vertex: view position, view normal, colour, object position.
-pub(super) const ATTRS: usize = 13;
+/// The attributes a triangle takes from its first vertex (flat, as the GPU's provoking
+/// vertex).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct Flat {
+    /// The control slot: what the fragment writes into [`super::GBuffer::control`].
+    pub(super) control: u8,
+    /// The paint texture ([`Triangles::texture`]), or `NO_TEXTURE`.
+    pub(super) texture: u32,
+}
+
+/// Interpolated attributes per vertex: view position, view normal, colour, object position,
+/// texture coordinates.
+pub(super) const ATTRS: usize = 15;
 
 /// Per-call constants in `F`.
 pub(super) struct Ctx<F> {
@@ -74,8 +84,8 @@ impl<F: Float> Ctx<F> {
         }
     }
 
-    /// View position (3), view normal (3), colour (4), object position (3) of vertex `k`
-    /// (in range).
+    /// View position (3), view normal (3), colour (4), object position (3), uv (2; 0 when
+    /// `Triangles::uvs` has none) of vertex `k` (in range).
     #[inline]
     fn vertex_attrs(&self, tris: &Triangles<'_>, k: usize) -> [F; ATTRS] {
         let p = tris.positions[k].map(F::from_f32);
@@ -90,6 +100,8 @@ impl<F: Float> Ctx<F> {
         }
         out[6..10].copy_from_slice(&c);
         out[10..13].copy_from_slice(&p);
+        let uv = tris.uvs.get(k).copied().unwrap_or([0.0; 2]);
+        out[13..15].copy_from_slice(&uv.map(F::from_f32));
         out
     }
 
@@ -126,7 +138,11 @@ pub(super) fn setup_triangle<F: Float>(tris: &Triangles<'_>, i: usize, ctx: &Ctx
     if idx.iter().any(|&k| k as usize >= nv) {
         return out;
     }
-    let control = tris.control.get(idx[0] as usize).copied().unwrap_or(0);
+    let first = idx[0] as usize;
+    let flat = Flat {
+        control: tris.control.get(first).copied().unwrap_or(0),
+        texture: tris.texture.get(first).copied().unwrap_or(crate::geometry::NO_TEXTURE),
+    };
     let v = idx.map(|k| ClipVert {
         c: mul_point(&ctx.mvp, tris.positions[k as usize].map(F::from_f32)),
         src: VSrc { a: k, b: k, t: F::ZERO },
@@ -136,7 +152,7 @@ pub(super) fn setup_triangle<F: Float>(tris: &Triangles<'_>, i: usize, ctx: &Ctx
     }
     let inside = v.map(|cv| cv.c[2] >= F::ZERO);
     if inside.iter().all(|&b| b) {
-        out[0] = setup_clipped(&[v[0], v[1], v[2]], ctx, control);
+        out[0] = setup_clipped(&[v[0], v[1], v[2]], ctx, flat);
         return out;
     }
     if !inside.iter().any(|&b| b) {
@@ -162,7 +178,7 @@ pub(super) fn setup_triangle<F: Float>(tris: &Triangles<'_>, i: usize, ctx: &Ctx
         }
     }
     for j in 1..n - 1 {
-        out[j - 1] = setup_clipped(&[poly[0], poly[j], poly[j + 1]], ctx, control);
+        out[j - 1] = setup_clipped(&[poly[0], poly[j], poly[j + 1]], ctx, flat);
     }
     out
 }
@@ -188,7 +204,7 @@ fn intersect<F: Float>(vin: &ClipVert<F>, vout: &ClipVert<F>) -> ClipVert<F> {
 }
 
 /// Perspective division, viewport, culling and bounds of one post-clip triangle.
-fn setup_clipped<F: Float>(v: &[ClipVert<F>; 3], ctx: &Ctx<F>, control: u8) -> Option<Setup<F>> {
+fn setup_clipped<F: Float>(v: &[ClipVert<F>; 3], ctx: &Ctx<F>, flat: Flat) -> Option<Setup<F>> {
     let mut xy = [[F::ZERO; 2]; 3];
     let mut z = [F::ZERO; 3];
     let mut inv_w = [F::ZERO; 3];
@@ -236,6 +252,6 @@ fn setup_clipped<F: Float>(v: &[ClipVert<F>; 3], ctx: &Ctx<F>, control: u8) -> O
         inv_w,
         src: [v[0].src, v[1].src, v[2].src],
         bbox: [x0 as u32, y0 as u32, x1 as u32, y1 as u32],
-        control,
+        flat,
     })
 }

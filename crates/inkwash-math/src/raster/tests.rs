@@ -38,7 +38,7 @@ impl Mesh {
             normals: &self.n,
             colors: &self.c,
             indices: &self.i,
-            control: &[],
+            ..Triangles::default()
         }
     }
     fn vertex(&mut self, p: [f32; 3], n: [f32; 3], c: [f32; 4]) -> u32 {
