@@ -4,14 +4,19 @@
 //! (`geometry.normal`, `geometry.position`, both `rgba32float`). Coverage differences
 //! between rasterisers therefore cannot matter; uncovered pixels must be blank paper.
 //!
-//! The oracle, `shade` in interval arithmetic, is [`super::shade`].
+//! A case may carry a paint texture (random texels, wrap modes and filter; uvs an affine
+//! function of the positions, sometimes far outside [0, 1]): the GPU's own uv
+//! (`geometry.uv`) is then re-sampled too (`geometry::paint_color`).
+//!
+//! The oracle, `shade` in interval arithmetic, is [`super::shade`]; the texture sample's is
+//! [`super::shade::paint_candidates`].
 
 use std::fmt;
 
 use anyhow::{bail, Result};
 use glam::DMat4;
 use inkwash_gpu::{FusedKernel, IntermediateFormat};
-use inkwash_math::geometry::{shade, ShadeParams};
+use inkwash_math::geometry::{paint_color, shade, Filter, PaintTexture, ShadeParams, Wrap};
 use inkwash_math::raster::{RasterParams, Triangles};
 use inkwash_math::{Params, Style};
 use proptest::prelude::*;
@@ -48,7 +53,11 @@ pub struct GeoCase {
     pub cull: bool,
     /// Shading parameters (post parameters are the identity: not part of this check).
     pub params: Params,
+    /// A paint texture on every triangle, and each vertex's uv.
+    pub paint: Option<(PaintTexture, Vec<[f32; 2]>)>,
 }
+
+const WRAPS: [Wrap; 3] = [Wrap::Repeat, Wrap::Mirror, Wrap::Clamp];
 
 impl fmt::Debug for GeoCase {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -74,6 +83,16 @@ impl fmt::Debug for GeoCase {
             p.ink_darkness
         )?;
         writeln!(f, "  vertex colour {:?}", self.vertex_color)?;
+        if let Some((t, uvs)) = &self.paint {
+            writeln!(
+                f,
+                "  paint texture {}×{}, wrap {:?}, {:?}, texels {:?}",
+                t.width, t.height, t.wrap, t.filter, t.texels
+            )?;
+            if uvs.len() <= 24 {
+                writeln!(f, "  uvs {uvs:?}")?;
+            }
+        }
         if self.positions.len() <= 24 {
             for (i, (p, n)) in self.positions.iter().zip(&self.normals).enumerate() {
                 writeln!(f, "  v{i}: position {p:?} normal {n:?}")?;
@@ -127,6 +146,21 @@ impl GeoCase {
             .chain([&p.silhouette_width, &p.ink_darkness])
         {
             e.f32(*v);
+        }
+        e.u8(u8::from(self.paint.is_some()));
+        if let Some((t, uvs)) = &self.paint {
+            e.u32(t.width);
+            e.u32(t.height);
+            for c in t.texels.iter().flatten() {
+                e.u8(*c);
+            }
+            for w in t.wrap {
+                e.u8(WRAPS.iter().position(|x| *x == w).unwrap_or(0) as u8);
+            }
+            e.u8(u8::from(t.filter == Filter::Linear));
+            for v in uvs.iter().flatten() {
+                e.f32(*v);
+            }
         }
         e.token("geometry")
     }
@@ -194,6 +228,32 @@ impl GeoCase {
         for v in &mut f {
             *v = d.f32()?;
         }
+        let paint = if d.u8()? == 1 {
+            let (w, h) = (d.u32()?, d.u32()?);
+            if w == 0 || h == 0 || w > 64 || h > 64 {
+                bail!("replay token: bad texture size");
+            }
+            let mut texels = Vec::new();
+            for _ in 0..w * h {
+                texels.push([d.u8()?, d.u8()?, d.u8()?, d.u8()?]);
+            }
+            let wrap = [d.u8()?, d.u8()?].map(|i| WRAPS[usize::from(i) % 3]);
+            let filter = if d.u8()? == 1 { Filter::Linear } else { Filter::Nearest };
+            let mut uvs = Vec::new();
+            for _ in 0..nv {
+                uvs.push([d.f32()?, d.f32()?]);
+            }
+            let t = PaintTexture {
+                width: w,
+                height: h,
+                texels,
+                wrap,
+                filter,
+            };
+            Some((t, uvs))
+        } else {
+            None
+        };
         d.finish()?;
         let mut view = [0f64; 16];
         view.copy_from_slice(&m[..16]);
@@ -221,8 +281,42 @@ impl GeoCase {
                 ..Params::default()
             }
             .with_identity_post(),
+            paint,
         })
     }
+}
+
+/// A paint texture of 1–5 × 1–5 random texels, with random wraps and filter, and the
+/// coefficients of the uv's affine map from the position: `u = a·x + b·y + c·z + d` (then v).
+fn paint() -> BoxedStrategy<Option<(PaintTexture, [[f32; 4]; 2])>> {
+    let coefficient = prop_oneof![4 => -3.0f32..3.0, 1 => Just(0.0f32)];
+    let offset = prop_oneof![
+        4 => -2.0f32..2.0,
+        1 => select(vec![0.0f32, 0.5, -1.0, 1e4, -3e5, 1e7, 1e9]),
+    ];
+    let affine = (coefficient.clone(), coefficient.clone(), coefficient, offset).prop_map(|(a, b, c, d)| [a, b, c, d]);
+    let texture = (1u32..=5, 1u32..=5).prop_flat_map(|(w, h)| {
+        (
+            Just((w, h)),
+            proptest::collection::vec(any::<[u8; 4]>(), (w * h) as usize),
+            (0usize..3, 0usize..3),
+            any::<bool>(),
+        )
+    });
+    prop_oneof![
+        1 => Just(None),
+        1 => (texture, [affine.clone(), affine]).prop_map(|(((w, h), texels, (ws, wt), linear), uv)| {
+            let t = PaintTexture {
+                width: w,
+                height: h,
+                texels,
+                wrap: [WRAPS[ws], WRAPS[wt]],
+                filter: if linear { Filter::Linear } else { Filter::Nearest },
+            };
+            Some((t, uv))
+        }),
+    ]
+    .boxed()
 }
 
 #[derive(Clone, Debug)]
@@ -396,10 +490,19 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<GeoCase> {
                     (unit(), unit(), unit()),
                 ),
                 (0u8..6, 0usize..3, -2i32..=2),
+                paint(),
             )
         })
         .prop_map(
-            |(format, (w, h), mesh, (ink, color, mut light, t, s, width, dark), (cull, own, vc), (tpick, tk, ulps))| {
+            |(
+                format,
+                (w, h),
+                mesh,
+                (ink, color, mut light, t, s, width, dark),
+                (cull, own, vc),
+                (tpick, tk, ulps),
+                paint,
+            )| {
                 let mut thresholds = [t.0, t.1, t.2];
                 let mut ink = ink;
                 if let Some(n) = mesh.axis {
@@ -468,7 +571,16 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<GeoCase> {
                     ..Params::default()
                 }
                 .with_identity_post();
+                let paint = paint.map(|(t, uv)| {
+                    let uvs = mesh
+                        .positions
+                        .iter()
+                        .map(|p| uv.map(|c| c[0] * p[0] + c[1] * p[1] + c[2] * p[2] + c[3]))
+                        .collect();
+                    (t, uvs)
+                });
                 GeoCase {
+                    paint,
                     format,
                     width: w,
                     height: h,
@@ -498,12 +610,25 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
         )));
     }
     let colors = vec![case.vertex_color; case.positions.len()];
-    let tris = Triangles {
-        positions: &case.positions,
-        normals: &case.normals,
-        colors: &colors,
-        indices: &case.indices,
-        ..Triangles::default()
+    let texture = vec![0u32; case.positions.len()];
+    let tris = match &case.paint {
+        None => Triangles {
+            positions: &case.positions,
+            normals: &case.normals,
+            colors: &colors,
+            indices: &case.indices,
+            ..Triangles::default()
+        },
+        Some((t, uvs)) => Triangles {
+            positions: &case.positions,
+            normals: &case.normals,
+            colors: &colors,
+            indices: &case.indices,
+            uvs,
+            texture: &texture,
+            textures: std::slice::from_ref(t),
+            ..Triangles::default()
+        },
     };
     let raster = RasterParams {
         view: case.view,
@@ -522,6 +647,15 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
         frame.pass("geometry.position"),
     ) else {
         return Err(Mismatch::error("render did not return the geometry buffers".into()));
+    };
+    let uv = match (&case.paint, frame.pass("geometry.uv")) {
+        (None, _) => None,
+        (Some((t, _)), Some(uv)) => Some((t, uv)),
+        (Some(_), None) => {
+            return Err(Mismatch::error(
+                "render did not return the uv of a textured mesh".into(),
+            ))
+        }
     };
     let sp = ShadeParams::<f32>::new(&case.params);
     let sp64 = ShadeParams::<f64>::new(&case.params);
@@ -561,14 +695,25 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
                     g[3]
                 ));
             }
-            let e32 = shade(n3, p3, case.vertex_color, &sp);
-            let e64 = shade(
-                n3.map(f64::from),
-                p3.map(f64::from),
-                case.vertex_color.map(f64::from),
-                &sp64,
-            );
-            let mut all = shade_candidates(n3, p3, case.vertex_color, &sp);
+            let (vc32, vc64, samples) = match uv {
+                None => (case.vertex_color, case.vertex_color.map(f64::from), Vec::new()),
+                Some((t, uv)) => {
+                    let ub = uv.get(x, y);
+                    if ub[3] != 1.0 && mm.extra.len() < 8 {
+                        mm.extra
+                            .push(format!("({x}, {y}): uv.w = {} (a covered pixel has 1)", ub[3]));
+                    }
+                    let uv32 = [ub[0], ub[1]];
+                    (
+                        paint_color(case.vertex_color, uv32, Some(t)),
+                        paint_color(case.vertex_color.map(f64::from), uv32.map(f64::from), Some(t)),
+                        super::shade::paint_candidates(t, uv32),
+                    )
+                }
+            };
+            let e32 = shade(n3, p3, vc32, &sp);
+            let e64 = shade(n3.map(f64::from), p3.map(f64::from), vc64, &sp64);
+            let mut all = shade_candidates(n3, p3, case.vertex_color, &samples, &sp);
             if !all
                 .iter()
                 .any(|c| (0..3).all(|k| super::value::accepts(&c[k], IntermediateFormat::Rgba32Float, e32[k])))

@@ -7,8 +7,10 @@
 //! is monotone in `N·L` and `|N·V|` (so the ends of their intervals bound it; a tiny
 //! silhouette width amplifies an N·V interval into a wide tone interval, as it must). The
 //! interpolated vertex colour of a mesh with one colour is that colour within 4u (relative).
+//! A paint texture's sample at the GPU's own uv ([`paint_candidates`]) multiplies into it.
 
-use inkwash_math::geometry::ShadeParams;
+use inkwash_math::common::COORD_LIMIT;
+use inkwash_math::geometry::{paint_texel, wrap_texel, Filter, PaintTexture, ShadeParams};
 use inkwash_math::Style;
 
 use super::oracle::{clamp01, C3};
@@ -118,8 +120,86 @@ fn lerp(a: f64, b: f64, t: f64) -> f64 {
     a + (b - a) * t
 }
 
-/// The candidates for one covered pixel.
-pub fn shade_candidates(normal: [f32; 3], position: [f32; 3], vc: [f32; 4], sp: &ShadeParams<f32>) -> Vec<C3> {
+/// The possible samples of paint texture `t` at the exact f32 `uv`, as the WGSL
+/// `sample_paint` may compute them. `q = uv·size` is one correctly rounded product, and
+/// the clamp, floor and `p − floor(p)` that follow are exact; so nearest filtering has one
+/// outcome. Bilinear computes `p = q − ½`, which a compiler may fuse with the product into
+/// one FMA: each axis has the (texel, weight) of both roundings. The texels are
+/// `byte · INV_255`, correctly rounded, exactly as the mirror's `paint_texel`; each of the
+/// two lerp levels `a + (b − a)·t` rounds three times at most (fewer fused), ≤ 3u of its
+/// result's magnitude, which is at most 1.
+pub fn paint_candidates(t: &PaintTexture, uv: [f32; 2]) -> Vec<[V; 3]> {
+    let size = [t.width, t.height];
+    let lim = COORD_LIMIT as f32;
+    let clamp = |p: f32| if p.is_nan() { -lim } else { p.max(-lim).min(lim) };
+    let texel = |x: i32, y: i32| -> [f64; 3] {
+        paint_texel::<f32>(t, wrap_texel(x, size[0], t.wrap[0]), wrap_texel(y, size[1], t.wrap[1])).map(f64::from)
+    };
+    let q = [0, 1].map(|k| uv[k] * size[k] as f32);
+    if t.filter == Filter::Nearest {
+        let i = q.map(|q| clamp(q).floor() as i32);
+        return vec![texel(i[0], i[1]).map(V::exact)];
+    }
+    let axis = |k: usize| -> Vec<(i32, f64)> {
+        let separate = q[k] - 0.5;
+        let fused = (f64::from(uv[k]) * f64::from(size[k]) - 0.5) as f32;
+        let mut v: Vec<(i32, f64)> = [separate, fused]
+            .into_iter()
+            .map(|p| {
+                let p = clamp(p);
+                let fl = p.floor();
+                (fl as i32, f64::from(p - fl))
+            })
+            .collect();
+        v.dedup();
+        v
+    };
+    let lerp_v = |a: V, b: V, t: f64| {
+        let ends = [a.lo, a.hi]
+            .into_iter()
+            .flat_map(|x| [b.lo, b.hi].map(|y| lerp(x, y, t)));
+        V::of(ends).widen(3.0 * U)
+    };
+    let mut out = Vec::new();
+    for &(ix, fx) in &axis(0) {
+        for &(iy, fy) in &axis(1) {
+            let [t00, t10, t01, t11] = [(0, 0), (1, 0), (0, 1), (1, 1)].map(|(dx, dy)| texel(ix + dx, iy + dy));
+            out.push([0, 1, 2].map(|c| {
+                let top = lerp_v(V::exact(t00[c]), V::exact(t10[c]), fx);
+                let bottom = lerp_v(V::exact(t01[c]), V::exact(t11[c]), fx);
+                lerp_v(top, bottom, fy)
+            }));
+        }
+    }
+    out
+}
+
+/// The candidates for one covered pixel; `samples` are the paint texture's possible samples
+/// ([`paint_candidates`]; empty without one), which multiply the vertex colour's rgb.
+pub fn shade_candidates(
+    normal: [f32; 3],
+    position: [f32; 3],
+    vc: [f32; 4],
+    samples: &[[V; 3]],
+    sp: &ShadeParams<f32>,
+) -> Vec<C3> {
+    if !samples.is_empty() {
+        return samples
+            .iter()
+            .flat_map(|s| shade_base(normal, position, vc, Some(s), sp))
+            .collect();
+    }
+    shade_base(normal, position, vc, None, sp)
+}
+
+/// [`shade_candidates`] for one sample (or none).
+fn shade_base(
+    normal: [f32; 3],
+    position: [f32; 3],
+    vc: [f32; 4],
+    sample: Option<&[V; 3]>,
+    sp: &ShadeParams<f32>,
+) -> Vec<C3> {
     let light = sp.light.map(f64::from);
     // Vertex colour: the one colour of the mesh, as the rasteriser interpolates it: exact
     // for 0 (0/w over 1/w), else within INTERP_REL (perspective-correct interpolation of a
@@ -132,6 +212,15 @@ pub fn shade_candidates(normal: [f32; 3], position: [f32; 3], vc: [f32; 4], sp: 
         if a.single() == Some(0.0) {
             return V::exact(c);
         }
+        // Painted: the interpolated colour times the sample, one more rounding.
+        let vs: Vec<f64> = match sample {
+            None => vs.to_vec(),
+            Some(s) => {
+                let p = V::of(vs.iter().flat_map(|&x| [x * s[k].lo, x * s[k].hi]));
+                let p = p.widen(U * p.magnitude());
+                vec![p.lo, p.hi]
+            }
+        };
         let r = V::of(vs.iter().flat_map(|&vv| [lerp(c, vv, a.lo), lerp(c, vv, a.hi)]));
         r.widen(3.0 * U * r.magnitude().max(1.0))
     });
