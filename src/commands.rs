@@ -45,6 +45,10 @@ fn view(args: crate::cli::ViewArgs) -> Result<()> {
     };
     inkwash_viewer::run(inkwash_viewer::ViewerConfig {
         scene: args.scene.clone().unwrap_or_else(|| "teapot".into()),
+        gltf: inkwash_scene::GltfOptions {
+            scene: inkwash_engine::commands::gltf_scene_choice(args.gltf_scene.as_deref()),
+        },
+        camera: args.camera.clone(),
         params,
         materials,
         variant: c.variant,

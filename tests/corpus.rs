@@ -95,6 +95,7 @@ enum Expect {
 #[serde(rename_all = "lowercase")]
 enum Hue {
     Red,
+    Green,
     Blue,
 }
 
@@ -409,6 +410,7 @@ fn check_case(case: &Case) -> Result<Run, String> {
                     .iter()
                     .filter(|p| match hue {
                         Hue::Red => p[0] > p[2],
+                        Hue::Green => p[1] > p[0] && p[1] > p[2],
                         Hue::Blue => p[2] > p[0],
                     })
                     .count();

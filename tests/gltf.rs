@@ -124,12 +124,16 @@ fn the_exported_scene_renders_with_its_materials() {
     }
 }
 
-/// `--verbose` says what the file holds that is not rendered (the scene's textured table);
-/// without it a render prints nothing.
+/// `--verbose` says what the file holds that is not rendered (a texture on a primitive
+/// without its texture coordinates); without it a render prints nothing, and the exported
+/// scene, whose texture is sampled, has nothing to say.
 #[test]
 fn verbose_names_what_is_not_rendered() {
     let dir = common::tempdir();
-    let scene = fixtures().join("scene.gltf").display().to_string();
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/corpus/gltf/texture-without-uv.gltf")
+        .display()
+        .to_string();
     let run = |extra: &[&str]| {
         let mut args = vec![
             "render",
@@ -150,6 +154,84 @@ fn verbose_names_what_is_not_rendered() {
     let said = run(&["--verbose"]);
     assert_eq!(
         said.trim(),
-        format!("note: {scene}: material \"wood\": its base colour texture is not sampled (its factor paints)")
+        format!("note: {scene}: material \"leaf\": its base colour texture needs TEXCOORD_0, which one of its primitives lacks (its factor paints that one)")
     );
+    let exported = fixtures().join("scene.gltf").display().to_string();
+    let o = common::command(
+        &[
+            "render",
+            &exported,
+            "--backend",
+            "cpu",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--verbose",
+        ],
+        dir.path(),
+    )
+    .output()
+    .unwrap();
+    common::assert_ok(&o);
+    assert_eq!(common::stderr(&o), "");
+}
+
+/// A batch job's `gltf_scene` and `camera` keys render as `--gltf-scene` and `--camera` do,
+/// and the command's flags are the jobs' defaults.
+#[test]
+fn batch_jobs_take_the_gltf_scene_and_camera() {
+    let dir = common::tempdir();
+    let d = dir.path();
+    let scene = fixtures().join("scene.gltf").display().to_string();
+    let size = ["--backend", "cpu", "--width", "64", "--height", "48"];
+    let render = |extra: &[&str], out: &str| {
+        let mut args = vec!["render", scene.as_str(), "-o", out];
+        args.extend_from_slice(&size);
+        args.extend_from_slice(extra);
+        let o = common::command(&args, d).output().unwrap();
+        common::assert_ok(&o);
+    };
+    render(&["--camera", "view", "--gltf-scene", "0"], "camera.png");
+    render(&[], "framed.png");
+    let jobs = format!(
+        "[[job]]\nscene = {scene:?}\nout = \"job-camera.png\"\ncamera = \"view\"\ngltf_scene = \"0\"\n\
+         [[job]]\nscene = {scene:?}\nout = \"job-framed.png\"\n"
+    );
+    std::fs::write(d.join("jobs.toml"), jobs).unwrap();
+    let mut args = vec!["render", "--batch", "jobs.toml"];
+    args.extend_from_slice(&size);
+    let o = common::command(&args, d).output().unwrap();
+    common::assert_ok(&o);
+    let read = |f: &str| image::open(d.join(f)).unwrap().to_rgb8();
+    assert_eq!(read("job-camera.png"), read("camera.png"));
+    assert_eq!(read("job-framed.png"), read("framed.png"));
+    assert_ne!(read("camera.png"), read("framed.png"));
+    // The command's --camera applies to every job that does not name its own.
+    std::fs::write(
+        d.join("default.toml"),
+        format!("[[job]]\nscene = {scene:?}\nout = \"job-default.png\"\n"),
+    )
+    .unwrap();
+    let mut args = vec!["render", "--batch", "default.toml", "--camera", "0"];
+    args.extend_from_slice(&size);
+    let o = common::command(&args, d).output().unwrap();
+    common::assert_ok(&o);
+    assert_eq!(read("job-default.png"), read("camera.png"));
+    // A camera the file lacks is an error naming the job's file and the cameras it has.
+    std::fs::write(
+        d.join("bad.toml"),
+        format!("[[job]]\nscene = {scene:?}\nout = \"bad.png\"\ncamera = \"nope\"\n"),
+    )
+    .unwrap();
+    let mut args = vec!["render", "--batch", "bad.toml"];
+    args.extend_from_slice(&size);
+    let o = common::command(&args, d).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let e = common::stderr(&o);
+    assert!(
+        e.starts_with("error: ") && e.contains("scene.gltf") && e.contains("no such camera (its cameras: 0: view)"),
+        "{e}"
+    );
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
 }

@@ -287,6 +287,48 @@ fn viewer_screenshot_matches_the_headless_render() {
     assert!(over <= 0.002 && mean <= 0.2, "{over} {mean}");
 }
 
+/// `inkwash view scene.gltf --camera view`: the Blender-exported scene, its texture sampled,
+/// seen through its own camera as an orbit camera (the camera is not rolled, so the view is
+/// the same up to f32 rounding of the orbit parameters): the screenshot is the headless
+/// `render --camera view`, pixel for pixel on lavapipe (measured: 0 pixels differ).
+#[test]
+fn viewer_shows_a_gltf_scene_through_its_camera() {
+    let test = "viewer_shows_a_gltf_scene_through_its_camera";
+    let dir = out_dir("gltf");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf/scene.gltf");
+    let scene = scene.to_str().unwrap();
+    let Some((v, _x)) = view(
+        test,
+        &dir,
+        None,
+        &[scene, "--camera", "view", "--width", "800", "--height", "500"],
+    ) else {
+        return;
+    };
+    let (_, _, vw, vh) = v.viewport;
+    let shot = rgb(&dir.join("view.png"));
+    assert_painted(&shot, "view.png");
+    let reference = headless(&dir, vw, vh, &[scene, "--camera", "view"]);
+    let (over, mean) = diff(&shot, &reference, 0..vh, 2);
+    eprintln!(
+        "gltf view.png vs headless --camera: {:.4}% of pixels differ by > 2/255, mean {mean:.4}/255",
+        over * 100.0
+    );
+    assert!(over == 0.0 && mean == 0.0, "{over} {mean}");
+    // An orthographic or missing camera is refused before a window opens.
+    let o = run(
+        {
+            let mut c = Command::new(BIN);
+            c.args(["view", scene, "--camera", "nope"]);
+            c
+        },
+        Duration::from_secs(60),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("no such camera (its cameras: 0: view)"), "{e}");
+}
+
 /// `--watch-shaders` with a broken `shaders/edge.wgsl` in the working directory: the viewer
 /// still paints (the last good pipeline: the built-in shaders), and reports naga's
 /// diagnostic with the file, line and caret (also shown in the window's overlay).

@@ -54,7 +54,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "NAME|INDEX", conflicts_with = "turntable")]
     pub camera: Option<String>,
     /// Say on stderr what the scene file holds that is not rendered (a glTF file's
-    /// animations, which leave the rest pose; base colour textures).
+    /// animations, which leave the rest pose; a base colour texture without its texture
+    /// coordinates).
     #[arg(long)]
     pub verbose: bool,
     /// Output PNG path.
@@ -148,8 +149,17 @@ pub struct StylizeArgs {
 /// `inkwash view`.
 #[derive(Args, Debug)]
 pub struct ViewArgs {
-    /// A .obj path, or a built-in scene: teapot | sphere | torus [default: teapot].
+    /// A .obj, .gltf or .glb path, or a built-in scene: teapot | sphere | torus | still-life
+    /// [default: teapot].
     pub scene: Option<String>,
+    /// The scene of a glTF file to show, by index or name [default: the file's default
+    /// scene].
+    #[arg(long, value_name = "N|NAME")]
+    pub gltf_scene: Option<String>,
+    /// Start looking through a camera of the glTF file, by index or name (a perspective
+    /// camera, levelled: the orbit camera keeps y up).
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub camera: Option<String>,
     /// Initial window width in pixels.
     #[arg(long, default_value_t = 1280, value_parser = parse_size)]
     pub width: u32,

@@ -52,20 +52,41 @@ fn scene_spec(args: &RenderArgs) -> &str {
 
 /// The command's scene, framed for its size and directed by the preset's material tables.
 fn directed_scene(args: &RenderArgs, tables: &MaterialTables) -> Result<Scene> {
-    let gltf = inkwash_scene::GltfOptions {
-        scene: gltf_scene_choice(args.gltf_scene.as_deref()),
+    let view = SceneView {
+        spec: scene_spec(args),
+        gltf_scene: args.gltf_scene.as_deref(),
+        camera: args.camera.as_deref(),
+        size: (args.width, args.height),
+        tables_from: preset_context(&args.effect.preset),
     };
-    let mut scene = Scene::load_with(scene_spec(args), &gltf, args.width, args.height)?;
-    say_notes(args, scene_spec(args), &scene);
-    scene
-        .direct(tables)
-        .with_context(|| preset_context(&args.effect.preset))?;
-    if let Some(camera) = &args.camera {
-        scene
-            .look_through(camera)
-            .with_context(|| scene_spec(args).to_string())?;
+    view.load(args, tables)
+}
+
+/// What a render sees: a scene spec, its glTF scene and camera, the frame size.
+struct SceneView<'a> {
+    spec: &'a str,
+    gltf_scene: Option<&'a str>,
+    camera: Option<&'a str>,
+    size: (u32, u32),
+    /// Where the material tables came from, for an error of theirs.
+    tables_from: String,
+}
+
+impl SceneView<'_> {
+    /// Loads the scene (framed for the size), says its notes with `--verbose`, directs it by
+    /// `tables` and looks through the camera, if any.
+    fn load(&self, args: &RenderArgs, tables: &MaterialTables) -> Result<Scene> {
+        let gltf = inkwash_scene::GltfOptions {
+            scene: gltf_scene_choice(self.gltf_scene),
+        };
+        let mut scene = Scene::load_with(self.spec, &gltf, self.size.0, self.size.1)?;
+        say_notes(args, self.spec, &scene);
+        scene.direct(tables).with_context(|| self.tables_from.clone())?;
+        if let Some(camera) = self.camera {
+            scene.look_through(camera).with_context(|| self.spec.to_string())?;
+        }
+        Ok(scene)
     }
-    Ok(scene)
 }
 
 /// `--gltf-scene N|NAME`: an index when it is a number, else a name.
@@ -246,6 +267,10 @@ struct Job {
     width: Option<u32>,
     height: Option<u32>,
     preset: Option<PathBuf>,
+    /// The scene of a glTF file (as `--gltf-scene`; default: the command's).
+    gltf_scene: Option<String>,
+    /// Render through this camera of the glTF file (as `--camera`; default: the command's).
+    camera: Option<String>,
     /// Its parameters over the command's, with `[job.params.material."NAME"]` tables over
     /// the command's and its preset's.
     params: Option<Preset>,
@@ -308,9 +333,14 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
                     );
                 }
                 crate::memory::check_frame_fits(w, h).with_context(ctx)?;
-                let mut scene = Scene::load(&spec, w, h)?;
-                say_notes(args, &spec, &scene);
-                scene.direct(&tables).with_context(ctx)?;
+                let view = SceneView {
+                    spec: &spec,
+                    gltf_scene: job.gltf_scene.as_deref().or(args.gltf_scene.as_deref()),
+                    camera: job.camera.as_deref().or(args.camera.as_deref()),
+                    size: (w, h),
+                    tables_from: ctx(),
+                };
+                let scene = view.load(args, &tables)?;
                 let tex = cached_textures(&mut textures, w, h, &params, args)?;
                 engine.render(&scene, &scene.raster, &params, tex)?
             }

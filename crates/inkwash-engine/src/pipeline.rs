@@ -99,26 +99,7 @@ impl Scene {
     /// # Errors
     /// The file has no such camera (the cameras it has are listed).
     pub fn look_through(&mut self, choice: &str) -> Result<()> {
-        let cams = &self.mesh.cameras;
-        let found = match choice.trim().parse::<usize>() {
-            Ok(i) => cams.get(i),
-            Err(_) => cams.iter().find(|c| c.name == choice),
-        };
-        let Some(cam) = found else {
-            let names: Vec<String> = cams
-                .iter()
-                .enumerate()
-                .map(|(i, c)| format!("{i}: {}", c.name))
-                .collect();
-            anyhow::bail!(
-                "--camera {choice}: no such camera ({})",
-                if names.is_empty() {
-                    "the scene has no cameras".to_string()
-                } else {
-                    format!("its cameras: {}", names.join(", "))
-                }
-            );
-        };
+        let cam = find_camera(&self.mesh.cameras, choice)?;
         let aspect = f64::from(self.raster.width) / f64::from(self.raster.height);
         self.raster.view = cam.world.inverse();
         self.raster.proj = match cam.projection {
@@ -286,6 +267,33 @@ impl Scene {
             ..self.mesh.triangles()
         }
     }
+}
+
+/// The camera `choice` names among a scene file's `cams`: an index when it is a number,
+/// else a name (`--camera NAME|INDEX`).
+///
+/// # Errors
+/// No such camera, with the list of the file's cameras.
+pub fn find_camera<'a>(cams: &'a [inkwash_scene::FileCamera], choice: &str) -> Result<&'a inkwash_scene::FileCamera> {
+    let found = match choice.trim().parse::<usize>() {
+        Ok(i) => cams.get(i),
+        Err(_) => cams.iter().find(|c| c.name == choice),
+    };
+    found.ok_or_else(|| {
+        let names: Vec<String> = cams
+            .iter()
+            .enumerate()
+            .map(|(i, c)| format!("{i}: {}", c.name))
+            .collect();
+        anyhow::anyhow!(
+            "--camera {choice}: no such camera ({})",
+            if names.is_empty() {
+                "the scene has no cameras".to_string()
+            } else {
+                format!("its cameras: {}", names.join(", "))
+            }
+        )
+    })
 }
 
 /// How to build an [`Engine`].

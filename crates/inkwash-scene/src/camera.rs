@@ -220,6 +220,43 @@ fn sane_aspect(aspect: f32) -> f32 {
     }
 }
 
+/// The orbit camera that looks through a perspective file camera ([`crate::FileCamera`],
+/// a glTF camera node): the same eye, direction and vertical field of view, orbiting the
+/// point straight ahead at the depth of `bounds`' centre (or one radius ahead, when the
+/// centre is behind the camera). An orbit camera keeps +y up, so a rolled camera is
+/// levelled; `None` for an orthographic camera, which an orbit camera cannot be, or one
+/// looking straight up or down.
+///
+/// See also: `inkwash render --camera`, which renders through the file camera exactly.
+pub fn looking_through(cam: &crate::FileCamera, bounds: Aabb) -> Option<OrbitCamera> {
+    let crate::Projection::Perspective { yfov, znear, zfar } = cam.projection else {
+        return None;
+    };
+    let eye = cam.world.w_axis.truncate().as_vec3();
+    let forward = (-cam.world.z_axis.truncate()).normalize_or_zero().as_vec3();
+    if forward == Vec3::ZERO || forward.y.abs() > 0.9999 || !eye.is_finite() {
+        return None;
+    }
+    let radius = bounds.radius().max(1e-6);
+    let depth = (bounds.center() - eye).dot(forward);
+    let distance = if depth.is_finite() && depth > 1e-6 {
+        depth
+    } else {
+        radius
+    };
+    let back = -forward;
+    let far = zfar.map_or(((distance + 2.0 * radius) * 2.0) as f64, |f| f) as f32;
+    Some(OrbitCamera {
+        target: eye + forward * distance,
+        distance,
+        yaw: back.x.atan2(back.z),
+        pitch: back.y.clamp(-1.0, 1.0).asin(),
+        fov_y: yfov as f32,
+        near: znear as f32,
+        far,
+    })
+}
+
 /// [`OrbitCamera::default`] framed on `mesh.bounds()` for the given aspect (width / height).
 pub fn framed_camera(mesh: &Mesh, aspect: f32) -> OrbitCamera {
     let mut camera = OrbitCamera::default();
@@ -436,5 +473,41 @@ mod tests {
         let d = OrbitCamera::default();
         assert_eq!((cam.yaw, cam.pitch, cam.fov_y), (d.yaw, d.pitch, d.fov_y));
         assert_framed(&cam, m.bounds(), 16.0 / 9.0);
+    }
+
+    #[test]
+    fn looking_through_a_file_camera_keeps_its_view() {
+        let eye = glam::DVec3::new(4.0, 3.0, -4.0);
+        let world = glam::DMat4::look_at_rh(eye, glam::DVec3::ZERO, glam::DVec3::Y).inverse();
+        let cam = crate::FileCamera {
+            name: "view".into(),
+            world,
+            projection: crate::Projection::Perspective {
+                yfov: 0.6,
+                znear: 0.1,
+                zfar: Some(50.0),
+            },
+        };
+        let bounds = Aabb {
+            min: Vec3::splat(-1.0),
+            max: Vec3::splat(1.0),
+        };
+        let o = looking_through(&cam, bounds).unwrap();
+        let want = world.inverse().as_mat4();
+        assert!(o.view().abs_diff_eq(want, 1e-5), "{:?} vs {want:?}", o.view());
+        assert!(
+            (o.target - Vec3::ZERO).length() < 1e-5,
+            "it orbits the box centre ahead"
+        );
+        assert_eq!((o.fov_y, o.near, o.far), (0.6, 0.1, 50.0));
+        let ortho = crate::FileCamera {
+            projection: crate::Projection::Orthographic {
+                ymag: 1.0,
+                znear: 0.0,
+                zfar: 10.0,
+            },
+            ..cam
+        };
+        assert!(looking_through(&ortho, bounds).is_none());
     }
 }

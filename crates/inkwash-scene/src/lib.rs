@@ -20,7 +20,7 @@ mod obj;
 mod primitives;
 mod teapot;
 
-pub use camera::{framed_camera, OrbitCamera};
+pub use camera::{framed_camera, looking_through, OrbitCamera};
 pub use error::SceneError;
 pub use gltf_scene::{load_gltf, load_gltf_from_bytes, GltfOptions, SceneChoice};
 pub use mesh::{Aabb, FileCamera, Filter, Mesh, PaintTexture, Projection, Wrap, NO_MATERIAL, NO_TEXTURE};

@@ -41,13 +41,29 @@ pub const PANEL_WIDTH: f32 = 330.0;
 
 /// Runs the viewer until its window closes (or `--exit-after-frames` frames were shown).
 pub fn run(cfg: ViewerConfig) -> Result<()> {
-    let mesh = inkwash_scene::load_scene(&cfg.scene).map_err(anyhow::Error::new)?;
+    let mesh = inkwash_scene::load_scene_with(&cfg.scene, &cfg.gltf).map_err(anyhow::Error::new)?;
+    // `--camera`: the orbit camera through the file's camera, checked before a window opens.
+    let start_camera = match &cfg.camera {
+        None => None,
+        Some(choice) => {
+            let cam = inkwash_engine::pipeline::find_camera(&mesh.cameras, choice)
+                .map_err(|e| anyhow!("{}: {e}", cfg.scene))?;
+            Some(inkwash_scene::looking_through(cam, mesh.bounds()).ok_or_else(|| {
+                anyhow!(
+                    "{}: --camera {choice}: camera {:?} is orthographic or looks straight up or down, which the viewer's orbit camera cannot be (`inkwash render --camera` renders through it)",
+                    cfg.scene,
+                    cam.name
+                )
+            })?)
+        }
+    };
     let scene = SceneMesh::new(mesh, cfg.scene.clone());
     let event_loop = EventLoop::new().map_err(|e| {
         anyhow!("cannot open a window ({e}); `inkwash view` needs a display (DISPLAY or WAYLAND_DISPLAY)")
     })?;
     let mut app = App {
         cfg,
+        start_camera,
         scene: Some(scene),
         running: None,
         error: None,
@@ -63,6 +79,8 @@ pub fn run(cfg: ViewerConfig) -> Result<()> {
 
 struct App {
     cfg: ViewerConfig,
+    /// The camera to start from (`--camera`), else the framed one.
+    start_camera: Option<inkwash_scene::OrbitCamera>,
     scene: Option<SceneMesh>,
     running: Option<Running>,
     error: Option<anyhow::Error>,
@@ -74,7 +92,7 @@ impl ApplicationHandler for App {
             return;
         }
         let Some(scene) = self.scene.take() else { return };
-        match Running::new(event_loop, &self.cfg, scene) {
+        match Running::new(event_loop, &self.cfg, scene, self.start_camera) {
             Ok(r) => {
                 r.window.request_redraw();
                 self.running = Some(r);
@@ -151,7 +169,12 @@ struct Running {
 }
 
 impl Running {
-    fn new(event_loop: &ActiveEventLoop, cfg: &ViewerConfig, scene: SceneMesh) -> Result<Running> {
+    fn new(
+        event_loop: &ActiveEventLoop,
+        cfg: &ViewerConfig,
+        scene: SceneMesh,
+        start_camera: Option<inkwash_scene::OrbitCamera>,
+    ) -> Result<Running> {
         let title = format!("inkwash — {}", scene.name);
         let attrs = Window::default_attributes()
             .with_title(title)
@@ -233,7 +256,12 @@ impl Running {
         );
         let egui_renderer = egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
 
-        let camera = CameraController::new(&scene.mesh, size.width.max(1), size.height.max(1));
+        let mut camera = CameraController::new(&scene.mesh, size.width.max(1), size.height.max(1));
+        if let Some(start) = start_camera {
+            // Kept through resizes, as a camera the user has moved.
+            camera.camera = start;
+            camera.touched = true;
+        }
         let mut ui = UiState::new(cfg.params);
         ui.materials = cfg.materials.clone();
         let preset_dir = cfg.preset_dir.clone().unwrap_or_else(presets::default_dir);

@@ -43,8 +43,14 @@ pub use painter::TextureOverrides;
 /// How `inkwash view` starts.
 #[derive(Clone, Debug)]
 pub struct ViewerConfig {
-    /// The scene: an OBJ path or a built-in name (`teapot`, `sphere`, `torus`, `still-life`).
+    /// The scene: an OBJ, glTF or GLB path or a built-in name (`teapot`, `sphere`, `torus`,
+    /// `still-life`).
     pub scene: String,
+    /// Which scene of a glTF file (`--gltf-scene`).
+    pub gltf: inkwash_scene::GltfOptions,
+    /// Start looking through this camera of the file (`--camera NAME|INDEX`), as an orbit
+    /// camera ([`inkwash_scene::looking_through`]).
+    pub camera: Option<String>,
     /// The initial parameters (style defaults, preset, flags: as `render` builds them).
     pub params: inkwash_math::Params,
     /// The initial material overrides (the preset's `[material."NAME"]` tables).
@@ -80,6 +86,8 @@ impl Default for ViewerConfig {
     fn default() -> Self {
         ViewerConfig {
             scene: "teapot".into(),
+            gltf: inkwash_scene::GltfOptions::default(),
+            camera: None,
             params: inkwash_math::Params::default(),
             materials: Default::default(),
             variant: inkwash_gpu::Variant::Multipass,

@@ -389,12 +389,17 @@ pub(crate) fn encode(
     .flatten()
     .collect();
     let n = later.len();
+    // A draw between the first and the last writes none (wgpu refuses timestamp writes
+    // with neither index).
     let ts = |i: usize| {
-        t.timestamps.as_ref().map(|ts| wgpu::RenderPassTimestampWrites {
-            query_set: ts.query_set,
-            beginning_of_pass_write_index: if i == 0 { ts.beginning_of_pass_write_index } else { None },
-            end_of_pass_write_index: if i == n { ts.end_of_pass_write_index } else { None },
-        })
+        t.timestamps
+            .as_ref()
+            .map(|ts| wgpu::RenderPassTimestampWrites {
+                query_set: ts.query_set,
+                beginning_of_pass_write_index: if i == 0 { ts.beginning_of_pass_write_index } else { None },
+                end_of_pass_write_index: if i == n { ts.end_of_pass_write_index } else { None },
+            })
+            .filter(|w| w.beginning_of_pass_write_index.is_some() || w.end_of_pass_write_index.is_some())
     };
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("geometry"),
