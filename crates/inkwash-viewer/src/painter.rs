@@ -431,6 +431,38 @@ mod tests {
         assert!(coloured > 100 && coloured < shown.pixels().count() / 2, "{coloured}");
     }
 
+    /// The exported glTF scene: its textured table shows in the uv view (red and green
+    /// coordinates), the ball (no texture) and the paper white; the painting is unchanged.
+    #[test]
+    fn uv_view_shows_a_textured_scene() {
+        let Some((mut p, _, _)) = setup("uv_view_shows_a_textured_scene") else {
+            return;
+        };
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/gltf/scene.gltf");
+        let scene = SceneMesh::new(inkwash_scene::load_scene(path).unwrap(), "scene".into());
+        let cam = CameraController::new(&scene.mesh, 96, 72);
+        let (size, params) = ((96, 72), Params::default());
+        assert!(p
+            .paint(&scene, &cam, size, &params, &Direction::default(), View::Final)
+            .unwrap());
+        let painting = p.last.as_ref().unwrap().output.clone();
+        if !p.has_gbuffer() {
+            return;
+        }
+        assert!(p
+            .paint(&scene, &cam, size, &params, &Direction::default(), View::Uv)
+            .unwrap());
+        let last = p.last.as_ref().unwrap();
+        assert_eq!(last.output, painting);
+        let tinted = last
+            .image
+            .pixels()
+            .filter(|px| px.0[2] == 0 && px.0 != [0, 0, 0, 255])
+            .count();
+        let white = last.image.pixels().filter(|px| px.0 == [255; 4]).count();
+        assert!(tinted > 500 && white > 500, "{tinted} coordinates, {white} white");
+    }
+
     /// A paper-strength change reruns only the paper pass: the GPU renderer's counters and
     /// frame report agree with the UI-state mapping.
     #[test]
@@ -540,8 +572,9 @@ mod tests {
             .filter(|v| v.exists_for(false) && *v != View::Final)
         {
             // The control buffer exists with a directed material only
-            // (`material_override_edits_repaint` shows it).
-            if (view.is_gbuffer() && !p.has_gbuffer()) || view == View::Control {
+            // (`material_override_edits_repaint` shows it), the uv with a paint texture only
+            // (`uv_view_shows_a_textured_scene`).
+            if (view.is_gbuffer() && !p.has_gbuffer()) || view == View::Control || view == View::Uv {
                 continue;
             }
             assert!(

@@ -20,6 +20,9 @@ pub enum View {
     /// The control buffer: each directed material's pixels in a colour of their own, the
     /// rest white (the painting when no material is directed).
     Control,
+    /// The paint textures' coordinates: `fract(u)`, `fract(v)` as red and green, paper white
+    /// where nothing is drawn (the painting when the scene has no paint texture).
+    Uv,
     /// A post pass's output (one view per post pass of the registry).
     Post(&'static Pass),
     /// The fused pass's output (fused variant).
@@ -52,6 +55,7 @@ impl View {
             View::Position,
             View::Depth,
             View::Control,
+            View::Uv,
         ]
         .into_iter()
         .chain(registry::post_passes().map(View::Post))
@@ -68,6 +72,7 @@ impl View {
             View::Position => "geometry.position",
             View::Depth => "geometry.depth",
             View::Control => "geometry.control",
+            View::Uv => "geometry.uv",
             View::Post(p) => p.outputs[0].0,
             View::Fused => "fused",
         })
@@ -82,6 +87,7 @@ impl View {
             View::Position => "position".into(),
             View::Depth => "depth".into(),
             View::Control => "directed materials".into(),
+            View::Uv => "texture coordinates".into(),
             View::Post(p) => format!("after {}", p.name),
             View::Fused => "after fused pass".into(),
         }
@@ -89,7 +95,7 @@ impl View {
 
     /// True for the geometry pass's G-buffer views (which need a device that renders it).
     pub fn is_gbuffer(self) -> bool {
-        matches!(self, View::Normals | View::Position | View::Depth)
+        matches!(self, View::Normals | View::Position | View::Depth | View::Uv)
     }
 
     /// Whether the view exists for the post-chain variant (`fused` has no images of the
@@ -144,6 +150,12 @@ pub fn to_display(view: View, buf: &PassBuffer) -> image::RgbaImage {
                     _ => [1.0, 0.0, x],
                 };
                 [0.2 + 0.6 * r, 0.2 + 0.6 * g, 0.2 + 0.6 * b]
+            })
+        }),
+        View::Uv => map(buf, |t| {
+            (t[3] > 0.0).then(|| {
+                let fract = |v: f32| if v.is_finite() { v - v.floor() } else { 0.0 };
+                [fract(t[0]), fract(t[1]), 0.0]
             })
         }),
         _ => buf.to_rgba8(),
@@ -216,6 +228,10 @@ mod tests {
         let img = to_display(View::Position, &p);
         assert_eq!(img.get_pixel(0, 0).0, [0, 0, 0, 255]);
         assert_eq!(img.get_pixel(1, 0).0, [255, 255, 255, 255]);
+        let uv = buf(vec![[0.25, 1.5, 0.0, 1.0], [0.25, 0.5, 0.0, 0.0]]);
+        let img = to_display(View::Uv, &uv);
+        assert_eq!(img.get_pixel(0, 0).0, [64, 128, 0, 255], "fract(u), fract(v)");
+        assert_eq!(img.get_pixel(1, 0).0, [255; 4], "uncovered is paper");
         let c = buf(vec![[0.5, 2.0, -1.0, 1.0]]);
         assert_eq!(
             to_display(View::Post(&registry::EDGE), &c).get_pixel(0, 0).0,
