@@ -228,7 +228,8 @@ impl GeoCase {
         for v in &mut f {
             *v = d.f32()?;
         }
-        let paint = if d.u8()? == 1 {
+        // Tokens from before paint textures end here.
+        let paint = if !d.at_end() && d.u8()? == 1 {
             let (w, h) = (d.u32()?, d.u32()?);
             if w == 0 || h == 0 || w > 64 || h > 64 {
                 bail!("replay token: bad texture size");
