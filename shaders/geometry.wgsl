@@ -285,9 +285,9 @@ fn fs_control(in: VertexOut) -> @location(0) u32 {
 }
 
 // The uv draw, when the G-buffer is written for a textured mesh, like the control draw: the
-// interpolated uv of the fragment that won each pixel; w = 1 (coverage). Rgba32Float,
-// cleared to 0.
+// interpolated uv of the fragment that won each pixel, z its texture (−1: none), w = 1
+// (coverage). Rgba32Float, cleared to 0.
 @fragment
 fn fs_uv(in: VertexOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(in.uv, 0.0, 1.0);
+    return vec4<f32>(in.uv, select(f32(in.texture), -1.0, in.texture == NO_TEXTURE), 1.0);
 }

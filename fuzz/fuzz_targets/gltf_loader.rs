@@ -1,7 +1,7 @@
 //! glTF bytes → a mesh or an error, never a panic, and a mesh that keeps every invariant.
 //!
 //! Input: the document (`.gltf` JSON or `.glb`), then optionally a NUL byte and the bytes every
-//! external buffer URI resolves to (URIs that leave the directory never get that far).
+//! external buffer or image URI resolves to (URIs that leave the directory never get that far).
 #![no_main]
 
 use std::path::Path;
@@ -28,6 +28,15 @@ fuzz_target!(|data: &[u8]| {
     }
     for c in &mesh.colors {
         assert!(c.iter().all(|x| (0.0..=1.0).contains(x)), "colour {c:?}");
+    }
+    // Every textured vertex samples its texture to a colour in [0, 1] (`validate` checked
+    // the textures themselves).
+    for (&t, &uv) in mesh.texture.iter().zip(&mesh.uvs) {
+        assert!(uv.iter().all(|v| v.is_finite()), "uv {uv:?}");
+        if let Some(tex) = inkwash_math::geometry::paint_texture(&mesh.textures, t) {
+            let s = inkwash_math::geometry::sample_paint::<f32>(tex, uv);
+            assert!(s.iter().all(|x| (0.0..=1.0).contains(x)), "sample {s:?} at {uv:?}");
+        }
     }
     let aspect = 4.0 / 3.0;
     let camera = inkwash_scene::framed_camera(&mesh, aspect);

@@ -82,7 +82,7 @@ pub struct GpuFrame {
     /// With [`RenderOptions::collect_passes`]: every intermediate, in pipeline order:
     /// `geometry` (colour; `input` for stylize), `geometry.normal` (w = coverage),
     /// `geometry.position` (w = depth), `geometry.depth` (the depth buffer, in r; these three
-    /// only where [`GpuRenderer::has_gbuffer`]), `geometry.uv` (uv, 0, w = coverage; with
+    /// only where [`GpuRenderer::has_gbuffer`]), `geometry.uv` (uv, texture index or −1, w = coverage; with
     /// those, when the mesh has a paint texture), then
     /// `wobble`, `edge`, `pigment`, `paper` (multipass; a skipped pass's image is its input's,
     /// as in `reference::PostImages`) or `fused`. Empty otherwise.

@@ -70,6 +70,7 @@ const HOST_CLAMPED: &str = "the parameter is already clamped to ±PARAM_LIMIT (N
 const INTENSITIES: &str = "every caller passes intensities, already in [0, 1] (intensity() clamps with clamp01_3; fs_after_wobble decodes them bit-exactly)";
 const MIRRORED: &str = "mirrors the 3×3 neighbourhood: the edge measure is symmetric, the same differences summed in another order (equal within rounding)";
 const LOOP_START: &str = "an extra first iteration at −2: wgpu's Restrict bounds checks keep its store inside the array, a later iteration overwrites it, its texture read is clamp-addressed";
+const LOOP_END: &str = "an extra last iteration at k = 2 over a vec2: wgpu's Restrict bounds checks read q[1] and store into i[1], which then gets the value it already holds";
 const EDGE_GUARD: &str = "(enabled & ENABLE_EDGE) is 0 or 2, so `!= 1u` is always true: the neighbourhood is also loaded when edge darkening is off, and then nothing reads it";
 const DISK_ORDER: &str = "the disk dx² + dy² ≤ r² is symmetric, so the loop reads the same texels in another order; `found` is an OR and `darkest` a channel minimum from 1 (min_ never takes a NaN), both independent of the order: exactly equal, not within rounding";
 const SUB_PIXEL: &str = "for k in [0, 0.001) the radius ⌊min(|k|, 8)⌋ is 0 and no neighbour is read (the centre is never a seam of itself), so whether such a k counts as gaps never shows";
@@ -152,6 +153,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("bleeding.wgsl", "bleeding_pixel", "let qy = y + a * d.y", "+", "-", TAP_SUM_ORDER).survivor(),
     eq("dry_brush.wgsl", "flying_white_across", "len2 <= FLYING_WHITE_MIN_TILT", "<=", "<",
         "the two differ only where len2 is exactly the f32 constant 1e-6: no f32 component squares to it (the squares near it skip it), so it takes two nonzero components, whose sum a GPU may contract into an FMA and round otherwise; no deterministic case reaches it").survivor(),
+    eq("geometry.wgsl", "sample_paint", "k < 2", "<", "<=", LOOP_END),
+    eq("geometry.wgsl", "sample_paint", "k < 2", "2", "3", LOOP_END),
     eq("depth.wgsl", "fs_depth", "0.0, 0.0, 1.0", "", "",
         "the depth copy's target is r32float: only the red channel is stored; green, blue and alpha are discarded"),
     eq("ink_diffusion.wgsl", "ink_diffusion_amount", "max_(0.0, r)", "0.0", "",

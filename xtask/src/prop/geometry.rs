@@ -4,9 +4,10 @@
 //! (`geometry.normal`, `geometry.position`, both `rgba32float`). Coverage differences
 //! between rasterisers therefore cannot matter; uncovered pixels must be blank paper.
 //!
-//! A case may carry a paint texture (random texels, wrap modes and filter; uvs an affine
-//! function of the positions, sometimes far outside [0, 1]): the GPU's own uv
-//! (`geometry.uv`) is then re-sampled too (`geometry::paint_color`).
+//! A case may carry one or two paint textures (random texels, wrap modes and filter; uvs an
+//! affine function of the positions, sometimes far outside [0, 1]; with two, the vertices
+//! take texture 0, 1 or none in turn): the GPU's own uv and texture (`geometry.uv`) are then
+//! re-sampled too (`geometry::paint_color`).
 //!
 //! The oracle, `shade` in interval arithmetic, is [`super::shade`]; the texture sample's is
 //! [`super::shade::paint_candidates`].
@@ -16,7 +17,7 @@ use std::fmt;
 use anyhow::{bail, Result};
 use glam::DMat4;
 use inkwash_gpu::{FusedKernel, IntermediateFormat};
-use inkwash_math::geometry::{paint_color, shade, Filter, PaintTexture, ShadeParams, Wrap};
+use inkwash_math::geometry::{paint_color, shade, Filter, PaintTexture, ShadeParams, Wrap, NO_TEXTURE};
 use inkwash_math::raster::{RasterParams, Triangles};
 use inkwash_math::{Params, Style};
 use proptest::prelude::*;
@@ -53,8 +54,28 @@ pub struct GeoCase {
     pub cull: bool,
     /// Shading parameters (post parameters are the identity: not part of this check).
     pub params: Params,
-    /// A paint texture on every triangle, and each vertex's uv.
-    pub paint: Option<(PaintTexture, Vec<[f32; 2]>)>,
+    /// Paint textures, and each vertex's uv.
+    pub paint: Option<Paint>,
+}
+
+/// The paint textures of a [`GeoCase`].
+#[derive(Clone, Debug)]
+pub struct Paint {
+    /// One or two textures.
+    pub textures: Vec<PaintTexture>,
+    /// Each vertex's uv.
+    pub uvs: Vec<[f32; 2]>,
+}
+
+impl Paint {
+    /// Vertex `i`'s texture: 0 with one texture; 0, 1 or none in turn with two.
+    pub fn texture_of(&self, i: usize) -> u32 {
+        if self.textures.len() < 2 {
+            0
+        } else {
+            [0, 1, NO_TEXTURE][i % 3]
+        }
+    }
 }
 
 const WRAPS: [Wrap; 3] = [Wrap::Repeat, Wrap::Mirror, Wrap::Clamp];
@@ -83,14 +104,17 @@ impl fmt::Debug for GeoCase {
             p.ink_darkness
         )?;
         writeln!(f, "  vertex colour {:?}", self.vertex_color)?;
-        if let Some((t, uvs)) = &self.paint {
-            writeln!(
-                f,
-                "  paint texture {}×{}, wrap {:?}, {:?}, texels {:?}",
-                t.width, t.height, t.wrap, t.filter, t.texels
-            )?;
-            if uvs.len() <= 24 {
-                writeln!(f, "  uvs {uvs:?}")?;
+        if let Some(paint) = &self.paint {
+            for (i, t) in paint.textures.iter().enumerate() {
+                writeln!(
+                    f,
+                    "  paint texture {i}: {}×{}, wrap {:?}, {:?}, texels {:?}",
+                    t.width, t.height, t.wrap, t.filter, t.texels
+                )?;
+            }
+            if paint.uvs.len() <= 24 {
+                let tex: Vec<u32> = (0..paint.uvs.len()).map(|i| paint.texture_of(i)).collect();
+                writeln!(f, "  uvs {:?}, textures {tex:?}", paint.uvs)?;
             }
         }
         if self.positions.len() <= 24 {
@@ -147,18 +171,20 @@ impl GeoCase {
         {
             e.f32(*v);
         }
-        e.u8(u8::from(self.paint.is_some()));
-        if let Some((t, uvs)) = &self.paint {
-            e.u32(t.width);
-            e.u32(t.height);
-            for c in t.texels.iter().flatten() {
-                e.u8(*c);
+        e.u8(self.paint.as_ref().map_or(0, |p| p.textures.len() as u8));
+        if let Some(paint) = &self.paint {
+            for t in &paint.textures {
+                e.u32(t.width);
+                e.u32(t.height);
+                for c in t.texels.iter().flatten() {
+                    e.u8(*c);
+                }
+                for w in t.wrap {
+                    e.u8(WRAPS.iter().position(|x| *x == w).unwrap_or(0) as u8);
+                }
+                e.u8(u8::from(t.filter == Filter::Linear));
             }
-            for w in t.wrap {
-                e.u8(WRAPS.iter().position(|x| *x == w).unwrap_or(0) as u8);
-            }
-            e.u8(u8::from(t.filter == Filter::Linear));
-            for v in uvs.iter().flatten() {
+            for v in paint.uvs.iter().flatten() {
                 e.f32(*v);
             }
         }
@@ -229,29 +255,36 @@ impl GeoCase {
             *v = d.f32()?;
         }
         // Tokens from before paint textures end here.
-        let paint = if !d.at_end() && d.u8()? == 1 {
-            let (w, h) = (d.u32()?, d.u32()?);
-            if w == 0 || h == 0 || w > 64 || h > 64 {
-                bail!("replay token: bad texture size");
+        let ntex = if d.at_end() { 0 } else { d.u8()? };
+        let paint = if ntex > 0 {
+            if ntex > 2 {
+                bail!("replay token: {ntex} textures");
             }
-            let mut texels = Vec::new();
-            for _ in 0..w * h {
-                texels.push([d.u8()?, d.u8()?, d.u8()?, d.u8()?]);
+            let mut textures = Vec::new();
+            for _ in 0..ntex {
+                let (w, h) = (d.u32()?, d.u32()?);
+                if w == 0 || h == 0 || w > 64 || h > 64 {
+                    bail!("replay token: bad texture size");
+                }
+                let mut texels = Vec::new();
+                for _ in 0..w * h {
+                    texels.push([d.u8()?, d.u8()?, d.u8()?, d.u8()?]);
+                }
+                let wrap = [d.u8()?, d.u8()?].map(|i| WRAPS[usize::from(i) % 3]);
+                let filter = if d.u8()? == 1 { Filter::Linear } else { Filter::Nearest };
+                textures.push(PaintTexture {
+                    width: w,
+                    height: h,
+                    texels,
+                    wrap,
+                    filter,
+                });
             }
-            let wrap = [d.u8()?, d.u8()?].map(|i| WRAPS[usize::from(i) % 3]);
-            let filter = if d.u8()? == 1 { Filter::Linear } else { Filter::Nearest };
             let mut uvs = Vec::new();
             for _ in 0..nv {
                 uvs.push([d.f32()?, d.f32()?]);
             }
-            let t = PaintTexture {
-                width: w,
-                height: h,
-                texels,
-                wrap,
-                filter,
-            };
-            Some((t, uvs))
+            Some(Paint { textures, uvs })
         } else {
             None
         };
@@ -287,13 +320,17 @@ impl GeoCase {
     }
 }
 
-/// A paint texture of 1–5 × 1–5 random texels, with random wraps and filter, and the
-/// coefficients of the uv's affine map from the position: `u = a·x + b·y + c·z + d` (then v).
-fn paint() -> BoxedStrategy<Option<(PaintTexture, [[f32; 4]; 2])>> {
+/// One or two paint textures of 1–5 × 1–5 random texels, with random wraps and filter, and
+/// the coefficients of the uv's affine map from the position: `u = a·x + b·y + c·z + d` (then
+/// v); and whether the vertex colour is made the vertices' own (alpha 1) so that the texture
+/// shows (3 in 4: with alpha 0 it is multiplied into a colour the shading does not use).
+fn paint() -> BoxedStrategy<Option<(Vec<PaintTexture>, [[f32; 4]; 2], bool)>> {
     let coefficient = prop_oneof![4 => -3.0f32..3.0, 1 => Just(0.0f32)];
     let offset = prop_oneof![
-        4 => -2.0f32..2.0,
-        1 => select(vec![0.0f32, 0.5, -1.0, 1e4, -3e5, 1e7, 1e9]),
+        3 => -2.0f32..2.0,
+        1 => select(vec![0.0f32, 0.5, -1.0, 1e4, -3e5]),
+        // Beyond ±COORD_LIMIT / size: the clamp of q, both ends.
+        1 => select(vec![1e7f32, 1e9, -2e7, -1e9]),
     ];
     let affine = (coefficient.clone(), coefficient.clone(), coefficient, offset).prop_map(|(a, b, c, d)| [a, b, c, d]);
     let texture = (1u32..=5, 1u32..=5).prop_flat_map(|(w, h)| {
@@ -304,18 +341,19 @@ fn paint() -> BoxedStrategy<Option<(PaintTexture, [[f32; 4]; 2])>> {
             any::<bool>(),
         )
     });
+    let shows = || prop_oneof![3 => Just(true), 1 => Just(false)];
+    let texture = texture.prop_map(|((w, h), texels, (ws, wt), linear)| PaintTexture {
+        width: w,
+        height: h,
+        texels,
+        wrap: [WRAPS[ws], WRAPS[wt]],
+        filter: if linear { Filter::Linear } else { Filter::Nearest },
+    });
     prop_oneof![
-        1 => Just(None),
-        1 => (texture, [affine.clone(), affine]).prop_map(|(((w, h), texels, (ws, wt), linear), uv)| {
-            let t = PaintTexture {
-                width: w,
-                height: h,
-                texels,
-                wrap: [WRAPS[ws], WRAPS[wt]],
-                filter: if linear { Filter::Linear } else { Filter::Nearest },
-            };
-            Some((t, uv))
-        }),
+        2 => Just(None),
+        1 => (proptest::collection::vec(texture.clone(), 1), [affine.clone(), affine.clone()], shows())
+            .prop_map(Some),
+        1 => (proptest::collection::vec(texture, 2), [affine.clone(), affine], shows()).prop_map(Some),
     ]
     .boxed()
 }
@@ -572,13 +610,14 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<GeoCase> {
                     ..Params::default()
                 }
                 .with_identity_post();
-                let paint = paint.map(|(t, uv)| {
+                let own = own || paint.as_ref().is_some_and(|p| p.2);
+                let paint = paint.map(|(textures, uv, _)| {
                     let uvs = mesh
                         .positions
                         .iter()
                         .map(|p| uv.map(|c| c[0] * p[0] + c[1] * p[1] + c[2] * p[2] + c[3]))
                         .collect();
-                    (t, uvs)
+                    Paint { textures, uvs }
                 });
                 GeoCase {
                     paint,
@@ -611,7 +650,10 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
         )));
     }
     let colors = vec![case.vertex_color; case.positions.len()];
-    let texture = vec![0u32; case.positions.len()];
+    let texture: Vec<u32> = match &case.paint {
+        Some(p) => (0..case.positions.len()).map(|i| p.texture_of(i)).collect(),
+        None => Vec::new(),
+    };
     let tris = match &case.paint {
         None => Triangles {
             positions: &case.positions,
@@ -620,14 +662,14 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
             indices: &case.indices,
             ..Triangles::default()
         },
-        Some((t, uvs)) => Triangles {
+        Some(p) => Triangles {
             positions: &case.positions,
             normals: &case.normals,
             colors: &colors,
             indices: &case.indices,
-            uvs,
+            uvs: &p.uvs,
             texture: &texture,
-            textures: std::slice::from_ref(t),
+            textures: &p.textures,
             ..Triangles::default()
         },
     };
@@ -651,7 +693,7 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
     };
     let uv = match (&case.paint, frame.pass("geometry.uv")) {
         (None, _) => None,
-        (Some((t, _)), Some(uv)) => Some((t, uv)),
+        (Some(p), Some(uv)) => Some((p, uv)),
         (Some(_), None) => {
             return Err(Mismatch::error(
                 "render did not return the uv of a textured mesh".into(),
@@ -698,17 +740,31 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
             }
             let (vc32, vc64, samples) = match uv {
                 None => (case.vertex_color, case.vertex_color.map(f64::from), Vec::new()),
-                Some((t, uv)) => {
+                Some((p, uv)) => {
                     let ub = uv.get(x, y);
                     if ub[3] != 1.0 && mm.extra.len() < 8 {
                         mm.extra
                             .push(format!("({x}, {y}): uv.w = {} (a covered pixel has 1)", ub[3]));
                     }
+                    // uv.z: the fragment's texture, −1 for none.
+                    let t = match ub[2] {
+                        -1.0 => None,
+                        i if i >= 0.0 && (i as usize) < p.textures.len() && i.fract() == 0.0 => {
+                            Some(&p.textures[i as usize])
+                        }
+                        z => {
+                            if mm.extra.len() < 8 {
+                                mm.extra
+                                    .push(format!("({x}, {y}): uv.z = {z}, not a texture of the case or −1"));
+                            }
+                            None
+                        }
+                    };
                     let uv32 = [ub[0], ub[1]];
                     (
-                        paint_color(case.vertex_color, uv32, Some(t)),
-                        paint_color(case.vertex_color.map(f64::from), uv32.map(f64::from), Some(t)),
-                        super::shade::paint_candidates(t, uv32),
+                        paint_color(case.vertex_color, uv32, t),
+                        paint_color(case.vertex_color.map(f64::from), uv32.map(f64::from), t),
+                        t.map_or_else(Vec::new, |t| super::shade::paint_candidates(t, uv32)),
                     )
                 }
             };

@@ -314,7 +314,7 @@ pub(crate) struct GeometryTargets<'a> {
     pub object: Option<&'a wgpu::TextureView>,
     /// The control buffer target ([`CONTROL_FORMAT`]), when a material is directed.
     pub control: Option<&'a wgpu::TextureView>,
-    /// The uv target ([`GBUFFER_FORMAT`]; uv, 0, w = coverage), with the G-buffer of a
+    /// The uv target ([`GBUFFER_FORMAT`]; uv, texture index or −1, w = coverage), with the G-buffer of a
     /// textured mesh.
     pub uv: Option<&'a wgpu::TextureView>,
     pub depth: &'a wgpu::TextureView,
