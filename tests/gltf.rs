@@ -134,47 +134,21 @@ fn verbose_names_what_is_not_rendered() {
         .join("tests/corpus/gltf/texture-without-uv.gltf")
         .display()
         .to_string();
-    let run = |extra: &[&str]| {
-        let mut args = vec![
-            "render",
-            scene.as_str(),
-            "--backend",
-            "cpu",
-            "--width",
-            "64",
-            "--height",
-            "48",
-        ];
+    let run = |scene: &str, extra: &[&str]| {
+        let mut args = vec!["render", scene, "--backend", "cpu", "--width", "64", "--height", "48"];
         args.extend_from_slice(extra);
         let o = common::command(&args, dir.path()).output().unwrap();
         common::assert_ok(&o);
         common::stderr(&o)
     };
-    assert_eq!(run(&[]), "");
-    let said = run(&["--verbose"]);
+    assert_eq!(run(&scene, &[]), "");
+    let said = run(&scene, &["--verbose"]);
     assert_eq!(
         said.trim(),
         format!("note: {scene}: material \"leaf\": its base colour texture needs TEXCOORD_0, which one of its primitives lacks (its factor paints that one)")
     );
     let exported = fixtures().join("scene.gltf").display().to_string();
-    let o = common::command(
-        &[
-            "render",
-            &exported,
-            "--backend",
-            "cpu",
-            "--width",
-            "64",
-            "--height",
-            "48",
-            "--verbose",
-        ],
-        dir.path(),
-    )
-    .output()
-    .unwrap();
-    common::assert_ok(&o);
-    assert_eq!(common::stderr(&o), "");
+    assert_eq!(run(&exported, &["--verbose"]), "");
 }
 
 /// A batch job's `gltf_scene` and `camera` keys render as `--gltf-scene` and `--camera` do,

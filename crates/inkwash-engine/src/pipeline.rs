@@ -185,11 +185,8 @@ pub fn direct_mesh(mesh: &inkwash_scene::Mesh, tables: &BTreeMap<String, Preset>
                      `usemtl`, from its `mtllib`)"
                 );
             }
-            let best = materials.iter().min_by_key(|m| strsim::levenshtein(name, m));
-            let hint = match best {
-                Some(b) if strsim::levenshtein(name, b) <= 3 => format!("; did you mean {b:?}?"),
-                _ => String::new(),
-            };
+            let hint = crate::setup::closest(name, materials.iter().map(String::as_str))
+                .map_or_else(String::new, |b| format!("; did you mean {b:?}?"));
             anyhow::bail!(
                 "[material.{name:?}]: the scene has no material {name:?} (its materials: {}){hint}",
                 materials.join(", ")

@@ -42,6 +42,17 @@ pub fn load_preset(path: &Path) -> Result<Preset> {
     parse_preset(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
 }
 
+/// The candidate nearest to `name` by edit distance, when it is within 3 edits (ties: the
+/// first in alphabetical order): the "did you mean" of an unknown preset key or material.
+pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    candidates
+        .into_iter()
+        .map(|c| (strsim::levenshtein(name, c), c))
+        .min()
+        .filter(|&(dist, _)| dist <= 3)
+        .map(|(_, c)| c)
+}
+
 /// Parses preset text; the error is one line (`line N: message`).
 ///
 /// Besides the TOML syntax and the types, the values are checked: non-finite numbers (TOML's
@@ -59,12 +70,9 @@ pub fn parse_preset(text: &str) -> std::result::Result<Preset, String> {
         let mut msg = e.message().replace('\n', " ");
         if let Some(key) = msg.strip_prefix("unknown field `").and_then(|r| r.split('`').next()) {
             let keys: Vec<&str> = Preset::KEYS.iter().copied().chain(["material"]).collect();
-            let best = keys.iter().map(|k| (strsim::levenshtein(key, k), *k)).min();
-            msg = match best {
-                Some((dist, k)) if dist <= 3 => {
-                    format!("unknown key `{key}` (did you mean `{k}`?)")
-                }
-                _ => format!("unknown key `{key}` (valid keys: {})", keys.join(", ")),
+            msg = match closest(key, keys.iter().copied()) {
+                Some(k) => format!("unknown key `{key}` (did you mean `{k}`?)"),
+                None => format!("unknown key `{key}` (valid keys: {})", keys.join(", ")),
             };
         }
         match line {

@@ -348,21 +348,7 @@ fn load_buffers(gltf: &gltf::Gltf, files: &dyn Fn(&Path) -> Result<Vec<u8>, Stri
                 .blob
                 .clone()
                 .ok_or_else(|| format!("buffer {i} refers to the GLB binary chunk, which the file lacks"))?,
-            gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
-                Some(rest) => {
-                    let (_, payload) = rest
-                        .split_once(";base64,")
-                        .ok_or_else(|| format!("buffer {i}: a data URI must be base64 (`data:…;base64,…`)"))?;
-                    base64::engine::general_purpose::STANDARD
-                        .decode(payload)
-                        .map_err(|e| format!("buffer {i}: the data URI does not decode: {e}"))?
-                }
-                None => {
-                    let rel = relative_uri(uri)
-                        .ok_or_else(|| format!("buffer {i}: the URI {uri:?} leaves the file's directory"))?;
-                    files(&rel).map_err(|e| format!("buffer {i}: cannot read {}: {e}", rel.display()))?
-                }
-            },
+            gltf::buffer::Source::Uri(uri) => read_uri(uri, files, &format!("buffer {i}"))?,
         };
         if (data.len() as u64) < buffer.length() as u64 {
             return Err(format!(
@@ -374,6 +360,26 @@ fn load_buffers(gltf: &gltf::Gltf, files: &dyn Fn(&Path) -> Result<Vec<u8>, Stri
         out.push(data);
     }
     Ok(out)
+}
+
+/// The bytes a buffer's or an image's URI holds: a `data:` URI's base64, or the file it names
+/// inside the document's directory (through `files`); `what` names the owner in errors.
+fn read_uri(uri: &str, files: &dyn Fn(&Path) -> Result<Vec<u8>, String>, what: &str) -> Result<Vec<u8>, String> {
+    match uri.strip_prefix("data:") {
+        Some(rest) => {
+            let (_, payload) = rest
+                .split_once(";base64,")
+                .ok_or_else(|| format!("{what}: a data URI must be base64 (`data:…;base64,…`)"))?;
+            base64::engine::general_purpose::STANDARD
+                .decode(payload)
+                .map_err(|e| format!("{what}: the data URI does not decode: {e}"))
+        }
+        None => {
+            let rel =
+                relative_uri(uri).ok_or_else(|| format!("{what}: the URI {uri:?} leaves the file's directory"))?;
+            files(&rel).map_err(|e| format!("{what}: cannot read {}: {e}", rel.display()))
+        }
+    }
 }
 
 /// A buffer URI as a path inside the document's directory: relative, without `..`, a
@@ -550,21 +556,7 @@ impl Textures<'_> {
                     .ok_or_else(|| format!("{what}: its image's buffer view reads past its buffer"))?
                     .to_vec()
             }
-            (None, Some(uri)) => match uri.strip_prefix("data:") {
-                Some(rest) => {
-                    let (_, payload) = rest
-                        .split_once(";base64,")
-                        .ok_or_else(|| format!("{what}: a data URI must be base64 (`data:…;base64,…`)"))?;
-                    base64::engine::general_purpose::STANDARD
-                        .decode(payload)
-                        .map_err(|e| format!("{what}: the image's data URI does not decode: {e}"))?
-                }
-                None => {
-                    let rel = relative_uri(uri)
-                        .ok_or_else(|| format!("{what}: the image URI {uri:?} leaves the file's directory"))?;
-                    (self.files)(&rel).map_err(|e| format!("{what}: cannot read {}: {e}", rel.display()))?
-                }
-            },
+            (None, Some(uri)) => read_uri(uri, self.files, &format!("{what}'s image"))?,
             (None, None) => return Err(format!("{what}: its image has neither a buffer view nor a URI")),
         };
         let sampler = texture.sampler();
@@ -988,15 +980,15 @@ mod tests {
             ),
             (
                 r#"{"uri":"data:image/png;base64,@@"}"#.to_string(),
-                "texture 0: the image's data URI does not decode",
+                "texture 0's image: the data URI does not decode",
             ),
             (
                 r#"{"uri":"../x.png"}"#.to_string(),
-                "texture 0: the image URI \"../x.png\" leaves the file's directory",
+                "texture 0's image: the URI \"../x.png\" leaves the file's directory",
             ),
             (
                 r#"{"uri":"x.png"}"#.to_string(),
-                "texture 0: cannot read x.png: no files here",
+                "texture 0's image: cannot read x.png: no files here",
             ),
         ] {
             let p = problem(&textured(&uvs, &image, "{}"));

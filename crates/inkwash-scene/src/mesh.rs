@@ -189,12 +189,7 @@ impl Mesh {
         if !self.material.is_empty() && self.material.len() != n {
             return bad(format!("{} material indices for {n} positions", self.material.len()));
         }
-        if let Some((i, &m)) = self
-            .material
-            .iter()
-            .enumerate()
-            .find(|(_, &m)| m != NO_MATERIAL && m as usize >= self.materials.len())
-        {
+        if let Some((i, m)) = out_of_range(&self.material, NO_MATERIAL, self.materials.len()) {
             return bad(format!(
                 "vertex {i} has material {m} but the mesh names {} materials",
                 self.materials.len()
@@ -214,12 +209,7 @@ impl Mesh {
         if !self.texture.is_empty() && self.texture.len() != n {
             return bad(format!("{} texture indices for {n} positions", self.texture.len()));
         }
-        if let Some((i, &t)) = self
-            .texture
-            .iter()
-            .enumerate()
-            .find(|(_, &t)| t != NO_TEXTURE && t as usize >= self.textures.len())
-        {
+        if let Some((i, t)) = out_of_range(&self.texture, NO_TEXTURE, self.textures.len()) {
             return bad(format!(
                 "vertex {i} has texture {t} but the mesh has {} textures",
                 self.textures.len()
@@ -230,6 +220,15 @@ impl Mesh {
         }
         Ok(())
     }
+}
+
+/// The first per-vertex index (vertex, index) that is neither `none` nor below `count`.
+fn out_of_range(indices: &[u32], none: u32, count: usize) -> Option<(usize, u32)> {
+    indices
+        .iter()
+        .copied()
+        .enumerate()
+        .find(|&(_, k)| k != none && k as usize >= count)
 }
 
 /// An axis-aligned bounding box. `min <= max` componentwise for any box this crate returns.
@@ -429,9 +428,38 @@ mod tests {
         let mut m = good.clone();
         m.normals[1] = [0.0, 0.0, 2.0];
         assert!(m.validate().is_err());
-        let mut m = good;
+        let mut m = good.clone();
         m.colors[0][0] = f32::NAN;
         assert!(m.validate().is_err());
+        // Paint textures: one per-vertex entry each, indices in range, textures valid.
+        let mut t = good;
+        t.uvs = vec![[0.0; 2]; 4];
+        t.texture = vec![0, 0, NO_TEXTURE, 0];
+        t.textures = vec![PaintTexture {
+            width: 1,
+            height: 1,
+            texels: vec![[9; 4]],
+            wrap: [Wrap::Repeat; 2],
+            filter: Filter::Nearest,
+        }];
+        t.validate().unwrap();
+        let mut m = t.clone();
+        m.uvs.pop();
+        assert!(m
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("3 texture coordinates for 4"));
+        let mut m = t.clone();
+        m.texture[1] = 1;
+        assert!(m
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("vertex 1 has texture 1 but the mesh has 1"));
+        let mut m = t;
+        m.textures[0].texels.clear();
+        assert!(m.validate().unwrap_err().to_string().contains("texture 0 is empty"));
     }
 
     #[test]
