@@ -108,15 +108,16 @@ fn mirror_texel(i: i32, n: u32) -> u32 {
     return select(r, 2u * n - 1u - r, r >= n);
 }
 
-// Texel index i along an axis of n texels under `wrap`. Rust: `wrap_texel`.
+// Texel index i along an axis of n texels under `wrap` (the host writes only the three
+// modes; WRAP_CLAMP is the last). Rust: `wrap_texel`.
 fn wrap_texel(i: i32, n: u32, wrap: u32) -> u32 {
+    if wrap == WRAP_REPEAT {
+        return repeat_texel(i, n);
+    }
     if wrap == WRAP_MIRROR {
         return mirror_texel(i, n);
     }
-    if wrap == WRAP_CLAMP {
-        return clamp_texel(i, n);
-    }
-    return repeat_texel(i, n);
+    return clamp_texel(i, n);
 }
 
 // A paint texture's header.

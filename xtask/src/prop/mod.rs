@@ -3,7 +3,7 @@
 //!
 //! | pass | what one case is | compared with |
 //! |---|---|---|
-//! | `geometry` | a random triangle soup (NDC) or a sphere/torus under an orbited camera, random shading parameters, rendered with the G-buffer | `geometry::shade` re-run on the GPU's own normal and position of each covered pixel |
+//! | `geometry` | a random triangle soup (NDC) or a sphere/torus under an orbited camera, random shading parameters, in half the cases one or two random paint textures, rendered with the G-buffer | `geometry::shade` re-run on the GPU's own normal and position of each covered pixel, its paint texture re-sampled at the GPU's own uv |
 //! | `wobble`, `edge`, `pigment`, `paper` | one pass on a random image, textures and parameters (`GpuRenderer::run_pass`) | the pass's CPU mirror (`inkwash_math::<pass>`) |
 //! | `pigment-object` | the object-space pigment pass (`--pigment-space object`) on a random image, object positions and noise frame (`GpuRenderer::run_pigment_object`) | `inkwash_math::pigment::pigment_object` ([`object`]) |
 //! | `fused` | the fused chain, compute and fragment kernels | `reference::post_process` (before its final clamp) |
