@@ -320,11 +320,14 @@ impl GeoCase {
     }
 }
 
+/// What [`paint`] draws: the textures, the uv's affine coefficients, the colour-owning flag.
+type PaintDraw = (Vec<PaintTexture>, [[f32; 4]; 2], bool);
+
 /// One or two paint textures of 1–5 × 1–5 random texels, with random wraps and filter, and
 /// the coefficients of the uv's affine map from the position: `u = a·x + b·y + c·z + d` (then
 /// v); and whether the vertex colour is made the vertices' own (alpha 1) so that the texture
 /// shows (3 in 4: with alpha 0 it is multiplied into a colour the shading does not use).
-fn paint() -> BoxedStrategy<Option<(Vec<PaintTexture>, [[f32; 4]; 2], bool)>> {
+fn paint() -> BoxedStrategy<Option<PaintDraw>> {
     let coefficient = prop_oneof![4 => -3.0f32..3.0, 1 => Just(0.0f32)];
     let offset = prop_oneof![
         3 => -2.0f32..2.0,
