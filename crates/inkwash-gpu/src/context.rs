@@ -75,12 +75,15 @@ pub fn requested_features(adapter_features: wgpu::Features) -> wgpu::Features {
 }
 
 /// The limits the pipeline requests: the downlevel defaults (it needs at most 5 sampled
-/// textures, 3 vertex buffers and one 240-byte uniform block per stage), raised to the
-/// adapter's maximum texture size, and to 48 colour-attachment bytes per sample (the
-/// G-buffer: a colour target of up to 16 bytes plus two `rgba32float`) where the adapter
+/// textures, 6 vertex buffers, one 240-byte uniform block and one storage buffer per stage),
+/// raised to the adapter's maximum texture size, to its largest storage buffer binding and
+/// buffer (the geometry pass's paint textures), and to 48 colour-attachment bytes per sample
+/// (the G-buffer: a colour target of up to 16 bytes plus two `rgba32float`) where the adapter
 /// allows it.
 pub fn requested_limits(adapter: &wgpu::Limits) -> wgpu::Limits {
     let mut l = wgpu::Limits::downlevel_defaults().using_resolution(adapter.clone());
+    l.max_storage_buffer_binding_size = adapter.max_storage_buffer_binding_size;
+    l.max_buffer_size = adapter.max_buffer_size;
     l.max_color_attachment_bytes_per_sample = adapter
         .max_color_attachment_bytes_per_sample
         .min(48)

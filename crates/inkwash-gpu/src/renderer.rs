@@ -378,8 +378,9 @@ impl GpuRenderer {
     /// content and cached. `raster.cull_back_faces` selects culling.
     ///
     /// # Errors
-    /// [`GpuError::InvalidInput`] for an empty size or texture, [`GpuError::TooLarge`] above
-    /// the device's texture size, [`GpuError::Device`] if the device reports an error.
+    /// [`GpuError::InvalidInput`] for an empty size or texture, or paint textures larger than
+    /// the device binds, [`GpuError::TooLarge`] above the device's texture size,
+    /// [`GpuError::Device`] if the device reports an error.
     pub fn render(
         &mut self,
         tris: Triangles<'_>,
@@ -422,6 +423,16 @@ impl GpuRenderer {
         self.check_size(w, h)?;
         let id = self.mesh_id(&tris);
         if self.mesh.as_ref().map(|m| m.id) != Some(id) {
+            let limits = self.ctx.device.limits();
+            let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+            let need = geometry::paint_bytes(tris.textures);
+            if need > max {
+                return Err(GpuError::InvalidInput(format!(
+                    "the paint textures take {} MiB; this device binds at most {} MiB in one buffer",
+                    need.div_ceil(1 << 20),
+                    max >> 20
+                )));
+            }
             self.mesh = Some(UploadedMesh {
                 id,
                 mesh: geometry::GpuMesh::upload(&self.ctx.device, &tris),

@@ -99,6 +99,16 @@ pub fn paint_words(textures: &[PaintTexture]) -> Vec<u32> {
     words
 }
 
+/// The size in bytes of [`paint_words`] for `textures`, without building it.
+pub fn paint_bytes(textures: &[PaintTexture]) -> u64 {
+    let texels: u64 = textures
+        .iter()
+        .filter(|t| t.is_valid())
+        .map(|t| u64::from(t.width) * u64::from(t.height))
+        .sum();
+    4 * ((PAINT_HEADER * textures.len()).max(1) as u64 + texels)
+}
+
 /// Each vertex's paint texture as the shader reads it: `Triangles::texture`, with an index
 /// out of range or of an invalid texture made `NO_TEXTURE` (as
 /// `inkwash_math::geometry::paint_texture` treats it on the CPU).
@@ -453,5 +463,33 @@ fn draw_mesh(pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline, b
         pass.set_vertex_buffer(5, mesh.texture.slice(..));
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paint buffer's layout: headers, then each valid texture's texels at its offset;
+    /// `paint_bytes` is its size without building it.
+    #[test]
+    fn paint_words_lay_out_headers_then_texels() {
+        let t = |w: u32, h: u32, n: usize| PaintTexture {
+            width: w,
+            height: h,
+            texels: (0..n).map(|i| [i as u8, 1, 2, 3]).collect(),
+            wrap: [Wrap::Mirror, Wrap::Clamp],
+            filter: Filter::Nearest,
+        };
+        let textures = [t(2, 1, 2), t(1, 1, 0), t(1, 2, 2)];
+        let words = paint_words(&textures);
+        assert_eq!(words.len() as u64 * 4, paint_bytes(&textures));
+        assert_eq!(&words[0..8], &[24, 2, 1, 1, 2, 0, 0, 0]);
+        assert_eq!(&words[8..16], &[0; 8], "the invalid texture has an empty header");
+        assert_eq!(&words[16..22], &[26, 1, 2, 1, 2, 0]);
+        assert_eq!(words[24], u32::from_le_bytes([0, 1, 2, 3]));
+        assert_eq!(words.len(), 28);
+        assert_eq!(paint_words(&[]), vec![0], "never empty");
+        assert_eq!(paint_bytes(&[]), 4);
     }
 }
