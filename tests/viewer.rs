@@ -290,7 +290,10 @@ fn viewer_screenshot_matches_the_headless_render() {
 /// `inkwash view scene.gltf --camera view`: the Blender-exported scene, its texture sampled,
 /// seen through its own camera as an orbit camera (the camera is not rolled, so the view is
 /// the same up to f32 rounding of the orbit parameters): the screenshot is the headless
-/// `render --camera view`, pixel for pixel on lavapipe (measured: 0 pixels differ).
+/// `render --camera view` on lavapipe but for that rounding. Measured: no pixel differs by
+/// more than 2/255; in a 470×500 viewport one channel of one pixel differs by 1 (mean
+/// 1.4e-6), in a 460×500 one none. The bound: none by more than 2/255, mean ≤ 1e-5 (seven
+/// such channels).
 #[test]
 fn viewer_shows_a_gltf_scene_through_its_camera() {
     let test = "viewer_shows_a_gltf_scene_through_its_camera";
@@ -314,7 +317,7 @@ fn viewer_shows_a_gltf_scene_through_its_camera() {
         "gltf view.png vs headless --camera: {:.4}% of pixels differ by > 2/255, mean {mean:.4}/255",
         over * 100.0
     );
-    assert!(over == 0.0 && mean == 0.0, "{over} {mean}");
+    assert!(over == 0.0 && mean <= 1e-5, "{over} {mean}");
     // An orthographic or missing camera is refused before a window opens.
     let o = run(
         {
