@@ -291,9 +291,8 @@ fn viewer_screenshot_matches_the_headless_render() {
 /// seen through its own camera as an orbit camera (the camera is not rolled, so the view is
 /// the same up to f32 rounding of the orbit parameters): the screenshot is the headless
 /// `render --camera view` on lavapipe but for that rounding. Measured: no pixel differs by
-/// more than 2/255; in a 470×500 viewport one channel of one pixel differs by 1 (mean
-/// 1.4e-6), in a 460×500 one none. The bound: none by more than 2/255, mean ≤ 1e-5 (seven
-/// such channels).
+/// more than 2/255, and in the 470×500 viewport one channel of one pixel differs by 1 (mean
+/// 1.4e-6). The bound: none by more than 2/255, mean ≤ 1e-5 (seven such channels).
 #[test]
 fn viewer_shows_a_gltf_scene_through_its_camera() {
     let test = "viewer_shows_a_gltf_scene_through_its_camera";
@@ -314,7 +313,7 @@ fn viewer_shows_a_gltf_scene_through_its_camera() {
     let reference = headless(&dir, vw, vh, &[scene, "--camera", "view"]);
     let (over, mean) = diff(&shot, &reference, 0..vh, 2);
     eprintln!(
-        "gltf view.png vs headless --camera: {:.4}% of pixels differ by > 2/255, mean {mean:.4}/255",
+        "gltf view.png vs headless --camera: {:.4}% of pixels differ by > 2/255, mean {mean:e}/255",
         over * 100.0
     );
     assert!(over == 0.0 && mean <= 1e-5, "{over} {mean}");
