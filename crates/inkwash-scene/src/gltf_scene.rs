@@ -415,7 +415,7 @@ fn percent_decode(s: &str) -> Option<String> {
 }
 
 /// Reads a whole file of at most [`MAX_GLTF_BYTES`], refusing devices.
-fn read_limited(path: &Path) -> Result<Vec<u8>, String> {
+pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, String> {
     use std::io::Read as _;
     let meta = std::fs::metadata(path).map_err(|e| io_reason(&e))?;
     if !meta.is_file() {
@@ -578,8 +578,8 @@ impl Textures<'_> {
 }
 
 /// A PNG or JPEG image as a paint texture, refused before decoding when a side exceeds
-/// [`MAX_PAINT_TEXTURE_SIZE`].
-fn decode_image(bytes: &[u8], wrap: [Wrap; 2], filter: Filter) -> Result<PaintTexture, String> {
+/// [`MAX_PAINT_TEXTURE_SIZE`] (also an OBJ's `map_Kd`).
+pub(crate) fn decode_image(bytes: &[u8], wrap: [Wrap; 2], filter: Filter) -> Result<PaintTexture, String> {
     let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|e| format!("its image cannot be read: {e}"))?;

@@ -14,7 +14,9 @@ use std::path::{Path, PathBuf};
 
 use glam::{DVec3, Vec3};
 
-use crate::mesh::{normalized, smooth_normals};
+use std::collections::HashMap;
+
+use crate::mesh::{normalized, smooth_normals, Filter, Wrap, NO_TEXTURE};
 use crate::{Mesh, SceneError};
 
 /// Largest magnitude a vertex coordinate may have: `1e18`.
@@ -61,12 +63,20 @@ pub fn load_obj(path: &Path) -> Result<Mesh, SceneError> {
         reason: io_reason(&e),
     })?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    load_obj_from_bytes(path, &bytes, &|name: &Path| read_mtl(&dir, name))
+    let text = obj_text(&bytes);
+    let mtl_text = |name: &Path| read_mtl(&dir, name).map(|b| String::from_utf8_lossy(&b).into_owned());
+    // A `map_Kd` image: beside the OBJ, by the library path policy, at most 1 GiB.
+    let image = |name: &Path| {
+        let rel = mtl_relative_path(&name.to_string_lossy()).ok_or("is not a usable path")?;
+        crate::gltf_scene::read_limited(&dir.join(rel))
+    };
+    parse_obj(path, &text, &mtl_text, &image)
 }
 
 /// Loads OBJ text held in memory, exactly as [`load_obj`] loads a file: `file` is used only in
-/// messages, and `mtl` resolves the name written after `mtllib` (as written, before any path
-/// checks) to the library's bytes, `None` when it is unavailable.
+/// messages, and `mtl` resolves the name written after `mtllib`, and after a library's
+/// `map_Kd` (as written, before any path checks), to the file's bytes, `None` when it is
+/// unavailable.
 ///
 /// Never panics, whatever the bytes are (this is the fuzzing entry point).
 ///
@@ -77,6 +87,14 @@ pub fn load_obj_from_bytes(
     bytes: &[u8],
     mtl: &dyn Fn(&Path) -> Option<Vec<u8>>,
 ) -> Result<Mesh, SceneError> {
+    let text = obj_text(bytes);
+    let mtl_text = |name: &Path| mtl(name).map(|b| String::from_utf8_lossy(&b).into_owned());
+    let image = |name: &Path| mtl(name).ok_or_else(|| "cannot be read".to_string());
+    parse_obj(file, &text, &mtl_text, &image)
+}
+
+/// OBJ bytes as text: lossy UTF-8, line ends made LF, a byte-order mark dropped.
+fn obj_text(bytes: &[u8]) -> String {
     let text = String::from_utf8_lossy(bytes);
     // Classic Mac OS line ends (a lone CR): `str::lines` only splits at LF.
     let text = if text.contains('\r') {
@@ -84,9 +102,7 @@ pub fn load_obj_from_bytes(
     } else {
         text
     };
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let mtl_text = |name: &Path| mtl(name).map(|b| String::from_utf8_lossy(&b).into_owned());
-    parse_obj(file, text, &mtl_text)
+    text.strip_prefix('\u{feff}').unwrap_or(&text).to_string()
 }
 
 /// Reads the OBJ file, refusing devices (`/dev/zero` would never end). Pipes are read.
@@ -176,9 +192,15 @@ fn f<T: Into<f64>>(x: T) -> f32 {
     x.into() as f32
 }
 
-/// Parses OBJ text. `file` is only used in messages and `mtl` resolves `mtllib` names to their
-/// text (`None`: unavailable).
-pub(crate) fn parse_obj(file: &Path, text: &str, mtl: &dyn Fn(&Path) -> Option<String>) -> Result<Mesh, SceneError> {
+/// Parses OBJ text. `file` is only used in messages, `mtl` resolves `mtllib` names to their
+/// text (`None`: unavailable) and `image` a material's `map_Kd` to its bytes (an error
+/// reason when it cannot: the material then paints with its `Kd`, and a note says so).
+pub(crate) fn parse_obj(
+    file: &Path,
+    text: &str,
+    mtl: &dyn Fn(&Path) -> Option<String>,
+    image: &dyn Fn(&Path) -> Result<Vec<u8>, String>,
+) -> Result<Mesh, SceneError> {
     if text.trim().is_empty() {
         return Err(SceneError::Empty {
             file: file.to_path_buf(),
@@ -243,6 +265,8 @@ pub(crate) fn parse_obj(file: &Path, text: &str, mtl: &dyn Fn(&Path) -> Option<S
         ..Mesh::default()
     };
     let mut needs_normal = Vec::with_capacity(total);
+    // Each material's `map_Kd`, decoded once: its index in `mesh.textures`, or none.
+    let mut textures: HashMap<String, Option<u32>> = HashMap::new();
     for model in &models {
         let m = &model.mesh;
         let n = m.positions.len() / 3;
@@ -264,8 +288,60 @@ pub(crate) fn parse_obj(file: &Path, text: &str, mtl: &dyn Fn(&Path) -> Option<S
             .map_or([0.0; 4], |[r, g, b]| {
                 [r.clamp(0.0, 1.0), g.clamp(0.0, 1.0), b.clamp(0.0, 1.0), 1.0]
             });
+        let mut texture = material
+            .and_then(|mat| {
+                let map = mat.diffuse_texture.as_deref()?.trim();
+                (!map.is_empty()).then_some((mat, map))
+            })
+            .and_then(|(mat, map)| {
+                *textures.entry(mat.name.clone()).or_insert_with(|| {
+                    let decoded = image(Path::new(map))
+                        .map_err(|e| format!("cannot be read: {e}"))
+                        .and_then(|bytes| crate::gltf_scene::decode_image(&bytes, [Wrap::Repeat; 2], Filter::Linear));
+                    match decoded {
+                        Ok(t) => {
+                            mesh.textures.push(t);
+                            Some(mesh.textures.len() as u32 - 1)
+                        }
+                        Err(e) => {
+                            mesh.notes.push(format!(
+                                "material {:?}: its map_Kd {map:?} {e} (its Kd paints)",
+                                mat.name
+                            ));
+                            None
+                        }
+                    }
+                })
+            });
+        let has_uvs = m.texcoords.len() / 2 == n;
+        if let (Some(_), false, Some(mat)) = (texture, has_uvs, material) {
+            mesh.notes.push(format!(
+                "material {:?}: its map_Kd needs texture coordinates (vt), which an object using it lacks (its Kd paints that one)",
+                mat.name
+            ));
+            texture = None;
+        }
+        // A textured material without `Kd` paints the texture's own colours (Kd 1).
+        let colour = if texture.is_some() && colour[3] == 0.0 {
+            [1.0; 4]
+        } else {
+            colour
+        };
         let has_normals = m.normals.len() == m.positions.len();
         for v in 0..n {
+            // OBJ's v runs up the image, a paint texture's rows down.
+            mesh.uvs.push(match texture {
+                Some(_) => {
+                    let (u, w) = (f(m.texcoords[2 * v]), f(m.texcoords[2 * v + 1]));
+                    if u.is_finite() && w.is_finite() {
+                        [u, 1.0 - w]
+                    } else {
+                        [0.0; 2]
+                    }
+                }
+                None => [0.0; 2],
+            });
+            mesh.texture.push(texture.unwrap_or(NO_TEXTURE));
             mesh.positions.push([
                 f(m.positions[3 * v]),
                 f(m.positions[3 * v + 1]),
@@ -292,6 +368,11 @@ pub(crate) fn parse_obj(file: &Path, text: &str, mtl: &dyn Fn(&Path) -> Option<S
     }
     if mesh.materials.is_empty() {
         mesh.material.clear();
+    }
+    if mesh.texture.iter().all(|&t| t == NO_TEXTURE) {
+        mesh.textures.clear();
+        mesh.uvs.clear();
+        mesh.texture.clear();
     }
     if mesh.indices.is_empty() {
         return Err(SceneError::NoFaces {
@@ -533,8 +614,8 @@ fn check_corner(corner: &str, seen: &[usize; 3], totals: &[usize; 3]) -> Result<
     Ok(())
 }
 
-/// Keeps only what we use from an MTL file (material names and `Kd`), in a form tobj cannot fail
-/// or panic on: `Kd r` means grey `r r r`, unnamed materials get a placeholder name, `Kd spectral`
+/// Keeps only what we use from an MTL file (material names, `Kd` and `map_Kd`), in a form tobj
+/// cannot fail or panic on: `Kd r` means grey `r r r`, unnamed materials get a placeholder name, `Kd spectral`
 /// / `Kd xyz` and malformed `Kd` lines are dropped.
 fn sanitize_mtl(text: &str) -> String {
     let mut out = String::new();
@@ -558,6 +639,19 @@ fn sanitize_mtl(text: &str) -> String {
                 };
                 if rgb.iter().all(|c| c.is_finite()) {
                     let _ = writeln!(out, "Kd {} {} {}", rgb[0], rgb[1], rgb[2]);
+                }
+            }
+            // The image file: the whole rest, or its last word after options (`-s 2 2 1
+            // wood.png`; the options are not read).
+            "map_Kd" => {
+                let rest = rest.trim();
+                let file = if rest.starts_with('-') {
+                    rest.split_whitespace().last().unwrap_or("")
+                } else {
+                    rest
+                };
+                if !file.is_empty() {
+                    let _ = writeln!(out, "map_Kd {file}");
                 }
             }
             _ => {}

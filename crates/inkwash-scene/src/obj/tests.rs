@@ -613,10 +613,100 @@ mod fuzz {
             let text = lines.join("\n");
             let mtl_text = mtl.join("\n");
             let loader = |_: &Path| Some(mtl_text.clone());
-            if let Ok(m) = parse_obj(Path::new("fuzz.obj"), &text, &loader) {
+            let no_image = |_: &Path| Err::<Vec<u8>, String>("none".into());
+            if let Ok(m) = parse_obj(Path::new("fuzz.obj"), &text, &loader, &no_image) {
                 prop_assert!(m.validate().is_ok(), "{:?}", m.validate());
                 prop_assert!(m.triangle_count() > 0);
             }
         }
     }
+}
+
+/// A 2×1 PNG: texel 0 red, texel 1 green.
+fn two_texel_png() -> Vec<u8> {
+    let img = image::RgbaImage::from_fn(2, 1, |x, _| {
+        image::Rgba(if x == 0 { [255, 0, 0, 255] } else { [0, 255, 0, 255] })
+    });
+    let mut png = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    png
+}
+
+const TEXTURED_QUAD: &str = "mtllib m.mtl\nusemtl wood\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n\
+vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n";
+
+/// An MTL `map_Kd` is the paint texture of its material's faces, sampled at their `vt` (v
+/// flipped: OBJ's v runs up the image), repeat and bilinear; `Kd` multiplies it (1 when the
+/// material has none). An image that cannot be read or decoded, or faces without `vt`, leave
+/// the texture out with a note, and the `Kd` paints.
+#[test]
+fn map_kd_is_the_paint_texture() {
+    let png = two_texel_png();
+    let files = |mtl: &'static str| {
+        let png = png.clone();
+        move |name: &Path| match name.to_str() {
+            Some("m.mtl") => Some(mtl.as_bytes().to_vec()),
+            Some("grain.png") => Some(png.clone()),
+            _ => None,
+        }
+    };
+    let m = load_obj_from_bytes(
+        Path::new("t.obj"),
+        TEXTURED_QUAD.as_bytes(),
+        &files("newmtl wood\nKd 0.5 0.5 0.5\nmap_Kd grain.png\n"),
+    )
+    .unwrap();
+    m.validate().unwrap();
+    assert!(m.notes.is_empty(), "{:?}", m.notes);
+    assert_eq!(m.textures.len(), 1);
+    assert_eq!((m.textures[0].width, m.textures[0].height), (2, 1));
+    assert_eq!(m.textures[0].texels[1], [0, 255, 0, 255]);
+    assert_eq!(
+        (m.textures[0].wrap, m.textures[0].filter),
+        ([Wrap::Repeat; 2], Filter::Linear)
+    );
+    assert_eq!(m.texture, vec![0; m.positions.len()]);
+    let at = |p: [f32; 3]| m.positions.iter().position(|q| *q == p).unwrap();
+    assert_eq!(m.uvs[at([1.0, 1.0, 0.0])], [1.0, 0.0], "v flipped");
+    assert_eq!(m.uvs[at([0.0, 0.0, 0.0])], [0.0, 1.0]);
+    assert_eq!(m.colors[0], [0.5, 0.5, 0.5, 1.0], "Kd multiplies the texture");
+    // No Kd: the texture's own colours.
+    let m = load_obj_from_bytes(
+        Path::new("t.obj"),
+        TEXTURED_QUAD.as_bytes(),
+        &files("newmtl wood\nmap_Kd grain.png\n"),
+    )
+    .unwrap();
+    assert_eq!(m.colors[0], [1.0; 4]);
+    // A missing image: a note, the Kd paints.
+    let m = load_obj_from_bytes(
+        Path::new("t.obj"),
+        TEXTURED_QUAD.as_bytes(),
+        &files("newmtl wood\nKd 0.5 0.5 0.5\nmap_Kd gone.png\n"),
+    )
+    .unwrap();
+    assert!(m.textures.is_empty() && m.uvs.is_empty() && m.texture.is_empty());
+    assert_eq!(
+        m.notes,
+        [r#"material "wood": its map_Kd "gone.png" cannot be read: cannot be read (its Kd paints)"#]
+    );
+    // Faces without vt.
+    let bare = TEXTURED_QUAD
+        .replace("/1", "")
+        .replace("/2", "")
+        .replace("/3", "")
+        .replace("/4", "");
+    let m = load_obj_from_bytes(
+        Path::new("t.obj"),
+        bare.as_bytes(),
+        &files("newmtl wood\nKd 0.5 0.5 0.5\nmap_Kd grain.png\n"),
+    )
+    .unwrap();
+    assert!(m.texture.is_empty(), "{:?}", m.texture);
+    assert!(
+        m.notes[0].contains("its map_Kd needs texture coordinates (vt)"),
+        "{:?}",
+        m.notes
+    );
 }
