@@ -599,7 +599,8 @@ pub(crate) fn decode_image(bytes: &[u8], wrap: [Wrap; 2], filter: Filter) -> Res
         .map_err(|e| format!("its image does not decode: {e}"))?
         .into_rgba8();
     let (width, height) = rgba.dimensions();
-    let texels = rgba.pixels().map(|p| p.0).collect();
+    // The decoded bytes become the texels in place (no second copy of up to 1 GiB).
+    let texels = bytemuck::allocation::cast_vec::<u8, [u8; 4]>(rgba.into_raw());
     let t = PaintTexture {
         width,
         height,

@@ -71,7 +71,21 @@ const PAINT_HEADER: usize = 8;
 /// ([`PaintTexture::is_valid`]) gets a header but no texels: [`vertex_textures`] never
 /// points a vertex at it. At least one word (a storage binding cannot be empty).
 pub fn paint_words(textures: &[PaintTexture]) -> Vec<u32> {
-    let mut words = vec![0u32; (PAINT_HEADER * textures.len()).max(1)];
+    let mut bytes = vec![0u8; paint_bytes(textures) as usize];
+    write_paint(textures, wgpu::WriteOnly::from(&mut bytes[..]));
+    bytes
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect()
+}
+
+/// Writes the bytes of [`paint_words`] into `out` (of exactly their length), every byte: the
+/// layout in one place, for the upload to write straight into the mapped buffer. A texel's
+/// bytes are its word's little-endian bytes, so each texture is one copy.
+fn write_paint(textures: &[PaintTexture], mut out: wgpu::WriteOnly<'_, [u8]>) {
+    let headers = (PAINT_HEADER * textures.len()).max(1);
+    let mut head = vec![0u32; headers];
+    let mut offset = headers;
     for (i, t) in textures.iter().enumerate() {
         if !t.is_valid() {
             continue;
@@ -85,18 +99,47 @@ pub fn paint_words(textures: &[PaintTexture]) -> Vec<u32> {
             Filter::Nearest => 0,
             Filter::Linear => 1,
         };
-        let offset = words.len() as u32;
-        words[PAINT_HEADER * i..PAINT_HEADER * i + 6].copy_from_slice(&[
-            offset,
+        head[PAINT_HEADER * i..PAINT_HEADER * i + 6].copy_from_slice(&[
+            offset as u32,
             t.width,
             t.height,
             wrap(t.wrap[0]),
             wrap(t.wrap[1]),
             filter,
         ]);
-        words.extend(t.texels.iter().map(|&c| u32::from_le_bytes(c)));
+        let texels: &[u8] = bytemuck::cast_slice(&t.texels);
+        out.slice(4 * offset..4 * offset + texels.len()).copy_from_slice(texels);
+        offset += t.texels.len();
     }
-    words
+    out.slice(..4 * headers).copy_from_slice(bytemuck::cast_slice(&head));
+}
+
+/// The `paint` buffer of `textures` ([`paint_words`]), written straight into its mapping at
+/// creation (no host copy of the texels); through a copy when the mapping is refused.
+fn upload_paint(device: &wgpu::Device, textures: &[PaintTexture]) -> wgpu::Buffer {
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("paint"),
+        size: paint_bytes(textures),
+        usage: wgpu::BufferUsages::STORAGE,
+        mapped_at_creation: true,
+    });
+    let written = match buffer.slice(..).get_mapped_range_mut() {
+        Ok(mut view) => {
+            // Every byte is written: the headers, then each valid texture's texels.
+            write_paint(textures, view.slice(..));
+            true
+        }
+        Err(_) => false,
+    };
+    buffer.unmap();
+    if written {
+        return buffer;
+    }
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("paint"),
+        contents: bytemuck::cast_slice(&paint_words(textures)),
+        usage: wgpu::BufferUsages::STORAGE,
+    })
 }
 
 /// The size in bytes of [`paint_words`] for `textures`, without building it.
@@ -293,11 +336,7 @@ impl GpuMesh {
                 wgpu::BufferUsages::VERTEX,
             ),
             texture: buffer("texture", bytemuck::cast_slice(&texture), wgpu::BufferUsages::VERTEX),
-            paint: buffer(
-                "paint",
-                bytemuck::cast_slice(&paint_words(tris.textures)),
-                wgpu::BufferUsages::STORAGE,
-            ),
+            paint: upload_paint(device, tris.textures),
             textured,
             indices: buffer("indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),
             index_count: indices.len() as u32,
