@@ -123,7 +123,7 @@ fn lerp(a: f64, b: f64, t: f64) -> f64 {
 /// The possible samples of paint texture `t` at the exact f32 `uv`, as the WGSL
 /// `sample_paint` may compute them. `q = uv·size` is one correctly rounded product, and
 /// the clamp, floor and `p − floor(p)` that follow are exact; so nearest filtering has one
-/// outcome. Bilinear computes `p = q − ½`, which a compiler may fuse with the product into
+/// outcome, or two where a denormal `q` may be flushed to 0. Bilinear computes `p = q − ½`, which a compiler may fuse with the product into
 /// one FMA: each axis has the (texel, weight) of both roundings. The texels are
 /// `byte · INV_255`, correctly rounded, exactly as the mirror's `paint_texel`; each of the
 /// two lerp levels `a + (b − a)·t` rounds three times at most (fewer fused), ≤ 3u of its
@@ -137,8 +137,22 @@ pub fn paint_candidates(t: &PaintTexture, uv: [f32; 2]) -> Vec<[V; 3]> {
     };
     let q = [0, 1].map(|k| uv[k] * size[k] as f32);
     if t.filter == Filter::Nearest {
-        let i = q.map(|q| clamp(q).floor() as i32);
-        return vec![texel(i[0], i[1]).map(V::exact)];
+        // A denormal uv or product may be flushed to 0 (floor(−denormal) is −1, floor(0) 0):
+        // then both.
+        let index = |q: f32| {
+            let mut v = vec![clamp(q).floor() as i32];
+            let flushed = q != 0.0 && q.abs() < f32::MIN_POSITIVE;
+            if flushed && !v.contains(&0) {
+                v.push(0);
+            }
+            v
+        };
+        let (xs, ys) = (index(q[0]), index(q[1]));
+        return xs
+            .iter()
+            .flat_map(|&x| ys.iter().map(move |&y| (x, y)))
+            .map(|(x, y)| texel(x, y).map(V::exact))
+            .collect();
     }
     let axis = |k: usize| -> Vec<(i32, f64)> {
         let separate = q[k] - 0.5;
