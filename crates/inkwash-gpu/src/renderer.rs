@@ -361,10 +361,12 @@ impl GpuRenderer {
             .iter()
             .zip(&mut self.texture_memos)
             .map(|(t, memo)| {
-                let sampler = format!("{}x{} {:?} {:?}", t.width, t.height, t.wrap, t.filter);
                 key_of(&[
                     memo.get(bytemuck::cast_slice(&t.texels)),
-                    crate::resources::fingerprint(sampler.as_bytes()),
+                    u64::from(t.width) << 32 | u64::from(t.height),
+                    t.wrap[0] as u64,
+                    t.wrap[1] as u64,
+                    t.filter as u64,
                 ])
             })
             .collect();
