@@ -31,7 +31,8 @@ pub use crate::common::DEFAULT_DIRECTION;
 /// so out-of-order thresholds are still defined. NaN `n_dot_l` fails every comparison and
 /// gets the last band; NaN channels become 0.
 ///
-/// Defaults: thresholds `[0.95, 0.5, 0.25]`, scales `[1.0, 0.6, 0.4, 0.2]`.
+/// Defaults ([`crate::Params::for_style`]): thresholds `[0.95, 0.5, 0.25]`; scales
+/// `[1.0, 0.84, 0.68, 0.52]` in watercolour (transparent washes), `[1.0, 0.6, 0.4, 0.2]` in ink.
 /// WGSL twin: `cel` in `shaders/geometry.wgsl`.
 #[inline]
 pub fn cel<F: Float>(n_dot_l: F, base: [F; 3], thresholds: [F; 3], scales: [F; 4]) -> [F; 3] {

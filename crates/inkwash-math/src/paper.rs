@@ -101,7 +101,10 @@ mod tests {
     fn paper_colour_multiplies_the_picture_on_white_paper() {
         let img = scene();
         let tex = Textures::from_procedural(&ProceduralTextures::generate(40, 24, 5));
-        let white = Params::default();
+        let white = Params {
+            paper_color: [1.0; 3],
+            ..Params::default()
+        };
         let warm = Params {
             paper_color: WARM,
             ..white
@@ -131,6 +134,7 @@ mod tests {
     fn white_paper_is_the_identity_and_channels_are_sanitised() {
         let p = PostParams::<f32>::new(&Params {
             paper_strength: 0.0,
+            paper_color: [1.0; 3],
             ..Params::default()
         });
         assert!(crate::registry::PAPER.is_identity(&p));

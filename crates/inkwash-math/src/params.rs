@@ -389,7 +389,7 @@ params! {
         tip "Where one wash ends and the next begins, from the highlight down to the \
              shadow. Raise them for more shadow, lower them for a brighter painting.";
     /// Cel band scales: above threshold 0, 1, 2, and below all.
-    cel_scales: [f32; 4] = ([1.0, 0.6, 0.4, 0.2], [1.0, 0.6, 0.4, 0.2]), CelScales,
+    cel_scales: [f32; 4] = ([1.0, 0.84, 0.68, 0.52], [1.0, 0.6, 0.4, 0.2]), CelScales,
         label "tones", range Some((0.0, 2.0)), post -,
         flag value("A,B,C,D", "Cel band colour scales, brightest band first."),
         tip "How much pigment each wash carries: 1 is the full colour, lower is darker. \
@@ -401,7 +401,7 @@ params! {
         tip "Ink: how wide the dark outline stroke is. Wider gives a heavier, bolder brush \
              around the form.";
     /// Ink: how dark the unlit interior is (0 = white, 1 = full ink).
-    ink_darkness: f32 = (0.75, 0.75), InkDarkness,
+    ink_darkness: f32 = (0.6, 0.6), InkDarkness,
         label "ink darkness", range Some((0.0, 1.0)), post -,
         flag value("K", "Ink: darkness of the unlit interior, 0 (white) to 1 (full ink)."),
         tip "Ink: how much ink the shadowed body takes. 0 leaves it as bare paper, 1 \
@@ -416,7 +416,7 @@ params! {
              shapes keep their colour. 0 paints every detail.";
     /// Colour bleeding R in px: wet washes run into each other and onto the paper around
     /// them, the nearer onto the farther; 0 is the identity.
-    bleeding: f32 = (0.0, 0.0), Bleeding,
+    bleeding: f32 = (3.0, 0.0), Bleeding,
         label "bleeding", range Some((0.0, 24.0)), post (clamp 0.0),
         flag value("R", "Colour bleeding: wet washes run into each other and onto the paper, up to R px (0 = off)."),
         tip "Wet-in-wet: where two washes touch, each runs softly into the other, and the \
@@ -433,7 +433,7 @@ params! {
              seam darkens. The width is in pixels; 0 lets the washes just touch.";
     /// Ink diffusion R in px: ink spreads from the strokes into the paper, at most R px and
     /// as far as the paper's absorbency lets it; 0 is the identity.
-    ink_diffusion: f32 = (0.0, 0.0), InkDiffusion,
+    ink_diffusion: f32 = (0.0, 3.0), InkDiffusion,
         label "ink diffusion", range Some((0.0, 8.0)), post (clamp 0.0),
         flag value("R", "Ink diffusion: ink bleeds from the strokes into the paper, up to R px, with a soft, irregular border (0 = off)."),
         tip "Ink soaking into absorbent paper: a soft, uneven fringe grows around every \
@@ -441,7 +441,7 @@ params! {
              bare paper at its edge. The width is at most this many pixels; 0 keeps the \
              strokes crisp.";
     /// Granulation G: how much pigment settles in the paper's valleys; 0 is the identity.
-    granulation: f32 = (0.0, 0.0), Granulation,
+    granulation: f32 = (0.4, 0.0), Granulation,
         label "granulation", range Some((0.0, 4.0)), post (clamp 0.0),
         flag value("G", "Granulation G: pigment settles in the paper's valleys (0 = off)."),
         tip "Pigment that settles into the low spots of the paper as the wash dries, a \
@@ -469,7 +469,7 @@ params! {
         tip "Let the wash wander both ways around the line, instead of drifting in one \
              direction.";
     /// Edge measure above which a pixel counts as an edge.
-    edge_threshold: f32 = (0.02, 0.03), EdgeThreshold,
+    edge_threshold: f32 = (0.045, 0.03), EdgeThreshold,
         label "threshold", range Some((0.0, 0.2)), post raw,
         flag value("T", "Edge measure above which a pixel is an edge."),
         tip "How strong a change of tone must be before pigment gathers there. Lower \
@@ -481,13 +481,13 @@ params! {
         tip "How much pigment collects at the rim of a wash as it dries (the dark \
              'coffee-ring' edge). 1 is none; higher is darker.";
     /// Turbulence-flow β for eq. 3.2; 0 is the identity.
-    turbulence_beta: f32 = (0.6, 0.9), TurbulenceBeta,
+    turbulence_beta: f32 = (0.45, 0.9), TurbulenceBeta,
         label "turbulence β", range Some((0.0, 2.0)), post (clamp 0.0),
         flag value("B", "Turbulence-flow β (0 = off)."),
         tip "Uneven pigment flow: low-frequency blotches where the wet paint pooled and \
              thinned. 0 gives an even wash.";
     /// Pigment-dispersion β for eq. 3.2; 0 is the identity.
-    dispersion_beta: f32 = (0.5, 0.9), DispersionBeta,
+    dispersion_beta: f32 = (0.35, 0.9), DispersionBeta,
         label "dispersion β", range Some((0.0, 2.0)), post (clamp 0.0),
         flag value("B", "Pigment-dispersion β (0 = off)."),
         tip "Pigment settling into the paper's grain: fine speckle where particles caught \
@@ -506,7 +506,7 @@ params! {
              thesis's way; in motion the object slides under them) or on the object \
              itself, so they turn with it. The paper always stays on the screen.";
     /// Paper lighting strength s; 0 is the identity, 1 the seed's form.
-    paper_strength: f32 = (0.5, 0.7), PaperStrength,
+    paper_strength: f32 = (0.35, 0.45), PaperStrength,
         label "strength", range Some((0.0, 1.5)), post (clamp 0.0),
         flag value("S", "Paper lighting strength (0 = off, 1 = full)."),
         tip "How much the paper's texture shows through, lit from the paper light: the \
@@ -519,7 +519,7 @@ params! {
              the paper's tooth.";
     /// Paper colour: the picture is multiplied by it, after the paper lighting; (1, 1, 1),
     /// white paper, is the identity. Which pixels are blank paper is decided before it.
-    paper_color: [f32; 3] = ([1.0, 1.0, 1.0], [1.0, 1.0, 1.0]), PaperColor,
+    paper_color: [f32; 3] = ([0.97, 0.94, 0.87], [0.96, 0.93, 0.86]), PaperColor,
         label "paper colour", range Some((0.0, 1.0)), post colour,
         flag value("R,G,B", "Paper colour R,G,B in [0, 1]: the picture is multiplied by it (1,1,1 = white paper, off)."),
         tip "The colour of the sheet itself. Real paper is rarely pure white: a warm \

@@ -466,22 +466,24 @@ const fn octave(cell_x: f64, cell_y: f64, amp: f64, fold: bool, rot: (i64, i64))
 
 /// The paper grain octaves, in texels (see [`paper_grain`]).
 const PAPER_OCTAVES: [OctaveSpec; 4] = [
-    octave(48.0, 48.0, 0.35, false, (2, 1)), // broad mottling of the sheet
-    octave(7.0, 7.0, 1.0, false, (3, 1)),    // the cold-press tooth
-    octave(3.5, 3.5, 0.45, false, (1, -2)),  // fine roughness
-    octave(24.0, 3.0, 0.15, false, (1, 0)),  // fibres along the machine direction
+    octave(64.0, 64.0, 0.30, false, (2, 1)), // broad mottling of the sheet
+    octave(3.0, 3.0, 1.0, false, (3, 1)),    // the cold-press tooth
+    octave(1.6, 1.6, 0.4, false, (1, -2)),   // fine roughness
+    octave(24.0, 2.5, 0.12, false, (1, 0)),  // fibres along the machine direction
 ];
 
 /// Paper grain height field, grey bytes (`0..=255` maps to `[0, 1]` by `/255`).
 ///
-/// A fine-scale fractal sum of periodic Perlin gradient noise that reads as cold-press
-/// watercolour paper, `h(x, y) = Σ_k a_k · noise_k(x, y)`, with lattice cells (in texels)
-/// and weights: 7×7 (1.0, the paper's tooth), 3.5×3.5 (0.45, fine roughness), 48×48
-/// (0.35, broad mottling of the sheet) and a faint anisotropic 24×3 octave (0.15, fibres
-/// along the x axis). The isotropic lattices are turned by integer rotations (atan 1/3,
-/// −atan 2, atan 1/2) so no lattice axis lines up with the image. Feature sizes are in
-/// texels, so the grain keeps its scale at every resolution (one texel per pixel is the
-/// intended use). The raw sum is normalised by its own statistics,
+/// A fine-scale fractal sum of periodic Perlin gradient noise that reads as the tooth of
+/// cold-press watercolour paper, `h(x, y) = Σ_k a_k · noise_k(x, y)`, with lattice cells
+/// (in texels) and weights: 3×3 (1.0, the paper's tooth), 1.6×1.6 (0.4, fine roughness),
+/// 64×64 (0.30, broad mottling of the sheet) and a faint anisotropic 24×2.5 octave (0.12,
+/// fibres along the x axis). The tooth is a fine grain of a few pixels: a coarser one
+/// (a 7-texel octave was the first design) lights, through [`paper_normals`], as a
+/// sheet of worm-like ridges. The isotropic lattices are turned by integer rotations
+/// (atan 1/3, −atan 2, atan 1/2) so no lattice axis lines up with the image. Feature sizes
+/// are in texels, so the grain keeps its scale at every resolution (one texel per pixel is
+/// the intended use). The raw sum is normalised by its own statistics,
 /// `byte = clamp(floor((0.5 + (h − mean)/(5σ))·255 + 0.5), 0, 255)`: the mean sits at
 /// about 128 and ±2.5σ spans the byte range (about 1% of texels saturate).
 ///

@@ -148,6 +148,7 @@ fn paper_with_flat_normals_is_the_identity() {
     let flat = Image::filled(3, 3, [0.5f64, 0.5, 1.0]);
     let p = PostParams::<f64>::new(&Params {
         paper_strength: 1.0,
+        paper_color: [1.0; 3],
         ..Params::default()
     });
     assert_eq!(paper::paper(&img, &flat, &p), img);
@@ -241,7 +242,7 @@ fn smooth_image(w: u32, h: u32, k: u32) -> Image<[f32; 3]> {
 }
 
 /// The default chain in f32 against the same chain in f64, on the two-tone test image and
-/// on smooth gradients over 16 texture seeds.
+/// on smooth gradients over 17 texture seeds.
 ///
 /// Where no decision flips, the two agree to 1e-5. The decision of the default chain whose
 /// inputs rounding moves is the edge pass's `edge_measure > edge_threshold`: the wobble's
@@ -251,74 +252,92 @@ fn smooth_image(w: u32, h: u32, k: u32) -> Image<[f32; 3]> {
 /// - *where*: the f64 edge measure is within 1e-5 of the threshold: the f32 measure's own
 ///   rounding (nine additions of values ≤ 1 and a division, ≤ 6e-7) plus the f32 wobble's
 ///   error in its nine inputs (≤ 4e-6, the largest non-flip error measured here) is under
-///   it; the flips measured (1 in 76,800 pixels) lie 1.5e-9 from the threshold;
+///   it; the flip measured (1 in 163,200 pixels) lies 5.9e-9 from the threshold;
 /// - *how much*: the f64 chain with the f32 decision at those pixels agrees with the f32
 ///   chain to 1e-5 everywhere, so the whole difference is the darkening itself, at most
 ///   (d − 1)/4 per channel at the edge pass (eq. 3.1 moves C by C(1 − C)(d − 1)), which the
 ///   pigment and paper passes carry on; the measured largest is printed.
+///
+/// Two parameter sets: the defaults (which also bleed and granulate before the wobble; no
+/// edge decision flips on these images over seeds 0..128), and the thesis's chain alone, the
+/// first defaults (edge threshold 0.02, white paper), where one does.
 #[test]
 fn f32_chain_agrees_with_f64_reference() {
-    let params = Params::default();
-    let (p32, p64) = (PostParams::<f32>::new(&params), PostParams::<f64>::new(&params));
+    let thesis = Params {
+        bleeding: 0.0,
+        granulation: 0.0,
+        edge_threshold: 0.02,
+        turbulence_beta: 0.6,
+        dispersion_beta: 0.5,
+        paper_strength: 0.5,
+        paper_color: [1.0; 3],
+        ..Params::default()
+    };
     let (mut flips, mut pixels, mut max_err, mut max_flip_err, mut max_gap) = (0usize, 0usize, 0.0f64, 0.0f64, 0.0f64);
-    for (k, (w, h)) in [(48u32, 36u32), (64, 48)].into_iter().enumerate() {
-        for seed in 0..16u32 {
-            let img = if k == 0 && seed < 4 {
-                test_image(w, h)
-            } else {
-                smooth_image(w, h, seed % 8)
-            };
-            let pt = ProceduralTextures::generate(w, h, u64::from(seed));
-            let (t32, t64) = (
-                Textures::<f32>::from_procedural(&pt),
-                Textures::<f64>::from_procedural(&pt),
-            );
-            let a = post_process(&img, &t32, &params);
-            let b = post_process(&img.map(|c| c.map(f64::from)), &t64, &params);
-            let (wob32, wob64) = (a.get("wobble"), b.get("wobble"));
-            // The f64 edge pass with the f32 chain's decisions (taken in f32, as it took them).
-            let forced = Image::from_fn(w, h, |x, y| {
-                let dark32 = measure(wob32, x, y) > p32.edge_threshold;
-                let m64 = measure(wob64, x, y);
-                if dark32 != (m64 > p64.edge_threshold) {
-                    let gap = (m64 - p64.edge_threshold).abs();
-                    max_gap = max_gap.max(gap);
-                    assert!(gap < 1e-5, "seed {seed} ({x}, {y}): a flip {gap:e} from the threshold");
-                    flips += 1;
-                }
-                let c = wob64.get(x, y);
-                if dark32 {
-                    darken3(c, p64.edge_density)
+    for params in [Params::default(), thesis] {
+        let (p32, p64) = (PostParams::<f32>::new(&params), PostParams::<f64>::new(&params));
+        for (k, (w, h)) in [(48u32, 36u32), (64, 48)].into_iter().enumerate() {
+            // Seed 106 holds the one flip of seeds 0..128 (1,228,800 pixels over both sets; the
+            // thesis chain, 64×48), a search made when the paper grain became a fine tooth.
+            for seed in (0..16u32).chain([106]) {
+                let img = if k == 0 && seed < 4 {
+                    test_image(w, h)
                 } else {
-                    c
-                }
-            });
-            let pigmented = pigment::pigment(&forced, wob64, &t64.turbulence, &t64.paper, &p64);
-            let forced_out = paper::paper(&pigmented, &t64.normals, &p64);
-            let err = |x: &[f32; 3], y: &[f64; 3]| (0..3).map(|c| (f64::from(x[c]) - y[c]).abs()).fold(0.0, f64::max);
-            for ((x, y), f) in a.output.data.iter().zip(&b.output.data).zip(&forced_out.data) {
-                let e_forced = err(x, f);
-                assert!(
-                    e_forced <= 1e-5,
-                    "seed {seed}: with the f32 decisions the chains differ by {e_forced:e}"
+                    smooth_image(w, h, seed % 8)
+                };
+                let pt = ProceduralTextures::generate(w, h, u64::from(seed));
+                let (t32, t64) = (
+                    Textures::<f32>::from_procedural(&pt),
+                    Textures::<f64>::from_procedural(&pt),
                 );
-                let e = err(x, y);
-                if e > 1e-5 {
-                    max_flip_err = max_flip_err.max(e);
-                } else {
-                    max_err = max_err.max(e);
+                let a = post_process(&img, &t32, &params);
+                let b = post_process(&img.map(|c| c.map(f64::from)), &t64, &params);
+                let (wob32, wob64) = (a.get("wobble"), b.get("wobble"));
+                // The f64 edge pass with the f32 chain's decisions (taken in f32, as it took them).
+                let forced = Image::from_fn(w, h, |x, y| {
+                    let dark32 = measure(wob32, x, y) > p32.edge_threshold;
+                    let m64 = measure(wob64, x, y);
+                    if dark32 != (m64 > p64.edge_threshold) {
+                        let gap = (m64 - p64.edge_threshold).abs();
+                        max_gap = max_gap.max(gap);
+                        assert!(gap < 1e-5, "seed {seed} ({x}, {y}): a flip {gap:e} from the threshold");
+                        flips += 1;
+                    }
+                    let c = wob64.get(x, y);
+                    if dark32 {
+                        darken3(c, p64.edge_density)
+                    } else {
+                        c
+                    }
+                });
+                let pigmented = pigment::pigment(&forced, wob64, &t64.turbulence, &t64.paper, &p64);
+                let forced_out = paper::paper(&pigmented, &t64.normals, &p64);
+                let err =
+                    |x: &[f32; 3], y: &[f64; 3]| (0..3).map(|c| (f64::from(x[c]) - y[c]).abs()).fold(0.0, f64::max);
+                for ((x, y), f) in a.output.data.iter().zip(&b.output.data).zip(&forced_out.data) {
+                    let e_forced = err(x, f);
+                    assert!(
+                        e_forced <= 1e-5,
+                        "seed {seed}: with the f32 decisions the chains differ by {e_forced:e}"
+                    );
+                    let e = err(x, y);
+                    if e > 1e-5 {
+                        max_flip_err = max_flip_err.max(e);
+                    } else {
+                        max_err = max_err.max(e);
+                    }
+                    pixels += 1;
                 }
-                pixels += 1;
             }
         }
+        assert!(
+            max_flip_err <= (f64::from(params.edge_density) - 1.0) / 4.0 + 1e-5,
+            "{max_flip_err}"
+        );
     }
     eprintln!(
         "{pixels} pixels: {flips} edge decisions flipped (largest distance of the f64 measure from the threshold {max_gap:.2e}); \
          elsewhere max error {max_err:.2e}; at the flips, max {max_flip_err:.4}"
-    );
-    assert!(
-        max_flip_err <= (f64::from(params.edge_density) - 1.0) / 4.0 + 1e-5,
-        "{max_flip_err}"
     );
     // The smooth images are there to make decisions flip: a run without one tests nothing.
     assert!(flips > 0, "no decision flipped: the flip bounds went untested");

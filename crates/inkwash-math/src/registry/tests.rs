@@ -128,7 +128,16 @@ fn plan_reruns_what_reads_a_change_and_what_is_downstream() {
     f.fused = true;
     g.fused = true;
     g.params.wobble = 0.01;
-    assert_eq!(plan(&g, Some(&f)).ran, vec!["fused"]);
+    // The wobble's reach grows the painted region, which every post step reads: the passes
+    // before the kernel that the defaults run (the bleeding, the granulation) run again too.
+    let mut rerun: Vec<&str> = around_fused()
+        .0
+        .iter()
+        .filter(|q| !q.is_identity(&post))
+        .map(|q| q.name)
+        .collect();
+    rerun.push("fused");
+    assert_eq!(plan(&g, Some(&f)).ran, rerun);
 }
 
 #[test]

@@ -107,22 +107,28 @@ fn pinned_hashes() {
     assert_eq!(odd, PINNED_257X129_SEED1);
 }
 
-const PINNED_64X48_SEED7: [u64; 3] = [0x4096_6d72_6a6f_29fe, 0xae82_648f_5a1c_2f2a, 0x853c_69d6_f12f_1dbf];
-const PINNED_257X129_SEED1: [u64; 3] = [0xe3b1_b001_da73_3867, 0x1945_16dc_7e22_71a0, 0xe332_12d8_540d_ca91];
+const PINNED_64X48_SEED7: [u64; 3] = [0xf2c3_6636_7c5c_9a74, 0xae82_648f_5a1c_2f2a, 0x13ef_fe18_5aaa_92ff];
+const PINNED_257X129_SEED1: [u64; 3] = [0x05c2_1d40_80a6_d9c7, 0x1945_16dc_7e22_71a0, 0xe115_62cd_10aa_6d37];
 
 #[test]
 fn tiles_seamlessly() {
+    // (texture, largest wrap/interior ratio allowed, smallest far/interior ratio that shows the
+    // test has power). The paper is a fine tooth of a few texels, so even adjacent columns are
+    // far apart (interior 36 to 40) and unrelated ones only 1.30 to 1.57 times farther; its
+    // window is therefore tight: measured wrap/interior 0.92 to 1.08 over these sizes. A broken
+    // seam reads as a far pair, ≥ 1.30, outside it. The turbulence is smooth (interior 4 to 12,
+    // far ≥ 46): measured 0.82 to 1.29 against 1.5, far ≥ 3.8× the interior.
     for &(w, h, seed) in &[(257u32, 129u32, 1u64), (200, 150, 5), (96, 320, 9), (640, 360, 2)] {
         let t = ProceduralTextures::generate(w, h, seed);
-        for (name, img) in [("paper", &t.paper), ("turbulence", &t.turbulence)] {
+        for (name, img, window, power) in [("paper", &t.paper, 1.15, 1.25), ("turbulence", &t.turbulence, 1.5, 2.0)] {
             for (axis, (wrap, interior, far)) in [("cols", col_seam(img)), ("rows", row_seam(img))] {
                 let ratio = wrap / interior;
                 assert!(
-                    (1.0 / 1.5..=1.5).contains(&ratio),
+                    (1.0 / window..=window).contains(&ratio),
                     "{name} {w}x{h} {axis}: wrap {wrap:.2} vs interior {interior:.2}"
                 );
-                // The test has power: unrelated columns/rows differ far more.
-                assert!(far > 2.0 * interior, "{name} {w}x{h} {axis}: far {far:.2}");
+                // The test has power: unrelated columns/rows differ more than the window.
+                assert!(far > power * interior, "{name} {w}x{h} {axis}: far {far:.2}");
             }
         }
     }
