@@ -55,10 +55,14 @@ fn read_rgb_in(dir: &Path, name: &str) -> image::RgbImage {
     read_rgb(&dir.join(name))
 }
 
-/// The painted look: white paper present, painted pixels present, not one flat colour.
+/// The painted look: paper present (light pixels, white or the defaults' cream and aged
+/// sheets, 247, 240, 222 and 245, 237, 219 unlit), painted pixels present, not one flat colour.
 fn assert_painted(img: &image::RgbImage) {
     let n = img.pixels().count();
-    let white = img.pixels().filter(|p| p.0.iter().all(|&c| c >= 235)).count();
+    let white = img
+        .pixels()
+        .filter(|p| p.0.iter().all(|&c| c >= 200) && p.0.iter().map(|&c| c as u32).sum::<u32>() >= 650)
+        .count();
     let dark = img
         .pixels()
         .filter(|p| p.0.iter().map(|&c| c as u32).sum::<u32>() < 600)
@@ -72,12 +76,26 @@ fn assert_painted(img: &image::RgbImage) {
     assert!(distinct.len() > 50, "only {} distinct colours", distinct.len());
 }
 
-/// The flags that make every post pass an identity.
-const IDENTITY: &str = "--wobble 0 --edge-density 1 --turbulence-beta 0 --dispersion-beta 0 --paper-strength 0";
+/// The flags that make every post pass an identity, from the parameter table: each
+/// parameter with an identity value at it, and white paper (the paper colour's identity).
+fn identity_flags() -> String {
+    let mut flags: Vec<String> = inkwash_math::params::PARAMS
+        .iter()
+        .filter_map(|p| p.identity.map(|v| format!("--{} {v}", p.name.replace('_', "-"))))
+        .collect();
+    flags.push("--paper-color 1,1,1".into());
+    flags.join(" ")
+}
 
 /// The same parameters as a preset file.
-const IDENTITY_PRESET: &str =
-    "wobble = 0.0\nedge_density = 1.0\nturbulence_beta = 0.0\ndispersion_beta = 0.0\npaper_strength = 0.0\n";
+fn identity_preset() -> String {
+    let mut lines: Vec<String> = inkwash_math::params::PARAMS
+        .iter()
+        .filter_map(|p| p.identity.map(|v| format!("{} = {v:?}", p.name)))
+        .collect();
+    lines.push("paper_color = [1.0, 1.0, 1.0]".into());
+    lines.join("\n") + "\n"
+}
 
 #[test]
 fn render_with_no_arguments_writes_the_watercolour_teapot() {
@@ -208,7 +226,7 @@ fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
 fn stylize_with_identity_effects_returns_the_input() {
     let dir = tempdir();
     let input = write_test_photo(&dir.path().join("in.png"), 33, 20);
-    let line = format!("stylize in.png -o out.png --backend cpu {IDENTITY}");
+    let line = format!("stylize in.png -o out.png --backend cpu {}", identity_flags());
     run_ok(dir.path(), &line);
     assert_eq!(read_rgb_in(dir.path(), "out.png"), input);
 }
@@ -217,7 +235,7 @@ fn stylize_with_identity_effects_returns_the_input() {
 fn preset_sets_parameters_and_flags_override_it() {
     let dir = tempdir();
     write_test_photo(&dir.path().join("in.png"), 30, 30);
-    std::fs::write(dir.path().join("p.toml"), IDENTITY_PRESET).unwrap();
+    std::fs::write(dir.path().join("p.toml"), identity_preset()).unwrap();
     run_ok(dir.path(), "stylize in.png -o a.png --backend cpu --preset p.toml");
     assert_eq!(read_rgb_in(dir.path(), "a.png"), read_rgb_in(dir.path(), "in.png"));
     run_ok(
@@ -372,10 +390,13 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
         assert!(passes(&t).iter().any(|p| p["name"] == "geometry" && p["runs"] == 3));
     }
     // Identity parameters: every post pass is listed as skipped.
-    let identity = format!("render --backend gpu -o id.png --timings id.json {IDENTITY} {size}");
+    let identity = format!(
+        "render --backend gpu -o id.png --timings id.json {} {size}",
+        identity_flags()
+    );
     run_ok(dir.path(), &identity);
     let t = read_json(&dir.path().join("id.json"));
-    for pass in ["wobble", "edge", "pigment", "paper"] {
+    for pass in inkwash_math::registry::post_passes().map(|p| p.name) {
         let p = passes(&t).iter().find(|p| p["name"] == pass).expect(pass);
         assert_eq!(p["skipped"], true, "{pass}");
     }
@@ -434,12 +455,9 @@ style = "ink"
 input = "in.png"
 out = "b.png"
 [job.params]
-paper_strength = 0.0
-wobble = 0.0
-edge_density = 1.0
-turbulence_beta = 0.0
-dispersion_beta = 0.0
-"#,
+"#
+        .to_string()
+            + &identity_preset(),
     )
     .unwrap();
     run_ok(dir.path(), "render --batch jobs.toml --backend cpu");
@@ -516,8 +534,13 @@ fn material_tables_direct_render_turntable_and_batch() {
         "bleeding = 0.0\n\n[material.\"apple\"]\nbleeding = 5.0\ngranulation = 3.0\n",
     )
     .unwrap();
+    // The frame without bleeding (the defaults bleed everywhere), as the directed one's.
+    std::fs::write(d.join("plain.toml"), "bleeding = 0.0\n").unwrap();
     let size = "--width 64 --height 48 --backend cpu";
-    run_ok(d, &format!("render still-life {size} -o plain.png --dump-passes plain"));
+    run_ok(
+        d,
+        &format!("render still-life {size} --preset plain.toml -o plain.png --dump-passes plain"),
+    );
     run_ok(
         d,
         &format!("render still-life {size} --preset apple.toml -o directed.png --dump-passes directed"),
@@ -544,7 +567,10 @@ fn material_tables_direct_render_turntable_and_batch() {
     }
     assert!(on_apple > 0, "the bleeding changed nothing on the apple");
     // Turntables direct every frame.
-    run_ok(d, &format!("render still-life {size} --turntable 2 -o plain-%d.png"));
+    run_ok(
+        d,
+        &format!("render still-life {size} --turntable 2 --preset plain.toml -o plain-%d.png"),
+    );
     run_ok(
         d,
         &format!("render still-life {size} --turntable 2 --preset apple.toml -o directed-%d.png"),
@@ -554,7 +580,7 @@ fn material_tables_direct_render_turntable_and_batch() {
     std::fs::write(
         d.join("jobs.toml"),
         "[[job]]\nscene = \"still-life\"\nout = \"job.png\"\nwidth = 64\nheight = 48\n\
-         [job.params.material.\"apple\"]\nbleeding = 5.0\ngranulation = 3.0\n",
+         [job.params]\nbleeding = 0.0\n[job.params.material.\"apple\"]\nbleeding = 5.0\ngranulation = 3.0\n",
     )
     .unwrap();
     run_ok(d, "render --batch jobs.toml --backend cpu");

@@ -57,7 +57,8 @@ struct Expectations {
 #[serde(deny_unknown_fields)]
 struct FlagCase {
     args: Vec<String>,
-    /// The exit code: 0 (a PNG is written, no NaN pixel), 1 (runtime error) or 2 (usage).
+    /// The exit code: 0 (a PNG is written, and no buffer of the run holds a NaN), 1 (runtime
+    /// error) or 2 (usage).
     exit: i32,
     /// Substrings of the one `error:` line (exit 1 or 2).
     #[serde(default)]
@@ -193,6 +194,29 @@ struct Run {
 }
 
 /// Runs the binary with `args` in `cwd`, with a time limit, sampling its peak memory.
+/// The first buffer of a `--dump-passes DIR --format exr` dump (in `passes.json`'s order)
+/// that holds a NaN, as `Err("a NaN in the … buffer")`, or why the dump cannot be read.
+/// (Pure black is no sign of a NaN: eq. 3.1 at β = 1e6 darkens a nearly white pixel to
+/// exactly 0.)
+fn no_nan_in_dump(dir: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(dir.join("passes.json")).map_err(|e| format!("no passes.json: {e}"))?;
+    let listing: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("passes.json: {e}"))?;
+    let passes = listing["passes"].as_array().ok_or("passes.json lists no passes")?;
+    for p in passes {
+        let (name, file) = (p["name"].as_str().unwrap_or("?"), p["file"].as_str().unwrap_or("?"));
+        let img = image::open(dir.join(file))
+            .map_err(|e| format!("{file}: {e}"))?
+            .to_rgb32f();
+        if img.pixels().any(|q| q.0.iter().any(|c| c.is_nan())) {
+            return Err(format!("a NaN in the {name} buffer"));
+        }
+    }
+    if passes.is_empty() {
+        return Err("passes.json lists no passes".into());
+    }
+    Ok(())
+}
+
 fn run(args: &[String], cwd: &Path, max_memory_mib: Option<u64>) -> Run {
     let mut cmd = match max_memory_mib {
         Some(mib) => common::command_after(&format!("ulimit -v {}", mib * 1024), args, cwd),
@@ -304,6 +328,10 @@ fn command(role: Role, file: Option<&str>, out: &Path, backend: Backend, extra: 
         Role::Scene => {
             v.extend(["render".into(), file.unwrap_or("sphere").into()]);
             size(&mut v);
+            // White paper, so that a pixel lighter than 235 in every channel is bare paper and
+            // the `painted` and `hue` checks see only paint (the defaults' cream sheet is
+            // neither; the goldens and pins hold it).
+            v.extend(["--paper-color", "1,1,1"].map(String::from));
         }
         Role::Input => v.extend(["stylize".into(), file.map_or_else(|| ctx.base(), String::from)]),
         _ => {
@@ -486,6 +514,27 @@ fn corpus_preset() {
     sweep(Kind::Preset);
 }
 
+/// `preset/every-key.toml` (its case: "unchanged", every key at its watercolour default) sets
+/// every key of the parameter table, so a new parameter or a changed default fails here.
+#[test]
+fn every_key_preset_sets_every_key_to_its_default() {
+    let text = std::fs::read_to_string(Path::new(CORPUS).join("preset/every-key.toml")).unwrap();
+    let table: toml::Table = text.parse().unwrap();
+    let mut keys: Vec<&str> = table.keys().map(String::as_str).collect();
+    let mut want: Vec<&str> = inkwash_math::params::PARAMS.iter().map(|p| p.name).collect();
+    keys.sort_unstable();
+    want.sort_unstable();
+    assert_eq!(keys, want);
+    let preset: inkwash_math::params::Preset = toml::from_str(&text).unwrap();
+    let mut p = inkwash_math::Params::for_style(inkwash_math::Style::Ink);
+    preset.apply(&mut p);
+    assert_eq!(
+        p,
+        inkwash_math::Params::default(),
+        "every key at its watercolour default"
+    );
+}
+
 /// Two million tiny triangles render at 64×48 on each backend, within memory. Prints the time
 /// and the peak resident set (VmHWM) of the child; fails above 2 GiB or 60 s. Measured on the
 /// 2-core CI machine (lavapipe): CPU 4.1 s and 351 MiB; GPU 3.6 s and 387 MiB (at 1280×720:
@@ -533,6 +582,12 @@ fn corpus_flags() {
         if !case.args.iter().any(|a| a == "-o") {
             args.extend(["-o".to_string(), out.display().to_string()]);
         }
+        // A successful run also dumps its buffers as float EXR, where a NaN would show.
+        let dump = dir.path().join("dump");
+        if case.exit == 0 {
+            args.extend(["--dump-passes".to_string(), dump.display().to_string()]);
+            args.extend(["--format", "exr"].map(String::from));
+        }
         let r = run(&args, dir.path(), None);
         let lines = error_lines(&r.stderr);
         let what = format!("`inkwash {}` exited {:?}: {}", args.join(" "), r.code, r.stderr);
@@ -542,8 +597,8 @@ fn corpus_flags() {
             Some("a panic".to_string())
         } else if case.exit == 0 {
             match image::open(&out) {
-                Ok(img) if img.to_rgb8().pixels().any(|p| p.0 == [0, 0, 0]) => Some("a pure black (NaN) pixel".into()),
                 Ok(_) if !lines.is_empty() => Some("an error line on success".into()),
+                Ok(_) if no_nan_in_dump(&dump).is_err() => no_nan_in_dump(&dump).err(),
                 Ok(_) => None,
                 Err(e) => Some(format!("no readable output: {e}")),
             }

@@ -36,9 +36,15 @@ fn engine(backend: Backend, test: &str) -> Option<Engine> {
     )
 }
 
+/// A render at the watercolour defaults without their bleeding: these tests count the pixels
+/// where two meshes (or two rasterisers) differ, and the bleeding's blur would spread each
+/// silhouette pixel covered differently over its reach.
 fn render(engine: &mut Engine, scene: &Scene) -> inkwash::pipeline::Rendered {
     let (w, h) = (scene.raster.width, scene.raster.height);
-    let params = Params::default();
+    let params = Params {
+        bleeding: 0.0,
+        ..Params::default()
+    };
     let textures = ProceduralTextures::generate(w, h, params.seed);
     engine.render(scene, &scene.raster, &params, &textures).unwrap()
 }

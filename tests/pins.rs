@@ -1,8 +1,10 @@
 //! Pinned renders: the default teapot, the ogre in ink and a `stylize`, on both backends,
 //! must equal pixel for pixel the PNGs in `tests/pins/`.
 //!
-//! The pins were rendered by the tree at e44ee24, before the pass-registry refactor, and
-//! looked at. They hold the refactor (and any later one) to being behaviour-preserving: a
+//! The pins were first rendered by the tree at e44ee24, before the pass-registry refactor,
+//! and re-rendered when the look was retuned (the fine paper tooth and the painted defaults:
+//! warm paper, bleeding, granulation, ink diffusion), and looked at each time. They hold a
+//! refactor to being behaviour-preserving: a
 //! change that alters a single output byte fails here. They change only when an output is
 //! meant to change; then re-render them with the commands in [`PINS`] and look at the diff.
 

@@ -398,12 +398,7 @@ impl FrameGraph {
 /// fixed point), and after paper it is the blank paper.
 pub fn painted_region(bounds: Option<Rect>, spread: u32, wobble: f32, width: u32, height: u32) -> Option<Rect> {
     let [x0, y0, x1, y1] = bounds?;
-    let reach = (f64::from(wobble.abs()) * f64::from(width.max(height))).ceil();
-    let margin = if reach.is_finite() {
-        (reach + 2.0 + f64::from(spread)).min(f64::from(u32::MAX / 4)) as u32
-    } else {
-        u32::MAX / 4
-    };
+    let margin = registry::painted_margin(spread, wobble, width, height);
     Some([
         x0.saturating_sub(margin),
         y0.saturating_sub(margin),

@@ -28,7 +28,7 @@ fn override_text(key: ParamKey) -> &'static str {
         ParamKey::Abstraction => "3",
         ParamKey::Bleeding => "5",
         ParamKey::GapsOverlaps => "-2",
-        ParamKey::InkDiffusion => "3",
+        ParamKey::InkDiffusion => "5",
         ParamKey::Granulation => "3",
         ParamKey::DryBrush => "0.6",
         ParamKey::Wobble => "0.02",

@@ -80,6 +80,7 @@ fn identity_variants() -> Vec<(&'static str, Params)> {
             "paper",
             Params {
                 paper_strength: 0.0,
+                paper_color: [1.0; 3],
                 ..p
             },
         ),
@@ -88,6 +89,7 @@ fn identity_variants() -> Vec<(&'static str, Params)> {
             Params {
                 wobble: 0.0,
                 paper_strength: 0.0,
+                paper_color: [1.0; 3],
                 ..p
             },
         ),
@@ -298,7 +300,19 @@ fn changing_one_parameter_reruns_only_downstream_passes() {
     let textures = ProceduralTextures::generate(w, h, 1);
     let moved = common::far_camera(&mesh, w, h, 1.3);
     type Step = (&'static str, Params, bool, &'static [&'static str]);
-    let everything = &["geometry", "wobble", "edge", "pigment", "paper"];
+    // The geometry and every post pass the defaults run (the bleeding and the granulation,
+    // then the thesis's four).
+    let post0 = inkwash_math::post::PostParams::<f32>::new(&p0);
+    let everything: &'static [&'static str] = Vec::leak(
+        std::iter::once("geometry")
+            .chain(
+                inkwash_math::registry::post_passes()
+                    .filter(|q| !q.is_identity(&post0))
+                    .map(|q| q.name),
+            )
+            .collect(),
+    );
+    assert_eq!(everything.len(), 7, "{everything:?}");
     // A new paint colour, then the same with the camera moved.
     let cel = Params {
         color: [0.8, 0.3, 0.2],
@@ -354,6 +368,8 @@ fn changing_one_parameter_reruns_only_downstream_passes() {
                 ..p0
             },
             false,
+            // 0.003 and 0.004 reach as far at 160×100 (1 px), so the painted region, which
+            // every post step reads, stays; the passes before the wobble are reused.
             &["wobble", "edge", "pigment", "paper"],
         ),
         ("cel colour", cel, false, everything),

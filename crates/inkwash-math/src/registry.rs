@@ -341,6 +341,21 @@ pub const PASSES: &[Pass] = &[
     PAPER,
 ];
 
+/// How far the painted region reaches past the geometry's projected bounds, in pixels:
+/// `spread` (how far the passes before the wobble paint onto the paper, [`spread_px`]), the
+/// wobble reach `|D|·max(W, H)` rounded up, and 2 texels (the wobble's bilinear tap and the
+/// edge pass's ring), capped far inside `u32`. `wobble` is `|D|`, the largest over the
+/// frame's material slots. The GPU's `inkwash_gpu::graph::painted_region` grows the bounds
+/// by it, and [`plan`] keys every post step on it, as the frame graph does.
+pub fn painted_margin(spread: u32, wobble: f32, width: u32, height: u32) -> u32 {
+    let reach = (f64::from(wobble.abs()) * f64::from(width.max(height))).ceil();
+    if reach.is_finite() {
+        (reach + 2.0 + f64::from(spread)).min(f64::from(u32::MAX / 4)) as u32
+    } else {
+        u32::MAX / 4
+    }
+}
+
 /// How far, in px, the post passes at `p` can paint outside the geometry's bounds before the
 /// wobble: the abstraction's radius ([`crate::abstraction::abstraction_radius`]: the
 /// opening fills a gap of paper narrower than its disk, which may reach past the geometry),
@@ -684,8 +699,10 @@ fn step_keys(f: &FrameInputs) -> Vec<(&'static str, Option<u64>)> {
         }
         w
     };
-    // The painted region: the geometry's screen bounds grown by the wobble reach.
-    let region = hash_words(&[frame.camera, frame.mesh, frame.size, u64::from(post.wobble.to_bits())]);
+    // The painted region: the geometry's screen bounds (camera, mesh, size) grown by the
+    // margin, as the GPU's frame graph keys it.
+    let margin = painted_margin(spread_px(&post), post.wobble.abs(), f.size.0, f.size.1);
+    let region = hash_words(&[frame.camera, frame.mesh, frame.size, u64::from(margin)]);
     let geometry = hash_words(&words_of(&GEOMETRY));
     let mut out: Vec<(&'static str, Option<u64>)> = vec![(GEOMETRY.name, Some(geometry))];
     let mut handles: Vec<(&'static str, u64)> = vec![(GEOMETRY.name, geometry)];

@@ -221,17 +221,31 @@ impl UiState {
 
     /// Switches the style. Every parameter still at the old style's default moves to the new
     /// style's default (so switching to ink gives ink colours and edges); parameters the user
-    /// has changed keep their values.
+    /// has changed keep their values. So does each effect's switch: one the user has not
+    /// touched (its switch and slider as the old style starts them, [`UiState::new`]) is
+    /// switched as the new style starts it, so the ink's diffusion comes on and the
+    /// watercolour's bleeding goes off.
     pub fn set_style(&mut self, style: Style) {
         if style == self.params.style {
             return;
         }
         let old = Params::for_style(self.params.style);
         let new = Params::for_style(style);
+        let (old_ui, new_ui) = (UiState::new(old), UiState::new(new));
+        let untouched: Vec<bool> = Effect::all()
+            .map(|e| {
+                let i = e.index();
+                self.enabled[i] == old_ui.enabled[i] && e.value(&self.params) == e.value(&old_ui.params)
+            })
+            .collect();
         for key in ParamKey::ALL {
             if !key.differs(&self.params, &old) {
                 key.copy(&new, &mut self.params);
             }
+        }
+        for e in Effect::all().filter(|e| untouched[e.index()]) {
+            self.enabled[e.index()] = new_ui.enabled[e.index()];
+            e.set(&mut self.params, e.value(&new_ui.params));
         }
         self.params.style = style;
     }

@@ -1,6 +1,7 @@
-//! The effects that are off by default: every parameter of a post pass that is at its
-//! identity at the watercolour defaults (granulation, dry brush, the paper colour, …),
-//! switched on at the middle of its range, on the default path. For each: its pass's cost as a
+//! The effects, each alone: every parameter of a post pass that is at its identity over the
+//! thesis's chain ([`thesis_base`]: the watercolour defaults with the effects beyond the
+//! thesis off; granulation, dry brush, the paper colour, …), switched on at the middle of its
+//! range, on the default path. For each: its pass's cost as a
 //! ratio to the same run's copy floor, the whole post chain's, and the default path's error
 //! against the f64 reference with the effect on (the time-vs-error table's columns).
 
@@ -75,7 +76,25 @@ pub fn off_by_default(params: &Params) -> Vec<(&'static Pass, ParamKey)> {
         .collect()
 }
 
-/// Times and measures every effect that is off at `wc` on the configuration `cfg`, then the
+/// The base every effect row is switched on over: `params` with every effect beyond the
+/// thesis off, so that each row is its effect alone over the thesis's chain (the defaults now
+/// bleed and granulate, which would otherwise drop those two from the table): each parameter
+/// of a pass outside the fused kernel (the passes beyond the thesis) at its identity, and
+/// white paper (the paper colour, the one effect inside a pass of the thesis).
+pub fn thesis_base(params: &Params) -> Params {
+    let mut p = *params;
+    for pass in registry::post_passes().filter(|q| !q.fused) {
+        for key in pass.reads.iter().filter_map(|r| ParamKey::from_name(r)) {
+            if let (Some(id), ParamMut::F32(v)) = (key.info().identity, key.value_mut(&mut p)) {
+                *v = id;
+            }
+        }
+    }
+    p.paper_color = [1.0; 3];
+    p
+}
+
+/// Times and measures every effect that is off at `wc`'s [`thesis_base`] on the configuration `cfg`, then the
 /// ink style's flying white (the dry brush reading the geometry's normals, on the ink
 /// teapot: its row's pass reads `dry_brush (ink: flying white)`; its error column is
 /// `stylize`'s, which has no normals, so the plain dry brush's).
@@ -91,10 +110,11 @@ pub(super) fn effects(
     quick: bool,
 ) -> Result<Vec<EffectRow>> {
     let mut rows = Vec::new();
-    for (pass, key) in off_by_default(wc) {
-        rows.push(effect(ctx, cfg, teapot, wc, (pass, key, pass.name), frames, quick)?);
+    let base = thesis_base(wc);
+    for (pass, key) in off_by_default(&base) {
+        rows.push(effect(ctx, cfg, teapot, &base, (pass, key, pass.name), frames, quick)?);
     }
-    let ink = Params::for_style(Style::Ink);
+    let ink = thesis_base(&Params::for_style(Style::Ink));
     let flying = (
         &registry::DRY_BRUSH,
         ParamKey::DryBrush,

@@ -4,7 +4,7 @@
 //!
 //! Writes `target/bench/`:
 //! - `report.md`, `report.json`: the adapter, the time-vs-error table (Pareto front marked),
-//!   the effects off by default, each switched on (its cost and error), the targets with
+//!   the effects, each switched on alone over the thesis chain (its cost and error), the targets with
 //!   their measured figures, the scaling tables, the peer ratio;
 //! - `time_vs_error.png`: ratio to the copy floor against max error, one point per variant;
 //! - `scaling.png`: frame time against resolution, and against triangle count;
@@ -30,7 +30,7 @@
 //! |---|---|
 //! | [`config`] | the options and the configuration matrix (every pipeline variant of the table) |
 //! | [`measure`] | timing: the scene, frames round-robin, the scaling series |
-//! | [`effects`] | the effects off by default, each switched on: its pass's cost and the error |
+//! | [`effects`] | the effects, each switched on alone over the thesis chain: its pass's cost and the error |
 //! | [`error`] | error against the f64 reference, threshold-ambiguous texels, the synthetic images |
 //! | [`targets`] | the performance targets as a table ([`TARGETS`]), evaluated from the run's [`Figures`] |
 //! | [`peers`] | the peer, OpenCV's `cv2.stylization` |

@@ -41,7 +41,8 @@ pub struct Report {
     pub frames: u32,
     /// The table.
     pub rows: Vec<Row>,
-    /// The effects off by default, each switched on (none in reports from before them).
+    /// The effects, each switched on alone over the thesis's chain (none in reports from
+    /// before them).
     #[serde(default)]
     pub effects: Vec<super::effects::EffectRow>,
     /// The targets.
@@ -156,8 +157,8 @@ pub fn write_report(r: &Report, out: &Path) -> Result<()> {
                 .join(", ")
         );
     }
-    md += "\n![time vs error](time_vs_error.png)\n\n## Effects off by default\n\n";
-    md += "Each parameter of a post pass that is at its identity at the watercolour defaults (a pass that is off, or one effect of a pass that is on), switched on at the middle of its range, on the default path: teapot, 1920×1080; error as in the table, on the same inputs with the effect on. Last, the ink style's flying white (the dry brush on the ink teapot, reading the geometry's normals; its error is stylize's, which has none: the plain dry brush's).\n\n";
+    md += "\n![time vs error](time_vs_error.png)\n\n## Effects, each alone\n\n";
+    md += "Each effect alone over the thesis's chain (the watercolour defaults with every effect beyond the thesis off: no bleeding, granulation or paper colour): each parameter of a post pass at its identity there (a pass that is off, or one effect of a pass that is on), switched on at the middle of its range, on the default path: teapot, 1920×1080; error as in the table, on the same inputs with the effect on. Last, the ink style's flying white (the dry brush on the ink teapot, reading the geometry's normals; its error is stylize's, which has none: the plain dry brush's).\n\n";
     md += "| pass | setting | pass ms | pass ×floor | post ×floor | floor ms | max err, unambiguous | mean err |\n|---|---|---:|---:|---:|---:|---:|---:|\n";
     for e in &r.effects {
         md += &format!(

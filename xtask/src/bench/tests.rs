@@ -111,11 +111,11 @@ fn report_shows_misses_and_skipped_peer() {
     assert_eq!(back.targets[0].misses_by, Some(1.5));
 }
 
-/// Every effect that is off at the defaults is switched on by the middle of its range (the
+/// Every effect, off over the thesis's chain, is switched on by the middle of its range (the
 /// bench fails at run time otherwise), and none is forgotten: each is a ranged parameter.
 #[test]
 fn every_effect_off_by_default_is_switched_on() {
-    let wc = Params::for_style(Style::Watercolour);
+    let wc = effects::thesis_base(&Params::for_style(Style::Watercolour));
     let off = effects::off_by_default(&wc);
     for name in [
         "abstraction",

@@ -9,7 +9,7 @@
 //! rasterisation: the GPU's fixed-point rasteriser and the CPU's f32 edge functions may
 //! disagree about coverage of a silhouette pixel, and the wobble and edge detector spread
 //! such a pixel over a few neighbours. Hence a perceptual bound plus a histogram bound, not
-//! a per-texel one. The thresholds ([`FLOAT_BOUNDS`], and [`UNORM8_BOUNDS`] for 8-bit
+//! a per-texel one. The thresholds ([`F32_BOUNDS`], [`F16_BOUNDS`], and [`UNORM8_BOUNDS`] for 8-bit
 //! intermediates) are stated for Mesa lavapipe 22.3.6 (llvmpipe,
 //! Vulkan) with the measured values next to them.
 
@@ -38,36 +38,50 @@ pub struct Bounds {
     pub over_32: f64,
 }
 
-/// The float formats' bounds. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), 192×144, over the
-/// teapot and the shared models in both styles and both variants: FLIP mean ≤ 0.0035
-/// measured (bunny ink, rgba16float; ≤ 0.0003 in the default rgba32float), p99 ≤ 0.022
-/// (silhouette pixels covered differently), over 2 LSB ≤ 0.036% (ogre ink), over 31 LSB
-/// ≤ 0.014%.
-pub const FLOAT_BOUNDS: Bounds = Bounds {
-    flip_mean: 0.005,
-    flip_p99: 0.04,
-    over_2: 0.001,
-    over_32: 0.0005,
+/// The rgba32float bounds (the default format). Mesa lavapipe 22.3.6 (llvmpipe, Vulkan),
+/// 192×144, over the teapot and the shared models in both styles and both variants, at the
+/// retuned defaults (21 Dec 2026): FLIP mean ≤ 0.00071 measured, p99 ≤ 0.0088, over 2 LSB
+/// ≤ 0.098%, over 31 LSB ≤ 0.031% (all the ogre in ink, multipass: silhouette pixels the two
+/// rasterisers cover differently, which the defaults' bleeding and ink diffusion then spread
+/// over their reach), each bound the measured figure rounded up at its printed place.
+pub const F32_BOUNDS: Bounds = Bounds {
+    flip_mean: 0.00072,
+    flip_p99: 0.0089,
+    over_2: 0.00099,
+    over_32: 0.00032,
+};
+
+/// The rgba16float bounds: as rgba32float, with every intermediate rounded to half floats,
+/// whose step near the paper's 0.87 to 0.97 is 1/8 LSB, so one pixel in ten of the tinted
+/// sheet rounds to the other 8-bit value. The same scenes: FLIP mean ≤ 0.01106 measured (the
+/// bunny in ink, multipass), p99 ≤ 0.0285, over 2 LSB ≤ 0.107%, over 31 LSB ≤ 0.039% (the
+/// ogre in ink), each rounded up at its printed place.
+pub const F16_BOUNDS: Bounds = Bounds {
+    flip_mean: 0.01107,
+    flip_p99: 0.0286,
+    over_2: 0.00108,
+    over_32: 0.0004,
 };
 
 /// The rgba8unorm bounds: every intermediate rounded to 8 bits, against the f32 reference,
 /// so the error adds up pass by pass and a rounded edge measure or blank-paper test can flip
-/// a decision. Mesa lavapipe 22.3.6 (llvmpipe, Vulkan), 192×144, the same scenes (20 Dec
-/// 2026): FLIP mean ≤ 0.0054 measured (fandisk ink, multipass), p99 ≤ 0.037 (fandisk ink),
-/// over 2 LSB ≤ 0.069% (bunny ink), over 31 LSB ≤ 0.054% (spot ink, multipass: edge
-/// decisions flipped by the rounding along the silhouette band).
+/// a decision. The same scenes: FLIP mean ≤ 0.00494 measured (fandisk in watercolour,
+/// multipass), p99 ≤ 0.0437, over 2 LSB ≤ 0.174%, over 31 LSB ≤ 0.074% (the ogre in ink,
+/// multipass: edge decisions flipped by the rounding along the silhouette band), each
+/// rounded up at its printed place.
 pub const UNORM8_BOUNDS: Bounds = Bounds {
-    flip_mean: 0.007,
-    flip_p99: 0.045,
-    over_2: 0.001,
-    over_32: 0.0008,
+    flip_mean: 0.00495,
+    flip_p99: 0.0438,
+    over_2: 0.00175,
+    over_32: 0.00075,
 };
 
 /// The bounds of a frame rendered with `format` intermediates.
 pub fn bounds(format: IntermediateFormat) -> Bounds {
     match format {
         IntermediateFormat::Rgba8Unorm => UNORM8_BOUNDS,
-        IntermediateFormat::Rgba16Float | IntermediateFormat::Rgba32Float => FLOAT_BOUNDS,
+        IntermediateFormat::Rgba16Float => F16_BOUNDS,
+        IntermediateFormat::Rgba32Float => F32_BOUNDS,
     }
 }
 

@@ -223,17 +223,14 @@ pub(super) fn run_frame(cfg: &Config, gpu: &RefCell<Gpu>) -> PassResult {
     let status = if failures.is_empty() {
         Status::Pass
     } else {
-        let (f, u) = (frame::FLOAT_BOUNDS, frame::UNORM8_BOUNDS);
+        let b = [frame::F32_BOUNDS, frame::F16_BOUNDS, frame::UNORM8_BOUNDS];
+        let each = |f: fn(&frame::Bounds) -> f64| b.iter().map(|x| format!("{}", f(x))).collect::<Vec<_>>().join(" / ");
         Status::Fail(format!(
-            "prop frame: FAILED (bounds, float formats / rgba8unorm: flip mean ≤ {} / {}, p99 ≤ {} / {}, > 2 LSB ≤ {}% / {}%, > 31 LSB ≤ {}% / {}%)\n{lines}{failures}",
-            f.flip_mean,
-            u.flip_mean,
-            f.flip_p99,
-            u.flip_p99,
-            100.0 * f.over_2,
-            100.0 * u.over_2,
-            100.0 * f.over_32,
-            100.0 * u.over_32
+            "prop frame: FAILED (bounds, rgba32float / rgba16float / rgba8unorm: flip mean ≤ {}, p99 ≤ {}, > 2 LSB ≤ {} (fraction), > 31 LSB ≤ {})\n{lines}{failures}",
+            each(|x| x.flip_mean),
+            each(|x| x.flip_p99),
+            each(|x| x.over_2),
+            each(|x| x.over_32),
         ))
     };
     PassResult {

@@ -97,6 +97,19 @@ fn every_parameter_maps_to_the_graph_dependency_table() {
                     names.iter().any(|n| deps.contains(n))
                 })
                 .unwrap_or_else(|| panic!("{key:?} ({names:?}) is read by no pass"));
+            // A parameter that moves the painted region's margin (the wobble's reach, the
+            // radius of a pass that paints onto the paper) changes what every post step
+            // reads: the whole post chain reruns.
+            let margin = |p: &Params| {
+                let q = inkwash_math::post::PostParams::<f32>::new(p);
+                let spread = inkwash_math::registry::spread_px(&q);
+                inkwash_math::registry::painted_margin(spread, q.wobble.abs(), a.size.0, a.size.1)
+            };
+            let first = if margin(&base) != margin(&changed) {
+                c.iter().position(|pass| *pass != "geometry").unwrap()
+            } else {
+                first
+            };
             let inv = plan(&b, Some(&a));
             assert_eq!(inv.ran, c[first..].to_vec(), "{style:?} {key:?}");
             assert_eq!(inv.reused, c[..first].to_vec(), "{style:?} {key:?}");
@@ -115,12 +128,21 @@ fn every_parameter_maps_to_the_graph_dependency_table() {
 
 #[test]
 fn disabled_effects_are_identity_and_skipped() {
-    let mut ui = UiState::new(Params::default());
+    // On white paper, so that the paper lighting is all the paper pass does (the paper
+    // colour is a colour, not a switch).
+    let mut ui = UiState::new(Params {
+        paper_color: [1.0; 3],
+        ..Params::default()
+    });
     let before = inputs(ui.effective());
     ui.set_enabled(Effect(ParamKey::PaperStrength), false);
     let p = ui.effective();
     assert_eq!(p.paper_strength, 0.0);
-    assert_eq!(ui.params.paper_strength, 0.5, "the slider keeps its value");
+    assert_eq!(
+        ui.params.paper_strength,
+        Params::default().paper_strength,
+        "the slider keeps its value"
+    );
     let inv = plan(&inputs(p), Some(&before));
     assert!(inv.skipped.contains(&"paper"));
     assert_eq!(inv.skipped, identities(&p));
@@ -157,7 +179,12 @@ fn disabled_effects_are_identity_and_skipped() {
     let mut g = f;
     g.params.paper_strength = 0.9;
     assert_eq!(plan(&g, Some(&f)).ran, vec!["fused"]);
-    assert_eq!(plan(&g, Some(&f)).reused, vec!["geometry"]);
+    // Reused: the geometry and the passes before the kernel that the defaults run.
+    let post = inkwash_math::post::PostParams::<f32>::new(&f.params);
+    let before_kernel = inkwash_math::registry::around_fused().0;
+    let mut reused = vec!["geometry"];
+    reused.extend(before_kernel.iter().filter(|q| !q.is_identity(&post)).map(|q| q.name));
+    assert_eq!(plan(&g, Some(&f)).reused, reused);
 }
 
 #[test]
