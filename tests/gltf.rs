@@ -73,10 +73,11 @@ fn fixtures_match_their_hashes() {
 }
 
 /// Each shared model's glTF export (normals left to inkwash, as for the OBJ) renders as its
-/// OBJ, framed by its own bounds, on both backends: at 256×192 at most 4 pixels differ
-/// (measured: 0 for spot, the bunny and fandisk on both; the ogre 4 on the CPU and 0 on
-/// lavapipe, the beast 4 on both: their exports carry Blender's axis change as a 90°
-/// quaternion, not exact in f32, so a few vertices move by an ulp and silhouette pixels flip).
+/// OBJ, framed by its own bounds, on both backends: at 256×192 at most 7 pixels differ
+/// (measured at the defaults without their bleeding: 0 for spot, the bunny and fandisk on
+/// both; the ogre 4 on the CPU and 0 on lavapipe, the beast 7 on both: their exports carry
+/// Blender's axis change as a 90° quaternion, not exact in f32, so a few vertices move by an
+/// ulp and silhouette pixels flip, which the wobble then reads from their neighbours).
 #[test]
 fn exported_models_render_as_their_obj() {
     for backend in [Backend::Cpu, Backend::Gpu] {
@@ -89,7 +90,7 @@ fn exported_models_render_as_their_obj() {
             assert_eq!(glb.mesh.triangle_count(), obj.mesh.triangle_count(), "{name}");
             let (a, b) = (render(&mut e, &glb).output, render(&mut e, &obj).output);
             let differ = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
-            assert!(differ <= 4, "{backend:?} {name}: {differ} pixels differ");
+            assert!(differ <= 7, "{backend:?} {name}: {differ} pixels differ");
         }
     }
 }
