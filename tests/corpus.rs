@@ -193,7 +193,6 @@ struct Run {
     peak_kib: Option<u64>,
 }
 
-/// Runs the binary with `args` in `cwd`, with a time limit, sampling its peak memory.
 /// The first buffer of a `--dump-passes DIR --format exr` dump (in `passes.json`'s order)
 /// that holds a NaN, as `Err("a NaN in the … buffer")`, or why the dump cannot be read.
 /// (Pure black is no sign of a NaN: eq. 3.1 at β = 1e6 darkens a nearly white pixel to
@@ -201,7 +200,10 @@ struct Run {
 fn no_nan_in_dump(dir: &Path) -> Result<(), String> {
     let text = std::fs::read_to_string(dir.join("passes.json")).map_err(|e| format!("no passes.json: {e}"))?;
     let listing: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("passes.json: {e}"))?;
-    let passes = listing["passes"].as_array().ok_or("passes.json lists no passes")?;
+    let passes = listing["passes"]
+        .as_array()
+        .filter(|p| !p.is_empty())
+        .ok_or("passes.json lists no passes")?;
     for p in passes {
         let (name, file) = (p["name"].as_str().unwrap_or("?"), p["file"].as_str().unwrap_or("?"));
         let img = image::open(dir.join(file))
@@ -211,12 +213,10 @@ fn no_nan_in_dump(dir: &Path) -> Result<(), String> {
             return Err(format!("a NaN in the {name} buffer"));
         }
     }
-    if passes.is_empty() {
-        return Err("passes.json lists no passes".into());
-    }
     Ok(())
 }
 
+/// Runs the binary with `args` in `cwd`, with a time limit, sampling its peak memory.
 fn run(args: &[String], cwd: &Path, max_memory_mib: Option<u64>) -> Run {
     let mut cmd = match max_memory_mib {
         Some(mib) => common::command_after(&format!("ulimit -v {}", mib * 1024), args, cwd),
@@ -598,8 +598,7 @@ fn corpus_flags() {
         } else if case.exit == 0 {
             match image::open(&out) {
                 Ok(_) if !lines.is_empty() => Some("an error line on success".into()),
-                Ok(_) if no_nan_in_dump(&dump).is_err() => no_nan_in_dump(&dump).err(),
-                Ok(_) => None,
+                Ok(_) => no_nan_in_dump(&dump).err(),
                 Err(e) => Some(format!("no readable output: {e}")),
             }
         } else if lines.len() != 1 || !lines[0].starts_with("error: ") {

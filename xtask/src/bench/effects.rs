@@ -94,7 +94,8 @@ pub fn thesis_base(params: &Params) -> Params {
     p
 }
 
-/// Times and measures every effect that is off at `wc`'s [`thesis_base`] on the configuration `cfg`, then the
+/// Times and measures every effect that is off at `wc`'s [`thesis_base`] on the
+/// configuration `cfg` (its error on the same base), then the
 /// ink style's flying white (the dry brush reading the geometry's normals, on the ink
 /// teapot: its row's pass reads `dry_brush (ink: flying white)`; its error column is
 /// `stylize`'s, which has no normals, so the plain dry brush's).
@@ -150,7 +151,7 @@ fn effect(
     // The ink row's references in ink too (the only style a post pass reads).
     let ink = base.style == Style::Ink;
     let refs = references(quick, |p| {
-        *p = switched_on(key, p).0;
+        *p = switched_on(key, &thesis_base(p)).0;
         if ink {
             p.style = Style::Ink;
         }
