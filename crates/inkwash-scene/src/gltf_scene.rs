@@ -37,6 +37,7 @@ use base64::Engine as _;
 use glam::{DMat3, DMat4, DVec3};
 
 use crate::mesh::{normalized, smooth_normals, Filter, PaintTexture, Wrap, NO_MATERIAL, NO_TEXTURE};
+use crate::obj::io_reason;
 use crate::{Mesh, SceneError};
 use inkwash_math::geometry::MAX_PAINT_TEXTURE_SIZE;
 
@@ -429,14 +430,6 @@ pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, String> {
         .and_then(|f| f.take(MAX_GLTF_BYTES + 1).read_to_end(&mut bytes))
         .map_err(|e| io_reason(&e))?;
     Ok(bytes)
-}
-
-fn io_reason(e: &std::io::Error) -> String {
-    let s = e.to_string();
-    match s.find(" (os error") {
-        Some(i) => s[..i].to_string(),
-        None => s,
-    }
 }
 
 /// Checks that `accessor`'s elements (and its sparse indices and values) lie inside their

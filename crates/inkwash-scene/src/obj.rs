@@ -120,8 +120,9 @@ fn read_obj_file(path: &Path) -> std::io::Result<Vec<u8>> {
     fs::read(path)
 }
 
-/// `io::Error`'s message without the " (os error 2)" suffix.
-fn io_reason(e: &std::io::Error) -> String {
+/// `io::Error`'s message without the " (os error 2)" suffix (for the one-line errors of
+/// every scene loader).
+pub(crate) fn io_reason(e: &std::io::Error) -> String {
     let s = e.to_string();
     match s.rfind(" (os error ") {
         Some(i) if s.ends_with(')') => s[..i].to_string(),
