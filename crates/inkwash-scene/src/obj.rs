@@ -193,6 +193,31 @@ fn f<T: Into<f64>>(x: T) -> f32 {
     x.into() as f32
 }
 
+/// Decodes the `map_Kd` image `map` of the material `name` (read through `image`) into
+/// `mesh.textures` (repeat, bilinear): its index there, or `None` with a note on `mesh` when
+/// it cannot be read or decoded (the material then paints with its `Kd`).
+fn material_texture(
+    mesh: &mut Mesh,
+    name: &str,
+    map: &str,
+    image: &dyn Fn(&Path) -> Result<Vec<u8>, String>,
+) -> Option<u32> {
+    let decoded = image(Path::new(map))
+        .map_err(|e| format!("cannot be read: {e}"))
+        .and_then(|bytes| crate::gltf_scene::decode_image(&bytes, [Wrap::Repeat; 2], Filter::Linear));
+    match decoded {
+        Ok(t) => {
+            mesh.textures.push(t);
+            Some(mesh.textures.len() as u32 - 1)
+        }
+        Err(e) => {
+            mesh.notes
+                .push(format!("material {name:?}: its map_Kd {map:?} {e} (its Kd paints)"));
+            None
+        }
+    }
+}
+
 /// Parses OBJ text. `file` is only used in messages, `mtl` resolves `mtllib` names to their
 /// text (`None`: unavailable) and `image` a material's `map_Kd` to its bytes (an error
 /// reason when it cannot: the material then paints with its `Kd`, and a note says so).
@@ -295,24 +320,9 @@ pub(crate) fn parse_obj(
                 (!map.is_empty()).then_some((mat, map))
             })
             .and_then(|(mat, map)| {
-                *textures.entry(mat.name.clone()).or_insert_with(|| {
-                    let decoded = image(Path::new(map))
-                        .map_err(|e| format!("cannot be read: {e}"))
-                        .and_then(|bytes| crate::gltf_scene::decode_image(&bytes, [Wrap::Repeat; 2], Filter::Linear));
-                    match decoded {
-                        Ok(t) => {
-                            mesh.textures.push(t);
-                            Some(mesh.textures.len() as u32 - 1)
-                        }
-                        Err(e) => {
-                            mesh.notes.push(format!(
-                                "material {:?}: its map_Kd {map:?} {e} (its Kd paints)",
-                                mat.name
-                            ));
-                            None
-                        }
-                    }
-                })
+                *textures
+                    .entry(mat.name.clone())
+                    .or_insert_with(|| material_texture(&mut mesh, &mat.name, map, image))
             });
         let has_uvs = m.texcoords.len() / 2 == n;
         if let (Some(_), false, Some(mat)) = (texture, has_uvs, material) {
