@@ -205,27 +205,31 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
         anims.push(Animation::gif(p)?);
     }
     let bar = progress(u64::from(n), "frames");
-    let result = (|| -> Result<()> {
-        for i in 0..n {
-            let yaw = std::f32::consts::TAU * i as f32 / n as f32;
-            let r = engine.render(&scene, &scene.orbited(yaw), &params, &textures)?;
-            if let Some(path) = frame_path(&args.out, i) {
-                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    // The frames are encoded and written on a thread of their own while the next one renders
+    // (a PNG encode is a large share of a frame on a CPU adapter): at most one frame waits.
+    let (result, anims) = std::thread::scope(|s| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<(u32, image::RgbImage)>(1);
+        let writer = s.spawn(move || write_frames(rx, &args.out, args.common.png_compression, anims));
+        let rendered = (|| -> Result<()> {
+            for i in 0..n {
+                let yaw = std::f32::consts::TAU * i as f32 / n as f32;
+                let r = engine.render(&scene, &scene.orbited(yaw), &params, &textures)?;
+                if tx.send((i, r.output)).is_err() {
+                    break; // the writer stopped on an error, which it returns
                 }
-                write_png_atomic(
-                    &path,
-                    &image::DynamicImage::ImageRgb8(r.output.clone()),
-                    args.common.png_compression,
-                )?;
+                bar.inc(1);
             }
-            for a in &mut anims {
-                a.push(&r.output)?;
-            }
-            bar.inc(1);
-        }
-        Ok(())
-    })();
+            Ok(())
+        })();
+        drop(tx);
+        let (written, anims) = writer.join().unwrap_or_else(|_| {
+            (
+                Err(anyhow::anyhow!("internal error: the frame writer stopped")),
+                Vec::new(),
+            )
+        });
+        (rendered.and(written), anims)
+    });
     bar.finish_and_clear();
     match result {
         Ok(()) => {
@@ -242,6 +246,35 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
             Err(e)
         }
     }
+}
+
+/// The turntable's writer: each frame received, in order, to its PNG (when `out` is a
+/// frame-number pattern) and to every animation. Stops at the first error; returns it with
+/// the animations (to finish, or to abandon on an error).
+fn write_frames(
+    frames: std::sync::mpsc::Receiver<(u32, image::RgbImage)>,
+    out: &Path,
+    level: crate::output::PngCompression,
+    mut anims: Vec<Animation>,
+) -> (Result<()>, Vec<Animation>) {
+    let write = |i: u32, frame: image::RgbImage, anims: &mut Vec<Animation>| -> Result<()> {
+        for a in anims.iter_mut() {
+            a.push(&frame)?;
+        }
+        if let Some(path) = frame_path(out, i) {
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+            }
+            write_png_atomic(&path, &image::DynamicImage::ImageRgb8(frame), level)?;
+        }
+        Ok(())
+    };
+    for (i, frame) in frames {
+        if let Err(e) = write(i, frame, &mut anims) {
+            return (Err(e), anims);
+        }
+    }
+    (Ok(()), anims)
 }
 
 /// A batch file: `[[job]]` tables.
