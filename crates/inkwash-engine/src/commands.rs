@@ -205,31 +205,22 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
         anims.push(Animation::gif(p)?);
     }
     let bar = progress(u64::from(n), "frames");
-    // The frames are encoded and written on a thread of their own while the next one renders
-    // (a PNG encode is a large share of a frame on a CPU adapter): at most one frame waits.
-    let (result, anims) = std::thread::scope(|s| {
-        let (tx, rx) = std::sync::mpsc::sync_channel::<(u32, image::RgbImage)>(1);
-        let writer = s.spawn(move || write_frames(rx, &args.out, args.common.png_compression, anims));
-        let rendered = (|| -> Result<()> {
+    let level = args.common.png_compression;
+    // Each frame is encoded and written on the writer thread while the next one renders.
+    let result = with_writer(
+        |(i, frame): (u32, image::RgbImage)| write_frame(&args.out, i, frame, level, &mut anims),
+        |send| {
             for i in 0..n {
                 let yaw = std::f32::consts::TAU * i as f32 / n as f32;
                 let r = engine.render(&scene, &scene.orbited(yaw), &params, &textures)?;
-                if tx.send((i, r.output)).is_err() {
+                if !send((i, r.output)) {
                     break; // the writer stopped on an error, which it returns
                 }
                 bar.inc(1);
             }
             Ok(())
-        })();
-        drop(tx);
-        let (written, anims) = writer.join().unwrap_or_else(|_| {
-            (
-                Err(anyhow::anyhow!("internal error: the frame writer stopped")),
-                Vec::new(),
-            )
-        });
-        (rendered.and(written), anims)
-    });
+        },
+    );
     bar.finish_and_clear();
     match result {
         Ok(()) => {
@@ -248,33 +239,51 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
     }
 }
 
-/// The turntable's writer: each frame received, in order, to its PNG (when `out` is a
-/// frame-number pattern) and to every animation. Stops at the first error; returns it with
-/// the animations (to finish, or to abandon on an error).
-fn write_frames(
-    frames: std::sync::mpsc::Receiver<(u32, image::RgbImage)>,
+/// Turntable frame `i`: to every animation, and to its PNG when `out` is a frame-number
+/// pattern.
+fn write_frame(
     out: &Path,
+    i: u32,
+    frame: image::RgbImage,
     level: crate::output::PngCompression,
-    mut anims: Vec<Animation>,
-) -> (Result<()>, Vec<Animation>) {
-    let write = |i: u32, frame: image::RgbImage, anims: &mut Vec<Animation>| -> Result<()> {
-        for a in anims.iter_mut() {
-            a.push(&frame)?;
-        }
-        if let Some(path) = frame_path(out, i) {
-            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-            }
-            write_png_atomic(&path, &image::DynamicImage::ImageRgb8(frame), level)?;
-        }
-        Ok(())
-    };
-    for (i, frame) in frames {
-        if let Err(e) = write(i, frame, &mut anims) {
-            return (Err(e), anims);
-        }
+    anims: &mut [Animation],
+) -> Result<()> {
+    for a in anims.iter_mut() {
+        a.push(&frame)?;
     }
-    (Ok(()), anims)
+    if let Some(path) = frame_path(out, i) {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        }
+        write_png_atomic(&path, &image::DynamicImage::ImageRgb8(frame), level)?;
+    }
+    Ok(())
+}
+
+/// Runs `render` with `write` on a writer thread of its own, so that encoding and writing an
+/// output overlaps the next render (a PNG encode is a large share of a frame on a CPU
+/// adapter). `render` hands each finished item to the `send` it is given, which says `false`
+/// once the writer has stopped; `write` takes the items in order, one in flight. The first
+/// error in the items' order is returned: a write's (of an earlier item) before a render's.
+fn with_writer<T: Send>(
+    mut write: impl FnMut(T) -> Result<()> + Send,
+    render: impl FnOnce(&mut dyn FnMut(T) -> bool) -> Result<()>,
+) -> Result<()> {
+    std::thread::scope(|s| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<T>(1);
+        let writer = s.spawn(move || -> Result<()> {
+            for item in rx {
+                write(item)?;
+            }
+            Ok(())
+        });
+        let rendered = render(&mut |item| tx.send(item).is_ok());
+        drop(tx);
+        let written = writer
+            .join()
+            .unwrap_or_else(|_| Err(anyhow::anyhow!("internal error: the writer thread stopped")));
+        written.and(rendered)
+    })
 }
 
 /// A batch file: `[[job]]` tables.
@@ -326,71 +335,76 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
     let mut engine = engine(c)?;
     let mut textures: HashMap<(u32, u32, u64), ProceduralTextures> = HashMap::new();
     let bar = progress(file.job.len() as u64, "jobs");
-    for (i, job) in file.job.iter().enumerate() {
-        let ctx = || format!("{}: job {}", batch.display(), i + 1);
-        let (mut params, mut tables) = build_look(job.style.or(c.style), &args.effect).with_context(ctx)?;
-        if let Some(p) = &job.preset {
-            let preset = load_preset(&resolve(p))?;
-            preset.apply(&mut params);
-            merge_tables(&mut tables, &preset.material);
-        }
-        if let Some(p) = &job.params {
-            p.apply(&mut params);
-            merge_tables(&mut tables, &p.material);
-            for (name, table) in &p.material {
-                if let Some(problem) = crate::setup::table_problem(table) {
-                    bail!("{}: [job.params.material.{name:?}]: {problem}", ctx());
+    let level = args.common.png_compression;
+    // Each job's output is encoded and written on the writer thread while the next renders.
+    let written =
+        |(out, img): (PathBuf, image::RgbImage)| write_png_atomic(&out, &image::DynamicImage::ImageRgb8(img), level);
+    with_writer(written, |send| {
+        for (i, job) in file.job.iter().enumerate() {
+            let ctx = || format!("{}: job {}", batch.display(), i + 1);
+            let (mut params, mut tables) = build_look(job.style.or(c.style), &args.effect).with_context(ctx)?;
+            if let Some(p) = &job.preset {
+                let preset = load_preset(&resolve(p))?;
+                preset.apply(&mut params);
+                merge_tables(&mut tables, &preset.material);
+            }
+            if let Some(p) = &job.params {
+                p.apply(&mut params);
+                merge_tables(&mut tables, &p.material);
+                for (name, table) in &p.material {
+                    if let Some(problem) = crate::setup::table_problem(table) {
+                        bail!("{}: [job.params.material.{name:?}]: {problem}", ctx());
+                    }
                 }
             }
-        }
-        if let Some(s) = job.style {
-            params.style = s;
-        }
-        crate::setup::validate_params(&params).with_context(ctx)?;
-        let r = match (&job.scene, &job.input) {
-            (Some(_), Some(_)) | (None, None) => {
-                bail!("{}: give exactly one of scene or input", ctx())
+            if let Some(s) = job.style {
+                params.style = s;
             }
-            (Some(spec), None) => {
-                let spec = if inkwash_scene::BUILTIN_SCENES.contains(&spec.trim().to_ascii_lowercase().as_str()) {
-                    spec.clone()
-                } else {
-                    resolve(Path::new(spec)).to_string_lossy().into_owned()
-                };
-                let (w, h) = (job.width.unwrap_or(args.width), job.height.unwrap_or(args.height));
-                if w == 0 || h == 0 || w > crate::cli::MAX_SIZE || h > crate::cli::MAX_SIZE {
-                    bail!(
-                        "{}: width and height must be 1 to {} pixels",
-                        ctx(),
-                        crate::cli::MAX_SIZE
-                    );
+            crate::setup::validate_params(&params).with_context(ctx)?;
+            let r = match (&job.scene, &job.input) {
+                (Some(_), Some(_)) | (None, None) => {
+                    bail!("{}: give exactly one of scene or input", ctx())
                 }
-                crate::memory::check_frame_fits(w, h).with_context(ctx)?;
-                let view = SceneView {
-                    spec: &spec,
-                    gltf_scene: job.gltf_scene.as_deref().or(args.gltf_scene.as_deref()),
-                    camera: job.camera.as_deref().or(args.camera.as_deref()),
-                    size: (w, h),
-                    tables_from: ctx(),
-                };
-                let scene = view.load(args, &tables)?;
-                let tex = cached_textures(&mut textures, w, h, &params, args)?;
-                engine.render(&scene, &scene.raster, &params, tex)?
+                (Some(spec), None) => {
+                    let spec = if inkwash_scene::BUILTIN_SCENES.contains(&spec.trim().to_ascii_lowercase().as_str()) {
+                        spec.clone()
+                    } else {
+                        resolve(Path::new(spec)).to_string_lossy().into_owned()
+                    };
+                    let (w, h) = (job.width.unwrap_or(args.width), job.height.unwrap_or(args.height));
+                    if w == 0 || h == 0 || w > crate::cli::MAX_SIZE || h > crate::cli::MAX_SIZE {
+                        bail!(
+                            "{}: width and height must be 1 to {} pixels",
+                            ctx(),
+                            crate::cli::MAX_SIZE
+                        );
+                    }
+                    crate::memory::check_frame_fits(w, h).with_context(ctx)?;
+                    let view = SceneView {
+                        spec: &spec,
+                        gltf_scene: job.gltf_scene.as_deref().or(args.gltf_scene.as_deref()),
+                        camera: job.camera.as_deref().or(args.camera.as_deref()),
+                        size: (w, h),
+                        tables_from: ctx(),
+                    };
+                    let scene = view.load(args, &tables)?;
+                    let tex = cached_textures(&mut textures, w, h, &params, args)?;
+                    engine.render(&scene, &scene.raster, &params, tex)?
+                }
+                (None, Some(input)) => {
+                    let img = read_color_image(&resolve(input))?;
+                    crate::memory::check_frame_fits(img.width, img.height).with_context(ctx)?;
+                    let tex = cached_textures(&mut textures, img.width, img.height, &params, args)?;
+                    engine.stylize(&img, &params, tex)?
+                }
+            };
+            if !send((resolve(&job.out), r.output)) {
+                break; // the writer stopped on an error, which it returns
             }
-            (None, Some(input)) => {
-                let img = read_color_image(&resolve(input))?;
-                crate::memory::check_frame_fits(img.width, img.height).with_context(ctx)?;
-                let tex = cached_textures(&mut textures, img.width, img.height, &params, args)?;
-                engine.stylize(&img, &params, tex)?
-            }
-        };
-        write_png_atomic(
-            &resolve(&job.out),
-            &image::DynamicImage::ImageRgb8(r.output),
-            args.common.png_compression,
-        )?;
-        bar.inc(1);
-    }
+            bar.inc(1);
+        }
+        Ok(())
+    })?;
     bar.finish_and_clear();
     Ok(())
 }
