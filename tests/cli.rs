@@ -76,25 +76,33 @@ fn assert_painted(img: &image::RgbImage) {
     assert!(distinct.len() > 50, "only {} distinct colours", distinct.len());
 }
 
-/// The flags that make every post pass an identity, from the parameter table: each
-/// parameter with an identity value at it, and white paper (the paper colour's identity).
-fn identity_flags() -> String {
-    let mut flags: Vec<String> = inkwash_math::params::PARAMS
+/// The parameters that make every post pass an identity ([`Params::with_identity_post`]):
+/// each that differs from the defaults, as its name and value(s).
+fn identity_changes() -> Vec<(&'static str, Vec<f32>)> {
+    let (d, id) = (Params::default(), Params::default().with_identity_post());
+    inkwash_math::params::ParamKey::ALL
         .iter()
-        .filter_map(|p| p.identity.map(|v| format!("--{} {v}", p.name.replace('_', "-"))))
-        .collect();
-    flags.push("--paper-color 1,1,1".into());
-    flags.join(" ")
+        .filter(|k| k.differs(&d, &id))
+        .map(|k| (k.name(), k.floats(&id).to_vec()))
+        .collect()
 }
 
-/// The same parameters as a preset file.
+/// [`identity_changes`] as command-line flags (`--paper-color 1,1,1`).
+fn identity_flags() -> String {
+    let flag = |(name, v): (&str, Vec<f32>)| {
+        let v: Vec<String> = v.iter().map(f32::to_string).collect();
+        format!("--{} {}", name.replace('_', "-"), v.join(","))
+    };
+    identity_changes().into_iter().map(flag).collect::<Vec<_>>().join(" ")
+}
+
+/// [`identity_changes`] as a preset file (`paper_color = [1.0, 1.0, 1.0]`).
 fn identity_preset() -> String {
-    let mut lines: Vec<String> = inkwash_math::params::PARAMS
-        .iter()
-        .filter_map(|p| p.identity.map(|v| format!("{} = {v:?}", p.name)))
-        .collect();
-    lines.push("paper_color = [1.0, 1.0, 1.0]".into());
-    lines.join("\n") + "\n"
+    let line = |(name, v): (&str, Vec<f32>)| match v[..] {
+        [x] => format!("{name} = {x:?}\n"),
+        _ => format!("{name} = {v:?}\n"),
+    };
+    identity_changes().into_iter().map(line).collect()
 }
 
 #[test]
