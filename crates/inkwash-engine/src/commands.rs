@@ -323,16 +323,7 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
     let text = std::fs::read_to_string(batch).with_context(|| format!("cannot read {}", batch.display()))?;
     let file: BatchFile = toml::from_str(&text)
         .map_err(|e| anyhow::anyhow!("{}: {}", batch.display(), e.message().replace('\n', " ")))?;
-    let base = batch.parent().unwrap_or(Path::new("."));
-    let resolve = |p: &Path| {
-        if p.is_absolute() {
-            p.to_path_buf()
-        } else {
-            base.join(p)
-        }
-    };
-    let c = &args.common;
-    let mut engine = engine(c)?;
+    let mut engine = engine(&args.common)?;
     let mut textures: HashMap<(u32, u32, u64), ProceduralTextures> = HashMap::new();
     let bar = progress(file.job.len() as u64, "jobs");
     let level = args.common.png_compression;
@@ -341,64 +332,8 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
         |(out, img): (PathBuf, image::RgbImage)| write_png_atomic(&out, &image::DynamicImage::ImageRgb8(img), level);
     with_writer(written, |send| {
         for (i, job) in file.job.iter().enumerate() {
-            let ctx = || format!("{}: job {}", batch.display(), i + 1);
-            let (mut params, mut tables) = build_look(job.style.or(c.style), &args.effect).with_context(ctx)?;
-            if let Some(p) = &job.preset {
-                let preset = load_preset(&resolve(p))?;
-                preset.apply(&mut params);
-                merge_tables(&mut tables, &preset.material);
-            }
-            if let Some(p) = &job.params {
-                p.apply(&mut params);
-                merge_tables(&mut tables, &p.material);
-                for (name, table) in &p.material {
-                    if let Some(problem) = crate::setup::table_problem(table) {
-                        bail!("{}: [job.params.material.{name:?}]: {problem}", ctx());
-                    }
-                }
-            }
-            if let Some(s) = job.style {
-                params.style = s;
-            }
-            crate::setup::validate_params(&params).with_context(ctx)?;
-            let r = match (&job.scene, &job.input) {
-                (Some(_), Some(_)) | (None, None) => {
-                    bail!("{}: give exactly one of scene or input", ctx())
-                }
-                (Some(spec), None) => {
-                    let spec = if inkwash_scene::BUILTIN_SCENES.contains(&spec.trim().to_ascii_lowercase().as_str()) {
-                        spec.clone()
-                    } else {
-                        resolve(Path::new(spec)).to_string_lossy().into_owned()
-                    };
-                    let (w, h) = (job.width.unwrap_or(args.width), job.height.unwrap_or(args.height));
-                    if w == 0 || h == 0 || w > crate::cli::MAX_SIZE || h > crate::cli::MAX_SIZE {
-                        bail!(
-                            "{}: width and height must be 1 to {} pixels",
-                            ctx(),
-                            crate::cli::MAX_SIZE
-                        );
-                    }
-                    crate::memory::check_frame_fits(w, h).with_context(ctx)?;
-                    let view = SceneView {
-                        spec: &spec,
-                        gltf_scene: job.gltf_scene.as_deref().or(args.gltf_scene.as_deref()),
-                        camera: job.camera.as_deref().or(args.camera.as_deref()),
-                        size: (w, h),
-                        tables_from: ctx(),
-                    };
-                    let scene = view.load(args, &tables)?;
-                    let tex = cached_textures(&mut textures, w, h, &params, args)?;
-                    engine.render(&scene, &scene.raster, &params, tex)?
-                }
-                (None, Some(input)) => {
-                    let img = read_color_image(&resolve(input))?;
-                    crate::memory::check_frame_fits(img.width, img.height).with_context(ctx)?;
-                    let tex = cached_textures(&mut textures, img.width, img.height, &params, args)?;
-                    engine.stylize(&img, &params, tex)?
-                }
-            };
-            if !send((resolve(&job.out), r.output)) {
+            let r = render_job(args, &mut engine, &mut textures, batch, i, job)?;
+            if !send((resolve_in(batch, &job.out), r.output)) {
                 break; // the writer stopped on an error, which it returns
             }
             bar.inc(1);
@@ -407,6 +342,86 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
     })?;
     bar.finish_and_clear();
     Ok(())
+}
+
+/// Job `i` (from 0) of the batch file `batch`, rendered (or stylized) by `engine`; the
+/// procedural textures are cached in `textures` by size and seed.
+fn render_job(
+    args: &RenderArgs,
+    engine: &mut Engine,
+    textures: &mut HashMap<(u32, u32, u64), ProceduralTextures>,
+    batch: &Path,
+    i: usize,
+    job: &Job,
+) -> Result<Rendered> {
+    let c = &args.common;
+    let resolve = |p: &Path| resolve_in(batch, p);
+    let ctx = || format!("{}: job {}", batch.display(), i + 1);
+    let (mut params, mut tables) = build_look(job.style.or(c.style), &args.effect).with_context(ctx)?;
+    if let Some(p) = &job.preset {
+        let preset = load_preset(&resolve(p))?;
+        preset.apply(&mut params);
+        merge_tables(&mut tables, &preset.material);
+    }
+    if let Some(p) = &job.params {
+        p.apply(&mut params);
+        merge_tables(&mut tables, &p.material);
+        for (name, table) in &p.material {
+            if let Some(problem) = crate::setup::table_problem(table) {
+                bail!("{}: [job.params.material.{name:?}]: {problem}", ctx());
+            }
+        }
+    }
+    if let Some(s) = job.style {
+        params.style = s;
+    }
+    crate::setup::validate_params(&params).with_context(ctx)?;
+    Ok(match (&job.scene, &job.input) {
+        (Some(_), Some(_)) | (None, None) => {
+            bail!("{}: give exactly one of scene or input", ctx())
+        }
+        (Some(spec), None) => {
+            let spec = if inkwash_scene::BUILTIN_SCENES.contains(&spec.trim().to_ascii_lowercase().as_str()) {
+                spec.clone()
+            } else {
+                resolve(Path::new(spec)).to_string_lossy().into_owned()
+            };
+            let (w, h) = (job.width.unwrap_or(args.width), job.height.unwrap_or(args.height));
+            if w == 0 || h == 0 || w > crate::cli::MAX_SIZE || h > crate::cli::MAX_SIZE {
+                bail!(
+                    "{}: width and height must be 1 to {} pixels",
+                    ctx(),
+                    crate::cli::MAX_SIZE
+                );
+            }
+            crate::memory::check_frame_fits(w, h).with_context(ctx)?;
+            let view = SceneView {
+                spec: &spec,
+                gltf_scene: job.gltf_scene.as_deref().or(args.gltf_scene.as_deref()),
+                camera: job.camera.as_deref().or(args.camera.as_deref()),
+                size: (w, h),
+                tables_from: ctx(),
+            };
+            let scene = view.load(args, &tables)?;
+            let tex = cached_textures(textures, w, h, &params, args)?;
+            engine.render(&scene, &scene.raster, &params, tex)?
+        }
+        (None, Some(input)) => {
+            let img = read_color_image(&resolve(input))?;
+            crate::memory::check_frame_fits(img.width, img.height).with_context(ctx)?;
+            let tex = cached_textures(textures, img.width, img.height, &params, args)?;
+            engine.stylize(&img, &params, tex)?
+        }
+    })
+}
+
+/// `p` of the batch file `batch`: as it is when absolute, else relative to the file.
+fn resolve_in(batch: &Path, p: &Path) -> PathBuf {
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        batch.parent().unwrap_or(Path::new(".")).join(p)
+    }
 }
 
 fn cached_textures<'a>(
