@@ -273,9 +273,8 @@ fn f32_chain_agrees_with_f64_reference() {
         paper_color: [1.0; 3],
         ..Params::default()
     };
-    let (mut flips, mut pixels, mut max_err, mut max_flip_err, mut max_gap) = (0usize, 0usize, 0.0f64, 0.0f64, 0.0f64);
+    let mut s = ChainStats::default();
     for params in [Params::default(), thesis] {
-        let (p32, p64) = (PostParams::<f32>::new(&params), PostParams::<f64>::new(&params));
         for (k, (w, h)) in [(48u32, 36u32), (64, 48)].into_iter().enumerate() {
             // Seed 106 holds the one flip of seeds 0..128 (1,228,800 pixels over both sets; the
             // thesis chain, 64×48), a search made when the paper grain became a fine tooth.
@@ -285,62 +284,87 @@ fn f32_chain_agrees_with_f64_reference() {
                 } else {
                     smooth_image(w, h, seed % 8)
                 };
-                let pt = ProceduralTextures::generate(w, h, u64::from(seed));
-                let (t32, t64) = (
-                    Textures::<f32>::from_procedural(&pt),
-                    Textures::<f64>::from_procedural(&pt),
-                );
-                let a = post_process(&img, &t32, &params);
-                let b = post_process(&img.map(|c| c.map(f64::from)), &t64, &params);
-                let (wob32, wob64) = (a.get("wobble"), b.get("wobble"));
-                // The f64 edge pass with the f32 chain's decisions (taken in f32, as it took them).
-                let forced = Image::from_fn(w, h, |x, y| {
-                    let dark32 = measure(wob32, x, y) > p32.edge_threshold;
-                    let m64 = measure(wob64, x, y);
-                    if dark32 != (m64 > p64.edge_threshold) {
-                        let gap = (m64 - p64.edge_threshold).abs();
-                        max_gap = max_gap.max(gap);
-                        assert!(gap < 1e-5, "seed {seed} ({x}, {y}): a flip {gap:e} from the threshold");
-                        flips += 1;
-                    }
-                    let c = wob64.get(x, y);
-                    if dark32 {
-                        darken3(c, p64.edge_density)
-                    } else {
-                        c
-                    }
-                });
-                let pigmented = pigment::pigment(&forced, wob64, &t64.turbulence, &t64.paper, &p64);
-                let forced_out = paper::paper(&pigmented, &t64.normals, &p64);
-                let err =
-                    |x: &[f32; 3], y: &[f64; 3]| (0..3).map(|c| (f64::from(x[c]) - y[c]).abs()).fold(0.0, f64::max);
-                for ((x, y), f) in a.output.data.iter().zip(&b.output.data).zip(&forced_out.data) {
-                    let e_forced = err(x, f);
-                    assert!(
-                        e_forced <= 1e-5,
-                        "seed {seed}: with the f32 decisions the chains differ by {e_forced:e}"
-                    );
-                    let e = err(x, y);
-                    if e > 1e-5 {
-                        max_flip_err = max_flip_err.max(e);
-                    } else {
-                        max_err = max_err.max(e);
-                    }
-                    pixels += 1;
-                }
+                compare_chains(&img, seed, &params, &mut s);
             }
         }
         assert!(
-            max_flip_err <= (f64::from(params.edge_density) - 1.0) / 4.0 + 1e-5,
-            "{max_flip_err}"
+            s.max_flip_err <= (f64::from(params.edge_density) - 1.0) / 4.0 + 1e-5,
+            "{}",
+            s.max_flip_err
         );
     }
+    let ChainStats {
+        flips,
+        pixels,
+        max_err,
+        max_flip_err,
+        max_gap,
+    } = s;
     eprintln!(
         "{pixels} pixels: {flips} edge decisions flipped (largest distance of the f64 measure from the threshold {max_gap:.2e}); \
          elsewhere max error {max_err:.2e}; at the flips, max {max_flip_err:.4}"
     );
     // The smooth images are there to make decisions flip: a run without one tests nothing.
     assert!(flips > 0, "no decision flipped: the flip bounds went untested");
+}
+
+/// What [`compare_chains`] measured, summed over its calls.
+#[derive(Default)]
+struct ChainStats {
+    flips: usize,
+    pixels: usize,
+    max_err: f64,
+    max_flip_err: f64,
+    max_gap: f64,
+}
+
+/// One image of [`f32_chain_agrees_with_f64_reference`]: the chain at `params` in f32 and in
+/// f64 on the textures of `seed`, and the f64 chain with the f32 edge decisions forced.
+fn compare_chains(img: &Image<[f32; 3]>, seed: u32, params: &Params, s: &mut ChainStats) {
+    let (w, h) = (img.width, img.height);
+    let (p32, p64) = (PostParams::<f32>::new(params), PostParams::<f64>::new(params));
+    let pt = ProceduralTextures::generate(w, h, u64::from(seed));
+    let (t32, t64) = (
+        Textures::<f32>::from_procedural(&pt),
+        Textures::<f64>::from_procedural(&pt),
+    );
+    let a = post_process(img, &t32, params);
+    let b = post_process(&img.map(|c| c.map(f64::from)), &t64, params);
+    let (wob32, wob64) = (a.get("wobble"), b.get("wobble"));
+    // The f64 edge pass with the f32 chain's decisions (taken in f32, as it took them).
+    let forced = Image::from_fn(w, h, |x, y| {
+        let dark32 = measure(wob32, x, y) > p32.edge_threshold;
+        let m64 = measure(wob64, x, y);
+        if dark32 != (m64 > p64.edge_threshold) {
+            let gap = (m64 - p64.edge_threshold).abs();
+            s.max_gap = s.max_gap.max(gap);
+            assert!(gap < 1e-5, "seed {seed} ({x}, {y}): a flip {gap:e} from the threshold");
+            s.flips += 1;
+        }
+        let c = wob64.get(x, y);
+        if dark32 {
+            darken3(c, p64.edge_density)
+        } else {
+            c
+        }
+    });
+    let pigmented = pigment::pigment(&forced, wob64, &t64.turbulence, &t64.paper, &p64);
+    let forced_out = paper::paper(&pigmented, &t64.normals, &p64);
+    let err = |x: &[f32; 3], y: &[f64; 3]| (0..3).map(|c| (f64::from(x[c]) - y[c]).abs()).fold(0.0, f64::max);
+    for ((x, y), f) in a.output.data.iter().zip(&b.output.data).zip(&forced_out.data) {
+        let e_forced = err(x, f);
+        assert!(
+            e_forced <= 1e-5,
+            "seed {seed}: with the f32 decisions the chains differ by {e_forced:e}"
+        );
+        let e = err(x, y);
+        if e > 1e-5 {
+            s.max_flip_err = s.max_flip_err.max(e);
+        } else {
+            s.max_err = s.max_err.max(e);
+        }
+        s.pixels += 1;
+    }
 }
 
 #[test]
