@@ -9,6 +9,8 @@ use clap::{CommandFactory, FromArgMatches};
 use inkwash::{cli, commands};
 
 fn main() -> ExitCode {
+    // `--timings`' `phases.total_ms` counts from here.
+    inkwash_engine::commands::process_start();
     quiet_vulkan_device_select();
     // A panic is a bug, but the user still gets one line and exit code 1.
     std::panic::set_hook(Box::new(|info| {

@@ -394,8 +394,11 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
         assert_eq!(t["width"], 160);
         assert!(t["adapter"]["name"].as_str().is_some_and(|n| !n.is_empty()));
         assert!(t["copy_floor_median_ms"].as_f64().unwrap() > 0.0);
+        assert!(t["copy_floor_format_median_ms"].as_f64().unwrap() > 0.0);
         assert!(t["frame_median_ms"].as_f64().unwrap() > 0.0);
+        assert!(t["post_median_ms"].as_f64().unwrap() > 0.0);
         assert!(passes(&t).iter().any(|p| p["name"] == "geometry" && p["runs"] == 3));
+        assert_phases(&t);
     }
     // Identity parameters: every post pass is listed as skipped.
     let identity = format!(
@@ -407,6 +410,43 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
     for pass in inkwash_math::registry::post_passes().map(|p| p.name) {
         let p = passes(&t).iter().find(|p| p["name"] == pass).expect(pass);
         assert_eq!(p["skipped"], true, "{pass}");
+    }
+}
+
+/// `--timings`' `phases` (README, "--timings"): every documented phase, in ms, none
+/// negative; on a single frame, with no writer thread, the named phases and `other_ms` sum
+/// to `total_ms` (up to the JSON's rounding), and the frames took some of it.
+fn assert_phases(t: &serde_json::Value) {
+    const PHASES: [&str; 10] = [
+        "adapter_device_ms",
+        "pipelines_ms",
+        "textures_ms",
+        "decode_ms",
+        "upload_ms",
+        "frames_ms",
+        "readback_ms",
+        "copy_floor_ms",
+        "encode_ms",
+        "other_ms",
+    ];
+    let p = t["phases"].as_object().expect("phases is an object");
+    let mut keys: Vec<&str> = p.keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    let mut want: Vec<&str> = PHASES.iter().copied().chain(["total_ms"]).collect();
+    want.sort_unstable();
+    assert_eq!(keys, want, "the phases' keys");
+    let ms = |k: &str| p[k].as_f64().unwrap_or_else(|| panic!("{k} is a number"));
+    for k in PHASES {
+        assert!(ms(k) >= 0.0, "{k} = {}", ms(k));
+    }
+    let sum: f64 = PHASES.iter().map(|k| ms(k)).sum();
+    assert!(
+        (sum - ms("total_ms")).abs() <= 1e-6 * ms("total_ms"),
+        "the phases sum to {sum}, total_ms is {}",
+        ms("total_ms")
+    );
+    for k in ["adapter_device_ms", "pipelines_ms", "frames_ms", "encode_ms"] {
+        assert!(ms(k) > 0.0, "{k} took no time");
     }
 }
 

@@ -3,6 +3,8 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use inkwash_math::params::Preset;
@@ -26,6 +28,61 @@ pub fn render(args: &RenderArgs) -> Result<()> {
         render_turntable(args, n)
     } else {
         render_frame(args)
+    }
+}
+
+/// When the process started, as near as the engine can tell: the first call of this fn. The
+/// CLI calls it first thing in `main`, so `--timings`' `phases.total_ms` is the process's
+/// wall time.
+pub fn process_start() -> Instant {
+    static START: OnceLock<Instant> = OnceLock::new();
+    *START.get_or_init(Instant::now)
+}
+
+/// The CLI's own phases of `--timings`' `phases`, in ms (the renderer counts its own:
+/// [`Engine::phases`]).
+#[derive(Clone, Copy, Debug, Default)]
+struct Clock {
+    /// Creating the engine (instance, adapter, device, renderer).
+    adapter_device: f64,
+    /// The pipelines the renderer warmed up while it was created.
+    warm_pipelines: f64,
+    textures: f64,
+    decode: f64,
+    encode: f64,
+}
+
+/// Runs `f`, adding its wall time in ms to `slot`.
+fn timed<R>(slot: &mut f64, f: impl FnOnce() -> R) -> R {
+    let start = Instant::now();
+    let r = f();
+    *slot += start.elapsed().as_secs_f64() * 1e3;
+    r
+}
+
+impl Clock {
+    /// The engine for `c`, its creation timed.
+    fn engine(&mut self, c: &CommonArgs) -> Result<Engine> {
+        let engine = timed(&mut self.adapter_device, || engine(c))?;
+        self.warm_pipelines = engine.phases().map_or(0.0, |p| p.pipelines_ms);
+        Ok(engine)
+    }
+
+    /// Writes `engine`'s timings with the process's phases to `--timings`' path, if given.
+    fn write_timings(&self, c: &CommonArgs, engine: &Engine) -> Result<()> {
+        let (Some(path), Some(mut t), Some(r)) = (&c.timings, engine.timings(), engine.phases()) else {
+            return Ok(());
+        };
+        t.phases = Some(inkwash_gpu::Phases::new(
+            r,
+            self.adapter_device,
+            self.warm_pipelines,
+            self.textures,
+            self.decode,
+            self.encode,
+            process_start().elapsed().as_secs_f64() * 1e3,
+        ));
+        write_atomic(path, t.to_json().as_bytes())
     }
 }
 
@@ -123,42 +180,52 @@ fn render_frame(args: &RenderArgs) -> Result<()> {
         bail!("--apng and --gif write turntables: add --turntable N");
     }
     let c = &args.common;
-    let (params, tables) = build_look(c.style, &args.effect)?;
-    let scene = directed_scene(args, &tables)?;
+    let mut clock = Clock::default();
+    let (params, scene) = timed(&mut clock.decode, || -> Result<_> {
+        let (params, tables) = build_look(c.style, &args.effect)?;
+        Ok((params, directed_scene(args, &tables)?))
+    })?;
     crate::memory::check_frame_fits(args.width, args.height)?;
-    let textures = build_textures(args.width, args.height, &params, &args.effect)?;
-    let mut engine = engine(c)?;
+    let textures = timed(&mut clock.textures, || {
+        build_textures(args.width, args.height, &params, &args.effect)
+    })?;
+    let mut engine = clock.engine(c)?;
     let mut last = None;
     for _ in 0..c.repeat {
         last = Some(engine.render(&scene, &scene.raster, &params, &textures)?);
     }
-    finish(c, &args.out, &engine, last.expect("repeat ≥ 1"))
+    finish(c, &args.out, &engine, last.expect("repeat ≥ 1"), clock)
 }
 
 /// `inkwash stylize`: the post passes applied to an image.
 pub fn stylize(args: StylizeArgs) -> Result<()> {
     let c = &args.common;
-    let params = build_params(c.style, &args.effect)?;
-    let input = read_color_image(&args.input)?;
+    let mut clock = Clock::default();
+    let (params, input) = timed(&mut clock.decode, || -> Result<_> {
+        Ok((build_params(c.style, &args.effect)?, read_color_image(&args.input)?))
+    })?;
     crate::memory::check_frame_fits(input.width, input.height)?;
-    let textures = build_textures(input.width, input.height, &params, &args.effect)?;
-    let mut engine = engine(c)?;
+    let textures = timed(&mut clock.textures, || {
+        build_textures(input.width, input.height, &params, &args.effect)
+    })?;
+    let mut engine = clock.engine(c)?;
     let mut last = None;
     for _ in 0..c.repeat {
         last = Some(engine.stylize(&input, &params, &textures)?);
     }
-    finish(c, &args.out, &engine, last.expect("repeat ≥ 1"))
+    finish(c, &args.out, &engine, last.expect("repeat ≥ 1"), clock)
 }
 
-/// Writes the timings and pass dumps (if asked for) and then the output.
-fn finish(c: &CommonArgs, out: &Path, engine: &Engine, r: Rendered) -> Result<()> {
-    if let (Some(path), Some(t)) = (&c.timings, engine.timings()) {
-        write_atomic(path, t.to_json().as_bytes())?;
-    }
-    if let Some(dir) = &c.dump_passes {
-        dump_passes(dir, &r.buffers, c.format, c.png_compression)?;
-    }
-    write_png_atomic(out, &image::DynamicImage::ImageRgb8(r.output), c.png_compression)
+/// Writes the pass dumps (if asked for), the output and then the timings (if asked for),
+/// whose phases include the writes before them.
+fn finish(c: &CommonArgs, out: &Path, engine: &Engine, r: Rendered, mut clock: Clock) -> Result<()> {
+    timed(&mut clock.encode, || -> Result<()> {
+        if let Some(dir) = &c.dump_passes {
+            dump_passes(dir, &r.buffers, c.format, c.png_compression)?;
+        }
+        write_png_atomic(out, &image::DynamicImage::ImageRgb8(r.output), c.png_compression)
+    })?;
+    clock.write_timings(c, engine)
 }
 
 /// A progress bar for `n` frames on stderr; indicatif hides it when stderr is not a terminal.
@@ -186,11 +253,16 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
     if c.dump_passes.is_some() {
         bail!("--dump-passes writes one frame's buffers; it cannot be combined with --turntable");
     }
-    let (params, tables) = build_look(c.style, &args.effect)?;
-    let scene = directed_scene(args, &tables)?;
+    let mut clock = Clock::default();
+    let (params, scene) = timed(&mut clock.decode, || -> Result<_> {
+        let (params, tables) = build_look(c.style, &args.effect)?;
+        Ok((params, directed_scene(args, &tables)?))
+    })?;
     crate::memory::check_frame_fits(args.width, args.height)?;
-    let textures = build_textures(args.width, args.height, &params, &args.effect)?;
-    let mut engine = engine(c)?;
+    let textures = timed(&mut clock.textures, || {
+        build_textures(args.width, args.height, &params, &args.effect)
+    })?;
+    let mut engine = clock.engine(c)?;
     let mut anims = Vec::new();
     if let Some(p) = &args.apng {
         anims.push(Animation::apng(
@@ -207,8 +279,9 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
     let bar = progress(u64::from(n), "frames");
     let level = args.common.png_compression;
     // Each frame is encoded and written on the writer thread while the next one renders.
+    let mut encode = 0.0;
     let result = with_writer(
-        |(i, frame): (u32, image::RgbImage)| write_frame(&args.out, i, frame, level, &mut anims),
+        |(i, frame): (u32, image::RgbImage)| timed(&mut encode, || write_frame(&args.out, i, frame, level, &mut anims)),
         |send| {
             for i in 0..n {
                 let yaw = std::f32::consts::TAU * i as f32 / n as f32;
@@ -222,15 +295,16 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
         },
     );
     bar.finish_and_clear();
+    clock.encode = encode;
     match result {
         Ok(()) => {
-            for a in anims {
-                a.finish()?;
-            }
-            if let (Some(path), Some(t)) = (&c.timings, engine.timings()) {
-                write_atomic(path, t.to_json().as_bytes())?;
-            }
-            Ok(())
+            timed(&mut clock.encode, || -> Result<()> {
+                for a in anims {
+                    a.finish()?;
+                }
+                Ok(())
+            })?;
+            clock.write_timings(c, &engine)
         }
         Err(e) => {
             anims.into_iter().for_each(Animation::abandon);

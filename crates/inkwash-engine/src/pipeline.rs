@@ -5,7 +5,9 @@
 //! goldens), so the GPU pipelines, the uploaded mesh and the textures are reused.
 
 use anyhow::{Context, Result};
-use inkwash_gpu::{GpuContext, GpuError, GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions, Timings, Variant};
+use inkwash_gpu::{
+    GpuContext, GpuError, GpuFrame, GpuRenderer, IntermediateFormat, RenderOptions, RendererPhases, Timings, Variant,
+};
 use inkwash_math::image::Image;
 use inkwash_math::params::Preset;
 use inkwash_math::raster::{RasterParams, Triangles};
@@ -372,6 +374,15 @@ impl Engine {
         match self {
             Engine::Cpu { .. } => None,
             Engine::Gpu(r) => Some(r.timings()),
+        }
+    }
+
+    /// Where the GPU renderer's host time went so far (its share of `--timings`' `phases`);
+    /// `None` on the CPU.
+    pub fn phases(&self) -> Option<RendererPhases> {
+        match self {
+            Engine::Cpu { .. } => None,
+            Engine::Gpu(r) => Some(r.phases()),
         }
     }
 

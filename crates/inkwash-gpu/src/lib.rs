@@ -80,4 +80,4 @@ pub use format::{EdgeNeighbours, FusedKernel, IntermediateFormat, Variant};
 pub use graph::{FrameReport, GraphCounters};
 pub use readback::PassBuffer;
 pub use renderer::{GpuFrame, GpuRenderer, PostPass, RenderOptions};
-pub use timing::{PassTiming, Timings};
+pub use timing::{PassTiming, Phases, RendererPhases, Timings};

@@ -9,7 +9,7 @@ use crate::graph::{
 use crate::passes::{self, copy, fused, geometry, pigment, Pipelines, Target};
 use crate::readback::{self, PassBuffer, Pending};
 use crate::resources::{FingerprintMemo, GpuImage, ProceduralCache, TextureCache};
-use crate::timing::{Recorder, TimingAccumulator, Timings};
+use crate::timing::{CopyFloors, Recorder, RendererPhases, TimingAccumulator, Timings};
 use inkwash_math::geometry::ShadeParams;
 use inkwash_math::image::Image;
 use inkwash_math::params::{Params, PigmentSpace};
@@ -188,7 +188,11 @@ pub struct GpuRenderer {
     fused_split: Option<IntermediateFormat>,
     timings: TimingAccumulator,
     mesh_uploads: u64,
-    scratch: Option<GpuImage>,
+    /// The copy floors' targets: `Rgba8Unorm`, then the intermediate format.
+    scratch: [Option<GpuImage>; 2],
+    /// Where the host time went (`--timings`' `phases`), less the pipelines, which
+    /// [`Pipelines::created_ms`] counts.
+    host: RendererPhases,
     gbuffer: bool,
     /// The device can render the G-buffer beside the colour target (and, `gbuffer_object_fits`,
     /// beside the object-position target too, `fs_main_object`): the frames whose passes read the normals
@@ -435,10 +439,12 @@ impl GpuRenderer {
                     max >> 20
                 )));
             }
+            let start = Instant::now();
             self.mesh = Some(UploadedMesh {
                 id,
                 mesh: geometry::GpuMesh::upload(&self.ctx.device, &tris),
             });
+            self.host.upload_ms += start.elapsed().as_secs_f64() * 1e3;
             self.mesh_uploads += 1;
         }
         let shade = ShadeParams::<f32>::new(params);
@@ -518,7 +524,17 @@ impl GpuRenderer {
             bounds: Some([0, 0, w, h]),
             object: None,
         };
-        self.frame(frame_in, |fb| Ok(fb.input(&queue, input, id)))
+        let upload = std::cell::Cell::new(0.0);
+        let frame = self.frame(frame_in, |fb| {
+            let start = Instant::now();
+            let h = fb.input(&queue, input, id);
+            upload.set(start.elapsed().as_secs_f64() * 1e3);
+            Ok(h)
+        });
+        // The upload ran inside the frame: move its time from the frames to the uploads.
+        self.host.frames_ms -= upload.get();
+        self.host.upload_ms += upload.get();
+        frame
     }
 
     /// Writes the post uniforms.
@@ -528,29 +544,43 @@ impl GpuRenderer {
             .write_buffer(&self.post_ubo, 0, passes::PostUniforms::new(post, enabled).bytes());
     }
 
-    /// Times one full-screen `textureLoad` copy of `src` into a scratch image of the
-    /// intermediate format.
-    fn copy_floor(&mut self, src: Handle) -> Result<f64, GpuError> {
+    /// Times the two copy floors of a frame, in one submission: a full-screen `textureLoad`
+    /// copy of the 8-bit output `out` into a scratch `Rgba8Unorm` image (the fixed
+    /// denominator, `copy_floor_median_ms`), then of `src` (the geometry's colour) into one of
+    /// the intermediate format (`copy_floor_format_median_ms`). Returns their ms in that order.
+    fn copy_floors(&mut self, out: &GpuImage, src: Handle) -> Result<CopyFloors, GpuError> {
         let srcimg = self.graph.image(src);
         let fmt = self.graph.format();
-        let scratch = match &self.scratch {
-            Some(s) if s.width == srcimg.width && s.height == srcimg.height => s.clone(),
+        let (w, h) = (srcimg.width, srcimg.height);
+        let device = self.ctx.device.clone();
+        let scratch = |slot: &mut Option<GpuImage>, format: wgpu::TextureFormat| match slot {
+            Some(s) if s.width == w && s.height == h && s.format == format => s.clone(),
             _ => {
-                let s = GpuImage::target(&self.ctx.device, "copy floor", srcimg.width, srcimg.height, fmt);
-                self.scratch = Some(s.clone());
+                let s = GpuImage::target(&device, "copy floor", w, h, format);
+                *slot = Some(s.clone());
                 s
             }
         };
-        let full = Some([0, 0, srcimg.width, srcimg.height]);
+        let unorm = scratch(&mut self.scratch[0], wgpu::TextureFormat::Rgba8Unorm);
+        let intermediate = scratch(&mut self.scratch[1], fmt);
+        let full = Some([0, 0, w, h]);
         self.rec.begin();
         let pipes = &mut self.pipes;
         let start = Instant::now();
-        self.rec.pass("copy", |enc, ts| {
-            let t = Target::of(&scratch, wgpu::LoadOp::Load, full, ts);
-            copy::encode_copy(enc, pipes, &srcimg.view, t)
-        })?;
+        for (name, from, to) in [("copy", out, &unorm), ("copy.format", &srcimg, &intermediate)] {
+            self.rec.pass(name, |enc, ts| {
+                let t = Target::of(to, wgpu::LoadOp::Load, full, ts);
+                copy::encode_copy(enc, pipes, &from.view, t)
+            })?;
+        }
         let m = self.rec.finish()?;
-        Ok(m.durations.first().map_or(start.elapsed().as_secs_f64() * 1e3, |d| d.1))
+        let wall = start.elapsed().as_secs_f64() * 1e3;
+        let of = |name: &str| m.durations.iter().find(|d| d.0 == name).map(|d| d.1);
+        Ok(CopyFloors {
+            unorm8_ms: of("copy").unwrap_or(wall),
+            format_ms: of("copy.format").unwrap_or(wall),
+            wall_ms: wall,
+        })
     }
 
     /// Timings accumulated over the frames since creation or [`GpuRenderer::reset_timings`],
@@ -562,6 +592,15 @@ impl GpuRenderer {
             self.opts.intermediate_format.name(),
             self.rec.timer_name(),
         )
+    }
+
+    /// Where the host time went since this renderer was created, in ms: the renderer's share
+    /// of `--timings`' `phases`. Never reset.
+    pub fn phases(&self) -> RendererPhases {
+        RendererPhases {
+            pipelines_ms: self.pipes.created_ms(),
+            ..self.host
+        }
     }
 
     /// Forgets the accumulated timings (e.g. after warm-up frames).

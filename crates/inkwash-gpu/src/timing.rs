@@ -47,18 +47,30 @@ pub struct TimingAdapter {
 /// ```text
 /// { "adapter": {"name", "backend", "device_type"}, "width", "height", "frames", "variant",
 ///   "passes": [{"name", "median_ms", "min_ms", "max_ms", "runs", "skipped", "reused"}],
-///   "frame_median_ms", "copy_floor_median_ms", "intermediate_format", "timer",
-///   "painted_region": {"rect": [x0, y0, x1, y1], "fraction"} | null }
+///   "frame_median_ms", "post_median_ms", "copy_floor_median_ms",
+///   "copy_floor_format_median_ms", "intermediate_format", "timer",
+///   "painted_region": {"rect": [x0, y0, x1, y1], "fraction"} | null,
+///   "phases": {"adapter_device_ms", "pipelines_ms", "textures_ms", "decode_ms", "upload_ms",
+///              "frames_ms", "readback_ms", "copy_floor_ms", "encode_ms", "other_ms",
+///              "total_ms"} | null }
 /// ```
 ///
-/// `frame_median_ms` is the median over frames of the GPU time from the first pass's start
-/// to the last pass's end (timestamps), or of the wall time of the frame's submissions
-/// (wall clock). `copy_floor_median_ms` is a plain full-screen `textureLoad` copy at the same
-/// size and intermediate format, measured in the same run after each frame (`null` unless
-/// `RenderOptions::measure_copy_floor`). `painted_region` is the last frame's: the rectangle
-/// the post passes were restricted to and its fraction of the frame (`null` before the first
-/// frame, or when nothing was painted); with the per-pass `skipped` and `reused` entries it
-/// shows what skipping saved.
+/// - `frame_median_ms` is the median over frames of the GPU time from the first pass's start
+///   to the last pass's end (timestamps), or of the wall time of the frame's submissions
+///   (wall clock).
+/// - `post_median_ms` is the median over frames of the summed time of every step after
+///   geometry, up to and including the write of the 8-bit output (the blank paper in the
+///   frames that rebuild it).
+/// - `copy_floor_median_ms` is the fixed denominator of every ratio: a plain full-screen
+///   `textureLoad` copy `Rgba8Unorm` → `Rgba8Unorm` at the frame's size, measured in the
+///   same run after each frame. `copy_floor_format_median_ms` is the same copy in the
+///   intermediate format. Both `null` unless `RenderOptions::measure_copy_floor`.
+/// - `painted_region` is the last frame's: the rectangle the post passes were restricted to
+///   and its fraction of the frame (`null` before the first frame, or when nothing was
+///   painted); with the per-pass `skipped` and `reused` entries it shows what skipping
+///   saved.
+/// - `phases` is the process's wall time by phase ([`Phases`]), which the CLI fills in
+///   (`null` from [`crate::GpuRenderer::timings`] itself).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Timings {
     /// The adapter used.
@@ -75,14 +87,119 @@ pub struct Timings {
     pub passes: Vec<PassTiming>,
     /// Median frame time.
     pub frame_median_ms: f64,
-    /// Median of the copy floor, if measured.
+    /// Median over frames of every step after geometry, the 8-bit output's write included.
+    pub post_median_ms: f64,
+    /// Median of the `Rgba8Unorm` copy floor, if measured: the denominator of every ratio.
     pub copy_floor_median_ms: Option<f64>,
+    /// Median of the same copy in the intermediate format, if measured.
+    pub copy_floor_format_median_ms: Option<f64>,
     /// `rgba8unorm`, `rgba16float` or `rgba32float`.
     pub intermediate_format: String,
     /// `gpu-timestamp` or `wall-clock`.
     pub timer: String,
     /// The last frame's painted region, if any.
     pub painted_region: Option<PaintedRegion>,
+    /// The process's wall time by phase, when the caller filled it in.
+    pub phases: Option<Phases>,
+}
+
+/// The two copy floors measured after one frame, in ms (see [`Timings`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct CopyFloors {
+    /// `Rgba8Unorm` → `Rgba8Unorm`.
+    pub unorm8_ms: f64,
+    /// The same copy in the intermediate format.
+    pub format_ms: f64,
+    /// Host wall time of measuring both (submit and wait included).
+    pub wall_ms: f64,
+}
+
+/// Where a renderer's host time went since it was created, in ms (never reset): the
+/// renderer's share of [`Phases`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct RendererPhases {
+    /// Creating shader modules and pipelines (naga's validation included), up front and on
+    /// first use.
+    pub pipelines_ms: f64,
+    /// Uploading meshes, effect textures and `stylize` inputs.
+    pub upload_ms: f64,
+    /// Recording, submitting and waiting for the frames, less the other phases inside them.
+    pub frames_ms: f64,
+    /// Mapping the read-back buffers and decoding them into images.
+    pub readback_ms: f64,
+    /// Measuring the copy floors (only with `RenderOptions::measure_copy_floor`).
+    pub copy_floor_ms: f64,
+}
+
+/// `--timings`' `phases`: the process's wall time by phase, in ms. `total_ms` is the
+/// process's wall time up to writing the timings; `other_ms` what the named phases leave of
+/// it (argument parsing, scene framing, the exit path). A turntable's or batch's `encode_ms`
+/// runs on the writer thread beside the frames, so there the phases may sum to more than
+/// `total_ms` and `other_ms` is 0.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Phases {
+    /// Creating the instance, adapter and device (and the renderer, less its pipelines).
+    pub adapter_device_ms: f64,
+    /// Creating shader modules and pipelines.
+    pub pipelines_ms: f64,
+    /// Generating or reading the effect textures.
+    pub textures_ms: f64,
+    /// Reading the inputs: the scene file, the `stylize` image, the preset.
+    pub decode_ms: f64,
+    /// Uploading meshes, textures and images to the device.
+    pub upload_ms: f64,
+    /// Rendering the frames.
+    pub frames_ms: f64,
+    /// Reading the frames back.
+    pub readback_ms: f64,
+    /// Measuring the copy floors for these timings.
+    pub copy_floor_ms: f64,
+    /// Encoding and writing the outputs (PNGs, animations, pass dumps).
+    pub encode_ms: f64,
+    /// The rest of `total_ms`, never negative.
+    pub other_ms: f64,
+    /// The process's wall time.
+    pub total_ms: f64,
+}
+
+impl Phases {
+    /// The phases of a process: the renderer's `r`, the device's creation
+    /// `adapter_device_ms` (which the pipelines warmed up then are taken out of: pass the
+    /// pipelines' time at that moment as `warm_pipelines_ms`), and the CLI's own phases.
+    pub fn new(
+        r: RendererPhases,
+        adapter_device_ms: f64,
+        warm_pipelines_ms: f64,
+        textures_ms: f64,
+        decode_ms: f64,
+        encode_ms: f64,
+        total_ms: f64,
+    ) -> Phases {
+        let mut p = Phases {
+            adapter_device_ms: (adapter_device_ms - warm_pipelines_ms).max(0.0),
+            pipelines_ms: r.pipelines_ms,
+            textures_ms,
+            decode_ms,
+            upload_ms: r.upload_ms,
+            frames_ms: r.frames_ms.max(0.0),
+            readback_ms: r.readback_ms,
+            copy_floor_ms: r.copy_floor_ms,
+            encode_ms,
+            other_ms: 0.0,
+            total_ms,
+        };
+        let named = p.adapter_device_ms
+            + p.pipelines_ms
+            + p.textures_ms
+            + p.decode_ms
+            + p.upload_ms
+            + p.frames_ms
+            + p.readback_ms
+            + p.copy_floor_ms
+            + p.encode_ms;
+        p.other_ms = (total_ms - named).max(0.0);
+        p
+    }
 }
 
 /// The rectangle the post passes drew in (`RenderOptions::painted_region`; outside it is the
@@ -121,7 +238,9 @@ pub(crate) struct TimingAccumulator {
     size: (u32, u32),
     passes: BTreeMap<&'static str, PassAcc>,
     frame: Vec<f64>,
+    post: Vec<f64>,
     copy_floor: Vec<f64>,
+    copy_floor_format: Vec<f64>,
     region: Option<[u32; 4]>,
 }
 
@@ -141,8 +260,9 @@ pub fn median(v: &[f64]) -> Option<f64> {
 }
 
 impl TimingAccumulator {
-    /// Adds one frame: per-pass durations (summed per name), the skipped and reused passes,
-    /// the frame time and, optionally, a copy-floor sample.
+    /// Adds one frame: per-pass durations (summed per name; every step but `geometry` is the
+    /// frame's post time), the skipped and reused passes, the frame time and, optionally, the
+    /// copy floors.
     pub fn add_frame(
         &mut self,
         size: (u32, u32),
@@ -150,7 +270,7 @@ impl TimingAccumulator {
         skipped: &[&'static str],
         reused: &[&'static str],
         frame_ms: f64,
-        copy_floor_ms: Option<f64>,
+        copy_floors: Option<CopyFloors>,
     ) {
         self.frames += 1;
         self.size = size;
@@ -168,8 +288,16 @@ impl TimingAccumulator {
             self.passes.entry(n).or_default().reused += 1;
         }
         self.frame.push(frame_ms);
-        if let Some(c) = copy_floor_ms {
-            self.copy_floor.push(c);
+        self.post.push(
+            durations
+                .iter()
+                .filter(|(n, _)| *n != inkwash_math::registry::GEOMETRY.name)
+                .map(|(_, d)| d)
+                .sum(),
+        );
+        if let Some(c) = copy_floors {
+            self.copy_floor.push(c.unorm8_ms);
+            self.copy_floor_format.push(c.format_ms);
         }
     }
 
@@ -207,7 +335,9 @@ impl TimingAccumulator {
             variant: variant.to_string(),
             passes,
             frame_median_ms: median(&self.frame).unwrap_or(0.0),
+            post_median_ms: median(&self.post).unwrap_or(0.0),
             copy_floor_median_ms: median(&self.copy_floor),
+            copy_floor_format_median_ms: median(&self.copy_floor_format),
             intermediate_format: format.to_string(),
             timer: timer.to_string(),
             painted_region: self.region.map(|r| {
@@ -218,6 +348,7 @@ impl TimingAccumulator {
                         / area.max(1.0),
                 }
             }),
+            phases: None,
         }
     }
 }
@@ -450,7 +581,11 @@ mod tests {
             &["wobble"],
             &[],
             4.0,
-            Some(0.25),
+            Some(CopyFloors {
+                unorm8_ms: 0.25,
+                format_ms: 1.0,
+                wall_ms: 2.0,
+            }),
         );
         acc.add_frame(
             (64, 32),
@@ -458,7 +593,11 @@ mod tests {
             &["wobble"],
             &[],
             8.0,
-            Some(0.75),
+            Some(CopyFloors {
+                unorm8_ms: 0.75,
+                format_ms: 2.0,
+                wall_ms: 3.0,
+            }),
         );
         let adapter = AdapterReport {
             name: "llvmpipe".into(),
@@ -477,7 +616,11 @@ mod tests {
         assert_eq!(v["frames"], 2);
         assert_eq!(v["variant"], "multipass");
         assert_eq!(v["frame_median_ms"], 6.0);
+        // Every step but geometry is post time: 2.5 and 4.5 ms.
+        assert_eq!(v["post_median_ms"], 3.5);
         assert_eq!(v["copy_floor_median_ms"], 0.5);
+        assert_eq!(v["copy_floor_format_median_ms"], 1.5);
+        assert!(v["phases"].is_null());
         let names: Vec<&str> = v["passes"]
             .as_array()
             .unwrap()
@@ -494,5 +637,23 @@ mod tests {
         );
         assert_eq!(g["runs"], 2);
         assert_eq!(g["skipped"], false);
+    }
+
+    #[test]
+    fn phases_take_the_warm_up_pipelines_out_of_the_device_and_leave_the_rest_as_other() {
+        let r = RendererPhases {
+            pipelines_ms: 30.0,
+            upload_ms: 5.0,
+            frames_ms: 40.0,
+            readback_ms: 2.0,
+            copy_floor_ms: 3.0,
+        };
+        let p = Phases::new(r, 100.0, 25.0, 7.0, 11.0, 13.0, 250.0);
+        assert_eq!(p.adapter_device_ms, 75.0);
+        assert_eq!(p.pipelines_ms, 30.0);
+        // 250 − (75 + 30 + 7 + 11 + 5 + 40 + 2 + 3 + 13)
+        assert_eq!(p.other_ms, 64.0);
+        // Overlapping phases (a writer thread) never make `other` negative.
+        assert_eq!(Phases::new(r, 100.0, 25.0, 7.0, 11.0, 200.0, 250.0).other_ms, 0.0);
     }
 }

@@ -44,6 +44,17 @@ fn timings_follow_the_schema_and_list_skipped_passes() {
         assert_eq!(v["variant"], variant.name());
         assert!(v["frame_median_ms"].as_f64().unwrap() > 0.0);
         assert!(v["copy_floor_median_ms"].as_f64().unwrap() > 0.0);
+        assert!(v["copy_floor_format_median_ms"].as_f64().unwrap() > 0.0);
+        // Every step after geometry: in each frame less than the frame, so in the median too
+        // (an order statistic keeps a pointwise bound).
+        let post = v["post_median_ms"].as_f64().unwrap();
+        assert!(post > 0.0 && post <= v["frame_median_ms"].as_f64().unwrap(), "{post}");
+        assert!(
+            v["phases"].is_null(),
+            "the renderer leaves the process's phases to the CLI"
+        );
+        let phases = r.phases();
+        assert!(phases.pipelines_ms > 0.0 && phases.frames_ms > 0.0 && phases.copy_floor_ms > 0.0);
         // The painted region: inside the frame, its fraction its area over the frame's; the
         // framed teapot leaves blank paper around it, so it is less than the whole frame.
         let region = &v["painted_region"];

@@ -128,10 +128,13 @@ mod tests {
             variant: "multipass".into(),
             passes: vec![t("paper", 1.5), t("output", 0.25)],
             frame_median_ms: 2.0,
+            post_median_ms: 1.75,
             copy_floor_median_ms: None,
+            copy_floor_format_median_ms: None,
             intermediate_format: "rgba16float".into(),
             timer: "gpu-timestamp".into(),
             painted_region: None,
+            phases: None,
         };
         let lines = pass_lines(&timings, &report);
         assert_eq!(

@@ -99,6 +99,9 @@ pub struct Pipelines {
     /// The overrides of the pipelines handed out now: the texture scale of the frame being
     /// recorded and the renderer's edge measure (the direct output is passed explicitly).
     overrides: Overrides,
+    /// Host time spent creating modules and pipelines so far, in ms (`--timings`'
+    /// `phases.pipelines_ms`).
+    created_ms: f64,
 }
 
 impl Pipelines {
@@ -115,7 +118,15 @@ impl Pipelines {
             compute_layouts: HashMap::new(),
             compute_pipelines: HashMap::new(),
             overrides: Overrides::default(),
+            created_ms: 0.0,
         }
+    }
+
+    /// Host time spent creating shader modules and pipelines so far, in ms: every cache miss
+    /// of [`Pipelines::pipeline`] and [`Pipelines::compute_pipeline`], naga's validation
+    /// included.
+    pub fn created_ms(&self) -> f64 {
+        self.created_ms
     }
 
     /// Selects the pipelines for the sanitised texture scale `scale` (the single-load path
@@ -234,6 +245,19 @@ impl Pipelines {
         if let Some(p) = self.compute_pipelines.get(&key) {
             return Ok(p.clone());
         }
+        let start = std::time::Instant::now();
+        let p = self.create_compute_pipeline(layout, format);
+        self.created_ms += start.elapsed().as_secs_f64() * 1e3;
+        let p = p?;
+        self.compute_pipelines.insert(key, p.clone());
+        Ok(p)
+    }
+
+    fn create_compute_pipeline(
+        &mut self,
+        layout: &ComputeLayout,
+        format: wgpu::TextureFormat,
+    ) -> Result<wgpu::ComputePipeline, GpuError> {
         let module = self.compute_module(layout.file, format)?;
         let (_, pl) = self.compute_layouts_of(layout, format);
         let constants = self.overrides();
@@ -253,7 +277,6 @@ impl Pipelines {
                 cache: None,
             });
         shader_scope(scope, layout.file)?;
-        self.compute_pipelines.insert(key, p.clone());
         Ok(p)
     }
 
@@ -355,6 +378,24 @@ impl Pipelines {
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(p.clone());
         }
+        let start = std::time::Instant::now();
+        let p = self.create_pipeline(layout, &key);
+        self.created_ms += start.elapsed().as_secs_f64() * 1e3;
+        let p = p?;
+        self.pipelines.insert(key, p.clone());
+        Ok(p)
+    }
+
+    fn create_pipeline(&mut self, layout: &PassLayout, key: &PipelineKey) -> Result<wgpu::RenderPipeline, GpuError> {
+        let PipelineKey {
+            fragment,
+            targets,
+            depth,
+            cull_back_faces,
+            overrides,
+            ..
+        } = key;
+        let (fragment, depth, cull_back_faces) = (*fragment, *depth, *cull_back_faces);
         let module = self.module(layout.file)?;
         let (_, pl) = self.layouts_of(layout);
         let color_targets: Vec<Option<wgpu::ColorTargetState>> = targets
@@ -414,7 +455,6 @@ impl Pipelines {
             cache: None,
         });
         shader_scope(scope, layout.file)?;
-        self.pipelines.insert(key, p.clone());
         Ok(p)
     }
 }

@@ -56,8 +56,10 @@ impl GpuRenderer {
             object,
         } = input;
         let wall = Instant::now();
+        let (host_before, pipelines_before) = (self.host, self.pipes.created_ms());
         let max = self.ctx.max_texture_dimension();
         let tex = self.textures.get(&self.ctx.device, &self.ctx.queue, textures, max)?;
+        self.host.upload_ms += wall.elapsed().as_secs_f64() * 1e3;
         self.graph.ensure_size(w, h);
         let post = PostParams::<f32>::new(params);
         let enabled = if self.opts.skip_identity {
@@ -194,6 +196,7 @@ impl GpuRenderer {
             Ok(m) => m,
             Err(e) => return Err(frame_error(&self.ctx, oom, scope, e)),
         };
+        let readback_start = Instant::now();
         let mut all: Vec<&Pending> = vec![&out_pending];
         all.extend(pending.iter().map(|(_, p)| p));
         let bytes = match readback::map_all(&device, &all) {
@@ -207,9 +210,12 @@ impl GpuRenderer {
             .zip(bytes)
             .map(|((n, p), b)| (n.clone(), p.decode(&b)))
             .collect();
+        self.host.readback_ms += readback_start.elapsed().as_secs_f64() * 1e3;
 
-        let copy_floor = if self.opts.measure_copy_floor {
-            Some(self.copy_floor(named[0].1)?)
+        let copy_floors = if self.opts.measure_copy_floor {
+            let c = self.copy_floors(&out, named[0].1)?;
+            self.host.copy_floor_ms += c.wall_ms;
+            Some(c)
         } else {
             None
         };
@@ -230,9 +236,15 @@ impl GpuRenderer {
             &report.skipped,
             &report.reused,
             frame_ms,
-            copy_floor,
+            copy_floors,
         );
         self.timings.set_region(report.region);
+        // The frame's own time: its wall time less the phases it contains.
+        let inside = (self.host.upload_ms - host_before.upload_ms)
+            + (self.host.readback_ms - host_before.readback_ms)
+            + (self.host.copy_floor_ms - host_before.copy_floor_ms)
+            + (self.pipes.created_ms() - pipelines_before);
+        self.host.frames_ms += wall.elapsed().as_secs_f64() * 1e3 - inside;
         Ok(GpuFrame {
             output,
             passes: passes_out,
