@@ -81,9 +81,12 @@ fn bleeding_bleeds(a: i32, r: i32, ks: f32, zs: f32, kq: f32, zq: f32) -> bool {
     return ks > 0.0;
 }
 
-// The depth at (x, y), clamp-to-edge, clamped to [0,1] with NaN and denormals read as 0.
+// The depth at (x, y), clamp-to-edge, clamped to [0,1] with NaN and denormals read as 0. It
+// is r + g, the depth copy's two parts (depth.wgsl): g reads 0 from an r32float copy, and
+// r + 0 is r after the clamp; only GL's split copy has a g.
 fn depth_at(x: i32, y: i32) -> f32 {
-    return clamp01_flushed(load_clamped(depth_tex, textureDimensions(depth_tex), x, y).r);
+    let t = load_clamped(depth_tex, textureDimensions(depth_tex), x, y);
+    return clamp01_flushed(t.r + t.g);
 }
 
 // The texel (x, y) of a draw's input: the colour, with the control of its depth

@@ -285,6 +285,20 @@ fn fs_control(in: VertexOut) -> @location(0) u32 {
     return in.control;
 }
 
+// The depth draw, on devices that cannot render to r32float (GL), like the control draw:
+// the depth of the fragment that won each pixel split over an rgba16float image, which the
+// passes binding `depth` read as r + g (bleeding.wgsl's `depth_at`) where other devices copy
+// the depth buffer (depth.wgsl). r = the depth cut to a half float's 11 significant bits (its
+// low 13 mantissa bits cleared; exact in a half float from 2^-14 up), g = the rest (below
+// 2^-11 of the depth), which the target rounds to a half float: r + g is within 2^-22 of the
+// depth. Cleared to (1, 0, 0, 1), the depth buffer's clear.
+@fragment
+fn fs_depth_split(in: VertexOut) -> @location(0) vec4<f32> {
+    let z = in.clip.z;
+    let hi = bitcast<f32>(bitcast<u32>(z) & 0xffffe000u);
+    return vec4<f32>(hi, z - hi, 0.0, 1.0);
+}
+
 // The uv draw, when the G-buffer is written for a textured mesh, like the control draw: the
 // interpolated uv of the fragment that won each pixel, z its texture (−1: none), w = 1
 // (coverage). Rgba32Float, cleared to 0.

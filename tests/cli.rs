@@ -362,6 +362,77 @@ fn headless_gpu_render_prints_nothing_without_a_runtime_dir() {
     assert!(dir.path().join("q.png").is_file());
 }
 
+/// `WGPU_BACKEND=gl inkwash render` renders: with no `--intermediate-format` the default is
+/// the most precise format the adapter renders to (llvmpipe's GL renders to no
+/// `rgba32float` target, so rgba16float), `--verbose` and `--timings` state it and its
+/// accuracy, and the image is Vulkan's in that format but for a few edge decisions. Needs
+/// Mesa's GL (EGL, llvmpipe): without it the test skips loudly, or fails with
+/// `INKWASH_REQUIRE_GPU=1` (CI installs it).
+#[test]
+fn gl_backend_renders_in_a_format_it_supports() {
+    let Some(_ctx) = inkwash_gpu::test_context("cli: gl_backend_renders_in_a_format_it_supports") else {
+        return;
+    };
+    let dir = tempdir();
+    let size = "--width 160 --height 120";
+    let o = common::command(
+        &argv(&format!(
+            "render --backend gpu {size} -o gl.png --verbose --timings gl.json"
+        )),
+        dir.path(),
+    )
+    .env("WGPU_BACKEND", "gl")
+    .output()
+    .expect("the binary runs");
+    if !o.status.success() && stderr(&o).contains("no GPU adapter") {
+        assert!(
+            std::env::var(inkwash_gpu::context::REQUIRE_GPU_ENV).as_deref() != Ok("1"),
+            "{}=1 but no GL adapter: {}",
+            inkwash_gpu::context::REQUIRE_GPU_ENV,
+            stderr(&o)
+        );
+        eprintln!(
+            "SKIPPED gl_backend_renders_in_a_format_it_supports: no GL adapter ({})",
+            stderr(&o).trim()
+        );
+        return;
+    }
+    assert_ok(&o);
+    let t = read_json(&dir.path().join("gl.json"));
+    assert_eq!(t["adapter"]["backend"], "gl");
+    let format = t["intermediate_format"].as_str().unwrap().to_string();
+    let accuracy = t["accuracy"].as_str().unwrap().to_string();
+    let chosen: inkwash_gpu::IntermediateFormat = format.parse().unwrap();
+    assert_eq!(accuracy, chosen.accuracy());
+    // The note says which format and how accurate, exactly when it is not the default.
+    let note = stderr(&o);
+    if chosen == inkwash_gpu::IntermediateFormat::default() {
+        assert_eq!(note, "");
+    } else {
+        assert_eq!(note.lines().count(), 1, "{note}");
+        assert!(
+            note.starts_with("note: ") && note.contains(&format) && note.contains(&accuracy),
+            "{note}"
+        );
+    }
+    run_ok(
+        dir.path(),
+        &format!("render --backend gpu {size} -o vk.png --intermediate-format {format}"),
+    );
+    let (gl, vk) = (read_rgb_in(dir.path(), "gl.png"), read_rgb_in(dir.path(), "vk.png"));
+    let differing = gl
+        .pixels()
+        .zip(vk.pixels())
+        .filter(|(p, q)| (0..3).any(|k| p[k].abs_diff(q[k]) > 2))
+        .count();
+    // Mesa 22.3.6, GL (llvmpipe) against Vulkan (lavapipe), both rgba16float: 2 of 921,600
+    // pixels differ by more than 2/255 at 1280×720 (edge decisions); 1% bounds that here.
+    assert!(
+        differing * 100 <= (gl.width() * gl.height()) as usize,
+        "{differing} pixels differ by > 2/255"
+    );
+}
+
 #[test]
 fn gpu_backend_matches_cpu_and_writes_timings() {
     let Some(_ctx) = inkwash_gpu::test_context("cli: gpu_backend_matches_cpu_and_writes_timings") else {

@@ -142,7 +142,7 @@ fn gpu() -> Option<&'static Mutex<Engine>> {
         Some(Mutex::new(
             Engine::new(EngineOptions {
                 backend: Backend::Gpu,
-                intermediate_format: IntermediateFormat::Rgba32Float,
+                intermediate_format: Some(IntermediateFormat::Rgba32Float),
                 collect_buffers: true,
                 ..EngineOptions::default()
             })

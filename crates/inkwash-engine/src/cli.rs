@@ -117,9 +117,10 @@ pub struct CommonArgs {
     /// GPU post chain: multipass | fused.
     #[arg(long, default_value = "multipass", value_parser = parse_variant)]
     pub variant: inkwash_gpu::Variant,
-    /// GPU intermediate format: rgba8unorm | rgba16float | rgba32float.
-    #[arg(long, default_value = "rgba32float", value_parser = parse_format)]
-    pub intermediate_format: inkwash_gpu::IntermediateFormat,
+    /// GPU intermediate format: rgba8unorm | rgba16float | rgba32float [default: rgba32float,
+    /// or the most precise one the adapter renders to].
+    #[arg(long, value_parser = parse_format)]
+    pub intermediate_format: Option<inkwash_gpu::IntermediateFormat>,
 }
 
 fn parse_variant(s: &str) -> Result<inkwash_gpu::Variant, String> {

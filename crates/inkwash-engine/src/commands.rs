@@ -61,9 +61,22 @@ fn timed<R>(slot: &mut f64, f: impl FnOnce() -> R) -> R {
 }
 
 impl Clock {
-    /// The engine for `c`, its creation timed.
-    fn engine(&mut self, c: &CommonArgs) -> Result<Engine> {
+    /// The engine for `c`, its creation timed; with `verbose`, a note of the intermediate
+    /// format it chose and its accuracy when none was asked for and the default was not
+    /// available.
+    fn engine(&mut self, c: &CommonArgs, verbose: bool) -> Result<Engine> {
         let engine = timed(&mut self.adapter_device, || engine(c))?;
+        if let (true, None, Some(t)) = (verbose, c.intermediate_format, engine.timings()) {
+            if t.intermediate_format != inkwash_gpu::IntermediateFormat::default().name() {
+                eprintln!(
+                    "note: {} renders to no {} targets; the intermediate format is {}: {}",
+                    t.adapter.name,
+                    inkwash_gpu::IntermediateFormat::default(),
+                    t.intermediate_format,
+                    t.accuracy
+                );
+            }
+        }
         self.warm_pipelines = engine.phases().map_or(0.0, |p| p.pipelines_ms);
         Ok(engine)
     }
@@ -189,7 +202,7 @@ fn render_frame(args: &RenderArgs) -> Result<()> {
     let textures = timed(&mut clock.textures, || {
         build_textures(args.width, args.height, &params, &args.effect)
     })?;
-    let mut engine = clock.engine(c)?;
+    let mut engine = clock.engine(c, args.verbose)?;
     let mut last = None;
     for _ in 0..c.repeat {
         last = Some(engine.render(&scene, &scene.raster, &params, &textures)?);
@@ -208,7 +221,7 @@ pub fn stylize(args: StylizeArgs) -> Result<()> {
     let textures = timed(&mut clock.textures, || {
         build_textures(input.width, input.height, &params, &args.effect)
     })?;
-    let mut engine = clock.engine(c)?;
+    let mut engine = clock.engine(c, false)?;
     let mut last = None;
     for _ in 0..c.repeat {
         last = Some(engine.stylize(&input, &params, &textures)?);
@@ -262,7 +275,7 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
     let textures = timed(&mut clock.textures, || {
         build_textures(args.width, args.height, &params, &args.effect)
     })?;
-    let mut engine = clock.engine(c)?;
+    let mut engine = clock.engine(c, args.verbose)?;
     let mut anims = Vec::new();
     if let Some(p) = &args.apng {
         anims.push(Animation::apng(

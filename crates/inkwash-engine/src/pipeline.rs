@@ -302,8 +302,9 @@ pub struct EngineOptions {
     pub backend: Backend,
     /// GPU post-chain variant.
     pub variant: Variant,
-    /// GPU intermediate format.
-    pub intermediate_format: IntermediateFormat,
+    /// GPU intermediate format; `None`: rgba32float, or the most precise one the adapter
+    /// renders to ([`IntermediateFormat::best_supported`]).
+    pub intermediate_format: Option<IntermediateFormat>,
     /// Read back every intermediate buffer.
     pub collect_buffers: bool,
     /// Measure the copy floor after each GPU frame (for `--timings`).
@@ -315,7 +316,7 @@ impl Default for EngineOptions {
         EngineOptions {
             backend: Backend::Auto,
             variant: Variant::Multipass,
-            intermediate_format: IntermediateFormat::default(),
+            intermediate_format: None,
             collect_buffers: false,
             measure_copy_floor: false,
         }
@@ -351,9 +352,18 @@ impl Engine {
             }
             Err(e) => return Err(anyhow::Error::new(e).context("--backend gpu")),
         };
+        let intermediate_format = match opts.intermediate_format {
+            Some(f) => f,
+            None => IntermediateFormat::best_supported(&ctx).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "--backend gpu: the GPU adapter {} renders to none of rgba8unorm, rgba16float, rgba32float",
+                    ctx.adapter_report().name
+                )
+            })?,
+        };
         let ropts = RenderOptions {
             variant: opts.variant,
-            intermediate_format: opts.intermediate_format,
+            intermediate_format,
             collect_passes: opts.collect_buffers,
             measure_copy_floor: opts.measure_copy_floor,
             ..RenderOptions::default()

@@ -180,11 +180,18 @@ impl GpuContext {
     /// Asks the adapter, then confirms by creating a 1×1 texture with those usages inside an
     /// error scope: on downlevel backends (GL) the device can refuse what the adapter lists.
     pub fn supports_format(&self, format: IntermediateFormat) -> bool {
+        self.renders_to(format.wgpu())
+    }
+
+    /// True when the texture format `format` can be rendered to and read with
+    /// `textureLoad` on this device ([`GpuContext::supports_format`] for any format: the
+    /// scratch images and the depth copy ask it too).
+    pub fn renders_to(&self, format: wgpu::TextureFormat) -> bool {
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
             | wgpu::TextureUsages::TEXTURE_BINDING
             | wgpu::TextureUsages::COPY_SRC
             | wgpu::TextureUsages::COPY_DST;
-        let f = self.adapter.get_texture_format_features(format.wgpu());
+        let f = self.adapter.get_texture_format_features(format);
         if !f.allowed_usages.contains(usage) {
             return false;
         }
@@ -199,7 +206,7 @@ impl GpuContext {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: format.wgpu(),
+            format,
             usage,
             view_formats: &[],
         });

@@ -50,6 +50,32 @@ impl IntermediateFormat {
         }
     }
 
+    /// The accuracy of the default chain in this format, as `--timings` (`accuracy`) and
+    /// `--verbose` state it: the max error of the 8-bit output against the f64 reference, as
+    /// `cargo xtask bench` measured it on lavapipe (21 Dec 2026; README, "Run time against
+    /// error"). "Edge decisions" are the texels whose edge measure lies within rounding of
+    /// the threshold, where the two outcomes differ by a full edge darkening.
+    pub fn accuracy(self) -> &'static str {
+        match self {
+            IntermediateFormat::Rgba32Float => "within 0.5 LSB of the f64 reference (the final 8-bit rounding alone)",
+            IntermediateFormat::Rgba16Float => {
+                "within 1.2 LSB of the f64 reference, except where an edge decision flips (up to 56 LSB, about 0.1% of texels)"
+            }
+            IntermediateFormat::Rgba8Unorm => {
+                "within 2.6 LSB of the f64 reference, except where an edge decision flips (up to 64 LSB, about 0.1% of texels)"
+            }
+        }
+    }
+
+    /// The most precise format `ctx` renders to (`Rgba32Float` on Vulkan, `Rgba16Float` on
+    /// GL), the default when none is asked for; `None` when it renders to none of them.
+    pub fn best_supported(ctx: &crate::GpuContext) -> Option<IntermediateFormat> {
+        IntermediateFormat::ALL
+            .into_iter()
+            .rev()
+            .find(|&f| ctx.supports_format(f))
+    }
+
     /// Bytes per texel.
     pub fn bytes_per_texel(self) -> u32 {
         match self {

@@ -128,6 +128,12 @@ pub(crate) struct FrameGraph {
     format: wgpu::TextureFormat,
     /// The slot images are also storage textures (compute passes write them).
     storage: bool,
+    /// The format of the scratch images between the draws of one pass: `Rgba32Float`
+    /// where the device renders to it, else `Rgba16Float` (GL), else the intermediate.
+    scratch_format: wgpu::TextureFormat,
+    /// How the depth copy is stored ([`passes::copy::DepthCopy`]): split in two half floats
+    /// where the device cannot render to `R32Float` (GL).
+    depth_copy_kind: passes::copy::DepthCopy,
     slots: HashMap<Slot, SlotState>,
     next_version: u64,
     /// The geometry pass's G-buffer targets (normal, position), created when first wanted.
@@ -166,11 +172,20 @@ pub(crate) fn key_of(parts: &[u64]) -> u64 {
 }
 
 impl FrameGraph {
-    pub fn new(format: wgpu::TextureFormat, storage: bool) -> Self {
+    /// A graph of images in the intermediate `format` (storage textures too when `storage`),
+    /// with scratch images of `scratch_format` and the depth copy `depth_copy`.
+    pub fn new(
+        format: wgpu::TextureFormat,
+        storage: bool,
+        scratch_format: wgpu::TextureFormat,
+        depth_copy: passes::copy::DepthCopy,
+    ) -> Self {
         FrameGraph {
             size: (0, 0),
             format,
             storage,
+            scratch_format,
+            depth_copy_kind: depth_copy,
             slots: HashMap::new(),
             next_version: 1,
             gbuffer: None,
@@ -237,16 +252,27 @@ impl FrameGraph {
         self.format
     }
 
+    /// The format of the scratch images between the draws of one pass.
+    pub fn scratch_format(&self) -> wgpu::TextureFormat {
+        self.scratch_format
+    }
+
+    /// How the depth copy is stored.
+    pub fn depth_copy_kind(&self) -> passes::copy::DepthCopy {
+        self.depth_copy_kind
+    }
+
     /// The image of slot `slot`, created on first use (`Input` and `Given` are `Rgba32Float`
-    /// uploads; `Scratch0` and `Scratch1`, between the draws of one pass, `Rgba32Float`
-    /// targets, so a draw's output reaches the next draw unrounded whatever the
-    /// intermediate format; the others the intermediate format).
+    /// uploads; `Scratch0` and `Scratch1`, between the draws of one pass, targets of the
+    /// scratch format, `Rgba32Float` where the device renders to it, so a draw's output
+    /// reaches the next draw unrounded whatever the intermediate format; the others the
+    /// intermediate format).
     pub fn slot_image(&mut self, device: &wgpu::Device, slot: Slot) -> GpuImage {
         let (w, h) = self.size;
         let (format, usage) = if matches!(slot, Slot::Input | Slot::Given) {
             (wgpu::TextureFormat::Rgba32Float, crate::resources::INPUT_USAGE)
         } else if matches!(slot, Slot::Scratch0 | Slot::Scratch1) {
-            (wgpu::TextureFormat::Rgba32Float, crate::resources::TARGET_USAGE)
+            (self.scratch_format, crate::resources::TARGET_USAGE)
         } else if self.storage {
             (self.format, crate::resources::STORAGE_TARGET_USAGE)
         } else {
@@ -308,7 +334,18 @@ impl FrameGraph {
     /// The 1×1 placeholder for the pigment pass's object positions in screen space.
     pub fn placeholder_image(&mut self, device: &wgpu::Device) -> GpuImage {
         self.placeholder
-            .get_or_insert_with(|| GpuImage::target(device, "placeholder", 1, 1, passes::geometry::GBUFFER_FORMAT))
+            .get_or_insert_with(|| {
+                // Only ever bound, never drawn to: every device can make it (GL renders to no
+                // `Rgba32Float` target).
+                GpuImage::new(
+                    device,
+                    "placeholder",
+                    1,
+                    1,
+                    passes::geometry::GBUFFER_FORMAT,
+                    crate::resources::INPUT_USAGE,
+                )
+            })
             .clone()
     }
 
@@ -337,7 +374,7 @@ impl FrameGraph {
         self.depth_copy
             .get_or_insert_with(|| {
                 (
-                    GpuImage::target(device, "depth copy", w, h, passes::copy::DEPTH_COPY_FORMAT),
+                    GpuImage::target(device, "depth copy", w, h, self.depth_copy_kind.format()),
                     None,
                 )
             })

@@ -589,7 +589,7 @@ impl GpuRenderer {
         self.timings.report(
             self.ctx.adapter_report(),
             self.opts.variant.name(),
-            self.opts.intermediate_format.name(),
+            self.opts.intermediate_format,
             self.rec.timer_name(),
         )
     }

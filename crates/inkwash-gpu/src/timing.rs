@@ -48,7 +48,7 @@ pub struct TimingAdapter {
 /// { "adapter": {"name", "backend", "device_type"}, "width", "height", "frames", "variant",
 ///   "passes": [{"name", "median_ms", "min_ms", "max_ms", "runs", "skipped", "reused"}],
 ///   "frame_median_ms", "post_median_ms", "copy_floor_median_ms",
-///   "copy_floor_format_median_ms", "intermediate_format", "timer",
+///   "copy_floor_format_median_ms", "intermediate_format", "accuracy", "timer",
 ///   "painted_region": {"rect": [x0, y0, x1, y1], "fraction"} | null,
 ///   "phases": {"adapter_device_ms", "pipelines_ms", "textures_ms", "decode_ms", "upload_ms",
 ///              "frames_ms", "readback_ms", "copy_floor_ms", "encode_ms", "other_ms",
@@ -95,6 +95,9 @@ pub struct Timings {
     pub copy_floor_format_median_ms: Option<f64>,
     /// `rgba8unorm`, `rgba16float` or `rgba32float`.
     pub intermediate_format: String,
+    /// The accuracy the intermediate format gives the default chain
+    /// ([`crate::IntermediateFormat::accuracy`]).
+    pub accuracy: String,
     /// `gpu-timestamp` or `wall-clock`.
     pub timer: String,
     /// The last frame's painted region, if any.
@@ -306,7 +309,13 @@ impl TimingAccumulator {
         self.region = region;
     }
 
-    pub fn report(&self, adapter: &AdapterReport, variant: &str, format: &str, timer: &str) -> Timings {
+    pub fn report(
+        &self,
+        adapter: &AdapterReport,
+        variant: &str,
+        format: crate::IntermediateFormat,
+        timer: &str,
+    ) -> Timings {
         let passes = inkwash_math::registry::timed_steps()
             .filter_map(|name| {
                 let a = self.passes.get(name)?;
@@ -338,7 +347,8 @@ impl TimingAccumulator {
             post_median_ms: median(&self.post).unwrap_or(0.0),
             copy_floor_median_ms: median(&self.copy_floor),
             copy_floor_format_median_ms: median(&self.copy_floor_format),
-            intermediate_format: format.to_string(),
+            intermediate_format: format.name().to_string(),
+            accuracy: format.accuracy().to_string(),
             timer: timer.to_string(),
             painted_region: self.region.map(|r| {
                 let area = f64::from(self.size.0) * f64::from(self.size.1);
@@ -606,7 +616,12 @@ mod tests {
             driver: "llvmpipe".into(),
             driver_info: "Mesa".into(),
         };
-        let t = acc.report(&adapter, "multipass", "rgba16float", "gpu-timestamp");
+        let t = acc.report(
+            &adapter,
+            "multipass",
+            crate::IntermediateFormat::Rgba16Float,
+            "gpu-timestamp",
+        );
         let v: serde_json::Value = serde_json::from_str(&t.to_json()).unwrap();
         assert_eq!(v["adapter"]["name"], "llvmpipe");
         assert_eq!(v["adapter"]["backend"], "vulkan");
@@ -621,6 +636,8 @@ mod tests {
         assert_eq!(v["copy_floor_median_ms"], 0.5);
         assert_eq!(v["copy_floor_format_median_ms"], 1.5);
         assert!(v["phases"].is_null());
+        assert_eq!(v["intermediate_format"], "rgba16float");
+        assert!(v["accuracy"].as_str().unwrap().contains("1.2 LSB"));
         let names: Vec<&str> = v["passes"]
             .as_array()
             .unwrap()

@@ -41,7 +41,9 @@
 //!
 //! Reads clamp each channel and the control to \[0, 1\] with NaN and denormals read as 0
 //! ([`bleeding_of`]), and the depth likewise ([`clamp01_flushed`]), so no decision has an
-//! operand a GPU may flush. The depth decisions are taken in f32, the depth buffer's
+//! operand a GPU may flush. (The shader's `depth_at` reads the depth as `r + g`, the two
+//! parts of GL's split depth copy; from the `r32float` copy every other device makes, and
+//! prop uploads, `g` is 0 and the sum is `r` after the clamp, the one depth read here.) The depth decisions are taken in f32, the depth buffer's
 //! precision, in both float types ([`bleeding_behind`]). `R = 0` is the identity (the pass is skipped). With no geometry
 //! (`stylize`) the depth is 0 everywhere: every pixel is wet and on one surface, and the
 //! pass is a plain blur of the colours' boundaries. The painted region grows by `R`

@@ -132,6 +132,7 @@ mod tests {
             copy_floor_median_ms: None,
             copy_floor_format_median_ms: None,
             intermediate_format: "rgba16float".into(),
+            accuracy: String::new(),
             timer: "gpu-timestamp".into(),
             painted_region: None,
             phases: None,

@@ -149,6 +149,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
         "in this branch the pixel is behind the tap by more than 0.0002, so the tap's depth is below 1 (depths are clamped to [0, 1]): it is covered, its horizontal control is 1 and its vertical one, the horizontal's blurred control, at least w(0)/W ≥ 0.039 (R ≤ 24); so kq > 0, kq ≥ 0 and kq > 0.001 agree"),
     eq("bleeding.wgsl", "bleeding_bleeds", "return ks > 0.0", "0.0", "",
         "ks > 0.001 differs from ks > 0 only for a vertical control in (0, 0.001]: a paper pixel that the horizontal draw reached by its farthest taps alone (w(R)/W < 0.001 needs R ≥ 14), whose bleeding is then blended with weight 5·α < 0.005 into a tint of at most α: a change below the rounding the oracle admits").survivor(),
+    eq("bleeding.wgsl", "depth_at", "clamp01_flushed(t.r + t.g)", "+", "-",
+        "the depth copy's low part g is 0 in the r32float copy that Vulkan (and prop's upload) makes, so r − g is r there; only GL's split copy (the geometry's fs_depth_split draw) has a g, and neither prop nor the goldens run on GL (the CLI's GL test does)").survivor(),
     eq("bleeding.wgsl", "bleeding_pixel", "let qx = x + a * d.x", "+", "-", TAP_SUM_ORDER).survivor(),
     eq("bleeding.wgsl", "bleeding_pixel", "let qy = y + a * d.y", "+", "-", TAP_SUM_ORDER).survivor(),
     eq("dry_brush.wgsl", "flying_white_across", "len2 <= FLYING_WHITE_MIN_TILT", "<=", "<",

@@ -576,6 +576,9 @@ impl FrameBuilder<'_> {
             None
         };
         let depth = self.graph.depth_image(self.device);
+        // Where the depth cannot be copied (GL), the geometry writes its split depth itself.
+        let split_depth = (self.graph.depth_copy_kind() == passes::copy::DepthCopy::SplitF16)
+            .then(|| self.graph.depth_copy_image(self.device).0);
         let geo_ubo = self.geo_ubo;
         let pipes = &mut *self.pipes;
         self.rec.pass("geometry", |enc, ts| {
@@ -586,6 +589,7 @@ impl FrameBuilder<'_> {
                 object: ob.as_ref().map(|o| &o.view),
                 control: cb.as_ref().map(|c| &c.view),
                 uv: ub.as_ref().map(|u| &u.view),
+                split_depth: split_depth.as_ref().map(|d| &d.view),
                 depth: &depth.view,
                 timestamps: ts,
             };
@@ -594,6 +598,9 @@ impl FrameBuilder<'_> {
         self.ran("geometry");
         let h = self.graph.commit(Slot::Geometry, key);
         self.depth_source = DepthSource::Geometry(h.version);
+        if split_depth.is_some() {
+            self.graph.set_depth_copied(Some(h.version));
+        }
         Ok(h)
     }
 
@@ -667,7 +674,9 @@ impl FrameBuilder<'_> {
     /// `depth` written bit-exactly into the depth image that the passes binding `depth` read.
     pub fn given_depth(&mut self, queue: &wgpu::Queue, depth: &inkwash_math::image::Image<f32>) {
         let (img, _) = self.graph.depth_copy_image(self.device);
-        img.write(queue, bytemuck::cast_slice(&depth.data), 4);
+        let kind = self.graph.depth_copy_kind();
+        let bytes: Vec<u8> = depth.data.iter().flat_map(|&z| kind.texel(z)).collect();
+        img.write(queue, &bytes, kind.texel_bytes());
         self.graph.set_depth_copied(None);
         self.depth_source = DepthSource::Given;
     }

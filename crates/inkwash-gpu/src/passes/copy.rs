@@ -30,11 +30,66 @@ pub const DEPTH_LAYOUT: PassLayout = PassLayout {
     }],
 };
 
-/// The format of the depth image that `encode_depth` writes.
-pub const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+/// How the depth image that the passes binding `depth` read is stored. They read it as
+/// `r + g` (`shaders/bleeding.wgsl`'s `depth_at`), which is the depth itself either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DepthCopy {
+    /// `R32Float`, the depth exactly (its `g` reads 0), copied from the depth buffer by
+    /// [`encode_depth`] before the first pass that reads it. Every device that renders to it.
+    R32,
+    /// `Rgba16Float`, written by the geometry pass itself (its `fs_depth_split` draw, since
+    /// GL's shaders cannot `textureLoad` a depth texture): `r` the depth cut to a half
+    /// float's 11 significant bits (its low 13 mantissa bits cleared), `g` the remainder
+    /// (below 2⁻¹¹ of the depth), rounded to a half float: their sum is within 2⁻²² of the
+    /// depth. For devices that cannot render to `R32Float` (GL on llvmpipe).
+    SplitF16,
+}
+
+impl DepthCopy {
+    /// The one a device with `renders_r32` (can it render to `R32Float`?) uses.
+    pub fn for_device(renders_r32: bool) -> DepthCopy {
+        if renders_r32 {
+            DepthCopy::R32
+        } else {
+            DepthCopy::SplitF16
+        }
+    }
+
+    /// Its texture format.
+    pub fn format(self) -> wgpu::TextureFormat {
+        match self {
+            DepthCopy::R32 => wgpu::TextureFormat::R32Float,
+            DepthCopy::SplitF16 => wgpu::TextureFormat::Rgba16Float,
+        }
+    }
+
+    /// The texel bytes of depth `z` (an upload of a given depth).
+    pub fn texel(self, z: f32) -> Vec<u8> {
+        match self {
+            DepthCopy::R32 => z.to_le_bytes().to_vec(),
+            DepthCopy::SplitF16 => {
+                let cut = f32::from_bits(z.to_bits() & 0xffff_e000);
+                let hi = half::f16::from_f32(cut);
+                let lo = half::f16::from_f32(z - cut);
+                [hi, lo, half::f16::ZERO, half::f16::ONE]
+                    .iter()
+                    .flat_map(|h| h.to_le_bytes())
+                    .collect()
+            }
+        }
+    }
+
+    /// Bytes per texel.
+    pub fn texel_bytes(self) -> u32 {
+        match self {
+            DepthCopy::R32 => 4,
+            DepthCopy::SplitF16 => 8,
+        }
+    }
+}
 
 /// Records the depth copy: the depth buffer `depth` written into `target`
-/// ([`DEPTH_COPY_FORMAT`]), texel for texel.
+/// ([`DepthCopy::R32`]), texel for texel.
 pub(crate) fn encode_depth(
     encoder: &mut wgpu::CommandEncoder,
     pipes: &mut Pipelines,

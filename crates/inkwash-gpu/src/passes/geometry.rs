@@ -25,6 +25,7 @@ pub const LAYOUT: PassLayout = PassLayout {
         "fs_main_object",
         "fs_control",
         "fs_uv",
+        "fs_depth_split",
     ],
     bindings: &[
         BindingLayout {
@@ -366,6 +367,9 @@ pub(crate) struct GeometryTargets<'a> {
     /// The uv target ([`GBUFFER_FORMAT`]; uv, texture index or −1, w = coverage), with the G-buffer of a
     /// textured mesh.
     pub uv: Option<&'a wgpu::TextureView>,
+    /// The split depth target (`Rgba16Float`, [`super::copy::DepthCopy::SplitF16`]), on
+    /// devices that cannot copy the depth buffer into `R32Float`.
+    pub split_depth: Option<&'a wgpu::TextureView>,
     pub depth: &'a wgpu::TextureView,
     pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
@@ -374,7 +378,8 @@ pub(crate) struct GeometryTargets<'a> {
 /// not covered), position to (0, 0, 0, 1) (w = depth 1.0), object position to 0 (w = 0: not
 /// covered), depth to 1.0; then the mesh. The fragment entry follows the targets:
 /// `fs_color`, `fs_main` (G-buffer), `fs_object` (object position), `fs_main_object` (both);
-/// then the control draw (`fs_control`) and the uv draw (`fs_uv`) where they have targets.
+/// then the control draw (`fs_control`), the uv draw (`fs_uv`) and the split depth draw
+/// (`fs_depth_split`, cleared to depth 1) where they have targets.
 pub(crate) fn encode(
     encoder: &mut wgpu::CommandEncoder,
     pipes: &mut Pipelines,
@@ -430,9 +435,18 @@ pub(crate) fn encode(
     // of their own, since their targets do not fit beside the G-buffer's within the
     // colour-attachment bytes per sample (16 + 2·16 of 48 with rgba32float). The first draw
     // opens the timestamps and the last closes them.
-    let later: Vec<(&str, &wgpu::TextureView, wgpu::TextureFormat)> = [
-        t.control.map(|v| ("fs_control", v, CONTROL_FORMAT)),
-        t.uv.map(|v| ("fs_uv", v, GBUFFER_FORMAT)),
+    let far = wgpu::Color {
+        r: 1.0,
+        g: 0.0,
+        b: 0.0,
+        a: 1.0,
+    };
+    let none = wgpu::Color::TRANSPARENT;
+    let later: Vec<(&str, &wgpu::TextureView, wgpu::TextureFormat, wgpu::Color)> = [
+        t.control.map(|v| ("fs_control", v, CONTROL_FORMAT, none)),
+        t.uv.map(|v| ("fs_uv", v, GBUFFER_FORMAT, none)),
+        t.split_depth
+            .map(|v| ("fs_depth_split", v, super::copy::DepthCopy::SplitF16.format(), far)),
     ]
     .into_iter()
     .flatten()
@@ -467,11 +481,11 @@ pub(crate) fn encode(
     });
     draw_mesh(&mut pass, &pipeline, &bg, mesh);
     drop(pass);
-    for (i, (entry, view, format)) in later.into_iter().enumerate() {
+    for (i, (entry, view, format, clear)) in later.into_iter().enumerate() {
         let pipeline = pipes.pipeline(&LAYOUT, entry, &[format], Depth::Equal, cull_back_faces, None)?;
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(entry),
-            color_attachments: &[attach(view, wgpu::Color::TRANSPARENT)],
+            color_attachments: &[attach(view, clear)],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: t.depth,
                 depth_ops: Some(wgpu::Operations {

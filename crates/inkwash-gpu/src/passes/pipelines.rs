@@ -161,7 +161,7 @@ impl Pipelines {
         // and the file as written (rgba16float) is what the validation tools check.
         composed.source = storage_format_source(&composed.source, format);
         shader::validate(&composed, caps).map_err(|d| d.into_error())?;
-        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let scope = shader_scopes(&self.ctx.device);
         let m = self.ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(file),
             source: wgpu::ShaderSource::Wgsl(composed.source.into()),
@@ -261,7 +261,7 @@ impl Pipelines {
         let module = self.compute_module(layout.file, format)?;
         let (_, pl) = self.compute_layouts_of(layout, format);
         let constants = self.overrides();
-        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let scope = shader_scopes(&self.ctx.device);
         let p = self
             .ctx
             .device
@@ -293,7 +293,7 @@ impl Pipelines {
                 c
             }
         };
-        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let scope = shader_scopes(&self.ctx.device);
         let m = self.ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(file),
             source: wgpu::ShaderSource::Wgsl(composed.source.into()),
@@ -418,7 +418,7 @@ impl Pipelines {
             constants: &constants,
             zero_initialize_workgroup_memory: true,
         };
-        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let scope = shader_scopes(&self.ctx.device);
         let p = self.ctx.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(layout.name),
             layout: Some(&pl),
@@ -459,10 +459,27 @@ impl Pipelines {
     }
 }
 
-/// Pops a validation error scope pushed around creating a module or pipeline from
-/// `shaders/<file>`; an error in it becomes [`GpuError::Shader`] naming the file.
-fn shader_scope(scope: wgpu::ErrorScopeGuard, file: &str) -> Result<(), GpuError> {
-    match pollster::block_on(scope.pop()) {
+/// The error scopes pushed around creating a module or pipeline: validation, then internal
+/// (a backend's shader translation fails as an internal error, GL's for one), so neither
+/// reaches wgpu's uncaptured-error handler, which panics.
+struct ShaderScopes {
+    validation: wgpu::ErrorScopeGuard,
+    internal: wgpu::ErrorScopeGuard,
+}
+
+fn shader_scopes(device: &wgpu::Device) -> ShaderScopes {
+    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
+    ShaderScopes { validation, internal }
+}
+
+/// Pops the error scopes pushed around creating a module or pipeline from
+/// `shaders/<file>` (innermost first); an error in either becomes [`GpuError::Shader`]
+/// naming the file.
+fn shader_scope(scopes: ShaderScopes, file: &str) -> Result<(), GpuError> {
+    let internal = pollster::block_on(scopes.internal.pop());
+    let validation = pollster::block_on(scopes.validation.pop());
+    match validation.or(internal) {
         Some(e) => Err(GpuError::Shader {
             file: format!("shaders/{file}"),
             message: e.to_string(),

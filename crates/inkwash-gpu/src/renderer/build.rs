@@ -32,6 +32,13 @@ impl GpuRenderer {
         } else {
             fmt
         };
+        // Where the device cannot render to 32-bit floats (GL): the scratch images between a
+        // pass's draws in half floats, and the depth copy split over two half floats.
+        let scratch_format = [wgpu::TextureFormat::Rgba32Float, wgpu::TextureFormat::Rgba16Float]
+            .into_iter()
+            .find(|&f| ctx.renders_to(f))
+            .unwrap_or(fmt.wgpu());
+        let depth_copy = passes::copy::DepthCopy::for_device(ctx.renders_to(wgpu::TextureFormat::R32Float));
         let ubo = |label: &str, size: usize| {
             ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -43,7 +50,7 @@ impl GpuRenderer {
             ctx: ctx.clone(),
             opts,
             pipes: Pipelines::new(ctx, shader_dir),
-            graph: FrameGraph::new(fmt.wgpu(), fused_compute),
+            graph: FrameGraph::new(fmt.wgpu(), fused_compute, scratch_format, depth_copy),
             rec: Recorder::new(ctx, ctx.has_timestamps()),
             textures: TextureCache::default(),
             procedural: ProceduralCache::default(),
@@ -92,7 +99,7 @@ impl GpuRenderer {
         };
         for l in post {
             // `fs_main`, or for a pass of several draws its steps' entries: each but the
-            // last into the `Rgba32Float` scratch images, the last into the intermediate.
+            // last into the scratch images, the last into the intermediate.
             let steps = inkwash_math::registry::pass(l.name).map_or(&[][..], |p| p.steps);
             if steps.is_empty() {
                 self.pipes.pipeline(l, "fs_main", &[f], Depth::Off, false, None)?;
@@ -101,7 +108,7 @@ impl GpuRenderer {
                 let target = if i + 1 == steps.len() {
                     f
                 } else {
-                    wgpu::TextureFormat::Rgba32Float
+                    self.graph.scratch_format()
                 };
                 self.pipes.pipeline(l, entry, &[target], Depth::Off, false, None)?;
             }
