@@ -3,7 +3,12 @@
 
 Usage: peer.py INPUT.png [OUTPUT.png]. Prints {"median_ms": ..., "runs": [...], "opencv": ...}
 on stdout: the median wall time of cv2.stylization (default sigma_s=60, sigma_r=0.45) over 3
-runs after one warm-up, image decoding excluded. Needs `pip install opencv-python-headless`;
+runs after one warm-up, image decoding excluded.
+
+Usage: peer.py --once INPUT.png OUTPUT.png: read, stylize and write once and print nothing,
+for timing the whole process from outside (as `inkwash stylize` is).
+
+Needs `pip install opencv-python-headless`;
 without it, says so on stderr and exits with status 3 (`cargo xtask bench` then reports
 "peer skipped: OpenCV is missing").
 """
@@ -19,7 +24,17 @@ except ImportError as e:
     sys.exit(3)
 
 
+def once(src, dst):
+    img = cv2.imread(src, cv2.IMREAD_COLOR)
+    if img is None:
+        sys.exit(f"cannot read {src}")
+    cv2.imwrite(dst, cv2.stylization(img))
+
+
 def main():
+    if sys.argv[1] == "--once":
+        once(sys.argv[2], sys.argv[3])
+        return
     img = cv2.imread(sys.argv[1], cv2.IMREAD_COLOR)
     if img is None:
         sys.exit(f"cannot read {sys.argv[1]}")

@@ -16,9 +16,10 @@ use super::config::Config;
 pub struct TimingRow {
     /// Per pass: (name, median ms).
     pub passes: Vec<(String, f64)>,
-    /// Post passes (everything after the geometry, except the output conversion), summed.
+    /// Every step after the geometry, up to and including the write of the 8-bit output
+    /// (`--timings`' `post_median_ms`).
     pub post_ms: f64,
-    /// The output conversion (float → rgba8).
+    /// Of which the output conversion (float → rgba8), where it runs as a step of its own.
     pub output_ms: f64,
     /// The geometry pass.
     pub geometry_ms: f64,
@@ -26,7 +27,7 @@ pub struct TimingRow {
     pub frame_ms: f64,
     /// Wall clock per `render` call (submit, wait, readback).
     pub wall_ms: f64,
-    /// The copy floor of the same run.
+    /// The copy floor of the same run (`copy_floor_median_ms`: `Rgba8Unorm` → `Rgba8Unorm`).
     pub floor_ms: f64,
 }
 
@@ -39,15 +40,9 @@ impl TimingRow {
             .filter(|p| p.runs > 0)
             .map(|p| (p.name.clone(), p.median_ms))
             .collect();
-        // The post chain: every post pass of the registry, and the fused kernels.
-        let post_ms = inkwash_math::registry::post_passes()
-            .map(|p| p.name)
-            .chain(["fused.wobble", "fused"])
-            .map(get)
-            .sum();
         TimingRow {
             passes,
-            post_ms,
+            post_ms: t.post_median_ms,
             output_ms: get("output"),
             geometry_ms: get("geometry"),
             frame_ms: t.frame_median_ms,

@@ -11,8 +11,9 @@
 //! - `baselines/NAME.json` with `--save-baseline NAME`.
 //!
 //! **Timing rules.** The machines are shared and noisy, so every time is reported as a ratio
-//! to the copy floor (`copy_floor_median_ms`: a full-screen `textureLoad` copy at the same size
-//! and intermediate format) measured in the same run right after each frame, and the
+//! to the copy floor (`copy_floor_median_ms`: a full-screen `textureLoad` copy `Rgba8Unorm` →
+//! `Rgba8Unorm` at the same size, one denominator for every format) measured in the same run
+//! right after each frame, and the
 //! configurations compared with each other render their frames round-robin (one frame each,
 //! in turn), so load changes hit them alike. Absolute milliseconds are reported too, but are
 //! only indicative.
@@ -82,8 +83,7 @@ pub fn run(opts: &Options) -> Result<Report> {
     let teapot = Scene::teapot(inkwash_scene::DEFAULT_TEAPOT_SUBDIVISIONS);
     let wc = Params::for_style(Style::Watercolour);
     let (ordered, rows, inputs) = table(&ctx, &configs, &teapot, &wc, frames, opts.quick)?;
-    let figures = Figures::measure(&ctx, rows, &ordered, inputs, &teapot, &wc, frames)?;
-    let targets: Vec<Target> = TARGETS.iter().map(|t| t.evaluate(&figures)).collect();
+    let mut figures = Figures::measure(&ctx, rows, &ordered, inputs, &teapot, &wc, frames)?;
     let effects = effects::effects(&ctx, &figures.default_cfg, &teapot, &wc, frames, opts.quick)?;
 
     // Scaling.
@@ -104,6 +104,19 @@ pub fn run(opts: &Options) -> Result<Report> {
     } else {
         (None, Some("--no-peer".to_string()))
     };
+    let blender = if opts.peer {
+        eprintln!("bench: peer (Blender EEVEE toon)");
+        peers::blender(&opts.out).map_err(|e| {
+            let why = format!("{e:#}");
+            eprintln!("bench: Blender peer skipped: {why}");
+            why
+        })
+    } else {
+        Err("--no-peer".to_string())
+    };
+    figures.peer = peer.clone().ok_or_else(|| peer_skipped.clone().unwrap_or_default());
+    figures.blender = blender.clone();
+    let targets: Vec<Target> = TARGETS.iter().map(|t| t.evaluate(&figures)).collect();
 
     let mut report = Report {
         adapter,
@@ -116,6 +129,8 @@ pub fn run(opts: &Options) -> Result<Report> {
         triangles,
         peer,
         peer_skipped,
+        blender: blender.as_ref().ok().cloned(),
+        blender_skipped: blender.err(),
         regressions: Vec::new(),
         baseline: opts.baseline.clone(),
     };

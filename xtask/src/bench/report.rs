@@ -56,6 +56,12 @@ pub struct Report {
     /// Why the peer was not run (`--no-peer`, OpenCV missing, …), when it was not.
     #[serde(default)]
     pub peer_skipped: Option<String>,
+    /// The Blender peer, when run.
+    #[serde(default)]
+    pub blender: Option<super::peers::BlenderPeer>,
+    /// Why the Blender peer was not run, when it was not.
+    #[serde(default)]
+    pub blender_skipped: Option<String>,
     /// Regressions against the baseline (empty when none was given).
     pub regressions: Vec<String>,
     /// The baseline compared with.
@@ -116,13 +122,13 @@ pub fn write_report(r: &Report, out: &Path) -> Result<()> {
     let mut md = String::new();
     md += "# inkwash benchmark\n\n";
     md += &format!(
-        "Adapter: **{}**. {} frames per configuration after 2 warm-up frames, configurations rendered round-robin; every time also as a ratio to the copy floor of the same renderer in the same run (a full-screen `textureLoad` copy at the same size and intermediate format). GPU times from timestamp queries.{}\n\n",
+        "Adapter: **{}**. {} frames per configuration after 2 warm-up frames, configurations rendered round-robin; every time also as a ratio to the copy floor of the same renderer in the same run (`copy_floor_median_ms`: a full-screen `textureLoad` copy `Rgba8Unorm` → `Rgba8Unorm` at the same size). GPU times from timestamp queries.{}\n\n",
         r.adapter,
         r.frames,
         if r.quick { " **Quick mode.**" } else { "" }
     );
     md += "## Run time against error\n\n";
-    md += "Teapot, watercolour, 1920×1080. *post* = the post passes (wobble, edge, pigment, paper, or fused), without the float→rgba8 output conversion. Error: the 8-bit output of `stylize` against `post_process::<f64>` on the same inputs, in LSB (1/255); *ambiguous* = texels whose f64 edge measure is within 1e-3 of the threshold. ★ = Pareto front of (post ×floor, max error over the unambiguous texels). **bold** = the default path.\n\n";
+    md += "Teapot, watercolour, 1920×1080. *post* = `post_median_ms`: every step after the geometry, up to and including the write of the 8-bit output (*output ms* is the conversion's own share where it runs as a step). Error: the 8-bit output of `stylize` against `post_process::<f64>` on the same inputs, in LSB (1/255); *ambiguous* = texels whose f64 edge measure is within 1e-3 of the threshold. ★ = Pareto front of (post ×floor, max error over the unambiguous texels). **bold** = the default path.\n\n";
     md += "| variant | post ms | ×floor | output ms | frame ms | floor ms | max err (LSB) | max err, unambiguous | mean err | ambiguous | Pareto |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|\n";
     for row in &r.rows {
         let name = if row.default {
@@ -214,6 +220,39 @@ pub fn write_report(r: &Report, out: &Path) -> Result<()> {
                 r.peer_skipped.as_deref().unwrap_or("not run")
             )
         }
+    }
+    md += "\n";
+    match &r.blender {
+        Some(b) => {
+            md += &format!(
+                "{} (`crates/inkwash-gpu/benches/blender_peer.py`, EEVEE, 1 sample, Shader to RGB and a constant 4-tone ramp, under `xvfb-run`) against `inkwash render` (watercolour defaults, GPU), {} at {}×{}, whole processes in turn: one frame {:.0} ms against inkwash's {:.0} ms (**{:.2}×**); {} frames {:.0} ms against {:.0} ms, steady state per frame {:.0} ms against {:.0} ms (**{:.2}×**).\n",
+                b.version,
+                b.mesh,
+                b.size.0,
+                b.size.1,
+                b.blender_one_ms,
+                b.inkwash_one_ms,
+                b.blender_one_ms / b.inkwash_one_ms,
+                b.frames,
+                b.blender_turntable_ms,
+                b.inkwash_turntable_ms,
+                b.blender_per_frame_ms(),
+                b.inkwash_per_frame_ms(),
+                b.blender_per_frame_ms() / b.inkwash_per_frame_ms()
+            );
+        }
+        None => {
+            md += &format!(
+                "Blender peer skipped: {}.\n",
+                r.blender_skipped.as_deref().unwrap_or("not run")
+            )
+        }
+    }
+    if let Some(p) = r.peer.as_ref().and_then(|p| p.opencv_process_ms.map(|cv| (p, cv))) {
+        md += &format!(
+            "\nWhole processes, read → stylize → write: `python3 peer.py --once` {:.0} ms.\n",
+            p.1
+        );
     }
     md += "\n## Regressions\n\n";
     match &r.baseline {

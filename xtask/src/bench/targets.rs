@@ -33,11 +33,14 @@ pub struct Target {
 impl Target {
     /// A target whose figure is `value` against the bound `bound` (met when `value ≤ bound`);
     /// `measured` gets "misses by X×" appended when it is not met.
+    /// A NaN `value` is a figure that was not measured (a peer skipped): not met, by no
+    /// figure.
     pub(super) fn bounded(id: &str, goal: &str, measured: String, value: f64, bound: f64) -> Target {
         let met = value <= bound;
-        let misses_by = (!met).then(|| value / bound);
+        let misses_by = (!met && !value.is_nan()).then(|| value / bound);
         let measured = match misses_by {
             Some(x) => format!("{measured}; **misses by {x:.2}×**"),
+            None if value.is_nan() => format!("{measured}; **not measured**"),
             None => measured,
         };
         Target {
@@ -101,18 +104,19 @@ impl TargetSpec {
     }
 }
 
-/// The performance targets, in report order.
+/// The performance targets, in report order: issue 13's T1–T7, then two checks of the
+/// skipping kept from before them (X1, X2).
 pub static TARGETS: &[TargetSpec] = &[
     TargetSpec {
-        id: "1",
-        goal: "watercolour post passes at 1920×1080 ≤ 3× copy floor (fastest variant)",
-        measures: "the fastest variant's post passes over its copy floor, teapot at 1920×1080",
+        id: "T1",
+        goal: "default post passes (`post_median_ms`) at 1920×1080 ≤ 3× copy floor (`copy_floor_median_ms`)",
+        measures: "the default path's post passes, the 8-bit output's write included, over the same run's rgba8 copy floor, teapot at 1920×1080",
         bound: Bound::Fixed(3.0),
         eval: post_ratio,
     },
     TargetSpec {
-        id: "2",
-        goal: "teapot watercolour 1280×720 ≥ 60 fps on lavapipe, geometry included",
+        id: "T2",
+        goal: "teapot watercolour 1280×720: GPU frame ≥ 60 fps (`frame_median_ms` ≤ 16.7)",
         measures:
             "the GPU frame ms of the faster of the default and the fastest variant at 1280×720 (60 fps is 16.7 ms)",
         // As frame times: 60 fps is 16.7 ms.
@@ -120,32 +124,60 @@ pub static TARGETS: &[TargetSpec] = &[
         eval: frame_rate,
     },
     TargetSpec {
-        id: "3a",
+        id: "T3",
+        goal: "post cost follows the painted area: an object covering c of the frame costs ≤ c + 10% of the same passes over the whole frame",
+        measures: "post passes with the painted region over the same without it, a small teapot at 1280×720; c = the share of pixels its geometry covers",
+        bound: Bound::Measured(area_bound),
+        eval: small_object,
+    },
+    TargetSpec {
+        id: "T4",
+        goal: "`inkwash stylize` at 1080p end to end ≥ 10× faster than the `cv2.stylization` process",
+        measures: "the `inkwash stylize` process over the `peer.py --once` process (read, stylize, write), 1920×1080, medians of 3",
+        bound: Bound::Fixed(0.1),
+        eval: stylize_peer,
+    },
+    TargetSpec {
+        id: "T5a",
+        goal: "`inkwash render` of the bunny at 720p, one frame end to end ≥ 20× faster than Blender EEVEE toon",
+        measures: "the `inkwash render` process over Blender's (`blender_peer.py` under `xvfb-run`), medians of 3",
+        bound: Bound::Fixed(0.05),
+        eval: blender_one,
+    },
+    TargetSpec {
+        id: "T5b",
+        goal: "turntable, steady state per frame ≥ 10× faster than Blender's animation",
+        measures: "(N frames − 1 frame) / (N − 1) of each process, N = 8, inkwash over Blender",
+        bound: Bound::Fixed(0.1),
+        eval: blender_turntable,
+    },
+    TargetSpec {
+        id: "T6",
+        goal: "viewer at 1280×720, one post parameter changing every frame: ≥ 30 fps",
+        measures: "the viewer's painter path, headless, in ms per frame (30 fps is 33.3 ms)",
+        bound: Bound::Fixed(1000.0 / 30.0),
+        eval: viewer,
+    },
+    TargetSpec {
+        id: "T7",
+        goal: "default max error against the f64 reference ≤ 1/255 (threshold-ambiguous texels excluded)",
+        measures: "the default path's max error over the unambiguous texels, in LSB",
+        bound: Bound::Fixed(1.0),
+        eval: default_error,
+    },
+    TargetSpec {
+        id: "X1",
         goal: "every effect at identity: frame ≤ geometry + 1.2× copy floor",
         measures: "the GPU frame ms at 1280×720 with every effect at identity",
         bound: Bound::Measured(identity_bound),
         eval: identity,
     },
     TargetSpec {
-        id: "3b",
-        goal: "object covering ~20% of the screen: post passes ≤ 35% of the full-screen passes",
-        measures: "post passes with the painted region over the same without it, a small object at 1280×720",
-        bound: Bound::Fixed(0.35),
-        eval: small_object,
-    },
-    TargetSpec {
-        id: "3c",
+        id: "X2",
         goal: "changing only the paper strength reruns only the paper pass (counted)",
         measures: "the passes rerun over the one allowed (1 when only paper reran, else at least 2)",
         bound: Bound::Fixed(1.0),
         eval: rerun,
-    },
-    TargetSpec {
-        id: "4",
-        goal: "default path max error ≤ 1/255 against the f64 reference (threshold-ambiguous texels excluded)",
-        measures: "the default path's max error over the unambiguous texels, in LSB",
-        bound: Bound::Fixed(1.0),
-        eval: default_error,
     },
 ];
 
@@ -169,9 +201,11 @@ pub struct Figures {
     pub t720: Vec<TimingRow>,
     /// 1280×720 with every effect at identity, default options (target 3a).
     pub identity: TimingRow,
-    /// The painted region's share of the screen for the small object (target 3b).
+    /// The painted region's share of the screen for the small object (target T3).
     pub cover: f64,
-    /// The small object at 1280×720 with the painted region, then without (target 3b).
+    /// The share of the screen's pixels the small object's geometry covers (target T3's c).
+    pub covered: f64,
+    /// The small object at 1280×720 with the painted region, then without (target T3).
     pub small: Vec<TimingRow>,
     /// Changing only the paper strength: the post passes rerun (target 3c).
     pub rerun: Vec<&'static str>,
@@ -179,6 +213,10 @@ pub struct Figures {
     pub reused: Vec<&'static str>,
     /// The counters then: runs of paper, edge and geometry.
     pub runs: [u64; 3],
+    /// The OpenCV peer (T4), or why it was skipped.
+    pub peer: Result<super::peers::Peer, String>,
+    /// The Blender peer (T5a, T5b), or why it was skipped.
+    pub blender: Result<super::peers::BlenderPeer, String>,
 }
 
 impl Figures {
@@ -257,6 +295,10 @@ impl Figures {
             .map_or(0.0, |r| {
                 f64::from((r[2] - r[0]) * (r[3] - r[1])) / f64::from(1280 * 720)
             });
+        let covered = {
+            let g = inkwash_math::raster::rasterize::<f32>(teapot.triangles(), &small);
+            g.covered.data.iter().filter(|&&c| c).count() as f64 / f64::from(1280 * 720)
+        };
         let ts = measure_interleaved(&mut regions, teapot, &small, wc, frames)?;
         drop(regions);
         // Target 3c: the graph's dependency tracking.
@@ -292,15 +334,19 @@ impl Figures {
             t720,
             identity: ti,
             cover,
+            covered,
             small: ts,
             rerun: ran,
             reused: f.report.reused.clone(),
             runs,
+            peer: Err("not run yet".into()),
+            blender: Err("not run yet".into()),
         })
     }
 }
 
-/// Target 1: the fastest variant's post passes over its copy floor.
+/// Target T1: the default path's post passes over the copy floor (the fastest variant's
+/// beside it).
 fn post_ratio(f: &Figures) -> Measured {
     let (fastest, default) = (&f.rows[f.fastest], &f.rows[f.default]);
     // The fastest row whose error is within target 4's bound (the 4-neighbour edge measure
@@ -312,24 +358,24 @@ fn post_ratio(f: &Figures) -> Measured {
         .min_by(|a, b| a.timing.post_ratio().total_cmp(&b.timing.post_ratio()));
     Measured {
         text: format!(
-            "fastest {}: {:.2}× ({:.1} ms, floor {:.1} ms); fastest within 1 LSB {}; default {}: {:.2}× ({:.1} ms, floor {:.1} ms); output conversion excluded ({:.2}× / {:.2}×)",
+            "default {}: {:.2}× ({:.1} ms, floor {:.1} ms); fastest {}: {:.2}× ({:.1} ms, floor {:.1} ms); fastest within 1 LSB {}; the output's write included (of it the conversion {:.2}× / {:.2}×)",
+            default.key,
+            default.timing.post_ratio(),
+            default.timing.post_ms,
+            default.timing.floor_ms,
             fastest.key,
             fastest.timing.post_ratio(),
             fastest.timing.post_ms,
             fastest.timing.floor_ms,
             fastest_exact.map_or("none".to_string(), |r| format!("{}: {:.2}×", r.key, r.timing.post_ratio())),
-            default.key,
-            default.timing.post_ratio(),
-            default.timing.post_ms,
-            default.timing.floor_ms,
-            fastest.timing.output_ms / fastest.timing.floor_ms,
             default.timing.output_ms / default.timing.floor_ms,
+            fastest.timing.output_ms / fastest.timing.floor_ms,
         ),
-        value: fastest.timing.post_ratio(),
+        value: default.timing.post_ratio(),
     }
 }
 
-/// Target 2: the frame time of the faster of the default and the fastest variant.
+/// Target T2: the frame time of the faster of the default and the fastest variant.
 fn frame_rate(f: &Figures) -> Measured {
     let t720 = &f.t720;
     let fps = |t: &TimingRow| 1000.0 / t.frame_ms;
@@ -355,12 +401,12 @@ fn frame_rate(f: &Figures) -> Measured {
     }
 }
 
-/// Target 3a's bound: the geometry pass plus 1.2× the copy floor, of the same run.
+/// Target X1's bound: the geometry pass plus 1.2× the copy floor, of the same run.
 fn identity_bound(f: &Figures) -> f64 {
     f.identity.geometry_ms + 1.2 * f.identity.floor_ms
 }
 
-/// Target 3a: the frame with every effect at identity.
+/// Target X1: the frame with every effect at identity.
 fn identity(f: &Figures) -> Measured {
     let ti = &f.identity;
     let bound = identity_bound(f);
@@ -373,17 +419,24 @@ fn identity(f: &Figures) -> Measured {
     }
 }
 
-/// Target 3b: a small object's post passes over the full-screen ones.
+/// Target T3's bound: the share of pixels the small object covers, plus 10%.
+fn area_bound(f: &Figures) -> f64 {
+    f.covered + 0.10
+}
+
+/// Target T3: a small object's post passes over the full-screen ones.
 fn small_object(f: &Figures) -> Measured {
     let ts = &f.small;
     let frac = ts[0].post_ms / ts[1].post_ms;
     Measured {
         text: format!(
-            "painted region {:.1}% of 1280×720: post {:.1} ms vs {:.1} ms full-screen = {:.1}% (output {:.1} vs {:.1} ms)",
+            "geometry covers c = {:.1}% of 1280×720, the painted region (a rectangle) {:.1}%: post {:.1} ms vs {:.1} ms full-screen = {:.1}% against c + 10% = {:.1}% (output {:.1} vs {:.1} ms)",
+            100.0 * f.covered,
             100.0 * f.cover,
             ts[0].post_ms,
             ts[1].post_ms,
             100.0 * frac,
+            100.0 * area_bound(f),
             ts[0].output_ms,
             ts[1].output_ms
         ),
@@ -391,7 +444,85 @@ fn small_object(f: &Figures) -> Measured {
     }
 }
 
-/// Target 3c: the passes rerun when only the paper strength changes.
+/// A target whose peer was skipped: not measured, and why.
+fn skipped(why: &str) -> Measured {
+    Measured {
+        text: format!("peer skipped: {why}"),
+        value: f64::NAN,
+    }
+}
+
+/// Target T4: the `inkwash stylize` process over the OpenCV process.
+fn stylize_peer(f: &Figures) -> Measured {
+    let p = match &f.peer {
+        Ok(p) => p,
+        Err(why) => return skipped(why),
+    };
+    match (p.inkwash_cli_ms, p.opencv_process_ms) {
+        (Some(ink), Some(cv)) => Measured {
+            text: format!(
+                "`inkwash stylize` {ink:.0} ms, `peer.py --once` (OpenCV {}) {cv:.0} ms: **{:.2}× faster** (in-process: {:.0} ms against `cv2.stylization` alone {:.0} ms, {:.2}×)",
+                p.opencv_version,
+                cv / ink,
+                p.inkwash_ms,
+                p.opencv_ms,
+                p.ratio
+            ),
+            value: ink / cv,
+        },
+        _ => skipped("the release binary is not built (cargo build --release)"),
+    }
+}
+
+/// Target T5a: one frame, inkwash's process over Blender's.
+fn blender_one(f: &Figures) -> Measured {
+    match &f.blender {
+        Ok(b) => Measured {
+            text: format!(
+                "{} at {}×{}: `inkwash render` {:.0} ms, {} {:.0} ms: **{:.2}× faster**",
+                b.mesh,
+                b.size.0,
+                b.size.1,
+                b.inkwash_one_ms,
+                b.version,
+                b.blender_one_ms,
+                b.blender_one_ms / b.inkwash_one_ms
+            ),
+            value: b.inkwash_one_ms / b.blender_one_ms,
+        },
+        Err(why) => skipped(why),
+    }
+}
+
+/// Target T5b: a turntable's steady-state frame, inkwash's over Blender's.
+fn blender_turntable(f: &Figures) -> Measured {
+    match &f.blender {
+        Ok(b) => Measured {
+            text: format!(
+                "{} frames: inkwash {:.0} ms in all, {:.0} ms per frame; Blender {:.0} ms in all, {:.0} ms per frame: **{:.2}× faster**",
+                b.frames,
+                b.inkwash_turntable_ms,
+                b.inkwash_per_frame_ms(),
+                b.blender_turntable_ms,
+                b.blender_per_frame_ms(),
+                b.blender_per_frame_ms() / b.inkwash_per_frame_ms()
+            ),
+            value: b.inkwash_per_frame_ms() / b.blender_per_frame_ms(),
+        },
+        Err(why) => skipped(why),
+    }
+}
+
+/// Target T6: the viewer's painter path. Not measured yet: the viewer still reads every
+/// frame back to the CPU, and `cargo xtask bench` has no headless run of its painter.
+fn viewer(_: &Figures) -> Measured {
+    Measured {
+        text: "no headless run of the viewer's painter path in the bench yet (the viewer still reads each frame back to the CPU)".into(),
+        value: f64::NAN,
+    }
+}
+
+/// Target X2: the passes rerun when only the paper strength changes.
 fn rerun(f: &Figures) -> Measured {
     let ran = &f.rerun;
     Measured {
@@ -408,7 +539,7 @@ fn rerun(f: &Figures) -> Measured {
     }
 }
 
-/// Target 4: the default path's max error over the unambiguous texels.
+/// Target T7: the default path's max error over the unambiguous texels.
 fn default_error(f: &Figures) -> Measured {
     let default = &f.rows[f.default];
     Measured {

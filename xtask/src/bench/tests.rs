@@ -44,6 +44,8 @@ fn pareto_front_and_regressions() {
         triangles: vec![],
         peer: None,
         peer_skipped: Some("test".into()),
+        blender: None,
+        blender_skipped: Some("test".into()),
         regressions: vec![],
         baseline: None,
     };
@@ -82,24 +84,41 @@ fn report_shows_misses_and_skipped_peer() {
             error: ErrorRow::default(),
         }],
         targets: vec![
-            Target::bounded("1", "≤ 3× floor", "4.50×".into(), 4.5, 3.0),
-            Target::bounded("3b", "≤ 35%", "25%".into(), 0.25, 0.35),
+            Target::bounded("T1", "≤ 3× floor", "4.50×".into(), 4.5, 3.0),
+            Target::bounded("T3", "≤ c + 10%", "25%".into(), 0.25, 0.35),
+            Target::bounded(
+                "T5a",
+                "≥ 20×",
+                "peer skipped: blender is not on the PATH".into(),
+                f64::NAN,
+                0.05,
+            ),
         ],
         resolution: vec![point(512.0 * 512.0, "512×512"), point(1920.0 * 1080.0, "1920×1080")],
         triangles: vec![point(1e4, "10k"), point(1e5, "100k")],
         peer: None,
         peer_skipped: Some("OpenCV is missing".into()),
+        blender: None,
+        blender_skipped: Some("blender is not on the PATH".into()),
         regressions: vec![],
         baseline: None,
     };
     assert_eq!(r.targets[0].misses_by, Some(1.5));
     assert!(r.targets[1].met && r.targets[1].misses_by.is_none());
+    // A figure that was not measured is not met, by no figure, and says so.
+    assert!(!r.targets[2].met && r.targets[2].misses_by.is_none());
+    assert!(
+        r.targets[2].measured.ends_with("; **not measured**"),
+        "{}",
+        r.targets[2].measured
+    );
     let dir = tempfile::tempdir().unwrap();
     write_report(&r, dir.path()).unwrap();
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(md.contains("**misses by 1.50×**"), "{md}");
     assert!(md.contains("| **no** (1.50×) |"), "{md}");
     assert!(md.contains("peer skipped: OpenCV is missing"), "{md}");
+    assert!(md.contains("Blender peer skipped: blender is not on the PATH"), "{md}");
     assert!(
         md.contains("| dry_brush | dry_brush = 0.5 | 1.5 | 1.50 | 3.00 | 1.0 |"),
         "{md}"
