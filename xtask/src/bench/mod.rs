@@ -1,6 +1,6 @@
 //! `cargo xtask bench`: run time against error for every pipeline variant, the performance
 //! targets, scaling with resolution and triangle count, regression tracking against a saved
-//! baseline, and a peer (OpenCV's `cv2.stylization`) measured side by side.
+//! baseline, and the peers (OpenCV's `cv2.stylization`, Blender's EEVEE toon) measured side by side.
 //!
 //! Writes `target/bench/`:
 //! - `report.md`, `report.json`: the adapter, the time-vs-error table (Pareto front marked),
@@ -34,7 +34,7 @@
 //! | [`effects`] | the effects, each switched on alone over the thesis chain: its pass's cost and the error |
 //! | [`error`] | error against the f64 reference, threshold-ambiguous texels, the synthetic images |
 //! | [`targets`] | the performance targets as a table ([`TARGETS`]), evaluated from the run's [`Figures`] |
-//! | [`peers`] | the peer, OpenCV's `cv2.stylization` |
+//! | [`peers`] | the peers: OpenCV's `cv2.stylization`, Blender's EEVEE toon |
 //! | [`report`] | the rows, the Pareto front, regressions, `report.md` and `report.json` |
 //! | [`plots`] | `time_vs_error.png` and `scaling.png` |
 
