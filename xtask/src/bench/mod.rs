@@ -35,6 +35,7 @@
 //! | [`error`] | error against the f64 reference, threshold-ambiguous texels, the synthetic images |
 //! | [`targets`] | the performance targets as a table ([`TARGETS`]), evaluated from the run's [`Figures`] |
 //! | [`peers`] | the peers: OpenCV's `cv2.stylization`, Blender's EEVEE toon |
+//! | [`viewer`] | target T6: the viewer's painter path, headless |
 //! | [`report`] | the rows, the Pareto front, regressions, `report.md` and `report.json` |
 //! | [`plots`] | `time_vs_error.png` and `scaling.png` |
 
@@ -46,6 +47,7 @@ pub mod peers;
 pub mod plots;
 pub mod report;
 pub mod targets;
+pub mod viewer;
 
 #[cfg(test)]
 mod tests;
@@ -114,6 +116,8 @@ pub fn run(opts: &Options) -> Result<Report> {
     } else {
         Err("--no-peer".to_string())
     };
+    eprintln!("bench: the viewer's painter path");
+    figures.viewer = viewer::viewer(&ctx, &wc, frames).map_err(|e| format!("{e:#}"));
     figures.peer = peer.clone().ok_or_else(|| peer_skipped.clone().unwrap_or_default());
     figures.blender = blender.clone();
     let targets: Vec<Target> = TARGETS.iter().map(|t| t.evaluate(&figures)).collect();
@@ -129,6 +133,7 @@ pub fn run(opts: &Options) -> Result<Report> {
         triangles,
         peer,
         peer_skipped,
+        viewer: figures.viewer.clone().ok(),
         blender: blender.as_ref().ok().cloned(),
         blender_skipped: blender.err(),
         regressions: Vec::new(),

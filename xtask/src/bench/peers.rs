@@ -179,10 +179,12 @@ impl BlenderPeer {
 /// The mesh, size and turntable length of the Blender comparison.
 const BLENDER_MESH: &str = "stanford-bunny.obj";
 const BLENDER_SIZE: (u32, u32) = (1280, 720);
-const BLENDER_FRAMES: u32 = 8;
+/// Long enough that what the frames cost beyond the first stands well above the
+/// run-to-run noise of one process (8 frames left 0.7–2.6× between two runs).
+const BLENDER_FRAMES: u32 = 24;
 
 /// `inkwash render` of the Stanford bunny at 1280×720 (the release binary, watercolour
-/// defaults), one frame and an 8-frame turntable, against `blender_peer.py` rendering the
+/// defaults), one frame and a 24-frame turntable, against `blender_peer.py` rendering the
 /// same, all whole processes in turn. Needs `blender` and `xvfb-run` on the PATH (Debian's
 /// `blender` and `xvfb`), the release binary and `../shared/models`; the error says which is
 /// missing (the report then says "peer skipped: …").

@@ -56,6 +56,9 @@ pub struct Report {
     /// Why the peer was not run (`--no-peer`, OpenCV missing, …), when it was not.
     #[serde(default)]
     pub peer_skipped: Option<String>,
+    /// The viewer's painter path (target T6), when measured.
+    #[serde(default)]
+    pub viewer: Option<super::viewer::ViewerRun>,
     /// The Blender peer, when run.
     #[serde(default)]
     pub blender: Option<super::peers::BlenderPeer>,

@@ -147,14 +147,14 @@ pub static TARGETS: &[TargetSpec] = &[
     TargetSpec {
         id: "T5b",
         goal: "turntable, steady state per frame ≥ 10× faster than Blender's animation",
-        measures: "(N frames − 1 frame) / (N − 1) of each process, N = 8, inkwash over Blender",
+        measures: "(N frames − 1 frame) / (N − 1) of each process, N = 24, inkwash over Blender",
         bound: Bound::Fixed(0.1),
         eval: blender_turntable,
     },
     TargetSpec {
         id: "T6",
         goal: "viewer at 1280×720, one post parameter changing every frame: ≥ 30 fps",
-        measures: "the viewer's painter path, headless, in ms per frame (30 fps is 33.3 ms)",
+        measures: "`Painter::paint`, headless, the paper strength changing every frame: median wall ms per frame, readback included (30 fps is 33.3 ms)",
         bound: Bound::Fixed(1000.0 / 30.0),
         eval: viewer,
     },
@@ -217,6 +217,8 @@ pub struct Figures {
     pub peer: Result<super::peers::Peer, String>,
     /// The Blender peer (T5a, T5b), or why it was skipped.
     pub blender: Result<super::peers::BlenderPeer, String>,
+    /// The viewer's painter path (T6), or why it was not measured.
+    pub viewer: Result<super::viewer::ViewerRun, String>,
 }
 
 impl Figures {
@@ -341,6 +343,7 @@ impl Figures {
             runs,
             peer: Err("not run yet".into()),
             blender: Err("not run yet".into()),
+            viewer: Err("not run yet".into()),
         })
     }
 }
@@ -513,12 +516,25 @@ fn blender_turntable(f: &Figures) -> Measured {
     }
 }
 
-/// Target T6: the viewer's painter path. Not measured yet: the viewer still reads every
-/// frame back to the CPU, and `cargo xtask bench` has no headless run of its painter.
-fn viewer(_: &Figures) -> Measured {
-    Measured {
-        text: "no headless run of the viewer's painter path in the bench yet (the viewer still reads each frame back to the CPU)".into(),
-        value: f64::NAN,
+/// Target T6: the viewer's painter path, as the viewer runs it (its readback included).
+fn viewer(f: &Figures) -> Measured {
+    match &f.viewer {
+        Ok(v) => Measured {
+            text: format!(
+                "{}×{}, paper strength changing every frame: **{:.1} fps** ({:.1} ms per `paint`, GPU frame {:.1} ms; rerun each frame: {}); the painter still reads each frame back to the CPU",
+                v.size.0,
+                v.size.1,
+                v.fps(),
+                v.paint_ms,
+                v.gpu_frame_ms,
+                v.reran.join(", ")
+            ),
+            value: v.paint_ms,
+        },
+        Err(why) => Measured {
+            text: format!("not measured: {why}"),
+            value: f64::NAN,
+        },
     }
 }
 
