@@ -362,6 +362,14 @@ fn headless_gpu_render_prints_nothing_without_a_runtime_dir() {
     assert!(dir.path().join("q.png").is_file());
 }
 
+/// The pixels of `a` and `b` (the same size) with a channel more than 2/255 apart.
+fn pixels_beyond_2(a: &image::RgbImage, b: &image::RgbImage) -> usize {
+    a.pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| (0..3).any(|k| p[k].abs_diff(q[k]) > 2))
+        .count()
+}
+
 /// `WGPU_BACKEND=gl inkwash render` renders: with no `--intermediate-format` the default is
 /// the most precise format the adapter renders to (llvmpipe's GL renders to no
 /// `rgba32float` target, so rgba16float), `--verbose` and `--timings` state it and its
@@ -420,11 +428,7 @@ fn gl_backend_renders_in_a_format_it_supports() {
         &format!("render --backend gpu {size} -o vk.png --intermediate-format {format}"),
     );
     let (gl, vk) = (read_rgb_in(dir.path(), "gl.png"), read_rgb_in(dir.path(), "vk.png"));
-    let differing = gl
-        .pixels()
-        .zip(vk.pixels())
-        .filter(|(p, q)| (0..3).any(|k| p[k].abs_diff(q[k]) > 2))
-        .count();
+    let differing = pixels_beyond_2(&gl, &vk);
     // Mesa 22.3.6, GL (llvmpipe) against Vulkan (lavapipe), both rgba16float: 2 of 921,600
     // pixels differ by more than 2/255 at 1280×720 (edge decisions); 1% bounds that here.
     assert!(
@@ -448,11 +452,7 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
         let cpu = format!("render --style {style} --backend cpu -o cpu.png {size}");
         run_ok(dir.path(), &cpu);
         let (a, b) = (read_rgb_in(dir.path(), "gpu.png"), read_rgb_in(dir.path(), "cpu.png"));
-        let differing = a
-            .pixels()
-            .zip(b.pixels())
-            .filter(|(p, q)| (0..3).any(|k| p[k].abs_diff(q[k]) > 2))
-            .count();
+        let differing = pixels_beyond_2(&a, &b);
         // Mesa lavapipe (llvmpipe 15, Vulkan): only pixels on triangle edges differ (fixed-point
         // vs f32 edge functions), and the edge/wobble passes spread each by a few pixels: < 2%.
         assert!(
