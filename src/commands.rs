@@ -52,7 +52,7 @@ fn view(args: crate::cli::ViewArgs) -> Result<()> {
         params,
         materials,
         variant: c.variant,
-        intermediate_format: c.intermediate_format.unwrap_or_default(),
+        intermediate_format: c.intermediate_format,
         textures,
         watch_shaders: args.watch_shaders,
         exit_after_frames: args.exit_after_frames,

@@ -115,6 +115,11 @@ struct Viewed {
 /// Runs `inkwash view ARGS --exit-after-frames 5` on the display; `None` (after a loud
 /// skip) when there is no Xvfb or no adapter.
 fn view(test: &str, dir: &Path, cwd: Option<&Path>, args: &[&str]) -> Option<(Viewed, Xvfb)> {
+    view_in(test, dir, cwd, args, &[])
+}
+
+/// [`view`] with the environment variables `envs` set for the viewer.
+fn view_in(test: &str, dir: &Path, cwd: Option<&Path>, args: &[&str], envs: &[(&str, &str)]) -> Option<(Viewed, Xvfb)> {
     let x = match Xvfb::start() {
         Ok(x) => x,
         Err(e) => {
@@ -131,7 +136,8 @@ fn view(test: &str, dir: &Path, cwd: Option<&Path>, args: &[&str]) -> Option<(Vi
         .arg(dir.join("window.png"))
         .args(args)
         .env("DISPLAY", &x.display)
-        .env_remove("WAYLAND_DISPLAY");
+        .env_remove("WAYLAND_DISPLAY")
+        .envs(envs.iter().copied());
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         cmd.env("XDG_RUNTIME_DIR", std::env::temp_dir());
     }
@@ -285,6 +291,27 @@ fn viewer_screenshot_matches_the_headless_render() {
         over * 100.0
     );
     assert!(over <= 0.002 && mean <= 0.2, "{over} {mean}");
+}
+
+/// The viewer on Mesa's GL (llvmpipe through EGL), which renders to no `rgba32float` target:
+/// with no `--intermediate-format` it starts in the most precise format GL renders to, as
+/// the CLI does, and paints (before, it stopped with "does not support rgba32float render
+/// targets").
+#[test]
+fn viewer_paints_on_gl() {
+    let test = "viewer_paints_on_gl";
+    let dir = out_dir("gl");
+    let Some((v, _x)) = view_in(
+        test,
+        &dir,
+        None,
+        &["--width", "480", "--height", "320"],
+        &[("WGPU_BACKEND", "gl")],
+    ) else {
+        return;
+    };
+    assert!(v.stderr.contains("(gl, "), "not on GL: {}", v.stderr);
+    assert_painted(&rgb(&dir.join("view.png")), "view.png on GL");
 }
 
 /// `inkwash view scene.gltf --camera view`: the Blender-exported scene, its texture sampled,

@@ -218,7 +218,9 @@ impl Running {
 
         let choice = PipelineChoice {
             variant: cfg.variant,
-            format: cfg.intermediate_format,
+            format: cfg
+                .intermediate_format
+                .unwrap_or_else(|| inkwash_gpu::IntermediateFormat::best_supported(&ctx).unwrap_or_default()),
         };
         let shader_dir = cfg
             .watch_shaders

@@ -57,8 +57,10 @@ pub struct ViewerConfig {
     pub materials: std::collections::BTreeMap<String, inkwash_math::params::Preset>,
     /// The post-chain variant to start with.
     pub variant: inkwash_gpu::Variant,
-    /// The intermediate format to start with.
-    pub intermediate_format: inkwash_gpu::IntermediateFormat,
+    /// The intermediate format to start with; `None`: rgba32float, or the most precise one
+    /// the adapter renders to (`IntermediateFormat::best_supported`: rgba16float on GL), as
+    /// the CLI chooses.
+    pub intermediate_format: Option<inkwash_gpu::IntermediateFormat>,
     /// User textures replacing the procedural ones.
     pub textures: TextureOverrides,
     /// Watch the shader directory and rebuild the pipelines when a file changes.
@@ -91,7 +93,7 @@ impl Default for ViewerConfig {
             params: inkwash_math::Params::default(),
             materials: Default::default(),
             variant: inkwash_gpu::Variant::Multipass,
-            intermediate_format: inkwash_gpu::IntermediateFormat::Rgba32Float,
+            intermediate_format: None,
             textures: TextureOverrides::default(),
             watch_shaders: false,
             shader_dir: None,
