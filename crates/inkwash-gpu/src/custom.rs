@@ -63,7 +63,7 @@ impl CustomPass {
         let composed = shader::compose(&file, &lookup)?;
         shader::validate(&composed, shader::naga_capabilities(ctx.device.features())).map_err(|d| d.into_error())?;
         let device = &ctx.device;
-        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let scope = shader::ShaderScopes::push(device);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(&file),
             source: wgpu::ShaderSource::Wgsl(composed.source.into()),
@@ -112,12 +112,7 @@ impl CustomPass {
             multiview_mask: None,
             cache: None,
         });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Shader {
-                file,
-                message: e.to_string(),
-            });
-        }
+        scope.pop(file)?;
         Ok(CustomPass {
             name: name.to_string(),
             id: crate::resources::fingerprint(wgsl.as_bytes()),

@@ -344,6 +344,37 @@ fn diagnostic(
     }
 }
 
+/// The error scopes pushed around creating a shader module or pipeline: validation, then
+/// internal (a backend's shader translation fails as an internal error, GL's for one), so
+/// neither reaches wgpu's uncaptured-error handler, which panics.
+pub(crate) struct ShaderScopes {
+    validation: wgpu::ErrorScopeGuard,
+    internal: wgpu::ErrorScopeGuard,
+}
+
+impl ShaderScopes {
+    /// Pushes both scopes on `device`.
+    pub(crate) fn push(device: &wgpu::Device) -> ShaderScopes {
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
+        ShaderScopes { validation, internal }
+    }
+
+    /// Pops both (innermost first); an error in either becomes [`GpuError::Shader`] naming
+    /// `file`.
+    pub(crate) fn pop(self, file: String) -> Result<(), GpuError> {
+        let internal = pollster::block_on(self.internal.pop());
+        let validation = pollster::block_on(self.validation.pop());
+        match validation.or(internal) {
+            Some(e) => Err(GpuError::Shader {
+                file,
+                message: e.to_string(),
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -675,7 +675,10 @@ impl FrameBuilder<'_> {
     pub fn given_depth(&mut self, queue: &wgpu::Queue, depth: &inkwash_math::image::Image<f32>) {
         let (img, _) = self.graph.depth_copy_image(self.device);
         let kind = self.graph.depth_copy_kind();
-        let bytes: Vec<u8> = depth.data.iter().flat_map(|&z| kind.texel(z)).collect();
+        let mut bytes = Vec::with_capacity(depth.data.len() * kind.texel_bytes() as usize);
+        for &z in &depth.data {
+            kind.push_texel(z, &mut bytes);
+        }
         img.write(queue, &bytes, kind.texel_bytes());
         self.graph.set_depth_copied(None);
         self.depth_source = DepthSource::Given;

@@ -63,28 +63,21 @@ impl DepthCopy {
         }
     }
 
-    /// The texel bytes of depth `z` (an upload of a given depth).
-    pub fn texel(self, z: f32) -> Vec<u8> {
+    /// Appends the texel bytes of depth `z` to `out` (an upload of a given depth).
+    pub fn push_texel(self, z: f32, out: &mut Vec<u8>) {
         match self {
-            DepthCopy::R32 => z.to_le_bytes().to_vec(),
+            DepthCopy::R32 => out.extend_from_slice(&z.to_le_bytes()),
             DepthCopy::SplitF16 => {
                 let cut = f32::from_bits(z.to_bits() & 0xffff_e000);
-                let hi = half::f16::from_f32(cut);
-                let lo = half::f16::from_f32(z - cut);
-                [hi, lo, half::f16::ZERO, half::f16::ONE]
-                    .iter()
-                    .flat_map(|h| h.to_le_bytes())
-                    .collect()
+                let parts = [cut, z - cut, 0.0, 1.0].map(half::f16::from_f32);
+                out.extend(parts.iter().flat_map(|h| h.to_le_bytes()));
             }
         }
     }
 
-    /// Bytes per texel.
+    /// Bytes per texel of its format.
     pub fn texel_bytes(self) -> u32 {
-        match self {
-            DepthCopy::R32 => 4,
-            DepthCopy::SplitF16 => 8,
-        }
+        self.format().block_copy_size(None).expect("a colour format")
     }
 }
 

@@ -129,6 +129,14 @@ impl Pipelines {
         self.created_ms
     }
 
+    /// Runs `create` (a cache miss), adding its host time to [`Pipelines::created_ms`].
+    fn timed<T>(&mut self, create: impl FnOnce(&mut Self) -> T) -> T {
+        let start = std::time::Instant::now();
+        let r = create(self);
+        self.created_ms += start.elapsed().as_secs_f64() * 1e3;
+        r
+    }
+
     /// Selects the pipelines for the sanitised texture scale `scale` (the single-load path
     /// of the repeat-addressed textures when it is exactly 1).
     pub fn set_texture_scale(&mut self, scale: f32) {
@@ -161,12 +169,12 @@ impl Pipelines {
         // and the file as written (rgba16float) is what the validation tools check.
         composed.source = storage_format_source(&composed.source, format);
         shader::validate(&composed, caps).map_err(|d| d.into_error())?;
-        let scope = shader_scopes(&self.ctx.device);
+        let scope = shader::ShaderScopes::push(&self.ctx.device);
         let m = self.ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(file),
             source: wgpu::ShaderSource::Wgsl(composed.source.into()),
         });
-        shader_scope(scope, file)?;
+        scope.pop(format!("shaders/{file}"))?;
         self.compute_modules.insert((file, format), m.clone());
         Ok(m)
     }
@@ -245,10 +253,7 @@ impl Pipelines {
         if let Some(p) = self.compute_pipelines.get(&key) {
             return Ok(p.clone());
         }
-        let start = std::time::Instant::now();
-        let p = self.create_compute_pipeline(layout, format);
-        self.created_ms += start.elapsed().as_secs_f64() * 1e3;
-        let p = p?;
+        let p = self.timed(|pipes| pipes.create_compute_pipeline(layout, format))?;
         self.compute_pipelines.insert(key, p.clone());
         Ok(p)
     }
@@ -261,7 +266,7 @@ impl Pipelines {
         let module = self.compute_module(layout.file, format)?;
         let (_, pl) = self.compute_layouts_of(layout, format);
         let constants = self.overrides();
-        let scope = shader_scopes(&self.ctx.device);
+        let scope = shader::ShaderScopes::push(&self.ctx.device);
         let p = self
             .ctx
             .device
@@ -276,7 +281,7 @@ impl Pipelines {
                 },
                 cache: None,
             });
-        shader_scope(scope, layout.file)?;
+        scope.pop(format!("shaders/{}", layout.file))?;
         Ok(p)
     }
 
@@ -293,12 +298,12 @@ impl Pipelines {
                 c
             }
         };
-        let scope = shader_scopes(&self.ctx.device);
+        let scope = shader::ShaderScopes::push(&self.ctx.device);
         let m = self.ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(file),
             source: wgpu::ShaderSource::Wgsl(composed.source.into()),
         });
-        shader_scope(scope, file)?;
+        scope.pop(format!("shaders/{file}"))?;
         self.modules.insert(file, m.clone());
         Ok(m)
     }
@@ -378,10 +383,7 @@ impl Pipelines {
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(p.clone());
         }
-        let start = std::time::Instant::now();
-        let p = self.create_pipeline(layout, &key);
-        self.created_ms += start.elapsed().as_secs_f64() * 1e3;
-        let p = p?;
+        let p = self.timed(|pipes| pipes.create_pipeline(layout, &key))?;
         self.pipelines.insert(key, p.clone());
         Ok(p)
     }
@@ -418,7 +420,7 @@ impl Pipelines {
             constants: &constants,
             zero_initialize_workgroup_memory: true,
         };
-        let scope = shader_scopes(&self.ctx.device);
+        let scope = shader::ShaderScopes::push(&self.ctx.device);
         let p = self.ctx.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(layout.name),
             layout: Some(&pl),
@@ -454,37 +456,8 @@ impl Pipelines {
             multiview_mask: None,
             cache: None,
         });
-        shader_scope(scope, layout.file)?;
+        scope.pop(format!("shaders/{}", layout.file))?;
         Ok(p)
-    }
-}
-
-/// The error scopes pushed around creating a module or pipeline: validation, then internal
-/// (a backend's shader translation fails as an internal error, GL's for one), so neither
-/// reaches wgpu's uncaptured-error handler, which panics.
-struct ShaderScopes {
-    validation: wgpu::ErrorScopeGuard,
-    internal: wgpu::ErrorScopeGuard,
-}
-
-fn shader_scopes(device: &wgpu::Device) -> ShaderScopes {
-    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
-    ShaderScopes { validation, internal }
-}
-
-/// Pops the error scopes pushed around creating a module or pipeline from
-/// `shaders/<file>` (innermost first); an error in either becomes [`GpuError::Shader`]
-/// naming the file.
-fn shader_scope(scopes: ShaderScopes, file: &str) -> Result<(), GpuError> {
-    let internal = pollster::block_on(scopes.internal.pop());
-    let validation = pollster::block_on(scopes.validation.pop());
-    match validation.or(internal) {
-        Some(e) => Err(GpuError::Shader {
-            file: format!("shaders/{file}"),
-            message: e.to_string(),
-        }),
-        None => Ok(()),
     }
 }
 

@@ -34,10 +34,8 @@ impl GpuRenderer {
         };
         // Where the device cannot render to 32-bit floats (GL): the scratch images between a
         // pass's draws in half floats, and the depth copy split over two half floats.
-        let scratch_format = [wgpu::TextureFormat::Rgba32Float, wgpu::TextureFormat::Rgba16Float]
-            .into_iter()
-            .find(|&f| ctx.renders_to(f))
-            .unwrap_or(fmt.wgpu());
+        // (The most precise renderable format: rgba8unorm only where `fmt` is rgba8unorm too.)
+        let scratch_format = IntermediateFormat::best_supported(ctx).unwrap_or(fmt).wgpu();
         let depth_copy = passes::copy::DepthCopy::for_device(ctx.renders_to(wgpu::TextureFormat::R32Float));
         let ubo = |label: &str, size: usize| {
             ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
