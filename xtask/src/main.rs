@@ -85,6 +85,16 @@ enum Cmd {
         /// List the mutants and stop.
         #[arg(long)]
         list: bool,
+        /// Worker threads, each judging one mutant at a time (default: the cores).
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Append each verdict to FILE as it comes; verdicts already there for the same
+        /// shaders, cases, seed and goldens are reused (resume an interrupted run).
+        #[arg(long, value_name = "FILE")]
+        journal: Option<std::path::PathBuf>,
+        /// With --journal: judge its survivors again, reuse only its kills.
+        #[arg(long, requires = "journal")]
+        rejudge_survivors: bool,
     },
     /// Every CI step in order (validate, tidy, prop, golden), one summary line each.
     Ci,
@@ -162,7 +172,22 @@ fn main() -> ExitCode {
             cases,
             no_goldens,
             list,
-        } => mutate(budget, filter, cases, !no_goldens, list),
+            jobs,
+            journal,
+            rejudge_survivors,
+        } => mutate(
+            xtask::mutate::Options {
+                budget,
+                filter,
+                cases,
+                goldens: !no_goldens,
+                jobs: jobs.unwrap_or(xtask::mutate::Options::default().jobs),
+                journal,
+                rejudge_survivors,
+                ..Default::default()
+            },
+            list,
+        ),
         Cmd::Ci => Ok(xtask::ci::run()),
         Cmd::Flicker {
             scene,
@@ -315,20 +340,7 @@ fn prop(
     Ok(summary.failed() == 0)
 }
 
-fn mutate(
-    budget: Option<usize>,
-    filter: Option<String>,
-    cases: u32,
-    goldens: bool,
-    list: bool,
-) -> anyhow::Result<bool> {
-    let opts = xtask::mutate::Options {
-        budget,
-        filter,
-        cases,
-        goldens,
-        ..Default::default()
-    };
+fn mutate(opts: xtask::mutate::Options, list: bool) -> anyhow::Result<bool> {
     if list {
         let all = xtask::mutate::mutants(&opts.shaders)?;
         for m in &all {

@@ -2,12 +2,13 @@
 //! judged by validate, the prop suite and the GPU goldens, in that order.
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 
-use super::equivalents::{known_survivor, Kind};
 use super::generate::mutants;
+use super::journal::{fingerprint, survivor, Journal};
 use super::report::{Judged, Report, Verdict};
 use super::{Mutant, Operator};
 
@@ -30,6 +31,15 @@ pub struct Options {
     pub goldens: bool,
     /// Print one line per mutant.
     pub verbose: bool,
+    /// Worker threads, each judging one mutant at a time in its own copy of the shaders (the
+    /// prop oracle runs on one core, so two workers keep lavapipe's two busy).
+    pub jobs: usize,
+    /// Append every verdict to this file as it comes, and reuse the verdicts already in it
+    /// for the same shaders, cases, seed and goldens ([`super::journal`]).
+    pub journal: Option<PathBuf>,
+    /// With a journal: judge again the survivors it holds (after tests were added), reusing
+    /// only its kills.
+    pub rejudge_survivors: bool,
 }
 
 impl Default for Options {
@@ -42,6 +52,9 @@ impl Default for Options {
             seed: crate::prop::DEFAULT_SEED,
             goldens: true,
             verbose: true,
+            jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            journal: None,
+            rejudge_survivors: false,
         }
     }
 }
@@ -85,11 +98,11 @@ fn copy_shaders(from: &Path, to: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Judges one mutant, already written into `dir`.
 /// The first GPU golden case that fails on the shaders in `dir`, `None` when every one passes.
 fn golden_kill(dir: &Path) -> std::result::Result<Option<String>, String> {
     let gopts = crate::golden::Options {
-        out: std::env::temp_dir().join(format!("inkwash-mutate-golden-{}", std::process::id())),
+        // Beside the shaders, in the worker's own copy (only `.wgsl` files are shaders).
+        out: dir.join("golden-out"),
         bless: false,
         filter: None,
         require_gpu: true,
@@ -119,11 +132,7 @@ fn judge(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Options) 
         (_, Err(e)) => (Verdict::Error(e), None),
         (Some(v), Ok(g)) => (v, g),
         (None, Ok(Some(case))) => (Verdict::KilledByGolden(case.clone()), Some(case)),
-        (None, Ok(None)) => match known_survivor(m) {
-            Some(e) if e.kind == Kind::Equivalent => (Verdict::Survived(Some(e.why)), None),
-            Some(e) => (Verdict::SurvivedKnown(e.why), None),
-            None => (Verdict::Survived(None), None),
-        },
+        (None, Ok(None)) => (survivor(m), None),
     }
 }
 
@@ -195,29 +204,129 @@ pub fn run(opts: &Options) -> Result<Report> {
     Ok(r)
 }
 
-/// Runs the given mutants (of files in `opts.shaders`).
-pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
-    let start = Instant::now();
-    let generated = selected.len();
-    let ctx = crate::prop::context(true)?.context("mutation testing needs a GPU adapter")?;
-    // The copy: a fresh temporary directory, removed when `tmp` drops (also on panic). The
-    // tree's shaders/ is only ever read.
+/// A fresh temporary directory holding a copy of `opts.shaders`, removed when it drops (also on
+/// panic). The tree's shaders/ is only ever read.
+fn shader_copy(opts: &Options) -> Result<(tempfile::TempDir, Vec<(String, String)>)> {
     let tmp = tempfile::Builder::new()
         .prefix("inkwash-mutate-")
         .tempdir()
         .context("creating a temporary directory")?;
     let dir = tmp.path().to_path_buf();
     copy_shaders(&opts.shaders, &dir)?;
-    let originals: Vec<(String, String)> = crate::validate::wgsl_files(&dir)
+    let originals = crate::validate::wgsl_files(&dir)
         .into_iter()
         .map(|f| {
             let s = std::fs::read_to_string(dir.join(&f)).unwrap_or_default();
             (f, s)
         })
         .collect();
+    Ok((tmp, originals))
+}
+
+/// Writes `m` into the copy `dir`, judges it and restores the file.
+fn judge_in(
+    m: Mutant,
+    dir: &Path,
+    originals: &[(String, String)],
+    ctx: &inkwash_gpu::GpuContext,
+    opts: &Options,
+) -> Result<Judged> {
+    let t = Instant::now();
+    let src = originals
+        .iter()
+        .find(|(f, _)| *f == m.file)
+        .map(|(_, s)| s.clone())
+        .unwrap_or_default();
+    std::fs::write(dir.join(&m.file), m.apply(&src)).with_context(|| format!("writing the mutant of {}", m.file))?;
+    let (verdict, golden) = judge(&m, dir, ctx, opts);
+    std::fs::write(dir.join(&m.file), &src).with_context(|| format!("restoring {}", m.file))?;
+    Ok(Judged {
+        mutant: m,
+        verdict,
+        golden,
+        time: t.elapsed(),
+    })
+}
+
+/// The line `--verbose` prints for one judged mutant.
+fn progress_line(j: &Judged, i: usize, total: usize, goldens: bool, reused: bool) -> String {
+    let v = match &j.verdict {
+        Verdict::KilledByValidate(w) => format!("killed by validate ({w})"),
+        Verdict::KilledByProp(w) => format!("killed ({w})"),
+        Verdict::KilledByGolden(w) => format!("killed ({w})"),
+        Verdict::Survived(Some(_)) => "SURVIVED (known equivalent)".to_string(),
+        Verdict::Survived(None) => "SURVIVED".to_string(),
+        Verdict::SurvivedKnown(_) => "SURVIVED (known, not equivalent)".to_string(),
+        Verdict::Error(e) => format!("ERROR {e}"),
+    };
+    let alone = match (&j.verdict, &j.golden) {
+        (Verdict::KilledByProp(_), Some(g)) => format!("; also {g}"),
+        (Verdict::KilledByProp(_), None) if goldens => "; not by the goldens".to_string(),
+        _ => String::new(),
+    };
+    format!(
+        "mutant {i}/{total} {}: {v}{alone} [{:.1} s{}]",
+        j.mutant.describe(),
+        j.time.as_secs_f64(),
+        if reused { ", from the journal" } else { "" }
+    )
+}
+
+/// Runs the given mutants (of files in `opts.shaders`), on `opts.jobs` workers, each with its
+/// own copy of the shaders; verdicts already in `opts.journal` (same fingerprint) are reused,
+/// and every new one is appended to it as soon as it is judged.
+pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
+    let start = Instant::now();
+    let generated = selected.len();
+    let ctx = crate::prop::context(true)?.context("mutation testing needs a GPU adapter")?;
+    let mut journal = match &opts.journal {
+        Some(p) => Some(Journal::open(
+            p,
+            fingerprint(&opts.shaders, opts.cases, opts.seed, opts.goldens)?,
+        )?),
+        None => None,
+    };
+    let total = selected.len();
+    let mut slots: Vec<Option<Judged>> = Vec::with_capacity(total);
+    let mut suites: Vec<String> = Vec::new();
+    let mut reused = 0;
+    let mut todo: Vec<(usize, Mutant)> = Vec::new();
+    for (i, m) in selected.into_iter().enumerate() {
+        let old = journal.as_ref().and_then(|j| j.get(&m)).filter(|e| {
+            !(opts.rejudge_survivors && matches!(e.verdict, Verdict::Survived(None) | Verdict::SurvivedKnown(_)))
+        });
+        match old {
+            Some(e) => {
+                let j = Judged {
+                    mutant: m,
+                    verdict: e.verdict,
+                    golden: e.golden,
+                    time: e.time,
+                };
+                if opts.verbose {
+                    eprintln!("{}", progress_line(&j, i + 1, total, opts.goldens, true));
+                }
+                if !suites.contains(&e.suite) {
+                    suites.push(e.suite);
+                }
+                reused += 1;
+                slots.push(Some(j));
+            }
+            None => {
+                slots.push(None);
+                todo.push((i, m));
+            }
+        }
+    }
+    if let Some(j) = &journal {
+        if !todo.is_empty() && !suites.iter().any(|s| s == j.this_suite()) {
+            suites.push(j.this_suite().to_string());
+        }
+    }
     // The baseline: the unmutated copy must pass everything a mutant is judged by, or every
     // mutant would count as killed.
-    if !selected.is_empty() {
+    if !todo.is_empty() {
+        let (tmp, _) = shader_copy(opts)?;
         let baseline = Mutant {
             file: "common.wgsl".into(),
             start: 0,
@@ -231,7 +340,7 @@ pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
             source_line: String::new(),
             line_offset: 0,
         };
-        match judge(&baseline, &dir, &ctx, opts).0 {
+        match judge(&baseline, tmp.path(), &ctx, opts).0 {
             Verdict::Survived(_) => {}
             v => anyhow::bail!(
                 "the unmutated shaders fail the suite a mutant is judged by ({v:?}); with --cases {} every \
@@ -240,53 +349,42 @@ pub fn run_mutants(opts: &Options, selected: Vec<Mutant>) -> Result<Report> {
             ),
         }
     }
-    let mut results = Vec::new();
-    let total = selected.len();
-    for (i, m) in selected.into_iter().enumerate() {
-        let t = Instant::now();
-        let src = originals
-            .iter()
-            .find(|(f, _)| *f == m.file)
-            .map(|(_, s)| s.clone())
-            .unwrap_or_default();
-        std::fs::write(dir.join(&m.file), m.apply(&src))
-            .with_context(|| format!("writing the mutant of {}", m.file))?;
-        let (verdict, golden) = judge(&m, &dir, &ctx, opts);
-        std::fs::write(dir.join(&m.file), &src).with_context(|| format!("restoring {}", m.file))?;
-        let dt = t.elapsed();
-        if opts.verbose {
-            let v = match &verdict {
-                Verdict::KilledByValidate(w) => format!("killed by validate ({w})"),
-                Verdict::KilledByProp(w) => format!("killed ({w})"),
-                Verdict::KilledByGolden(w) => format!("killed ({w})"),
-                Verdict::Survived(Some(_)) => "SURVIVED (known equivalent)".to_string(),
-                Verdict::Survived(None) => "SURVIVED".to_string(),
-                Verdict::SurvivedKnown(_) => "SURVIVED (known, not equivalent)".to_string(),
-                Verdict::Error(e) => format!("ERROR {e}"),
-            };
-            let alone = match (&verdict, &golden) {
-                (Verdict::KilledByProp(_), Some(g)) => format!("; also {g}"),
-                (Verdict::KilledByProp(_), None) if opts.goldens => "; not by the goldens".to_string(),
-                _ => String::new(),
-            };
-            eprintln!(
-                "mutant {}/{total} {}: {v}{alone} [{:.1} s]",
-                i + 1,
-                m.describe(),
-                dt.as_secs_f64()
-            );
+    let queue = Mutex::new(todo.into_iter());
+    let done = Mutex::new((&mut slots, &mut journal, reused));
+    let jobs = opts.jobs.max(1);
+    std::thread::scope(|s| -> Result<()> {
+        let workers: Vec<_> = (0..jobs)
+            .map(|_| {
+                s.spawn(|| -> Result<()> {
+                    let (tmp, originals) = shader_copy(opts)?;
+                    loop {
+                        let Some((i, m)) = queue.lock().expect("queue").next() else {
+                            return Ok(());
+                        };
+                        let j = judge_in(m, tmp.path(), &originals, &ctx, opts)?;
+                        let mut d = done.lock().expect("results");
+                        if let Some(journal) = d.1.as_mut() {
+                            journal.append(&j)?;
+                        }
+                        d.2 += 1;
+                        if opts.verbose {
+                            eprintln!("{}", progress_line(&j, d.2, total, opts.goldens, false));
+                        }
+                        d.0[i] = Some(j);
+                    }
+                })
+            })
+            .collect();
+        for w in workers {
+            w.join().map_err(|_| anyhow::anyhow!("a mutate worker panicked"))??;
         }
-        results.push(Judged {
-            mutant: m,
-            verdict,
-            golden,
-            time: dt,
-        });
-    }
-    drop(tmp);
+        Ok(())
+    })?;
     Ok(Report {
-        results,
+        results: slots.into_iter().flatten().collect(),
         generated,
         elapsed: start.elapsed(),
+        reused,
+        suites: if journal.is_some() { suites.len() } else { 0 },
     })
 }

@@ -34,11 +34,13 @@
 //! |---|---|
 //! | [`generate`] | the mutant generators: a WGSL tokenizer and the operators' edits |
 //! | [`equivalents`] | the known equivalent mutants ([`EQUIVALENT`]) |
-//! | [`judge`] | the judging and the run loop |
+//! | [`judge`] | the judging and the run loop (`--jobs` workers) |
+//! | [`journal`] | `--journal FILE`: every verdict appended as it comes, reused on a rerun |
 //! | [`report`] | the verdicts and the score |
 
 pub mod equivalents;
 pub mod generate;
+pub mod journal;
 pub mod judge;
 pub mod report;
 

@@ -47,6 +47,10 @@ pub struct Report {
     pub generated: usize,
     /// Wall time.
     pub elapsed: Duration,
+    /// Verdicts read from the journal instead of judged in this run.
+    pub reused: usize,
+    /// How many suites (xtask executables) judged the verdicts, with a journal (0: none).
+    pub suites: usize,
 }
 
 impl Report {
@@ -110,6 +114,16 @@ impl Report {
             self.generated,
             self.elapsed.as_secs_f64()
         );
+        if self.suites > 0 {
+            let _ = writeln!(
+                s,
+                "  from the journal:    {} of them, judged before; {} judged now; by {} suite version{}",
+                self.reused,
+                n - self.reused,
+                self.suites,
+                if self.suites == 1 { "" } else { "s" }
+            );
+        }
         let by = |f: &dyn Fn(&Verdict) -> bool| self.count(f);
         let _ = writeln!(
             s,
