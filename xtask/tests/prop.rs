@@ -290,12 +290,11 @@ fn former_failures_pass() {
 /// Each is run at the default seed and must still fail exactly so, never by rejecting the
 /// f32 mirror; when one passes, its entry goes.
 ///
-/// - `pigment-object`: the object-space hull is the f32 mirror with each noise grey moved by
-///   1e-5 (`object::accepted`); the f64 mirror's greys differ by up to about 2e-3 at large
-///   object frames (f32 has 1.2e-4 of fraction at 1649 texels per unit), so it falls
-///   outside at the first case. The hull models one f32 evaluation, not every conforming
-///   one; deriving its bound is issue 14's open work.
-const KNOWN_ORACLE_FAILURES: &[(&str, &str)] = &[("pigment-object", "the oracle rejects the f64 CPU mirror")];
+/// None now. The last, `pigment-object` (the hull was the f32 mirror with each noise grey
+/// moved by 1e-5, and the f64 mirror's greys differ by up to about 2e-3 at large object
+/// frames), went when `object::noise_slack` bounded the grey by the noise's Lipschitz
+/// constant times the position's rounding.
+const KNOWN_ORACLE_FAILURES: &[(&str, &str)] = &[];
 
 /// The oracle self-test (`cargo xtask prop --oracle-only`), on the CPU alone: the oracle of
 /// every post pass and of the fused chain admits both the f32 and the f64 mirror at every
@@ -330,9 +329,9 @@ fn oracle_admits_both_mirrors() {
         .filter(|p| !KNOWN_ORACLE_FAILURES.iter().any(|(k, _)| k == p))
         .collect();
     assert_eq!(
-        passes.len(),
-        inkwash_gpu::PostPass::all().len(),
-        "every post pass and fused: {passes:?}"
+        passes.len() + KNOWN_ORACLE_FAILURES.len(),
+        inkwash_gpu::PostPass::all().len() + 1,
+        "every post pass, fused and pigment-object: {passes:?}"
     );
     let seed = seed();
     let next = AtomicUsize::new(0);

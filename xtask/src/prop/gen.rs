@@ -20,6 +20,7 @@ use inkwash_math::image::Image;
 use inkwash_math::texture::ProceduralTextures;
 use proptest::prelude::*;
 use proptest::sample::select;
+use proptest::test_runner::TestRng;
 
 /// 1 − 1 ULP in f32.
 pub const ONE_MINUS_ULP32: f32 = 0.999_999_94;
@@ -39,39 +40,73 @@ fn signed(mag: impl Strategy<Value = f32> + 'static) -> BoxedStrategy<f32> {
         .boxed()
 }
 
-/// One colour channel. `float_format`: the intermediate format can hold NaN/∞.
-pub fn channel(float_format: bool) -> BoxedStrategy<f32> {
-    let base = prop_oneof![
-        4 => Just(0.0f32),
-        4 => Just(1.0f32),
-        2 => specials(&[ONE_MINUS_ULP32, ONE_MINUS_ULP16, 254.0 / 255.0, 0.5, 1.0 / 255.0]),
-        6 => any::<u8>().prop_map(|b| f32::from(b) / 255.0),
-        10 => 0.0f32..=1.0f32,
-        2 => -0.5f32..1.5f32,
-    ]
-    .boxed();
-    if !float_format {
-        return base;
+/// A strategy drawn straight from the runner's RNG by `f`, with no value tree per element.
+///
+/// The per-texel values (colours, masks, texture bytes, object positions) are drawn this
+/// way: as proptest unions, each texel channel built a tree of lazy alternatives (each
+/// holding a fork of the runner), and building and dropping them was about 75% of a case
+/// of the oracle self-test (`perf record`, edge pass). It does not shrink: a failing case
+/// is made smaller by the greedy crop of `reductions` instead, which keeps every texel's
+/// coordinates.
+pub fn sampled<T: Clone + std::fmt::Debug + 'static>(f: impl Fn(&mut TestRng) -> T + 'static) -> BoxedStrategy<T> {
+    Just(()).prop_perturb(move |(), mut rng| f(&mut rng)).boxed()
+}
+
+/// An index into `weights`, drawn with those weights (as `prop_oneof!`'s).
+pub fn pick(rng: &mut TestRng, weights: &[u32]) -> usize {
+    let mut r = rng.random_range(0..weights.iter().sum::<u32>());
+    for (i, &w) in weights.iter().enumerate() {
+        if r < w {
+            return i;
+        }
+        r -= w;
     }
-    prop_oneof![
-        30 => base,
-        2 => select(NANS.to_vec()).prop_map(f32::from_bits),
-        2 => specials(&[f32::INFINITY, f32::NEG_INFINITY]),
-        1 => specials(&[1e30, -1e30, 3.0, -2.0]),
-        1 => specials(&[1e-40, -0.0, f32::MIN_POSITIVE]),
-    ]
-    .boxed()
+    weights.len() - 1
+}
+
+/// One of `v`, uniformly.
+fn one_of<T: Copy>(rng: &mut TestRng, v: &[T]) -> T {
+    v[rng.random_range(0..v.len())]
+}
+
+/// One colour channel (see the module docs), drawn from `rng`. `float_format`: the
+/// intermediate format can hold NaN/∞.
+pub fn channel_in(rng: &mut TestRng, float_format: bool) -> f32 {
+    if float_format {
+        match pick(rng, &[30, 2, 2, 1, 1]) {
+            1 => return f32::from_bits(one_of(rng, &NANS)),
+            2 => return one_of(rng, &[f32::INFINITY, f32::NEG_INFINITY]),
+            3 => return one_of(rng, &[1e30, -1e30, 3.0, -2.0]),
+            4 => return one_of(rng, &[1e-40, -0.0, f32::MIN_POSITIVE]),
+            _ => {}
+        }
+    }
+    match pick(rng, &[4, 4, 2, 6, 10, 2]) {
+        0 => 0.0,
+        1 => 1.0,
+        2 => one_of(
+            rng,
+            &[ONE_MINUS_ULP32, ONE_MINUS_ULP16, 254.0 / 255.0, 0.5, 1.0 / 255.0],
+        ),
+        3 => f32::from(rng.random::<u8>()) / 255.0,
+        4 => rng.random_range(0.0f32..=1.0),
+        _ => rng.random_range(-0.5f32..1.5),
+    }
+}
+
+/// One colour channel, as a strategy ([`channel_in`]).
+pub fn channel(float_format: bool) -> BoxedStrategy<f32> {
+    sampled(move |rng| channel_in(rng, float_format))
 }
 
 /// An RGB colour: three channels, a grey, or pure white.
-pub fn colour(float_format: bool) -> BoxedStrategy<[f32; 3]> {
-    prop_oneof![
-        6 => (channel(float_format), channel(float_format), channel(float_format)).prop_map(|(r, g, b)| [r, g, b]),
-        2 => channel(float_format).prop_map(|v| [v, v, v]),
-        2 => Just([1.0f32; 3]),
-        1 => Just([0.0f32; 3]),
-    ]
-    .boxed()
+pub fn colour_in(rng: &mut TestRng, float_format: bool) -> [f32; 3] {
+    match pick(rng, &[6, 2, 2, 1]) {
+        0 => [0; 3].map(|_| channel_in(rng, float_format)),
+        1 => [channel_in(rng, float_format); 3],
+        2 => [1.0; 3],
+        _ => [0.0; 3],
+    }
 }
 
 /// Image sizes: 1..=64 on each side, mostly small (fast), odd sizes as likely as even.
@@ -84,35 +119,26 @@ pub fn size() -> BoxedStrategy<(u32, u32)> {
     .boxed()
 }
 
-#[derive(Clone, Debug)]
-enum Px {
-    Palette(usize),
-    Own([f32; 3]),
-}
-
-/// A colour image of `w × h` from a palette of up to 4 colours plus free pixels.
+/// A colour image of `w × h` from a palette of 1 to 4 colours plus free pixels (3 in 4
+/// texels take a palette colour).
 pub fn image_of(w: u32, h: u32, float_format: bool) -> BoxedStrategy<Image<[f32; 3]>> {
     let n = (w * h) as usize;
-    let px = prop_oneof![
-        3 => (0usize..4).prop_map(Px::Palette),
-        1 => colour(float_format).prop_map(Px::Own),
-    ];
-    (
-        proptest::collection::vec(colour(float_format), 1..=4),
-        proptest::collection::vec(px, n),
-    )
-        .prop_map(move |(pal, pxs)| Image {
+    sampled(move |rng| {
+        let pal: Vec<[f32; 3]> = (0..rng.random_range(1..=4usize))
+            .map(|_| colour_in(rng, float_format))
+            .collect();
+        let data = (0..n)
+            .map(|_| match pick(rng, &[3, 1]) {
+                0 => pal[rng.random_range(0..4usize) % pal.len()],
+                _ => colour_in(rng, float_format),
+            })
+            .collect();
+        Image {
             width: w,
             height: h,
-            data: pxs
-                .into_iter()
-                .map(|p| match p {
-                    Px::Palette(i) => pal[i % pal.len()],
-                    Px::Own(c) => c,
-                })
-                .collect(),
-        })
-        .boxed()
+            data,
+        }
+    })
 }
 
 /// An image of any [`size`].
@@ -120,41 +146,36 @@ pub fn image(float_format: bool) -> BoxedStrategy<Image<[f32; 3]>> {
     size().prop_flat_map(move |(w, h)| image_of(w, h, float_format)).boxed()
 }
 
-fn texture_byte() -> BoxedStrategy<u8> {
-    prop_oneof![
-        3 => select(vec![0u8, 1, 127, 128, 254, 255]),
-        5 => any::<u8>(),
-    ]
-    .boxed()
+/// A texture byte, biased to 0, 1, 127, 128, 254 and 255 (3 in 8).
+fn texture_byte_in(rng: &mut TestRng) -> u8 {
+    match pick(rng, &[3, 5]) {
+        0 => one_of(rng, &[0u8, 1, 127, 128, 254, 255]),
+        _ => rng.random::<u8>(),
+    }
+}
+
+/// A texture of 1..=9 × 1..=9 texels, each drawn by `texel`.
+fn small_texture<T: Clone + std::fmt::Debug + 'static>(texel: fn(&mut TestRng) -> T) -> BoxedStrategy<Image<T>> {
+    sampled(move |rng| {
+        let (w, h) = (rng.random_range(1u32..=9), rng.random_range(1u32..=9));
+        Image {
+            width: w,
+            height: h,
+            data: (0..w * h).map(|_| texel(rng)).collect(),
+        }
+    })
 }
 
 fn grey_texture() -> BoxedStrategy<Image<u8>> {
-    (1u32..=9, 1u32..=9)
-        .prop_flat_map(|(w, h)| {
-            proptest::collection::vec(texture_byte(), (w * h) as usize).prop_map(move |data| Image {
-                width: w,
-                height: h,
-                data,
-            })
-        })
-        .boxed()
+    small_texture(texture_byte_in)
 }
 
 fn normal_texture() -> BoxedStrategy<Image<[u8; 4]>> {
-    (1u32..=9, 1u32..=9)
-        .prop_flat_map(|(w, h)| {
-            let texel = prop_oneof![
-                2 => Just([128u8, 128, 255, 255]),
-                1 => Just([127u8, 128, 128, 255]),
-                6 => (texture_byte(), texture_byte(), texture_byte()).prop_map(|(r, g, b)| [r, g, b, 255]),
-            ];
-            proptest::collection::vec(texel, (w * h) as usize).prop_map(move |data| Image {
-                width: w,
-                height: h,
-                data,
-            })
-        })
-        .boxed()
+    small_texture(|rng| match pick(rng, &[2, 1, 6]) {
+        0 => [128u8, 128, 255, 255],
+        1 => [127u8, 128, 128, 255],
+        _ => [texture_byte_in(rng), texture_byte_in(rng), texture_byte_in(rng), 255],
+    })
 }
 
 /// The three effect textures.
@@ -441,7 +462,11 @@ fn from_mask<T>(input: &Image<[f32; 3]>, mask: &[(u8, [f32; 3])], f: impl Fn([f3
 
 /// A mask for [`wobbled`] over `n` pixels.
 pub fn white_mask(n: usize, float_format: bool) -> BoxedStrategy<Vec<(u8, [f32; 3])>> {
-    proptest::collection::vec((0u8..5, colour(float_format)), n).boxed()
+    sampled(move |rng| {
+        (0..n)
+            .map(|_| (rng.random_range(0u8..5), colour_in(rng, float_format)))
+            .collect()
+    })
 }
 
 /// The wobble pass's output for a pigment case: `input` where the mask says 0 or 1, paper

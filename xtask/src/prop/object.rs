@@ -4,27 +4,32 @@
 //! (`GpuRenderer::run_pigment_object`), against its CPU mirror
 //! `inkwash_math::pigment::pigment_object` on identical inputs.
 //!
-//! Acceptance per texel: the hull of the mirror evaluated with each noise grey moved by
-//! ±[`NOISE_SLACK`] (the solid noise is integer hashing, exact, plus f32 sums of products
-//! that the GPU may contract into FMAs; 1e-5 is 80 ULP at 1), and with denormal inputs and
-//! intermediate results flushed to zero or not (GPUs may flush), widened by 16 ULP, snapped
-//! to the intermediate format by [`value::accepts`]; the f32 and f64 mirror outputs are
-//! always accepted too.
+//! Acceptance per texel: the hull of the mirror evaluated with each noise grey anywhere in
+//! ±[`noise_slack`] of the f32 mirror's: [`NOISE_SLACK`] for the noise's own arithmetic (the
+//! solid noise is integer hashing, exact, plus f32 sums of products that the GPU may contract
+//! into FMAs; 1e-5 is 80 ULP at 1), plus the noise's Lipschitz constant times how far the
+//! rounding of the position `(p − origin) · scale` may move it, which at large object
+//! frames is most of the grey's range (f32 keeps 1.2e-4 of fraction at 1649 texels per
+//! unit). With denormal inputs and intermediate results flushed to zero or not (GPUs may
+//! flush), widened by 16 ULP, snapped to the intermediate format by [`value::accepts`]; the
+//! f32 and f64 mirror outputs are always accepted too.
 
 use std::fmt;
 
 use anyhow::Result;
 use inkwash_gpu::{FusedKernel, IntermediateFormat};
-use inkwash_math::common::{darken3, density, is_white};
+use inkwash_math::common::{darken, density, is_white};
 use inkwash_math::image::Image;
 use inkwash_math::params::PigmentSpace;
 use inkwash_math::pigment::{
     dispersion_noise, object_texel_position, pigment_object, turbulence_noise, ObjectFrame, ObjectInputs,
+    DISPERSION_OCTAVES, TURBULENCE_OCTAVES,
 };
 use inkwash_math::post::PostParams;
 use inkwash_math::Params;
 use proptest::prelude::*;
 use proptest::sample::select;
+use proptest::test_runner::TestRng;
 
 use super::codec::{Dec, Enc};
 use super::gen;
@@ -88,13 +93,29 @@ impl fmt::Debug for ObjectCase {
     }
 }
 
-fn position() -> BoxedStrategy<f32> {
-    prop_oneof![
-        8 => -3.0f32..3.0,
-        1 => -1e4f32..1e4,
-        1 => gen::channel(true),
-    ]
-    .boxed()
+/// One coordinate of an object position: mostly near the frame, some far, some special.
+fn position_in(rng: &mut TestRng) -> f32 {
+    match gen::pick(rng, &[8, 1, 1]) {
+        0 => rng.random_range(-3.0f32..3.0),
+        1 => rng.random_range(-1e4f32..1e4),
+        _ => gen::channel_in(rng, true),
+    }
+}
+
+/// `n` object positions and coverage codes (0: uncovered, 1 in 6).
+fn positions(n: usize) -> BoxedStrategy<Vec<(f32, f32, f32, u8)>> {
+    gen::sampled(move |rng| {
+        (0..n)
+            .map(|_| {
+                (
+                    position_in(rng),
+                    position_in(rng),
+                    position_in(rng),
+                    rng.random_range(0u8..6),
+                )
+            })
+            .collect()
+    })
 }
 
 /// Object-space pigment parameters with the case's β's, texture scale and seed.
@@ -119,7 +140,7 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<ObjectCase> {
                 Just(format),
                 gen::image_of(w, h, float),
                 gen::white_mask(n, float),
-                proptest::collection::vec((position(), position(), position(), 0u8..6), n),
+                positions(n),
                 (gen::beta(), gen::beta(), gen::texture_scale(), any::<u64>()),
                 (
                     [-2.0f32..0.0, -2.0f32..0.0, -2.0f32..0.0],
@@ -243,36 +264,138 @@ impl ObjectCase {
     }
 }
 
+/// How far the noise position of one octave may move, summed over its three coordinates:
+/// the bound on `|q_f32 − q_f64|`, where `q = t · s` and `t = (p − origin) · scale`.
+///
+/// The f32 evaluation (the mirror's, and every conforming GPU's: WGSL's `−` and `*` are
+/// correctly rounded, and `(a − b) · c` has no product to contract) rounds the origin and
+/// the scale to f32 (one `u = 2⁻²⁴` each), then `p − origin` and the product (one `u` each):
+/// `|t₃₂ − t| ≤ scale · (3u·|p − origin| + u·|origin|)` to first order, with `t` the exact
+/// value; the f64 one is within `2⁻⁵⁰·|t|` of `t`. The bound takes `4u` and `2u` for the
+/// second-order terms, and `scale · 2⁻¹²⁶` for a flushed denormal difference. `s` is a
+/// power of two, exact. A coordinate that both evaluations clamp to the same `±COORD_LIMIT`
+/// (or that is not finite in both, equally) does not move.
+fn octave_motion(p: [f32; 3], f32_frame: &ObjectFrame<f32>, f64_frame: &ObjectFrame<f64>, s: f64) -> f64 {
+    const U: f64 = 1.0 / 16_777_216.0;
+    let lim = inkwash_math::common::COORD_LIMIT;
+    let t32 = object_texel_position(p, f32_frame);
+    let t64 = object_texel_position(p.map(f64::from), f64_frame);
+    let scale = f64_frame.scale;
+    (0..3)
+        .map(|k| {
+            let (p, o) = (f64::from(p[k]), f64_frame.origin[k]);
+            if !p.is_finite() {
+                return 0.0;
+            }
+            let (q32, q64) = (f64::from(t32[k]) * s, t64[k] * s);
+            if (q32 >= lim && q64 >= lim) || (q32 <= -lim && q64 <= -lim) {
+                return 0.0;
+            }
+            let dt = scale * (4.0 * U * (p - o).abs() + 2.0 * U * o.abs() + f64::from(f32::MIN_POSITIVE))
+                + t64[k].abs() * (2.0f64).powi(-50);
+            dt * s
+        })
+        .sum()
+}
+
+/// The bound on how far a conforming evaluation of the solid noise grey at `p` (f32 or f64)
+/// may be from the f32 mirror's: [`NOISE_SLACK`] for the noise's own arithmetic, plus its
+/// Lipschitz constant times how far the position may move ([`octave_motion`]). Value noise
+/// moves by at most `max fade′ · Σ|Δq| = 1.5 · Σ|Δq|` (its lattice values are in [0, 1)),
+/// and the grey `½ + gain · Σ w (n − ½)` by `gain · Σ w · 1.5 · Σ|Δq|` over the octaves;
+/// the final clamp only shrinks it.
+fn noise_slack<const N: usize>(
+    p: [f32; 3],
+    f32_frame: &ObjectFrame<f32>,
+    f64_frame: &ObjectFrame<f64>,
+    octaves: &[[f64; 2]; N],
+) -> f32 {
+    let gain = inkwash_math::pigment::NOISE_GAIN;
+    let moved: f64 = octaves
+        .iter()
+        .map(|o| o[1] * 1.5 * octave_motion(p, f32_frame, f64_frame, o[0]))
+        .sum();
+    // Rounded up to f32: the grey is an f32.
+    let s = f64::from(NOISE_SLACK) + gain * moved;
+    let s32 = s as f32;
+    if f64::from(s32) < s {
+        f32::from_bits(s32.to_bits() + 1)
+    } else {
+        s32
+    }
+}
+
+/// `v` moved by `n` representable f32 steps (up for `n > 0`), saturating at ±∞.
+fn ulps(v: f32, n: i32) -> f32 {
+    (0..n.abs()).fold(v, |v, _| if n > 0 { v.next_up() } else { v.next_down() })
+}
+
 /// The acceptance hull of one texel (see the module docs).
-fn accepted(case: &ObjectCase, x: u32, y: u32, p: &PostParams<f32>, frame: &ObjectFrame<f32>) -> [V; 3] {
+///
+/// Each grey is known to within its [`noise_slack`]: `g ∈ [g₃₂ − s, g₃₂ + s]`. The
+/// density is monotone in the grey and `darken(c, d)` is linear in `d`, so the first darken
+/// takes its extremes at the grey's ends. The second, `darken(c₁, d₂)`, is linear in `d₂`
+/// and quadratic in `c₁` (`c₁ − c₁(1 − c₁)(d₂ − 1)`, after the clamp of `c₁` to [0, 1]), whose
+/// range is widened by its own rounding first: its
+/// extremes are at the ends of `c₁`'s range or at the vertex `c₁ = ½ (1 − 1/(d₂ − 1))`
+/// where that lies inside. The clamps are monotone. Every evaluation is the f32 mirror's
+/// own function, and the hull is widened by 16 ULP for the GPU's contractions.
+fn accepted(
+    case: &ObjectCase,
+    x: u32,
+    y: u32,
+    p: &PostParams<f32>,
+    frame: &ObjectFrame<f32>,
+    frame64: &ObjectFrame<f64>,
+) -> [V; 3] {
     let c = case.input.get(x, y);
     if is_white(case.wobbled.get(x, y)) {
         return c.map(|v| V::exact(f64::from(v)));
     }
     let o = case.object.get(x, y);
-    let (turb, grain) = if o[3] != 0.0 {
-        let t = object_texel_position([o[0], o[1], o[2]], frame);
+    let pos = [o[0], o[1], o[2]];
+    let ((turb, st), (grain, sg)) = if o[3] != 0.0 {
+        let t = object_texel_position(pos, frame);
         (
-            turbulence_noise(t, frame.turbulence_seed),
-            dispersion_noise(t, frame.dispersion_seed),
+            (
+                turbulence_noise(t, frame.turbulence_seed),
+                noise_slack(pos, frame, frame64, &TURBULENCE_OCTAVES),
+            ),
+            (
+                dispersion_noise(t, frame.dispersion_seed),
+                noise_slack(pos, frame, frame64, &DISPERSION_OCTAVES),
+            ),
         )
     } else {
-        (0.5, 0.5)
+        ((0.5, 0.0), (0.5, 0.0))
     };
-    let slack = if o[3] != 0.0 { NOISE_SLACK } else { 0.0 };
-    // The GPU may flush denormal inputs (and results) to zero.
-    let flushed = c.map(|v| if v.abs() < f32::MIN_POSITIVE { 0.0 } else { v });
+    let flush = |v: f32| if v.abs() < f32::MIN_POSITIVE { 0.0 } else { v };
+    let d2s = [grain - sg, grain + sg].map(|g| density(g, p.dispersion_beta));
     let mut hull = [V::EMPTY; 3];
-    for c in [c, flushed] {
-        for dt in [-slack, 0.0, slack] {
-            for dg in [-slack, 0.0, slack] {
-                let c1 = darken3(c, density(turb + dt, p.turbulence_beta));
-                let c1 = [c1, c1.map(|v| if v.abs() < f32::MIN_POSITIVE { 0.0 } else { v })];
-                for c1 in c1 {
-                    let c2 = darken3(c1, density(grain + dg, p.dispersion_beta));
-                    for k in 0..3 {
-                        hull[k] = hull[k].join(V::exact(f64::from(c2[k])));
+    // The GPU may flush denormal inputs (and results) to zero.
+    for c in [c, c.map(flush)] {
+        for k in 0..3 {
+            let mut c1s: Vec<f32> = Vec::with_capacity(4);
+            for g in [turb - st, turb + st] {
+                let c1 = darken(c[k], density(g, p.turbulence_beta));
+                c1s.extend([c1, flush(c1)]);
+            }
+            // c₁ itself is known to 4 ULP: its five roundings, each within one of the
+            // exact value (`(1 − c)` is exact by Sterbenz's lemma near 1, or one rounding),
+            // contracted or not. The second darken can amplify that by `d₂ − 1`.
+            let lo = ulps(c1s.iter().copied().fold(f32::INFINITY, f32::min), -4);
+            let hi = ulps(c1s.iter().copied().fold(f32::NEG_INFINITY, f32::max), 4);
+            for d2 in d2s {
+                let mut pts = vec![lo, hi];
+                let e = f64::from(d2) - 1.0;
+                if e != 0.0 {
+                    let vertex = 0.5 * (1.0 - 1.0 / e);
+                    if f64::from(lo) < vertex && vertex < f64::from(hi) {
+                        pts.push(vertex as f32);
                     }
+                }
+                for c1 in pts {
+                    hull[k] = hull[k].join(V::exact(f64::from(darken(c1, d2))));
                 }
             }
         }
@@ -308,11 +431,11 @@ pub fn oracle_check(_: &mut (), case: &ObjectCase) -> Result<usize, Mismatch> {
 
 /// Judges one case: with the GPU's output `out`, it must be within the hull or equal to a
 /// mirror; without (the self-test), the hull must admit the f32 and the f64 mirror (rounded
-/// to f32) at every texel. The GPU check does not ask the hull to admit the mirrors: it does
-/// not admit the f64 one (a known failure, see `KNOWN_ORACLE_FAILURES` in
-/// `xtask/tests/prop.rs`), and a GPU equal to either mirror passes anyway.
+/// to f32) at every texel. The GPU check does not ask the hull to admit the mirrors (the
+/// self-test does, under `cargo test`), and a GPU equal to either mirror passes anyway.
 fn judge(case: &ObjectCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> Result<usize, Mismatch> {
     let frame = case.frame::<f32>();
+    let frame64 = case.frame::<f64>();
     let m32 = case.mirror::<f32>();
     let m64 = case.mirror::<f64>();
     let p = PostParams::<f32>::new(&case.params);
@@ -322,7 +445,7 @@ fn judge(case: &ObjectCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> 
     for y in 0..case.input.height {
         for x in 0..case.input.width {
             let (e32, e64) = (m32.get(x, y), m64.get(x, y));
-            let hull = accepted(case, x, y, &p, &frame);
+            let hull = accepted(case, x, y, &p, &frame, &frame64);
             let texel =
                 |gpu3: [f32; 3], format| super::Texel::new(x, y, case.input.get(x, y), e32, e64, &[hull], gpu3, format);
             let Some(out) = out else {
