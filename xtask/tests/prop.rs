@@ -42,6 +42,14 @@ fn run_pass(pass: &str) {
 /// kinds adding up to the total, and texels compared.
 fn assert_counts(pass: &str, r: &prop::PassResult) {
     use inkwash_gpu::{FusedKernel, IntermediateFormat};
+    if pass == "helpers" {
+        // One case per table row, every table run: the counts the tables hold.
+        let want = prop::helpers::table_sizes(seed());
+        assert_eq!(r.by_kind, want, "helpers: the tables that ran");
+        assert_eq!(r.cases, want.iter().map(|(_, n)| n).sum::<u32>(), "helpers");
+        assert_eq!(r.texels, u64::from(r.cases), "helpers: one output row per case");
+        return;
+    }
     let ctx = inkwash_gpu::GpuContext::new().expect("an adapter (prop ran on one)");
     let formats: Vec<&str> = IntermediateFormat::ALL
         .into_iter()
@@ -113,12 +121,18 @@ fn prop_fused() {
 }
 
 #[test]
+fn prop_helpers() {
+    run_pass("helpers");
+}
+
+#[test]
 fn prop_frame() {
     run_pass("frame");
 }
 
 /// The properties with a test of their own above.
 const OWN_TESTS: &[&str] = &[
+    "helpers",
     "geometry",
     "wobble",
     "edge",
@@ -297,15 +311,13 @@ fn former_failures_pass() {
 const KNOWN_ORACLE_FAILURES: &[(&str, &str)] = &[];
 
 /// The oracle self-test (`cargo xtask prop --oracle-only`), on the CPU alone: the oracle of
-/// every post pass and of the fused chain admits both the f32 and the f64 mirror at every
-/// texel of 20,000 cases drawn by prop's own generators (the GPU run's seeds), so a false
-/// failure of the oracle shows here and not first in a deep GPU run. Two passes at a time
-/// (about a minute of CPU each). The known failures ([`KNOWN_ORACLE_FAILURES`]) must fail
-/// as recorded.
+/// every post pass, of the fused chain and of the object-space pigment pass admits both the
+/// f32 and the f64 mirror at every texel of 20,000 cases drawn by prop's own generators (the
+/// GPU run's seeds), so a false failure of the oracle shows here and not first in a deep GPU
+/// run. The passes run one per core. The known failures ([`KNOWN_ORACLE_FAILURES`]) must
+/// fail as recorded.
 #[test]
 fn oracle_admits_both_mirrors() {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    use std::sync::Mutex;
     const CASES: u32 = 20_000;
     let mut failures = Vec::new();
     for (pass, signature) in KNOWN_ORACLE_FAILURES {
@@ -333,39 +345,33 @@ fn oracle_admits_both_mirrors() {
         inkwash_gpu::PostPass::all().len() + 1,
         "every post pass, fused and pigment-object: {passes:?}"
     );
-    let seed = seed();
-    let next = AtomicUsize::new(0);
-    let shared = Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..2 {
-            s.spawn(|| {
-                while let Some(pass) = passes.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    let cfg = Config {
-                        cases: CASES,
-                        seed,
-                        passes: vec![pass.clone()],
-                        verbose: false,
-                        oracle_only: true,
-                        ..Config::default()
-                    };
-                    let summary = prop::run_oracle(&cfg);
-                    let r = &summary.results[0];
-                    eprintln!("{}", r.line());
-                    let failure = match &r.status {
-                        Status::Pass if r.cases != CASES => Some(format!("{pass}: {} cases ran, not {CASES}", r.cases)),
-                        Status::Pass if r.by_kind.iter().map(|(_, n)| n).sum::<u32>() != CASES => Some(format!(
-                            "{pass}: the per-kind counts {:?} do not add up to {CASES}",
-                            r.by_kind
-                        )),
-                        Status::Pass => None,
-                        Status::Fail(report) => Some(report.clone()),
-                        Status::Error(e) | Status::Skipped(e) => Some(format!("{pass}: {e}")),
-                    };
-                    shared.lock().unwrap().extend(failure);
-                }
-            });
-        }
-    });
-    failures.extend(shared.into_inner().unwrap());
+    let cfg = Config {
+        cases: CASES,
+        seed: seed(),
+        passes: passes.clone(),
+        verbose: false,
+        oracle_only: true,
+        ..Config::default()
+    };
+    let summary = prop::run_oracle(&cfg);
+    assert_eq!(
+        summary.results.iter().map(|r| r.pass.clone()).collect::<Vec<_>>(),
+        passes,
+        "one result per pass, in order"
+    );
+    for r in &summary.results {
+        eprintln!("{}", r.line());
+        let pass = &r.pass;
+        failures.extend(match &r.status {
+            Status::Pass if r.cases != CASES => Some(format!("{pass}: {} cases ran, not {CASES}", r.cases)),
+            Status::Pass if r.by_kind.iter().map(|(_, n)| n).sum::<u32>() != CASES => Some(format!(
+                "{pass}: the per-kind counts {:?} do not add up to {CASES}",
+                r.by_kind
+            )),
+            Status::Pass => None,
+            Status::Fail(report) => Some(report.clone()),
+            Status::Error(e) | Status::Skipped(e) => Some(format!("{pass}: {e}")),
+        });
+    }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

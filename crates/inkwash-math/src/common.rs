@@ -259,9 +259,11 @@ impl<F: Float> Texel<F> for [F; 3] {
 
 /// The integer texel `floor(p)` and weights `fract(p)` for bilinear sampling at texel-space
 /// position `q` (`p = q − 0.5`), with `p` first clamped to `[lo, hi]` per axis (which keeps
-/// the integer conversion exact).
+/// the integer conversion exact). `NaN` maps to `lo`.
+///
+/// WGSL twin: `bilinear_setup` (checked bit for bit by `cargo xtask prop --pass helpers`).
 #[inline]
-pub(crate) fn bilinear_setup<F: Float>(q: [F; 2], lo: [F; 2], hi: [F; 2]) -> ([i32; 2], [F; 2]) {
+pub fn bilinear_setup<F: Float>(q: [F; 2], lo: [F; 2], hi: [F; 2]) -> ([i32; 2], [F; 2]) {
     let mut i = [0i32; 2];
     let mut f = [F::ZERO; 2];
     for k in 0..2 {

@@ -159,6 +159,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("bleeding.wgsl", "bleeding_pixel", "let qy = y + a * d.y", "+", "-", TAP_SUM_ORDER).survivor(),
     eq("dry_brush.wgsl", "flying_white_across", "len2 <= FLYING_WHITE_MIN_TILT", "<=", "<",
         "the two differ only where len2 is exactly the f32 constant 1e-6: no f32 component squares to it (the squares near it skip it), so it takes two nonzero components, whose sum a GPU may contract into an FMA and round otherwise; no deterministic case reaches it").survivor(),
+    eq("common.wgsl", "bilinear_setup", "k < 2", "<", "<=", LOOP_END),
+    eq("common.wgsl", "bilinear_setup", "k < 2", "2", "3", LOOP_END),
     eq("geometry.wgsl", "sample_paint", "k < 2", "<", "<=", LOOP_END),
     eq("geometry.wgsl", "sample_paint", "k < 2", "2", "3", LOOP_END),
     eq("depth.wgsl", "fs_depth", "0.0, 0.0, 1.0", "", "",

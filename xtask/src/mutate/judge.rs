@@ -180,8 +180,9 @@ fn judge_prop(m: &Mutant, dir: &Path, ctx: &inkwash_gpu::GpuContext, opts: &Opti
                     .lines()
                     .find(|l| l.contains("texels outside") || l.starts_with("error") || l.contains("FAILED ("))
                     .unwrap_or("")
-                    .trim()
-                    .to_string();
+                    .trim();
+                // A report's own first line may already name its pass.
+                let what = what.strip_prefix(&format!("prop {}: ", r.pass)).unwrap_or(what);
                 return Some(Verdict::KilledByProp(format!("prop {}: {what}", r.pass)));
             }
             crate::prop::Status::Error(e) => return Some(Verdict::KilledByProp(format!("prop {}: {e}", r.pass))),

@@ -80,6 +80,21 @@ impl Report {
     pub fn missing(&self) -> usize {
         self.count(|v| matches!(v, Verdict::Survived(None) | Verdict::SurvivedKnown(_)))
     }
+    /// Killed mutants that an [`super::EQUIVALENT`] entry explains as surviving: entries a
+    /// test now contradicts.
+    pub fn killed_though_listed(&self) -> Vec<&Mutant> {
+        self.results
+            .iter()
+            .filter(|j| {
+                matches!(
+                    j.verdict,
+                    Verdict::KilledByProp(_) | Verdict::KilledByGolden(_) | Verdict::KilledByValidate(_)
+                )
+            })
+            .filter(|j| super::known_survivor(&j.mutant).is_some())
+            .map(|j| &j.mutant)
+            .collect()
+    }
     /// Runs that failed.
     pub fn errors(&self) -> usize {
         self.count(|v| matches!(v, Verdict::Error(_)))
@@ -158,6 +173,17 @@ impl Report {
         );
         if self.errors() > 0 {
             let _ = writeln!(s, "  errors:              {}", self.errors());
+        }
+        let listed = self.killed_though_listed();
+        if !listed.is_empty() {
+            let _ = writeln!(
+                s,
+                "  killed, yet listed as equivalent or known ({}): a test now reaches them (the entry is stale, or the helper is tested beyond its callers)",
+                listed.len()
+            );
+            for m in listed {
+                let _ = writeln!(s, "    {}", m.describe());
+            }
         }
         let raw = 100.0 * (self.killed_by_tests() + self.killed_by_validate()) as f64 / n.max(1) as f64;
         let _ = writeln!(

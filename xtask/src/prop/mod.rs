@@ -32,6 +32,7 @@ pub mod codec;
 pub mod frame;
 pub mod gen;
 pub mod geometry;
+pub mod helpers;
 pub mod mismatch;
 pub mod object;
 pub mod oracle;
@@ -58,7 +59,8 @@ use runner::{run_frame, run_prop};
 /// `inkwash_math::registry::PASSES` under its name (a post pass through its registered CPU
 /// step, see [`post`]), `pigment-object` after `pigment`, then `fused` and `frame`.
 pub static PASSES: std::sync::LazyLock<Vec<&'static str>> = std::sync::LazyLock::new(|| {
-    let mut v = Vec::new();
+    // The helpers first: cheapest, and what a mutant of common.wgsl most often breaks.
+    let mut v = vec!["helpers"];
     for pass in inkwash_math::registry::PASSES {
         v.push(pass.name);
         if pass.name == "pigment" {
@@ -134,6 +136,11 @@ impl Gpu {
     /// The context.
     pub fn context(&self) -> &GpuContext {
         &self.ctx
+    }
+
+    /// Where the WGSL is read from (`None`: the embedded shaders).
+    pub fn shader_dir(&self) -> Option<&std::path::Path> {
+        self.shader_dir.as_deref()
     }
 
     /// The intermediate formats the device can render to.
@@ -372,7 +379,7 @@ pub fn run_on(cfg: &Config, gpu: Gpu) -> Vec<PassResult> {
     let fmts = formats(cfg, &gpu.borrow());
     let mut results = Vec::new();
     for name in &cfg.passes {
-        if cfg.deep && name != "frame" {
+        if cfg.deep && name != "frame" && name != "helpers" {
             // One run per kind, each at DEEP_CASES: the format, and for fused the kernel too.
             let kernels = match (name.as_str(), &cfg.kernels) {
                 ("fused", Some(k)) => k.clone(),
@@ -443,6 +450,7 @@ fn run_on_shared(cfg: &Config, gpu: &RefCell<Gpu>, fmts: &[IntermediateFormat]) 
                 |c| c.format.name().to_string(),
             ),
             "frame" => run_frame(cfg, gpu),
+            "helpers" => helpers::run(&gpu.borrow(), cfg.seed),
             "pigment-object" => run_prop(
                 name,
                 cfg,
@@ -507,47 +515,67 @@ pub fn oracle_passes() -> Vec<String> {
     v
 }
 
+/// The oracle self-test of one pass ([`run_oracle`]).
+fn oracle_pass(name: &str, cfg: &Config) -> PassResult {
+    let cpu = RefCell::new(());
+    match post_pass(name) {
+        Some(p) => run_prop(
+            name,
+            cfg,
+            &cpu,
+            post::strategy(p, IntermediateFormat::ALL.to_vec()),
+            post::oracle_check,
+            post::PostCase::encode,
+            post::PostCase::reductions,
+            post::PostCase::kind,
+        ),
+        None if name == "pigment-object" => run_prop(
+            name,
+            cfg,
+            &cpu,
+            object::strategy(IntermediateFormat::ALL.to_vec()),
+            object::oracle_check,
+            object::ObjectCase::encode,
+            object::ObjectCase::reductions,
+            |c| c.format.name().to_string(),
+        ),
+        None => PassResult::error(
+            name,
+            format!(
+                "no oracle self-test for {name:?} (one of {})",
+                oracle_passes().join(", ")
+            ),
+        ),
+    }
+}
+
 /// The oracle self-test, on the CPU alone: each configured post pass's cases, from the
 /// same generators and seeds as [`run`], judged by the oracle only. The oracle must admit
 /// the f32 and the f64 mirror at every texel (an oracle that rejects either is wrong).
-/// Cases of every intermediate format, as the GPU run draws them.
+/// Cases of every intermediate format, as the GPU run draws them. The passes run on one
+/// thread per core (each pass's cases in order, on its own seed, so the result does not
+/// depend on the thread count); the results are in the configured order.
 pub fn run_oracle(cfg: &Config) -> Summary {
+    use std::sync::atomic::{AtomicUsize, Ordering};
     let start = Instant::now();
-    let cpu = RefCell::new(());
-    let mut results = Vec::new();
-    for name in &cfg.passes {
-        let r = match post_pass(name) {
-            Some(p) => run_prop(
-                name,
-                cfg,
-                &cpu,
-                post::strategy(p, IntermediateFormat::ALL.to_vec()),
-                post::oracle_check,
-                post::PostCase::encode,
-                post::PostCase::reductions,
-                post::PostCase::kind,
-            ),
-            None if name == "pigment-object" => run_prop(
-                name,
-                cfg,
-                &cpu,
-                object::strategy(IntermediateFormat::ALL.to_vec()),
-                object::oracle_check,
-                object::ObjectCase::encode,
-                object::ObjectCase::reductions,
-                |c| c.format.name().to_string(),
-            ),
-            None => PassResult::error(
-                name,
-                format!(
-                    "no oracle self-test for {name:?} (one of {})",
-                    oracle_passes().join(", ")
-                ),
-            ),
-        };
-        r.print_if(cfg.verbose);
-        results.push(r);
-    }
+    let next = AtomicUsize::new(0);
+    let done = std::sync::Mutex::new(Vec::new());
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(cfg.passes.len().max(1));
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                while let Some(name) = cfg.passes.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let r = oracle_pass(name, cfg);
+                    r.print_if(cfg.verbose);
+                    done.lock().expect("results").push(r);
+                }
+            });
+        }
+    });
+    let mut results = done.into_inner().expect("results");
+    results.sort_by_key(|r| cfg.passes.iter().position(|p| *p == r.pass));
     Summary {
         results,
         adapter: "the CPU (oracle self-test)".to_string(),
