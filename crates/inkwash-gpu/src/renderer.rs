@@ -56,6 +56,11 @@ pub struct RenderOptions {
     /// The edge measure (default [`EdgeNeighbours::Eight`], the design's; `Four` is an
     /// approximation with fewer loads, for the time-vs-error table).
     pub edge_neighbours: EdgeNeighbours,
+    /// Read the 8-bit output back into [`GpuFrame::output`] (default on). Off (the viewer,
+    /// which draws [`GpuFrame::output_texture`] directly): `output` is an empty 0×0 image and
+    /// the painting stays on the GPU. Intermediates are still read back with
+    /// [`RenderOptions::collect_passes`].
+    pub read_back_output: bool,
 }
 
 impl Default for RenderOptions {
@@ -70,6 +75,7 @@ impl Default for RenderOptions {
             measure_copy_floor: false,
             fused_kernel: FusedKernel::Split,
             edge_neighbours: EdgeNeighbours::Eight,
+            read_back_output: true,
         }
     }
 }
@@ -77,8 +83,13 @@ impl Default for RenderOptions {
 /// A rendered frame.
 #[derive(Clone, Debug)]
 pub struct GpuFrame {
-    /// The final image (clamped, rounded to 8 bits), row 0 at the top, alpha 255.
+    /// The final image (clamped, rounded to 8 bits), row 0 at the top, alpha 255. Empty (0×0)
+    /// when [`RenderOptions::read_back_output`] is off.
     pub output: image::RgbaImage,
+    /// The same image on the GPU: an `Rgba8Unorm` texture (`TEXTURE_BINDING | COPY_SRC`),
+    /// the renderer's output target, valid until its next frame. The viewer draws it without a
+    /// readback; `inkwash_gpu::readback::read_rgba8_texture` reads it back.
+    pub output_texture: wgpu::Texture,
     /// With [`RenderOptions::collect_passes`]: every intermediate, in pipeline order:
     /// `geometry` (colour; `input` for stylize), `geometry.normal` (w = coverage),
     /// `geometry.position` (w = depth), `geometry.depth` (the depth buffer, in r; these three

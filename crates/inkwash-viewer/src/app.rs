@@ -133,7 +133,13 @@ struct Model {
     camera: CameraController,
     scene: SceneMesh,
     view: View,
+    /// A debug view's image, uploaded (the painting itself is drawn from its GPU texture).
     texture: Option<egui::TextureHandle>,
+    /// The egui id of the painting's GPU texture ([`Running::bind_painting`] points it at
+    /// each new frame's output before egui draws).
+    painting_id: egui::TextureId,
+    /// The painter's frame count when `painting_id` was last bound.
+    painting_bound: Option<u64>,
     /// The viewport rectangle in physical pixels: (x, y, width, height).
     viewport_px: (u32, u32, u32, u32),
     fps: FpsCounter,
@@ -256,7 +262,27 @@ impl Running {
             None,
             Some(max_side),
         );
-        let egui_renderer = egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
+        let mut egui_renderer = egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
+        // The painting's id, bound to a blank texel until the first frame is painted.
+        let blank = ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("painting placeholder"),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let painting_id = egui_renderer.register_native_texture(
+            &ctx.device,
+            &blank.create_view(&wgpu::TextureViewDescriptor::default()),
+            wgpu::FilterMode::Nearest,
+        );
 
         let mut camera = CameraController::new(&scene.mesh, size.width.max(1), size.height.max(1));
         if let Some(start) = start_camera {
@@ -279,6 +305,8 @@ impl Running {
             scene,
             view: View::Final,
             texture: None,
+            painting_id,
+            painting_bound: None,
             viewport_px: (0, 0, 1, 1),
             fps: FpsCounter::default(),
             show_hud: true,
@@ -454,6 +482,7 @@ impl Running {
             self.window.request_redraw();
             return Ok(());
         };
+        self.bind_painting();
         let view = frame.texture.create_view(&wgpu::TextureViewDescriptor::default());
         self.paint_egui(&view, &jobs, &screen);
         self.ctx.queue.present(frame);
@@ -491,6 +520,24 @@ impl Running {
             self.repaint_at = Some(self.repaint_at.map_or(at, |t| t.min(at)));
         }
         Ok(())
+    }
+
+    /// Points the painting's egui id at the last frame's output texture, once per painted
+    /// frame: the viewport draws it directly, with no readback.
+    fn bind_painting(&mut self) {
+        let m = &mut self.model;
+        let Some(last) = &m.painter.last else { return };
+        if m.painting_bound == Some(m.painter.frames) {
+            return;
+        }
+        let view = last.texture.create_view(&wgpu::TextureViewDescriptor::default());
+        self.egui_renderer.update_egui_texture_from_wgpu_texture(
+            &self.ctx.device,
+            &view,
+            wgpu::FilterMode::Nearest,
+            m.painting_id,
+        );
+        m.painting_bound = Some(m.painter.frames);
     }
 
     fn paint_egui(
@@ -542,13 +589,13 @@ impl Running {
             self.config.width, self.config.height, self.presented
         );
         if let Some(path) = &cfg.screenshot {
-            let last = self.model.painter.last.as_ref().expect("a frame was painted");
-            write_png(path, &last.image, cfg.png_compression)?;
+            let img = self.model.painter.shown_image()?.expect("a frame was painted");
+            write_png(path, &img, cfg.png_compression)?;
             println!(
                 "inkwash view: wrote {} ({}x{})",
                 path.display(),
-                last.image.width(),
-                last.image.height()
+                img.width(),
+                img.height()
             );
         }
         if let Some(path) = self.window_shot.take() {

@@ -22,10 +22,11 @@
 //!   size through the headless path.
 //! - **Shader hot reload** with `--watch-shaders` ([`reload`]).
 //!
-//! The display path: each painted frame's 8-bit output is read back (`GpuFrame::output`) and
-//! uploaded to an egui texture, drawn 1:1 into the viewport. On a software rasteriser the
-//! readback is small next to the passes, and it is what makes the debug views and
-//! screenshots exact.
+//! The display path: each painted frame's 8-bit output stays on the GPU
+//! (`RenderOptions::read_back_output` off); its texture (`GpuFrame::output_texture`) is bound
+//! to an egui native texture id and drawn 1:1 into the viewport, with no CPU readback. A
+//! debug view is converted on the CPU from its collected buffer and uploaded; screenshots
+//! read the painting back once (`Painter::output_image`).
 
 pub mod app;
 pub mod camera;

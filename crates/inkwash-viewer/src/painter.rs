@@ -82,10 +82,14 @@ pub struct PipelineChoice {
 /// The last frame painted.
 #[derive(Clone, Debug)]
 pub struct Painted {
-    /// What the viewport shows: the painting, or the chosen debug view.
-    pub image: image::RgbaImage,
-    /// The final painting (also when a debug view is shown).
-    pub output: image::RgbaImage,
+    /// The painting on the GPU (`Rgba8Unorm`, the renderer's output target): what the
+    /// viewport draws for [`View::Final`], with no readback.
+    pub texture: wgpu::Texture,
+    /// Width and height of the painting (and of every view).
+    pub size: (u32, u32),
+    /// The debug view shown, as an image (`None` for [`View::Final`], which is drawn from
+    /// `texture`).
+    pub view_image: Option<image::RgbaImage>,
     /// The frame's collected intermediates (only while a debug view is shown).
     pub passes: Vec<(String, PassBuffer)>,
     /// What the frame graph ran, skipped and reused.
@@ -94,10 +98,12 @@ pub struct Painted {
     pub predicted: Plan,
     /// This frame's per-pass timings.
     pub timings: Timings,
-    /// Wall time of the render call (submission, GPU work and readback).
+    /// Wall time of the render call (submission and GPU work; no readback of the painting).
     pub wall_ms: f64,
     /// The view shown.
     pub view: View,
+    /// The painting read back, once [`Painter::output_image`] asked for it.
+    output: Option<image::RgbaImage>,
 }
 
 /// The GPU side of the viewer.
@@ -124,6 +130,8 @@ fn options(choice: PipelineChoice, collect: bool) -> RenderOptions {
         intermediate_format: choice.format,
         collect_passes: collect,
         reuse_outputs: true,
+        // The viewport draws the output texture itself.
+        read_back_output: false,
         ..RenderOptions::default()
     }
 }
@@ -300,8 +308,9 @@ impl Painter {
                     return Ok(false);
                 }
                 // Another view of the same frame: its buffer was collected, no render needed.
-                if let Some(buf) = view.buffer().and_then(|b| last.passes.iter().find(|(n, _)| n == b)) {
-                    last.image = to_display(view, &buf.1);
+                let buf = view.buffer().and_then(|b| last.passes.iter().find(|(n, _)| n == b));
+                if view == View::Final || buf.is_some() {
+                    last.view_image = buf.map(|b| to_display(view, &b.1));
                     last.view = view;
                     self.last_view = view;
                     return Ok(true);
@@ -320,17 +329,16 @@ impl Painter {
         let frame = r.render_with_materials(tris, &raster, params, &direction.materials, &textures)?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
         let timings = r.timings();
-        let image = match view.buffer().and_then(|b| frame.pass(b)) {
-            Some(buf) => to_display(view, buf),
-            None => frame.output.clone(),
-        };
+        let view_image = view.buffer().and_then(|b| frame.pass(b)).map(|buf| to_display(view, buf));
         self.last_inputs = Some(inputs);
         self.last_direction = direction.clone();
         self.last_view = view;
         self.frames += 1;
         self.last = Some(Painted {
-            image,
-            output: frame.output,
+            texture: frame.output_texture,
+            size: (width, height),
+            view_image,
+            output: None,
             passes: frame.passes,
             report: frame.report,
             predicted,
@@ -339,6 +347,35 @@ impl Painter {
             view,
         });
         Ok(true)
+    }
+
+    /// The last painting, read back from its texture (one readback per frame, kept until the
+    /// next; the viewport never needs it, screenshots and tests do). `None` before the first
+    /// frame.
+    ///
+    /// # Errors
+    /// The readback's.
+    pub fn output_image(&mut self) -> Result<Option<image::RgbaImage>, GpuError> {
+        let Some(last) = &mut self.last else { return Ok(None) };
+        if last.output.is_none() {
+            last.output = Some(inkwash_gpu::readback::read_rgba8_texture(
+                &self.ctx.device,
+                &self.ctx.queue,
+                &last.texture,
+            )?);
+        }
+        Ok(last.output.clone())
+    }
+
+    /// What the viewport shows, as an image: the debug view, or the painting read back.
+    ///
+    /// # Errors
+    /// The readback's.
+    pub fn shown_image(&mut self) -> Result<Option<image::RgbaImage>, GpuError> {
+        match self.last.as_ref().and_then(|l| l.view_image.clone()) {
+            Some(img) => Ok(Some(img)),
+            None => self.output_image(),
+        }
     }
 
     /// Renders one frame at `width × height` on a fresh headless renderer (no reuse, no
@@ -406,7 +443,7 @@ mod tests {
         assert!(p
             .paint(&scene, &cam, size, &ui.effective(), &plain, View::Final)
             .unwrap());
-        let before = p.last.as_ref().unwrap().output.clone();
+        let before = p.output_image().unwrap().unwrap();
         ui.set_material_override("apple", crate::state::ParamKey::Granulation, true);
         let mut m = ui.material_params("apple");
         m.granulation = 3.0;
@@ -415,10 +452,7 @@ mod tests {
         assert!(p
             .paint(&scene, &cam, size, &ui.effective(), &directed, View::Final)
             .unwrap());
-        assert!(
-            p.last.as_ref().unwrap().output != before,
-            "the override changed nothing"
-        );
+        assert!(p.output_image().unwrap().unwrap() != before, "the override changed nothing");
         assert!(!p
             .paint(&scene, &cam, size, &ui.effective(), &directed, View::Final)
             .unwrap());
@@ -426,7 +460,7 @@ mod tests {
         assert!(p
             .paint(&scene, &cam, size, &ui.effective(), &directed, View::Control)
             .unwrap());
-        let shown = &p.last.as_ref().unwrap().image;
+        let shown = &p.shown_image().unwrap().unwrap();
         let coloured = shown.pixels().filter(|px| px.0 != [255, 255, 255, 255]).count();
         assert!(coloured > 100 && coloured < shown.pixels().count() / 2, "{coloured}");
     }
@@ -445,21 +479,21 @@ mod tests {
         assert!(p
             .paint(&scene, &cam, size, &params, &Direction::default(), View::Final)
             .unwrap());
-        let painting = p.last.as_ref().unwrap().output.clone();
+        let painting = p.output_image().unwrap().unwrap();
+        assert!(p.last.as_ref().unwrap().view_image.is_none(), "the final view is drawn from the texture");
         if !p.has_gbuffer() {
             return;
         }
         assert!(p
             .paint(&scene, &cam, size, &params, &Direction::default(), View::Uv)
             .unwrap());
-        let last = p.last.as_ref().unwrap();
-        assert_eq!(last.output, painting);
-        let tinted = last
-            .image
+        assert_eq!(p.output_image().unwrap().unwrap(), painting);
+        let shown = p.last.as_ref().unwrap().view_image.clone().expect("the uv view's image");
+        let tinted = shown
             .pixels()
             .filter(|px| px.0[2] == 0 && px.0 != [0, 0, 0, 255])
             .count();
-        let white = last.image.pixels().filter(|px| px.0 == [255; 4]).count();
+        let white = shown.pixels().filter(|px| px.0 == [255; 4]).count();
         assert!(tinted > 500 && white > 500, "{tinted} coordinates, {white} white");
     }
 
@@ -565,7 +599,7 @@ mod tests {
         let params = Params::default();
         p.paint(&scene, &cam, size, &params, &Direction::default(), View::Final)
             .unwrap();
-        let final_image = p.last.as_ref().unwrap().output.clone();
+        let final_image = p.output_image().unwrap().unwrap();
         let frames = p.frames;
         for view in View::all()
             .into_iter()
@@ -582,15 +616,20 @@ mod tests {
                     .unwrap(),
                 "{view:?}"
             );
+            assert_eq!(
+                p.output_image().unwrap().unwrap(),
+                final_image,
+                "{view:?} leaves the painting alone"
+            );
             let last = p.last.as_ref().unwrap();
-            assert_eq!(last.output, final_image, "{view:?} leaves the painting alone");
             assert!(
                 last.passes.iter().any(|(n, _)| Some(n.as_str()) == view.buffer()),
                 "{view:?}"
             );
-            assert_eq!(last.image.dimensions(), size);
+            let shown = last.view_image.as_ref().expect("a debug view's image");
+            assert_eq!(shown.dimensions(), size);
             if view != View::Post(&inkwash_math::registry::PAPER) {
-                assert_ne!(last.image, final_image, "{view:?} differs from the painting");
+                assert_ne!(shown, &final_image, "{view:?} differs from the painting");
             }
         }
         // One render collected every buffer; switching between the views needed no other.

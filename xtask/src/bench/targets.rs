@@ -154,7 +154,7 @@ pub static TARGETS: &[TargetSpec] = &[
     TargetSpec {
         id: "T6",
         goal: "viewer at 1280×720, one post parameter changing every frame: ≥ 30 fps",
-        measures: "`Painter::paint`, headless, the paper strength changing every frame: median wall ms per frame, readback included (30 fps is 33.3 ms)",
+        measures: "`Painter::paint`, headless, the paper strength changing every frame: median wall ms per frame, with no readback: the viewport draws the output texture (30 fps is 33.3 ms)",
         bound: Bound::Fixed(1000.0 / 30.0),
         eval: viewer,
     },
@@ -516,18 +516,19 @@ fn blender_turntable(f: &Figures) -> Measured {
     }
 }
 
-/// Target T6: the viewer's painter path, as the viewer runs it (its readback included).
+/// Target T6: the viewer's painter path, as the viewer runs it (no readback).
 fn viewer(f: &Figures) -> Measured {
     match &f.viewer {
         Ok(v) => Measured {
             text: format!(
-                "{}×{}, paper strength changing every frame: **{:.1} fps** ({:.1} ms per `paint`, GPU frame {:.1} ms; rerun each frame: {}); the painter still reads each frame back to the CPU",
+                "{}×{}, paper strength changing every frame: **{:.1} fps** ({:.1} ms per `paint`, GPU frame {:.1} ms; rerun each frame: {}); no readback: the viewport draws the output texture (a readback would add {:.1} ms)",
                 v.size.0,
                 v.size.1,
                 v.fps(),
                 v.paint_ms,
                 v.gpu_frame_ms,
-                v.reran.join(", ")
+                v.reran.join(", "),
+                v.readback_ms
             ),
             value: v.paint_ms,
         },

@@ -1,7 +1,8 @@
 //! Target T6: the viewer's own painter path (`inkwash_viewer::painter::Painter::paint`, as the
 //! viewer calls it each frame), headless, at 1280×720 with one post parameter changing every
-//! frame. The painter still reads each frame back to the CPU, so this is what the viewer
-//! shows per second today.
+//! frame. The painter leaves the painting on the GPU (the viewport draws its output texture
+//! as an egui native texture), so this is what the viewer shows per second; what the
+//! readback it no longer does would cost is timed beside it.
 
 use std::time::Instant;
 
@@ -24,8 +25,12 @@ pub struct ViewerRun {
     pub size: (u32, u32),
     /// Frames timed (after two warm-up frames).
     pub frames: u32,
-    /// Median wall time of one `paint` (render, readback, the image the viewport shows), ms.
+    /// Median wall time of one `paint` (the render call; the painting stays on the GPU), ms.
     pub paint_ms: f64,
+    /// Median wall time of reading that painting back (`Painter::output_image`), which the
+    /// viewer no longer does per frame, ms.
+    #[serde(default)]
+    pub readback_ms: f64,
     /// Median GPU frame time of those frames (timestamps), ms.
     pub gpu_frame_ms: f64,
     /// Passes that reran per frame, in the last frame (the steps downstream of the
@@ -58,7 +63,7 @@ pub(super) fn viewer(ctx: &GpuContext, wc: &Params, frames: u32) -> Result<Viewe
     let camera = CameraController::new(&scene.mesh, size.0, size.1);
     let ui = UiState::new(*wc);
     let direction = ui.directed(&scene.mesh);
-    let (mut wall, mut gpu) = (Vec::new(), Vec::new());
+    let (mut wall, mut gpu, mut readback) = (Vec::new(), Vec::new(), Vec::new());
     let mut reran = Vec::new();
     for i in 0..frames + 2 {
         let params = Params {
@@ -77,12 +82,16 @@ pub(super) fn viewer(ctx: &GpuContext, wc: &Params, frames: u32) -> Result<Viewe
             let last = painter.last.as_ref().expect("a painted frame");
             gpu.push(last.timings.frame_median_ms);
             reran = last.report.ran.iter().map(|s| s.to_string()).collect();
+            let start = Instant::now();
+            painter.output_image()?;
+            readback.push(start.elapsed().as_secs_f64() * 1e3);
         }
     }
     Ok(ViewerRun {
         size,
         frames,
         paint_ms: median(&wall),
+        readback_ms: median(&readback),
         gpu_frame_ms: median(&gpu),
         reran,
     })

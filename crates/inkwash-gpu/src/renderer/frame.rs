@@ -162,7 +162,10 @@ impl GpuRenderer {
         let mut pending: Vec<(String, Pending)> = Vec::new();
         let device = self.ctx.device.clone();
         let enc = self.rec.encoder();
-        let out_pending = readback::copy_to_buffer(&device, enc, &out);
+        let out_pending = self
+            .opts
+            .read_back_output
+            .then(|| readback::copy_to_buffer(&device, enc, &out));
         if collect {
             let is_geometry = named[0].0 == "geometry";
             let mut images: Vec<(String, GpuImage)> = vec![(named[0].0.to_string(), self.graph.image(named[0].1))];
@@ -197,14 +200,17 @@ impl GpuRenderer {
             Err(e) => return Err(frame_error(&self.ctx, oom, scope, e)),
         };
         let readback_start = Instant::now();
-        let mut all: Vec<&Pending> = vec![&out_pending];
+        let mut all: Vec<&Pending> = out_pending.iter().collect();
         all.extend(pending.iter().map(|(_, p)| p));
         let bytes = match readback::map_all(&device, &all) {
             Ok(b) => b,
             Err(e) => return Err(frame_error(&self.ctx, oom, scope, e)),
         };
         let mut bytes = bytes.into_iter();
-        let output = readback::rgba8_image(w, h, bytes.next().expect("output readback"));
+        let output = match out_pending {
+            Some(_) => readback::rgba8_image(w, h, bytes.next().expect("output readback")),
+            None => image::RgbaImage::new(0, 0),
+        };
         let passes_out: Vec<(String, PassBuffer)> = pending
             .iter()
             .zip(bytes)
@@ -247,6 +253,7 @@ impl GpuRenderer {
         self.host.frames_ms += wall.elapsed().as_secs_f64() * 1e3 - inside;
         Ok(GpuFrame {
             output,
+            output_texture: out.texture.clone(),
             passes: passes_out,
             skipped: report.skipped.clone(),
             report,

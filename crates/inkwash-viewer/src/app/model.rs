@@ -144,13 +144,16 @@ impl Model {
 
     /// `S`: the viewport's image (the painting or the debug view) at window resolution.
     pub(super) fn screenshot(&mut self) {
-        let Some(last) = &self.painter.last else { return };
+        let img = match self.painter.shown_image() {
+            Ok(Some(img)) => img,
+            Ok(None) => return,
+            Err(e) => return self.say(format!("screenshot: {e}"), true),
+        };
         self.shots += 1;
         let stamp = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_secs());
         let path = Path::new(&self.screenshot_dir).join(format!("inkwash-{stamp}-{}.png", self.shots));
-        let img = last.image.clone();
         match write_png(&path, &img, self.png_compression) {
             Ok(()) => self.say(
                 format!("wrote {} ({}×{})", path.display(), img.width(), img.height()),

@@ -60,10 +60,11 @@ impl Model {
         {
             Ok(true) => {
                 self.render_error = None;
-                if let Some(last) = &self.painter.last {
+                // A debug view is an image; the painting is drawn from its GPU texture.
+                if let Some(shown) = self.painter.last.as_ref().and_then(|l| l.view_image.as_ref()) {
                     let img = egui::ColorImage::from_rgba_unmultiplied(
-                        [last.image.width() as usize, last.image.height() as usize],
-                        last.image.as_raw(),
+                        [shown.width() as usize, shown.height() as usize],
+                        shown.as_raw(),
                     );
                     match &mut self.texture {
                         Some(t) => t.set(img, egui::TextureOptions::NEAREST),
@@ -84,11 +85,18 @@ impl Model {
         }
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, Color32::WHITE);
-        if let (Some(t), Some(last)) = (&self.texture, &self.painter.last) {
-            let size = egui::vec2(last.image.width() as f32, last.image.height() as f32) / ppp;
+        let shown = self.painter.last.as_ref().and_then(|last| {
+            let id = match &last.view_image {
+                Some(_) => self.texture.as_ref()?.id(),
+                None => self.painting_id,
+            };
+            Some((id, last.size))
+        });
+        if let Some((id, (sw, sh))) = shown {
+            let size = egui::vec2(sw as f32, sh as f32) / ppp;
             let img_rect = egui::Rect::from_min_size(rect.min, size);
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-            painter.image(t.id(), img_rect, uv, Color32::WHITE);
+            painter.image(id, img_rect, uv, Color32::WHITE);
         }
 
         self.overlays(ui, rect);
@@ -113,18 +121,18 @@ impl Model {
                                     |t: String| egui::Label::new(RichText::new(t).monospace().size(10.5)).extend();
                                 ui.add(mono(format!(
                                     "{fps:5.1} fps  {}×{}  {}",
-                                    last.image.width(),
-                                    last.image.height(),
+                                    last.size.0,
+                                    last.size.1,
                                     self.painter.choice().variant.name(),
                                 )));
                                 ui.add(mono(format!(
-                                    "GPU {:.2} ms, {:.1} ms + readback",
+                                    "GPU {:.2} ms, {:.1} ms render call",
                                     gpu_ms(&lines),
                                     last.wall_ms,
                                 )))
                                 .on_hover_text(format!(
                                     "Per-pass times from {}; the second figure is the whole render call \
-                                     (submission, GPU work, readback of the image)",
+                                     (submission and GPU work; the painting is drawn from its GPU texture, never read back)",
                                     last.timings.timer
                                 ));
                                 for (name, status) in &lines {
