@@ -196,8 +196,20 @@ impl GpuContext {
             return false;
         }
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let _probe = self.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("format probe"),
+        let _probe = self.one_texel_texture("format probe", format, usage);
+        pollster::block_on(scope.pop()).is_none()
+    }
+
+    /// A 1×1 2D texture of `format` with `usage` (a probe, or a placeholder such as the
+    /// viewer's painting before its first frame).
+    pub fn one_texel_texture(
+        &self,
+        label: &str,
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+    ) -> wgpu::Texture {
+        self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
             size: wgpu::Extent3d {
                 width: 1,
                 height: 1,
@@ -209,8 +221,7 @@ impl GpuContext {
             format,
             usage,
             view_formats: &[],
-        });
-        pollster::block_on(scope.pop()).is_none()
+        })
     }
 
     /// Waits until the device is idle.

@@ -77,9 +77,12 @@ const NORMALISE_SIGMAS: f64 = 2.5;
 // Hashing
 // ---------------------------------------------------------------------------------------
 
-/// The splitmix64 finaliser: a bijective avalanche mix of a 64-bit word.
+/// The splitmix64 finaliser: a bijective avalanche mix of a 64-bit word. Also the output
+/// step of the test generators' splitmix64 (state += 0x9e37_79b9_7f4a_7c15, then this).
+///
+/// CPU only (the textures are generated on the host; no WGSL twin).
 #[inline]
-fn mix64(mut z: u64) -> u64 {
+pub fn mix64(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     z ^ (z >> 31)

@@ -264,20 +264,11 @@ impl Running {
         );
         let mut egui_renderer = egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
         // The painting's id, bound to a blank texel until the first frame is painted.
-        let blank = ctx.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("painting placeholder"),
-            size: wgpu::Extent3d {
-                width: 1,
-                height: 1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8Unorm,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
+        let blank = ctx.one_texel_texture(
+            "painting placeholder",
+            wgpu::TextureFormat::Rgba8Unorm,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        );
         let painting_id = egui_renderer.register_native_texture(
             &ctx.device,
             &blank.create_view(&wgpu::TextureViewDescriptor::default()),

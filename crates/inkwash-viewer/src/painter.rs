@@ -329,7 +329,10 @@ impl Painter {
         let frame = r.render_with_materials(tris, &raster, params, &direction.materials, &textures)?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
         let timings = r.timings();
-        let view_image = view.buffer().and_then(|b| frame.pass(b)).map(|buf| to_display(view, buf));
+        let view_image = view
+            .buffer()
+            .and_then(|b| frame.pass(b))
+            .map(|buf| to_display(view, buf));
         self.last_inputs = Some(inputs);
         self.last_direction = direction.clone();
         self.last_view = view;
@@ -452,7 +455,10 @@ mod tests {
         assert!(p
             .paint(&scene, &cam, size, &ui.effective(), &directed, View::Final)
             .unwrap());
-        assert!(p.output_image().unwrap().unwrap() != before, "the override changed nothing");
+        assert!(
+            p.output_image().unwrap().unwrap() != before,
+            "the override changed nothing"
+        );
         assert!(!p
             .paint(&scene, &cam, size, &ui.effective(), &directed, View::Final)
             .unwrap());
@@ -480,7 +486,10 @@ mod tests {
             .paint(&scene, &cam, size, &params, &Direction::default(), View::Final)
             .unwrap());
         let painting = p.output_image().unwrap().unwrap();
-        assert!(p.last.as_ref().unwrap().view_image.is_none(), "the final view is drawn from the texture");
+        assert!(
+            p.last.as_ref().unwrap().view_image.is_none(),
+            "the final view is drawn from the texture"
+        );
         if !p.has_gbuffer() {
             return;
         }
@@ -488,7 +497,13 @@ mod tests {
             .paint(&scene, &cam, size, &params, &Direction::default(), View::Uv)
             .unwrap());
         assert_eq!(p.output_image().unwrap().unwrap(), painting);
-        let shown = p.last.as_ref().unwrap().view_image.clone().expect("the uv view's image");
+        let shown = p
+            .last
+            .as_ref()
+            .unwrap()
+            .view_image
+            .clone()
+            .expect("the uv view's image");
         let tinted = shown
             .pixels()
             .filter(|px| px.0[2] == 0 && px.0 != [0, 0, 0, 255])

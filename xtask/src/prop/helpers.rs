@@ -14,6 +14,7 @@
 //! | `helpers_texels` | `repeat_texel`, `clamp_texel` | [`repeat_texel`], [`clamp_texel`] |
 //! | `helpers_bilinear` | `bilinear_setup` | [`bilinear_setup`] |
 //! | `helpers_carrier` | `encode_f32_unorm8`, `decode_f32_unorm8` | their contract: each encoded byte survives a float→unorm8 conversion rounding to nearest or toward zero, and the decode of the stored bytes is the f32 itself |
+//! | `vs_fullscreen` + `helpers_cover` | `vs_fullscreen` | its contract: the one triangle covers every pixel of a viewport as wide (and as tall) as the device allows, up to 8192 |
 //!
 //! The inputs are fixed tables (edges of every precondition) plus pseudo-random rows from the
 //! seed; a row is one case.
@@ -40,6 +41,11 @@ fn helper_f(u: u32) -> f32 {
 
 fn helper_u(x: f32) -> u32 {
     return bitcast<u32>(x);
+}
+
+@fragment
+fn helpers_cover() -> @location(0) vec4<f32> {
+    return vec4<f32>(1.0);
 }
 
 @compute @workgroup_size(64)
@@ -100,10 +106,7 @@ struct Rng(u64);
 impl Rng {
     fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        inkwash_math::texture::mix64(self.0)
     }
     fn below(&mut self, n: u64) -> u64 {
         self.next() % n
@@ -287,6 +290,8 @@ fn carrier(rng: &mut Rng) -> Table {
         0x7f7f_ffff,
         0x0000_0001,
     ]);
+    // Every byte in every lane.
+    xs.extend((0..=255u32).map(|b| b * 0x0101_0101));
     for _ in 0..1024 {
         xs.push(rng.next() as u32);
     }
@@ -410,6 +415,93 @@ fn run_table(ctx: &inkwash_gpu::GpuContext, module: &wgpu::ShaderModule, t: &Tab
     Ok(out)
 }
 
+/// `vs_fullscreen`'s contract: drawn into a `w × h` target cleared to 0, its triangle (with
+/// `helpers_cover`, which writes 1) leaves no pixel unwritten. The number of unwritten
+/// pixels and the first of them.
+fn cover(
+    ctx: &inkwash_gpu::GpuContext,
+    module: &wgpu::ShaderModule,
+    (w, h): (u32, u32),
+) -> Result<(u64, Option<(u32, u32)>), String> {
+    let device = &ctx.device;
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("helpers cover"),
+        layout: None,
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_fullscreen"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("helpers_cover"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            targets: &[Some(format.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    let target = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("helpers cover"),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = target.create_view(&wgpu::TextureViewDescriptor::default());
+    let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("helpers cover"),
+    });
+    {
+        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("helpers cover"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&pipeline);
+        pass.draw(0..3, 0..1);
+    }
+    ctx.queue.submit([enc.finish()]);
+    if let Some(e) = pollster::block_on(scope.pop()) {
+        return Err(format!("error: renderer: vs_fullscreen: {e}"));
+    }
+    let img = inkwash_gpu::readback::read_rgba8_texture(device, &ctx.queue, &target)
+        .map_err(|e| format!("reading the coverage back: {e}"))?;
+    let mut missed = 0u64;
+    let mut first = None;
+    for (x, y, px) in img.enumerate_pixels() {
+        if px.0[0] != 255 {
+            missed += 1;
+            first.get_or_insert((x, y));
+        }
+    }
+    Ok((missed, first))
+}
+
 /// The harness composed with `common.wgsl` from `shader_dir` (mutation testing) or the
 /// embedded shaders.
 fn harness_source(shader_dir: Option<&Path>) -> Result<String, String> {
@@ -427,6 +519,11 @@ fn harness_source(shader_dir: Option<&Path>) -> Result<String, String> {
         .map_err(|e| format!("error: renderer: composing the helpers' harness: {e}"))
 }
 
+/// The long side of the viewports `vs_fullscreen` must cover (or the device's limit): a
+/// triangle short of the viewport's corners by a factor 1 + ε misses the edge pixels once
+/// the side exceeds about 1/ε.
+const COVER_SIDE: u32 = 8192;
+
 /// The tables for `seed`, in the order they run.
 fn tables(seed: u64) -> [Table; 4] {
     let mut rng = Rng(seed);
@@ -438,10 +535,14 @@ fn tables(seed: u64) -> [Table; 4] {
     ]
 }
 
-/// The kinds of case (`floats`, `texels`, `bilinear`, `carrier`) and how many rows each
-/// table holds for `seed`: what a passing run must report in its `by_kind`.
+/// The kinds of case (`floats`, `texels`, `bilinear`, `carrier`, `cover`) and how many rows
+/// each table holds for `seed` (two viewports for `cover`): what a passing run must report
+/// in its `by_kind`.
 pub fn table_sizes(seed: u64) -> Vec<(String, u32)> {
-    tables(seed).iter().map(|t| (kind(t), t.rows.len() as u32)).collect()
+    let mut v: Vec<(String, u32)> = tables(seed).iter().map(|t| (kind(t), t.rows.len() as u32)).collect();
+    // And the two viewports of the coverage check.
+    v.push(("cover".to_string(), 2));
+    v
 }
 
 fn kind(t: &Table) -> String {
@@ -505,6 +606,25 @@ pub(super) fn run(gpu: &Gpu, seed: u64) -> PassResult {
         cases += t.rows.len() as u32;
         by_kind.push((kind(t), t.rows.len() as u32));
     }
+    let side = ctx.device.limits().max_texture_dimension_2d.min(COVER_SIDE);
+    for size in [(side, 2), (2, side)] {
+        match cover(ctx, &module, size) {
+            Ok((0, _)) => {}
+            Ok((missed, first)) => return fail(
+                format!(
+                    "vs_fullscreen: {missed} of the {} pixels of a {}×{} viewport not covered (the first at {first:?})",
+                    u64::from(size.0) * u64::from(size.1),
+                    size.0,
+                    size.1
+                ),
+                by_kind,
+                cases,
+            ),
+            Err(e) => return fail(e, by_kind, cases),
+        }
+    }
+    cases += 2;
+    by_kind.push(("cover".to_string(), 2));
     PassResult {
         pass: "helpers".to_string(),
         cases,
