@@ -196,23 +196,24 @@ impl GpuContext {
             return false;
         }
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let _probe = self.one_texel_texture("format probe", format, usage);
+        let _probe = self.texture_2d("format probe", (1, 1), format, usage);
         pollster::block_on(scope.pop()).is_none()
     }
 
-    /// A 1×1 2D texture of `format` with `usage` (a probe, or a placeholder such as the
-    /// viewer's painting before its first frame).
-    pub fn one_texel_texture(
+    /// A `width × height` 2D texture of `format` with `usage`, one mip level, one sample (a
+    /// format probe, the viewer's placeholder and window capture, a test target).
+    pub fn texture_2d(
         &self,
         label: &str,
+        (width, height): (u32, u32),
         format: wgpu::TextureFormat,
         usage: wgpu::TextureUsages,
     ) -> wgpu::Texture {
         self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
             size: wgpu::Extent3d {
-                width: 1,
-                height: 1,
+                width,
+                height,
                 depth_or_array_layers: 1,
             },
             mip_level_count: 1,

@@ -264,8 +264,9 @@ impl Running {
         );
         let mut egui_renderer = egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
         // The painting's id, bound to a blank texel until the first frame is painted.
-        let blank = ctx.one_texel_texture(
+        let blank = ctx.texture_2d(
             "painting placeholder",
+            (1, 1),
             wgpu::TextureFormat::Rgba8Unorm,
             wgpu::TextureUsages::TEXTURE_BINDING,
         );

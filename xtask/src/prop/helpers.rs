@@ -447,20 +447,12 @@ fn cover(
         multiview_mask: None,
         cache: None,
     });
-    let target = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("helpers cover"),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
+    let target = ctx.texture_2d(
+        "helpers cover",
+        (w, h),
         format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+    );
     let view = target.create_view(&wgpu::TextureViewDescriptor::default());
     let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
         label: Some("helpers cover"),
@@ -610,16 +602,18 @@ pub(super) fn run(gpu: &Gpu, seed: u64) -> PassResult {
     for size in [(side, 2), (2, side)] {
         match cover(ctx, &module, size) {
             Ok((0, _)) => {}
-            Ok((missed, first)) => return fail(
-                format!(
+            Ok((missed, first)) => {
+                return fail(
+                    format!(
                     "vs_fullscreen: {missed} of the {} pixels of a {}×{} viewport not covered (the first at {first:?})",
                     u64::from(size.0) * u64::from(size.1),
                     size.0,
                     size.1
                 ),
-                by_kind,
-                cases,
-            ),
+                    by_kind,
+                    cases,
+                )
+            }
             Err(e) => return fail(e, by_kind, cases),
         }
     }

@@ -19,20 +19,12 @@ impl Running {
     ) -> Result<image::RgbaImage> {
         let (w, h) = (self.config.width, self.config.height);
         let format = self.config.format;
-        let tex = self.ctx.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("window capture"),
-            size: wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
+        let tex = self.ctx.texture_2d(
+            "window capture",
+            (w, h),
             format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
         let view = tex.create_view(&wgpu::TextureViewDescriptor::default());
         self.paint_egui(&view, jobs, screen);
         Ok(inkwash_gpu::readback::read_rgba8_texture(
