@@ -160,38 +160,64 @@ pub fn read_rgba8_texture(
     Ok(rgba8_image(pending.width, pending.height, bytes))
 }
 
+type MapResult = std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>;
+
+/// Asks for `buffer` to be mapped for reading; the receiver says when it is.
+fn map_request(buffer: &wgpu::Buffer) -> MapResult {
+    let (tx, rx) = std::sync::mpsc::channel();
+    buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    rx
+}
+
+/// Waits until the device has finished the submitted work (and the maps asked for).
+fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map(|_| ())
+        .map_err(|e| GpuError::Device(format!("waiting for the readback failed: {e}")))
+}
+
+/// The mapped contents of `buffer` once `rx` says it is mapped, passed to `read`; unmaps it.
+fn read_mapped<T>(buffer: &wgpu::Buffer, rx: MapResult, read: impl FnOnce(&[u8]) -> T) -> Result<T, GpuError> {
+    rx.recv()
+        .map_err(|_| GpuError::Device("readback callback never ran".into()))?
+        .map_err(|e| GpuError::Device(format!("mapping the readback buffer failed: {e}")))?;
+    let view = buffer
+        .get_mapped_range(..)
+        .map_err(|e| GpuError::Device(format!("reading the mapped buffer failed: {e:?}")))?;
+    let out = read(&view);
+    drop(view);
+    buffer.unmap();
+    Ok(out)
+}
+
+/// Reads back a `MAP_READ` buffer after the copies into it were submitted: maps it, waits,
+/// returns its bytes (for buffers outside the frame graph, such as a test harness's).
+///
+/// # Errors
+/// [`GpuError::Device`] if the wait or the map fails.
+pub fn read_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+    let rx = map_request(buffer);
+    wait(device)?;
+    read_mapped(buffer, rx, <[u8]>::to_vec)
+}
+
 /// Maps every buffer (after the copies were submitted), waits once, and returns each
 /// image's tightly packed bytes in order.
 pub(crate) fn map_all(device: &wgpu::Device, pending: &[&Pending]) -> Result<Vec<Vec<u8>>, GpuError> {
-    let results: Vec<std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>> = pending
-        .iter()
-        .map(|p| {
-            let (tx, rx) = std::sync::mpsc::channel();
-            p.buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-                let _ = tx.send(r);
-            });
-            rx
-        })
-        .collect();
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| GpuError::Device(format!("waiting for the readback failed: {e}")))?;
+    let results: Vec<MapResult> = pending.iter().map(|p| map_request(&p.buffer)).collect();
+    wait(device)?;
     let mut out = Vec::with_capacity(pending.len());
     for (p, rx) in pending.iter().zip(results) {
-        rx.recv()
-            .map_err(|_| GpuError::Device("readback callback never ran".into()))?
-            .map_err(|e| GpuError::Device(format!("mapping the readback buffer failed: {e}")))?;
-        let view = p
-            .buffer
-            .get_mapped_range(..)
-            .map_err(|e| GpuError::Device(format!("reading the mapped buffer failed: {e:?}")))?;
-        let mut bytes = Vec::with_capacity((p.unpadded_row * p.height) as usize);
-        for row in view.chunks_exact(p.padded_row as usize) {
-            bytes.extend_from_slice(&row[..p.unpadded_row as usize]);
-        }
-        drop(view);
-        p.buffer.unmap();
-        out.push(bytes);
+        out.push(read_mapped(&p.buffer, rx, |view| {
+            let mut bytes = Vec::with_capacity((p.unpadded_row * p.height) as usize);
+            for row in view.chunks_exact(p.padded_row as usize) {
+                bytes.extend_from_slice(&row[..p.unpadded_row as usize]);
+            }
+            bytes
+        })?);
     }
     Ok(out)
 }

@@ -393,25 +393,12 @@ fn run_table(ctx: &inkwash_gpu::GpuContext, module: &wgpu::ShaderModule, t: &Tab
     if let Some(e) = pollster::block_on(scope.pop()) {
         return Err(format!("error: renderer: {}: {e}", t.entry));
     }
-    let (tx, rx) = std::sync::mpsc::channel();
-    staging.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| format!("waiting for the helpers' readback: {e}"))?;
-    rx.recv()
-        .map_err(|_| "the readback callback never ran".to_string())?
-        .map_err(|e| format!("mapping the helpers' readback: {e}"))?;
-    let view = staging
-        .get_mapped_range(..)
-        .map_err(|e| format!("reading the helpers' readback: {e:?}"))?;
-    let out = view
+    let bytes = inkwash_gpu::readback::read_buffer(device, &staging)
+        .map_err(|e| format!("reading the helpers' readback: {e}"))?;
+    let out = bytes
         .chunks_exact(16)
         .map(|c| std::array::from_fn(|k| u32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]])))
         .collect();
-    drop(view);
-    staging.unmap();
     Ok(out)
 }
 
