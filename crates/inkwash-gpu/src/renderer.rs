@@ -61,6 +61,11 @@ pub struct RenderOptions {
     /// the painting stays on the GPU. Intermediates are still read back with
     /// [`RenderOptions::collect_passes`].
     pub read_back_output: bool,
+    /// With [`RenderOptions::collect_passes`], also write and collect the view-space
+    /// G-buffer where the device can (default on; see [`GpuRenderer::has_gbuffer`]). Off, the
+    /// geometry pass draws as a frame that collects nothing does (`fs_color`, or `fs_object`
+    /// with object-space pigment), so its colour can be checked on the default path itself.
+    pub collect_gbuffer: bool,
 }
 
 impl Default for RenderOptions {
@@ -76,6 +81,7 @@ impl Default for RenderOptions {
             fused_kernel: FusedKernel::Split,
             edge_neighbours: EdgeNeighbours::Eight,
             read_back_output: true,
+            collect_gbuffer: true,
         }
     }
 }

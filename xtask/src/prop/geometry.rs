@@ -42,7 +42,8 @@ pub struct GeoCase {
     pub positions: Vec<[f32; 3]>,
     /// Vertex normals (any length, zero included).
     pub normals: Vec<[f32; 3]>,
-    /// The one vertex colour of every vertex (alpha 0: the paint colour; 1: its own).
+    /// The one vertex colour of every vertex (alpha 0: the paint colour; 1: its own; between:
+    /// a blend; outside [0, 1]: clamped).
     pub vertex_color: [f32; 4],
     /// Triangle list.
     pub indices: Vec<u32>,
@@ -530,6 +531,10 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<GeoCase> {
                     any::<bool>(),
                     prop_oneof![2 => Just(false), 1 => Just(true)],
                     (unit(), unit(), unit()),
+                    // A vertex alpha other than 0 and 1 (1 in 5): a blend of the paint and
+                    // the vertex colour, or one outside [0, 1] that `shade` clamps (the API
+                    // takes any f32; the loaders write 0 or 1).
+                    prop_oneof![4 => Just(None), 1 => select(vec![0.25f32, 0.5, -1.0, 2.0, 1e3]).prop_map(Some)],
                 ),
                 (0u8..6, 0usize..3, -2i32..=2),
                 paint(),
@@ -541,7 +546,7 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<GeoCase> {
                 (w, h),
                 mesh,
                 (ink, color, mut light, t, s, width, dark),
-                (cull, own, vc),
+                (cull, own, vc, alpha),
                 (tpick, tk, ulps),
                 paint,
             )| {
@@ -629,7 +634,7 @@ pub fn strategy(formats: Vec<IntermediateFormat>) -> BoxedStrategy<GeoCase> {
                     height: h,
                     positions: mesh.positions,
                     normals: mesh.normals,
-                    vertex_color: [vc.0, vc.1, vc.2, if own { 1.0 } else { 0.0 }],
+                    vertex_color: [vc.0, vc.1, vc.2, alpha.unwrap_or(if own { 1.0 } else { 0.0 })],
                     indices: mesh.indices,
                     view: mesh.view,
                     proj: mesh.proj,
@@ -707,8 +712,12 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
     let sp64 = ShadeParams::<f64>::new(&case.params);
     let mut mm = Mismatch::default();
     let mut covered = 0;
+    // Per pixel, what the other fragment entries must give there: `None` for blank paper,
+    // else the accepted colours and the mirror's, for `other_entries`.
+    let mut expect: Vec<Option<Expected>> = Vec::with_capacity((case.width * case.height) as usize);
     for y in 0..case.height {
         for x in 0..case.width {
+            expect.push(None);
             let g = color.get(x, y);
             let gpu3 = [g[0], g[1], g[2]];
             let nb = normal.get(x, y);
@@ -790,12 +799,145 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
                 mm.texels
                     .push(Texel::new(x, y, n3, e32, e64, &all[..n], gpu3, case.format));
             }
+            *expect.last_mut().expect("pushed above") = Some(Expected {
+                input: n3,
+                e32,
+                e64,
+                accepted: all,
+                oracle: n,
+            });
         }
     }
     mm.total = (case.width * case.height) as usize;
+    if mm.is_empty() {
+        covered += other_entries(gpu, case, tris, &raster, &tex, &expect, &mut mm)?;
+    }
     if mm.is_empty() {
         Ok(covered)
     } else {
         Err(mm)
     }
+}
+
+/// What a covered pixel must hold in every fragment entry's colour: one of `accepted`
+/// (the oracle's candidates, then the f32 and f64 mirrors), computed from `fs_main`'s own
+/// normal and position at `input`.
+struct Expected {
+    input: [f32; 3],
+    e32: [f32; 3],
+    e64: [f64; 3],
+    accepted: Vec<[V; 3]>,
+    /// How many of `accepted` are the oracle's (the rest are the two mirrors).
+    oracle: usize,
+}
+
+/// The geometry pass's other colour entries on the same case, checked against what
+/// `fs_main` was (`expect`): `fs_color` (the default frame's: no G-buffer), `fs_object`
+/// (object-space pigment without it) and `fs_main_object` (with it, where the device fits
+/// its four targets). Each must shade every covered pixel as the mirror does, write alpha 1
+/// there and leave blank paper elsewhere, and its coverage targets (the object position's
+/// w, the normal's w) must be exactly 1 where `fs_main` covered and 0 elsewhere. Returns the
+/// covered texels compared.
+fn other_entries(
+    gpu: &mut Gpu,
+    case: &GeoCase,
+    tris: Triangles<'_>,
+    raster: &RasterParams,
+    tex: &inkwash_math::texture::ProceduralTextures,
+    expect: &[Option<Expected>],
+    mm: &mut Mismatch,
+) -> Result<usize, Mismatch> {
+    let object = Params {
+        pigment_space: inkwash_math::params::PigmentSpace::Object,
+        ..case.params.clone()
+    };
+    let mut compared = 0;
+    for (entry, gbuffer, params) in [
+        ("fs_color", false, &case.params),
+        ("fs_object", false, &object),
+        ("fs_main_object", true, &object),
+    ] {
+        let r = if gbuffer {
+            gpu.renderer(case.format, FusedKernel::default())
+        } else {
+            gpu.renderer_colour_only(case.format)
+        }
+        .map_err(|e| Mismatch::error(format!("{entry} renderer: {e:#}")))?;
+        let frame = r
+            .render(tris, raster, params, tex)
+            .map_err(|e| Mismatch::error(format!("{entry} render: {e}")))?;
+        let Some(color) = frame.pass("geometry") else {
+            return Err(Mismatch::error(format!("{entry}: render did not return the colour")));
+        };
+        let normal = frame.pass("geometry.normal");
+        if gbuffer && normal.is_none() {
+            // The device cannot fit the G-buffer beside the object target: the frame drew
+            // fs_object, checked above.
+            continue;
+        }
+        let coverage: Vec<(&str, &inkwash_gpu::PassBuffer)> = frame
+            .pass("geometry.object")
+            .map(|o| ("object.w", o))
+            .into_iter()
+            .chain(normal.map(|n| ("normal.w", n)))
+            .collect();
+        if params.pigment_space == inkwash_math::params::PigmentSpace::Object
+            && coverage.first().map(|c| c.0) != Some("object.w")
+        {
+            return Err(Mismatch::error(format!(
+                "{entry}: render did not return the object position"
+            )));
+        }
+        for y in 0..case.height {
+            for x in 0..case.width {
+                let e = &expect[(y * case.width + x) as usize];
+                let want_w = if e.is_some() { 1.0f32 } else { 0.0 };
+                for (name, img) in &coverage {
+                    let w = img.get(x, y)[3];
+                    if w.to_bits() != want_w.to_bits() && mm.extra.len() < 8 {
+                        mm.extra.push(format!(
+                            "({x}, {y}): {entry} {name} = {w:?}, where fs_main's coverage is {want_w}"
+                        ));
+                    }
+                }
+                let g = color.get(x, y);
+                let gpu3 = [g[0], g[1], g[2]];
+                let Some(e) = e else {
+                    if gpu3 != [1.0; 3] {
+                        mm.extra.push(format!(
+                            "({x}, {y}): {entry} colour = {gpu3:?} on blank paper (must be white)"
+                        ));
+                    }
+                    continue;
+                };
+                compared += 1;
+                if g[3].to_bits() != 1f32.to_bits() && mm.extra.len() < 8 {
+                    mm.extra.push(format!(
+                        "({x}, {y}): {entry} colour alpha = {:?} (a covered pixel is opaque: 1)",
+                        g[3]
+                    ));
+                }
+                let ok = e
+                    .accepted
+                    .iter()
+                    .any(|c| (0..3).all(|k| super::value::accepts(&c[k], case.format, gpu3[k])));
+                if !ok {
+                    mm.extra
+                        .push(format!("({x}, {y}): {entry} shades the pixel outside the acceptance"));
+                    mm.texels.push(Texel::new(
+                        x,
+                        y,
+                        e.input,
+                        e.e32,
+                        e.e64,
+                        &e.accepted[..e.oracle],
+                        gpu3,
+                        case.format,
+                    ));
+                }
+            }
+        }
+        mm.total += (case.width * case.height) as usize;
+    }
+    Ok(compared)
 }

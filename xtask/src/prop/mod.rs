@@ -119,7 +119,10 @@ pub const FRAME_SIZE: (u32, u32) = (192, 144);
 pub struct Gpu {
     ctx: GpuContext,
     shader_dir: Option<PathBuf>,
-    renderers: Vec<((IntermediateFormat, Variant, FusedKernel, EdgeNeighbours), GpuRenderer)>,
+    renderers: Vec<(
+        (IntermediateFormat, Variant, FusedKernel, EdgeNeighbours, bool),
+        GpuRenderer,
+    )>,
 }
 
 impl Gpu {
@@ -175,7 +178,27 @@ impl Gpu {
         kernel: FusedKernel,
         edge: EdgeNeighbours,
     ) -> Result<&mut GpuRenderer, GpuError> {
-        let key = (format, variant, kernel, edge);
+        self.renderer_key((format, variant, kernel, edge, true))
+    }
+
+    /// The multipass renderer for `format` that collects the passes but not the G-buffer
+    /// ([`RenderOptions::collect_gbuffer`] off): its geometry pass draws with the default
+    /// frame's entries (`fs_color`, `fs_object`). Created on first use.
+    pub fn renderer_colour_only(&mut self, format: IntermediateFormat) -> Result<&mut GpuRenderer, GpuError> {
+        self.renderer_key((
+            format,
+            Variant::Multipass,
+            FusedKernel::default(),
+            EdgeNeighbours::Eight,
+            false,
+        ))
+    }
+
+    fn renderer_key(
+        &mut self,
+        key: (IntermediateFormat, Variant, FusedKernel, EdgeNeighbours, bool),
+    ) -> Result<&mut GpuRenderer, GpuError> {
+        let (format, variant, kernel, edge, collect_gbuffer) = key;
         if let Some(i) = self.renderers.iter().position(|(k, _)| *k == key) {
             return Ok(&mut self.renderers[i].1);
         }
@@ -185,6 +208,7 @@ impl Gpu {
             fused_kernel: kernel,
             edge_neighbours: edge,
             collect_passes: true,
+            collect_gbuffer,
             ..RenderOptions::default()
         };
         let r = match &self.shader_dir {

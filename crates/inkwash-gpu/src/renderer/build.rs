@@ -23,7 +23,7 @@ impl GpuRenderer {
         }
         let gbuffer_fits = gbuffer_supported(ctx, fmt, 0);
         let gbuffer_object_fits = gbuffer_fits && gbuffer_supported(ctx, fmt, 16);
-        let gbuffer = opts.collect_passes && gbuffer_fits;
+        let gbuffer = opts.collect_passes && opts.collect_gbuffer && gbuffer_fits;
         let fused_compute = opts.fused_kernel == FusedKernel::Compute && compute_supported(ctx, fmt);
         let fused_split =
             opts.fused_kernel == FusedKernel::Split || (opts.fused_kernel == FusedKernel::Compute && !fused_compute);

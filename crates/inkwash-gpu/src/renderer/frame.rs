@@ -148,6 +148,9 @@ impl GpuRenderer {
             Ok::<_, GpuError>((named, out))
         })();
         let report = std::mem::take(&mut fb.report);
+        // Whether this frame's geometry wrote the G-buffer: the graph keeps the images of an
+        // earlier frame that did, which must not be collected as this frame's.
+        let gbuffer_written = fb.normals_written;
         drop(fb);
         self.custom = custom;
         let (named, out) = match built {
@@ -170,7 +173,9 @@ impl GpuRenderer {
             let is_geometry = named[0].0 == "geometry";
             let mut images: Vec<(String, GpuImage)> = vec![(named[0].0.to_string(), self.graph.image(named[0].1))];
             if is_geometry {
-                if let (Some((n, p)), Some(d)) = (self.graph.gbuffer.clone(), self.graph.depth.clone()) {
+                if let (true, Some((n, p)), Some(d)) =
+                    (gbuffer_written, self.graph.gbuffer.clone(), self.graph.depth.clone())
+                {
                     images.push(("geometry.normal".into(), n));
                     images.push(("geometry.position".into(), p));
                     images.push(("geometry.depth".into(), d));
