@@ -367,6 +367,11 @@ impl FrameGraph {
             .clone()
     }
 
+    /// The depth copy image, if one was made.
+    pub fn depth_copy_image_if_any(&self) -> Option<GpuImage> {
+        self.depth_copy.as_ref().map(|(img, _)| img.clone())
+    }
+
     /// The depth image the passes binding `depth` read ([`passes::copy::DEPTH_COPY_FORMAT`]),
     /// created when first wanted, and the geometry version its contents were copied from.
     pub fn depth_copy_image(&mut self, device: &wgpu::Device) -> (GpuImage, Option<u64>) {

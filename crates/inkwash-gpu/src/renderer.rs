@@ -66,6 +66,12 @@ pub struct RenderOptions {
     /// geometry pass draws as a frame that collects nothing does (`fs_color`, or `fs_object`
     /// with object-space pigment), so its colour can be checked on the default path itself.
     pub collect_gbuffer: bool,
+    /// Store the depth copy split over two half floats ([`crate::passes::copy::DepthCopy::SplitF16`],
+    /// written by the geometry pass's `fs_depth_split` draw) on any device, as the devices
+    /// that cannot render to `R32Float` (GL) must: so that path is checked where the others
+    /// are. Default off (the device decides). With [`RenderOptions::collect_passes`] the split
+    /// image is collected as `geometry.depth_split`.
+    pub split_depth: bool,
 }
 
 impl Default for RenderOptions {
@@ -82,6 +88,7 @@ impl Default for RenderOptions {
             edge_neighbours: EdgeNeighbours::Eight,
             read_back_output: true,
             collect_gbuffer: true,
+            split_depth: false,
         }
     }
 }

@@ -302,6 +302,24 @@ pub fn paint_color<F: Float>(c: [F; 4], uv: [F; 2], texture: Option<&PaintTextur
 mod tests {
     use super::*;
 
+    /// `ink`'s rim t²(3 − 2t) (`t * t * (3 − 2t)`, as geometry.wgsl's `ink`: a product of two
+    /// rounded values, nothing a GPU may contract differently, since 2t is exact) stays in
+    /// [0, 1] for every f32 t in [0, 1]. With a lerp's range this is why `ink`'s outer
+    /// clamp01_3 never changes a value (the mutation report's argument for that mutant).
+    #[test]
+    fn ink_rim_stays_in_the_unit_interval_for_every_f32() {
+        let mut outside = None;
+        for bits in 0..=1f32.to_bits() {
+            let t = f32::from_bits(bits);
+            let rim = t * t * (3.0 - 2.0 * t);
+            if !(0.0..=1.0).contains(&rim) {
+                outside = Some((t, rim));
+                break;
+            }
+        }
+        assert_eq!(outside, None, "(t, rim) outside [0, 1]");
+    }
+
     /// A 4×2 texture, texel (x, y) = (10x + 100y, 0, 0).
     fn tex(wrap: [Wrap; 2], filter: Filter) -> PaintTexture {
         PaintTexture {

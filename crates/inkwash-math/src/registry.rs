@@ -135,6 +135,9 @@ pub const GEOMETRY: Pass = Pass {
         ("geometry", "geometry_color"),
         ("geometry.normal", "normals"),
         ("geometry.depth", "depth"),
+        // The depth split over two half floats (r + g), where the geometry writes it (devices
+        // that cannot render r32float, or `RenderOptions::split_depth`).
+        ("geometry.depth_split", "depth_split"),
         ("geometry.object", "object_position"),
         // The material control slot of each pixel, when a material is directed.
         ("geometry.control", "control"),

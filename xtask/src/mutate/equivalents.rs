@@ -77,14 +77,16 @@ const SUB_PIXEL: &str = "for k in [0, 0.001) the radius ⌊min(|k|, 8)⌋ is 0 a
 const DISK_SUM_ORDER: &str = "the disk is symmetric and the weight depends on d² only, so the mirrored read sums the same weighted texels in another order: equal within the rounding of the sums, which the oracle admits (not equal)";
 const DISK_MINMAX_ORDER: &str = "the disk dx² + dy² ≤ r² is symmetric, so the mirrored loop reads the same texels in another order; a channel minimum or maximum of values that abstraction_of has made finite and normal (or 0) is independent of the order: exactly equal, not within rounding";
 const TAP_SUM_ORDER: &str = "the taps −R … R are symmetric and the weight and the reach depend on |a| only, so the mirrored read sums the same increments in another order: equal within the rounding of the sums, which the oracle admits (not equal)";
+const KQ_POSITIVE: &str = "in this branch the pixel is behind the tap by more than 0.0002, so the tap's depth is below 1 (depths are clamped to [0, 1]): it is covered, its horizontal control is 1 and its vertical one, the horizontal's blurred control, at least w(0)/W ≥ 0.039 (R ≤ 24); so kq > 0, kq ≥ 0 and kq > 0.001 agree";
+const LOOP_END3: &str = "an extra last iteration at k = 3 over vec3s: wgpu's Restrict bounds checks read p[2] and store into i[2] and f[2], which then get the values they already hold";
+const FMAIN_OBJECT: &str = "fs_main_object draws only on a device whose colour-attachment bytes per sample fit the colour, the two G-buffer targets and the object target (at least 52 bytes); lavapipe allows fewer, so there its frames draw fs_object and no check reaches it (prop geometry checks it, as fs_color and fs_object, on a device that draws it): device-dependent";
+const NOISE_CLAMP: &str = "the grey's only reader is density() (pigment_object_pixel), which clamps it to [0, 1] again (select(clamp01(i), 0.5, is_nan(i))), and the sum is never NaN (lattice values in [0, 1), fade weights of q − ⌊q⌋ for q clamped to ±COORD_LIMIT), so dropping this clamp01 changes nothing that is read, though 2 to 6% of points fall outside [0, 1] before it. density()'s own clamp is the other half of the pair: each is equivalent while the other stands";
 const REPEAT_FIX: &str = "repeat_texel's second reduction and correction selects are reached only with an inexact f32 quotient (Vulkan allows 2.5 ULP); with correctly rounded division (lavapipe) r0 is already in [0, n). The CPU twin replays perturbed quotients (unit test repeat_texel_without_division_is_exact)";
 
 /// The known equivalent mutants (reviewed by hand; see the mutation section of the README).
 pub const EQUIVALENT: &[Equivalent] = &[
-    eq("common.wgsl", "clamp_param", "min_(max_(x, -PARAM_LIMIT), PARAM_LIMIT)", "", "",
-        "every argument is already within ±PARAM_LIMIT: D, d, β, s are clamped on the host (PostParams::new), darken's d is edge_density or density(), |1 + β(I − ½)| ≤ ½·10³⁰ + 1"),
-    eq("common.wgsl", "darken", "clamp_param(d, 1.0)", "", "",
-        "d is the host-clamped edge_density or a density() (finite, |d| ≤ ½·10³⁰ + 1): neither the clamp nor its NaN value is ever used"),
+    eq("common.wgsl", "darken", "clamp_param(d, 1.0)", "1.0", "",
+        "d is the host-clamped edge_density or a density() (finite, |d| ≤ ½·10³⁰ + 1): clamp_param's NaN value is never used"),
     eq("common.wgsl", "density", "clamp_param(beta, 0.0)", "", "", HOST_CLAMPED),
     eq("common.wgsl", "density", "select(clamp01(i), 0.5, is_nan(i))", "0.5", "",
         "the NaN branch is never taken: every caller passes a grey that is not NaN, a bilinear sample of the Rgba8Unorm turbulence or paper (pigment.lib.wgsl's pigment_pixel; a lerp of finite values in [0, 1]) or the object-space noise, which ends in clamp01 (turbulence_noise, dispersion_noise), whose max_ maps NaN to 0"),
@@ -129,7 +131,6 @@ pub const EQUIVALENT: &[Equivalent] = &[
         "DIRECT_OUTPUT pipelines render only into the Rgba8Unorm output, which stores 1.001 as 1"),
     eq("copy.wgsl", "fs_output", "vec4<f32>(clamp01_3(c), 1.0)", "1.0", "",
         "fs_output renders only into the Rgba8Unorm output, which stores 1.001 as 1"),
-    eq("copy.wgsl", "fs_copy", "", "", "", "fs_copy is the benchmarks' copy floor: only timed, its output is never read"),
     eq("wobble.wgsl", "fs_with_intensity", "vec4<f32>(w, 1.0)", "1.0", "",
         "the split kernel's internal wobbled image: fs_after_wobble reads only its rgb"),
     eq("fused.wgsl", "", "(params.enabled & ENABLE_EDGE) != 0u", "0u", "1u", EDGE_GUARD),
@@ -154,7 +155,6 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "k < 0.0", "0.0", "", SUB_PIXEL),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.x) + dx", "+", "-", DISK_ORDER),
     eq("gaps_overlaps.wgsl", "gaps_overlaps_pixel", "i32(pix.y) + dy", "+", "-", DISK_ORDER),
-    eq("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.x) + dx", "+", "-", DISK_SUM_ORDER).survivor(),
     eq("ink_diffusion.wgsl", "ink_diffusion_pixel", "i32(pix.y) + dy", "+", "-", DISK_SUM_ORDER).survivor(),
     eq("bleeding.wgsl", "", "BLEEDING_MAX_RADIUS: f32 = 24.0", "24.0", "",
         "the radius is ⌊min(max(R, 0), 24)⌋: for R in [24, 24.024) the mutant's ⌊R⌋ is 24 too, and at or above 24.024 it is 24 again"),
@@ -162,9 +162,9 @@ pub const EQUIVALENT: &[Equivalent] = &[
         "max_(0.001, R) differs from max_(0, R) only for R < 0.001 (and NaN, which the host already made 0), whose floor is 0 either way"),
     eq("bleeding.wgsl", "bleeding_control", "return 1.0", "1.0", "",
         "the control is read only through bleeding_of (bleeding_texel), whose clamp to [0, 1] makes 1.001 exactly 1"),
-    eq("bleeding.wgsl", "bleeding_bleeds", "return kq > 0.0", "", "",
-        "in this branch the pixel is behind the tap by more than 0.0002, so the tap's depth is below 1 (depths are clamped to [0, 1]): it is covered, its horizontal control is 1 and its vertical one, the horizontal's blurred control, at least w(0)/W ≥ 0.039 (R ≤ 24); so kq > 0, kq ≥ 0 and kq > 0.001 agree"),
-    eq("bleeding.wgsl", "bleeding_bleeds", "return ks > 0.0", "0.0", "",
+    eq("bleeding.wgsl", "bleeding_bleeds", "return kq > 0.0", ">", ">=", KQ_POSITIVE),
+    eq("bleeding.wgsl", "bleeding_bleeds", "return kq > 0.0", "0.0", "", KQ_POSITIVE),
+        eq("bleeding.wgsl", "bleeding_bleeds", "return ks > 0.0", "0.0", "",
         "ks > 0.001 differs from ks > 0 only for a vertical control in (0, 0.001]: a paper pixel that the horizontal draw reached by its farthest taps alone (w(R)/W < 0.001 needs R ≥ 14), whose bleeding is then blended with weight 5·α < 0.005 into a tint of at most α: a change below the rounding the oracle admits").survivor(),
     eq("bleeding.wgsl", "depth_at", "clamp01_flushed(t.r + t.g)", "+", "-",
         "the depth copy's low part g is 0 in the r32float copy that Vulkan (and prop's upload) makes, so r − g is r there; only GL's split copy (the geometry's fs_depth_split draw) has a g, and neither prop nor the goldens run on GL (the CLI's GL test does)").survivor(),
@@ -178,6 +178,22 @@ pub const EQUIVALENT: &[Equivalent] = &[
     eq("geometry.wgsl", "sample_paint", "k < 2", "2", "3", LOOP_END),
     eq("depth.wgsl", "fs_depth", "0.0, 0.0, 1.0", "", "",
         "the depth copy's target is r32float: only the red channel is stored; green, blue and alpha are discarded"),
+    eq("geometry.wgsl", "", "STYLE_WATERCOLOUR: u32 = 0u", "0u", "",
+        "STYLE_WATERCOLOUR is read by no expression: shade tests geo.style == STYLE_INK and cel-shades every other value, so the constant never reaches the compiled code (it names the value the host writes for watercolour)"),
+    eq("geometry.wgsl", "", "WRAP_CLAMP: u32 = 2u", "2u", "",
+        "WRAP_CLAMP is read by no expression: wrap_texel tests WRAP_REPEAT and WRAP_MIRROR and clamps every other value, so the constant never reaches the compiled code (it names the value the host writes for Wrap::Clamp)"),
+    eq("geometry.wgsl", "ink", "silhouette_width > eps", ">", ">=",
+        "`>` and `>=` differ only at silhouette_width = eps, where select(eps, silhouette_width, …) is eps either way: the same value"),
+    eq("geometry.wgsl", "ink", "clamp01_3(lerp3(clamp01_3(ink_color), vec3<f32>(1.0, 1.0, 1.0), tone))",
+        "clamp01_3(lerp3(clamp01_3(ink_color), vec3<f32>(1.0, 1.0, 1.0), tone))", "",
+        "the lerp's operands are in [0, 1] and never NaN: clamp01_3(ink_color), white, and tone = interior·rim, where interior = lerp(1 − clamp01(darkness), 1, clamp01(n·l)) and rim = t²(3 − 2t) for t = clamp01(|n·v|/width) (width ≥ 1e-6). A lerp a + (b − a)·t of a, b, t in [0, 1] stays in [0, 1] under correctly rounded arithmetic, fused or not: b − a ≥ −a rounds to at least −a, so the sum is at least 0; (b − a)·t is at most fl(1 − a) = 1 − a + δ with δ ≤ 2⁻²⁵, so the sum is at most 1 + 2⁻²⁵, which rounds to 1. The rim stays in [0, 1] for every f32 t in [0, 1] (a product, nothing to contract; inkwash-math's test ink_rim_stays_in_the_unit_interval_for_every_f32 checks all of them), and so does the product tone. So the outer clamp01_3 never changes a value"),
+    eq("geometry.wgsl", "fs_main_object", "", "1.0", "1.001", FMAIN_OBJECT).survivor(),
+    eq("pigment.wgsl", "turbulence_noise", "clamp01(0.5 + NOISE_GAIN * sum)", "clamp01(0.5 + NOISE_GAIN * sum)", "", NOISE_CLAMP),
+    eq("pigment.wgsl", "dispersion_noise", "clamp01(0.5 + NOISE_GAIN * sum)", "clamp01(0.5 + NOISE_GAIN * sum)", "", NOISE_CLAMP),
+    eq("pigment.wgsl", "value_noise3", "k < 3", "<", "<=", LOOP_END3),
+    eq("pigment.wgsl", "value_noise3", "k < 3", "3", "4", LOOP_END3),
+    eq("pigment.wgsl", "value_noise3", "i + vec3<i32>(0, 0, 0)", "+", "-",
+        "i − (0, 0, 0) is i: the same lattice point"),
     eq("ink_diffusion.wgsl", "ink_diffusion_amount", "max_(0.0, r)", "0.0", "",
         "max_(0.001, R) differs from max_(0, R) only for R < 0.001 (and NaN, which the host already made 0), where the radius ⌊·⌋ is 0 either way and ink_diffusion_pixel returns its input before the amount is read"),
 ];

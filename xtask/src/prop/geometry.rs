@@ -813,6 +813,9 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
         covered += other_entries(gpu, case, tris, &raster, &tex, &expect, &mut mm)?;
     }
     if mm.is_empty() {
+        split_depth(gpu, case, tris, &raster, &tex, &mut mm)?;
+    }
+    if mm.is_empty() {
         Ok(covered)
     } else {
         Err(mm)
@@ -940,4 +943,63 @@ fn other_entries(
         mm.total += (case.width * case.height) as usize;
     }
     Ok(compared)
+}
+
+/// The depth split over two half floats (`fs_depth_split`, the depth copy of devices that
+/// cannot render r32float), drawn on this device too ([`Gpu::renderer_split_depth`]): every
+/// texel must be what `DepthCopy::SplitF16` makes of the depth buffer's depth z at that
+/// pixel (the upload of a given depth makes the same): r = z with its low 13 mantissa bits
+/// cleared, g = z − r, each converted to a half float, b = 0, a = 1. A conversion may round
+/// to nearest or toward zero (and flush a half-float denormal), so each of r and g may be
+/// either; z − r itself is exact.
+fn split_depth(
+    gpu: &mut Gpu,
+    case: &GeoCase,
+    tris: Triangles<'_>,
+    raster: &RasterParams,
+    tex: &inkwash_math::texture::ProceduralTextures,
+    mm: &mut Mismatch,
+) -> Result<(), Mismatch> {
+    let r = gpu
+        .renderer_split_depth(case.format)
+        .map_err(|e| Mismatch::error(format!("split-depth renderer: {e:#}")))?;
+    let frame = r
+        .render(tris, raster, &case.params, tex)
+        .map_err(|e| Mismatch::error(format!("split-depth render: {e}")))?;
+    let (Some(depth), Some(split)) = (frame.pass("geometry.depth"), frame.pass("geometry.depth_split")) else {
+        return Err(Mismatch::error(
+            "the split-depth render did not return the depth and its split".into(),
+        ));
+    };
+    for y in 0..case.height {
+        for x in 0..case.width {
+            let z = depth.get(x, y)[0];
+            let s = split.get(x, y);
+            let cut = f32::from_bits(z.to_bits() & 0xffff_e000);
+            let want = [cut, z - cut, 0.0, 1.0];
+            let ok = (0..4).all(|k| half_conversions(want[k]).contains(&s[k].to_bits()));
+            if !ok && mm.extra.len() < 8 {
+                mm.extra.push(format!(
+                    "({x}, {y}): split depth {s:?} for depth {z:?}: want ({cut:?}, {:?}, 0, 1) as half floats",
+                    z - cut
+                ));
+            }
+        }
+    }
+    mm.total += (case.width * case.height) as usize;
+    Ok(())
+}
+
+/// The f32 bits of what a conversion of `v` (≥ 0) to a half float may give: rounded to
+/// nearest even, toward zero, or 0 for a half-float denormal that is flushed.
+fn half_conversions(v: f32) -> Vec<u32> {
+    let near = half::f16::from_f32(v);
+    let mut out = vec![near.to_f32().to_bits()];
+    if near.to_f32() > v {
+        out.push(half::f16::from_bits(near.to_bits() - 1).to_f32().to_bits());
+    }
+    if v < half::f16::MIN_POSITIVE.to_f32() {
+        out.push(0f32.to_bits());
+    }
+    out
 }

@@ -115,14 +115,15 @@ pub fn tree_seed() -> u64 {
 /// The output size of the whole-frame comparison.
 pub const FRAME_SIZE: (u32, u32) = (192, 144);
 
+/// What tells a run's renderers apart: format, variant, fused kernel, edge measure, whether
+/// the G-buffer is collected, whether the depth copy is split.
+type RendererKey = (IntermediateFormat, Variant, FusedKernel, EdgeNeighbours, bool, bool);
+
 /// One device and its renderers, shared by every case of a run.
 pub struct Gpu {
     ctx: GpuContext,
     shader_dir: Option<PathBuf>,
-    renderers: Vec<(
-        (IntermediateFormat, Variant, FusedKernel, EdgeNeighbours, bool),
-        GpuRenderer,
-    )>,
+    renderers: Vec<(RendererKey, GpuRenderer)>,
 }
 
 impl Gpu {
@@ -178,7 +179,7 @@ impl Gpu {
         kernel: FusedKernel,
         edge: EdgeNeighbours,
     ) -> Result<&mut GpuRenderer, GpuError> {
-        self.renderer_key((format, variant, kernel, edge, true))
+        self.renderer_key((format, variant, kernel, edge, true, false))
     }
 
     /// The multipass renderer for `format` that collects the passes but not the G-buffer
@@ -191,14 +192,26 @@ impl Gpu {
             FusedKernel::default(),
             EdgeNeighbours::Eight,
             false,
+            false,
         ))
     }
 
-    fn renderer_key(
-        &mut self,
-        key: (IntermediateFormat, Variant, FusedKernel, EdgeNeighbours, bool),
-    ) -> Result<&mut GpuRenderer, GpuError> {
-        let (format, variant, kernel, edge, collect_gbuffer) = key;
+    /// The multipass renderer for `format` with the G-buffer and the depth copy split over
+    /// two half floats ([`RenderOptions::split_depth`]: the GL path, on any device). Created
+    /// on first use.
+    pub fn renderer_split_depth(&mut self, format: IntermediateFormat) -> Result<&mut GpuRenderer, GpuError> {
+        self.renderer_key((
+            format,
+            Variant::Multipass,
+            FusedKernel::default(),
+            EdgeNeighbours::Eight,
+            true,
+            true,
+        ))
+    }
+
+    fn renderer_key(&mut self, key: RendererKey) -> Result<&mut GpuRenderer, GpuError> {
+        let (format, variant, kernel, edge, collect_gbuffer, split_depth) = key;
         if let Some(i) = self.renderers.iter().position(|(k, _)| *k == key) {
             return Ok(&mut self.renderers[i].1);
         }
@@ -209,6 +222,7 @@ impl Gpu {
             edge_neighbours: edge,
             collect_passes: true,
             collect_gbuffer,
+            split_depth,
             ..RenderOptions::default()
         };
         let r = match &self.shader_dir {

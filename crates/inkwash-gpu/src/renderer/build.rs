@@ -36,7 +36,11 @@ impl GpuRenderer {
         // pass's draws in half floats, and the depth copy split over two half floats.
         // (The most precise renderable format: rgba8unorm only where `fmt` is rgba8unorm too.)
         let scratch_format = IntermediateFormat::best_supported(ctx).unwrap_or(fmt).wgpu();
-        let depth_copy = passes::copy::DepthCopy::for_device(ctx.renders_to(wgpu::TextureFormat::R32Float));
+        let depth_copy = if opts.split_depth {
+            passes::copy::DepthCopy::SplitF16
+        } else {
+            passes::copy::DepthCopy::for_device(ctx.renders_to(wgpu::TextureFormat::R32Float))
+        };
         let ubo = |label: &str, size: usize| {
             ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),

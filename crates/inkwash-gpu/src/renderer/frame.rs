@@ -189,6 +189,12 @@ impl GpuRenderer {
                 if let Some(u) = self.graph.uv.clone() {
                     images.push(("geometry.uv".into(), u));
                 }
+                // The split depth, where this frame's geometry wrote it (fs_depth_split).
+                if let (passes::copy::DepthCopy::SplitF16, Some(d)) =
+                    (self.graph.depth_copy_kind(), self.graph.depth_copy_image_if_any())
+                {
+                    images.push(("geometry.depth_split".into(), d));
+                }
             }
             for (name, hnd) in &named[1..] {
                 images.push((name.to_string(), self.graph.image(*hnd)));
