@@ -852,7 +852,7 @@ fn other_entries(
 ) -> Result<usize, Mismatch> {
     let object = Params {
         pigment_space: inkwash_math::params::PigmentSpace::Object,
-        ..case.params.clone()
+        ..case.params
     };
     let mut compared = 0;
     for (entry, gbuffer, params) in [
