@@ -2,7 +2,9 @@
 //! compute harness over tables of inputs, against their Rust twins bit for bit.
 //!
 //! The passes see these helpers only through images, where many inputs never occur (a
-//! `min_` of +0 and −0, a repeat-addressed texel 2²³ away, a sample at −∞). Each helper here
+//! `min_` of +0 and −0, a repeat-addressed texel 2²³ away, a sample at −∞, a normal-map
+//! sample of exactly 0.5, whose normal 2n − 1 is zero and which `paper_light` replaces by
+//! (0, 0, 1)). Each helper here
 //! is exact by construction — selects, comparisons, integer arithmetic, `floor` and
 //! subtractions that Sterbenz's lemma makes exact, and WGSL's correctly rounded `−` — so any
 //! conforming device must return exactly the mirror's bits, and the check compares bits
@@ -14,6 +16,7 @@
 //! | `helpers_texels` | `repeat_texel`, `clamp_texel` | [`repeat_texel`], [`clamp_texel`] |
 //! | `helpers_bilinear` | `bilinear_setup` | [`bilinear_setup`] |
 //! | `helpers_carrier` | `encode_f32_unorm8`, `decode_f32_unorm8` | their contract: each encoded byte survives a float→unorm8 conversion rounding to nearest or toward zero, and the decode of the stored bytes is the f32 itself |
+//! | `helpers_paper` | `paper_light` (paper.lib.wgsl) at the zero normal | [`paper_light`], with the one contraction a GPU may make of `1 − s + s·d` |
 //! | `vs_fullscreen` + `helpers_cover` | `vs_fullscreen` | its contract: the one triangle covers every pixel of a viewport as wide (and as tall) as the device allows, up to 8192 |
 //!
 //! The inputs are fixed tables (edges of every precondition) plus pseudo-random rows from the
@@ -24,6 +27,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use inkwash_math::common::{bilinear_setup, clamp01, clamp_param, clamp_texel, repeat_texel};
+use inkwash_math::paper::paper_light;
 use inkwash_math::Float;
 use wgpu::util::DeviceExt as _;
 
@@ -31,6 +35,7 @@ use super::{Gpu, PassResult, Status};
 
 /// The harness: `common.wgsl` and one compute entry point per table.
 const HARNESS: &str = r"//#include common.wgsl
+//#include paper.lib.wgsl
 
 @group(0) @binding(0) var<storage, read> helper_in: array<vec4<u32>>;
 @group(0) @binding(1) var<storage, read_write> helper_out: array<vec4<u32>>;
@@ -89,6 +94,17 @@ fn helpers_carrier(@builtin(global_invocation_id) id: vec3<u32>) {
     let loaded = vec4<f32>(helper_f(v.y), helper_f(v.z), helper_f(v.w), 0.0);
     let d = decode_f32_unorm8(loaded);
     helper_out[id.x] = vec4<u32>(helper_u(e.x), helper_u(e.w), helper_u(d), 0u);
+}
+
+@compute @workgroup_size(64)
+fn helpers_paper(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= arrayLength(&helper_in) {
+        return;
+    }
+    let v = helper_in[id.x];
+    let l = vec3<f32>(helper_f(v.x), helper_f(v.y), helper_f(v.z));
+    let c = paper_light(vec3<f32>(0.5, 0.25, 0.75), vec3<f32>(0.5, 0.5, 0.5), l, helper_f(v.w));
+    helper_out[id.x] = vec4<u32>(helper_u(c.x), helper_u(c.y), helper_u(c.z), 0u);
 }
 ";
 
@@ -333,6 +349,50 @@ fn carrier(rng: &mut Rng) -> Table {
     }
 }
 
+/// `paper_light` at the zero normal: a normal-map sample of (0.5, 0.5, 0.5), whose
+/// 2n − 1 is exactly 0, so `normalize_or` returns its fallback (0, 0, 1) and everything after
+/// it is exact but `k = 1 − s + s·d`, which a GPU may contract into one FMA: the result is the
+/// mirror's bits or those of the contracted `k`. Colour (0.5, 0.25, 0.75); light directions
+/// with every component nonzero (each of the fallback's components then shows), strengths
+/// in (0, 1]. The passes reach the fallback only at a half-way mix of texels 0 and 255.
+fn paper(rng: &mut Rng) -> Table {
+    let mut rows = Vec::new();
+    let strengths = [0.25f32, 0.5, 0.7, 1.0];
+    let mut dirs: Vec<[f32; 3]> = vec![[0.6, 0.0, 0.8], [0.0, 0.6, 0.8], [0.48, 0.6, 0.64], [-0.48, -0.6, 0.64]];
+    for _ in 0..60 {
+        let c =
+            |rng: &mut Rng| (rng.below(1 << 16) as f32 + 1.0) / 65537.0 * if rng.below(2) == 0 { -1.0 } else { 1.0 };
+        dirs.push([c(rng), c(rng), c(rng).abs()]);
+    }
+    for l in &dirs {
+        for &s in &strengths {
+            rows.push([l[0].to_bits(), l[1].to_bits(), l[2].to_bits(), s.to_bits()]);
+        }
+    }
+    Table {
+        entry: "helpers_paper",
+        rows,
+        check: |i, o| {
+            let [lx, ly, lz, s] = i.map(f32::from_bits);
+            let c = [0.5f32, 0.25, 0.75];
+            let mirror = paper_light(c, [0.5f32; 3], [lx, ly, lz], s);
+            // With 1 − s + s·d contracted: d = max(l · (0, 0, 1), 0) = max(lz, 0) exactly.
+            let k = s.mul_add(lz.max(0.0), 1.0 - s);
+            let fused = c.map(|v| clamp01(v * k));
+            for ch in 0..3 {
+                let g = f32::from_bits(o[ch]);
+                if g.to_bits() != mirror[ch].to_bits() && g.to_bits() != fused[ch].to_bits() {
+                    return Err(format!(
+                        "paper_light(c, (0.5, 0.5, 0.5), ({lx:?}, {ly:?}, {lz:?}), {s:?})[{ch}]: GPU {g:?}, mirror {:?} (contracted {:?})",
+                        mirror[ch], fused[ch]
+                    ));
+                }
+            }
+            Ok(())
+        },
+    }
+}
+
 /// Runs one table on the device; the output rows.
 fn run_table(ctx: &inkwash_gpu::GpuContext, module: &wgpu::ShaderModule, t: &Table) -> Result<Vec<[u32; 4]>, String> {
     let device = &ctx.device;
@@ -504,17 +564,18 @@ fn harness_source(shader_dir: Option<&Path>) -> Result<String, String> {
 const COVER_SIDE: u32 = 8192;
 
 /// The tables for `seed`, in the order they run.
-fn tables(seed: u64) -> [Table; 4] {
+fn tables(seed: u64) -> [Table; 5] {
     let mut rng = Rng(seed);
     [
         floats(&mut rng),
         texels(&mut rng),
         bilinear(&mut rng),
         carrier(&mut rng),
+        paper(&mut rng),
     ]
 }
 
-/// The kinds of case (`floats`, `texels`, `bilinear`, `carrier`, `cover`) and how many rows
+/// The kinds of case (`floats`, `texels`, `bilinear`, `carrier`, `paper`, `cover`) and how many rows
 /// each table holds for `seed` (two viewports for `cover`): what a passing run must report
 /// in its `by_kind`.
 pub fn table_sizes(seed: u64) -> Vec<(String, u32)> {
