@@ -744,12 +744,7 @@ pub fn check(gpu: &mut Gpu, case: &GeoCase) -> Result<usize, Mismatch> {
                 continue;
             }
             covered += 1;
-            if g[3].to_bits() != 1f32.to_bits() && mm.extra.len() < 8 {
-                mm.extra.push(format!(
-                    "({x}, {y}): colour alpha = {:?} (a covered pixel is opaque: 1)",
-                    g[3]
-                ));
-            }
+            mm.require_opaque(x, y, &"fs_main colour", g[3]);
             let (vc32, vc64, samples) = match uv {
                 None => (case.vertex_color, case.vertex_color.map(f64::from), Vec::new()),
                 Some((p, uv)) => {
@@ -914,12 +909,7 @@ fn other_entries(
                     continue;
                 };
                 compared += 1;
-                if g[3].to_bits() != 1f32.to_bits() && mm.extra.len() < 8 {
-                    mm.extra.push(format!(
-                        "({x}, {y}): {entry} colour alpha = {:?} (a covered pixel is opaque: 1)",
-                        g[3]
-                    ));
-                }
+                mm.require_opaque(x, y, &format_args!("{entry} colour"), g[3]);
                 let ok = e
                     .accepted
                     .iter()

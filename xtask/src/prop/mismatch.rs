@@ -110,6 +110,17 @@ pub struct Mismatch {
 }
 
 impl Mismatch {
+    /// Notes texel (x, y) of `what` when its `alpha` is not exactly 1 (up to 8 findings):
+    /// every pass and every geometry entry writes an opaque pixel, and a user pass or a
+    /// readback (`PassBuffer::to_rgba8`) may read its alpha.
+    pub fn require_opaque(&mut self, x: u32, y: u32, what: &dyn std::fmt::Display, alpha: f32) {
+        if alpha.to_bits() != 1f32.to_bits() && self.extra.len() < 8 {
+            self.extra.push(format!(
+                "({x}, {y}): {what} alpha = {alpha:?} (an opaque pixel has exactly 1)"
+            ));
+        }
+    }
+
     /// A case that could not run.
     pub fn error(msg: String) -> Mismatch {
         Mismatch {

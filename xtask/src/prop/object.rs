@@ -459,11 +459,7 @@ fn judge(case: &ObjectCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> 
             };
             let g = out.get(x, y);
             let gpu3 = [g[0], g[1], g[2]];
-            // The pass writes an opaque pixel, as every pass does (a user pass may read it).
-            if g[3].to_bits() != 1f32.to_bits() && mm.extra.len() < 8 {
-                mm.extra
-                    .push(format!("({x}, {y}): alpha = {:?} (every pass writes exactly 1)", g[3]));
-            }
+            mm.require_opaque(x, y, &"the output", g[3]);
             let all = [hull, e32.map(|v| V::exact(f64::from(v))), e64.map(V::exact)];
             if !all
                 .iter()

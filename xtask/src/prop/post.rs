@@ -748,12 +748,7 @@ fn judge(case: &PostCase, out: Option<&inkwash_gpu::readback::PassBuffer>) -> Re
             let Some(out) = out else { continue };
             let g = out.get(x, y);
             let gpu3 = [g[0], g[1], g[2]];
-            // Every pass writes an opaque pixel (its alpha is part of the output a user can
-            // read back, e.g. `PassBuffer::to_rgba8`).
-            if g[3].to_bits() != 1f32.to_bits() && mm.extra.len() < 8 {
-                mm.extra
-                    .push(format!("({x}, {y}): alpha = {:?} (every pass writes exactly 1)", g[3]));
-            }
+            mm.require_opaque(x, y, &"the output", g[3]);
             let n = all.len();
             all.push(e32.map(|v| V::exact(f64::from(v))));
             all.push(e64.map(V::exact));
