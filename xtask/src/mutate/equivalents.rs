@@ -198,6 +198,8 @@ pub const EQUIVALENT: &[Equivalent] = &[
         "a NaN coordinate (only a NaN object position, which prop generates and real geometry does not) read as 0.001 rather than 0 moves the fade weight from 0 to 3·10⁻⁶, the noise by as much and the grey by at most 6·10⁻⁶: within the noise's slack in the oracle unless β is near 10⁵ (equal within rounding, not equal)").survivor(),
     eq("geometry.wgsl", "ink", "let eps = 1e-6", "", "",
         "the floor of the silhouette width: with a width at or below it, 1.001·10⁻⁶ and 10⁻⁶ give different tones only where |n·v| < 1.001·10⁻⁶, fragments exactly at the silhouette that no random case reaches (not equivalent)").survivor(),
+    eq("fused_compute.wgsl", "cs_main", "pix.x < region.end.x && pix.y < region.end.y", "<", "<=",
+        "stores one more column (row) past the region, from the invocations of its last blocks: inside the image that pixel lies past the painted region's reach, where the kernel computes what the outside already holds (white, or the blank paper, which the output takes), so a frame is unchanged; at the image's edge (every full-frame run, prop's included) the store is out of bounds, which WGSL lets a device drop (lavapipe does) or redirect to some texel of the image: device-dependent").survivor(),
     eq("pigment.wgsl", "value_noise3", "i + vec3<i32>(0, 0, 0)", "+", "-",
         "i − (0, 0, 0) is i: the same lattice point"),
     eq("ink_diffusion.wgsl", "ink_diffusion_amount", "max_(0.0, r)", "0.0", "",
