@@ -367,7 +367,8 @@ impl FrameGraph {
             .clone()
     }
 
-    /// The depth copy image, if one was made.
+    /// The depth copy image, if one was made (by [`FrameGraph::depth_copy_image`]), without
+    /// making one.
     pub fn depth_copy_image_if_any(&self) -> Option<GpuImage> {
         self.depth_copy.as_ref().map(|(img, _)| img.clone())
     }

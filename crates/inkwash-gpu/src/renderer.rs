@@ -106,8 +106,11 @@ pub struct GpuFrame {
     /// With [`RenderOptions::collect_passes`]: every intermediate, in pipeline order:
     /// `geometry` (colour; `input` for stylize), `geometry.normal` (w = coverage),
     /// `geometry.position` (w = depth), `geometry.depth` (the depth buffer, in r; these three
-    /// only where [`GpuRenderer::has_gbuffer`]), `geometry.uv` (uv, texture index or −1, w = coverage; with
-    /// those, when the mesh has a paint texture), then
+    /// only where [`GpuRenderer::has_gbuffer`] and this frame wrote them), `geometry.object`
+    /// (object-space pigment), `geometry.control` (a directed material), `geometry.uv` (uv,
+    /// texture index or −1, w = coverage; with the G-buffer, when the mesh has a paint
+    /// texture), `geometry.depth_split` (the depth split over two half floats, r + g, where
+    /// the geometry draws it: GL, or [`RenderOptions::split_depth`]), then
     /// `wobble`, `edge`, `pigment`, `paper` (multipass; a skipped pass's image is its input's,
     /// as in `reference::PostImages`) or `fused`. Empty otherwise.
     pub passes: Vec<(String, PassBuffer)>,
