@@ -9,6 +9,13 @@
 //! take texture 0, 1 or none in turn): the GPU's own uv and texture (`geometry.uv`) are then
 //! re-sampled too (`geometry::paint_color`).
 //!
+//! The same case is then drawn by the geometry pass's other fragment entries, the ones the
+//! frames use without the G-buffer (`fs_color`, the default; `fs_object`) and with it and
+//! the object position (`fs_main_object`, where the device fits its targets): each must
+//! shade every covered pixel within `fs_main`'s acceptance, with alpha 1 and the same
+//! coverage. And once with the depth split over two half floats (`fs_depth_split`, GL's
+//! depth copy, on any device): texel for texel what `DepthCopy::SplitF16` makes of the depth.
+//!
 //! The oracle, `shade` in interval arithmetic, is [`super::shade`]; the texture sample's is
 //! [`super::shade::paint_candidates`].
 
