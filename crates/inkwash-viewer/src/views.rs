@@ -243,11 +243,12 @@ mod tests {
     fn views_name_every_collected_buffer() {
         let names: Vec<_> = View::all().iter().filter_map(|v| v.buffer()).collect();
         // Every image a registered pass writes (the object positions are raw coordinates,
-        // dumped as EXR but not viewed), the positions and the fused chain's output.
+        // dumped as EXR but not viewed; the split depth is the depth view's depth in two half
+        // floats, GL's copy of it), the positions and the fused chain's output.
         let collected = inkwash_math::registry::PASSES
             .iter()
             .flat_map(|p| p.outputs.iter().map(|o| o.0))
-            .filter(|n| *n != "geometry.object")
+            .filter(|n| *n != "geometry.object" && *n != "geometry.depth_split")
             .chain(["geometry.position", "fused"]);
         for n in collected {
             assert!(names.contains(&n), "no debug view shows {n}");
