@@ -164,7 +164,7 @@ pub const EQUIVALENT: &[Equivalent] = &[
         "the control is read only through bleeding_of (bleeding_texel), whose clamp to [0, 1] makes 1.001 exactly 1"),
     eq("bleeding.wgsl", "bleeding_bleeds", "return kq > 0.0", ">", ">=", KQ_POSITIVE),
     eq("bleeding.wgsl", "bleeding_bleeds", "return kq > 0.0", "0.0", "", KQ_POSITIVE),
-        eq("bleeding.wgsl", "bleeding_bleeds", "return ks > 0.0", "0.0", "",
+    eq("bleeding.wgsl", "bleeding_bleeds", "return ks > 0.0", "0.0", "",
         "ks > 0.001 differs from ks > 0 only for a vertical control in (0, 0.001]: a paper pixel that the horizontal draw reached by its farthest taps alone (w(R)/W < 0.001 needs R ≥ 14), whose bleeding is then blended with weight 5·α < 0.005 into a tint of at most α: a change below the rounding the oracle admits").survivor(),
     eq("bleeding.wgsl", "depth_at", "clamp01_flushed(t.r + t.g)", "+", "-",
         "the depth copy's low part g is 0 in the r32float copy that Vulkan (and prop's upload) makes, so r − g is r there; only GL's split copy (the geometry's fs_depth_split draw) has a g, and neither prop nor the goldens run on GL (the CLI's GL test does)").survivor(),
