@@ -481,11 +481,7 @@ fn gpu_rendered(frame: GpuFrame) -> Rendered {
             "normals" => Buffer::Rgb(buf.rgb().map(encode_normal)),
             "depth" => Buffer::Grey(buf.channel(0)),
             // The depth again, as the passes read it: r + g.
-            "depth_split" => Buffer::Grey(inkwash_math::image::Image {
-                width: buf.width,
-                height: buf.height,
-                data: buf.data.iter().map(|t| t[0] + t[1]).collect(),
-            }),
+            "depth_split" => Buffer::Grey(buf.rgb().map(|t| t[0] + t[1])),
             // The slot number as the grey byte.
             "control" => Buffer::Grey(buf.channel(0).map(|s| s / 255.0)),
             _ => Buffer::Rgb(buf.rgb()),

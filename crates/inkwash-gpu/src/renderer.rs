@@ -322,6 +322,13 @@ impl GpuRenderer {
         self.gbuffer
     }
 
+    /// True when [`GpuRenderer::has_gbuffer`] holds for object-space frames too: the device
+    /// fits the G-buffer beside the object-position target (`fs_main_object`). Where it does
+    /// not, an object-space frame goes without the view-space G-buffer (`fs_object`).
+    pub fn has_gbuffer_with_object(&self) -> bool {
+        self.gbuffer && self.gbuffer_object_fits
+    }
+
     /// Adds a user pass to the frame graph: it runs after the post chain (and after the
     /// passes added before it), before the final clamp; see [`crate::custom`]. While any is
     /// installed the post passes run over the whole image.

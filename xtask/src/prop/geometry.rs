@@ -868,6 +868,11 @@ fn other_entries(
             gpu.renderer_colour_only(case.format)
         }
         .map_err(|e| Mismatch::error(format!("{entry} renderer: {e:#}")))?;
+        if gbuffer && !r.has_gbuffer_with_object() {
+            // The device cannot fit the G-buffer beside the object target: its object-space
+            // frames draw fs_object, checked above.
+            continue;
+        }
         let frame = r
             .render(tris, raster, params, tex)
             .map_err(|e| Mismatch::error(format!("{entry} render: {e}")))?;
@@ -876,9 +881,7 @@ fn other_entries(
         };
         let normal = frame.pass("geometry.normal");
         if gbuffer && normal.is_none() {
-            // The device cannot fit the G-buffer beside the object target: the frame drew
-            // fs_object, checked above.
-            continue;
+            return Err(Mismatch::error(format!("{entry}: render did not return the G-buffer")));
         }
         let coverage: Vec<(&str, &inkwash_gpu::PassBuffer)> = frame
             .pass("geometry.object")
