@@ -51,7 +51,9 @@ fn view(args: crate::cli::ViewArgs) -> Result<()> {
         camera: args.camera.clone(),
         params,
         materials,
-        variant: c.variant,
+        // The viewer starts multipass: a changed parameter reruns only the passes after it,
+        // and every pass has its debug view.
+        variant: c.variant.unwrap_or(inkwash_gpu::Variant::Multipass),
         intermediate_format: c.intermediate_format,
         textures,
         watch_shaders: args.watch_shaders,

@@ -471,17 +471,43 @@ fn gpu_backend_matches_cpu_and_writes_timings() {
         assert!(passes(&t).iter().any(|p| p["name"] == "geometry" && p["runs"] == 3));
         assert_phases(&t);
     }
-    // Identity parameters: every post pass is listed as skipped.
-    let identity = format!(
-        "render --backend gpu -o id.png --timings id.json {} {size}",
-        identity_flags()
-    );
-    run_ok(dir.path(), &identity);
-    let t = read_json(&dir.path().join("id.json"));
-    for pass in inkwash_math::registry::post_passes().map(|p| p.name) {
-        let p = passes(&t).iter().find(|p| p["name"] == pass).expect(pass);
-        assert_eq!(p["skipped"], true, "{pass}");
+    // Identity parameters: multipass lists every post pass as skipped; the default (fused)
+    // every pass outside its kernel, and runs no kernel; both write the same image.
+    for variant in ["multipass", "default"] {
+        let flag = if variant == "default" {
+            ""
+        } else {
+            "--variant multipass"
+        };
+        let identity = format!(
+            "render --backend gpu -o id-{variant}.png --timings id.json {flag} {} {size}",
+            identity_flags()
+        );
+        run_ok(dir.path(), &identity);
+        let t = read_json(&dir.path().join("id.json"));
+        assert_eq!(t["variant"], if variant == "default" { "fused" } else { variant });
+        let kernel: Vec<&str> = inkwash_math::registry::fused_passes().map(|p| p.name).collect();
+        for pass in inkwash_math::registry::post_passes().map(|p| p.name) {
+            let listed = passes(&t).iter().find(|p| p["name"] == pass);
+            if variant == "default" && kernel.contains(&pass) {
+                assert!(listed.is_none(), "{variant}: {pass} is listed outside the kernel");
+            } else {
+                assert_eq!(listed.expect(pass)["skipped"], true, "{variant}: {pass}");
+            }
+        }
+        if variant == "default" {
+            assert!(
+                passes(&t).iter().all(|p| p["name"] != "fused" || p["skipped"] == true),
+                "the kernel ran at identity: {:?}",
+                passes(&t)
+            );
+        }
     }
+    let (m, f) = (
+        read_rgb_in(dir.path(), "id-multipass.png"),
+        read_rgb_in(dir.path(), "id-default.png"),
+    );
+    assert!(m == f, "identity: the default and multipass images differ");
 }
 
 /// `--timings`' `phases` (README, "--timings"): every documented phase, in ms, none

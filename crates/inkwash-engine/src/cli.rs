@@ -114,9 +114,9 @@ pub struct CommonArgs {
     /// Write per-pass GPU timings as JSON here.
     #[arg(long, value_name = "PATH.json")]
     pub timings: Option<PathBuf>,
-    /// GPU post chain: multipass | fused.
-    #[arg(long, default_value = "multipass", value_parser = parse_variant)]
-    pub variant: inkwash_gpu::Variant,
+    /// GPU post chain: multipass | fused [default: fused, or multipass with --dump-passes].
+    #[arg(long, value_parser = parse_variant)]
+    pub variant: Option<inkwash_gpu::Variant>,
     /// GPU intermediate format: rgba8unorm | rgba16float | rgba32float [default: rgba32float,
     /// or the most precise one the adapter renders to].
     #[arg(long, value_parser = parse_format)]

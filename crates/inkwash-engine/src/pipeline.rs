@@ -300,8 +300,8 @@ pub fn find_camera<'a>(cams: &'a [inkwash_scene::FileCamera], choice: &str) -> R
 pub struct EngineOptions {
     /// `auto`, `gpu` or `cpu`.
     pub backend: Backend,
-    /// GPU post-chain variant.
-    pub variant: Variant,
+    /// GPU post-chain variant; `None`: [`default_variant`].
+    pub variant: Option<Variant>,
     /// GPU intermediate format; `None`: rgba32float, or the most precise one the adapter
     /// renders to ([`IntermediateFormat::best_supported`]).
     pub intermediate_format: Option<IntermediateFormat>,
@@ -315,7 +315,7 @@ impl Default for EngineOptions {
     fn default() -> Self {
         EngineOptions {
             backend: Backend::Auto,
-            variant: Variant::Multipass,
+            variant: None,
             intermediate_format: None,
             collect_buffers: false,
             measure_copy_floor: false,
@@ -362,7 +362,7 @@ impl Engine {
             })?,
         };
         let ropts = RenderOptions {
-            variant: opts.variant,
+            variant: opts.variant.unwrap_or(default_variant(opts.collect_buffers)),
             intermediate_format,
             collect_passes: opts.collect_buffers,
             measure_copy_floor: opts.measure_copy_floor,
@@ -502,6 +502,19 @@ fn cpu_rendered(output: image::RgbImage, buffers: Vec<(&'static str, Buffer)>) -
         output,
         buffers,
         backend: "cpu",
+    }
+}
+
+/// The GPU post chain the command line runs without `--variant`: [`Variant::Fused`] (its
+/// split kernel), the fastest combination within 1/255 of the f64 reference (0.50 LSB, as
+/// multipass; see the README's Performance), which writes the 8-bit output directly. With
+/// `collect_buffers` (`--dump-passes`), [`Variant::Multipass`], so every pass has its own
+/// buffer.
+pub fn default_variant(collect_buffers: bool) -> Variant {
+    if collect_buffers {
+        Variant::Multipass
+    } else {
+        Variant::Fused
     }
 }
 

@@ -73,13 +73,23 @@ impl Config {
         }
     }
 
-    /// The default path: `RenderOptions::default()`.
+    /// The default path: `inkwash render`'s, [`inkwash_engine::pipeline::default_variant`]
+    /// with `RenderOptions::default()`'s kernel, format and edge measure.
     pub fn is_default(&self) -> bool {
         let d = RenderOptions::default();
-        self.variant == d.variant
+        self.variant == inkwash_engine::pipeline::default_variant(false)
             && self.format == d.intermediate_format
             && self.edge == d.edge_neighbours
             && (self.variant == Variant::Multipass || self.kernel == d.fused_kernel)
+    }
+}
+
+/// `inkwash render`'s renderer options: [`RenderOptions::default`] on the command line's
+/// default chain ([`inkwash_engine::pipeline::default_variant`]).
+pub fn default_options() -> RenderOptions {
+    RenderOptions {
+        variant: inkwash_engine::pipeline::default_variant(false),
+        ..RenderOptions::default()
     }
 }
 

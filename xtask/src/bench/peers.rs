@@ -9,7 +9,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use inkwash_gpu::{GpuContext, GpuRenderer, RenderOptions};
+use inkwash_gpu::{GpuContext, GpuRenderer};
 use inkwash_math::image::Image;
 use inkwash_math::{Params, Style};
 use serde::{Deserialize, Serialize};
@@ -52,7 +52,7 @@ pub(super) fn peer(ctx: &GpuContext, out: &Path) -> Result<Peer> {
             .map(|c| f32::from(inkwash_math::reference::to_unorm8(c)) / 255.0)
     });
     let params = Params::for_style(Style::Watercolour);
-    let mut r = GpuRenderer::new(ctx, RenderOptions::default())?;
+    let mut r = GpuRenderer::new(ctx, super::config::default_options())?;
     let tex = r.procedural_textures(1920, 1080, params.seed);
     r.stylize(&input, &params, &tex)?;
     let mut ms = Vec::new();

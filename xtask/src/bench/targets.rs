@@ -266,7 +266,7 @@ impl Figures {
             ctx,
             RenderOptions {
                 measure_copy_floor: true,
-                ..RenderOptions::default()
+                ..super::config::default_options()
             },
         )?];
         let ti = measure_interleaved(&mut one, teapot, &r720, &identity, frames)?.remove(0);
@@ -277,7 +277,7 @@ impl Figures {
                 ctx,
                 RenderOptions {
                     measure_copy_floor: true,
-                    ..RenderOptions::default()
+                    ..super::config::default_options()
                 },
             )?,
             GpuRenderer::new(
@@ -285,7 +285,7 @@ impl Figures {
                 RenderOptions {
                     measure_copy_floor: true,
                     painted_region: false,
-                    ..RenderOptions::default()
+                    ..super::config::default_options()
                 },
             )?,
         ];
@@ -303,7 +303,7 @@ impl Figures {
         };
         let ts = measure_interleaved(&mut regions, teapot, &small, wc, frames)?;
         drop(regions);
-        // Target 3c: the graph's dependency tracking.
+        // Target 3c: the graph's dependency tracking, on the viewer's multipass chain.
         let mut reuse = GpuRenderer::new(
             ctx,
             RenderOptions {

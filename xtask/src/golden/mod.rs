@@ -272,46 +272,71 @@ pub fn result_line(r: &CaseResult) -> String {
 }
 
 /// One engine per backend, created on first use and reused by every case (as a batch of
-/// renders would), so the GPU device and pipelines are made once per run.
+/// renders would), so the GPU device and pipelines are made once per run. A GPU case renders
+/// twice: on the command line's default chain ([`inkwash_engine::pipeline::default_variant`],
+/// the fused kernel) and on the multipass chain, one shader per pass, which `--dump-passes`
+/// and the viewer run. Both are held to the same golden and bound.
 #[derive(Default)]
 pub struct Engines {
     cpu: Option<Engine>,
     /// The GPU engine, or the error creating it (kept, so each GPU case reports it).
     gpu: Option<std::result::Result<Engine, anyhow::Error>>,
+    /// The multipass GPU engine, on the GPU engine's device, created on first use.
+    multipass: Option<Engine>,
+    /// Where both GPU renderers read their WGSL at run time (`cargo xtask mutate`).
+    shader_dir: Option<PathBuf>,
 }
 
 impl Engines {
-    /// Engines whose GPU renderer reads its WGSL from `dir` at run time
-    /// (`GpuRenderer::with_shader_dir`, default options); the CPU engine is the usual one.
+    /// Engines whose GPU renderers read their WGSL from `dir` at run time
+    /// (`GpuRenderer::with_shader_dir`); the CPU engine is the usual one.
     pub fn with_shader_dir(dir: &Path) -> Engines {
-        let gpu = (|| -> Result<Engine> {
-            let ctx = inkwash_gpu::GpuContext::new()?;
-            let r = inkwash_gpu::GpuRenderer::with_shader_dir(&ctx, inkwash_gpu::RenderOptions::default(), dir)?;
-            Ok(Engine::Gpu(Box::new(r)))
-        })();
         Engines {
-            cpu: None,
-            gpu: Some(gpu),
+            shader_dir: Some(dir.to_path_buf()),
+            ..Engines::default()
         }
     }
 
-    /// The engine for `backend`, created on first use.
-    pub fn get(&mut self, backend: CaseBackend) -> Result<&mut Engine> {
-        let make = |b: CaseBackend| {
-            Engine::new(EngineOptions {
-                backend: b.backend(),
-                ..EngineOptions::default()
-            })
+    /// A GPU renderer on `ctx` running `variant`, reading the shaders from `shader_dir`
+    /// when set; otherwise as `inkwash render` makes it.
+    fn gpu_engine(
+        ctx: &inkwash_gpu::GpuContext,
+        variant: inkwash_gpu::Variant,
+        shader_dir: Option<&Path>,
+    ) -> Result<Engine> {
+        let format = inkwash_gpu::IntermediateFormat::best_supported(ctx)
+            .context("the GPU adapter renders to none of the intermediate formats")?;
+        let opts = inkwash_gpu::RenderOptions {
+            variant,
+            intermediate_format: format,
+            ..inkwash_gpu::RenderOptions::default()
         };
+        let r = match shader_dir {
+            Some(dir) => inkwash_gpu::GpuRenderer::with_shader_dir(ctx, opts, dir)?,
+            None => inkwash_gpu::GpuRenderer::new(ctx, opts)?,
+        };
+        Ok(Engine::Gpu(Box::new(r)))
+    }
+
+    /// The engine for `backend`, created on first use: for the GPU, the command line's
+    /// default chain.
+    pub fn get(&mut self, backend: CaseBackend) -> Result<&mut Engine> {
         match backend {
             CaseBackend::Cpu => {
                 if self.cpu.is_none() {
-                    self.cpu = Some(make(backend)?);
+                    self.cpu = Some(Engine::new(EngineOptions {
+                        backend: backend.backend(),
+                        ..EngineOptions::default()
+                    })?);
                 }
                 Ok(self.cpu.as_mut().expect("just set"))
             }
             CaseBackend::Gpu => {
-                let slot = self.gpu.get_or_insert_with(|| make(backend));
+                let dir = self.shader_dir.clone();
+                let slot = self.gpu.get_or_insert_with(|| {
+                    let ctx = inkwash_gpu::GpuContext::new().context("--backend gpu")?;
+                    Self::gpu_engine(&ctx, inkwash_engine::pipeline::default_variant(false), dir.as_deref())
+                });
                 match slot {
                     Ok(engine) => Ok(engine),
                     // anyhow::Error is not Clone: hand out an equivalent error that keeps the
@@ -328,6 +353,22 @@ impl Engines {
                 }
             }
         }
+    }
+
+    /// The multipass GPU engine, on the default GPU engine's device (created first).
+    pub fn multipass(&mut self) -> Result<&mut Engine> {
+        if self.multipass.is_none() {
+            let ctx = match self.get(CaseBackend::Gpu)? {
+                Engine::Gpu(r) => r.context().clone(),
+                Engine::Cpu { .. } => bail!("the GPU engine runs on the CPU"),
+            };
+            self.multipass = Some(Self::gpu_engine(
+                &ctx,
+                inkwash_gpu::Variant::Multipass,
+                self.shader_dir.as_deref(),
+            )?);
+        }
+        Ok(self.multipass.as_mut().expect("just set"))
     }
 
     /// The adapter the GPU engine runs on, as its report (`None` if no GPU case ran or
@@ -385,7 +426,7 @@ fn run_case(case: Case, opts: &Options, devices: &[devices::Device], engines: &m
         render_time: Duration::ZERO,
     };
     let t = Instant::now();
-    let rendered = render_case(&result.case, engines);
+    let rendered = render_case(&result.case, engines, false);
     result.render_time = t.elapsed();
     let rendered = match rendered {
         Ok(r) => r,
@@ -428,6 +469,26 @@ fn run_case(case: Case, opts: &Options, devices: &[devices::Device], engines: &m
             crate::paths::display(&result.case.png_path)
         )),
         Ok(Some(exp)) => {
+            // The GPU's multipass chain is held to the same golden and bound.
+            if result.case.backend == CaseBackend::Gpu {
+                let t = Instant::now();
+                match render_case(&result.case, engines, true) {
+                    Ok(m) if m.output.dimensions() != exp.dimensions() => {
+                        reasons.push(format!("multipass: size {}×{}", m.output.width(), m.output.height()))
+                    }
+                    Ok(m) => {
+                        let (metrics, _) = compare::compare(&exp, &m.output);
+                        reasons.extend(
+                            metrics
+                                .violations(&result.tolerance)
+                                .into_iter()
+                                .map(|v| format!("multipass: {v}")),
+                        );
+                    }
+                    Err(e) => reasons.push(format!("multipass: {e:#}")),
+                }
+                result.render_time += t.elapsed();
+            }
             if exp.dimensions() != actual.dimensions() {
                 reasons.push(format!(
                     "size: golden is {}×{}, actual is {}×{}",
@@ -473,8 +534,13 @@ fn run_case(case: Case, opts: &Options, devices: &[devices::Device], engines: &m
     result
 }
 
-/// Renders a case on its backend's engine.
-pub fn render_case(case: &Case, engines: &mut Engines) -> Result<Rendered> {
+/// Renders a case on its backend's engine; with `multipass`, a GPU case on the multipass
+/// chain instead of the default one.
+pub fn render_case(case: &Case, engines: &mut Engines, multipass: bool) -> Result<Rendered> {
+    let engine = match multipass {
+        true => engines.multipass()?,
+        false => engines.get(case.backend)?,
+    };
     match case.command {
         Command::Render => {
             let spec = case.scene_spec().context("render case without a scene")?;
@@ -485,9 +551,7 @@ pub fn render_case(case: &Case, engines: &mut Engines) -> Result<Rendered> {
                 scene.look_through(camera)?;
             }
             let textures = ProceduralTextures::generate(w, h, case.params.seed);
-            engines
-                .get(case.backend)?
-                .render(&scene, &scene.raster, &case.params, &textures)
+            engine.render(&scene, &scene.raster, &case.params, &textures)
         }
         Command::Stylize => {
             let path = case.input.as_ref().context("stylize case without an input")?;
@@ -503,7 +567,7 @@ pub fn render_case(case: &Case, engines: &mut Engines) -> Result<Rendered> {
                 }
             }
             let textures = ProceduralTextures::generate(input.width, input.height, case.params.seed);
-            engines.get(case.backend)?.stylize(&input, &case.params, &textures)
+            engine.stylize(&input, &case.params, &textures)
         }
     }
 }
