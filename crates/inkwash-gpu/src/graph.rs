@@ -6,9 +6,10 @@
 //! 1. **Identity passes** are a plain `if` that returns the input handle (wobble `D = 0`,
 //!    edge density 1, both β = 0, paper strength 0), exactly as
 //!    `inkwash_math::reference::post_process` does.
-//! 2. **The painted region.** Post passes draw only inside the scissor rectangle of the
-//!    geometry's projected bounds, grown by the wobble reach plus 2 texels (see
-//!    [`painted_region`]). Every intermediate is cleared to white outside it, which is what
+//! 2. **The painted region.** Post passes draw only inside the painted tiles: the 32-px
+//!    tiles the geometry's projected triangles can cover, grown by the margin (see
+//!    [`painted_tiles`]), one scissored draw per span of them. Every intermediate is cleared
+//!    to white outside them, which is what
 //!    the passes compute there (white is a fixed point of wobble, edge and pigment). Only
 //!    paper lighting changes white: the final output outside the region is copied from a
 //!    cached *blank paper* image, the paper and output passes run once over a white image,
@@ -24,6 +25,7 @@ use crate::passes::{self, copy, fused, pigment, ComputeTarget, Pipelines, Rect, 
 use crate::resources::{GpuImage, GpuTextures};
 use crate::timing::Recorder;
 use inkwash_math::post::PostParams;
+use inkwash_math::raster::TileMask;
 use inkwash_math::registry::{self, Pass};
 use std::collections::{BTreeMap, HashMap};
 use std::hash::{Hash, Hasher};
@@ -110,9 +112,13 @@ pub struct FrameReport {
     pub skipped: Vec<&'static str>,
     /// Passes whose cached output was reused.
     pub reused: Vec<&'static str>,
-    /// The painted region the post passes were restricted to (`[x0, y0, x1, y1]`), `None`
-    /// when nothing is painted.
+    /// The smallest rectangle holding the painted region the post passes were restricted to
+    /// (`[x0, y0, x1, y1]`), `None` when nothing is painted.
     pub region: Option<Rect>,
+    /// The painted region's tiles ([`inkwash_math::raster::TILE`] px square).
+    pub tiles: usize,
+    /// The pixels the post passes shade: the painted region's area.
+    pub shaded: u64,
 }
 
 struct SlotState {
@@ -428,26 +434,21 @@ impl FrameGraph {
     }
 }
 
-/// The painted region: `bounds` (the geometry's projected bounds) grown by `spread` (how far
-/// the passes before the wobble paint onto the paper: [`registry::spread_px`], the ink
-/// diffusion's radius) and by the wobble reach `|D|·max(W, H)` rounded up, plus 2 texels,
-/// clamped to the image; the full image when `bounds` is the full image.
+/// The painted region: the tiles the geometry can cover (`covered`,
+/// [`inkwash_math::raster::covered_tiles`]; every tile for `stylize`) grown by
+/// [`registry::painted_margin`]: `spread` (how far the passes before the wobble paint onto
+/// the paper: [`registry::spread_px`], the ink diffusion's radius), the wobble reach
+/// `|D|·max(W, H)` rounded up, and 2 texels.
 ///
-/// Why it is enough: outside the bounds the geometry colour is pure white, and it stays white
-/// farther than `spread` from them through the passes before the wobble. A wobbled pixel
-/// reads the bilinear taps `floor(q − ½ + o·size)` and `+1`, at most `reach` + 1 texels
-/// away; the edge pass reads 1 more texel around; pigment and paper are per pixel. So a
-/// pixel outside the grown region is white after wobble, edge and pigment (white is their
-/// fixed point), and after paper it is the blank paper.
-pub fn painted_region(bounds: Option<Rect>, spread: u32, wobble: f32, width: u32, height: u32) -> Option<Rect> {
-    let [x0, y0, x1, y1] = bounds?;
-    let margin = registry::painted_margin(spread, wobble, width, height);
-    Some([
-        x0.saturating_sub(margin),
-        y0.saturating_sub(margin),
-        (x1 + margin).min(width),
-        (y1 + margin).min(height),
-    ])
+/// Why it is enough: outside the covered tiles the geometry colour is pure white, and it
+/// stays white farther than `spread` from them through the passes before the wobble. A
+/// wobbled pixel reads the bilinear taps `floor(q − ½ + o·size)` and `+1`, at most `reach` + 1
+/// texels away; the edge pass reads 1 more texel around; pigment and paper are per pixel. So
+/// a pixel farther than the margin (in x or in y) from every covered tile is white after
+/// wobble, edge and pigment (white is their fixed point), and after paper it is the blank
+/// paper. [`inkwash_math::raster::TileMask::grown`] holds every pixel within the margin.
+pub fn painted_tiles(covered: &TileMask, spread: u32, wobble: f32) -> TileMask {
+    covered.grown(registry::painted_margin(spread, wobble, covered.width, covered.height))
 }
 
 /// One frame being recorded: borrows the graph, the pipelines, the recorder and the
@@ -476,8 +477,12 @@ pub(crate) struct FrameBuilder<'a> {
     pub post: PostParams<f32>,
     /// The frame's parameters (`post` is their sanitised form).
     pub params: inkwash_math::Params,
-    /// Where post passes draw; `None` = nothing painted.
+    /// The smallest rectangle holding the painted region (what the compute passes dispatch
+    /// over); `None` = nothing painted.
     pub region: Option<Rect>,
+    /// The painted region as disjoint rectangles ([`TileMask::spans`]): where the post passes
+    /// draw. Empty = nothing painted.
+    pub spans: Vec<Rect>,
     /// The region is the whole image (no clearing outside it needed).
     pub full: bool,
     pub skip_identity: bool,

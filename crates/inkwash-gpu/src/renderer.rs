@@ -4,7 +4,7 @@ use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::format::{EdgeNeighbours, FusedKernel, IntermediateFormat, Variant};
 use crate::graph::{
-    key_of, painted_region, DepthSource, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle, MaterialRun,
+    key_of, painted_tiles, DepthSource, FrameBuilder, FrameGraph, FrameReport, GraphCounters, Handle, MaterialRun,
 };
 use crate::passes::{self, copy, fused, geometry, pigment, Pipelines, Target};
 use crate::readback::{self, PassBuffer, Pending};
@@ -14,7 +14,7 @@ use inkwash_math::geometry::ShadeParams;
 use inkwash_math::image::Image;
 use inkwash_math::params::{Params, PigmentSpace};
 use inkwash_math::post::PostParams;
-use inkwash_math::raster::{RasterParams, Triangles};
+use inkwash_math::raster::{RasterParams, TileMask, Triangles};
 use inkwash_math::texture::ProceduralTextures;
 use std::sync::Arc;
 use std::time::Instant;
@@ -202,6 +202,8 @@ pub struct GpuRenderer {
     /// One per paint texture of the last mesh, for its id.
     texture_memos: Vec<FingerprintMemo>,
     input_memo: FingerprintMemo,
+    /// The tiles the last mesh can cover, under the geometry key it was binned for.
+    covered: Option<(u64, Arc<TileMask>)>,
     geo_ubo: wgpu::Buffer,
     post_ubo: wgpu::Buffer,
     object_ubo: wgpu::Buffer,
@@ -504,7 +506,22 @@ impl GpuRenderer {
             u64::from(w) << 32 | u64::from(h),
         ]);
         let mesh = self.mesh.take().expect("uploaded above");
-        let bounds = mesh.mesh.bounds(raster);
+        let covered = match &self.covered {
+            Some((k, c)) if *k == geo_key => c.clone(),
+            _ => {
+                let start = Instant::now();
+                let c = Arc::new(inkwash_math::raster::covered_tiles(
+                    &tris,
+                    raster.proj * raster.view,
+                    w,
+                    h,
+                    inkwash_math::raster::TILE,
+                ));
+                self.host.upload_ms += start.elapsed().as_secs_f64() * 1e3;
+                self.covered = Some((geo_key, c.clone()));
+                c
+            }
+        };
         let cull = raster.cull_back_faces;
         // With the object target the G-buffer needs 16 more bytes per sample; where they do
         // not fit, the object-space frame goes without the view-space G-buffer. A pass that
@@ -520,7 +537,7 @@ impl GpuRenderer {
             params,
             materials,
             textures,
-            bounds,
+            covered,
             object: object.then_some(object_key),
         };
         let result = self.frame(frame_in, |fb| fb.geometry(&mesh.mesh, geo_key, cull, gbuffer, object));
@@ -555,7 +572,7 @@ impl GpuRenderer {
             params,
             materials: &[],
             textures,
-            bounds: Some([0, 0, w, h]),
+            covered: Arc::new(TileMask::full(w, h, inkwash_math::raster::TILE)),
             object: None,
         };
         let upload = std::cell::Cell::new(0.0);
@@ -597,13 +614,13 @@ impl GpuRenderer {
         };
         let unorm = scratch(&mut self.scratch[0], wgpu::TextureFormat::Rgba8Unorm);
         let intermediate = scratch(&mut self.scratch[1], fmt);
-        let full = Some([0, 0, w, h]);
+        let full = [[0, 0, w, h]];
         self.rec.begin();
         let pipes = &mut self.pipes;
         let start = Instant::now();
         for (name, from, to) in [("copy", out, &unorm), ("copy.format", &srcimg, &intermediate)] {
             self.rec.pass(name, |enc, ts| {
-                let t = Target::of(to, wgpu::LoadOp::Load, full, ts);
+                let t = Target::of(to, wgpu::LoadOp::Load, &full, ts);
                 copy::encode_copy(enc, pipes, &from.view, t)
             })?;
         }

@@ -49,7 +49,7 @@ pub struct TimingAdapter {
 ///   "passes": [{"name", "median_ms", "min_ms", "max_ms", "runs", "skipped", "reused"}],
 ///   "frame_median_ms", "post_median_ms", "copy_floor_median_ms",
 ///   "copy_floor_format_median_ms", "intermediate_format", "accuracy", "timer",
-///   "painted_region": {"rect": [x0, y0, x1, y1], "fraction"} | null,
+///   "painted_region": {"rect": [x0, y0, x1, y1], "tiles", "tile_size", "fraction"} | null,
 ///   "phases": {"adapter_device_ms", "pipelines_ms", "textures_ms", "decode_ms", "upload_ms",
 ///              "frames_ms", "readback_ms", "copy_floor_ms", "encode_ms", "other_ms",
 ///              "total_ms"} | null }
@@ -65,10 +65,11 @@ pub struct TimingAdapter {
 ///   `textureLoad` copy `Rgba8Unorm` → `Rgba8Unorm` at the frame's size, measured in the
 ///   same run after each frame. `copy_floor_format_median_ms` is the same copy in the
 ///   intermediate format. Both `null` unless `RenderOptions::measure_copy_floor`.
-/// - `painted_region` is the last frame's: the rectangle the post passes were restricted to
-///   and its fraction of the frame (`null` before the first frame, or when nothing was
-///   painted); with the per-pass `skipped` and `reused` entries it shows what skipping
-///   saved.
+/// - `painted_region` is the last frame's: the tiles the post passes were restricted to
+///   (`tiles`, `tile_size` px square), the smallest rectangle holding them (`rect`) and the
+///   share of the frame's pixels they hold (`fraction`); `null` before the first frame, or
+///   when nothing was painted. With the per-pass `skipped` and `reused` entries it shows what
+///   skipping saved.
 /// - `phases` is the process's wall time by phase ([`Phases`]), which the CLI fills in
 ///   (`null` from [`crate::GpuRenderer::timings`] itself).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -205,13 +206,19 @@ impl Phases {
     }
 }
 
-/// The rectangle the post passes drew in (`RenderOptions::painted_region`; outside it is the
-/// cached blank paper), as `--timings` reports it.
+/// Where the post passes drew (`RenderOptions::painted_region`; outside it is the cached
+/// blank paper), as `--timings` reports it.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct PaintedRegion {
-    /// `[x0, y0, x1, y1]`, pixels, end exclusive.
+    /// The smallest rectangle holding the painted tiles: `[x0, y0, x1, y1]`, pixels, end
+    /// exclusive.
     pub rect: [u32; 4],
-    /// Its area over the frame's (1 = the whole frame).
+    /// The painted tiles, `tile_size` px square (cut at the frame's edge).
+    pub tiles: usize,
+    /// [`inkwash_math::raster::TILE`].
+    pub tile_size: u32,
+    /// The share of the frame's pixels that the post passes shade: the painted tiles' area
+    /// over the frame's (1 = the whole frame).
     pub fraction: f64,
 }
 
@@ -244,7 +251,7 @@ pub(crate) struct TimingAccumulator {
     post: Vec<f64>,
     copy_floor: Vec<f64>,
     copy_floor_format: Vec<f64>,
-    region: Option<[u32; 4]>,
+    region: Option<([u32; 4], usize, u64)>,
 }
 
 /// The median of `v` (the mean of the middle two for an even count); `None` for none.
@@ -304,9 +311,10 @@ impl TimingAccumulator {
         }
     }
 
-    /// Records the painted region of the frame just added (`None`: nothing painted).
-    pub fn set_region(&mut self, region: Option<[u32; 4]>) {
-        self.region = region;
+    /// Records the painted region of the frame just added (`None`: nothing painted): its
+    /// bounding rectangle, its tiles and the pixels they hold.
+    pub fn set_region(&mut self, region: Option<[u32; 4]>, tiles: usize, shaded: u64) {
+        self.region = region.map(|r| (r, tiles, shaded));
     }
 
     pub fn report(
@@ -350,13 +358,11 @@ impl TimingAccumulator {
             intermediate_format: format.name().to_string(),
             accuracy: format.accuracy().to_string(),
             timer: timer.to_string(),
-            painted_region: self.region.map(|r| {
-                let area = f64::from(self.size.0) * f64::from(self.size.1);
-                PaintedRegion {
-                    rect: r,
-                    fraction: f64::from(r[2].saturating_sub(r[0])) * f64::from(r[3].saturating_sub(r[1]))
-                        / area.max(1.0),
-                }
+            painted_region: self.region.map(|(rect, tiles, shaded)| PaintedRegion {
+                rect,
+                tiles,
+                tile_size: inkwash_math::raster::TILE,
+                fraction: shaded as f64 / (f64::from(self.size.0) * f64::from(self.size.1)).max(1.0),
             }),
             phases: None,
         }

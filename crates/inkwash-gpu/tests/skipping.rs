@@ -212,11 +212,13 @@ fn painted_region_output_is_identical_to_full_screen() {
                     let mut rs = renderer_pair(&ctx, base, full_screen);
                     let [a, b] = render_each(&mut rs, &mesh, &raster, &params, &textures);
                     let r = a.report.region.expect("something is painted");
-                    let frac = f64::from((r[2] - r[0]) * (r[3] - r[1])) / f64::from(w * h);
+                    let frac = a.report.shaded as f64 / f64::from(w * h);
+                    assert!(a.report.shaded <= u64::from((r[2] - r[0]) * (r[3] - r[1])));
                     if cam == "small" {
-                        assert!(frac < 0.5, "{cam}: region {r:?} covers {frac:.2} of the screen");
+                        assert!(frac < 0.5, "{cam}: the tiles in {r:?} cover {frac:.2} of the screen");
                     }
                     assert_eq!(b.report.region, Some([0, 0, w, h]));
+                    assert_eq!(b.report.shaded, u64::from(w * h));
                     let what = format!("{cam} {} {pname} {variant}", style.name());
                     assert!(
                         a.output == b.output,

@@ -55,8 +55,8 @@ fn timings_follow_the_schema_and_list_skipped_passes() {
         );
         let phases = r.phases();
         assert!(phases.pipelines_ms > 0.0 && phases.frames_ms > 0.0 && phases.copy_floor_ms > 0.0);
-        // The painted region: inside the frame, its fraction its area over the frame's; the
-        // framed teapot leaves blank paper around it, so it is less than the whole frame.
+        // The painted region: its rectangle inside the frame (at 128×96 the framed teapot's
+        // 32-px tiles, grown by the margin, reach every tile).
         let region = &v["painted_region"];
         let rect: Vec<u64> = region["rect"]
             .as_array()
@@ -68,12 +68,20 @@ fn timings_follow_the_schema_and_list_skipped_passes() {
             rect[0] < rect[2] && rect[2] <= 128 && rect[1] < rect[3] && rect[3] <= 96,
             "{rect:?}"
         );
+        // Its tiles, whole or cut by the frame's edge, hold `fraction` of the frame: no more
+        // than the rectangle, no more than the tiles' full area.
         let fraction = region["fraction"].as_f64().unwrap();
-        assert_eq!(
-            fraction,
-            ((rect[2] - rect[0]) * (rect[3] - rect[1])) as f64 / (128.0 * 96.0)
+        let tiles = region["tiles"].as_u64().unwrap();
+        let tile = region["tile_size"].as_u64().unwrap();
+        assert_eq!(tile, u64::from(inkwash_math::raster::TILE));
+        assert!(tiles > 0);
+        let rect_area = ((rect[2] - rect[0]) * (rect[3] - rect[1])) as f64;
+        assert!(fraction * 128.0 * 96.0 <= rect_area, "{fraction} {rect:?}");
+        assert!(
+            fraction * 128.0 * 96.0 <= (tiles * tile * tile) as f64,
+            "{fraction} {tiles}"
         );
-        assert!(fraction < 1.0, "{fraction}");
+        assert!(fraction > 0.0 && fraction <= 1.0, "{fraction}");
         let passes = v["passes"].as_array().unwrap();
         for p in passes {
             for key in ["name", "median_ms", "min_ms", "max_ms", "runs", "skipped"] {

@@ -41,10 +41,12 @@ use rayon::prelude::*;
 mod bounds;
 mod coverage;
 mod setup;
+mod tiles;
 
 pub use bounds::{mesh_bounds, projected_bounds};
 use coverage::{pixel_centre, tri_edges, TriEdges};
 use setup::{setup_triangle, Ctx, Setup, ATTRS};
+pub use tiles::{covered_tiles, TileMask, TILE};
 
 /// Borrowed triangle mesh (same layout as `inkwash_scene::Mesh`): one entry per vertex in
 /// each of `positions`, `normals` and `colors`, and a triangle list in `indices`; optional

@@ -348,7 +348,7 @@ pub const PASSES: &[Pass] = &[
 /// `spread` (how far the passes before the wobble paint onto the paper, [`spread_px`]), the
 /// wobble reach `|D|·max(W, H)` rounded up, and 2 texels (the wobble's bilinear tap and the
 /// edge pass's ring), capped far inside `u32`. `wobble` is `|D|`, the largest over the
-/// frame's material slots. The GPU's `inkwash_gpu::graph::painted_region` grows the bounds
+/// frame's material slots. The GPU's `inkwash_gpu::graph::painted_tiles` grows the covered tiles
 /// by it, and [`plan`] keys every post step on it, as the frame graph does.
 pub fn painted_margin(spread: u32, wobble: f32, width: u32, height: u32) -> u32 {
     let reach = (f64::from(wobble.abs()) * f64::from(width.max(height))).ceil();

@@ -106,6 +106,8 @@ mod tests {
             skipped: vec!["wobble"],
             reused: vec!["geometry", "edge", "pigment"],
             region: None,
+            tiles: 0,
+            shaded: 0,
         };
         let t = |name: &str, ms| PassTiming {
             name: name.into(),

@@ -201,7 +201,8 @@ pub struct Figures {
     pub t720: Vec<TimingRow>,
     /// 1280×720 with every effect at identity, default options (target 3a).
     pub identity: TimingRow,
-    /// The painted region's share of the screen for the small object (target T3).
+    /// The share of the screen's pixels the post passes shade for the small object: its
+    /// painted tiles (target T3).
     pub cover: f64,
     /// The share of the screen's pixels the small object's geometry covers (target T3's c).
     pub covered: f64,
@@ -290,13 +291,10 @@ impl Figures {
             )?,
         ];
         let tex720 = regions[0].procedural_textures(1280, 720, wc.seed);
-        let cover = regions[0]
-            .render(teapot.triangles(), &small, wc, &tex720)?
-            .report
-            .region
-            .map_or(0.0, |r| {
-                f64::from((r[2] - r[0]) * (r[3] - r[1])) / f64::from(1280 * 720)
-            });
+        let cover = {
+            let f = regions[0].render(teapot.triangles(), &small, wc, &tex720)?;
+            f.report.shaded as f64 / f64::from(1280 * 720)
+        };
         let covered = {
             let g = inkwash_math::raster::rasterize::<f32>(teapot.triangles(), &small);
             g.covered.data.iter().filter(|&&c| c).count() as f64 / f64::from(1280 * 720)
@@ -433,8 +431,10 @@ fn small_object(f: &Figures) -> Measured {
     let frac = ts[0].post_ms / ts[1].post_ms;
     Measured {
         text: format!(
-            "geometry covers c = {:.1}% of 1280×720, the painted region (a rectangle) {:.1}%: post {:.1} ms vs {:.1} ms full-screen = {:.1}% against c + 10% = {:.1}% (output {:.1} vs {:.1} ms)",
+            "geometry covers c = {:.1}% of 1280×720, the painted tiles ({}×{} px) {:.1}%: post {:.1} ms vs {:.1} ms full-screen = {:.1}% against c + 10% = {:.1}% (output {:.1} vs {:.1} ms)",
             100.0 * f.covered,
+            inkwash_math::raster::TILE,
+            inkwash_math::raster::TILE,
             100.0 * f.cover,
             ts[0].post_ms,
             ts[1].post_ms,

@@ -51,11 +51,10 @@ impl FrameBuilder<'_> {
         self.report.reused.push(name);
     }
 
+    /// The painted region's key: its spans.
     fn region_key(&self) -> u64 {
-        match self.region {
-            Some(r) => key_of(&r.map(u64::from)),
-            None => 0,
-        }
+        let words: Vec<u64> = self.spans.iter().flat_map(|r| r.map(u64::from)).collect();
+        key_of(&words)
     }
 
     /// Load op of a pass whose result outside the region is white.
@@ -120,10 +119,10 @@ impl FrameBuilder<'_> {
         };
         if identity {
             let src = self.graph.image(inputs[0]);
-            let whole = Some([0, 0, dst.width, dst.height]);
+            let whole = [[0, 0, dst.width, dst.height]];
             let pipes = &mut *self.pipes;
             self.rec.pass(pass.name, |enc, ts| {
-                let t = Target::of(&dst, wgpu::LoadOp::Load, whole, ts);
+                let t = Target::of(&dst, wgpu::LoadOp::Load, &whole, ts);
                 copy::encode_copy(enc, pipes, &src.view, t)
             })?;
         } else {
@@ -142,7 +141,7 @@ impl FrameBuilder<'_> {
                 run
             };
             let control = self.graph.control_image(self.device);
-            let scissor = self.region;
+            let scissor = &self.spans;
             let pipes = &mut *self.pipes;
             self.rec.pass(pass.name, |enc, ts| {
                 let t = Target::of(&dst, wgpu::LoadOp::Load, scissor, ts);
@@ -168,7 +167,7 @@ impl FrameBuilder<'_> {
         let object_img = self.object_image();
         let (depth_img, depth_copy) = self.depth_image(pass);
         let normal_img = self.normal_image(pass);
-        let scissor = self.region;
+        let scissor = &self.spans;
         // A pass of several draws ping-pongs between the two scratch slots.
         let scratch: Vec<GpuImage> = if pass.steps.len() > 1 {
             [Slot::Scratch0, Slot::Scratch1]
@@ -180,7 +179,7 @@ impl FrameBuilder<'_> {
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
         let bindings = self.bindings(&views, params, &object_img, &depth_img, &normal_img);
         let pipes = &mut *self.pipes;
-        let whole = Some([0, 0, depth_img.width, depth_img.height]);
+        let whole = [[0, 0, depth_img.width, depth_img.height]];
         self.rec.pass(pass.name, |enc, mut ts| {
             // The depth copy before the pass's own draws, timed as part of the pass (it
             // opens the timestamps): whole, since the draws read depth up to their radius
@@ -191,7 +190,7 @@ impl FrameBuilder<'_> {
                     beginning_of_pass_write_index: t.beginning_of_pass_write_index,
                     end_of_pass_write_index: None,
                 });
-                let t = Target::of(&depth_img, wgpu::LoadOp::Load, whole, opening);
+                let t = Target::of(&depth_img, wgpu::LoadOp::Load, &whole, opening);
                 passes::copy::encode_depth(enc, pipes, &depth.view, t)?;
                 if let Some(t) = &mut ts {
                     t.beginning_of_pass_write_index = None;
@@ -313,7 +312,7 @@ impl FrameBuilder<'_> {
         }
         let (wob, inten) = self.graph.split_images(self.device, format);
         let (pipes, ubo, pt) = (&mut *self.pipes, self.post_ubo, &self.tex.paper.view);
-        let (full, scissor) = (self.full, self.region);
+        let (full, scissor) = (self.full, &self.spans);
         self.rec.pass("fused.wobble", |enc, ts| {
             let c = (&wob.view, wob.format);
             fused::encode_split_wobble(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
@@ -346,7 +345,7 @@ impl FrameBuilder<'_> {
         } else {
             self.white_outside()
         };
-        let (scissor, ubo) = (self.region, self.post_ubo);
+        let (scissor, ubo) = (&self.spans, self.post_ubo);
         let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
         let pipes = &mut *self.pipes;
         if self.fused_compute {
@@ -355,7 +354,7 @@ impl FrameBuilder<'_> {
             if let wgpu::LoadOp::Clear(c) = load {
                 passes::clear(self.rec.encoder(), &dst.view, c);
             }
-            let rect = scissor.unwrap_or([0, 0, 0, 0]);
+            let rect = self.region.unwrap_or([0, 0, 0, 0]);
             self.queue.write_buffer(
                 self.region_ubo,
                 0,
@@ -430,7 +429,7 @@ impl FrameBuilder<'_> {
         direct: bool,
     ) -> Result<(), GpuError> {
         let (src, inten) = self.split_wobble(src, split_format, bits_enabled)?;
-        let (scissor, ubo) = (self.region, self.post_ubo);
+        let (scissor, ubo) = (&self.spans, self.post_ubo);
         let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
         let pipes = &mut *self.pipes;
         let entry = split_entry(bits_enabled);
@@ -494,7 +493,7 @@ impl FrameBuilder<'_> {
                 GpuImage::target(device, "blank paper rgba8", w, h, wgpu::TextureFormat::Rgba8Unorm),
             ),
         };
-        let full = Some([0, 0, w, h]);
+        let full = [[0, 0, w, h]];
         let object_img = self.object_image();
         let inputs = [&white.view];
         let bindings = self.bindings(&inputs, self.post_ubo, &object_img, &object_img, &object_img);
@@ -502,11 +501,11 @@ impl FrameBuilder<'_> {
         self.rec.pass("blank_paper", |enc, ts| {
             // White everywhere (a clear), then paper lighting of it.
             passes::clear(enc, &white.view, WHITE);
-            let t = Target::of(&float, wgpu::LoadOp::Load, full, ts);
+            let t = Target::of(&float, wgpu::LoadOp::Load, &full, ts);
             passes::post::encode(enc, pipes, &registry::PAPER, &bindings, t, &[])
         })?;
         self.rec.pass("blank_paper", |enc, ts| {
-            let t = Target::of(&rgba8, wgpu::LoadOp::Load, full, ts);
+            let t = Target::of(&rgba8, wgpu::LoadOp::Load, &full, ts);
             copy::encode_output(enc, pipes, &float.view, t)
         })?;
         self.ran("blank_paper");
@@ -529,7 +528,7 @@ impl FrameBuilder<'_> {
         }
         let load = self.output_load(&out, paper_ran)?;
         let src = self.graph.image(input);
-        let scissor = self.region;
+        let scissor = &self.spans;
         let pipes = &mut *self.pipes;
         self.rec.pass("output", |enc, ts| {
             let t = Target::of(&out, load, scissor, ts);
@@ -626,7 +625,7 @@ impl FrameBuilder<'_> {
                 resource: wgpu::BindingResource::TextureView(&src.view),
             }],
         });
-        let full = Some([0, 0, dst.width, dst.height]);
+        let full = [[0, 0, dst.width, dst.height]];
         self.rec.pass("custom", |enc, ts| {
             passes::encode_fullscreen(
                 enc,
@@ -635,7 +634,7 @@ impl FrameBuilder<'_> {
                 &bg,
                 &dst.view,
                 wgpu::LoadOp::Load,
-                full,
+                &full,
                 ts,
             );
             Ok(())

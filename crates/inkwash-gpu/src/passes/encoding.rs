@@ -117,8 +117,8 @@ pub(crate) fn compute_pass(
 }
 
 /// Records one full-screen-triangle pass of `pipeline` into `target`: the target is first
-/// loaded or cleared per `load`, then the triangle is drawn inside `scissor` (nothing is drawn
-/// for `None`, an empty region).
+/// loaded or cleared per `load`, then the triangle is drawn inside each rectangle of
+/// `scissor` (nothing is drawn for none, an empty region).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn encode_fullscreen(
     encoder: &mut wgpu::CommandEncoder,
@@ -127,7 +127,7 @@ pub(crate) fn encode_fullscreen(
     bind_group: &wgpu::BindGroup,
     target: &wgpu::TextureView,
     load: wgpu::LoadOp<wgpu::Color>,
-    scissor: Option<Rect>,
+    scissor: &[Rect],
     timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) {
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -149,18 +149,23 @@ pub(crate) fn encode_fullscreen(
     draw_in(&mut pass, pipeline, bind_group, scissor);
 }
 
-/// Draws the full-screen triangle of `pipeline` with `bind_group` inside `scissor` (nothing
-/// for `None` or an empty rectangle).
+/// Draws the full-screen triangle of `pipeline` with `bind_group` inside each rectangle of
+/// `scissor` (the painted region's spans; nothing for none, and an empty rectangle is
+/// passed over).
 pub(crate) fn draw_in(
     pass: &mut wgpu::RenderPass<'_>,
     pipeline: &wgpu::RenderPipeline,
     bind_group: &wgpu::BindGroup,
-    scissor: Option<Rect>,
+    scissor: &[Rect],
 ) {
-    if let Some([x0, y0, x1, y1]) = scissor {
+    let mut bound = false;
+    for &[x0, y0, x1, y1] in scissor {
         if x1 > x0 && y1 > y0 {
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, bind_group, &[]);
+            if !bound {
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, bind_group, &[]);
+                bound = true;
+            }
             pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
             pass.draw(0..3, 0..1);
         }
@@ -196,12 +201,12 @@ pub(crate) const WHITE: wgpu::Color = wgpu::Color {
 };
 
 /// Where a pass writes: the view, its format, how it starts (load or clear), the scissor
-/// (the painted region; `None` draws nothing) and the optional timestamp writes.
+/// (the painted region's rectangles; none draws nothing) and the optional timestamp writes.
 pub(crate) struct Target<'a> {
     pub view: &'a wgpu::TextureView,
     pub format: wgpu::TextureFormat,
     pub load: wgpu::LoadOp<wgpu::Color>,
-    pub scissor: Option<Rect>,
+    pub scissor: &'a [Rect],
     pub timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
 
@@ -210,7 +215,7 @@ impl<'a> Target<'a> {
     pub fn of(
         image: &'a crate::resources::GpuImage,
         load: wgpu::LoadOp<wgpu::Color>,
-        scissor: Option<Rect>,
+        scissor: &'a [Rect],
         timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
     ) -> Self {
         Target {

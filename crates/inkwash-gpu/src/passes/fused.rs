@@ -154,7 +154,7 @@ pub(crate) fn encode_split_wobble(
     color: (&wgpu::TextureView, wgpu::TextureFormat),
     intensity: &wgpu::TextureView,
     full: bool,
-    scissor: Option<super::Rect>,
+    scissor: &[super::Rect],
     timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) -> Result<(), GpuError> {
     let layout = split_wobble_layout();

@@ -6,7 +6,7 @@
 //! colour only). CPU mirror: `inkwash_math::raster::rasterize` (vertex stage, coverage,
 //! interpolation) and `inkwash_math::geometry::shade` (fragment stage).
 
-use super::{BindingKind, BindingLayout, Depth, PassLayout, Pipelines, Rect, Res, WHITE};
+use super::{BindingKind, BindingLayout, Depth, PassLayout, Pipelines, Res, WHITE};
 use crate::error::GpuError;
 use inkwash_math::geometry::{paint_texture, Filter, PaintTexture, ShadeParams, Wrap, NO_TEXTURE};
 use inkwash_math::params::Style;
@@ -245,9 +245,6 @@ pub(crate) struct GpuMesh {
     pub textured: bool,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
-    /// The 8 corners of the bounding box of every vertex a drawn triangle uses, or `None`
-    /// when nothing is drawn.
-    pub corners: Option<[glam::DVec3; 8]>,
 }
 
 impl GpuMesh {
@@ -258,33 +255,12 @@ impl GpuMesh {
     pub fn upload(device: &wgpu::Device, tris: &Triangles<'_>) -> Self {
         let nv = tris.positions.len().min(tris.normals.len()).min(tris.colors.len());
         let mut indices = Vec::with_capacity(tris.indices.len() / 3 * 3);
-        let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-        let mut used = vec![false; nv];
         let finite = |i: u32| tris.positions[i as usize].iter().all(|c| c.is_finite());
         for t in tris.indices.chunks_exact(3) {
             if t.iter().all(|&i| (i as usize) < nv) && t.iter().all(|&i| finite(i)) {
                 indices.extend_from_slice(t);
-                for &i in t {
-                    used[i as usize] = true;
-                }
             }
         }
-        for (p, _) in tris.positions.iter().zip(&used).filter(|(_, u)| **u) {
-            for k in 0..3 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-        let corners = (!indices.is_empty() && lo.iter().zip(&hi).all(|(a, b)| a <= b)).then(|| {
-            let (l, h) = (lo.map(f64::from), hi.map(f64::from));
-            std::array::from_fn(|i| {
-                glam::DVec3::new(
-                    if i & 1 == 0 { l[0] } else { h[0] },
-                    if i & 2 == 0 { l[1] } else { h[1] },
-                    if i & 4 == 0 { l[2] } else { h[2] },
-                )
-            })
-        });
         let texture = vertex_textures(tris, nv);
         let textured = texture.iter().any(|&t| t != NO_TEXTURE);
         let buffer = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages| {
@@ -341,15 +317,7 @@ impl GpuMesh {
             textured,
             indices: buffer("indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),
             index_count: indices.len() as u32,
-            corners,
         }
-    }
-
-    /// The screen rectangle the mesh can cover (`raster::projected_bounds` of the bounding
-    /// box corners), `None` when nothing is visible.
-    pub fn bounds(&self, raster: &RasterParams) -> Option<Rect> {
-        let corners = self.corners?;
-        inkwash_math::raster::projected_bounds(&corners, raster.proj * raster.view, raster.width, raster.height)
     }
 }
 

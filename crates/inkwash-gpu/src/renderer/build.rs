@@ -60,6 +60,7 @@ impl GpuRenderer {
             mesh_memos: Default::default(),
             texture_memos: Vec::new(),
             input_memo: FingerprintMemo::default(),
+            covered: None,
             geo_ubo: ubo("geometry uniforms", std::mem::size_of::<geometry::GeometryUniforms>()),
             post_ubo: ubo("post uniforms", passes::POST_UNIFORMS_SIZE as usize),
             object_ubo: ubo("object uniforms", std::mem::size_of::<pigment::ObjectUniforms>()),

@@ -8,10 +8,8 @@ use super::*;
 pub(super) struct FrameSettings {
     /// The pigment runs in object space, with this fingerprint of its frame uniform.
     pub(super) object: Option<u64>,
-    /// Where the post passes draw; `None`: nothing is painted.
-    pub(super) region: Option<passes::Rect>,
-    /// The region is the whole image.
-    pub(super) full: bool,
+    /// The painted region: the tiles the post passes draw in (none: nothing is painted).
+    pub(super) painted: TileMask,
     /// Identity passes are skipped.
     pub(super) skip_identity: bool,
     /// Cached outputs are reused.
@@ -28,8 +26,9 @@ pub(super) struct FrameIn<'a> {
     /// The directed materials' parameters, by slot (`render_with_materials`).
     pub(super) materials: &'a [Params],
     pub(super) textures: &'a ProceduralTextures,
-    /// The geometry's projected bounds (the whole image for `stylize`).
-    pub(super) bounds: Option<passes::Rect>,
+    /// The tiles the geometry can cover ([`inkwash_math::raster::covered_tiles`]; every
+    /// tile for `stylize`).
+    pub(super) covered: Arc<TileMask>,
     /// The pigment runs in object space, with this fingerprint of its frame uniform.
     pub(super) object: Option<u64>,
 }
@@ -52,7 +51,7 @@ impl GpuRenderer {
             params,
             materials,
             textures,
-            bounds,
+            covered,
             object,
         } = input;
         let wall = Instant::now();
@@ -69,17 +68,15 @@ impl GpuRenderer {
         };
         self.write_post_uniforms(&post, enabled);
         let material_posts = self.write_material_uniforms(materials);
-        let full_rect = [0, 0, w, h];
         // The region holds what every slot's parameters paint (each run is exact inside it).
         let posts = || std::iter::once(&post).chain(&material_posts);
         let spread = posts().map(inkwash_math::registry::spread_px).max().unwrap_or(0);
         let wobble = posts().map(|p| p.wobble.abs()).fold(0.0, f32::max);
-        let region = if self.opts.painted_region && self.custom.is_empty() {
-            painted_region(bounds, spread, wobble, w, h)
+        let painted = if self.opts.painted_region && self.custom.is_empty() {
+            painted_tiles(&covered, spread, wobble)
         } else {
-            Some(full_rect)
+            TileMask::full(w, h, inkwash_math::raster::TILE)
         };
-        let full = region == Some(full_rect);
         self.pipes.set_texture_scale(post.texture_scale);
 
         let kernel_overridden = materials.iter().any(|m| {
@@ -98,8 +95,7 @@ impl GpuRenderer {
         let custom = std::mem::take(&mut self.custom);
         let settings = FrameSettings {
             object,
-            region,
-            full,
+            painted,
             skip_identity: self.opts.skip_identity,
             reuse: self.opts.reuse_outputs,
             whole_intermediates: collect,
@@ -255,7 +251,7 @@ impl GpuRenderer {
             frame_ms,
             copy_floors,
         );
-        self.timings.set_region(report.region);
+        self.timings.set_region(report.region, report.tiles, report.shaded);
         // The frame's own time: its wall time less the phases it contains.
         let inside = (self.host.upload_ms - host_before.upload_ms)
             + (self.host.readback_ms - host_before.readback_ms)
@@ -332,6 +328,12 @@ impl GpuRenderer {
                 slot_ubo,
             })
             .collect();
+        let spans = settings.painted.spans();
+        let region = settings.painted.bounds();
+        let shaded = spans
+            .iter()
+            .map(|s| u64::from(s[2] - s[0]) * u64::from(s[3] - s[1]))
+            .sum();
         FrameBuilder {
             device: &self.ctx.device,
             graph: &mut self.graph,
@@ -349,8 +351,9 @@ impl GpuRenderer {
             fused_split: self.fused_split.map(IntermediateFormat::wgpu),
             post,
             params: *params,
-            region: settings.region,
-            full: settings.full,
+            region,
+            spans,
+            full: settings.painted.is_full(),
             skip_identity: settings.skip_identity,
             reuse: settings.reuse,
             whole_intermediates: settings.whole_intermediates,
@@ -358,7 +361,9 @@ impl GpuRenderer {
             normals_written: false,
             materials,
             report: FrameReport {
-                region: settings.region,
+                region,
+                tiles: settings.painted.count(),
+                shaded,
                 ..Default::default()
             },
         }

@@ -159,8 +159,7 @@ impl GpuRenderer {
         self.rec.begin();
         let settings = FrameSettings {
             object: object.map(|_| 0),
-            region: Some(full),
-            full: true,
+            painted: TileMask::full(full[2], full[3], inkwash_math::raster::TILE),
             // A step runs even at its identity; the fused kernel makes post_process's skips.
             skip_identity: pass == PostPass::Fused,
             reuse: false,

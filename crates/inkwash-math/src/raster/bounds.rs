@@ -1,7 +1,7 @@
 //! Screen and object-space bounds of a mesh: [`mesh_bounds`] and [`projected_bounds`].
 
 use super::Triangles;
-use glam::{DMat4, DVec3};
+use glam::{DMat4, DVec3, DVec4};
 
 /// The bounding box `(lo, hi)` of every vertex a drawable triangle uses: whole triangles
 /// whose three indices are in range of all three vertex slices and whose positions are
@@ -55,21 +55,15 @@ pub fn projected_bounds(points: &[DVec3], view_proj: DMat4, width: u32, height: 
     }
     let (wf, hf) = (f64::from(width), f64::from(height));
     let (mut any_front, mut any_behind) = (false, false);
-    let (mut min_x, mut min_y) = (f64::INFINITY, f64::INFINITY);
-    let (mut max_x, mut max_y) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let mut hull = ScreenHull::EMPTY;
     for p in points {
-        let c = view_proj * p.extend(1.0);
-        if !c.is_finite() || c.z < 0.0 || c.w <= 0.0 {
-            any_behind = true;
-            continue;
+        match screen_point(view_proj * p.extend(1.0), wf, hf) {
+            Some(s) => {
+                any_front = true;
+                hull.add(s);
+            }
+            None => any_behind = true,
         }
-        any_front = true;
-        let sx = (c.x / c.w * 0.5 + 0.5) * wf;
-        let sy = (0.5 - c.y / c.w * 0.5) * hf;
-        min_x = min_x.min(sx);
-        max_x = max_x.max(sx);
-        min_y = min_y.min(sy);
-        max_y = max_y.max(sy);
     }
     if !any_front {
         return None;
@@ -77,13 +71,44 @@ pub fn projected_bounds(points: &[DVec3], view_proj: DMat4, width: u32, height: 
     if any_behind {
         return Some([0, 0, width, height]);
     }
-    let clamp = |v: f64, hi: f64| if v.is_nan() { 0.0 } else { v.clamp(0.0, hi) };
-    let x0 = clamp(min_x.floor(), wf) as u32;
-    let x1 = clamp(max_x.ceil(), wf) as u32;
-    let y0 = clamp(min_y.floor(), hf) as u32;
-    let y1 = clamp(max_y.ceil(), hf) as u32;
-    if x0 >= x1 || y0 >= y1 {
+    hull.pixel_rect(wf, hf)
+}
+
+/// The screen position `(x_s, y_s)` of the clip-space point `c`, or `None` when it is
+/// behind ([`projected_bounds`]'s rule: not finite, `c.z < 0` or `c.w ≤ 0`).
+pub(super) fn screen_point(c: DVec4, wf: f64, hf: f64) -> Option<(f64, f64)> {
+    if !c.is_finite() || c.z < 0.0 || c.w <= 0.0 {
         return None;
     }
-    Some([x0, y0, x1, y1])
+    Some(((c.x / c.w * 0.5 + 0.5) * wf, (0.5 - c.y / c.w * 0.5) * hf))
+}
+
+/// The screen-space extent of some points ([`screen_point`]s).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct ScreenHull {
+    min: (f64, f64),
+    max: (f64, f64),
+}
+
+impl ScreenHull {
+    pub(super) const EMPTY: ScreenHull = ScreenHull {
+        min: (f64::INFINITY, f64::INFINITY),
+        max: (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    };
+
+    pub(super) fn add(&mut self, (x, y): (f64, f64)) {
+        self.min = (self.min.0.min(x), self.min.1.min(y));
+        self.max = (self.max.0.max(x), self.max.1.max(y));
+    }
+
+    /// `[floor(min x), floor(min y), ceil(max x), ceil(max y)]` clamped to `[0, W] × [0, H]`
+    /// ([`projected_bounds`]); `None` when that is empty.
+    pub(super) fn pixel_rect(&self, wf: f64, hf: f64) -> Option<[u32; 4]> {
+        let clamp = |v: f64, hi: f64| if v.is_nan() { 0.0 } else { v.clamp(0.0, hi) };
+        let x0 = clamp(self.min.0.floor(), wf) as u32;
+        let x1 = clamp(self.max.0.ceil(), wf) as u32;
+        let y0 = clamp(self.min.1.floor(), hf) as u32;
+        let y1 = clamp(self.max.1.ceil(), hf) as u32;
+        (x0 < x1 && y0 < y1).then_some([x0, y0, x1, y1])
+    }
 }

@@ -1095,3 +1095,104 @@ fn normal_matrix_is_rotation_for_rigid_views_and_defined_otherwise() {
     assert_eq!(n, DMat3::ZERO);
     assert!(normal_matrix(DMat4::from_cols_array(&[f64::NAN; 16])).is_nan());
 }
+
+/// The painted tiles hold every pixel the rasteriser covers, grown by the margin, and their
+/// spans are disjoint and cover exactly the set's tiles: bumpy spheres seen from random
+/// places, some partly off-screen or behind the camera, at several tile sizes and margins.
+#[test]
+fn painted_tiles_hold_the_coverage_grown_by_the_margin() {
+    let (w, h) = (83u32, 61u32);
+    let proj = DMat4::perspective_rh(0.9, f64::from(w) / f64::from(h), 0.1, 100.0);
+    let mut rng = Rng(31);
+    let mut seen = [0usize; 3]; // empty, partial, full masks
+    for case in 0..60 {
+        let mut m = bumpy_sphere(&mut rng, 6, 9);
+        let (s, off) = (
+            rng.range(0.05, 0.6) as f32,
+            [rng.range(-2.0, 2.0), rng.range(-1.5, 1.5)],
+        );
+        for p in &mut m.p {
+            *p = [p[0] * s + off[0] as f32, p[1] * s + off[1] as f32, p[2] * s];
+        }
+        let eye = DVec3::new(0.0, 0.0, if case % 10 == 0 { 0.3 } else { rng.range(1.5, 6.0) });
+        let view = DMat4::look_at_rh(eye, DVec3::new(0.0, 0.0, -1.0), DVec3::Y);
+        let params = RasterParams {
+            view,
+            proj,
+            width: w,
+            height: h,
+            cull_back_faces: false,
+        };
+        let g = rasterize::<f64>(m.tris(), &params);
+        let tile = [1, 7, 16, 32][case % 4];
+        let margin = [0, 3, 9, 40][(case / 4) % 4];
+        let covered = covered_tiles(&m.tris(), proj * view, w, h, tile);
+        let grown = covered.grown(margin);
+        seen[usize::from(grown.count() > 0) + usize::from(grown.is_full())] += 1;
+        let spans = grown.spans();
+        let mut hits = vec![0u32; (w * h) as usize];
+        for s in &spans {
+            assert!(s[0] < s[2] && s[1] < s[3] && s[2] <= w && s[3] <= h, "{s:?}");
+            for y in s[1]..s[3] {
+                for x in s[0]..s[2] {
+                    hits[(y * w + x) as usize] += 1;
+                }
+            }
+        }
+        for y in 0..h {
+            for x in 0..w {
+                let k = (y * w + x) as usize;
+                let in_set = grown.set[((y / grown.tile) * grown.cols + x / grown.tile) as usize];
+                assert_eq!(hits[k], u32::from(in_set), "case {case}: pixel ({x}, {y})");
+            }
+        }
+        let m = margin as i64;
+        for y in 0..h as i64 {
+            for x in 0..w as i64 {
+                if !g.covered.get(x as u32, y as u32) {
+                    continue;
+                }
+                for yy in (y - m).max(0)..(y + m + 1).min(h as i64) {
+                    for xx in (x - m).max(0)..(x + m + 1).min(w as i64) {
+                        assert_eq!(
+                            hits[(yy * w as i64 + xx) as usize],
+                            1,
+                            "case {case}: ({xx}, {yy}) is within {margin} px of the covered ({x}, {y}) but not painted"
+                        );
+                    }
+                }
+            }
+        }
+        assert_eq!(spans.is_empty(), grown.count() == 0);
+        if grown.is_full() {
+            assert_eq!(spans, vec![[0, 0, w, h]]);
+        }
+    }
+    assert!(
+        seen.iter().all(|&n| n > 0),
+        "empty, partial and full masks all occur: {seen:?}"
+    );
+}
+
+/// Spans merge vertically only over the same columns, and a mask's bounds and fraction are
+/// its spans'.
+#[test]
+fn tile_spans_bounds_and_fraction() {
+    let mut m = TileMask::empty(100, 70, 32); // 4 × 3 tiles, the last column 4 px, the last row 6 px
+    assert_eq!((m.cols, m.rows), (4, 3));
+    assert!(m.spans().is_empty() && m.bounds().is_none() && m.fraction() == 0.0);
+    m.add_rect([40, 10, 41, 11]); // tile (1, 0)
+    m.add_rect([33, 40, 63, 50]); // tile (1, 1)
+    m.add_rect([97, 65, 100, 70]); // tile (3, 2)
+    assert_eq!(m.spans(), vec![[32, 0, 64, 64], [96, 64, 100, 70]]);
+    assert_eq!(m.bounds(), Some([32, 0, 100, 70]));
+    assert_eq!(m.fraction(), (32.0 * 64.0 + 4.0 * 6.0) / 7000.0);
+    // One pixel of margin reaches one tile around: every tile but (3, 0).
+    let g = m.grown(1);
+    assert_eq!(g.count(), 11);
+    assert_eq!(g.spans(), vec![[0, 0, 96, 32], [0, 32, 100, 70]]);
+    let g = m.grown(33);
+    assert!(g.is_full());
+    assert_eq!(g.spans(), vec![[0, 0, 100, 70]]);
+    assert_eq!(m.grown(0), m);
+}
