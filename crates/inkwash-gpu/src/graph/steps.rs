@@ -178,19 +178,33 @@ impl FrameBuilder<'_> {
         };
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
         let bindings = self.bindings(&views, params, &object_img, &depth_img, &normal_img);
-        let pipes = &mut *self.pipes;
+        // The depth copy: over the painted region, and depth 1.0 (the depth buffer's clear)
+        // around it. That is exact everywhere: the region holds the covered tiles, and
+        // outside them nothing is drawn, so the depth buffer is 1.0 there too; the draws may
+        // read depth up to their radius past the region.
+        let (depth_load, full) = (self.white_outside(), self.full);
+        let depth_load = match depth_load {
+            wgpu::LoadOp::Clear(_) => wgpu::LoadOp::Clear(wgpu::Color {
+                r: 1.0,
+                g: 0.0,
+                b: 0.0,
+                a: 1.0,
+            }),
+            load => load,
+        };
         let whole = [[0, 0, depth_img.width, depth_img.height]];
+        let depth_spans: &[passes::Rect] = if full { &whole } else { scissor };
+        let pipes = &mut *self.pipes;
         self.rec.pass(pass.name, |enc, mut ts| {
             // The depth copy before the pass's own draws, timed as part of the pass (it
-            // opens the timestamps): whole, since the draws read depth up to their radius
-            // past the painted region.
+            // opens the timestamps).
             if let Some(depth) = &depth_copy {
                 let opening = ts.as_ref().map(|t| wgpu::RenderPassTimestampWrites {
                     query_set: t.query_set,
                     beginning_of_pass_write_index: t.beginning_of_pass_write_index,
                     end_of_pass_write_index: None,
                 });
-                let t = Target::of(&depth_img, wgpu::LoadOp::Load, &whole, opening);
+                let t = Target::of(&depth_img, depth_load, depth_spans, opening);
                 passes::copy::encode_depth(enc, pipes, &depth.view, t)?;
                 if let Some(t) = &mut ts {
                     t.beginning_of_pass_write_index = None;
