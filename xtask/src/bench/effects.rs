@@ -143,10 +143,14 @@ fn effect(
     eprintln!("bench: effect {label} ({setting})");
     let mut r = [GpuRenderer::new(ctx, cfg.options())?];
     let timing = measure_interleaved(&mut r, teapot, &raster, &params, frames)?.remove(0);
+    // A pass inside the fused kernel has no step of its own there: the kernel's time.
+    let in_kernel = cfg.variant == inkwash_gpu::Variant::Fused
+        && inkwash_math::registry::fused_passes().any(|p| p.name == pass.name);
+    let step = if in_kernel { "fused" } else { pass.name };
     let pass_ms = timing
         .passes
         .iter()
-        .find(|(n, _)| n == pass.name)
+        .find(|(n, _)| n == step)
         .map_or(f64::NAN, |p| p.1);
     // The ink row's references in ink too (the only style a post pass reads).
     let ink = base.style == Style::Ink;
@@ -158,7 +162,11 @@ fn effect(
     });
     let error = error_of(ctx, cfg, &refs)?;
     Ok(EffectRow {
-        pass: label.to_string(),
+        pass: if in_kernel {
+            format!("{label} (the fused kernel)")
+        } else {
+            label.to_string()
+        },
         setting,
         timing,
         pass_ms,
