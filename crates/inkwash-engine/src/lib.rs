@@ -16,3 +16,4 @@ pub mod memory;
 pub mod output;
 pub mod pipeline;
 pub mod setup;
+pub mod texture_cache;

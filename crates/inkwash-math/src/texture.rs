@@ -680,6 +680,21 @@ impl ProceduralTextures {
     }
 }
 
+/// A fingerprint of this module's source, the generator of every procedural texture: the
+/// FNV-1a ([`fnv1a64`]) of `texture.rs`. Caches of generated textures
+/// (`inkwash_engine::texture_cache`) key on it, so any change to the generator misses them.
+pub const GENERATOR_KEY: u64 = {
+    let source = include_bytes!("texture.rs");
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut i = 0;
+    while i < source.len() {
+        h ^= source[i] as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        i += 1;
+    }
+    h
+};
+
 /// 64-bit FNV-1a hash of `bytes`: `h = 0xcbf29ce484222325`, then for each byte
 /// `h = (h ^ byte) · 0x100000001b3` (wrapping). Used to pin texture contents in tests.
 ///

@@ -147,11 +147,7 @@ fn effect(
     let in_kernel = cfg.variant == inkwash_gpu::Variant::Fused
         && inkwash_math::registry::fused_passes().any(|p| p.name == pass.name);
     let step = if in_kernel { "fused" } else { pass.name };
-    let pass_ms = timing
-        .passes
-        .iter()
-        .find(|(n, _)| n == step)
-        .map_or(f64::NAN, |p| p.1);
+    let pass_ms = timing.passes.iter().find(|(n, _)| n == step).map_or(f64::NAN, |p| p.1);
     // The ink row's references in ink too (the only style a post pass reads).
     let ink = base.style == Style::Ink;
     let refs = references(quick, |p| {
