@@ -15,6 +15,12 @@ pub(crate) struct GpuImage {
     pub width: u32,
     pub height: u32,
     pub format: wgpu::TextureFormat,
+    /// What the image is known to hold outside the painted region: `Some(k)` when its last
+    /// start was a clear to the colour that `k` names for the spans `k` names, and nothing has
+    /// written it whole since (the frame graph's `outside_load` sets and reads it); `None`
+    /// when unknown. Shared by the image's clones. [`GpuImage::write`] and
+    /// [`GpuImage::copy_from`] forget it.
+    pub outside: Arc<std::sync::Mutex<Option<u64>>>,
 }
 
 /// Usages of render targets: drawn to, read by later passes, read back, copied into.
@@ -62,6 +68,7 @@ impl GpuImage {
             width,
             height,
             format,
+            outside: Arc::default(),
         }
     }
 
@@ -72,6 +79,7 @@ impl GpuImage {
 
     /// Writes tightly packed texel bytes (`bytes_per_texel` each) into the whole image.
     pub fn write(&self, queue: &wgpu::Queue, bytes: &[u8], bytes_per_texel: u32) {
+        self.forget_outside();
         queue.write_texture(
             wgpu::TexelCopyTextureInfo {
                 texture: &self.texture,
@@ -99,7 +107,14 @@ impl GpuImage {
 
     /// Records a whole-image copy from `src` (same size and format) into `self`.
     pub fn copy_from(&self, encoder: &mut wgpu::CommandEncoder, src: &GpuImage) {
+        self.forget_outside();
         encoder.copy_texture_to_texture(src.texture.as_image_copy(), self.texture.as_image_copy(), self.size());
+    }
+
+    /// Forgets what the image holds outside the painted region ([`GpuImage::outside`]): for
+    /// every write that may reach outside it.
+    pub fn forget_outside(&self) {
+        *self.outside.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = None;
     }
 
     /// Writes an RGB float image into this `Rgba32Float` image of the same size.

@@ -260,6 +260,84 @@ fn painted_region_fast_path_is_identical() {
     }
 }
 
+/// One renderer drawing frame after frame while the painted tiles move, grow and come back
+/// (the camera, the wobble's reach, the bleeding's and the abstraction's radii; a directed
+/// material, every post pass on), and with the intermediates collected or not: each frame is
+/// byte for byte a fresh full-screen renderer's. This holds the clears that a target skips
+/// when it already holds white outside the same tiles (`outside_load`).
+#[test]
+fn frames_in_turn_on_one_renderer_equal_fresh_full_screen_ones() {
+    let Some(ctx) = inkwash_gpu::test_context("frames_in_turn_on_one_renderer_equal_fresh_full_screen_ones") else {
+        return;
+    };
+    let mesh = common::teapot_mesh();
+    let (w, h) = (320, 240);
+    let textures = ProceduralTextures::generate(w, h, 5);
+    let small = common::far_camera(&mesh, w, h, 3.0);
+    let framed = common::camera(&mesh, w, h, true);
+    let base = Params::default();
+    let every = Params {
+        abstraction: 2.0,
+        gaps_overlaps: 1.0,
+        ink_diffusion: 2.0,
+        dry_brush: 0.3,
+        ..base
+    };
+    let frames: Vec<(&str, &RasterParams, Params)> = vec![
+        ("small", &small, base),
+        ("small again", &small, base),
+        ("framed", &framed, base),
+        ("small, strong wobble", &small, Params { wobble: 0.04, ..base }),
+        ("small, no bleeding", &small, Params { bleeding: 0.0, ..base }),
+        ("small, every pass", &small, every),
+        ("small, every pass again", &small, every),
+        (
+            "small, paper off",
+            &small,
+            Params {
+                paper_strength: 0.0,
+                ..base
+            },
+        ),
+        ("small", &small, base),
+        (
+            "small, paper off again",
+            &small,
+            Params {
+                paper_strength: 0.0,
+                ..base
+            },
+        ),
+    ];
+    for variant in Variant::ALL {
+        for collect in [false, true] {
+            let opts = RenderOptions {
+                variant,
+                collect_passes: collect,
+                ..Default::default()
+            };
+            let mut r = renderer(&ctx, opts);
+            for (name, raster, params) in &frames {
+                let a = common::render(&mut r, &mesh, raster, params, &textures);
+                let mut fresh = renderer(&ctx, full_screen(opts));
+                let b = common::render(&mut fresh, &mesh, raster, params, &textures);
+                let what = format!("{variant} collect={collect} {name}");
+                // The small object's tiles leave blank paper around them.
+                if name.starts_with("small") {
+                    assert!(a.report.shaded < u64::from(w * h) / 2, "{what}: {:?}", a.report);
+                }
+                assert!(
+                    a.output == b.output,
+                    "{what}: the output differs from a fresh full-screen frame"
+                );
+                for ((na, pa), (_, pb)) in a.passes.iter().zip(&b.passes) {
+                    assert!(pa == pb, "{what}: intermediate {na} differs");
+                }
+            }
+        }
+    }
+}
+
 /// Nothing visible (the camera looks away): the frame is blank paper, as on the CPU.
 #[test]
 fn empty_view_is_blank_paper() {

@@ -57,12 +57,31 @@ impl FrameBuilder<'_> {
         key_of(&words)
     }
 
-    /// Load op of a pass whose result outside the region is white.
-    fn white_outside(&self) -> wgpu::LoadOp<wgpu::Color> {
+    /// How `img` starts when its outside of the painted region must hold `clear` (white for
+    /// a pass that keeps white): `Load` when every texel is drawn (the region is the whole
+    /// image); `Load` too when the image already holds `clear` there, because its last start
+    /// was a clear to `clear` for these same spans and nothing has written it whole since
+    /// ([`GpuImage::outside`]; the draws write only inside the spans, and every texel of
+    /// them); otherwise a clear. Skipping the clear never changes a byte: the skipping tests
+    /// render frames in turn on one renderer against fresh full-screen ones.
+    fn outside_load(&self, img: &GpuImage, clear: wgpu::Color) -> wgpu::LoadOp<wgpu::Color> {
+        let mut memo = img.outside.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         if self.full {
-            wgpu::LoadOp::Load // every texel is drawn
+            *memo = None;
+            return wgpu::LoadOp::Load; // every texel is drawn
+        }
+        let key = key_of(&[
+            self.region_key(),
+            clear.r.to_bits(),
+            clear.g.to_bits(),
+            clear.b.to_bits(),
+            clear.a.to_bits(),
+        ]);
+        if *memo == Some(key) {
+            wgpu::LoadOp::Load
         } else {
-            wgpu::LoadOp::Clear(WHITE)
+            *memo = Some(key);
+            wgpu::LoadOp::Clear(clear)
         }
     }
 
@@ -112,13 +131,9 @@ impl FrameBuilder<'_> {
             return Ok(h);
         }
         let dst = self.graph.slot_image(self.device, slot);
-        let load = if pass.keeps_white {
-            self.white_outside()
-        } else {
-            self.paper_outside(&dst)?
-        };
         if identity {
             let src = self.graph.image(inputs[0]);
+            dst.forget_outside();
             let whole = [[0, 0, dst.width, dst.height]];
             let pipes = &mut *self.pipes;
             self.rec.pass(pass.name, |enc, ts| {
@@ -126,6 +141,11 @@ impl FrameBuilder<'_> {
                 copy::encode_copy(enc, pipes, &src.view, t)
             })?;
         } else {
+            let load = if pass.keeps_white {
+                self.outside_load(&dst, WHITE)
+            } else {
+                self.paper_outside(&dst)?
+            };
             let ubo = self.post_ubo;
             self.record_step(pass, inputs, &dst, load, ubo)?;
         }
@@ -136,7 +156,7 @@ impl FrameBuilder<'_> {
                 self.graph.image(inputs[0])
             } else {
                 let run = self.graph.slot_image(self.device, Slot::Material);
-                let load = self.white_outside();
+                let load = self.outside_load(&run, WHITE);
                 self.record_step(pass, inputs, &run, load, post_ubo)?;
                 run
             };
@@ -167,31 +187,37 @@ impl FrameBuilder<'_> {
         let object_img = self.object_image();
         let (depth_img, depth_copy) = self.depth_image(pass);
         let normal_img = self.normal_image(pass);
-        let scissor = &self.spans;
-        // A pass of several draws ping-pongs between the two scratch slots.
-        let scratch: Vec<GpuImage> = if pass.steps.len() > 1 {
-            [Slot::Scratch0, Slot::Scratch1]
-                .map(|s| self.graph.slot_image(self.device, s))
-                .to_vec()
+        // A pass of several draws ping-pongs between the two scratch slots, white outside
+        // the region; the second only from the third draw on.
+        let scratch: Vec<(GpuImage, wgpu::LoadOp<wgpu::Color>)> = if pass.steps.len() > 1 {
+            let used = if pass.steps.len() > 2 { 2 } else { 1 };
+            [Slot::Scratch0, Slot::Scratch1][..used]
+                .iter()
+                .map(|&s| self.graph.slot_image(self.device, s))
+                .collect::<Vec<_>>()
+                .into_iter()
+                .map(|img| {
+                    let load = self.outside_load(&img, WHITE);
+                    (img, load)
+                })
+                .collect()
         } else {
             Vec::new()
         };
+        let scissor = &self.spans;
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
         let bindings = self.bindings(&views, params, &object_img, &depth_img, &normal_img);
         // The depth copy: over the painted region, and depth 1.0 (the depth buffer's clear)
         // around it. That is exact everywhere: the region holds the covered tiles, and
         // outside them nothing is drawn, so the depth buffer is 1.0 there too; the draws may
         // read depth up to their radius past the region.
-        let (depth_load, full) = (self.white_outside(), self.full);
-        let depth_load = match depth_load {
-            wgpu::LoadOp::Clear(_) => wgpu::LoadOp::Clear(wgpu::Color {
-                r: 1.0,
-                g: 0.0,
-                b: 0.0,
-                a: 1.0,
-            }),
-            load => load,
+        let far = wgpu::Color {
+            r: 1.0,
+            g: 0.0,
+            b: 0.0,
+            a: 1.0,
         };
+        let (depth_load, full) = (self.outside_load(&depth_img, far), self.full);
         let whole = [[0, 0, depth_img.width, depth_img.height]];
         let depth_spans: &[passes::Rect] = if full { &whole } else { scissor };
         let pipes = &mut *self.pipes;
@@ -325,11 +351,15 @@ impl FrameBuilder<'_> {
             return Ok((src, None));
         }
         let (wob, inten) = self.graph.split_images(self.device, format);
+        let loads = [
+            self.outside_load(&wob, WHITE),
+            self.outside_load(&inten, fused::intensity_one()),
+        ];
         let (pipes, ubo, pt) = (&mut *self.pipes, self.post_ubo, &self.tex.paper.view);
-        let (full, scissor) = (self.full, &self.spans);
+        let scissor = &self.spans;
         self.rec.pass("fused.wobble", |enc, ts| {
             let c = (&wob.view, wob.format);
-            fused::encode_split_wobble(enc, pipes, ubo, &src.view, pt, c, &inten.view, full, scissor, ts)
+            fused::encode_split_wobble(enc, pipes, ubo, &src.view, pt, c, &inten.view, loads, scissor, ts)
         })?;
         Ok((wob, Some(inten)))
     }
@@ -356,8 +386,16 @@ impl FrameBuilder<'_> {
         let dst = self.graph.slot_image(self.device, Slot::Fused);
         let load = if bits_enabled & passes::ENABLE_PAPER != 0 {
             self.paper_outside(&dst)?
+        } else if self.fused_compute {
+            // The compute kernel writes its whole rectangle, outside the spans too.
+            dst.forget_outside();
+            if self.full {
+                wgpu::LoadOp::Load
+            } else {
+                wgpu::LoadOp::Clear(WHITE)
+            }
         } else {
-            self.white_outside()
+            self.outside_load(&dst, WHITE)
         };
         let (scissor, ubo) = (&self.spans, self.post_ubo);
         let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
@@ -470,7 +508,8 @@ impl FrameBuilder<'_> {
 
     /// How a paper-lit target starts outside the region: when the intermediates must be
     /// whole, the blank paper is copied in (then `Load`); otherwise the outside is never
-    /// read (the output takes the blank paper instead) and is left as it is.
+    /// read (the output takes the blank paper instead) and is left as it is (the copy forgets
+    /// what the image held there, [`GpuImage::outside`]; leaving it keeps that true).
     fn paper_outside(&mut self, dst: &GpuImage) -> Result<wgpu::LoadOp<wgpu::Color>, GpuError> {
         if self.full {
             return Ok(wgpu::LoadOp::Load);

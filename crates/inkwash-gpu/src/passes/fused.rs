@@ -140,10 +140,22 @@ pub fn split_wobble_layout() -> &'static PassLayout {
     &LAYOUT
 }
 
+/// White's intensity 1.0 as the clear colour of the split kernel's intensity image: the bytes
+/// 00 00 80 3f, as `encode_f32_unorm8` writes them.
+pub(crate) fn intensity_one() -> wgpu::Color {
+    let one = 1.0f32.to_bits().to_le_bytes().map(|b| (f64::from(b) + 0.25) / 255.0);
+    wgpu::Color {
+        r: one[0],
+        g: one[1],
+        b: one[2],
+        a: one[3],
+    }
+}
+
 /// Records `wobble.wgsl`'s entry `fs_with_intensity`, the split fused kernel's first pass: the wobbled colour
 /// into `color` (rgba32float) and its intensity, an f32 carried by an Rgba8Unorm texel, into
-/// `intensity`; both cleared to white outside `scissor` unless `load` is `Load` (white's
-/// intensity is 1).
+/// `intensity`, inside `scissor`; each starts with its load op of `loads` (outside the
+/// region, white and [`intensity_one`]).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn encode_split_wobble(
     encoder: &mut wgpu::CommandEncoder,
@@ -153,7 +165,7 @@ pub(crate) fn encode_split_wobble(
     paper: &wgpu::TextureView,
     color: (&wgpu::TextureView, wgpu::TextureFormat),
     intensity: &wgpu::TextureView,
-    full: bool,
+    loads: [wgpu::LoadOp<wgpu::Color>; 2],
     scissor: &[super::Rect],
     timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) -> Result<(), GpuError> {
@@ -173,22 +185,13 @@ pub(crate) fn encode_split_wobble(
         layout,
         &[Res::Buffer(params), Res::View(input), Res::View(paper)],
     );
-    // White and its intensity 1.0 (bytes 00 00 80 3f, as encode_f32_unorm8 writes them).
-    let one = 1.0f32.to_bits().to_le_bytes().map(|b| (f64::from(b) + 0.25) / 255.0);
-    let clear = |c: wgpu::Color| {
-        if full {
-            wgpu::LoadOp::Load
-        } else {
-            wgpu::LoadOp::Clear(c)
-        }
-    };
     let attachments = [
         Some(wgpu::RenderPassColorAttachment {
             view: color.0,
             depth_slice: None,
             resolve_target: None,
             ops: wgpu::Operations {
-                load: clear(super::WHITE),
+                load: loads[0],
                 store: wgpu::StoreOp::Store,
             },
         }),
@@ -197,12 +200,7 @@ pub(crate) fn encode_split_wobble(
             depth_slice: None,
             resolve_target: None,
             ops: wgpu::Operations {
-                load: clear(wgpu::Color {
-                    r: one[0],
-                    g: one[1],
-                    b: one[2],
-                    a: one[3],
-                }),
+                load: loads[1],
                 store: wgpu::StoreOp::Store,
             },
         }),

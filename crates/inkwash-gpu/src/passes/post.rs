@@ -134,8 +134,8 @@ fn resources<'a>(pass: &Pass, b: &StepBindings<'a>, input: &'a wgpu::TextureView
 
 /// Records post pass `pass` with `b` into `target`: the resources bound in the order of its
 /// derived [`layout`]. A pass of several [`Pass::steps`] draws each step in turn, into
-/// `scratch[0]`, `scratch[1]`, `scratch[0]`, … (each cleared to white, drawn inside the
-/// target's scissor) and the last into `target`, every draw reading the one before it as
+/// `scratch[0]`, `scratch[1]`, `scratch[0]`, … (each starting with its load op, drawn inside
+/// the target's scissor) and the last into `target`, every draw reading the one before it as
 /// its `input`; the timestamps open on the first draw and close on the last.
 pub(crate) fn encode(
     encoder: &mut wgpu::CommandEncoder,
@@ -143,7 +143,7 @@ pub(crate) fn encode(
     pass: &Pass,
     b: &StepBindings<'_>,
     target: Target<'_>,
-    scratch: &[crate::resources::GpuImage],
+    scratch: &[(crate::resources::GpuImage, wgpu::LoadOp<wgpu::Color>)],
 ) -> Result<(), GpuError> {
     debug_assert_eq!(b.inputs.len(), pass.inputs.len(), "{}", pass.name);
     if pass.steps.is_empty() {
@@ -159,10 +159,11 @@ pub(crate) fn encode(
         );
     }
     assert!(
-        scratch.len() >= 2 || pass.steps.len() == 1,
-        "{}: {} steps need two scratch images",
+        scratch.len() >= (pass.steps.len() - 1).min(2),
+        "{}: {} steps need {} scratch images",
         pass.name,
-        pass.steps.len()
+        pass.steps.len(),
+        (pass.steps.len() - 1).min(2)
     );
     let last = pass.steps.len() - 1;
     let mut input = b.inputs[0];
@@ -183,11 +184,12 @@ pub(crate) fn encode(
                 timestamps,
             }
         } else {
-            Target::of(&scratch[i % 2], wgpu::LoadOp::Clear(WHITE), target.scissor, timestamps)
+            let (img, load) = &scratch[i % 2];
+            Target::of(img, *load, target.scissor, timestamps)
         };
         post_pass(encoder, pipes, layout(pass), step, &resources(pass, b, input), t, None)?;
         if i < last {
-            input = &scratch[i % 2].view;
+            input = &scratch[i % 2].0.view;
         }
     }
     Ok(())
