@@ -264,7 +264,9 @@ fn painted_region_fast_path_is_identical() {
 /// (the camera, the wobble's reach, the bleeding's and the abstraction's radii; a directed
 /// material, every post pass on), and with the intermediates collected or not: each frame is
 /// byte for byte a fresh full-screen renderer's. This holds the clears that a target skips
-/// when it already holds white outside the same tiles (`outside_load`).
+/// when it already holds white outside the same tiles, and the blank paper the output skips
+/// copying when it already holds the same one there (`outside_load`, `output_load`: the
+/// paper-off frames change the blank paper under the same tiles).
 #[test]
 fn frames_in_turn_on_one_renderer_equal_fresh_full_screen_ones() {
     let Some(ctx) = inkwash_gpu::test_context("frames_in_turn_on_one_renderer_equal_fresh_full_screen_ones") else {

@@ -494,16 +494,19 @@ impl FrameBuilder<'_> {
 
     /// How the 8-bit output starts outside the region: drawn everywhere (the region is the
     /// whole image), the blank paper copied in when paper lighting ran, or white.
+    /// The blank paper is copied only when the image does not hold it outside these spans
+    /// already ([`GpuImage::outside`], keyed by the spans and the blank paper's own key).
     fn output_load(&mut self, out: &GpuImage, paper_lit: bool) -> Result<wgpu::LoadOp<wgpu::Color>, GpuError> {
-        Ok(if self.full {
-            wgpu::LoadOp::Load
-        } else if paper_lit {
-            let (_, blank) = self.blank_paper()?;
+        if self.full || !paper_lit {
+            return Ok(self.outside_load(out, WHITE));
+        }
+        let key = key_of(&[self.region_key(), self.blank_key(), 1]);
+        let (_, blank) = self.blank_paper()?;
+        if *out.outside.lock().unwrap_or_else(std::sync::PoisonError::into_inner) != Some(key) {
             out.copy_from(self.rec.encoder(), &blank);
-            wgpu::LoadOp::Load
-        } else {
-            wgpu::LoadOp::Clear(WHITE)
-        })
+            *out.outside.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(key);
+        }
+        Ok(wgpu::LoadOp::Load)
     }
 
     /// How a paper-lit target starts outside the region: when the intermediates must be
@@ -524,8 +527,13 @@ impl FrameBuilder<'_> {
     /// The blank paper: paper lighting of pure white over the whole image, in the
     /// intermediate format and converted to rgba8. Rebuilt only when the paper parameters,
     /// the normal map or the size change.
+    /// What the blank paper depends on: the paper parameters and the identity skip.
+    fn blank_key(&self) -> u64 {
+        key_of(&[self.paper_key(), u64::from(self.skip_identity)])
+    }
+
     fn blank_paper(&mut self) -> Result<(GpuImage, GpuImage), GpuError> {
-        let key = key_of(&[self.paper_key(), u64::from(self.skip_identity)]);
+        let key = self.blank_key();
         if let Some((k, f, o)) = &self.graph.blank {
             if *k == key {
                 return Ok((f.clone(), o.clone()));
