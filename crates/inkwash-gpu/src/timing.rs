@@ -125,7 +125,8 @@ pub struct RendererPhases {
     /// Creating shader modules and pipelines (naga's validation included), up front and on
     /// first use.
     pub pipelines_ms: f64,
-    /// Uploading meshes, effect textures and `stylize` inputs.
+    /// Uploading meshes, effect textures and `stylize` inputs, and binning a mesh's
+    /// triangles into the painted tiles.
     pub upload_ms: f64,
     /// Recording, submitting and waiting for the frames, less the other phases inside them.
     pub frames_ms: f64,
@@ -150,7 +151,8 @@ pub struct Phases {
     pub textures_ms: f64,
     /// Reading the inputs: the scene file, the `stylize` image, the preset.
     pub decode_ms: f64,
-    /// Uploading meshes, textures and images to the device.
+    /// Uploading meshes, textures and images to the device (and binning a mesh's triangles
+    /// into the painted tiles).
     pub upload_ms: f64,
     /// Rendering the frames.
     pub frames_ms: f64,

@@ -524,14 +524,14 @@ impl FrameBuilder<'_> {
         Ok(wgpu::LoadOp::Load)
     }
 
-    /// The blank paper: paper lighting of pure white over the whole image, in the
-    /// intermediate format and converted to rgba8. Rebuilt only when the paper parameters,
-    /// the normal map or the size change.
     /// What the blank paper depends on: the paper parameters and the identity skip.
     fn blank_key(&self) -> u64 {
         key_of(&[self.paper_key(), u64::from(self.skip_identity)])
     }
 
+    /// The blank paper: paper lighting of pure white over the whole image, in the
+    /// intermediate format and converted to rgba8. Rebuilt only when the paper parameters,
+    /// the normal map or the size change.
     fn blank_paper(&mut self) -> Result<(GpuImage, GpuImage), GpuError> {
         let key = self.blank_key();
         if let Some((k, f, o)) = &self.graph.blank {

@@ -1007,6 +1007,17 @@ fn cube(centre: DVec3, half: f64) -> (Mesh, Vec<DVec3>) {
     (m, corners)
 }
 
+/// A `w × h` camera of `view` and `proj`, both faces drawn.
+fn seen_through(view: DMat4, proj: DMat4, w: u32, h: u32) -> RasterParams {
+    RasterParams {
+        view,
+        proj,
+        width: w,
+        height: h,
+        cull_back_faces: false,
+    }
+}
+
 #[test]
 fn projected_bounds_contain_the_rasterised_box() {
     let (w, h) = (64u32, 48u32);
@@ -1016,13 +1027,7 @@ fn projected_bounds_contain_the_rasterised_box() {
         let centre = DVec3::new(rng.range(-3.0, 3.0), rng.range(-2.0, 2.0), rng.range(-1.0, 1.0));
         let (m, corners) = cube(centre, rng.range(0.1, 1.0));
         let view = DMat4::look_at_rh(DVec3::new(0.0, 0.0, 6.0), DVec3::ZERO, DVec3::Y);
-        let params = RasterParams {
-            view,
-            proj,
-            width: w,
-            height: h,
-            cull_back_faces: false,
-        };
+        let params = seen_through(view, proj, w, h);
         let g = rasterize::<f64>(m.tris(), &params);
         let b = projected_bounds(&corners, proj * view, w, h);
         let any = g.covered.data.iter().any(|&c| c);
@@ -1116,13 +1121,7 @@ fn painted_tiles_hold_the_coverage_grown_by_the_margin() {
         }
         let eye = DVec3::new(0.0, 0.0, if case % 10 == 0 { 0.3 } else { rng.range(1.5, 6.0) });
         let view = DMat4::look_at_rh(eye, DVec3::new(0.0, 0.0, -1.0), DVec3::Y);
-        let params = RasterParams {
-            view,
-            proj,
-            width: w,
-            height: h,
-            cull_back_faces: false,
-        };
+        let params = seen_through(view, proj, w, h);
         let g = rasterize::<f64>(m.tris(), &params);
         let tile = [1, 7, 16, 32][case % 4];
         let margin = [0, 3, 9, 40][(case / 4) % 4];
