@@ -15,12 +15,12 @@ pub(crate) struct GpuImage {
     pub width: u32,
     pub height: u32,
     pub format: wgpu::TextureFormat,
-    /// What the image is known to hold outside the painted region: `Some(k)` when its last
-    /// start was a clear to the colour that `k` names for the spans `k` names, and nothing has
-    /// written it whole since (the frame graph's `outside_load` sets and reads it); `None`
-    /// when unknown. Shared by the image's clones. [`GpuImage::write`] and
-    /// [`GpuImage::copy_from`] forget it.
-    pub outside: Arc<std::sync::Mutex<Option<u64>>>,
+    /// What the image is known to hold outside the painted region: `Some(k)` when it was
+    /// last cleared to the colour that `k` names, or had the blank paper that `k` names copied
+    /// in, for the spans `k` names, and nothing has written it whole since (the frame graph's
+    /// `outside_load` and `output_load` set and read it); `None` when unknown. Shared by the
+    /// image's clones. [`GpuImage::write`] and [`GpuImage::copy_from`] forget it.
+    outside: Arc<std::sync::Mutex<Option<u64>>>,
 }
 
 /// Usages of render targets: drawn to, read by later passes, read back, copied into.
@@ -111,10 +111,26 @@ impl GpuImage {
         encoder.copy_texture_to_texture(src.texture.as_image_copy(), self.texture.as_image_copy(), self.size());
     }
 
+    /// The image's [`GpuImage::outside`] memo, poisoning ignored (it holds a plain value).
+    fn outside_memo(&self) -> std::sync::MutexGuard<'_, Option<u64>> {
+        self.outside.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// Whether the image holds what `key` names outside the painted region
+    /// ([`GpuImage::outside`]).
+    pub fn holds_outside(&self, key: u64) -> bool {
+        *self.outside_memo() == Some(key)
+    }
+
+    /// Records that the image now holds what `key` names outside the painted region.
+    pub fn set_outside(&self, key: u64) {
+        *self.outside_memo() = Some(key);
+    }
+
     /// Forgets what the image holds outside the painted region ([`GpuImage::outside`]): for
     /// every write that may reach outside it.
     pub fn forget_outside(&self) {
-        *self.outside.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = None;
+        *self.outside_memo() = None;
     }
 
     /// Writes an RGB float image into this `Rgba32Float` image of the same size.

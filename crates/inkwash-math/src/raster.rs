@@ -46,7 +46,7 @@ mod tiles;
 pub use bounds::{mesh_bounds, projected_bounds};
 use coverage::{pixel_centre, tri_edges, TriEdges};
 use setup::{setup_triangle, Ctx, Setup, ATTRS};
-pub use tiles::{covered_tiles, TileMask, TILE};
+pub use tiles::{area_of, bounds_of, covered_tiles, TileMask, TILE};
 
 /// Borrowed triangle mesh (same layout as `inkwash_scene::Mesh`): one entry per vertex in
 /// each of `positions`, `normals` and `colors`, and a triangle list in `indices`; optional

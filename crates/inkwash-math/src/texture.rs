@@ -683,17 +683,7 @@ impl ProceduralTextures {
 /// A fingerprint of this module's source, the generator of every procedural texture: the
 /// FNV-1a ([`fnv1a64`]) of `texture.rs`. Caches of generated textures
 /// (`inkwash_engine::texture_cache`) key on it, so any change to the generator misses them.
-pub const GENERATOR_KEY: u64 = {
-    let source = include_bytes!("texture.rs");
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut i = 0;
-    while i < source.len() {
-        h ^= source[i] as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        i += 1;
-    }
-    h
-};
+pub const GENERATOR_KEY: u64 = fnv1a64(include_bytes!("texture.rs"));
 
 /// 64-bit FNV-1a hash of `bytes`: `h = 0xcbf29ce484222325`, then for each byte
 /// `h = (h ^ byte) · 0x100000001b3` (wrapping). Used to pin texture contents in tests.
@@ -701,11 +691,14 @@ pub const GENERATOR_KEY: u64 = {
 /// Preconditions: none (the empty slice hashes to the offset basis).
 ///
 /// See also: [`ProceduralTextures::bytes`] for the bytes of a texture.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
+pub const fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
+    let mut i = 0;
+    // A `while` over the index, so that it runs in `const` too (`GENERATOR_KEY`).
+    while i < bytes.len() {
+        h ^= bytes[i] as u64;
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        i += 1;
     }
     h
 }

@@ -65,24 +65,24 @@ impl FrameBuilder<'_> {
     /// them); otherwise a clear. Skipping the clear never changes a byte: the skipping tests
     /// render frames in turn on one renderer against fresh full-screen ones.
     fn outside_load(&self, img: &GpuImage, clear: wgpu::Color) -> wgpu::LoadOp<wgpu::Color> {
-        let mut memo = img.outside.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         if self.full {
-            *memo = None;
+            img.forget_outside();
             return wgpu::LoadOp::Load; // every texel is drawn
         }
-        let key = key_of(&[
-            self.region_key(),
-            clear.r.to_bits(),
-            clear.g.to_bits(),
-            clear.b.to_bits(),
-            clear.a.to_bits(),
-        ]);
-        if *memo == Some(key) {
+        let colour = key_of(&[clear.r, clear.g, clear.b, clear.a].map(f64::to_bits));
+        let key = self.outside_key(colour);
+        if img.holds_outside(key) {
             wgpu::LoadOp::Load
         } else {
-            *memo = Some(key);
+            img.set_outside(key);
             wgpu::LoadOp::Clear(clear)
         }
+    }
+
+    /// The [`GpuImage::outside`] key of an image that holds what `what` names (a clear
+    /// colour, the blank paper) outside these spans.
+    fn outside_key(&self, what: u64) -> u64 {
+        key_of(&[self.region_key(), what])
     }
 
     /// Looks up a cached result.
@@ -189,48 +189,40 @@ impl FrameBuilder<'_> {
         let normal_img = self.normal_image(pass);
         // A pass of several draws ping-pongs between the two scratch slots, white outside
         // the region; the second only from the third draw on.
-        let scratch: Vec<(GpuImage, wgpu::LoadOp<wgpu::Color>)> = if pass.steps.len() > 1 {
-            let used = if pass.steps.len() > 2 { 2 } else { 1 };
-            [Slot::Scratch0, Slot::Scratch1][..used]
-                .iter()
-                .map(|&s| self.graph.slot_image(self.device, s))
-                .collect::<Vec<_>>()
-                .into_iter()
-                .map(|img| {
-                    let load = self.outside_load(&img, WHITE);
-                    (img, load)
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
+        let mut scratch = Vec::new();
+        for slot in [Slot::Scratch0, Slot::Scratch1]
+            .into_iter()
+            .take(pass.steps.len().saturating_sub(1).min(2))
+        {
+            let img = self.graph.slot_image(self.device, slot);
+            let load = self.outside_load(&img, WHITE);
+            scratch.push((img, load));
+        }
         let scissor = &self.spans;
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
         let bindings = self.bindings(&views, params, &object_img, &depth_img, &normal_img);
-        // The depth copy: over the painted region, and depth 1.0 (the depth buffer's clear)
-        // around it. That is exact everywhere: the region holds the covered tiles, and
-        // outside them nothing is drawn, so the depth buffer is 1.0 there too; the draws may
-        // read depth up to their radius past the region.
+        // The depth copy, when the pass needs one: over the painted region, and depth 1.0
+        // (the depth buffer's clear) around it. That is exact everywhere: the region holds
+        // the covered tiles, and outside them nothing is drawn, so the depth buffer is 1.0
+        // there too; the draws may read depth up to their radius past the region.
         let far = wgpu::Color {
             r: 1.0,
             g: 0.0,
             b: 0.0,
             a: 1.0,
         };
-        let (depth_load, full) = (self.outside_load(&depth_img, far), self.full);
-        let whole = [[0, 0, depth_img.width, depth_img.height]];
-        let depth_spans: &[passes::Rect] = if full { &whole } else { scissor };
+        let depth_copy = depth_copy.map(|depth| (depth, self.outside_load(&depth_img, far)));
         let pipes = &mut *self.pipes;
         self.rec.pass(pass.name, |enc, mut ts| {
             // The depth copy before the pass's own draws, timed as part of the pass (it
             // opens the timestamps).
-            if let Some(depth) = &depth_copy {
+            if let Some((depth, depth_load)) = &depth_copy {
                 let opening = ts.as_ref().map(|t| wgpu::RenderPassTimestampWrites {
                     query_set: t.query_set,
                     beginning_of_pass_write_index: t.beginning_of_pass_write_index,
                     end_of_pass_write_index: None,
                 });
-                let t = Target::of(&depth_img, depth_load, depth_spans, opening);
+                let t = Target::of(&depth_img, *depth_load, scissor, opening);
                 passes::copy::encode_depth(enc, pipes, &depth.view, t)?;
                 if let Some(t) = &mut ts {
                     t.beginning_of_pass_write_index = None;
@@ -500,11 +492,11 @@ impl FrameBuilder<'_> {
         if self.full || !paper_lit {
             return Ok(self.outside_load(out, WHITE));
         }
-        let key = key_of(&[self.region_key(), self.blank_key(), 1]);
+        let key = self.outside_key(self.blank_key());
         let (_, blank) = self.blank_paper()?;
-        if *out.outside.lock().unwrap_or_else(std::sync::PoisonError::into_inner) != Some(key) {
+        if !out.holds_outside(key) {
             out.copy_from(self.rec.encoder(), &blank);
-            *out.outside.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(key);
+            out.set_outside(key);
         }
         Ok(wgpu::LoadOp::Load)
     }

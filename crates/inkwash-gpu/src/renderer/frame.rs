@@ -329,11 +329,8 @@ impl GpuRenderer {
             })
             .collect();
         let spans = settings.painted.spans();
-        let region = settings.painted.bounds();
-        let shaded = spans
-            .iter()
-            .map(|s| u64::from(s[2] - s[0]) * u64::from(s[3] - s[1]))
-            .sum();
+        let region = inkwash_math::raster::bounds_of(&spans);
+        let shaded = inkwash_math::raster::area_of(&spans);
         FrameBuilder {
             device: &self.ctx.device,
             graph: &mut self.graph,

@@ -145,27 +145,38 @@ impl TileMask {
         out
     }
 
-    /// The smallest rectangle holding the set (`None` when it is empty).
+    /// The smallest rectangle holding the set (`None` when it is empty): [`bounds_of`] its
+    /// spans.
     pub fn bounds(&self) -> Option<[u32; 4]> {
-        self.spans()
-            .into_iter()
-            .reduce(|a, b| [a[0].min(b[0]), a[1].min(b[1]), a[2].max(b[2]), a[3].max(b[3])])
+        bounds_of(&self.spans())
     }
 
-    /// The share of the image's pixels in the set (1 = all; 0 for an empty image).
+    /// The share of the image's pixels in the set (1 = all; 0 for an empty image):
+    /// [`area_of`] its spans over the image's.
     pub fn fraction(&self) -> f64 {
-        let area: u64 = self
-            .spans()
-            .iter()
-            .map(|s| u64::from(s[2] - s[0]) * u64::from(s[3] - s[1]))
-            .sum();
         let total = u64::from(self.width) * u64::from(self.height);
         if total == 0 {
             0.0
         } else {
-            area as f64 / total as f64
+            area_of(&self.spans()) as f64 / total as f64
         }
     }
+}
+
+/// The smallest rectangle holding every rectangle of `spans` (`None` for none).
+pub fn bounds_of(spans: &[[u32; 4]]) -> Option<[u32; 4]> {
+    spans
+        .iter()
+        .copied()
+        .reduce(|a, b| [a[0].min(b[0]), a[1].min(b[1]), a[2].max(b[2]), a[3].max(b[3])])
+}
+
+/// The pixels that the disjoint rectangles `spans` hold.
+pub fn area_of(spans: &[[u32; 4]]) -> u64 {
+    spans
+        .iter()
+        .map(|s| u64::from(s[2] - s[0]) * u64::from(s[3] - s[1]))
+        .sum()
 }
 
 /// The tiles that `tris` can cover through `view_proj` on a `width × height` image: a
