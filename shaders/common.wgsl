@@ -43,6 +43,10 @@ override EDGE_FOUR: bool = false;
 // directly (`finish_output`): the pass applies the output conversion's clamp itself.
 override DIRECT_OUTPUT: bool = false;
 
+// Pipeline-overridable: the fused kernel reads the precomputed static factors (fused.wgsl `factors_at`). Set by
+// `inkwash_gpu::passes::Overrides::factors`.
+override FACTORS: bool = false;
+
 // ---------------------------------------------------------------------------------------
 // Scalar helpers (inkwash_math::common, inkwash_math::float)
 // ---------------------------------------------------------------------------------------

@@ -21,6 +21,19 @@
 // fs_after_wobble only: the wobbled intensities, each f32 carried by an Rgba8Unorm texel
 // (`encode_f32_unorm8`). The other entries get any texture here and do not read it.
 @group(0) @binding(5) var intensity_tex: texture_2d<f32>;
+// The static factors (rgba32float, exact f32: `static_factors`, written by fs_factors), read
+// by fs_wobble_by_factors and, with FACTORS, by fs_after_wobble and fs_after_input. The
+// other entries get any texture here and do not read it.
+@group(0) @binding(6) var factors_tex: texture_2d<f32>;
+
+// The static factors at `pix` that post_after_wobble_by reads: precomputed (FACTORS), or
+// computed here.
+fn factors_at(pix: vec2<u32>) -> vec4<f32> {
+    if FACTORS {
+        return textureLoad(factors_tex, pix, 0);
+    }
+    return chain_factors(turbulence_tex, paper_tex, normals_tex, pix, params);
+}
 
 // The whole post chain at one pixel, as `inkwash_math::reference::post_process` (before
 // its final clamp, which the output conversion applies).
@@ -69,7 +82,7 @@ fn fs_after_wobble(@builtin(position) position: vec4<f32>) -> @location(0) vec4<
         // encoded (intensity of the same f32 colour), one texture load fewer.
         n[1][1] = intensity(w);
     }
-    return finish_output(post_after_wobble(w, n, turbulence_tex, paper_tex, normals_tex, pix, params));
+    return finish_output(post_after_wobble_by(w, n, factors_at(pix), params));
 }
 
 // The split kernel when the wobble is the identity: fused_pixel with the wobble bit off.
@@ -90,5 +103,21 @@ fn fs_after_input(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f
         // The centre texel is `w` itself (clamp_texel of an in-image pixel is the pixel).
         n[1][1] = intensity(w);
     }
-    return finish_output(post_after_wobble(w, n, turbulence_tex, paper_tex, normals_tex, pix, params));
+    return finish_output(post_after_wobble_by(w, n, factors_at(pix), params));
+}
+
+// The static factors of every pixel drawn, once per frame size, textures and parameters
+// (`inkwash_gpu::graph`'s factors image): one texel that the split kernel reads where the
+// wobble, pigment and paper sample three textures.
+@fragment
+fn fs_factors(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    return static_factors(paper_tex, turbulence_tex, normals_tex, fragment_pixel(position), params);
+}
+
+// The split kernel's first pass on the precomputed factors: wobble.wgsl's fs_with_intensity
+// with the wobble offset read (factors_tex.x) instead of computed from the paper grain.
+@fragment
+fn fs_wobble_by_factors(@builtin(position) position: vec4<f32>) -> WobbleWithIntensity {
+    let pix = fragment_pixel(position);
+    return with_intensity(wobble_by(input, textureLoad(factors_tex, pix, 0).x, pix));
 }

@@ -8,8 +8,27 @@
 // Pigment: turbulence flow and dispersion (inkwash_math::pigment). Entry: pigment.wgsl.
 // ---------------------------------------------------------------------------------------
 
-// One output pixel of the pigment pass. `c` is the edge-darkened colour, `wobbled` the
-// wobble pass's colour at the same pixel: where it is pure white the pixel is left alone.
+// The pigment pass's static factors at `pix`: the densities of eq. 3.2 from the turbulence
+// and the paper grain at q / texture_scale (precomputed for the fused kernel:
+// `static_factors`).
+fn pigment_factors(turbulence: texture_2d<f32>, paper: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec2<f32> {
+    let t = texture_position(pixel_centre(pix), p.texture_scale);
+    return vec2<f32>(
+        density(bilinear_repeat(turbulence, t), p.turbulence_beta),
+        density(bilinear_repeat(paper, t), p.dispersion_beta),
+    );
+}
+
+// The pigment rule at the densities `d`: `c` is the edge-darkened colour, `wobbled` the wobble
+// pass's colour at the same pixel; where it is pure white the pixel is left alone.
+fn pigment_by(c: vec3<f32>, wobbled: vec3<f32>, d: vec2<f32>) -> vec3<f32> {
+    if is_white(wobbled) {
+        return c;
+    }
+    return darken3(darken3(c, d.x), d.y);
+}
+
+// One output pixel of the pigment pass: pigment_by at the pigment_factors.
 fn pigment_pixel(
     c: vec3<f32>,
     wobbled: vec3<f32>,
@@ -18,10 +37,5 @@ fn pigment_pixel(
     pix: vec2<u32>,
     p: PostUniforms,
 ) -> vec3<f32> {
-    if is_white(wobbled) {
-        return c;
-    }
-    let t = texture_position(pixel_centre(pix), p.texture_scale);
-    let c1 = darken3(c, density(bilinear_repeat(turbulence, t), p.turbulence_beta));
-    return darken3(c1, density(bilinear_repeat(paper, t), p.dispersion_beta));
+    return pigment_by(c, wobbled, pigment_factors(turbulence, paper, pix, p));
 }

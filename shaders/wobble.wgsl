@@ -17,20 +17,9 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(wobble_pixel(input, paper_tex, pix, params), 1.0);
 }
 
-// The first pass of the split fused kernel: the wobbled colour (into an rgba32float image,
-// exact f32) and its intensity, carried exactly in an Rgba8Unorm target
-// (`encode_f32_unorm8`), so the second pass loads each neighbour's intensity cheaply
-// instead of loading its colour and recomputing it.
-struct WobbleWithIntensity {
-    @location(0) color: vec4<f32>,
-    @location(1) intensity: vec4<f32>,
-}
-
+// The first pass of the split fused kernel (`with_intensity`), where the static factors are
+// not precomputed (fused.wgsl's `fs_wobble_by_factors` reads them).
 @fragment
 fn fs_with_intensity(@builtin(position) position: vec4<f32>) -> WobbleWithIntensity {
-    let w = wobble_pixel(input, paper_tex, fragment_pixel(position), params);
-    var out: WobbleWithIntensity;
-    out.color = vec4<f32>(w, 1.0);
-    out.intensity = encode_f32_unorm8(intensity(w));
-    return out;
+    return with_intensity(wobble_pixel(input, paper_tex, fragment_pixel(position), params));
 }

@@ -165,6 +165,9 @@ pub(crate) struct FrameGraph {
     /// The split fused kernel's wobbled image (internal, `rgba32float` where supported) and
     /// its intensities.
     split: Option<(GpuImage, GpuImage)>,
+    /// The split kernel's static factors (`rgba32float`), the key of what they were computed
+    /// from, and the tiles where they hold it.
+    factors: Option<(GpuImage, u64, TileMask)>,
     /// The rgba8 output and the key it was produced with.
     pub output: Option<(GpuImage, Option<u64>)>,
     pub counters: GraphCounters,
@@ -204,6 +207,7 @@ impl FrameGraph {
             blank: None,
             white: None,
             split: None,
+            factors: None,
             output: None,
             counters: GraphCounters::default(),
         }
@@ -223,6 +227,7 @@ impl FrameGraph {
             self.blank = None;
             self.white = None;
             self.split = None;
+            self.factors = None;
             self.output = None;
         }
     }
@@ -240,12 +245,37 @@ impl FrameGraph {
         self.split.clone().expect("set above")
     }
 
+    /// The static factors image (`rgba32float`) for `key`, and the tiles of it that already
+    /// hold the factors of `key` (none when the key changed; the caller draws the rest and
+    /// adds them with [`Self::factors_hold`]).
+    pub fn factors_image(&mut self, device: &wgpu::Device, key: u64) -> (GpuImage, TileMask) {
+        let (w, h) = self.size;
+        let fresh = || TileMask::empty(w, h, inkwash_math::raster::TILE);
+        let f = self.factors.get_or_insert_with(|| {
+            let img = GpuImage::target(device, "static factors", w, h, wgpu::TextureFormat::Rgba32Float);
+            (img, key, fresh())
+        });
+        if f.1 != key {
+            f.1 = key;
+            f.2 = fresh();
+        }
+        (f.0.clone(), f.2.clone())
+    }
+
+    /// Records that the static factors image holds its key's factors in `tiles` too.
+    pub fn factors_hold(&mut self, tiles: &TileMask) {
+        if let Some(f) = &mut self.factors {
+            f.2.add(tiles);
+        }
+    }
+
     /// Forgets every cached result (the images are kept).
     pub fn invalidate(&mut self) {
         for s in self.slots.values_mut() {
             s.key = None;
         }
         self.blank = None;
+        self.factors = None;
         if let Some(d) = &mut self.depth_copy {
             d.1 = None;
         }
@@ -485,6 +515,8 @@ pub(crate) struct FrameBuilder<'a> {
     pub spans: Vec<Rect>,
     /// The region is the whole image (no clearing outside it needed).
     pub full: bool,
+    /// The painted tiles, whose spans are `spans`.
+    pub painted: TileMask,
     pub skip_identity: bool,
     pub reuse: bool,
     /// Every intermediate must be valid over the whole image (for reading them back).

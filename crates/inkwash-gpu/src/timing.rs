@@ -10,8 +10,9 @@ use std::time::Instant;
 /// Timing of one pass over the frames rendered (the `passes` entries of `--timings`).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct PassTiming {
-    /// Pass name: `geometry`, `wobble`, `edge`, `pigment`, `paper`, `fused.wobble` (the
-    /// split fused kernel's first pass), `fused`, `output`
+    /// Pass name: `geometry`, `wobble`, `edge`, `pigment`, `paper`, `fused.factors` (the
+    /// split fused kernel's static factors, drawn only over tiles that do not hold them yet),
+    /// `fused.wobble` (its first pass), `fused`, `output`
     /// (the float → rgba8 conversion) or `blank_paper` (the cached paper outside the painted
     /// region, rebuilt only when its inputs change).
     pub name: String,

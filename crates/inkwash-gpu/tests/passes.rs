@@ -225,3 +225,52 @@ fn fused_pass_matches_cpu_post_process() {
         }
     }
 }
+
+/// The static factors that the split fused kernel precomputes (`fs_factors`) against their
+/// CPU mirror, `inkwash_math::factors::static_factors_image`, texel by texel, for every
+/// parameter set (texture scales 1, 0.37, 3.3 and NaN among them) on textures of another,
+/// odd size. Each factor is within `FACTOR_TOLERANCE` of the mirror, relative to the size of
+/// the parameter that scales it (a texture value's rounding, times D, β or s), or 1.
+#[test]
+fn static_factors_match_their_cpu_mirror() {
+    let Some(ctx) = inkwash_gpu::test_context("static_factors_match_their_cpu_mirror") else {
+        return;
+    };
+    let (w, h) = (37, 23);
+    let PostInputs { textures, tex, .. } = PostInputs::new(w, h, 7, (29, 17), 11);
+    let mut r = format_renderer(&ctx, IntermediateFormat::Rgba32Float);
+    let mut report = Vec::new();
+    for (set, params) in param_sets() {
+        let p = PostParams::<f32>::new(&params);
+        let cpu = inkwash_math::factors::static_factors_image(&tex, w, h, &p);
+        let scale = [p.wobble, p.turbulence_beta, p.dispersion_beta, p.paper_strength].map(|v| v.abs().max(1.0));
+        let gpu = r.run_static_factors(w, h, &params, &textures).unwrap();
+        let mut worst = (0f32, 0u32, 0u32, 0usize);
+        for y in 0..h {
+            for x in 0..w {
+                let (g, c) = (gpu.get(x, y), cpu.get(x, y));
+                for i in 0..4 {
+                    assert!(g[i].is_finite(), "{set}: factor {i} at ({x}, {y}) is {}", g[i]);
+                    let err = (g[i] - c[i]).abs() / scale[i];
+                    if err > worst.0 {
+                        worst = (err, x, y, i);
+                    }
+                }
+            }
+        }
+        report.push(format!("factors {set:<12} max relative error {:.3e}", worst.0));
+        let (err, x, y, i) = worst;
+        assert!(
+            err <= FACTOR_TOLERANCE,
+            "{set}: factor {i} at ({x}, {y}): gpu {:?}, cpu {:?}, relative error {err:e}",
+            gpu.get(x, y),
+            cpu.get(x, y)
+        );
+    }
+    eprintln!("{}", report.join("\n"));
+}
+
+/// The factors' bound, relative to max(1, |D|, |β| or |s|): 2 ULP of 1. Lavapipe (Mesa
+/// 22.3.6) measured 1.59e-7 (the "huge" set at texture scale 3.3) and 1.19e-7, one ULP, at
+/// scale 1 (the paper factor's normalisation).
+const FACTOR_TOLERANCE: f32 = 2.4e-7;

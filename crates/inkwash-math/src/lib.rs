@@ -22,6 +22,7 @@ pub mod bleeding;
 pub mod common;
 pub mod dry_brush;
 pub mod edge;
+pub mod factors;
 pub mod flicker;
 pub mod float;
 pub mod gaps_overlaps;

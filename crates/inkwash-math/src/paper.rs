@@ -16,17 +16,16 @@ use crate::image::Image;
 use crate::post::PostParams;
 use crate::registry::StepArgs;
 
-/// Paper lighting of one colour:
-/// `c · (1 − s + s · max(dot(normalize(l_paper), normalize(2·n_rgb − 1)), 0))`, clamped to
-/// \[0,1\].
+/// The paper-lighting factor of one normal-map texel:
+/// `k = 1 − s + s · max(dot(normalize(l_paper), normalize(2·n_rgb − 1)), 0)`.
 ///
 /// `n_rgb` is the normal map texel in \[0,1\]³; `l_paper` must already be normalised
 /// ([`PostParams::new`]). A zero or NaN decoded normal becomes (0,0,1), so flat paper gives
 /// diffuse 1 under the default light and white stays white. `s = 0` is the identity, `s = 1`
-/// the seed's form; `s` is clamped to `±PARAM_LIMIT` (NaN → 0). NaN colour channels
-/// become 0. WGSL twin: `paper_light`.
+/// the seed's form; `s` is clamped to `±PARAM_LIMIT` (NaN → 0). WGSL twin:
+/// `paper_light_factor`.
 #[inline]
-pub fn paper_light<F: Float>(c: [F; 3], n_rgb: [F; 3], l_paper: [F; 3], s: F) -> [F; 3] {
+pub fn paper_light_factor<F: Float>(n_rgb: [F; 3], l_paper: [F; 3], s: F) -> F {
     let two = F::from_f64(2.0);
     let n = [
         two * n_rgb[0] - F::ONE,
@@ -36,8 +35,22 @@ pub fn paper_light<F: Float>(c: [F; 3], n_rgb: [F; 3], l_paper: [F; 3], s: F) ->
     let n = normalize_or(n, DEFAULT_DIRECTION.map(F::from_f64));
     let diffuse = dot3(l_paper, n).max_(F::ZERO);
     let s = clamp_param(s, F::ZERO);
-    let k = F::ONE - s + s * diffuse;
+    F::ONE - s + s * diffuse
+}
+
+/// One colour lit by the factor `k` ([`paper_light_factor`]): `c · k`, clamped to \[0,1\]
+/// (NaN channels become 0). WGSL twin: `paper_lit`.
+#[inline]
+pub fn paper_lit<F: Float>(c: [F; 3], k: F) -> [F; 3] {
     clamp01_3([c[0] * k, c[1] * k, c[2] * k])
+}
+
+/// Paper lighting of one colour: [`paper_lit`] by the [`paper_light_factor`] of `n_rgb`,
+/// `c · (1 − s + s · max(dot(normalize(l_paper), normalize(2·n_rgb − 1)), 0))` clamped to
+/// \[0,1\]. WGSL twin: `paper_light`.
+#[inline]
+pub fn paper_light<F: Float>(c: [F; 3], n_rgb: [F; 3], l_paper: [F; 3], s: F) -> [F; 3] {
+    paper_lit(c, paper_light_factor(n_rgb, l_paper, s))
 }
 
 /// The paper colour's tint: `c · paper`, per channel.
@@ -50,14 +63,28 @@ pub fn paper_tint<F: Float>(c: [F; 3], paper: [F; 3]) -> [F; 3] {
     [c[0] * paper[0], c[1] * paper[1], c[2] * paper[2]]
 }
 
-/// One output pixel of the paper pass: the normal map sampled with repeat addressing at
-/// `q / texture_scale`, then [`paper_light`], then [`paper_tint`] by the paper colour. WGSL
-/// twin: `paper_pixel` in `shaders/paper.lib.wgsl` (entry `fs_main` in `shaders/paper.wgsl`).
+/// The paper pass's static factor at pixel `(x, y)`: the [`paper_light_factor`] of the
+/// normal map sampled with repeat addressing at `q / texture_scale`. It depends on the
+/// texture and the parameters only, so the fused kernel reads it precomputed
+/// ([`crate::factors`]). WGSL twin: `paper_factor` in `shaders/paper.lib.wgsl`.
+#[inline]
+pub fn paper_factor<F: Float>(normals: &Image<[F; 3]>, x: u32, y: u32, p: &PostParams<F>) -> F {
+    let t = texture_position(pixel_centre::<F>(x, y), p.texture_scale);
+    paper_light_factor(bilinear_repeat(normals, t), p.paper_light, p.paper_strength)
+}
+
+/// The paper pass at the factor `k` ([`paper_factor`]): [`paper_lit`], then [`paper_tint`]
+/// by the paper colour. WGSL twin: `paper_by` in `shaders/paper.lib.wgsl`.
+#[inline]
+pub fn paper_by<F: Float>(c: [F; 3], k: F, p: &PostParams<F>) -> [F; 3] {
+    paper_tint(paper_lit(c, k), p.paper_color)
+}
+
+/// One output pixel of the paper pass: [`paper_by`] at the [`paper_factor`]. WGSL twin:
+/// `paper_pixel` in `shaders/paper.lib.wgsl` (entry `fs_main` in `shaders/paper.wgsl`).
 #[inline]
 pub fn paper_pixel<F: Float>(c: [F; 3], normals: &Image<[F; 3]>, x: u32, y: u32, p: &PostParams<F>) -> [F; 3] {
-    let t = texture_position(pixel_centre::<F>(x, y), p.texture_scale);
-    let lit = paper_light(c, bilinear_repeat(normals, t), p.paper_light, p.paper_strength);
-    paper_tint(lit, p.paper_color)
+    paper_by(c, paper_factor(normals, x, y, p), p)
 }
 
 /// The paper pass over a whole image. See [`paper_pixel`].

@@ -9,18 +9,47 @@ use crate::image::Image;
 use crate::post::PostParams;
 use crate::registry::StepArgs;
 
-/// One output pixel of the pigment pass.
-///
-/// `c` is the edge-darkened colour, `wobbled` the wobble pass's colour at the same pixel.
-/// Where `wobbled` is pure white (paper) the pixel is left alone. Otherwise, at the texture
-/// position `t = q / texture_scale`:
+/// The pigment pass's static factors at pixel `(x, y)`: the densities of eq. 3.2 at the
+/// texture position `t = q / texture_scale`,
 ///
 /// ```text
-/// c = darken(c, density(turbulence(t), β_turbulence))   // turbulence flow
-/// c = darken(c, density(paper(t),      β_dispersion))   // pigment dispersion
+/// [density(turbulence(t), β_turbulence), density(paper(t), β_dispersion)]
 /// ```
 ///
-/// WGSL twin: `fs_main` in `shaders/pigment.wgsl`.
+/// They depend on the textures and the parameters only, so the fused kernel reads them
+/// precomputed ([`crate::factors`]). WGSL twin: `pigment_factors` in
+/// `shaders/pigment.lib.wgsl`.
+#[inline]
+pub fn pigment_factors<F: Float>(turbulence: &Image<F>, paper: &Image<F>, x: u32, y: u32, p: &PostParams<F>) -> [F; 2] {
+    let t = texture_position(pixel_centre::<F>(x, y), p.texture_scale);
+    [
+        density(bilinear_repeat(turbulence, t), p.turbulence_beta),
+        density(bilinear_repeat(paper, t), p.dispersion_beta),
+    ]
+}
+
+/// The pigment rule at the densities `d` ([`pigment_factors`]): `c` is the edge-darkened
+/// colour, `wobbled` the wobble pass's colour at the same pixel. Where `wobbled` is pure
+/// white (paper) the pixel is left alone; otherwise
+///
+/// ```text
+/// c = darken(c, d[0])   // turbulence flow
+/// c = darken(c, d[1])   // pigment dispersion
+/// ```
+///
+/// WGSL twin: `pigment_by` in `shaders/pigment.lib.wgsl`.
+#[inline]
+pub fn pigment_by<F: Float>(c: [F; 3], wobbled: [F; 3], d: [F; 2]) -> [F; 3] {
+    if is_white(wobbled) {
+        return c;
+    }
+    darken3(darken3(c, d[0]), d[1])
+}
+
+/// One output pixel of the pigment pass: [`pigment_by`] at the [`pigment_factors`].
+///
+/// WGSL twin: `pigment_pixel` in `shaders/pigment.lib.wgsl` (entry `fs_main` in
+/// `shaders/pigment.wgsl`).
 #[inline]
 pub fn pigment_pixel<F: Float>(
     c: [F; 3],
@@ -31,12 +60,7 @@ pub fn pigment_pixel<F: Float>(
     y: u32,
     p: &PostParams<F>,
 ) -> [F; 3] {
-    if is_white(wobbled) {
-        return c;
-    }
-    let t = texture_position(pixel_centre::<F>(x, y), p.texture_scale);
-    let c = darken3(c, density(bilinear_repeat(turbulence, t), p.turbulence_beta));
-    darken3(c, density(bilinear_repeat(paper, t), p.dispersion_beta))
+    pigment_by(c, wobbled, pigment_factors(turbulence, paper, x, y, p))
 }
 
 /// The pigment pass over a whole image. See [`pigment_pixel`].

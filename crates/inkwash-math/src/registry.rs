@@ -428,9 +428,10 @@ pub const PASS_NAMES: [&str; PASSES.len()] = {
 };
 
 /// The frame's steps that are not passes of the chain, in the order they are timed after
-/// the passes: the split fused kernel's wobble, the fused chain, the 8-bit output, the
-/// blank paper outside the painted region.
-pub const OTHER_STEPS: &[&str] = &["fused.wobble", "fused", "output", "blank_paper"];
+/// the passes: the split fused kernel's static factors (drawn only where they are not held
+/// yet) and its wobble, the fused chain, the 8-bit output, the blank paper outside the
+/// painted region.
+pub const OTHER_STEPS: &[&str] = &["fused.factors", "fused.wobble", "fused", "output", "blank_paper"];
 
 /// Images of a frame that no pass of [`PASSES`] writes: `(GPU frame name, dump name)` —
 /// the `stylize` input and the fused chain's output.

@@ -31,20 +31,38 @@ pub fn wobble_uv<F: Float>(uv: [F; 2], paper: F, d: F, centred: bool) -> [F; 2] 
     [uv[0] + o, uv[1] + o]
 }
 
-/// One output pixel of the wobble pass.
+/// The wobble offset at pixel `(x, y)`, the pass's static factor: the paper grain
+/// `bilinear_repeat(paper_tex, q / texture_scale)` at the pixel centre `q`, through
+/// [`wobble_offset`]. It depends on the texture and the parameters only, so the fused
+/// kernel reads it precomputed ([`crate::factors`]).
 ///
-/// `paper = bilinear_repeat(paper_tex, q / texture_scale)` at the pixel centre `q`; the
-/// colour is then sampled with clamp-to-edge at `wobble_uv(uv)·size`, computed as
-/// `q + wobble_offset·size` (the same point, without the round trip through uv).
-///
-/// WGSL twin: `fs_main` in `shaders/wobble.wgsl`.
+/// WGSL twin: `wobble_factor` in `shaders/wobble.lib.wgsl`.
 #[inline]
-pub fn wobble_pixel<F: Float>(input: &Image<[F; 3]>, paper: &Image<F>, x: u32, y: u32, p: &PostParams<F>) -> [F; 3] {
+pub fn wobble_factor<F: Float>(paper: &Image<F>, x: u32, y: u32, p: &PostParams<F>) -> F {
     let q = pixel_centre::<F>(x, y);
     let g = bilinear_repeat(paper, texture_position(q, p.texture_scale));
-    let o = wobble_offset(g, p.wobble, p.wobble_centred);
+    wobble_offset(g, p.wobble, p.wobble_centred)
+}
+
+/// The wobbled colour at pixel `(x, y)` for the offset `o` ([`wobble_factor`]): `input`
+/// sampled with clamp-to-edge at `wobble_uv(uv)·size`, computed as `q + o·size` (the same
+/// point, without the round trip through uv).
+///
+/// WGSL twin: `wobble_by` in `shaders/wobble.lib.wgsl`.
+#[inline]
+pub fn wobble_by<F: Float>(input: &Image<[F; 3]>, o: F, x: u32, y: u32) -> [F; 3] {
+    let q = pixel_centre::<F>(x, y);
     let size = [F::from_f64(input.width as f64), F::from_f64(input.height as f64)];
     bilinear_clamp(input, [q[0] + o * size[0], q[1] + o * size[1]])
+}
+
+/// One output pixel of the wobble pass: [`wobble_by`] at the [`wobble_factor`].
+///
+/// WGSL twin: `wobble_pixel` in `shaders/wobble.lib.wgsl` (entry `fs_main` in
+/// `shaders/wobble.wgsl`).
+#[inline]
+pub fn wobble_pixel<F: Float>(input: &Image<[F; 3]>, paper: &Image<F>, x: u32, y: u32, p: &PostParams<F>) -> [F; 3] {
+    wobble_by(input, wobble_factor(paper, x, y, p), x, y)
 }
 
 /// The wobble pass over a whole image. See [`wobble_pixel`].

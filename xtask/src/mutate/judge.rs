@@ -67,7 +67,7 @@ fn passes_for(file: &str) -> Vec<String> {
         "edge.wgsl" => &["edge", "frame"],
         "pigment.wgsl" => &["pigment", "pigment-object", "frame"],
         "paper.wgsl" => &["paper", "fused", "frame"],
-        "fused.wgsl" | "fused_compute.wgsl" => &["fused", "frame"],
+        "fused.wgsl" | "fused_compute.wgsl" | "factors.lib.wgsl" => &["fused", "frame"],
         "copy.wgsl" => &["frame"],
         // Only the colour bleeding reads depth.wgsl's copy, and only in a rendered frame:
         // the goldens with bleeding judge it.

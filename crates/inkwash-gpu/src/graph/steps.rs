@@ -338,6 +338,7 @@ impl FrameBuilder<'_> {
         src: GpuImage,
         format: wgpu::TextureFormat,
         bits_enabled: u32,
+        factors: Option<&GpuImage>,
     ) -> Result<(GpuImage, Option<GpuImage>), GpuError> {
         if bits_enabled & passes::ENABLE_WOBBLE == 0 {
             return Ok((src, None));
@@ -347,13 +348,45 @@ impl FrameBuilder<'_> {
             self.outside_load(&wob, WHITE),
             self.outside_load(&inten, fused::intensity_one()),
         ];
-        let (pipes, ubo, pt) = (&mut *self.pipes, self.post_ubo, &self.tex.paper.view);
+        let (pipes, ubo) = (&mut *self.pipes, self.post_ubo);
+        let tex = fused_textures(self.tex, factors);
         let scissor = &self.spans;
         self.rec.pass("fused.wobble", |enc, ts| {
             let c = (&wob.view, wob.format);
-            fused::encode_split_wobble(enc, pipes, ubo, &src.view, pt, c, &inten.view, loads, scissor, ts)
+            fused::encode_split_wobble(enc, pipes, ubo, &src.view, tex, c, &inten.view, loads, scissor, ts)
         })?;
         Ok((wob, Some(inten)))
+    }
+
+    /// The split kernel's static factors (`inkwash_math::factors`), valid over the painted
+    /// tiles: `None` where the device does not render to `rgba32float` (the only format that
+    /// holds them exactly; the kernel then computes them itself). They depend on the
+    /// textures and on what the wobble, pigment and paper passes read, which key them; a
+    /// frame draws `fs_factors` ("fused.factors") only over the painted tiles that do not
+    /// hold its key's factors yet, so a turntable or a repeated frame computes each tile
+    /// once. `src` is bound, not read.
+    pub(crate) fn static_factors(&mut self, src: &GpuImage) -> Result<Option<GpuImage>, GpuError> {
+        if self.fused_split != Some(wgpu::TextureFormat::Rgba32Float) {
+            return Ok(None);
+        }
+        let mut parts = Vec::new();
+        for pass in [&registry::WOBBLE, &registry::PIGMENT, &registry::PAPER] {
+            self.read_words(pass, &mut parts);
+        }
+        let (img, held) = self.graph.factors_image(self.device, key_of(&parts));
+        let missing = self.painted.without(&held);
+        if missing.count() == 0 {
+            return Ok(Some(img));
+        }
+        let spans = missing.spans();
+        let (pipes, ubo) = (&mut *self.pipes, self.post_ubo);
+        let tex = fused_textures(self.tex, None);
+        self.rec.pass("fused.factors", |enc, ts| {
+            let t = Target::of(&img, wgpu::LoadOp::Load, &spans, ts);
+            fused::encode_factors(enc, pipes, ubo, &src.view, tex, t)
+        })?;
+        self.graph.factors_hold(&missing);
+        Ok(Some(img))
     }
 
     /// The fused post chain (wobble, edge, pigment, paper in one pass, with the same skips).
@@ -391,6 +424,7 @@ impl FrameBuilder<'_> {
         };
         let (scissor, ubo) = (&self.spans, self.post_ubo);
         let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
+        let tex = fused_textures(self.tex, None);
         let pipes = &mut *self.pipes;
         if self.fused_compute {
             // A compute pass has no load op: the outside of the region is cleared (white)
@@ -426,7 +460,7 @@ impl FrameBuilder<'_> {
         } else {
             self.rec.pass("fused", |enc, ts| {
                 let t = Target::of(&dst, load, scissor, ts);
-                fused::encode(enc, pipes, "fs_main", ubo, &src.view, pt, tt, nt, None, false, t)
+                fused::encode(enc, pipes, "fs_main", ubo, &src.view, tex, None, false, t)
             })?;
         }
         self.ran("fused");
@@ -472,15 +506,16 @@ impl FrameBuilder<'_> {
         bits_enabled: u32,
         direct: bool,
     ) -> Result<(), GpuError> {
-        let (src, inten) = self.split_wobble(src, split_format, bits_enabled)?;
+        let factors = self.static_factors(&src)?;
+        let (src, inten) = self.split_wobble(src, split_format, bits_enabled, factors.as_ref())?;
         let (scissor, ubo) = (&self.spans, self.post_ubo);
-        let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
+        let tex = fused_textures(self.tex, factors.as_ref());
         let pipes = &mut *self.pipes;
         let entry = split_entry(bits_enabled);
         self.rec.pass("fused", |enc, ts| {
             let t = Target::of(dst, load, scissor, ts);
             let iv = inten.as_ref().map(|i| &i.view);
-            fused::encode(enc, pipes, entry, ubo, &src.view, pt, tt, nt, iv, direct, t)
+            fused::encode(enc, pipes, entry, ubo, &src.view, tex, iv, direct, t)
         })
     }
 
@@ -795,5 +830,15 @@ impl FrameBuilder<'_> {
     /// True when every pass of `passes` is skipped as its identity in this frame.
     pub fn all_skipped(&self, passes: &[&'static Pass]) -> bool {
         self.skip_identity && passes.iter().all(|p| p.is_identity(&self.post))
+    }
+}
+
+/// The effect textures the fused entries sample, with the static factors `factors`.
+fn fused_textures<'b>(tex: &'b GpuTextures, factors: Option<&'b GpuImage>) -> fused::FusedTextures<'b> {
+    fused::FusedTextures {
+        paper: &tex.paper.view,
+        turbulence: &tex.turbulence.view,
+        normals: &tex.normals.view,
+        factors: factors.map(|f| &f.view),
     }
 }

@@ -50,6 +50,8 @@ pub struct Overrides {
     pub edge_four: bool,
     /// `DIRECT_OUTPUT`: the pass writes the final Rgba8Unorm output (`finish_output`).
     pub direct_output: bool,
+    /// `FACTORS`: the fused kernel reads the precomputed static factors (`factors_at`).
+    pub factors: bool,
 }
 
 impl Overrides {
@@ -59,6 +61,7 @@ impl Overrides {
             (TEXTURE_SCALE_ONE, b(self.texture_scale_one)),
             ("EDGE_FOUR", b(self.edge_four)),
             ("DIRECT_OUTPUT", b(self.direct_output)),
+            ("FACTORS", b(self.factors)),
         ]
     }
 }

@@ -351,6 +351,7 @@ impl GpuRenderer {
             region,
             spans,
             full: settings.painted.is_full(),
+            painted: settings.painted.clone(),
             skip_identity: settings.skip_identity,
             reuse: settings.reuse,
             whole_intermediates: settings.whole_intermediates,

@@ -103,6 +103,67 @@ impl GpuRenderer {
         )
     }
 
+    /// The split fused kernel's static factors (`fused.wgsl`'s `fs_factors`) of a
+    /// `width × height` frame, full-screen, as the kernel reads them: each texel is
+    /// `[wobble offset, turbulence density, dispersion density, paper-lighting factor]`.
+    /// For the parity check against their CPU mirror,
+    /// `inkwash_math::factors::static_factors_image` on the same textures.
+    ///
+    /// # Errors
+    /// As [`GpuRenderer::render`]; [`GpuError::InvalidInput`] for an empty size, or where
+    /// the renderer does not precompute the factors (no `rgba32float` render targets).
+    pub fn run_static_factors(
+        &mut self,
+        width: u32,
+        height: u32,
+        params: &Params,
+        textures: &ProceduralTextures,
+    ) -> Result<PassBuffer, GpuError> {
+        self.check_size(width, height)?;
+        let dev = self.ctx.device.clone();
+        let queue = self.ctx.queue.clone();
+        let tex = self
+            .textures
+            .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
+        let post = PostParams::<f32>::new(params);
+        self.write_post_uniforms(&post, passes::enabled_bits(&post));
+        self.pipes.set_texture_scale(post.texture_scale);
+        self.graph.ensure_size(width, height);
+        let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
+        self.rec.begin();
+        let settings = FrameSettings {
+            object: None,
+            painted: TileMask::full(width, height, inkwash_math::raster::TILE),
+            skip_identity: false,
+            reuse: false,
+            whole_intermediates: true,
+        };
+        let mut fb = self.builder(&tex, post, params, settings, Vec::new());
+        let bound = fb.graph.placeholder_image(&dev);
+        let built = fb.static_factors(&bound);
+        drop(fb);
+        let out = match built {
+            Ok(Some(img)) => img,
+            Ok(None) => {
+                self.rec.submit();
+                return Err(GpuError::InvalidInput(
+                    "the static factors are precomputed only with rgba32float render targets".into(),
+                ));
+            }
+            Err(e) => {
+                self.rec.submit();
+                return Err(e);
+            }
+        };
+        let p = readback::copy_to_buffer(&dev, self.rec.encoder(), &out);
+        self.rec.finish()?;
+        let bytes = readback::map_all(&dev, &[&p])?;
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Device(e.to_string()));
+        }
+        Ok(p.decode(&bytes[0]))
+    }
+
     fn run_pass_with(
         &mut self,
         pass: PostPass,

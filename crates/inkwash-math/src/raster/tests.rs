@@ -1194,4 +1194,14 @@ fn tile_spans_bounds_and_fraction() {
     assert!(g.is_full());
     assert_eq!(g.spans(), vec![[0, 0, 100, 70]]);
     assert_eq!(m.grown(0), m);
+    // What a grown set adds, and a union that restores it.
+    let g = m.grown(1);
+    let extra = g.without(&m);
+    assert_eq!(extra.count(), 11 - 3);
+    assert_eq!(extra.without(&g).count(), 0);
+    let mut u = m.clone();
+    u.add(&extra);
+    assert_eq!(u, g);
+    assert_eq!(m.without(&TileMask::empty(100, 70, 32)), m);
+    assert_eq!(g.without(&TileMask::full(100, 70, 32)).count(), 0);
 }

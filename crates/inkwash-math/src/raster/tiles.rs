@@ -65,6 +65,30 @@ impl TileMask {
         }
     }
 
+    /// Adds every tile of `other`. Precondition: `other` has the same image and tile size.
+    pub fn add(&mut self, other: &TileMask) {
+        debug_assert_eq!(
+            (self.width, self.height, self.tile),
+            (other.width, other.height, other.tile)
+        );
+        for (s, &o) in self.set.iter_mut().zip(&other.set) {
+            *s |= o;
+        }
+    }
+
+    /// The tiles of the set that are not in `other`. Precondition: `other` has the same image
+    /// and tile size.
+    pub fn without(&self, other: &TileMask) -> TileMask {
+        debug_assert_eq!(
+            (self.width, self.height, self.tile),
+            (other.width, other.height, other.tile)
+        );
+        TileMask {
+            set: self.set.iter().zip(&other.set).map(|(&s, &o)| s && !o).collect(),
+            ..self.clone()
+        }
+    }
+
     /// The tiles in the set.
     pub fn count(&self) -> usize {
         self.set.iter().filter(|&&s| s).count()
