@@ -345,7 +345,15 @@ pub fn normal_texture(img: &image::DynamicImage) -> Image<[u8; 4]> {
 /// A colour image from any image: RGB in \[0,1\] (8-bit values / 255, no sRGB decode; alpha
 /// ignored).
 pub fn color_image(img: &image::DynamicImage) -> Image<[f32; 3]> {
-    let rgb = img.to_rgb8();
+    // An RGB8 image is read in place; any other is converted first.
+    let converted;
+    let rgb = match img.as_rgb8() {
+        Some(rgb) => rgb,
+        None => {
+            converted = img.to_rgb8();
+            &converted
+        }
+    };
     Image {
         width: rgb.width(),
         height: rgb.height(),

@@ -10,8 +10,8 @@
 //! - **Key.** The file name and the header hold the size, the seed and [`generator_key`]: a
 //!   hash of the generator's source (`inkwash-math`'s `texture.rs`) and of the crate's
 //!   version, so any change to how the textures are made misses every old file.
-//! - **Trust nothing.** A file is used only if its header repeats the key and its FNV-1a
-//!   checksum matches its bytes; anything else (truncated, corrupt, another version) is
+//! - **Trust nothing.** A file is used only if its header repeats the key and its checksum
+//!   (FNV-1a over 64-bit words) matches its bytes; anything else (truncated, corrupt, another version) is
 //!   regenerated and rewritten. What is read is byte for byte what
 //!   [`ProceduralTextures::generate`] returns (a test checks it).
 //! - **Never in the way.** Every failure to read, create or write is silent and leaves the
@@ -27,7 +27,7 @@ use inkwash_math::texture::{fnv1a64, ProceduralTextures};
 pub const KEEP: usize = 8;
 
 /// The file's first bytes.
-const MAGIC: &[u8; 8] = b"IWTEXv1\n";
+const MAGIC: &[u8; 8] = b"IWTEXv2\n";
 
 /// A hash of everything the textures' bytes depend on besides size and seed: the
 /// generator's source ([`inkwash_math::texture::GENERATOR_KEY`]) and the crate version.
@@ -64,11 +64,11 @@ pub fn procedural(width: u32, height: u32, seed: u64) -> ProceduralTextures {
 /// [`procedural`] with the cache in `dir`.
 pub fn procedural_in(dir: &Path, width: u32, height: u32, seed: u64) -> ProceduralTextures {
     let path = dir.join(file_name(width, height, seed));
-    if let Some(t) = std::fs::read(&path).ok().and_then(|b| decode(&b, width, height, seed)) {
+    if let Some(t) = read(&path, width, height, seed) {
         return t;
     }
     let t = ProceduralTextures::generate(width, height, seed);
-    store(dir, &path, &encode(&t, seed));
+    store(dir, &path, &t, seed);
     t
 }
 
@@ -87,55 +87,76 @@ fn header(width: u32, height: u32, seed: u64) -> Vec<u8> {
     h
 }
 
-/// Header, paper grain, turbulence, normals (4 bytes a texel), then the FNV-1a of all
-/// of that.
-fn encode(t: &ProceduralTextures, seed: u64) -> Vec<u8> {
-    let (w, h) = (t.paper.width, t.paper.height);
-    let mut b = header(w, h, seed);
-    b.extend_from_slice(&t.paper.data);
-    b.extend_from_slice(&t.turbulence.data);
-    b.extend_from_slice(t.normals.data.as_flattened());
-    let sum = fnv1a64(&b);
-    b.extend_from_slice(&sum.to_le_bytes());
-    b
+/// The file's sections, in order: header, paper grain, turbulence, normals (4 bytes a
+/// texel); the [`checksum`] of them follows.
+fn sections<'a>(head: &'a [u8], t: &'a ProceduralTextures) -> [&'a [u8]; 4] {
+    [head, &t.paper.data, &t.turbulence.data, t.normals.data.as_flattened()]
 }
 
-/// The textures in `bytes` if they are a whole, intact file for exactly this key.
-fn decode(bytes: &[u8], width: u32, height: u32, seed: u64) -> Option<ProceduralTextures> {
+/// The checksum of the sections: FNV-1a over each section's 64-bit little-endian words (its
+/// last word zero-padded), in order; eight times fewer steps than FNV-1a over the bytes.
+fn checksum(sections: &[&[u8]]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for s in sections {
+        let words = s.chunks_exact(8);
+        let tail = words.remainder();
+        for w in words {
+            h ^= u64::from_le_bytes(w.try_into().expect("8 bytes"));
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        if !tail.is_empty() {
+            let mut last = [0u8; 8];
+            last[..tail.len()].copy_from_slice(tail);
+            h ^= u64::from_le_bytes(last);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h
+}
+
+/// The textures in the file at `path` if it is a whole, intact file for exactly this key,
+/// read straight into the three images (no copy of the file in memory).
+fn read(path: &Path, width: u32, height: u32, seed: u64) -> Option<ProceduralTextures> {
+    use std::io::Read;
     let head = header(width, height, seed);
     let n = width as usize * height as usize;
-    let body = head.len() + 6 * n;
-    if bytes.len() != body + 8 || bytes[..head.len()] != head[..] {
+    let mut f = std::fs::File::open(path).ok()?;
+    if f.metadata().ok()?.len() != (head.len() + 6 * n + 8) as u64 {
         return None;
     }
-    let sum = u64::from_le_bytes(bytes[body..].try_into().ok()?);
-    if fnv1a64(&bytes[..body]) != sum {
+    let mut got = vec![0u8; head.len()];
+    f.read_exact(&mut got).ok()?;
+    if got != head {
         return None;
     }
-    let at = |k: usize, len: usize| &bytes[head.len() + k..head.len() + k + len];
-    let grey = |k: usize| Image {
+    let grey = |f: &mut std::fs::File| -> Option<Image<u8>> {
+        let mut data = vec![0u8; n];
+        f.read_exact(&mut data).ok()?;
+        Some(Image { width, height, data })
+    };
+    let paper = grey(&mut f)?;
+    let turbulence = grey(&mut f)?;
+    let mut normals = Image {
         width,
         height,
-        data: at(k, n).to_vec(),
+        data: vec![[0u8; 4]; n],
     };
-    let normals = Image {
-        width,
-        height,
-        data: at(2 * n, 4 * n)
-            .chunks_exact(4)
-            .map(|c| [c[0], c[1], c[2], c[3]])
-            .collect(),
-    };
-    Some(ProceduralTextures {
-        paper: grey(0),
-        turbulence: grey(n),
+    f.read_exact(normals.data.as_flattened_mut()).ok()?;
+    let mut sum = [0u8; 8];
+    f.read_exact(&mut sum).ok()?;
+    let t = ProceduralTextures {
+        paper,
+        turbulence,
         normals,
-    })
+    };
+    (checksum(&sections(&head, &t)) == u64::from_le_bytes(sum)).then_some(t)
 }
 
-/// Writes `bytes` to `path` through a temporary file in `dir`, then keeps the [`KEEP`]
-/// newest texture files. Silent on every failure.
-fn store(dir: &Path, path: &Path, bytes: &[u8]) {
+/// Writes the textures `t` to `path` (their [`sections`], then the [`checksum`]) through a
+/// temporary file in `dir`, then keeps the [`KEEP`] newest texture files. Silent on every
+/// failure.
+fn store(dir: &Path, path: &Path, t: &ProceduralTextures, seed: u64) {
+    use std::io::Write;
     if std::fs::create_dir_all(dir).is_err() {
         return;
     }
@@ -143,7 +164,15 @@ fn store(dir: &Path, path: &Path, bytes: &[u8]) {
     static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let tmp = dir.join(format!(".tmp-{}-{n}-{}", std::process::id(), file_name_of(path)));
-    if std::fs::write(&tmp, bytes).is_err() || std::fs::rename(&tmp, path).is_err() {
+    let head = header(t.paper.width, t.paper.height, seed);
+    let parts = sections(&head, t);
+    let written = std::fs::File::create(&tmp).and_then(|mut f| {
+        for part in parts {
+            f.write_all(part)?;
+        }
+        f.write_all(&checksum(&parts).to_le_bytes())
+    });
+    if written.is_err() || std::fs::rename(&tmp, path).is_err() {
         let _ = std::fs::remove_file(&tmp);
         return;
     }
@@ -228,6 +257,31 @@ mod tests {
             assert_eq!(t.turbulence, fresh.turbulence);
             assert_eq!(t.normals, fresh.normals);
             assert_eq!(std::fs::read(&path).unwrap(), good, "the file is rewritten whole");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A flip in a section's last, zero-padded checksum word is caught too (7×5: 35-byte
+    /// grey sections).
+    #[test]
+    fn a_flip_in_a_padded_tail_is_caught() {
+        let dir = tempdir("tail");
+        let fresh = ProceduralTextures::generate(7, 5, 2);
+        procedural_in(&dir, 7, 5, 2);
+        let path = dir.join(file_name(7, 5, 2));
+        let good = std::fs::read(&path).unwrap();
+        let head = header(7, 5, 2).len();
+        for at in [head + 34, head + 35 + 34] {
+            let mut bad = good.clone();
+            bad[at] ^= 0x80;
+            std::fs::write(&path, &bad).unwrap();
+            let t = procedural_in(&dir, 7, 5, 2);
+            assert_eq!((t.paper, t.turbulence), (fresh.paper.clone(), fresh.turbulence.clone()));
+            assert_eq!(
+                std::fs::read(&path).unwrap(),
+                good,
+                "byte {at}: the file is rewritten whole"
+            );
         }
         let _ = std::fs::remove_dir_all(&dir);
     }
