@@ -5,7 +5,9 @@
 // pixel is wet (k_s > 0). Two draws (the registry's `steps`): fs_horizontal, with the control
 // k taken from the depth (1 where covered), writing the blurred colour and control; then
 // fs_vertical, with the horizontal's blurred control, blending the result into the pass's
-// input: C' = lerp(C, B, saturate(5·α)).
+// input: C' = lerp(C, B, saturate(5·α)). The radius is the pipeline constant BLEEDING_R
+// (common.wgsl), computed on the host by the mirror's own `bleeding_radius` (at most 24, so
+// the weights and their sum stay exact in f32): the tap loops have constant bounds.
 // Mirror of `inkwash_math::bleeding` (the definitions and why: see there).
 // Outside the fused kernel: bindings by the convention of `inkwash_gpu::passes::post`.
 
@@ -21,17 +23,10 @@
 // clamp-to-edge.
 @group(0) @binding(3) var depth_tex: texture_2d<f32>;
 
-// The largest radius the pass reads, in px (the weights and their sum stay exact in f32).
-const BLEEDING_MAX_RADIUS: f32 = 24.0;
 // How much nearer, in NDC depth, a pixel must be to count as in front of another.
 const BLEEDING_DEPTH_THRESHOLD: f32 = 0.0002;
 // The blend's gain: saturate(5·α).
 const BLEEDING_BLEND: f32 = 5.0;
-
-// The radius, ⌊min(max(R, 0), 24)⌋ px.
-fn bleeding_radius(r: f32) -> i32 {
-    return i32(floor(min_(max_(0.0, r), BLEEDING_MAX_RADIUS)));
-}
 
 // The weight of the tap at offset `a`, ((r + 1)² − a²)², an exact integer.
 fn bleeding_weight(a: i32, r: i32) -> i32 {
@@ -145,13 +140,13 @@ fn bleeding_blend(c: vec3<f32>, b: vec4<f32>) -> vec3<f32> {
 @fragment
 fn fs_horizontal(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let pix = fragment_pixel(position);
-    return bleeding_pixel(input, pix, bleeding_radius(params.bleeding), true);
+    return bleeding_pixel(input, pix, BLEEDING_R, true);
 }
 
 @fragment
 fn fs_vertical(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let pix = fragment_pixel(position);
-    let b = bleeding_pixel(input, pix, bleeding_radius(params.bleeding), false);
+    let b = bleeding_pixel(input, pix, BLEEDING_R, false);
     let c = textureLoad(abstraction_out, pix, 0).rgb;
     return vec4<f32>(bleeding_blend(c, b), 1.0);
 }

@@ -47,6 +47,12 @@ override DIRECT_OUTPUT: bool = false;
 // `inkwash_gpu::passes::Overrides::factors`.
 override FACTORS: bool = false;
 
+// Pipeline-overridable: the colour bleeding's radius, ⌊min(max(R, 0), 24)⌋ of the run's
+// parameters, computed on the host (`inkwash_gpu::passes::post::StepBindings::
+// bleeding_radius`), so the bleeding's tap loops have constant bounds. Only bleeding.wgsl
+// reads it.
+override BLEEDING_R: i32 = 0;
+
 // ---------------------------------------------------------------------------------------
 // Scalar helpers (inkwash_math::common, inkwash_math::float)
 // ---------------------------------------------------------------------------------------

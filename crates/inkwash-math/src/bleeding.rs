@@ -58,7 +58,7 @@ use crate::post::PostParams;
 use crate::registry::StepArgs;
 
 /// The largest radius the pass reads, in px: every weight and their sum stay exact integers
-/// in f32 up to it. WGSL twin: `BLEEDING_MAX_RADIUS`.
+/// in f32 up to it. (No WGSL twin: the host clamps the radius, [`bleeding_radius`].)
 pub const BLEEDING_MAX_RADIUS: f32 = 24.0;
 
 /// How much nearer (in NDC depth) a pixel must be than another to count as in front of it:
@@ -70,7 +70,8 @@ pub const BLEEDING_DEPTH_THRESHOLD: f32 = 0.0002;
 pub const BLEEDING_BLEND: f32 = 5.0;
 
 /// The radius, `⌊min(max(R, 0), 24)⌋` px (NaN, which the parameter's sanitising already made
-/// 0, → 0): also how far the painted region grows. WGSL twin: `bleeding_radius`.
+/// 0, → 0): also how far the painted region grows. The GPU computes it here too, on the
+/// host: it is the `BLEEDING_R` pipeline constant of `shaders/bleeding.wgsl`.
 #[inline]
 pub fn bleeding_radius<F: Float>(r: F) -> i32 {
     F::ZERO.max_(r).min_(F::from_f32(BLEEDING_MAX_RADIUS)).floor().to_i32()

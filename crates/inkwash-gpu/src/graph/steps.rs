@@ -26,6 +26,7 @@ impl<'a> FrameBuilder<'a> {
             normals: &tex.normals.view,
             depth: &depth.view,
             normal: &normal.view,
+            bleeding_radius: 0,
             object: pigment::ObjectBinding {
                 object_space: self.object_space,
                 position: &object.view,
@@ -146,18 +147,18 @@ impl FrameBuilder<'_> {
             } else {
                 self.paper_outside(&dst)?
             };
-            let ubo = self.post_ubo;
-            self.record_step(pass, inputs, &dst, load, ubo)?;
+            let (ubo, radius) = (self.post_ubo, bleeding_radius(&self.post));
+            self.record_step(pass, inputs, &dst, load, ubo, radius)?;
         }
         for i in runs {
             let m = &self.materials[i];
-            let (post_ubo, slot_ubo) = (m.post_ubo, m.slot_ubo);
+            let (post_ubo, slot_ubo, radius) = (m.post_ubo, m.slot_ubo, bleeding_radius(&m.post));
             let src = if self.skip_identity && pass.is_identity(&m.post) {
                 self.graph.image(inputs[0])
             } else {
                 let run = self.graph.slot_image(self.device, Slot::Material);
                 let load = self.outside_load(&run, WHITE);
-                self.record_step(pass, inputs, &run, load, post_ubo)?;
+                self.record_step(pass, inputs, &run, load, post_ubo, radius)?;
                 run
             };
             let control = self.graph.control_image(self.device);
@@ -173,8 +174,9 @@ impl FrameBuilder<'_> {
     }
 
     /// Records `pass` on `inputs` into `dst` (starting with `load`) with the post uniforms
-    /// `params`: its depth copy first when it binds `depth` and the depth image does not hold
-    /// the geometry's yet, then its draws, inside the painted region.
+    /// `params` (whose bleeding radius is `radius`): its depth copy first when it binds
+    /// `depth` and the depth image does not hold the geometry's yet, then its draws, inside
+    /// the painted region.
     fn record_step(
         &mut self,
         pass: &'static Pass,
@@ -182,6 +184,7 @@ impl FrameBuilder<'_> {
         dst: &GpuImage,
         load: wgpu::LoadOp<wgpu::Color>,
         params: &wgpu::Buffer,
+        radius: i32,
     ) -> Result<(), GpuError> {
         let srcs: Vec<GpuImage> = inputs.iter().map(|h| self.graph.image(*h)).collect();
         let object_img = self.object_image();
@@ -200,7 +203,8 @@ impl FrameBuilder<'_> {
         }
         let scissor = &self.spans;
         let views: Vec<&wgpu::TextureView> = srcs.iter().map(|i| &i.view).collect();
-        let bindings = self.bindings(&views, params, &object_img, &depth_img, &normal_img);
+        let mut bindings = self.bindings(&views, params, &object_img, &depth_img, &normal_img);
+        bindings.bleeding_radius = radius;
         // The depth copy, when the pass needs one: over the painted region, and depth 1.0
         // (the depth buffer's clear) around it. That is exact everywhere: the region holds
         // the covered tiles, and outside them nothing is drawn, so the depth buffer is 1.0
@@ -841,4 +845,10 @@ fn fused_textures<'b>(tex: &'b GpuTextures, factors: Option<&'b GpuImage>) -> fu
         normals: &tex.normals.view,
         factors: factors.map(|f| &f.view),
     }
+}
+
+/// The bleeding radius of the post parameters `post`, which its pipelines are specialised for
+/// (`BLEEDING_R`): `inkwash_math::bleeding::bleeding_radius`, as the shader computes it.
+fn bleeding_radius(post: &PostParams<f32>) -> i32 {
+    inkwash_math::bleeding::bleeding_radius(post.bleeding)
 }

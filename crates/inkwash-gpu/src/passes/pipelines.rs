@@ -52,6 +52,8 @@ pub struct Overrides {
     pub direct_output: bool,
     /// `FACTORS`: the fused kernel reads the precomputed static factors (`factors_at`).
     pub factors: bool,
+    /// `BLEEDING_R`: the bleeding's radius (its pipelines only; 0 in every other).
+    pub bleeding_radius: i32,
 }
 
 impl Overrides {
@@ -62,6 +64,7 @@ impl Overrides {
             ("EDGE_FOUR", b(self.edge_four)),
             ("DIRECT_OUTPUT", b(self.direct_output)),
             ("FACTORS", b(self.factors)),
+            ("BLEEDING_R", f64::from(self.bleeding_radius)),
         ]
     }
 }

@@ -32,6 +32,10 @@ pub(crate) struct StepBindings<'a> {
     /// The view-space normals (`normal_tex`, the geometry's G-buffer normal target; a 1×1
     /// placeholder of 0 without one).
     pub normal: &'a wgpu::TextureView,
+    /// The run's bleeding radius (`inkwash_math::bleeding::bleeding_radius` of its
+    /// parameters): the `BLEEDING_R` constant of the bleeding's pipelines, so its tap loop
+    /// has constant bounds. The other passes' pipelines do not depend on it.
+    pub bleeding_radius: i32,
     pub object: pigment::ObjectBinding<'a>,
 }
 
@@ -146,6 +150,10 @@ pub(crate) fn encode(
     scratch: &[(crate::resources::GpuImage, wgpu::LoadOp<wgpu::Color>)],
 ) -> Result<(), GpuError> {
     debug_assert_eq!(b.inputs.len(), pass.inputs.len(), "{}", pass.name);
+    let overrides = (pass.name == inkwash_math::registry::BLEEDING.name).then(|| super::Overrides {
+        bleeding_radius: b.bleeding_radius,
+        ..pipes.overrides_now()
+    });
     if pass.steps.is_empty() {
         let entry = entry(pass, b.object.object_space);
         return post_pass(
@@ -155,7 +163,7 @@ pub(crate) fn encode(
             entry,
             &resources(pass, b, b.inputs[0]),
             target,
-            None,
+            overrides,
         );
     }
     assert!(
@@ -187,7 +195,15 @@ pub(crate) fn encode(
             let (img, load) = &scratch[i % 2];
             Target::of(img, *load, target.scissor, timestamps)
         };
-        post_pass(encoder, pipes, layout(pass), step, &resources(pass, b, input), t, None)?;
+        post_pass(
+            encoder,
+            pipes,
+            layout(pass),
+            step,
+            &resources(pass, b, input),
+            t,
+            overrides,
+        )?;
         if i < last {
             input = &scratch[i % 2].0.view;
         }
