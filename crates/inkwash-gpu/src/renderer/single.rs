@@ -142,19 +142,29 @@ impl GpuRenderer {
         let bound = fb.graph.placeholder_image(&dev);
         let built = fb.static_factors(&bound);
         drop(fb);
+        let built = built.and_then(|img| {
+            img.ok_or_else(|| {
+                GpuError::InvalidInput("the static factors are precomputed only with rgba32float render targets".into())
+            })
+        });
+        self.read_back(built, scope)
+    }
+
+    /// Submits the single-pass run recorded so far and reads `built` back, or submits and
+    /// returns its error; a validation error caught by `scope` is the result's error.
+    fn read_back(
+        &mut self,
+        built: Result<GpuImage, GpuError>,
+        scope: wgpu::ErrorScopeGuard,
+    ) -> Result<PassBuffer, GpuError> {
         let out = match built {
-            Ok(Some(img)) => img,
-            Ok(None) => {
-                self.rec.submit();
-                return Err(GpuError::InvalidInput(
-                    "the static factors are precomputed only with rgba32float render targets".into(),
-                ));
-            }
+            Ok(img) => img,
             Err(e) => {
                 self.rec.submit();
                 return Err(e);
             }
         };
+        let dev = self.ctx.device.clone();
         let p = readback::copy_to_buffer(&dev, self.rec.encoder(), &out);
         self.rec.finish()?;
         let bytes = readback::map_all(&dev, &[&p])?;
@@ -251,20 +261,8 @@ impl GpuRenderer {
             }
         };
         drop(fb);
-        let out = match built {
-            Ok(h) => self.graph.image(h),
-            Err(e) => {
-                self.rec.submit();
-                return Err(e);
-            }
-        };
-        let p = readback::copy_to_buffer(&dev, self.rec.encoder(), &out);
-        self.rec.finish()?;
-        let bytes = readback::map_all(&dev, &[&p])?;
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Device(e.to_string()));
-        }
-        Ok(p.decode(&bytes[0]))
+        let built = built.map(|h| self.graph.image(h));
+        self.read_back(built, scope)
     }
 }
 
