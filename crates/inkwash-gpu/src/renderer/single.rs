@@ -121,14 +121,7 @@ impl GpuRenderer {
     ) -> Result<PassBuffer, GpuError> {
         self.check_size(width, height)?;
         let dev = self.ctx.device.clone();
-        let queue = self.ctx.queue.clone();
-        let tex = self
-            .textures
-            .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
-        let post = PostParams::<f32>::new(params);
-        self.write_post_uniforms(&post, passes::enabled_bits(&post));
-        self.pipes.set_texture_scale(post.texture_scale);
-        self.graph.ensure_size(width, height);
+        let (tex, post) = self.single_setup(width, height, params, textures)?;
         let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
         self.rec.begin();
         let settings = FrameSettings {
@@ -148,6 +141,26 @@ impl GpuRenderer {
             })
         });
         self.read_back(built, scope)
+    }
+
+    /// What every single-pass run sets up first: the effect textures uploaded (or cached),
+    /// the post uniforms and texture scale of `params`, and the graph at `width × height`.
+    fn single_setup(
+        &mut self,
+        width: u32,
+        height: u32,
+        params: &Params,
+        textures: &ProceduralTextures,
+    ) -> Result<(crate::resources::GpuTextures, PostParams<f32>), GpuError> {
+        let (dev, queue) = (self.ctx.device.clone(), self.ctx.queue.clone());
+        let tex = self
+            .textures
+            .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
+        let post = PostParams::<f32>::new(params);
+        self.write_post_uniforms(&post, passes::enabled_bits(&post));
+        self.pipes.set_texture_scale(post.texture_scale);
+        self.graph.ensure_size(width, height);
+        Ok((tex, post))
     }
 
     /// Submits the single-pass run recorded so far and reads `built` back, or submits and
@@ -208,15 +221,9 @@ impl GpuRenderer {
         }
         let dev = self.ctx.device.clone();
         let queue = self.ctx.queue.clone();
-        let tex = self
-            .textures
-            .get(&dev, &queue, textures, self.ctx.max_texture_dimension())?;
-        let post = PostParams::<f32>::new(params);
-        self.write_post_uniforms(&post, passes::enabled_bits(&post));
-        self.pipes.set_texture_scale(post.texture_scale);
+        let (tex, post) = self.single_setup(w, h, params, textures)?;
         // The input is keyed by its content, as `stylize` keys it; nothing else is reused
         // (`reuse: false`), and the second input is written afresh.
-        self.graph.ensure_size(w, h);
         let id = self.input_memo.get(bytemuck::cast_slice(&input.data));
         if let Some((o, f)) = object {
             self.graph
