@@ -28,7 +28,8 @@ fn pigment_by(c: vec3<f32>, wobbled: vec3<f32>, d: vec2<f32>) -> vec3<f32> {
     return darken3(darken3(c, d.x), d.y);
 }
 
-// One output pixel of the pigment pass: pigment_by at the pigment_factors.
+// One output pixel of the pigment pass: pigment_by at the pigment_factors, which are not
+// sampled where `wobbled` is blank paper (the rule leaves it alone).
 fn pigment_pixel(
     c: vec3<f32>,
     wobbled: vec3<f32>,
@@ -37,5 +38,8 @@ fn pigment_pixel(
     pix: vec2<u32>,
     p: PostUniforms,
 ) -> vec3<f32> {
+    if is_white(wobbled) {
+        return c;
+    }
     return pigment_by(c, wobbled, pigment_factors(turbulence, paper, pix, p));
 }

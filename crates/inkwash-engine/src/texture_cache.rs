@@ -21,7 +21,7 @@
 use std::path::{Path, PathBuf};
 
 use inkwash_math::image::Image;
-use inkwash_math::texture::{fnv1a64, ProceduralTextures};
+use inkwash_math::texture::{fnv1a64, fnv1a64_step, ProceduralTextures, FNV1A64_BASIS};
 
 /// How many cached texture sets are kept (the oldest, by modification time, go first).
 pub const KEEP: usize = 8;
@@ -96,19 +96,12 @@ fn sections<'a>(head: &'a [u8], t: &'a ProceduralTextures) -> [&'a [u8]; 4] {
 /// The checksum of the sections: FNV-1a over each section's 64-bit little-endian words (its
 /// last word zero-padded), in order; eight times fewer steps than FNV-1a over the bytes.
 fn checksum(sections: &[&[u8]]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h = FNV1A64_BASIS;
     for s in sections {
-        let words = s.chunks_exact(8);
-        let tail = words.remainder();
-        for w in words {
-            h ^= u64::from_le_bytes(w.try_into().expect("8 bytes"));
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-        if !tail.is_empty() {
-            let mut last = [0u8; 8];
-            last[..tail.len()].copy_from_slice(tail);
-            h ^= u64::from_le_bytes(last);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        for w in s.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..w.len()].copy_from_slice(w);
+            h = fnv1a64_step(h, u64::from_le_bytes(word));
         }
     }
     h
@@ -238,52 +231,56 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
     }
 
-    #[test]
-    fn a_damaged_file_is_regenerated_and_rewritten() {
-        let dir = tempdir("damaged");
-        let fresh = ProceduralTextures::generate(30, 20, 3);
-        procedural_in(&dir, 30, 20, 3);
-        let path = dir.join(file_name(30, 20, 3));
+    /// Stores the `w × h` set of `seed` in a fresh `dir`, then writes each damaged copy of
+    /// its file that `damage` makes over it: each must read back as the generated set, with
+    /// the file rewritten whole.
+    fn damaged_files_are_rewritten(name: &str, (w, h, seed): (u32, u32, u64), damage: impl Fn(&[u8]) -> Vec<Vec<u8>>) {
+        let dir = tempdir(name);
+        let fresh = ProceduralTextures::generate(w, h, seed);
+        procedural_in(&dir, w, h, seed);
+        let path = dir.join(file_name(w, h, seed));
         let good = std::fs::read(&path).unwrap();
-        let mut flipped = good.clone();
-        flipped[MAGIC.len() + 8 + 4 + 4 + 8 + 100] ^= 1; // one texel byte
-        let truncated = good[..good.len() - 1].to_vec();
-        let mut other_seed = good.clone();
-        other_seed[MAGIC.len() + 16] ^= 1;
-        for bad in [flipped, truncated, other_seed, Vec::new()] {
+        for (i, bad) in damage(&good).into_iter().enumerate() {
             std::fs::write(&path, &bad).unwrap();
-            let t = procedural_in(&dir, 30, 20, 3);
-            assert_eq!(t.paper, fresh.paper);
-            assert_eq!(t.turbulence, fresh.turbulence);
-            assert_eq!(t.normals, fresh.normals);
-            assert_eq!(std::fs::read(&path).unwrap(), good, "the file is rewritten whole");
+            let t = procedural_in(&dir, w, h, seed);
+            assert_eq!(t.paper, fresh.paper, "damage {i}");
+            assert_eq!(t.turbulence, fresh.turbulence, "damage {i}");
+            assert_eq!(t.normals, fresh.normals, "damage {i}");
+            assert_eq!(
+                std::fs::read(&path).unwrap(),
+                good,
+                "damage {i}: the file is rewritten whole"
+            );
         }
         let _ = std::fs::remove_dir_all(&dir);
     }
 
+    #[test]
+    fn a_damaged_file_is_regenerated_and_rewritten() {
+        damaged_files_are_rewritten("damaged", (30, 20, 3), |good| {
+            let mut flipped = good.to_vec();
+            flipped[MAGIC.len() + 8 + 4 + 4 + 8 + 100] ^= 1; // one texel byte
+            let truncated = good[..good.len() - 1].to_vec();
+            let mut other_seed = good.to_vec();
+            other_seed[MAGIC.len() + 16] ^= 1;
+            vec![flipped, truncated, other_seed, Vec::new()]
+        });
+    }
+
     /// A flip in a section's last, zero-padded checksum word is caught too (7×5: 35-byte
-    /// grey sections).
+    /// grey sections; the last byte of the paper grain and of the turbulence).
     #[test]
     fn a_flip_in_a_padded_tail_is_caught() {
-        let dir = tempdir("tail");
-        let fresh = ProceduralTextures::generate(7, 5, 2);
-        procedural_in(&dir, 7, 5, 2);
-        let path = dir.join(file_name(7, 5, 2));
-        let good = std::fs::read(&path).unwrap();
-        let head = header(7, 5, 2).len();
-        for at in [head + 34, head + 35 + 34] {
-            let mut bad = good.clone();
-            bad[at] ^= 0x80;
-            std::fs::write(&path, &bad).unwrap();
-            let t = procedural_in(&dir, 7, 5, 2);
-            assert_eq!((t.paper, t.turbulence), (fresh.paper.clone(), fresh.turbulence.clone()));
-            assert_eq!(
-                std::fs::read(&path).unwrap(),
-                good,
-                "byte {at}: the file is rewritten whole"
-            );
-        }
-        let _ = std::fs::remove_dir_all(&dir);
+        damaged_files_are_rewritten("tail", (7, 5, 2), |good| {
+            let head = header(7, 5, 2).len();
+            [head + 34, head + 35 + 34]
+                .map(|at| {
+                    let mut bad = good.to_vec();
+                    bad[at] ^= 0x80;
+                    bad
+                })
+                .to_vec()
+        });
     }
 
     #[test]

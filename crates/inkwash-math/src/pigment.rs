@@ -46,7 +46,8 @@ pub fn pigment_by<F: Float>(c: [F; 3], wobbled: [F; 3], d: [F; 2]) -> [F; 3] {
     darken3(darken3(c, d[0]), d[1])
 }
 
-/// One output pixel of the pigment pass: [`pigment_by`] at the [`pigment_factors`].
+/// One output pixel of the pigment pass: [`pigment_by`] at the [`pigment_factors`], which
+/// are not sampled where `wobbled` is blank paper (the rule leaves it alone).
 ///
 /// WGSL twin: `pigment_pixel` in `shaders/pigment.lib.wgsl` (entry `fs_main` in
 /// `shaders/pigment.wgsl`).
@@ -60,6 +61,9 @@ pub fn pigment_pixel<F: Float>(
     y: u32,
     p: &PostParams<F>,
 ) -> [F; 3] {
+    if is_white(wobbled) {
+        return c;
+    }
     pigment_by(c, wobbled, pigment_factors(turbulence, paper, x, y, p))
 }
 

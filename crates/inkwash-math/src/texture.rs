@@ -692,15 +692,23 @@ pub const GENERATOR_KEY: u64 = fnv1a64(include_bytes!("texture.rs"));
 ///
 /// See also: [`ProceduralTextures::bytes`] for the bytes of a texture.
 pub const fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h = FNV1A64_BASIS;
     let mut i = 0;
     // A `while` over the index, so that it runs in `const` too (`GENERATOR_KEY`).
     while i < bytes.len() {
-        h ^= bytes[i] as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        h = fnv1a64_step(h, bytes[i] as u64);
         i += 1;
     }
     h
+}
+
+/// The 64-bit FNV-1a offset basis, where every [`fnv1a64`] starts.
+pub const FNV1A64_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// One 64-bit FNV-1a step, `(h ^ v) · 0x100000001b3` (wrapping): `v` is a byte in
+/// [`fnv1a64`], a 64-bit word in the texture cache's checksum.
+pub const fn fnv1a64_step(h: u64, v: u64) -> u64 {
+    (h ^ v).wrapping_mul(0x0000_0100_0000_01b3)
 }
 
 #[cfg(test)]

@@ -427,7 +427,6 @@ impl FrameBuilder<'_> {
             self.outside_load(&dst, WHITE)
         };
         let (scissor, ubo) = (&self.spans, self.post_ubo);
-        let (pt, tt, nt) = (&self.tex.paper.view, &self.tex.turbulence.view, &self.tex.normals.view);
         let tex = fused_textures(self.tex, None);
         let pipes = &mut *self.pipes;
         if self.fused_compute {
@@ -454,7 +453,7 @@ impl FrameBuilder<'_> {
                     region_ubo,
                     timestamps: ts,
                 };
-                fused::encode_compute(enc, pipes, ubo, &src.view, pt, tt, nt, t)
+                fused::encode_compute(enc, pipes, ubo, &src.view, tex, t)
             })?;
         } else if let Some(split_format) = self.fused_split {
             // The split kernel: the wobble once per pixel into an exact f32 image and its

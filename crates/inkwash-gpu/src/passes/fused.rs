@@ -151,29 +151,21 @@ pub const COMPUTE_LAYOUT: ComputeLayout = ComputeLayout {
     storage_textures: &[(6, "output")],
 };
 
-/// Records the compute implementation over `target.rect`.
-#[allow(clippy::too_many_arguments)]
+/// Records the compute implementation over `target.rect`: [`resources`]' first five, the
+/// bindings it shares with [`LAYOUT`] (the kernel computes its factors itself).
 pub(crate) fn encode_compute(
     encoder: &mut wgpu::CommandEncoder,
     pipes: &mut Pipelines,
     params: &wgpu::Buffer,
     input: &wgpu::TextureView,
-    paper: &wgpu::TextureView,
-    turbulence: &wgpu::TextureView,
-    normals: &wgpu::TextureView,
+    tex: FusedTextures<'_>,
     target: ComputeTarget<'_>,
 ) -> Result<(), GpuError> {
     compute_pass(
         encoder,
         pipes,
         &COMPUTE_LAYOUT,
-        &[
-            Res::Buffer(params),
-            Res::View(input),
-            Res::View(paper),
-            Res::View(turbulence),
-            Res::View(normals),
-        ],
+        &resources(params, input, tex, None)[..5],
         target,
     )
 }
