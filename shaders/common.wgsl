@@ -180,6 +180,17 @@ fn texture_position(q: vec2<f32>, scale: f32) -> vec2<f32> {
     return vec2<f32>(q.x / scale, q.y / scale);
 }
 
+// Output pixels per turbulence texel at texture scale 1: the smooth turbulence is generated
+// at half the paper's resolution and read magnified. Rust: `TURBULENCE_MAGNIFICATION`.
+const TURBULENCE_MAGNIFICATION: f32 = 2.0;
+
+// Texel-space position in the turbulence for the output pixel centre q: texture_position at
+// scale · TURBULENCE_MAGNIFICATION (an exact product). Never a texel centre, so it is read
+// with bilinear_repeat_taps. Precondition: `scale` was sanitised on the host.
+fn turbulence_position(q: vec2<f32>, scale: f32) -> vec2<f32> {
+    return texture_position(q, scale * TURBULENCE_MAGNIFICATION);
+}
+
 // Clamp-to-edge addressing: i clamped to [0, n − 1]. Precondition: n ≥ 1.
 fn clamp_texel(i: i32, n: u32) -> u32 {
     return u32(clamp(i, 0, i32(n) - 1));

@@ -62,8 +62,10 @@ fn ink_diffusion_pixel(input: texture_2d<f32>, paper: texture_2d<f32>, turbulenc
     if r == 0 {
         return c;
     }
-    let t = texture_position(pixel_centre(pix), p.texture_scale);
-    let a = ink_reach(amount, bilinear_repeat(turbulence, t), bilinear_repeat(paper, t));
+    let q = pixel_centre(pix);
+    let u = turbulence_position(q, p.texture_scale);
+    let t = texture_position(q, p.texture_scale);
+    let a = ink_reach(amount, bilinear_repeat_taps(turbulence, u), bilinear_repeat(paper, t));
     var density = vec3<f32>(0.0);
     var weight = 0.0;
     for (var dy = -r; dy <= r; dy++) {

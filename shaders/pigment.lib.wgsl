@@ -9,12 +9,14 @@
 // ---------------------------------------------------------------------------------------
 
 // The pigment pass's static factors at `pix`: the densities of eq. 3.2 from the turbulence
-// and the paper grain at q / texture_scale (precomputed for the fused kernel:
-// `static_factors`).
+// at q / (2·texture_scale) and the paper grain at q / texture_scale (precomputed for the
+// fused kernel: `static_factors`).
 fn pigment_factors(turbulence: texture_2d<f32>, paper: texture_2d<f32>, pix: vec2<u32>, p: PostUniforms) -> vec2<f32> {
-    let t = texture_position(pixel_centre(pix), p.texture_scale);
+    let q = pixel_centre(pix);
+    let u = turbulence_position(q, p.texture_scale);
+    let t = texture_position(q, p.texture_scale);
     return vec2<f32>(
-        density(bilinear_repeat(turbulence, t), p.turbulence_beta),
+        density(bilinear_repeat_taps(turbulence, u), p.turbulence_beta),
         density(bilinear_repeat(paper, t), p.dispersion_beta),
     );
 }

@@ -220,7 +220,7 @@ fn stylize_applies_each_effect_exactly_as_the_mirror_does() {
             height: input.height(),
             data: input.pixels().map(|p| p.0.map(|b| b as f32 / 255.0)).collect(),
         };
-        let tex = Textures::<f32>::from_procedural(&ProceduralTextures::generate(img.width, img.height, params.seed));
+        let tex = Textures::<f32>::from_procedural(&ProceduralTextures::tile(params.seed));
         let expected = post_process(&img, &tex, &params).output;
         let expected: Vec<u8> = expected.data.iter().flat_map(|c| c.map(to_unorm8)).collect();
         assert_eq!(got.as_raw(), &expected, "case {i} ({flags:?})");

@@ -40,7 +40,7 @@ fn exr_dumps_round_trip_exactly() {
         pigment_space: PigmentSpace::Object,
         ..Params::for_style(Style::Ink)
     };
-    let tex = Textures::<f32>::from_procedural(&ProceduralTextures::generate(w, h, params.seed));
+    let tex = Textures::<f32>::from_procedural(&ProceduralTextures::tile(params.seed));
     let frame = render::<f32>(scene.triangles(), &scene.raster, &params, &tex);
     for (name, want) in [
         ("object_position", &frame.gbuffer.object_position),

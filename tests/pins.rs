@@ -3,7 +3,9 @@
 //!
 //! The pins were first rendered by the tree at e44ee24, before the pass-registry refactor,
 //! and re-rendered when the look was retuned (the fine paper tooth and the painted defaults:
-//! warm paper, bleeding, granulation, ink diffusion), and looked at each time. They hold a
+//! warm paper, bleeding, granulation, ink diffusion), and again when the textures moved to
+//! one fixed 1024 tile with the turbulence read magnified (22 Dec 2026: the same look, the
+//! turbulence's blotches a little larger at 1280×720), and looked at each time. They hold a
 //! refactor to being behaviour-preserving: a
 //! change that alters a single output byte fails here. They change only when an output is
 //! meant to change; then re-render them with the commands in [`PINS`] and look at the diff.

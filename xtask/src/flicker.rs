@@ -58,7 +58,7 @@ pub fn run(opts: &Options) -> Result<[SpaceFlicker; 2]> {
     let scene = Scene::load(&opts.scene, opts.width, opts.height)?;
     let b = scene.mesh.bounds();
     let tolerance = 4.0 * f64::from((b.max - b.min).length()) / f64::from(opts.height);
-    let textures = ProceduralTextures::generate(opts.width, opts.height, Params::default().seed);
+    let textures = ProceduralTextures::tile(Params::default().seed);
     let tex = Textures::<f32>::from_procedural(&textures);
     let n = opts.frames.max(2);
     let measure = |space: PigmentSpace| {

@@ -199,9 +199,7 @@ fn render_frame(args: &RenderArgs) -> Result<()> {
         Ok((params, directed_scene(args, &tables)?))
     })?;
     crate::memory::check_frame_fits(args.width, args.height)?;
-    let textures = timed(&mut clock.textures, || {
-        build_textures(args.width, args.height, &params, &args.effect)
-    })?;
+    let textures = timed(&mut clock.textures, || build_textures(&params, &args.effect))?;
     let mut engine = clock.engine(c, args.verbose)?;
     let mut last = None;
     for _ in 0..c.repeat {
@@ -218,9 +216,7 @@ pub fn stylize(args: StylizeArgs) -> Result<()> {
         Ok((build_params(c.style, &args.effect)?, read_color_image(&args.input)?))
     })?;
     crate::memory::check_frame_fits(input.width, input.height)?;
-    let textures = timed(&mut clock.textures, || {
-        build_textures(input.width, input.height, &params, &args.effect)
-    })?;
+    let textures = timed(&mut clock.textures, || build_textures(&params, &args.effect))?;
     let mut engine = clock.engine(c, false)?;
     let mut last = None;
     for _ in 0..c.repeat {
@@ -272,9 +268,7 @@ fn render_turntable(args: &RenderArgs, n: u32) -> Result<()> {
         Ok((params, directed_scene(args, &tables)?))
     })?;
     crate::memory::check_frame_fits(args.width, args.height)?;
-    let textures = timed(&mut clock.textures, || {
-        build_textures(args.width, args.height, &params, &args.effect)
-    })?;
+    let textures = timed(&mut clock.textures, || build_textures(&params, &args.effect))?;
     let mut engine = clock.engine(c, args.verbose)?;
     let mut anims = Vec::new();
     if let Some(p) = &args.apng {
@@ -411,7 +405,7 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
     let file: BatchFile = toml::from_str(&text)
         .map_err(|e| anyhow::anyhow!("{}: {}", batch.display(), e.message().replace('\n', " ")))?;
     let mut engine = engine(&args.common)?;
-    let mut textures: HashMap<(u32, u32, u64), ProceduralTextures> = HashMap::new();
+    let mut textures: HashMap<u64, ProceduralTextures> = HashMap::new();
     let bar = progress(file.job.len() as u64, "jobs");
     let level = args.common.png_compression;
     // Each job's output is encoded and written on the writer thread while the next renders.
@@ -436,7 +430,7 @@ fn render_batch(args: &RenderArgs, batch: &Path) -> Result<()> {
 fn render_job(
     args: &RenderArgs,
     engine: &mut Engine,
-    textures: &mut HashMap<(u32, u32, u64), ProceduralTextures>,
+    textures: &mut HashMap<u64, ProceduralTextures>,
     batch: &Path,
     i: usize,
     job: &Job,
@@ -490,13 +484,13 @@ fn render_job(
                 tables_from: ctx(),
             };
             let scene = view.load(args, &tables)?;
-            let tex = cached_textures(textures, w, h, &params, args)?;
+            let tex = cached_textures(textures, &params, args)?;
             engine.render(&scene, &scene.raster, &params, tex)?
         }
         (None, Some(input)) => {
             let img = read_color_image(&resolve(input))?;
             crate::memory::check_frame_fits(img.width, img.height).with_context(ctx)?;
-            let tex = cached_textures(textures, img.width, img.height, &params, args)?;
+            let tex = cached_textures(textures, &params, args)?;
             engine.stylize(&img, &params, tex)?
         }
     })
@@ -512,14 +506,12 @@ fn resolve_in(batch: &Path, p: &Path) -> PathBuf {
 }
 
 fn cached_textures<'a>(
-    cache: &'a mut HashMap<(u32, u32, u64), ProceduralTextures>,
-    w: u32,
-    h: u32,
+    cache: &'a mut HashMap<u64, ProceduralTextures>,
     params: &inkwash_math::Params,
     args: &RenderArgs,
 ) -> Result<&'a ProceduralTextures> {
-    Ok(match cache.entry((w, h, params.seed)) {
+    Ok(match cache.entry(params.seed) {
         std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-        std::collections::hash_map::Entry::Vacant(e) => e.insert(build_textures(w, h, params, &args.effect)?),
+        std::collections::hash_map::Entry::Vacant(e) => e.insert(build_textures(params, &args.effect)?),
     })
 }

@@ -376,12 +376,12 @@ pub fn read_color_image(path: &Path) -> Result<Image<[f32; 3]>> {
     Ok(color_image(&read_image(path)?))
 }
 
-/// The effect textures for an output of `width × height`: procedural from the seed (through
-/// the disk cache, [`crate::texture_cache`]), each
-/// replaced by the user's PNG where one is given. A user paper texture without a user normal
-/// map gets a normal map derived from it.
-pub fn build_textures(width: u32, height: u32, params: &Params, effect: &EffectArgs) -> Result<ProceduralTextures> {
-    let mut t = crate::texture_cache::procedural(width, height, params.seed);
+/// The effect textures, for an output of any size: the procedural tile of the seed
+/// ([`crate::texture_cache::tile`], through the disk cache), each texture replaced by the
+/// user's PNG where one is given. A user paper texture without a user normal map gets a
+/// normal map derived from it.
+pub fn build_textures(params: &Params, effect: &EffectArgs) -> Result<ProceduralTextures> {
+    let mut t = crate::texture_cache::tile(params.seed);
     if let Some(p) = &effect.paper_texture {
         t.paper = read_grey_texture(p)?;
         t.normals = paper_normals(&t.paper);

@@ -21,7 +21,7 @@
 use std::path::{Path, PathBuf};
 
 use inkwash_math::image::Image;
-use inkwash_math::texture::{fnv1a64, fnv1a64_step, ProceduralTextures, FNV1A64_BASIS};
+use inkwash_math::texture::{fnv1a64, fnv1a64_step, ProceduralTextures, FNV1A64_BASIS, TILE};
 
 /// How many cached texture sets are kept (the oldest, by modification time, go first).
 pub const KEEP: usize = 8;
@@ -59,6 +59,14 @@ pub fn procedural(width: u32, height: u32, seed: u64) -> ProceduralTextures {
         Some(dir) if width > 0 && height > 0 => procedural_in(&dir, width, height, seed),
         _ => ProceduralTextures::generate(width, height, seed),
     }
+}
+
+/// The default textures of `seed`, [`ProceduralTextures::tile`]: [`procedural`] at the fixed
+/// [`TILE`] square, whatever the frame's size, so one cached file serves every size.
+///
+/// Preconditions: none.
+pub fn tile(seed: u64) -> ProceduralTextures {
+    procedural(TILE, TILE, seed)
 }
 
 /// [`procedural`] with the cache in `dir`.

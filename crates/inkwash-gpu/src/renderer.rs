@@ -8,7 +8,7 @@ use crate::graph::{
 };
 use crate::passes::{self, copy, fused, geometry, pigment, Pipelines, Target};
 use crate::readback::{self, PassBuffer, Pending};
-use crate::resources::{FingerprintMemo, GpuImage, ProceduralCache, TextureCache};
+use crate::resources::{FingerprintMemo, GpuImage, TextureCache};
 use crate::timing::{CopyFloors, Recorder, RendererPhases, TimingAccumulator, Timings};
 use inkwash_math::geometry::ShadeParams;
 use inkwash_math::image::Image;
@@ -196,7 +196,6 @@ pub struct GpuRenderer {
     graph: FrameGraph,
     rec: Recorder,
     textures: TextureCache,
-    procedural: ProceduralCache,
     mesh: Option<UploadedMesh>,
     mesh_memos: [FingerprintMemo; 7],
     /// One per paint texture of the last mesh, for its id.
@@ -378,10 +377,11 @@ impl GpuRenderer {
         Ok(())
     }
 
-    /// Generated procedural textures for `(width, height, seed)`, cached (the last 2 sets):
-    /// what the CLI passes to [`GpuRenderer::render`] unless the user gave PNGs.
-    pub fn procedural_textures(&mut self, width: u32, height: u32, seed: u64) -> Arc<ProceduralTextures> {
-        self.procedural.get(width, height, seed)
+    /// The default procedural textures of `seed` ([`ProceduralTextures::tile`], one tile
+    /// for frames of every size, cached in process): what the CLI passes to
+    /// [`GpuRenderer::render`] unless the user gave PNGs.
+    pub fn procedural_textures(&self, seed: u64) -> Arc<ProceduralTextures> {
+        ProceduralTextures::tile(seed)
     }
 
     fn mesh_id(&mut self, tris: &Triangles<'_>) -> u64 {

@@ -333,27 +333,6 @@ impl TextureCache {
     }
 }
 
-/// Generated procedural textures, cached per (size, seed); keeps the last 2.
-#[derive(Default)]
-pub(crate) struct ProceduralCache {
-    entries: VecDeque<((u32, u32, u64), Arc<ProceduralTextures>)>,
-}
-
-impl ProceduralCache {
-    pub fn get(&mut self, width: u32, height: u32, seed: u64) -> Arc<ProceduralTextures> {
-        let key = (width, height, seed);
-        if let Some((_, t)) = self.entries.iter().find(|(k, _)| *k == key) {
-            return t.clone();
-        }
-        let t = Arc::new(ProceduralTextures::generate(width, height, seed));
-        if self.entries.len() >= 2 {
-            self.entries.pop_front();
-        }
-        self.entries.push_back((key, t.clone()));
-        t
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -85,11 +85,12 @@ fn near_edge_threshold(input: &Image<[f32; 3]>, p: &PostParams<f32>, eps: f32) -
 /// difference in the GPU's bilinear weights (FMA contraction) can flip it. Excluded from the
 /// pigment comparisons.
 fn near_neutral_density(w: u32, h: u32, tex: &Textures<f32>, p: &PostParams<f32>, eps: f32) -> Image<bool> {
-    use inkwash_math::common::{bilinear_repeat, pixel_centre, texture_position};
+    use inkwash_math::common::{bilinear_repeat, pixel_centre, texture_position, turbulence_position};
     Image::from_fn(w, h, |x, y| {
-        let t = texture_position(pixel_centre::<f32>(x, y), p.texture_scale);
-        let near = |img: &Image<f32>| (bilinear_repeat(img, t) - 0.5).abs() < eps;
-        near(&tex.turbulence) || near(&tex.paper)
+        let q = pixel_centre::<f32>(x, y);
+        let near = |img: &Image<f32>, t| (bilinear_repeat(img, t) - 0.5).abs() < eps;
+        near(&tex.turbulence, turbulence_position(q, p.texture_scale))
+            || near(&tex.paper, texture_position(q, p.texture_scale))
     })
 }
 

@@ -225,6 +225,26 @@ pub fn texture_position<F: Float>(q: [F; 2], scale: F) -> [F; 2] {
     [q[0] / scale, q[1] / scale]
 }
 
+/// How many output pixels one turbulence texel covers along each axis at texture scale 1:
+/// the turbulence is smooth (its finest octave's cell is 6.4 texels), so it is generated at
+/// half the paper's resolution and read magnified, which gives the 1024-texel tile
+/// ([`crate::texture::TILE`]) a period of 2048 pixels for a quarter of the texels. WGSL
+/// twin: `TURBULENCE_MAGNIFICATION`.
+pub const TURBULENCE_MAGNIFICATION: f64 = 2.0;
+
+/// Texel-space position in the repeating turbulence texture for the output pixel centre
+/// `q`: [`texture_position`] at the scale `scale · TURBULENCE_MAGNIFICATION`, that is
+/// `q / (2·texture_scale)`. The product is exact (a power of two), so every side computes
+/// the same position. Pixel centres fall between texels (weights ¼ and ¾ at scale 1), so
+/// the turbulence is always read with all four bilinear taps.
+///
+/// Precondition: `scale` was sanitised by [`sanitize_texture_scale`].
+/// WGSL twin: `turbulence_position`.
+#[inline]
+pub fn turbulence_position<F: Float>(q: [F; 2], scale: F) -> [F; 2] {
+    texture_position(q, scale * F::from_f64(TURBULENCE_MAGNIFICATION))
+}
+
 /// Clamp-to-edge addressing: texel index `i` clamped to `[0, n − 1]`.
 /// Precondition: `n ≥ 1`. WGSL twin: `clamp_texel`.
 #[inline]

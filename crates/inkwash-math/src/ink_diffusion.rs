@@ -43,7 +43,7 @@
 //!
 //! Mirror of `shaders/ink_diffusion.wgsl`.
 
-use crate::common::{bilinear_repeat, clamp01, is_nan, pixel_centre, texture_position};
+use crate::common::{bilinear_repeat, clamp01, is_nan, pixel_centre, texture_position, turbulence_position};
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
@@ -122,8 +122,10 @@ pub fn ink_diffusion_pixel<F: Float>(
     if r == 0 {
         return c;
     }
-    let t = texture_position(pixel_centre::<F>(x, y), p.texture_scale);
-    let a = ink_reach(amount, bilinear_repeat(turbulence, t), bilinear_repeat(paper, t));
+    let q = pixel_centre::<F>(x, y);
+    let u = turbulence_position(q, p.texture_scale);
+    let t = texture_position(q, p.texture_scale);
+    let a = ink_reach(amount, bilinear_repeat(turbulence, u), bilinear_repeat(paper, t));
     let mut density = [F::ZERO; 3];
     let mut weight = F::ZERO;
     for dy in -r..=r {

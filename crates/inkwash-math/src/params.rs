@@ -525,10 +525,11 @@ params! {
         tip "The colour of the sheet itself. Real paper is rarely pure white: a warm \
              cream or an old ivory tints the bare paper and every wash laid on it, as a \
              glaze over the whole picture. White leaves the picture as painted.";
-    /// Texture tiling: one texture texel covers `texture_scale` output pixels.
+    /// Texture tiling: one texture texel covers `texture_scale` output pixels (one
+    /// turbulence texel `2·texture_scale`, [`crate::common::TURBULENCE_MAGNIFICATION`]).
     texture_scale: f32 = (1.0, 1.0), TextureScale,
         label "scale", range Some((0.25, 8.0)), post scale,
-        flag positive("K", "Texture tiling: one texture texel covers K output pixels."),
+        flag positive("K", "Texture tiling: one texture texel covers K output pixels (a turbulence texel 2K)."),
         tip "The coarseness of the paper and of the pigment blotches: how many screen pixels \
              one grain of paper covers. Higher is a rougher, larger-grained sheet.";
     /// Seed of the procedural textures.

@@ -3,17 +3,18 @@
 //!
 //! Mirror of `shaders/pigment.wgsl`.
 
-use crate::common::{bilinear_repeat, darken3, density, is_white, pixel_centre, texture_position};
+use crate::common::{bilinear_repeat, darken3, density, is_white, pixel_centre, texture_position, turbulence_position};
 use crate::float::Float;
 use crate::image::Image;
 use crate::post::PostParams;
 use crate::registry::StepArgs;
 
-/// The pigment pass's static factors at pixel `(x, y)`: the densities of eq. 3.2 at the
-/// texture position `t = q / texture_scale`,
+/// The pigment pass's static factors at pixel `(x, y)`: the densities of eq. 3.2 from the
+/// turbulence at `u = q / (2·texture_scale)` ([`turbulence_position`]) and the paper grain
+/// at `t = q / texture_scale`,
 ///
 /// ```text
-/// [density(turbulence(t), β_turbulence), density(paper(t), β_dispersion)]
+/// [density(turbulence(u), β_turbulence), density(paper(t), β_dispersion)]
 /// ```
 ///
 /// They depend on the textures and the parameters only, so the fused kernel reads them
@@ -21,9 +22,11 @@ use crate::registry::StepArgs;
 /// `shaders/pigment.lib.wgsl`.
 #[inline]
 pub fn pigment_factors<F: Float>(turbulence: &Image<F>, paper: &Image<F>, x: u32, y: u32, p: &PostParams<F>) -> [F; 2] {
-    let t = texture_position(pixel_centre::<F>(x, y), p.texture_scale);
+    let q = pixel_centre::<F>(x, y);
+    let u = turbulence_position(q, p.texture_scale);
+    let t = texture_position(q, p.texture_scale);
     [
-        density(bilinear_repeat(turbulence, t), p.turbulence_beta),
+        density(bilinear_repeat(turbulence, u), p.turbulence_beta),
         density(bilinear_repeat(paper, t), p.dispersion_beta),
     ]
 }

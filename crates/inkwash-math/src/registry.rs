@@ -649,8 +649,9 @@ pub struct FrameInputs {
 impl FrameInputs {
     fn words(&self) -> FrameWords {
         let size = (u64::from(self.size.0) << 32) | u64::from(self.size.1);
-        // The procedural textures are generated from the seed at the frame's size.
-        let textures = hash_words(&[self.params.seed, size]);
+        // The procedural textures are the seed's tile (`ProceduralTextures::tile`), whatever
+        // the frame's size.
+        let textures = hash_words(&[self.params.seed]);
         let object = self.params.pigment_space == PigmentSpace::Object;
         FrameWords {
             camera: self.camera,

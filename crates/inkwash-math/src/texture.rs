@@ -29,6 +29,8 @@
 
 use crate::image::Image;
 use rayon::prelude::*;
+use std::collections::VecDeque;
+use std::sync::{Arc, Mutex};
 
 /// Which procedural texture.
 ///
@@ -506,14 +508,14 @@ pub fn paper_grain(width: u32, height: u32, seed: u64) -> Image<u8> {
 }
 
 /// The coarsest turbulence octave's lattice cell, as a fraction of the shorter image side.
-const TURBULENCE_COARSEST: f64 = 1.0 / 5.0;
+const TURBULENCE_COARSEST: f64 = 1.0 / 10.0;
 /// The finest turbulence octave's lattice cell, in texels (finer octaves are dropped).
-const TURBULENCE_FINEST_CELL: f64 = 8.0;
+const TURBULENCE_FINEST_CELL: f64 = 6.0;
 /// At most this many turbulence octaves.
 const TURBULENCE_MAX_OCTAVES: usize = 8;
 
 /// The turbulence octaves for an image whose shorter side is `short` texels: cell
-/// `c_k = short/5 / 2^k` with weight `2^-k`, for `k = 0, 1, …` while `c_k ≥ 8` texels
+/// `c_k = short/10 / 2^k` with weight `2^-k`, for `k = 0, 1, …` while `c_k ≥ 6` texels
 /// (at least one octave, at most 8).
 fn turbulence_octaves(short: u32) -> Vec<OctaveSpec> {
     let mut cell = f64::from(short) * TURBULENCE_COARSEST;
@@ -532,14 +534,18 @@ fn turbulence_octaves(short: u32) -> Vec<OctaveSpec> {
 /// Perlin turbulence, grey bytes: the fractal sum of `|noise|` over octaves (Perlin 1985).
 ///
 /// `t(x, y) = Σ_k 2^-k · |noise_k(x, y)|`, where octave `k` has a periodic lattice of cell
-/// `c_k = min(width, height)/5 / 2^k` texels, for every `k` with `c_k ≥ 8` texels (at
-/// least one octave, at most 8): at 1280×720 the cells are 144, 72, 36, 18 and 9 texels.
+/// `c_k = min(width, height)/10 / 2^k` texels, for every `k` with `c_k ≥ 6` texels (at
+/// least one octave, at most 8).
 /// Successive octaves use different integer lattice rotations, so no crease direction is
 /// favoured. The `|·|` folds make the dark
 /// creases and soft cloudy blobs of pigment flow. The sum is normalised by its own
 /// statistics, `byte = clamp(floor((0.5 + (t − mean)/(5σ))·255 + 0.5), 0, 255)`: mean
-/// about 128, ±2.5σ spans the byte range. Features scale with the image, so a texture
-/// generated at the render size maps one texel to one pixel.
+/// about 128, ±2.5σ spans the byte range. Features scale with the image: the default set
+/// is generated at the fixed [`TILE`] (1024²), whose cells are 102.4, 51.2, 25.6, 12.8 and
+/// 6.4 texels. The passes read the turbulence magnified
+/// ([`crate::common::TURBULENCE_MAGNIFICATION`], two pixels per texel), so on screen the
+/// cells are 204.8 to 12.8 px at every frame size (a 1920×1080 frame's own size gave 216 to
+/// 13.5), and the tile repeats every 2048 px.
 ///
 /// Preconditions: none. Any size works and the result tiles seamlessly under repeat
 /// addressing; `width == 0` or `height == 0` gives an empty image. Deterministic in
@@ -636,11 +642,27 @@ fn normal_lut() -> &'static [[u8; 4]] {
     })
 }
 
+/// The edge of the square tile at which the default textures are generated
+/// ([`ProceduralTextures::tile`]), whatever the frame's size: 1024 texels.
+///
+/// The textures tile seamlessly, and every pass reads them with repeat addressing, so one
+/// tile serves frames of every size: the paper grain and its normals one texel per pixel at
+/// the default texture scale, the turbulence two pixels per texel
+/// ([`crate::common::TURBULENCE_MAGNIFICATION`]). So the paper repeats every 1024 px and
+/// the turbulence every 2048 px, and a 1920×1080 frame shows no repeat of either; the
+/// turbulence's cells on screen, 204.8 to 12.8 px, are within 6% of the 216 to 13.5 px
+/// that generating at that frame's own size gave. The tile takes a third of the time that
+/// generating at 1920×1080 took, and the same at every frame size.
+pub const TILE: u32 = 1024;
+
+/// How many seeds' tiles [`ProceduralTextures::tile`] keeps in process (6 MiB each).
+pub const TILE_CACHE_SEEDS: usize = 4;
+
 /// The three default procedural textures at one size.
 ///
-/// See also: [`paper_grain`], [`turbulence`], [`paper_normals`]. CPU-only: the GPU crate
-/// uploads `paper` and `turbulence` as `R8Unorm` and `normals` as `Rgba8Unorm`, byte for
-/// byte.
+/// See also: [`paper_grain`], [`turbulence`], [`paper_normals`], [`TILE`]. CPU-only: the GPU
+/// crate uploads `paper` and `turbulence` as `R8Unorm` and `normals` as `Rgba8Unorm`, byte
+/// for byte.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProceduralTextures {
     /// Paper grain height field ([`paper_grain`]).
@@ -659,6 +681,8 @@ impl ProceduralTextures {
     /// Preconditions: none (a zero dimension gives three empty images). Deterministic in
     /// `(width, height, seed)`; the two grey layers are generated in parallel, which does
     /// not affect the bytes.
+    ///
+    /// See also: [`ProceduralTextures::tile`], the set every frame uses by default.
     pub fn generate(width: u32, height: u32, seed: u64) -> Self {
         let (paper, turbulence) = rayon::join(|| paper_grain(width, height, seed), || turbulence(width, height, seed));
         let normals = paper_normals(&paper);
@@ -667,6 +691,37 @@ impl ProceduralTextures {
             turbulence,
             normals,
         }
+    }
+
+    /// The default textures of `seed`: [`ProceduralTextures::generate`]`(TILE, TILE, seed)`,
+    /// one [`TILE`]-square tile whatever the frame's size. Cached in process: the last
+    /// [`TILE_CACHE_SEEDS`] seeds asked for are generated once and then shared.
+    ///
+    /// Preconditions: none. Deterministic in `seed`.
+    pub fn tile(seed: u64) -> Arc<Self> {
+        static CACHE: Mutex<VecDeque<(u64, Arc<ProceduralTextures>)>> = Mutex::new(VecDeque::new());
+        let lookup = |cache: &mut VecDeque<(u64, Arc<ProceduralTextures>)>| {
+            let i = cache.iter().position(|(s, _)| *s == seed)?;
+            let hit = cache.remove(i)?;
+            cache.push_back(hit.clone());
+            Some(hit.1)
+        };
+        // A poisoned lock only means another thread panicked while holding it; the cache
+        // holds finished sets only, so it is still sound to use.
+        let cached = lookup(&mut CACHE.lock().unwrap_or_else(|e| e.into_inner()));
+        if let Some(t) = cached {
+            return t;
+        }
+        // Generated outside the lock, so that other seeds are not held up.
+        let t = Arc::new(ProceduralTextures::generate(TILE, TILE, seed));
+        let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+        if lookup(&mut cache).is_none() {
+            if cache.len() >= TILE_CACHE_SEEDS {
+                cache.pop_front();
+            }
+            cache.push_back((seed, t.clone()));
+        }
+        t
     }
 
     /// The named texture's bytes, row-major (4 bytes per texel for the normal map), exactly

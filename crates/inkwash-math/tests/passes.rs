@@ -131,7 +131,20 @@ fn pigment_leaves_paper_alone_and_follows_eq_3_2() {
                 assert_eq!(out.get(x, y), c);
                 continue;
             }
-            let t = tex.turbulence.get(x, y);
+            // The turbulence is read magnified 2× (pixel centre (x + ½)/2, texel centres at
+            // i + ½): between texels ⌊x/2 − ¼⌋ and the next, weights ¾ and ¼ or ¼ and ¾.
+            let taps = |i: u32, n: u32| {
+                let u = f64::from(i) / 2.0 - 0.25;
+                let i0 = u.floor();
+                let at = |k: f64| (k as i64).rem_euclid(i64::from(n)) as u32;
+                (at(i0), at(i0 + 1.0), u - i0)
+            };
+            let ((x0, x1, fx), (y0, y1, fy)) = (taps(x, 20), taps(y, 14));
+            let row = |yy: u32| {
+                let (a, b) = (tex.turbulence.get(x0, yy), tex.turbulence.get(x1, yy));
+                a + (b - a) * fx
+            };
+            let t = row(y0) + (row(y1) - row(y0)) * fy;
             let g = tex.paper.get(x, y);
             let expected = darken3(darken3(c, density(t, 0.75)), density(g, 0.625));
             assert_eq!(out.get(x, y), expected, "pixel {x},{y}");

@@ -114,7 +114,7 @@ pub struct Painter {
     collect: bool,
     shader_dir: Option<PathBuf>,
     overrides: TextureOverrides,
-    custom_textures: Option<((u32, u32, u64), Arc<ProceduralTextures>)>,
+    custom_textures: Option<(u64, Arc<ProceduralTextures>)>,
     last_inputs: Option<FrameInputs>,
     last_direction: Direction,
     last_view: View,
@@ -246,13 +246,13 @@ impl Painter {
         self.last_inputs = None;
     }
 
-    fn textures(&mut self, w: u32, h: u32, seed: u64) -> Arc<ProceduralTextures> {
-        let procedural = self.reload.renderer.procedural_textures(w, h, seed);
+    fn textures(&mut self, seed: u64) -> Arc<ProceduralTextures> {
+        let procedural = self.reload.renderer.procedural_textures(seed);
         if self.overrides.is_empty() {
             return procedural;
         }
         if let Some((key, t)) = &self.custom_textures {
-            if *key == (w, h, seed) {
+            if *key == seed {
                 return t.clone();
             }
         }
@@ -268,7 +268,7 @@ impl Painter {
             t.normals = p.clone();
         }
         let t = Arc::new(t);
-        self.custom_textures = Some(((w, h, seed), t.clone()));
+        self.custom_textures = Some((seed, t.clone()));
         t
     }
 
@@ -318,7 +318,7 @@ impl Painter {
             }
         }
         let predicted = plan(&inputs, self.last_inputs.as_ref());
-        let textures = self.textures(width, height, params.seed);
+        let textures = self.textures(params.seed);
         let r = &mut self.reload.renderer;
         r.reset_timings();
         let start = Instant::now();
@@ -400,7 +400,7 @@ impl Painter {
             ..RenderOptions::default()
         };
         let mut r = build_renderer(&self.ctx, opts, self.shader_dir.as_deref())?;
-        let textures = self.textures(width, height, params.seed);
+        let textures = self.textures(params.seed);
         let raster = camera.raster(width, height);
         let tris = Triangles {
             control: &direction.control,

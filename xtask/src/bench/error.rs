@@ -74,7 +74,7 @@ fn error_inputs(quick: bool) -> Vec<(String, Image<[f32; 3]>, Params)> {
     let teapot = Scene::teapot(inkwash_scene::DEFAULT_TEAPOT_SUBDIVISIONS);
     for style in [Style::Watercolour, Style::Ink] {
         let params = Params::for_style(style);
-        let tex = ProceduralTextures::generate(w, h, params.seed);
+        let tex = ProceduralTextures::tile(params.seed);
         let frame = render::<f64>(
             teapot.triangles(),
             &teapot.camera(w, h, 1.0),
@@ -163,7 +163,7 @@ pub(super) struct Reference {
     pub(super) name: String,
     input: Image<[f32; 3]>,
     params: Params,
-    textures: ProceduralTextures,
+    textures: std::sync::Arc<ProceduralTextures>,
     out64: Image<[f64; 3]>,
     wobbled64: Image<[f64; 3]>,
 }
@@ -174,7 +174,7 @@ pub(super) fn references(quick: bool, tweak: impl Fn(&mut Params)) -> Vec<Refere
         .into_iter()
         .map(|(name, input, mut params)| {
             tweak(&mut params);
-            let textures = ProceduralTextures::generate(input.width, input.height, params.seed);
+            let textures = ProceduralTextures::tile(params.seed);
             let input64 = input.map(|c| c.map(f64::from));
             let post = post_process::<f64>(&input64, &Textures::from_procedural(&textures), &params);
             Reference {

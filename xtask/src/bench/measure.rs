@@ -122,10 +122,9 @@ pub fn measure_interleaved(
     params: &Params,
     frames: u32,
 ) -> Result<Vec<TimingRow>> {
-    let (w, h) = (raster.width, raster.height);
     let mut textures = Vec::new();
     for r in renderers.iter_mut() {
-        let t = r.procedural_textures(w, h, params.seed);
+        let t = r.procedural_textures(params.seed);
         for _ in 0..2 {
             r.render(scene.triangles(), raster, params, &t)?;
         }

@@ -550,7 +550,7 @@ pub fn render_case(case: &Case, engines: &mut Engines, multipass: bool) -> Resul
             if let Some(camera) = &case.camera {
                 scene.look_through(camera)?;
             }
-            let textures = ProceduralTextures::generate(w, h, case.params.seed);
+            let textures = ProceduralTextures::tile(case.params.seed);
             engine.render(&scene, &scene.raster, &case.params, &textures)
         }
         Command::Stylize => {
@@ -566,7 +566,7 @@ pub fn render_case(case: &Case, engines: &mut Engines, multipass: bool) -> Resul
                     );
                 }
             }
-            let textures = ProceduralTextures::generate(input.width, input.height, case.params.seed);
+            let textures = ProceduralTextures::tile(case.params.seed);
             engine.stylize(&input, &case.params, &textures)
         }
     }

@@ -39,41 +39,42 @@ pub struct Bounds {
 }
 
 /// The rgba32float bounds (the default format). Mesa lavapipe 22.3.6 (llvmpipe, Vulkan),
-/// 192×144, over the teapot and the shared models in both styles and both variants, at the
-/// retuned defaults (21 Dec 2026): FLIP mean ≤ 0.00071 measured, p99 ≤ 0.0088, over 2 LSB
-/// ≤ 0.098%, over 31 LSB ≤ 0.031% (all the ogre in ink, multipass: silhouette pixels the two
-/// rasterisers cover differently, which the defaults' bleeding and ink diffusion then spread
-/// over their reach), each bound the measured figure rounded up at its printed place.
+/// 192×144, over the teapot and the shared models in both styles and both variants, with the
+/// default textures at their fixed 1024 tile and the turbulence read magnified (22 Dec
+/// 2026): FLIP mean ≤ 0.00060 measured, p99 ≤ 0.0075, over 2 LSB ≤ 0.077%, over 31 LSB
+/// ≤ 0.022% (all the ogre in ink, multipass: silhouette pixels the two rasterisers cover
+/// differently, which the defaults' bleeding and ink diffusion then spread over their
+/// reach), each bound the measured figure rounded up at its printed place.
 pub const F32_BOUNDS: Bounds = Bounds {
-    flip_mean: 0.00072,
-    flip_p99: 0.0089,
-    over_2: 0.00099,
-    over_32: 0.00032,
+    flip_mean: 0.00061,
+    flip_p99: 0.0076,
+    over_2: 0.00078,
+    over_32: 0.00023,
 };
 
 /// The rgba16float bounds: as rgba32float, with every intermediate rounded to half floats,
 /// whose step near the paper's 0.87 to 0.97 is 1/8 LSB, so one pixel in ten of the tinted
-/// sheet rounds to the other 8-bit value. The same scenes: FLIP mean ≤ 0.01106 measured (the
-/// bunny in ink, multipass), p99 ≤ 0.0285, over 2 LSB ≤ 0.107%, over 31 LSB ≤ 0.039% (the
-/// ogre in ink), each rounded up at its printed place.
+/// sheet rounds to the other 8-bit value. The same scenes: FLIP mean ≤ 0.01089 measured,
+/// p99 ≤ 0.0278, over 2 LSB ≤ 0.089%, over 31 LSB ≤ 0.033% (all the ogre in ink,
+/// multipass), each rounded up at its printed place.
 pub const F16_BOUNDS: Bounds = Bounds {
-    flip_mean: 0.01107,
-    flip_p99: 0.0286,
-    over_2: 0.00108,
-    over_32: 0.0004,
+    flip_mean: 0.0109,
+    flip_p99: 0.0279,
+    over_2: 0.0009,
+    over_32: 0.00034,
 };
 
 /// The rgba8unorm bounds: every intermediate rounded to 8 bits, against the f32 reference,
 /// so the error adds up pass by pass and a rounded edge measure or blank-paper test can flip
-/// a decision. The same scenes: FLIP mean ≤ 0.00494 measured (fandisk in watercolour,
-/// multipass), p99 ≤ 0.0437, over 2 LSB ≤ 0.174%, over 31 LSB ≤ 0.074% (the ogre in ink,
-/// multipass: edge decisions flipped by the rounding along the silhouette band), each
-/// rounded up at its printed place.
+/// a decision. The same scenes: FLIP mean ≤ 0.00508 measured (fandisk in watercolour,
+/// multipass), p99 ≤ 0.0508, over 31 LSB ≤ 0.083% (the bunny in ink, multipass), over 2 LSB
+/// ≤ 0.140% (the ogre in ink, multipass: edge decisions flipped by the rounding along the
+/// silhouette band), each rounded up at its printed place.
 pub const UNORM8_BOUNDS: Bounds = Bounds {
-    flip_mean: 0.00495,
-    flip_p99: 0.0438,
-    over_2: 0.00175,
-    over_32: 0.00075,
+    flip_mean: 0.00509,
+    flip_p99: 0.0509,
+    over_2: 0.00141,
+    over_32: 0.00084,
 };
 
 /// The bounds of a frame rendered with `format` intermediates.
@@ -204,7 +205,7 @@ pub fn check_scene(gpu: &mut Gpu, name: &str, spec: &str, size: (u32, u32)) -> R
     let mut out = Vec::new();
     for style in [Style::Watercolour, Style::Ink] {
         let params = Params::for_style(style);
-        let textures = ProceduralTextures::generate(w, h, params.seed);
+        let textures = ProceduralTextures::tile(params.seed);
         let cpu = render::<f32>(
             scene.triangles(),
             &scene.raster,

@@ -21,6 +21,7 @@
 //! | step | bound (on top of the exact interval of its inputs) |
 //! |---|---|
 //! | `texture_position` `q / scale` | 2.5 ULP relative (5u); exact when scale = 1 |
+//! | `turbulence_position` `q / (2·scale)` | the same; exact when scale = 1 (a halving) |
 //! | `p = q − 0.5` | 1 ULP of p |
 //! | bilinear (3 `lerp`s) | 10u·max\|tap\| + 3·2⁻¹²⁶ (a flushed denormal intermediate per lerp); exact when the four taps are equal or both weights are 0 |
 //! | `intensity` | 11u (two adds, a division); exact for black |
@@ -238,6 +239,21 @@ pub fn texture_position(x: u32, y: u32, scale: f32) -> [V; 2] {
     })
 }
 
+/// `turbulence_position(q, scale)` for the pixel centre of `(x, y)`: `q / (2·scale)` (the
+/// product is exact), within 2.5 ULP; exact for scale 1, a division by two.
+pub fn turbulence_position(x: u32, y: u32, scale: f32) -> [V; 2] {
+    let magnified = scale * inkwash_math::common::TURBULENCE_MAGNIFICATION as f32;
+    let q = [f64::from(x) + 0.5, f64::from(y) + 0.5];
+    q.map(|c| {
+        let t = c / f64::from(magnified);
+        if scale == 1.0 {
+            V::exact(t)
+        } else {
+            V::exact(t).widen(5.0 * U * t.abs())
+        }
+    })
+}
+
 /// The textures as f32 texel values (`byte / 255`, what `textureLoad` returns).
 pub struct Tex<'a> {
     /// Paper grain.
@@ -434,7 +450,8 @@ pub fn density(g: V, beta: f32) -> V {
 pub fn pigment_px(c: &C3, w: &C3, tex: &Tex<'_>, x: u32, y: u32, p: &PostParams<f32>) -> Vec<C3> {
     unless_white(w, c, || {
         let t = texture_position(x, y, p.texture_scale);
-        let d1 = density(grey_sample(tex.turbulence, t), p.turbulence_beta);
+        let u = turbulence_position(x, y, p.texture_scale);
+        let d1 = density(grey_sample(tex.turbulence, u), p.turbulence_beta);
         let c1 = darken3(c, d1);
         let d2 = density(grey_sample(tex.paper, t), p.dispersion_beta);
         darken3(&c1, d2)
@@ -730,7 +747,8 @@ pub fn ink_diffusion_px(exact: &Image<C3>, tex: &Tex<'_>, x: u32, y: u32, p: &Po
     }
     let m = f64::from(INK_ABSORBENCY_MIN);
     let t = texture_position(x, y, p.texture_scale);
-    let (tv, hv) = (grey_sample(tex.turbulence, t), grey_sample(tex.paper, t));
+    let u = turbulence_position(x, y, p.texture_scale);
+    let (tv, hv) = (grey_sample(tex.turbulence, u), grey_sample(tex.paper, t));
     let reach = |t: f64, h: f64| (amount + 1.0) * (m + (1.0 - m) * t.max(0.0) * h.max(0.0));
     let a = V::of([reach(tv.lo, hv.lo), reach(tv.hi, hv.hi)]).widen_rel(5.0, 0.0);
     let a_lo = a.lo.max(0.0);

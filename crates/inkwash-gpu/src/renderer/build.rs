@@ -55,7 +55,6 @@ impl GpuRenderer {
             graph: FrameGraph::new(fmt.wgpu(), fused_compute, scratch_format, depth_copy),
             rec: Recorder::new(ctx, ctx.has_timestamps()),
             textures: TextureCache::default(),
-            procedural: ProceduralCache::default(),
             mesh: None,
             mesh_memos: Default::default(),
             texture_memos: Vec::new(),

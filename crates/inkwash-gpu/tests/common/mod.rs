@@ -41,18 +41,20 @@ pub fn test_image(width: u32, height: u32, seed: u64) -> Image<[f32; 3]> {
 /// The tolerance of one GPU pass's output against the f32 CPU mirror on identical inputs,
 /// per intermediate format (absolute, per channel):
 ///
-/// - `rgba32float`: 2e-6 (the shaders run the same f32 operations in the same order; what is
-///   left is the GPU's freedom to contract a·b + c into an FMA and to use a division within
-///   2.5 ULP).
+/// - `rgba32float`: 2.1e-6 (the shaders run the same f32 operations in the same order; what
+///   is left is the GPU's freedom to contract a·b + c into an FMA and to use a division
+///   within 2.5 ULP). Mesa lavapipe 22.3.6 bounds it: 2.01e-6 measured, the pigment pass of
+///   `passes.rs`' "extreme" set, whose β of 30 and −12 amplify one rounding of the magnified
+///   turbulence's bilinear weights about 3.4 times through eq. 3.1–3.2.
 /// - `rgba16float`: half-float rounding of the result, 2^-11 relative to values ≤ 1
 ///   (≤ 4.9e-4), plus the f32 allowance.
 /// - `rgba8unorm`: the unorm conversion rounds to nearest, ≤ 0.5/255, plus the f32 allowance
 ///   (the bound stated is 1/255 to allow a conversion that rounds either way at exact ties).
 pub fn pass_tolerance(format: IntermediateFormat) -> f32 {
     match format {
-        IntermediateFormat::Rgba32Float => 2e-6,
-        IntermediateFormat::Rgba16Float => 4.9e-4 + 2e-6,
-        IntermediateFormat::Rgba8Unorm => 1.0 / 255.0 + 2e-6,
+        IntermediateFormat::Rgba32Float => 2.1e-6,
+        IntermediateFormat::Rgba16Float => 4.9e-4 + 2.1e-6,
+        IntermediateFormat::Rgba8Unorm => 1.0 / 255.0 + 2.1e-6,
     }
 }
 

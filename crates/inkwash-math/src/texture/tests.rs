@@ -99,16 +99,43 @@ fn hashes(w: u32, h: u32, seed: u64) -> [u64; 3] {
     TextureKind::ALL.map(|k| fnv1a64(t.bytes(k)))
 }
 
+/// Like [`hashes`], of the seed's default tile ([`ProceduralTextures::tile`]).
+fn tile_hashes(seed: u64) -> [u64; 3] {
+    let t = ProceduralTextures::tile(seed);
+    TextureKind::ALL.map(|k| fnv1a64(t.bytes(k)))
+}
+
 #[test]
 fn pinned_hashes() {
     let small = hashes(64, 48, 7);
     let odd = hashes(257, 129, 1);
     assert_eq!(small, PINNED_64X48_SEED7);
     assert_eq!(odd, PINNED_257X129_SEED1);
+    // The default tile of the default seed: what every frame and golden reads.
+    assert_eq!(tile_hashes(1), PINNED_TILE_SEED1);
 }
 
-const PINNED_64X48_SEED7: [u64; 3] = [0xf2c3_6636_7c5c_9a74, 0xae82_648f_5a1c_2f2a, 0x13ef_fe18_5aaa_92ff];
-const PINNED_257X129_SEED1: [u64; 3] = [0x05c2_1d40_80a6_d9c7, 0x1945_16dc_7e22_71a0, 0xe115_62cd_10aa_6d37];
+#[test]
+fn the_tile_is_generated_once_per_seed_at_the_tile_size() {
+    let a = ProceduralTextures::tile(5);
+    assert_eq!((a.paper.width, a.paper.height), (TILE, TILE));
+    assert_eq!(*a, ProceduralTextures::generate(TILE, TILE, 5));
+    // Shared from the in-process cache, not generated again.
+    assert!(std::sync::Arc::ptr_eq(&a, &ProceduralTextures::tile(5)));
+    // Other seeds give other tiles; the cache keeps the last TILE_CACHE_SEEDS of them.
+    let others: Vec<_> = (0..TILE_CACHE_SEEDS as u64)
+        .map(|s| ProceduralTextures::tile(100 + s))
+        .collect();
+    assert_ne!(others[0].turbulence, a.turbulence);
+    assert!(std::sync::Arc::ptr_eq(
+        &others[TILE_CACHE_SEEDS - 1],
+        &ProceduralTextures::tile(99 + TILE_CACHE_SEEDS as u64)
+    ));
+}
+
+const PINNED_64X48_SEED7: [u64; 3] = [0xf2c3_6636_7c5c_9a74, 0xdbd6_c194_391b_0f00, 0x13ef_fe18_5aaa_92ff];
+const PINNED_TILE_SEED1: [u64; 3] = [0xd63b_0c35_11f0_70a4, 0x94dd_a235_3072_d967, 0xec6a_4246_5f2d_f75f];
+const PINNED_257X129_SEED1: [u64; 3] = [0x05c2_1d40_80a6_d9c7, 0xf589_380a_072e_3010, 0xe115_62cd_10aa_6d37];
 
 #[test]
 fn tiles_seamlessly() {
