@@ -1,9 +1,10 @@
-//! The on-disk cache of the procedural textures: [`procedural`].
+//! The on-disk cache of the procedural textures: [`procedural`], and [`tile`], the default
+//! set that every frame reads.
 //!
-//! Generating the paper grain, the turbulence and the paper normals at 1920×1080 takes about
-//! a third of a second on two cores, a third of a one-frame `inkwash render`. They depend
-//! only on the size, the seed and the generator's code, so a process that needs textures
-//! it (or an earlier process) already made reads them back instead.
+//! Generating the paper grain, the turbulence and the paper normals at their 1024² tile takes
+//! 130 to 200 ms in a release `inkwash` process on two cores, and reading them back 6 to 8 ms.
+//! They depend only on the size, the seed and the generator's code, so a process that needs
+//! textures it (or an earlier process) already made reads them back instead.
 //!
 //! - **Where.** `$INKWASH_CACHE_DIR` if set (`off` or empty: no cache), else
 //!   `$XDG_CACHE_HOME/inkwash`, else `$HOME/.cache/inkwash`; with none of them, no cache.
