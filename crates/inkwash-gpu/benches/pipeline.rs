@@ -119,7 +119,7 @@ fn frames(c: &mut Criterion) {
         .unwrap();
         for (w, h) in sizes() {
             let raster = camera(&mesh, w, h);
-            let textures = r.procedural_textures(params.seed);
+            let textures = ProceduralTextures::tile(params.seed);
             g.bench_with_input(
                 BenchmarkId::new(variant.name(), format!("{w}x{h}")),
                 &raster,
@@ -139,7 +139,7 @@ fn triangles(c: &mut Criterion) {
     let subdivisions: &[u32] = if smoke() { &[2, 3] } else { &[12, 40, 125] };
     let params = Params::for_style(Style::Watercolour);
     let mut r = GpuRenderer::new(&ctx, RenderOptions::default()).unwrap();
-    let textures = r.procedural_textures(params.seed);
+    let textures = ProceduralTextures::tile(params.seed);
     let mut g = c.benchmark_group(format!("triangles {w}x{h}"));
     g.sample_size(10);
     for &n in subdivisions {

@@ -40,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..Default::default()
     };
     let mut r = GpuRenderer::new(&ctx, opts)?;
-    let textures = r.procedural_textures(params.seed);
+    let textures = inkwash_math::texture::ProceduralTextures::tile(params.seed);
     let tris = mesh.triangles();
     // Two warm-up frames (lavapipe compiles shader variants on first use).
     for _ in 0..2 {

@@ -54,7 +54,7 @@
 //! let ctx = GpuContext::new()?;
 //! let mut r = GpuRenderer::new(&ctx, RenderOptions::default())?;
 //! let params = inkwash_math::Params::default();
-//! let textures = r.procedural_textures(params.seed);
+//! let textures = inkwash_math::texture::ProceduralTextures::tile(params.seed);
 //! let img = inkwash_math::Image::filled(640, 480, [0.5f32, 0.4, 0.3]);
 //! let frame = r.stylize(&img, &params, &textures)?;
 //! frame.output.save("out.png").ok();

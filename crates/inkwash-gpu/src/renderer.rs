@@ -377,13 +377,6 @@ impl GpuRenderer {
         Ok(())
     }
 
-    /// The default procedural textures of `seed` ([`ProceduralTextures::tile`], one tile
-    /// for frames of every size, cached in process): what the CLI passes to
-    /// [`GpuRenderer::render`] unless the user gave PNGs.
-    pub fn procedural_textures(&self, seed: u64) -> Arc<ProceduralTextures> {
-        ProceduralTextures::tile(seed)
-    }
-
     fn mesh_id(&mut self, tris: &Triangles<'_>) -> u64 {
         let parts = [
             self.mesh_memos[0].get(bytemuck::cast_slice(tris.positions)),

@@ -222,8 +222,8 @@ pub(crate) struct GpuTextures {
     pub ids: [u64; 3],
 }
 
-/// Uploaded effect textures, cached by (kind, size, content): procedural textures of one
-/// (size, seed) or user PNGs are uploaded once and reused. Keeps the last 4 of each kind.
+/// Uploaded effect textures, cached by (kind, size, content): a seed's procedural tile, or a
+/// user's PNGs, is uploaded once and reused. Keeps the last 4 of each kind.
 #[derive(Default)]
 pub(crate) struct TextureCache {
     entries: VecDeque<(TextureKind, u64, GpuImage)>,

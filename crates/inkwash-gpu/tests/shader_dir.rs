@@ -27,7 +27,7 @@ fn shader_dir_copy_matches_embedded_and_errors_are_diagnosed() {
     let img = common::test_image(29, 17, 3);
     let params = Params::default();
     let mut embedded = GpuRenderer::new(&ctx, RenderOptions::default()).unwrap();
-    let textures = embedded.procedural_textures(params.seed);
+    let textures = inkwash_math::texture::ProceduralTextures::tile(params.seed);
     let a = embedded.stylize(&img, &params, &textures).unwrap();
     let mut from_dir = GpuRenderer::with_shader_dir(&ctx, RenderOptions::default(), &dir).unwrap();
     let b = from_dir.stylize(&img, &params, &textures).unwrap();

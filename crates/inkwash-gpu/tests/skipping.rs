@@ -494,7 +494,7 @@ fn repeated_frames_upload_once_and_run_in_full() {
     let raster = common::camera(&mesh, w, h, true);
     let params = common::every_pass_on(Params::default());
     let mut r = renderer(&ctx, RenderOptions::default());
-    let textures = r.procedural_textures(params.seed);
+    let textures = ProceduralTextures::tile(params.seed);
     let first = common::render(&mut r, &mesh, &raster, &params, &textures);
     for _ in 0..3 {
         let again = common::render(&mut r, &mesh, &raster, &params, &textures);
@@ -510,7 +510,7 @@ fn repeated_frames_upload_once_and_run_in_full() {
     moved.positions.iter_mut().for_each(|p| p[0] += 0.25);
     common::render(&mut r, &moved, &raster, &params, &textures);
     assert_eq!(r.mesh_uploads(), 2);
-    let other = r.procedural_textures(params.seed + 1);
+    let other = ProceduralTextures::tile(params.seed + 1);
     common::render(&mut r, &moved, &raster, &params, &other);
     assert_eq!(r.texture_uploads(), 6);
 }
@@ -576,7 +576,7 @@ fn pass_dependencies_are_exact() {
     let p0 = common::every_pass_on(Params::default());
     let deps = inkwash_gpu::graph::PASS_DEPENDENCIES;
     let mut r = reusing_renderer(&ctx);
-    let textures = r.procedural_textures(p0.seed);
+    let textures = ProceduralTextures::tile(p0.seed);
     for (field, perturb) in fields {
         let first = deps
             .iter()
@@ -591,7 +591,7 @@ fn pass_dependencies_are_exact() {
     }
     // The textures (a new seed): every pass that reads them, and downstream.
     common::render(&mut r, &mesh, &raster, &p0, &textures);
-    let other = r.procedural_textures(p0.seed + 7);
+    let other = ProceduralTextures::tile(p0.seed + 7);
     let ran = post_passes_ran(&common::render(&mut r, &mesh, &raster, &p0, &other));
     let first = inkwash_math::registry::PASSES
         .iter()

@@ -28,7 +28,7 @@ fn timings_follow_the_schema_and_list_skipped_passes() {
             wobble: 0.0,
             ..Params::default()
         };
-        let textures = r.procedural_textures(params.seed);
+        let textures = inkwash_math::texture::ProceduralTextures::tile(params.seed);
         for _ in 0..3 {
             r.render(common::triangles(&mesh), &raster, &params, &textures).unwrap();
         }

@@ -247,7 +247,7 @@ impl Painter {
     }
 
     fn textures(&mut self, seed: u64) -> Arc<ProceduralTextures> {
-        let procedural = self.reload.renderer.procedural_textures(seed);
+        let procedural = ProceduralTextures::tile(seed);
         if self.overrides.is_empty() {
             return procedural;
         }

@@ -173,6 +173,7 @@ impl Reloadable {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use inkwash_math::texture::ProceduralTextures;
 
     fn temp_dir(tag: &str) -> PathBuf {
         let d = std::env::temp_dir().join(format!("inkwash-viewer-{tag}-{}", std::process::id()));
@@ -234,7 +235,7 @@ mod tests {
             cull_back_faces: false,
         };
         let tris = mesh.triangles();
-        let tex = r.renderer.procedural_textures(params.seed);
+        let tex = ProceduralTextures::tile(params.seed);
         let good = r.renderer.render(tris, &raster, &params, &tex).unwrap().output;
 
         // Break edge.wgsl on its third line.
@@ -249,7 +250,7 @@ mod tests {
         assert!(e.contains('^'), "has a caret: {e}");
         assert_eq!(r.error.as_deref(), Some(e.as_str()));
         // The last good renderer still renders the same frame.
-        let tex = r.renderer.procedural_textures(params.seed);
+        let tex = ProceduralTextures::tile(params.seed);
         let again = r.renderer.render(tris, &raster, &params, &tex).unwrap().output;
         assert_eq!(again, good);
 
@@ -266,7 +267,7 @@ mod tests {
         std::fs::write(&c, &common).unwrap();
         r.rebuild(&ctx, opts, Some(&d)).unwrap();
         assert!(r.error.is_none());
-        let tex = r.renderer.procedural_textures(params.seed);
+        let tex = ProceduralTextures::tile(params.seed);
         assert_eq!(r.renderer.render(tris, &raster, &params, &tex).unwrap().output, good);
 
         // A valid edit takes effect: the files on disk are what runs.
@@ -276,7 +277,7 @@ mod tests {
         assert_ne!(inverted, text, "copy.wgsl's output line moved; update this test");
         std::fs::write(&copy, inverted).unwrap();
         r.rebuild(&ctx, opts, Some(&d)).unwrap();
-        let tex = r.renderer.procedural_textures(params.seed);
+        let tex = ProceduralTextures::tile(params.seed);
         let edited = r.renderer.render(tris, &raster, &params, &tex).unwrap().output;
         let (g, e) = (good.get_pixel(0, 0).0, edited.get_pixel(0, 0).0);
         assert!(g[0] > 200 && e[0] < 55, "paper {g:?} inverted to {e:?}");

@@ -122,20 +122,18 @@ pub fn measure_interleaved(
     params: &Params,
     frames: u32,
 ) -> Result<Vec<TimingRow>> {
-    let mut textures = Vec::new();
+    let textures = inkwash_math::texture::ProceduralTextures::tile(params.seed);
     for r in renderers.iter_mut() {
-        let t = r.procedural_textures(params.seed);
         for _ in 0..2 {
-            r.render(scene.triangles(), raster, params, &t)?;
+            r.render(scene.triangles(), raster, params, &textures)?;
         }
         r.reset_timings();
-        textures.push(t);
     }
     let mut wall = vec![Vec::new(); renderers.len()];
     for _ in 0..frames {
         for (i, r) in renderers.iter_mut().enumerate() {
             let start = Instant::now();
-            r.render(scene.triangles(), raster, params, &textures[i])?;
+            r.render(scene.triangles(), raster, params, &textures)?;
             wall[i].push(start.elapsed().as_secs_f64() * 1e3);
         }
     }

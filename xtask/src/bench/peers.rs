@@ -53,7 +53,7 @@ pub(super) fn peer(ctx: &GpuContext, out: &Path) -> Result<Peer> {
     });
     let params = Params::for_style(Style::Watercolour);
     let mut r = GpuRenderer::new(ctx, super::config::default_options())?;
-    let tex = r.procedural_textures(params.seed);
+    let tex = inkwash_math::texture::ProceduralTextures::tile(params.seed);
     r.stylize(&input, &params, &tex)?;
     let mut ms = Vec::new();
     for _ in 0..5 {

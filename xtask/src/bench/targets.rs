@@ -290,7 +290,7 @@ impl Figures {
                 },
             )?,
         ];
-        let tex720 = regions[0].procedural_textures(wc.seed);
+        let tex720 = inkwash_math::texture::ProceduralTextures::tile(wc.seed);
         let cover = {
             let f = regions[0].render(teapot.triangles(), &small, wc, &tex720)?;
             f.report.shaded as f64 / f64::from(1280 * 720)

@@ -228,25 +228,23 @@ fn tap_value(x: f32) -> f64 {
 /// `texture_position(q, scale)` for the pixel centre of `(x, y)`: `q / scale`, within
 /// 2.5 ULP (exact for scale 1).
 pub fn texture_position(x: u32, y: u32, scale: f32) -> [V; 2] {
-    let q = [f64::from(x) + 0.5, f64::from(y) + 0.5];
-    q.map(|c| {
-        if scale == 1.0 {
-            V::exact(c)
-        } else {
-            let t = c / f64::from(scale);
-            V::exact(t).widen(5.0 * U * t.abs())
-        }
-    })
+    pixel_over(x, y, scale, scale == 1.0)
 }
 
 /// `turbulence_position(q, scale)` for the pixel centre of `(x, y)`: `q / (2·scale)` (the
 /// product is exact), within 2.5 ULP; exact for scale 1, a division by two.
 pub fn turbulence_position(x: u32, y: u32, scale: f32) -> [V; 2] {
     let magnified = scale * inkwash_math::common::TURBULENCE_MAGNIFICATION as f32;
+    pixel_over(x, y, magnified, scale == 1.0)
+}
+
+/// The pixel centre of `(x, y)` divided by `divisor`: exact where `exact` (the division is
+/// by a power of two), else within 2.5 ULP (5u relative).
+fn pixel_over(x: u32, y: u32, divisor: f32, exact: bool) -> [V; 2] {
     let q = [f64::from(x) + 0.5, f64::from(y) + 0.5];
     q.map(|c| {
-        let t = c / f64::from(magnified);
-        if scale == 1.0 {
+        let t = c / f64::from(divisor);
+        if exact {
             V::exact(t)
         } else {
             V::exact(t).widen(5.0 * U * t.abs())
